@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled on purpose: PCL's VTK dependency looks for MPI's C interface on Debian 12.
+project(deixis C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+# Never -march=native: Eigen's alignment would then differ from Debian's PCL build (double free).
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(DeixisHelpers)
+
+find_package(FlatBuffers REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+enable_testing()
+
+# Where the real recordings live (tests skip themselves with the reason when it is absent).
+set(DEIXIS_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "folder of the real recordings")
+
+add_subdirectory(messages)
+add_subdirectory(graph)
+add_subdirectory(operators)
+add_subdirectory(deploy)
+add_subdirectory(tests)
+add_subdirectory(bench)

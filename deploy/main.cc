@@ -1,0 +1,178 @@
+// deixis: the command line (DESIGN.md section 9). Exit codes: 0 success, 1 a failed check or bad
+// input (with a message saying what and where), 2 a usage error.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "graph/executor.h"
+#include "graph/profile.h"
+#include "graph/registry.h"
+#include "graph/report.h"
+
+namespace {
+
+using deixis::graph::Contract;
+using deixis::graph::Registry;
+
+deixis::graph::Executor* g_running = nullptr;
+
+void OnSignal(int) {
+  if (g_running != nullptr) g_running->RequestStop();
+}
+
+bool WriteJson(const std::string& path, const nlohmann::json& j) {
+  std::ofstream f(path);
+  if (!f) {
+    std::fprintf(stderr, "deixis: cannot write %s\n", path.c_str());
+    return false;
+  }
+  f << j.dump(2) << "\n";
+  return static_cast<bool>(f);
+}
+
+bool Load(const std::string& path, deixis::graph::GraphSpec* spec) {
+  std::vector<deixis::graph::ProfileError> errors;
+  if (deixis::graph::LoadProfile(path, Registry::Global(), spec, &errors)) return true;
+  for (const auto& e : errors) std::fprintf(stderr, "%s\n", e.ToString().c_str());
+  std::fprintf(stderr, "deixis: %zu error%s in %s\n", errors.size(), errors.size() == 1 ? "" : "s",
+               path.c_str());
+  return false;
+}
+
+int Check(const std::string& path) {
+  deixis::graph::GraphSpec spec;
+  if (!Load(path, &spec)) return 1;
+  size_t topics = 0;
+  for (const auto& t : spec.topics) topics += t.producer >= 0;
+  std::printf("%s: ok: %zu operators, %zu topics, %zu processes on %zu hosts, %zu end-to-end "
+              "deadlines\n",
+              path.c_str(), spec.operators.size(), topics, spec.processes.size(), spec.hosts.size(),
+              spec.end_to_end.size());
+  return 0;
+}
+
+nlohmann::json ContractJson(const Contract& c) {
+  nlohmann::json j{{"type", c.type}, {"doc", c.doc}};
+  j["inputs"] = nlohmann::json::array();
+  for (const auto& p : c.inputs) j["inputs"].push_back({{"name", p.name}, {"type", p.type}, {"doc", p.doc}});
+  j["outputs"] = nlohmann::json::array();
+  for (const auto& p : c.outputs) j["outputs"].push_back({{"name", p.name}, {"type", p.type}, {"doc", p.doc}});
+  j["params"] = nlohmann::json::array();
+  for (const auto& p : c.params) {
+    nlohmann::json pj{{"name", p.name},
+                      {"type", std::string(deixis::graph::ParamTypeName(p.type))},
+                      {"default", deixis::graph::ParamValueToString(p.default_value)},
+                      {"unit", p.unit},
+                      {"doc", p.doc}};
+    if (p.type == deixis::graph::ParamType::kInt || p.type == deixis::graph::ParamType::kDouble) {
+      pj["min"] = p.min;
+      pj["max"] = p.max;
+    }
+    if (!p.choices.empty()) pj["choices"] = p.choices;
+    j["params"].push_back(pj);
+  }
+  return j;
+}
+
+int Describe(const std::string& json_path) {
+  nlohmann::json all = nlohmann::json::array();
+  for (const Contract* c : Registry::Global().All()) {
+    all.push_back(ContractJson(*c));
+    std::printf("%s\n  %s\n", c->type.c_str(), c->doc.c_str());
+    for (const auto& p : c->inputs)
+      std::printf("  in   %-14s %-16s %s\n", p.name.c_str(), p.type.c_str(), p.doc.c_str());
+    for (const auto& p : c->outputs)
+      std::printf("  out  %-14s %-16s %s\n", p.name.c_str(), p.type.c_str(), p.doc.c_str());
+    for (const auto& p : c->params) {
+      std::string range;
+      if (p.type == deixis::graph::ParamType::kInt || p.type == deixis::graph::ParamType::kDouble)
+        range = fmt::format(" [{:g}, {:g}]", p.min, p.max);
+      if (!p.choices.empty()) range = fmt::format(" {{{}}}", fmt::join(p.choices, ", "));
+      std::printf("  par  %-14s %-6s = %s%s%s  %s\n", p.name.c_str(),
+                  std::string(deixis::graph::ParamTypeName(p.type)).c_str(),
+                  deixis::graph::ParamValueToString(p.default_value).c_str(), range.c_str(),
+                  p.unit.empty() ? "" : (" " + p.unit).c_str(), p.doc.c_str());
+    }
+    std::printf("\n");
+  }
+  if (!json_path.empty() && !WriteJson(json_path, all)) return 1;
+  return 0;
+}
+
+int Run(const std::string& path, const std::string& process, bool fast, const std::string& report,
+        double duration, bool quiet) {
+  deixis::graph::GraphSpec spec;
+  if (!Load(path, &spec)) return 1;
+  deixis::graph::SteadyClock steady;
+  deixis::graph::VirtualClock virt;
+  deixis::graph::ExecutorOptions opt;
+  opt.process = process;
+  opt.duration_s = duration;
+  opt.quiet = quiet;
+  if (fast) {
+    opt.mode = deixis::graph::ExecutorOptions::Mode::kSingle;
+    opt.clock = &virt;
+  } else {
+    opt.mode = spec.executor.mode == "single" ? deixis::graph::ExecutorOptions::Mode::kSingle
+                                              : deixis::graph::ExecutorOptions::Mode::kThreaded;
+    opt.clock = &steady;
+  }
+  std::unique_ptr<deixis::graph::Executor> exec;
+  if (auto st = deixis::graph::Executor::Create(spec, Registry::Global(), opt, &exec); !st.ok()) {
+    std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+    return 1;
+  }
+  g_running = exec.get();
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  deixis::Status st = exec->Run();
+  g_running = nullptr;
+  deixis::graph::RunReport r = exec->Report();
+  std::printf("%s", deixis::graph::ReportSummary(r).c_str());
+  if (!report.empty() && !WriteJson(report, deixis::graph::ReportToJson(r))) return 1;
+  if (!st.ok()) {
+    std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"deixis: real-time gesture-based human-robot interaction"};
+  app.require_subcommand(1);
+
+  std::string profile, process, report, json;
+  bool fast = false, quiet = false;
+  double duration = -1;
+
+  auto* check = app.add_subcommand("check", "validate a profile; FILE:LINE: message per error");
+  check->add_option("PROFILE", profile, "profile YAML")->required();
+
+  auto* describe = app.add_subcommand("describe", "every registered operator with its contract");
+  describe->add_option("--json", json, "also write the contracts as JSON");
+
+  auto* run = app.add_subcommand("run", "run the graph (or one process of it)");
+  run->add_option("PROFILE", profile, "profile YAML")->required();
+  run->add_option("--process", process, "run only the operators placed in this process");
+  run->add_flag("--fast", fast, "virtual clock, single thread: as fast as the machine allows");
+  run->add_option("--report", report, "write the run report as JSON");
+  run->add_option("--duration", duration, "stop after this many seconds of (clock) time");
+  run->add_flag("--quiet", quiet, "do not print health events");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (*check) return Check(profile);
+  if (*describe) return Describe(json);
+  if (*run) return Run(profile, process, fast, report, duration, quiet);
+  return 2;
+}

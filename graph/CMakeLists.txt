@@ -1,0 +1,11 @@
+add_library(deixis_graph STATIC
+  executor.cc
+  message.cc
+  operator.cc
+  profile.cc
+  registry.cc
+  report.cc)
+target_include_directories(deixis_graph PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(deixis_graph
+  PUBLIC deixis_messages fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE yaml-cpp)

@@ -1,0 +1,718 @@
+#include "graph/executor.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <queue>
+#include <set>
+#include <cstdint>
+#include <thread>
+
+namespace deixis::graph {
+namespace {
+
+int64_t SteadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+uint64_t Fnv1a(std::string_view s, uint64_t seed) {
+  uint64_t h = 1469598103934665603ull ^ seed;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+constexpr uint16_t kNoTopic = 0xFFFF;
+constexpr size_t kMaxTraceHops = 32;
+
+struct Delivery {
+  MessagePtr msg;
+  uint64_t arrival = 0;  // global arrival order, to keep order across a node's inputs
+};
+
+// A bounded FIFO without steady-state allocation. Grows only for `block` queues in single mode.
+class Ring {
+ public:
+  explicit Ring(size_t capacity) : buf_(capacity) {}
+  bool empty() const { return n_ == 0; }
+  bool full() const { return n_ == buf_.size(); }
+  const Delivery& front() const { return buf_[head_]; }
+  void Push(Delivery d) {
+    if (full()) Grow();
+    buf_[(head_ + n_) % buf_.size()] = std::move(d);
+    ++n_;
+  }
+  Delivery Pop() {
+    Delivery d = std::move(buf_[head_]);
+    head_ = (head_ + 1) % buf_.size();
+    --n_;
+    return d;
+  }
+
+ private:
+  void Grow() {
+    std::vector<Delivery> nb(buf_.size() * 2);
+    for (size_t i = 0; i < n_; ++i) nb[i] = std::move(buf_[(head_ + i) % buf_.size()]);
+    buf_.swap(nb);
+    head_ = 0;
+  }
+  std::vector<Delivery> buf_;
+  size_t head_ = 0, n_ = 0;
+};
+
+struct InputState {
+  InputState(const InputSpec* s, int t) : spec(s), topic(t), q(static_cast<size_t>(s->queue)) {}
+  const InputSpec* spec;
+  int topic;
+  Ring q;
+  uint64_t drops = 0;
+  std::atomic<int64_t> last_arrival{0};
+  int64_t next_check = 0;
+  uint64_t misses = 0;
+};
+
+struct TopicState {
+  const TopicSpec* spec = nullptr;
+  uint64_t next_seq = 0;
+  std::atomic<uint64_t> count{0};
+  std::vector<std::pair<NodeState*, int>> subs;
+  std::vector<std::function<void(const MessagePtr&)>> taps;
+  std::vector<int> e2e_from, e2e_to;
+};
+
+struct EndToEndState {
+  const EndToEndSpec* spec = nullptr;
+  int from = -1;
+  std::mutex mu;
+  std::map<uint64_t, int64_t> pending;  // from-seq -> start (stamp_ns)
+  Histogram latency;
+  uint64_t count = 0, misses = 0, unanswered = 0;
+};
+
+}  // namespace
+
+struct NodeState {
+  int index = 0;  // in the graph spec
+  const OperatorSpec* spec = nullptr;
+  const Contract* contract = nullptr;
+  std::unique_ptr<Operator> op;
+  Context ctx;
+  std::vector<std::unique_ptr<InputState>> inputs;
+  std::vector<int> out_topics;
+  std::priority_queue<int64_t, std::vector<int64_t>, std::greater<>> timers;
+  bool ended = false;
+  std::mutex mu;
+  std::condition_variable cv, space_cv;
+  std::thread thread;
+  Histogram handling;
+  uint64_t handled = 0, timer_calls = 0, errors = 0, budget_misses = 0;
+  std::vector<msg::TraceHop> scratch;
+};
+
+class ExecutorImpl {
+ public:
+  ExecutorImpl(const GraphSpec& spec, ExecutorOptions opt) : spec_(spec), opt_(std::move(opt)) {}
+
+  Status Init(const Registry& reg) {
+    clock_ = opt_.clock;
+    if (clock_ == nullptr) return InvalidArgument("executor needs a clock");
+    threaded_ = opt_.mode == ExecutorOptions::Mode::kThreaded;
+    if (threaded_ && clock_->is_virtual())
+      return InvalidArgument("the threaded executor runs on the steady clock; use single mode "
+                             "with a virtual clock");
+    // Which process.
+    std::set<std::string> used;
+    for (const auto& op : spec_.operators) used.insert(op.process);
+    process_ = opt_.process;
+    if (process_.empty()) {
+      if (used.size() > 1)
+        return InvalidArgument(fmt::format(
+            "{} places operators in {} processes ({}): run one with --process P, or all of them "
+            "with `deixis deploy`",
+            spec_.file, used.size(), fmt::join(used, ", ")));
+      process_ = used.empty() ? "" : *used.begin();
+    } else if (used.count(process_) == 0) {
+      return InvalidArgument(fmt::format("{} places no operator in process '{}' (processes: {})",
+                                         spec_.file, process_, fmt::join(used, ", ")));
+    }
+    duration_ns_ = static_cast<int64_t>(
+        (opt_.duration_s >= 0 ? opt_.duration_s : spec_.executor.duration_s) * 1e9);
+
+    topics_ = std::vector<TopicState>(spec_.topics.size());
+    for (size_t i = 0; i < spec_.topics.size(); ++i) topics_[i].spec = &spec_.topics[i];
+    deadline_topic_ = spec_.TopicIndex(kDeadlineTopic);
+    health_topic_ = spec_.TopicIndex(kHealthTopic);
+
+    std::vector<int> node_of(spec_.operators.size(), -1);
+    for (int gi : spec_.topo_order) {
+      const OperatorSpec& os = spec_.operators[gi];
+      if (os.process != process_) continue;
+      auto n = std::make_unique<NodeState>();
+      n->index = gi;
+      n->spec = &os;
+      n->contract = reg.Find(os.type);
+      if (n->contract == nullptr) return NotFound(fmt::format("operator type '{}' not registered", os.type));
+      n->op = reg.Create(os.type, os.params);
+      n->ctx.exec_ = this;
+      n->ctx.node_ = n.get();
+      n->ctx.rng_.seed(Fnv1a(os.name, spec_.executor.seed));
+      for (const auto& out : os.outputs) n->out_topics.push_back(spec_.TopicIndex(out.topic));
+      node_of[gi] = static_cast<int>(nodes_.size());
+      nodes_.push_back(std::move(n));
+    }
+    for (auto& n : nodes_) {
+      for (size_t k = 0; k < n->spec->inputs.size(); ++k) {
+        const InputSpec& in = n->spec->inputs[k];
+        int t = spec_.TopicIndex(in.topic);
+        const TopicSpec& ts = spec_.topics[t];
+        if (ts.producer >= 0 && node_of[ts.producer] < 0)
+          return FailedPrecondition(fmt::format(
+              "input '{}.{}' reads topic '{}' from process '{}': crossing processes needs the DDS "
+              "transport, which this build does not have yet",
+              n->spec->name, in.port, in.topic, spec_.operators[ts.producer].process));
+        n->inputs.push_back(std::make_unique<InputState>(&in, t));
+        topics_[t].subs.push_back({n.get(), static_cast<int>(k)});
+      }
+    }
+    e2e_ = std::vector<EndToEndState>(spec_.end_to_end.size());
+    for (size_t i = 0; i < spec_.end_to_end.size(); ++i) {
+      const EndToEndSpec& e = spec_.end_to_end[i];
+      e2e_[i].spec = &e;
+      e2e_[i].from = spec_.TopicIndex(e.from);
+      topics_[e2e_[i].from].e2e_from.push_back(static_cast<int>(i));
+      topics_[spec_.TopicIndex(e.to)].e2e_to.push_back(static_cast<int>(i));
+    }
+    return OkStatus();
+  }
+
+  Status Tap(std::string_view topic, std::function<void(const MessagePtr&)> fn) {
+    int t = spec_.TopicIndex(topic);
+    if (t < 0) return NotFound(fmt::format("no topic '{}'", topic));
+    topics_[t].taps.push_back(std::move(fn));
+    return OkStatus();
+  }
+
+  Status Run() {
+    wall_start_ = SteadyNs();
+    for (auto& n : nodes_) {
+      Status st = n->op->Open(n->ctx);
+      if (!st.ok()) {
+        stop_reason_ = fmt::format("error: {} failed to open: {}", n->spec->name, st.message());
+        wall_end_ = SteadyNs();
+        return FailedPrecondition(fmt::format("operator '{}' failed to open: {}", n->spec->name,
+                                              st.message()));
+      }
+    }
+    clock_start_ = clock_->NowNs();
+    for (auto& n : nodes_)
+      for (auto& in : n->inputs) {
+        in->last_arrival.store(clock_start_);
+        in->next_check = clock_start_ + in->spec->period_ns;
+      }
+    if (threaded_) RunThreaded(); else RunSingle();
+    Status first = OkStatus();
+    for (auto& n : nodes_) {
+      Status st = n->op->Close(n->ctx);
+      if (!st.ok() && first.ok())
+        first = Internal(fmt::format("operator '{}' failed to close: {}", n->spec->name, st.message()));
+    }
+    clock_end_ = clock_->NowNs();
+    wall_end_ = SteadyNs();
+    return first;
+  }
+
+  void RequestStop() { stop_requested_.store(true, std::memory_order_relaxed); }
+
+  // ---- the single-threaded loop ----
+
+  void RunSingle() {
+    for (;;) {
+      if (stop_requested_.load(std::memory_order_relaxed)) {
+        stop_reason_ = "stop requested";
+        return;
+      }
+      if (NodeState* n = NextReady()) {
+        int port = BestInput(n);
+        Delivery d = n->inputs[port]->q.Pop();
+        Invoke(n, port, std::move(d.msg));
+        continue;
+      }
+      int64_t t_timer = INT64_MAX;
+      for (auto& n : nodes_)
+        if (!n->timers.empty()) t_timer = std::min(t_timer, n->timers.top());
+      if (t_timer == INT64_MAX) {
+        stop_reason_ = "sources ended";
+        return;
+      }
+      int64_t t_watch = NextPeriodCheck();
+      int64_t t = std::min(t_timer, t_watch);
+      if (duration_ns_ > 0 && t > clock_start_ + duration_ns_) {
+        if (clock_->is_virtual()) static_cast<VirtualClock*>(clock_)->AdvanceTo(clock_start_ + duration_ns_);
+        stop_reason_ = "duration";
+        return;
+      }
+      if (!WaitUntil(t)) continue;  // interrupted by a stop request
+      int64_t now = clock_->NowNs();
+      CheckPeriods(now);
+      for (auto& n : nodes_) {
+        if (!n->timers.empty() && n->timers.top() <= now) {
+          n->timers.pop();
+          InvokeTimer(n.get());
+          break;  // deliver what it produced before the next timer
+        }
+      }
+    }
+  }
+
+  // The most downstream operator with a message waiting, so each frame goes all the way through.
+  NodeState* NextReady() {
+    for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it)
+      if (BestInput(it->get()) >= 0) return it->get();
+    return nullptr;
+  }
+
+  static int BestInput(NodeState* n) {
+    int best = -1;
+    for (size_t i = 0; i < n->inputs.size(); ++i) {
+      const Ring& q = n->inputs[i]->q;
+      if (!q.empty() && (best < 0 || q.front().arrival < n->inputs[best]->q.front().arrival))
+        best = static_cast<int>(i);
+    }
+    return best;
+  }
+
+  // Advances a virtual clock, or sleeps on the steady one; false if a stop came first.
+  bool WaitUntil(int64_t t) {
+    if (clock_->is_virtual()) {
+      static_cast<VirtualClock*>(clock_)->AdvanceTo(t);
+      return true;
+    }
+    for (;;) {
+      if (stop_requested_.load(std::memory_order_relaxed)) return false;
+      int64_t now = clock_->NowNs();
+      if (now >= t) return true;
+      std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<int64_t>(t - now, 20'000'000)));
+    }
+  }
+
+  // ---- the threaded mode ----
+
+  void RunThreaded() {
+    for (auto& n : nodes_) n->thread = std::thread([this, p = n.get()] { Worker(p); });
+    for (;;) {
+      if (stop_requested_.load(std::memory_order_relaxed)) {
+        stop_reason_ = "stop requested";
+        break;
+      }
+      if (work_.load(std::memory_order_acquire) == 0) {
+        stop_reason_ = "sources ended";
+        break;
+      }
+      int64_t now = clock_->NowNs();
+      if (duration_ns_ > 0 && now >= clock_start_ + duration_ns_) {
+        stop_reason_ = "duration";
+        break;
+      }
+      {
+        std::lock_guard<std::mutex> lk(monitor_mu_);
+        CheckPeriods(now);
+      }
+      int64_t wake = std::min(NextPeriodCheck(), now + 5'000'000);
+      if (wake > now) std::this_thread::sleep_for(std::chrono::nanoseconds(wake - now));
+    }
+    stopping_.store(true, std::memory_order_release);
+    for (auto& n : nodes_) {
+      std::lock_guard<std::mutex> lk(n->mu);
+      n->cv.notify_all();
+      n->space_cv.notify_all();
+    }
+    for (auto& n : nodes_) n->thread.join();
+  }
+
+  void Worker(NodeState* n) {
+    std::unique_lock<std::mutex> lk(n->mu);
+    while (!stopping_.load(std::memory_order_acquire)) {
+      int port = BestInput(n);
+      if (port >= 0) {
+        Delivery d = n->inputs[port]->q.Pop();
+        lk.unlock();
+        n->space_cv.notify_all();
+        Invoke(n, port, std::move(d.msg));
+        work_.fetch_sub(1, std::memory_order_acq_rel);
+        lk.lock();
+        continue;
+      }
+      if (!n->timers.empty()) {
+        int64_t t = n->timers.top(), now = clock_->NowNs();
+        if (t <= now) {
+          n->timers.pop();
+          lk.unlock();
+          InvokeTimer(n);
+          work_.fetch_sub(1, std::memory_order_acq_rel);
+          lk.lock();
+          continue;
+        }
+        n->cv.wait_for(lk, std::chrono::nanoseconds(std::min<int64_t>(t - now, 50'000'000)));
+      } else {
+        n->cv.wait_for(lk, std::chrono::milliseconds(50));
+      }
+    }
+  }
+
+  // ---- invoking operators ----
+
+  void Invoke(NodeState* n, int port, MessagePtr msg) {
+    Context& ctx = n->ctx;
+    ctx.input_index_ = port;
+    ctx.input_ = std::move(msg);
+    ctx.received_ns_ = clock_->NowNs();
+    const int64_t s0 = SteadyNs(), c0 = ctx.received_ns_;
+    Status st = n->op->Process(ctx);
+    const int64_t s1 = SteadyNs(), c1 = clock_->NowNs();
+    ctx.input_.reset();
+    ctx.input_index_ = -1;
+    ++n->handled;
+    After(n, st, s1 - s0, c1 - c0);
+  }
+
+  void InvokeTimer(NodeState* n) {
+    Context& ctx = n->ctx;
+    ctx.received_ns_ = clock_->NowNs();
+    const int64_t s0 = SteadyNs(), c0 = ctx.received_ns_;
+    Status st = n->op->OnTimer(ctx);
+    const int64_t s1 = SteadyNs(), c1 = clock_->NowNs();
+    ++n->timer_calls;
+    if (st.end_of_stream()) {
+      n->ended = true;
+      std::unique_lock<std::mutex> lk(n->mu, std::defer_lock);
+      if (threaded_) lk.lock();
+      while (!n->timers.empty()) {
+        n->timers.pop();
+        work_.fetch_sub(1, std::memory_order_acq_rel);
+      }
+    }
+    After(n, st, s1 - s0, c1 - c0);
+  }
+
+  void After(NodeState* n, const Status& st, int64_t steady_ns, int64_t clock_ns) {
+    n->handling.Add(steady_ns);
+    if (!st.ok() && !st.end_of_stream()) {
+      ++n->errors;
+      PublishHealth(msg::Severity::Error, n->spec->name, st.message());
+    }
+    if (n->spec->budget_ns > 0 && clock_ns > n->spec->budget_ns) {
+      ++n->budget_misses;
+      budget_misses_.fetch_add(1);
+      PublishMiss(msg::DeadlineKind::Budget, n->spec->name, "", n->spec->budget_ns, clock_ns,
+                  n->budget_misses);
+    }
+  }
+
+  // ---- publishing ----
+
+  void Publish(int topic, MessagePtr msg) {
+    TopicState& t = topics_[topic];
+    ++t.next_seq;
+    t.count.fetch_add(1, std::memory_order_relaxed);
+    for (auto& tap : t.taps) tap(msg);
+    for (int e : t.e2e_from) OnEndToEndFrom(e2e_[e], *msg);
+    for (int e : t.e2e_to) OnEndToEndTo(e2e_[e], *msg);
+    const uint64_t arrival = arrival_.fetch_add(1, std::memory_order_relaxed);
+    const int64_t now = clock_->NowNs();
+    for (auto& [node, port] : t.subs) Enqueue(node, port, msg, arrival, now);
+  }
+
+  void Enqueue(NodeState* n, int port, const MessagePtr& msg, uint64_t arrival, int64_t now) {
+    InputState& in = *n->inputs[port];
+    in.last_arrival.store(now, std::memory_order_relaxed);
+    if (!threaded_) {
+      if (in.q.full() && in.spec->policy == QueuePolicy::kKeepLast) {
+        in.q.Pop();
+        ++in.drops;
+      }
+      in.q.Push({msg, arrival});
+      return;
+    }
+    std::unique_lock<std::mutex> lk(n->mu);
+    if (in.q.full()) {
+      if (in.spec->policy == QueuePolicy::kKeepLast) {
+        in.q.Pop();
+        ++in.drops;
+        work_.fetch_sub(1, std::memory_order_acq_rel);
+      } else {
+        while (in.q.full() && !stopping_.load(std::memory_order_acquire))
+          n->space_cv.wait_for(lk, std::chrono::milliseconds(50));
+        if (stopping_.load(std::memory_order_acquire)) return;
+      }
+    }
+    in.q.Push({msg, arrival});
+    work_.fetch_add(1, std::memory_order_acq_rel);
+    lk.unlock();
+    n->cv.notify_one();
+  }
+
+  void ScheduleAt(NodeState* n, int64_t t) {
+    if (n->ended) return;
+    std::unique_lock<std::mutex> lk(n->mu, std::defer_lock);
+    if (threaded_) lk.lock();
+    n->timers.push(t);
+    work_.fetch_add(1, std::memory_order_acq_rel);
+    if (threaded_) {
+      lk.unlock();
+      n->cv.notify_one();
+    }
+  }
+
+  flatbuffers::Offset<msg::Header> MakeHeader(NodeState* n, int output, int64_t stamp_ns) {
+    Context& ctx = n->ctx;
+    auto& fbb = ctx.builder_;
+    const TopicState& out = topics_[n->out_topics[output]];
+    int64_t origin = stamp_ns;
+    flatbuffers::Offset<flatbuffers::Vector<const msg::TraceHop*>> trace = 0;
+    if (spec_.executor.trace) {
+      auto& hops = n->scratch;
+      hops.clear();
+      const int64_t now = clock_->NowNs();
+      if (ctx.input_ != nullptr) {
+        const msg::Header* h = ctx.input_->header();
+        if (h != nullptr) {
+          origin = h->origin_ns();
+          if (h->trace() != nullptr) {
+            size_t total = h->trace()->size(), skip = total >= kMaxTraceHops ? total - kMaxTraceHops + 1 : 0;
+            for (size_t i = skip; i < total; ++i) hops.push_back(*h->trace()->Get(i));
+          }
+        }
+        hops.emplace_back(static_cast<uint16_t>(n->index),
+                          static_cast<uint16_t>(n->inputs[ctx.input_index_]->topic),
+                          h ? h->seq() : 0, ctx.received_ns_, now);
+      } else {
+        hops.emplace_back(static_cast<uint16_t>(n->index), kNoTopic, 0, ctx.received_ns_, now);
+      }
+      trace = fbb.CreateVectorOfStructs(hops.data(), hops.size());
+    } else if (ctx.input_ != nullptr && ctx.input_->header() != nullptr) {
+      origin = ctx.input_->header()->origin_ns();
+    }
+    return msg::CreateHeader(fbb, out.next_seq, stamp_ns, origin, trace);
+  }
+
+  // ---- health and deadlines ----
+
+  void PublishHealth(msg::Severity sev, const std::string& source, const std::string& what) {
+    std::lock_guard<std::mutex> lk(health_mu_);
+    ++health_events_;
+    uint64_t& shown = health_shown_[source];
+    if (!opt_.quiet && (shown < 10 || shown % 1000 == 0))
+      std::fprintf(stderr, "[health] %s: %s%s\n", source.c_str(), what.c_str(),
+                   shown == 9 ? " (further events from it are counted, not all shown)" : "");
+    ++shown;
+    flatbuffers::FlatBufferBuilder& fbb = health_fbb_;
+    const int64_t now = clock_->NowNs();
+    auto hdr = msg::CreateHeader(fbb, topics_[health_topic_].next_seq, now, now);
+    auto ev = msg::CreateHealthEventDirect(fbb, hdr, sev, source.c_str(), what.c_str());
+    fbb.Finish(ev);
+    Publish(health_topic_, std::make_shared<const MessageBuffer>(msg::TypeName<msg::HealthEvent>(),
+                                                                 fbb.Release()));
+  }
+
+  void PublishMiss(msg::DeadlineKind kind, const std::string& name, const std::string& topic,
+                   int64_t expected, int64_t actual, uint64_t count) {
+    std::lock_guard<std::mutex> lk(health_mu_);
+    flatbuffers::FlatBufferBuilder& fbb = health_fbb_;
+    const int64_t now = clock_->NowNs();
+    auto hdr = msg::CreateHeader(fbb, topics_[deadline_topic_].next_seq, now, now);
+    auto m = msg::CreateDeadlineMissDirect(fbb, hdr, kind, name.c_str(), topic.c_str(), expected,
+                                           actual, count);
+    fbb.Finish(m);
+    Publish(deadline_topic_, std::make_shared<const MessageBuffer>(
+                                 msg::TypeName<msg::DeadlineMiss>(), fbb.Release()));
+  }
+
+  int64_t NextPeriodCheck() const {
+    int64_t t = INT64_MAX;
+    for (const auto& n : nodes_)
+      for (const auto& in : n->inputs)
+        if (in->spec->period_ns > 0) {
+          int64_t c = std::max(in->next_check,
+                               in->last_arrival.load(std::memory_order_relaxed) + in->spec->period_ns);
+          t = std::min(t, c + 1);  // a miss is a gap strictly longer than the period
+        }
+    return t;
+  }
+
+  void CheckPeriods(int64_t now) {
+    for (auto& n : nodes_)
+      for (auto& in : n->inputs) {
+        const int64_t period = in->spec->period_ns;
+        if (period <= 0) continue;
+        const int64_t last = in->last_arrival.load(std::memory_order_relaxed);
+        in->next_check = std::max(in->next_check, last + period);
+        if (now > in->next_check) {
+          ++in->misses;
+          period_misses_.fetch_add(1);
+          PublishMiss(msg::DeadlineKind::Period, n->spec->name + "." + in->spec->port,
+                      in->spec->topic, period, now - last, in->misses);
+          // One miss per period of silence.
+          while (in->next_check < now) in->next_check += period;
+        }
+      }
+  }
+
+  void OnEndToEndFrom(EndToEndState& e, const MessageBuffer& m) {
+    const msg::Header* h = m.header();
+    if (h == nullptr) return;
+    std::lock_guard<std::mutex> lk(e.mu);
+    const int64_t now = clock_->NowNs();
+    const int64_t horizon = std::max<int64_t>(10'000'000'000, 20 * e.spec->budget_ns);
+    for (auto it = e.pending.begin(); it != e.pending.end();) {
+      if (it->second < now - horizon) {
+        ++e.unanswered;
+        it = e.pending.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    e.pending[h->seq()] = h->stamp_ns();
+  }
+
+  void OnEndToEndTo(EndToEndState& e, const MessageBuffer& m) {
+    const msg::Header* h = m.header();
+    if (h == nullptr || h->trace() == nullptr) return;
+    int64_t latency = -1;
+    uint64_t misses = 0;
+    {
+      std::lock_guard<std::mutex> lk(e.mu);
+      for (const msg::TraceHop* hop : *h->trace()) {
+        if (hop->topic() != e.from) continue;
+        auto it = e.pending.find(hop->input_seq());
+        if (it == e.pending.end()) continue;
+        latency = clock_->NowNs() - it->second;
+        e.pending.erase(it);
+        e.latency.Add(latency);
+        ++e.count;
+        if (latency > e.spec->budget_ns) misses = ++e.misses;
+        break;
+      }
+    }
+    if (misses > 0) {
+      end_to_end_misses_.fetch_add(1);
+      PublishMiss(msg::DeadlineKind::EndToEnd, e.spec->name, e.spec->to, e.spec->budget_ns,
+                  latency, misses);
+    }
+  }
+
+  RunReport Report() const {
+    RunReport r;
+    r.profile = spec_.file;
+    r.process = process_;
+    r.mode = threaded_ ? "threaded" : "single";
+    r.virtual_clock = clock_->is_virtual();
+    r.wall_time_s = (wall_end_ - wall_start_) / 1e9;
+    r.clock_time_s = (clock_end_ - clock_start_) / 1e9;
+    for (const auto& t : topics_) {
+      TopicReport tr{t.spec->name, t.spec->type, t.count.load()};
+      for (const auto& [node, port] : t.subs) tr.drops += node->inputs[port]->drops;
+      r.topics.push_back(tr);
+    }
+    for (const auto& n : nodes_) {
+      OperatorReport o{n->spec->name, n->spec->type, n->handled, n->timer_calls, n->errors};
+      for (const auto& in : n->inputs) o.drops += in->drops;
+      o.p50_ns = n->handling.Quantile(0.5);
+      o.p99_ns = n->handling.Quantile(0.99);
+      o.max_ns = n->handling.max();
+      r.operators.push_back(o);
+    }
+    r.period_misses = period_misses_.load();
+    r.budget_misses = budget_misses_.load();
+    r.end_to_end_misses = end_to_end_misses_.load();
+    for (const auto& e : e2e_) {
+      EndToEndReport er{e.spec->name, e.spec->from, e.spec->to, e.spec->budget_ns, e.count,
+                        e.misses, e.unanswered + e.pending.size()};
+      er.p50_ns = e.latency.Quantile(0.5);
+      er.p99_ns = e.latency.Quantile(0.99);
+      er.max_ns = e.latency.max();
+      r.end_to_end.push_back(er);
+    }
+    r.health_events = health_events_;
+    r.stop_reason = stop_reason_;
+    return r;
+  }
+
+  const GraphSpec& spec_;
+  ExecutorOptions opt_;
+  Clock* clock_ = nullptr;
+  bool threaded_ = false;
+  std::string process_;
+  int64_t duration_ns_ = 0;
+  std::vector<std::unique_ptr<NodeState>> nodes_;  // topological order
+  std::vector<TopicState> topics_;
+  std::vector<EndToEndState> e2e_;
+  int deadline_topic_ = -1, health_topic_ = -1;
+  std::atomic<bool> stop_requested_{false}, stopping_{false};
+  std::atomic<int64_t> work_{0};
+  std::atomic<uint64_t> arrival_{0};
+  std::atomic<uint64_t> period_misses_{0}, budget_misses_{0}, end_to_end_misses_{0};
+  std::mutex health_mu_, monitor_mu_;
+  flatbuffers::FlatBufferBuilder health_fbb_{256};
+  std::map<std::string, uint64_t> health_shown_;
+  uint64_t health_events_ = 0;
+  int64_t wall_start_ = 0, wall_end_ = 0, clock_start_ = 0, clock_end_ = 0;
+  std::string stop_reason_;
+};
+
+// ---- Context ---------------------------------------------------------------------------------
+
+int64_t Context::NowNs() const { return exec_->clock_->NowNs(); }
+const std::string& Context::name() const { return node_->spec->name; }
+const Params& Context::params() const { return node_->spec->params; }
+
+bool Context::IsInput(std::string_view port) const {
+  return input_index_ >= 0 && node_->contract->inputs[input_index_].name == port;
+}
+int Context::OutputIndex(std::string_view port) const {
+  int i = node_->contract->OutputIndex(port);
+  if (i < 0) {
+    std::fprintf(stderr, "deixis: operator '%s' emits on undeclared output '%.*s'\n",
+                 node_->spec->name.c_str(), static_cast<int>(port.size()), port.data());
+    std::abort();  // a programming error in the operator, not bad input
+  }
+  return i;
+}
+flatbuffers::Offset<msg::Header> Context::MakeHeaderFor(int output, int64_t stamp_ns) {
+  return exec_->MakeHeader(node_, output, stamp_ns);
+}
+void Context::EmitBuffer(int output, std::string_view type) {
+  auto buf = std::make_shared<const MessageBuffer>(type, builder_.Release());
+  exec_->Publish(node_->out_topics[output], std::move(buf));
+}
+void Context::ScheduleAt(int64_t t_ns) { exec_->ScheduleAt(node_, t_ns); }
+void Context::Report(msg::Severity severity, std::string what) {
+  exec_->PublishHealth(severity, node_->spec->name, what);
+}
+
+// ---- Executor --------------------------------------------------------------------------------
+
+Executor::Executor(std::unique_ptr<ExecutorImpl> impl) : impl_(std::move(impl)) {}
+Executor::~Executor() = default;
+
+Status Executor::Create(const GraphSpec& spec, const Registry& registry, ExecutorOptions options,
+                        std::unique_ptr<Executor>* out) {
+  auto impl = std::make_unique<ExecutorImpl>(spec, std::move(options));
+  DEIXIS_RETURN_IF_ERROR(impl->Init(registry));
+  out->reset(new Executor(std::move(impl)));
+  return OkStatus();
+}
+
+Status Executor::Tap(std::string_view topic, std::function<void(const MessagePtr&)> fn) {
+  return impl_->Tap(topic, std::move(fn));
+}
+Status Executor::Run() { return impl_->Run(); }
+void Executor::RequestStop() { impl_->RequestStop(); }
+RunReport Executor::Report() const { return impl_->Report(); }
+
+}  // namespace deixis::graph

@@ -1,0 +1,9 @@
+# Each operator folder adds itself with deixis_operator(); deixis_operators links them all.
+add_subdirectory(depth_ingest)
+add_subdirectory(skeleton_features)
+
+get_property(op_targets GLOBAL PROPERTY DEIXIS_OPERATOR_TARGETS)
+add_library(deixis_operators INTERFACE)
+foreach(t ${op_targets})
+  target_link_libraries(deixis_operators INTERFACE ${t} $<TARGET_OBJECTS:${t}>)
+endforeach()

@@ -1,0 +1,68 @@
+#include "operators/skeleton_features/features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace deixis::features {
+
+using kinect::Joint;
+
+float JointAngle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
+  const Eigen::Vector3f u = a - b, v = c - b;
+  const float nu = u.norm(), nv = v.norm();
+  if (!(nu > 0) || !(nv > 0)) return std::numeric_limits<float>::quiet_NaN();
+  return std::acos(std::clamp(u.dot(v) / (nu * nv), -1.0f, 1.0f));
+}
+
+ArmFeatures ComputeArm(const kinect::Skeleton& s, Side side, const ArmFeatureOptions& opt) {
+  const bool left = side == Side::kLeft;
+  const int shoulder = left ? Joint::kShoulderLeft : Joint::kShoulderRight;
+  const int elbow = left ? Joint::kElbowLeft : Joint::kElbowRight;
+  const int hand = left ? Joint::kHandLeft : Joint::kHandRight;
+  const int hip = left ? Joint::kHipLeft : Joint::kHipRight;
+  ArmFeatures f;
+  for (int j : {shoulder, elbow, hand, hip, static_cast<int>(Joint::kNeck)})
+    if (!s.Usable(j, opt.min_tracking)) return f;
+  f.elbow_angle = JointAngle(s.joint[shoulder], s.joint[elbow], s.joint[hand]);
+  if (!std::isfinite(f.elbow_angle)) return f;  // degenerate arm (two joints at one point)
+  f.neck_hand = (s.joint[Joint::kNeck] - s.joint[hand]).norm();
+  if (opt.normalize_wave_distance) {
+    const float arm = (s.joint[shoulder] - s.joint[elbow]).norm() +
+                      (s.joint[elbow] - s.joint[hand]).norm();
+    if (!(arm > 1e-3f)) return f;
+    f.neck_hand /= arm;
+  }
+  f.hip_hand = (s.joint[hip] - s.joint[hand]).norm();
+  f.hand = s.joint[hand];
+  f.elbow = s.joint[elbow];
+  f.valid = true;
+  return f;
+}
+
+int8_t FaceFeatureSampler::Quantize(float delta) const {
+  if (std::fabs(delta) < threshold_) return 0;
+  return delta > 0 ? 1 : -1;
+}
+
+FaceFeatureSampler::Sample FaceFeatureSampler::Push(const kinect::FaceAngles& face) {
+  Sample out;
+  const bool sampled = (count_++ % every_) == 0;
+  if (!face.tracked || !std::isfinite(face.pitch) || !std::isfinite(face.yaw) ||
+      !std::isfinite(face.roll)) {
+    have_prev_ = false;
+    return out;
+  }
+  if (!sampled) return out;
+  if (have_prev_) {
+    out.valid = true;
+    out.pitch = Quantize(face.pitch - prev_.pitch);
+    out.roll = Quantize(face.roll - prev_.roll);
+    out.yaw = Quantize(face.yaw - prev_.yaw);
+  }
+  prev_ = face;
+  have_prev_ = true;
+  return out;
+}
+
+}  // namespace deixis::features
