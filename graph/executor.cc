@@ -469,9 +469,12 @@ class ExecutorImpl {
     }
   }
 
-  flatbuffers::Offset<msg::Header> MakeHeader(NodeState* n, int output, int64_t stamp_ns) {
+  flatbuffers::Offset<msg::Header> MakeHeader(NodeState* n, int output, int64_t stamp_ns,
+                                              const MessagePtr& cause, int cause_input) {
     Context& ctx = n->ctx;
     auto& fbb = ctx.builder_;
+    // The hop's "received" time: when the cause was handed over if it is the current input.
+    const int64_t received = cause == ctx.input_ ? ctx.received_ns_ : clock_->NowNs();
     const TopicState& out = topics_[n->out_topics[output]];
     int64_t origin = stamp_ns;
     flatbuffers::Offset<flatbuffers::Vector<const msg::TraceHop*>> trace = 0;
@@ -479,8 +482,8 @@ class ExecutorImpl {
       auto& hops = n->scratch;
       hops.clear();
       const int64_t now = clock_->NowNs();
-      if (ctx.input_ != nullptr) {
-        const msg::Header* h = ctx.input_->header();
+      if (cause != nullptr && cause_input >= 0 && cause_input < static_cast<int>(n->inputs.size())) {
+        const msg::Header* h = cause->header();
         if (h != nullptr) {
           origin = h->origin_ns();
           if (h->trace() != nullptr) {
@@ -489,14 +492,14 @@ class ExecutorImpl {
           }
         }
         hops.emplace_back(static_cast<uint16_t>(n->index),
-                          static_cast<uint16_t>(n->inputs[ctx.input_index_]->topic),
-                          h ? h->seq() : 0, ctx.received_ns_, now);
+                          static_cast<uint16_t>(n->inputs[cause_input]->topic),
+                          h ? h->seq() : 0, received, now);
       } else {
         hops.emplace_back(static_cast<uint16_t>(n->index), kNoTopic, 0, ctx.received_ns_, now);
       }
       trace = fbb.CreateVectorOfStructs(hops.data(), hops.size());
-    } else if (ctx.input_ != nullptr && ctx.input_->header() != nullptr) {
-      origin = ctx.input_->header()->origin_ns();
+    } else if (cause != nullptr && cause->header() != nullptr) {
+      origin = cause->header()->origin_ns();
     }
     return msg::CreateHeader(fbb, out.next_seq, stamp_ns, origin, trace);
   }
@@ -683,8 +686,9 @@ int Context::OutputIndex(std::string_view port) const {
   }
   return i;
 }
-flatbuffers::Offset<msg::Header> Context::MakeHeaderFor(int output, int64_t stamp_ns) {
-  return exec_->MakeHeader(node_, output, stamp_ns);
+flatbuffers::Offset<msg::Header> Context::MakeHeaderFor(int output, int64_t stamp_ns,
+                                                        const MessagePtr& cause, int cause_input) {
+  return exec_->MakeHeader(node_, output, stamp_ns, cause, cause_input);
 }
 void Context::EmitBuffer(int output, std::string_view type) {
   auto buf = std::make_shared<const MessageBuffer>(type, builder_.Release());

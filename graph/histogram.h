@@ -4,6 +4,7 @@
 
 #include <array>
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -30,7 +31,7 @@ class Histogram {
     if (rank == 0) rank = 1;
     if (rank > count_) rank = count_;
     uint64_t seen = 0;
-    for (size_t b = 0; b < buckets_.size(); ++b) {
+    for (std::size_t b = 0; b < buckets_.size(); ++b) {
       seen += buckets_[b];
       if (seen >= rank) {
         uint64_t mid = Lower(b) + (Upper(b) - Lower(b)) / 2;
@@ -44,20 +45,20 @@ class Histogram {
 
  private:
   static constexpr int kSub = 64;
-  static size_t Bucket(uint64_t v) {
+  static std::size_t Bucket(uint64_t v) {
     if (v < kSub) return v;
     int e = 63 - std::countl_zero(v);  // >= 6
     uint64_t sub = (v >> (e - 6)) & (kSub - 1);
-    return kSub + static_cast<size_t>(e - 6) * kSub + sub;
+    return kSub + static_cast<std::size_t>(e - 6) * kSub + sub;
   }
-  static uint64_t Lower(size_t b) {
+  static uint64_t Lower(std::size_t b) {
     if (b < kSub) return b;
-    size_t e = (b - kSub) / kSub + 6, sub = (b - kSub) % kSub;
+    std::size_t e = (b - kSub) / kSub + 6, sub = (b - kSub) % kSub;
     return (kSub + sub) << (e - 6);
   }
-  static uint64_t Upper(size_t b) {
+  static uint64_t Upper(std::size_t b) {
     if (b < kSub) return b;
-    size_t e = (b - kSub) / kSub + 6;
+    std::size_t e = (b - kSub) / kSub + 6;
     return Lower(b) + (uint64_t{1} << (e - 6)) - 1;
   }
   std::array<uint64_t, kSub + 58 * kSub> buckets_{};

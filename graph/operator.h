@@ -167,7 +167,15 @@ class Context {
   // carried over from the message being processed (a source starts them at stamp_ns).
   template <msg::MessageType T>
   flatbuffers::Offset<msg::Header> MakeHeader(const Output<T>& port, int64_t stamp_ns) {
-    return MakeHeaderFor(OutputIndex(port.name), stamp_ns);
+    return MakeHeaderFor(OutputIndex(port.name), stamp_ns, input_, input_index_);
+  }
+  // The same for an output caused by an earlier input that the operator kept (`cause`, received on
+  // input `cause_input`), e.g. a reply sent from a timer: latency and end-to-end deadlines then
+  // follow the message that really caused it.
+  template <msg::MessageType T>
+  flatbuffers::Offset<msg::Header> MakeHeader(const Output<T>& port, int64_t stamp_ns,
+                                              const MessagePtr& cause, int cause_input) {
+    return MakeHeaderFor(OutputIndex(port.name), stamp_ns, cause, cause_input);
   }
   // Finishes the builder's message and publishes it on `port`, by reference.
   template <msg::MessageType T>
@@ -189,7 +197,8 @@ class Context {
   Context() = default;
   bool IsInput(std::string_view port) const;
   int OutputIndex(std::string_view port) const;
-  flatbuffers::Offset<msg::Header> MakeHeaderFor(int output, int64_t stamp_ns);
+  flatbuffers::Offset<msg::Header> MakeHeaderFor(int output, int64_t stamp_ns,
+                                                 const MessagePtr& cause, int cause_input);
   void EmitBuffer(int output, std::string_view type);
 
   ExecutorImpl* exec_ = nullptr;

@@ -586,7 +586,8 @@ class Loader {
         if (it != topics.end()) {
           std::string other = it->second.producer < 0
                                   ? "the runtime"
-                                  : fmt::format("'{}' at {}:{}", g->operators[it->second.producer].name,
+                                  : fmt::format("'{}.{}' at {}:{}", g->operators[it->second.producer].name,
+                                                g->operators[it->second.producer].outputs[it->second.producer_port].port,
                                                 producer_loc[out.topic].file,
                                                 producer_loc[out.topic].line);
           Error(out.loc, fmt::format("topic '{}' has two producers: '{}.{}' and {}; give one of "

@@ -8,11 +8,13 @@ namespace deixis::features {
 
 using kinect::Joint;
 
+// In double: acos is ill-conditioned near 0 and π (a straight, pointing arm), where float loses
+// about 1e-5 rad.
 float JointAngle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
-  const Eigen::Vector3f u = a - b, v = c - b;
-  const float nu = u.norm(), nv = v.norm();
+  const Eigen::Vector3d u = (a - b).cast<double>(), v = (c - b).cast<double>();
+  const double nu = u.norm(), nv = v.norm();
   if (!(nu > 0) || !(nv > 0)) return std::numeric_limits<float>::quiet_NaN();
-  return std::acos(std::clamp(u.dot(v) / (nu * nv), -1.0f, 1.0f));
+  return static_cast<float>(std::acos(std::clamp(u.dot(v) / (nu * nv), -1.0, 1.0)));
 }
 
 ArmFeatures ComputeArm(const kinect::Skeleton& s, Side side, const ArmFeatureOptions& opt) {
@@ -26,7 +28,7 @@ ArmFeatures ComputeArm(const kinect::Skeleton& s, Side side, const ArmFeatureOpt
     if (!s.Usable(j, opt.min_tracking)) return f;
   f.elbow_angle = JointAngle(s.joint[shoulder], s.joint[elbow], s.joint[hand]);
   if (!std::isfinite(f.elbow_angle)) return f;  // degenerate arm (two joints at one point)
-  f.neck_hand = (s.joint[Joint::kNeck] - s.joint[hand]).norm();
+  f.neck_hand = (s.joint[Joint::kNeck] - s.joint[hand]).cast<double>().norm();
   if (opt.normalize_wave_distance) {
     const float arm = (s.joint[shoulder] - s.joint[elbow]).norm() +
                       (s.joint[elbow] - s.joint[hand]).norm();

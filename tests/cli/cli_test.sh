@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# The command line as a user and a script see it: exit codes, FILE:LINE errors, the run report,
+# and a clean stop on SIGINT.
+set -u
+deixis="$1"; src="$2"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+
+for p in "$src"/profiles/*.yaml; do
+  "$deixis" check "$p" >/dev/null 2>&1; rc=$?
+  check "check $(basename "$p") exits 0" '[ $rc -eq 0 ]'
+done
+
+"$deixis" check "$src/tests/fixtures/profiles/broken/type_mismatch.yaml" 2>"$tmp/err"; rc=$?
+check "check of a broken profile exits 1" '[ $rc -eq 1 ]'
+check "and prints FILE:LINE: message" 'grep -q "type_mismatch.yaml:9: message-type mismatch" "$tmp/err"'
+
+"$deixis" run 2>/dev/null; rc=$?
+check "usage error exits 2" '[ $rc -eq 2 ]'
+
+"$deixis" describe --json "$tmp/d.json" >"$tmp/d.txt"; rc=$?
+check "describe exits 0" '[ $rc -eq 0 ]'
+check "describe lists skeleton_features" 'grep -q "^skeleton_features" "$tmp/d.txt"'
+check "describe --json has every contract" 'grep -q "\"type\": \"depth_ingest\"" "$tmp/d.json"'
+
+if [ -d "$src/../shared/data/hr2i_hupba" ]; then
+  "$deixis" run "$src/profiles/sim.yaml" --fast --report "$tmp/r.json" >"$tmp/out"; rc=$?
+  check "run --fast exits 0" '[ $rc -eq 0 ]'
+  check "run report counts 1036 frames" 'grep -q "\"messages\": 1036" "$tmp/r.json"'
+  check "summary is printed" 'grep -q "ended: sources ended" "$tmp/out"'
+
+  "$deixis" run "$src/profiles/sim.yaml" --report "$tmp/s.json" >"$tmp/sout" &
+  pid=$!
+  sleep 1; kill -INT $pid; wait $pid; rc=$?
+  check "SIGINT stops the live run with exit 0" '[ $rc -eq 0 ]'
+  check "and the report is written" 'grep -q "\"stop_reason\": \"stop requested\"" "$tmp/s.json"'
+else
+  echo "skip run checks: ../shared/data/hr2i_hupba is not here"
+fi
+exit $fail

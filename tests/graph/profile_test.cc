@@ -1,0 +1,138 @@
+// Profile loading and validation: the shipped profiles load, each broken fixture fails with its
+// expected FILE:LINE: message (the expectation is the fixture's first line).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tests/graph/test_util.h"
+
+namespace deixis::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = DEIXIS_SOURCE_DIR;
+
+// Every profile we ship loads, and every operator type it names is registered.
+TEST(Profiles, EveryShippedProfileLoads) {
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "profiles")) {
+    if (entry.path().extension() != ".yaml") continue;
+    std::vector<graph::ProfileError> errors = LoadErrors(entry.path().string());
+    std::string all;
+    for (const auto& e : errors) all += e.ToString() + "\n";
+    EXPECT_TRUE(errors.empty()) << all;
+    ++n;
+  }
+  EXPECT_GE(n, 2);
+}
+
+TEST(Profiles, SimPutsEverythingInOneProcessWithDefaultsFilledIn) {
+  graph::GraphSpec spec;
+  std::vector<graph::ProfileError> errors;
+  ASSERT_TRUE(graph::LoadProfile((kSource / "profiles/sim.yaml").string(), graph::Registry::Global(),
+                                 &spec, &errors));
+  ASSERT_EQ(spec.processes.size(), 1u);
+  for (const auto& op : spec.operators) EXPECT_EQ(op.process, "main") << op.name;
+  const auto& features = spec.operators[spec.OperatorIndex("features")];
+  EXPECT_EQ(features.params.GetString("min_tracking"), "inferred");  // a default
+  EXPECT_EQ(features.inputs[0].period_ns, 100'000'000);
+  EXPECT_EQ(features.budget_ns, 2'000'000);
+  // Relative paths resolve against the profile's folder.
+  const auto& ingest = spec.operators[spec.OperatorIndex("ingest")];
+  EXPECT_TRUE(fs::path(ingest.params.GetString("path")).is_absolute());
+}
+
+struct Expectation {
+  int line;
+  std::string text;
+};
+
+Expectation ReadExpectation(const fs::path& p) {
+  std::ifstream f(p);
+  std::string first;
+  std::getline(f, first);
+  const std::string tag = "# expect: ";
+  EXPECT_EQ(first.rfind(tag, 0), 0u) << p << " has no `# expect: LINE: message` first line";
+  std::string rest = first.substr(tag.size());
+  size_t colon = rest.find(": ");
+  return {std::stoi(rest.substr(0, colon)), rest.substr(colon + 2)};
+}
+
+class BrokenProfile : public ::testing::TestWithParam<std::string> {};
+
+// The loader names the file, the line and what is wrong.
+TEST_P(BrokenProfile, FailsWithItsExpectedError) {
+  const fs::path p = kSource / "tests/fixtures/profiles/broken" / GetParam();
+  const Expectation want = ReadExpectation(p);
+  std::vector<graph::ProfileError> errors = LoadErrors(p.string());
+  ASSERT_FALSE(errors.empty()) << p << " loaded without error";
+  std::string all;
+  bool found = false;
+  for (const auto& e : errors) {
+    all += e.ToString() + "\n";
+    found |= e.loc.file == p.string() && e.loc.line == want.line &&
+             e.message.find(want.text) != std::string::npos;
+  }
+  EXPECT_TRUE(found) << "expected " << p.string() << ":" << want.line << ": " << want.text
+                     << "\ngot:\n" << all;
+}
+
+std::vector<std::string> BrokenFixtures() {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(kSource / "tests/fixtures/profiles/broken"))
+    if (entry.path().extension() == ".yaml" && entry.path().stem() != "base_for_deployment")
+      names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Fixtures, BrokenProfile, ::testing::ValuesIn(BrokenFixtures()),
+                         [](const auto& info) {
+                           std::string n = fs::path(info.param).stem().string();
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
+
+// A declared back edge closes a loop legally and does not count in the topological order.
+TEST(Profiles, BackEdgeMakesALoopLegal) {
+  graph::GraphSpec spec = LoadText(R"(
+operators:
+  src: {type: test_source, outputs: {out: frames}}
+  a: {type: test_relay, inputs: {in: {topic: frames}}, outputs: {out: forward}}
+  b: {type: test_relay, inputs: {in: forward}, outputs: {out: looped}}
+  c: {type: test_relay, inputs: {in: {topic: looped, back_edge: true}}, outputs: {out: back}}
+)");
+  ASSERT_EQ(spec.topo_order.size(), 4u);
+}
+
+// A back edge must not block: a full loop could then wait on itself forever.
+TEST(Profiles, BackEdgeWithBlockPolicyIsRefused) {
+  std::vector<graph::ProfileError> errors = LoadErrors(WriteTemp("be.yaml", R"(
+operators:
+  a: {type: test_relay, inputs: {in: {topic: looped, back_edge: true, policy: block}}, outputs: {out: forward}}
+  b: {type: test_relay, inputs: {in: forward}, outputs: {out: looped}}
+)"));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].message.find("deadlock"), std::string::npos) << errors[0].message;
+}
+
+// All errors are reported at once, not only the first.
+TEST(Profiles, ReportsEveryErrorAtOnce) {
+  std::vector<graph::ProfileError> errors = LoadErrors(WriteTemp("many.yaml", R"(
+operators:
+  a: {type: nope}
+  b: {type: test_source, params: {count: -4, bogus: 1}}
+)"));
+  EXPECT_EQ(errors.size(), 3u);
+}
+
+TEST(Profiles, MissingFileIsAClearError) {
+  std::vector<graph::ProfileError> errors = LoadErrors("/nonexistent/profile.yaml");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].ToString(), "/nonexistent/profile.yaml:0: cannot open the profile file");
+}
+
+}  // namespace
+}  // namespace deixis::testing

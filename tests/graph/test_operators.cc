@@ -1,0 +1,212 @@
+#include "tests/graph/test_operators.h"
+
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "graph/registry.h"
+
+namespace deixis::testing {
+
+graph::VirtualClock* g_work_clock = nullptr;
+
+Recorder& TheRecorder() {
+  static Recorder r;
+  return r;
+}
+
+namespace {
+
+// Simulated work: advances the virtual clock, or sleeps on the steady one.
+void Work(double ms) {
+  if (ms <= 0) return;
+  if (g_work_clock != nullptr) {
+    g_work_clock->AdvanceBy(static_cast<int64_t>(ms * 1e6));
+  } else {
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int64_t>(ms * 1e3)));
+  }
+}
+
+flatbuffers::Offset<msg::DepthFrame> MakeFrame(graph::Context& ctx,
+                                               const graph::Output<msg::DepthFrame>& port,
+                                               uint32_t index, int64_t payload_bytes) {
+  auto& fbb = ctx.builder();
+  uint16_t* data = nullptr;
+  auto vec = fbb.CreateUninitializedVector(static_cast<size_t>(payload_bytes / 2), &data);
+  for (int64_t i = 0; i < payload_bytes / 2; ++i) data[i] = static_cast<uint16_t>(index + i);
+  auto hdr = ctx.MakeHeader(port, ctx.NowNs());
+  return msg::CreateDepthFrame(fbb, hdr, index, 0, 0, nullptr, vec);
+}
+
+class TestSource final : public graph::Operator {
+ public:
+  static constexpr graph::Output<msg::DepthFrame> kOut{"out", "numbered frames"};
+  static graph::Contract GetContract() {
+    return graph::ContractBuilder("test_source", "test: numbered frames at a fixed period")
+        .Out(kOut)
+        .Int("count", 10, 0, 1'000'000'000, "", "frames to emit")
+        .Double("period_ms", 10, 0.001, 1e6, "ms", "time between timer calls")
+        .Int("burst", 1, 1, 1000, "", "frames per timer call")
+        .Int("payload_bytes", 16, 0, 16 << 20, "B", "payload size")
+        .Int("silent_after", -1, -1, 1'000'000'000, "", "emit nothing after this many frames")
+        .Build();
+  }
+  explicit TestSource(const graph::Params& p)
+      : count_(p.GetInt("count")), period_ns_(static_cast<int64_t>(p.GetDouble("period_ms") * 1e6)),
+        burst_(p.GetInt("burst")), payload_(p.GetInt("payload_bytes")),
+        silent_after_(p.GetInt("silent_after")) {}
+  Status Open(graph::Context& ctx) override {
+    t0_ = ctx.NowNs();
+    ctx.ScheduleAt(t0_);
+    return OkStatus();
+  }
+  Status OnTimer(graph::Context& ctx) override {
+    for (int64_t b = 0; b < burst_ && index_ < count_; ++b, ++index_) {
+      if (silent_after_ >= 0 && index_ >= silent_after_) continue;
+      ctx.Emit(kOut, MakeFrame(ctx, kOut, static_cast<uint32_t>(index_), payload_));
+    }
+    if (index_ >= count_) return EndOfStream();
+    ++ticks_;
+    ctx.ScheduleAt(t0_ + ticks_ * period_ns_);
+    return OkStatus();
+  }
+
+ private:
+  int64_t count_, period_ns_, burst_, payload_, silent_after_;
+  int64_t index_ = 0, ticks_ = 0, t0_ = 0;
+};
+DEIXIS_REGISTER_OPERATOR(TestSource);
+
+class TestRelay final : public graph::Operator {
+ public:
+  static constexpr graph::Input<msg::DepthFrame> kIn{"in", "frames"};
+  static constexpr graph::Output<msg::DepthFrame> kOut{"out", "the same frames, re-emitted"};
+  static graph::Contract GetContract() {
+    return graph::ContractBuilder("test_relay", "test: re-emits each frame after some work")
+        .In(kIn)
+        .Out(kOut)
+        .Double("work_ms", 0, 0, 1e6, "ms", "work per message")
+        .Int("work_every", 1, 1, 1'000'000, "", "only every n-th message takes work_ms")
+        .Int("fail_every", 0, 0, 1'000'000, "", "reject every n-th frame with an error (0: never)")
+        .Build();
+  }
+  explicit TestRelay(const graph::Params& p)
+      : work_ms_(p.GetDouble("work_ms")), every_(p.GetInt("work_every")),
+        fail_every_(p.GetInt("fail_every")) {}
+  Status Process(graph::Context& ctx) override {
+    const msg::DepthFrame* f = ctx.Get(kIn);
+    if (f == nullptr) return Internal("relay got no frame");
+    if (fail_every_ > 0 && f->frame_index() % fail_every_ == 0)
+      return InvalidArgument(fmt::format("frame {} rejected", f->frame_index()));
+    if (n_++ % every_ == 0) Work(work_ms_);
+    auto& fbb = ctx.builder();
+    auto hdr = ctx.MakeHeader(kOut, f->header()->stamp_ns());
+    ctx.Emit(kOut, msg::CreateDepthFrame(fbb, hdr, f->frame_index()));
+    return OkStatus();
+  }
+
+ private:
+  double work_ms_;
+  int64_t every_, fail_every_, n_ = 0;
+};
+DEIXIS_REGISTER_OPERATOR(TestRelay);
+
+class TestSink final : public graph::Operator {
+ public:
+  static constexpr graph::Input<msg::DepthFrame> kIn{"in", "frames"};
+  static graph::Contract GetContract() {
+    return graph::ContractBuilder("test_sink", "test: records what it is handed")
+        .In(kIn)
+        .Double("work_ms", 0, 0, 1e6, "ms", "work per message")
+        .Build();
+  }
+  explicit TestSink(const graph::Params& p) : work_ms_(p.GetDouble("work_ms")) {}
+  Status Process(graph::Context& ctx) override {
+    const msg::DepthFrame* f = ctx.Get(kIn);
+    {
+      std::lock_guard<std::mutex> lk(TheRecorder().mu);
+      TheRecorder().seen[ctx.name()].push_back(
+          {ctx.input()->data(), f->frame_index(), f->header()->seq(), ctx.NowNs()});
+    }
+    Work(work_ms_);
+    return OkStatus();
+  }
+  Status Close(graph::Context& ctx) override {
+    std::lock_guard<std::mutex> lk(TheRecorder().mu);
+    TheRecorder().closed[ctx.name()] = true;
+    return OkStatus();
+  }
+
+ private:
+  double work_ms_;
+};
+DEIXIS_REGISTER_OPERATOR(TestSink);
+
+class TestGestures final : public graph::Operator {
+ public:
+  static constexpr graph::Output<msg::GestureEvent> kOut{"gestures", "a wave every period"};
+  static graph::Contract GetContract() {
+    return graph::ContractBuilder("test_gestures", "test: a gesture event every period")
+        .Out(kOut)
+        .Int("count", 5, 0, 1'000'000, "", "events")
+        .Double("period_ms", 100, 0.001, 1e6, "ms", "between events")
+        .Build();
+  }
+  explicit TestGestures(const graph::Params& p)
+      : count_(p.GetInt("count")), period_ns_(static_cast<int64_t>(p.GetDouble("period_ms") * 1e6)) {}
+  Status Open(graph::Context& ctx) override {
+    ctx.ScheduleAt(ctx.NowNs() + period_ns_);
+    return OkStatus();
+  }
+  Status OnTimer(graph::Context& ctx) override {
+    if (n_ >= count_) return EndOfStream();
+    auto& fbb = ctx.builder();
+    const int64_t now = ctx.NowNs();
+    auto hdr = ctx.MakeHeader(kOut, now);  // the gesture ends now
+    ctx.Emit(kOut, msg::CreateGestureEvent(fbb, hdr, msg::GestureKind::Wave, msg::Arm::Right, 0, 0,
+                                           now - 1'000'000'000, now, 1.0f));
+    ++n_;
+    ctx.ScheduleAt(now + period_ns_);
+    return OkStatus();
+  }
+
+ private:
+  int64_t count_, period_ns_, n_ = 0;
+};
+DEIXIS_REGISTER_OPERATOR(TestGestures);
+
+class TestResponder final : public graph::Operator {
+ public:
+  static constexpr graph::Input<msg::GestureEvent> kIn{"gestures", "gestures"};
+  static constexpr graph::Output<msg::RobotCommand> kOut{"commands", "a wave back per gesture"};
+  static graph::Contract GetContract() {
+    return graph::ContractBuilder("test_responder", "test: answers each gesture after some work")
+        .In(kIn)
+        .Out(kOut)
+        .Double("work_ms", 0, 0, 1e6, "ms", "before answering")
+        .Int("answers", 1, 0, 10, "", "commands per gesture")
+        .Build();
+  }
+  explicit TestResponder(const graph::Params& p)
+      : work_ms_(p.GetDouble("work_ms")), answers_(p.GetInt("answers")) {}
+  Status Process(graph::Context& ctx) override {
+    Work(work_ms_);
+    for (int64_t i = 0; i < answers_; ++i) {
+      auto& fbb = ctx.builder();
+      auto hdr = ctx.MakeHeader(kOut, ctx.NowNs());
+      ctx.Emit(kOut, msg::CreateRobotCommand(fbb, hdr, id_++, msg::RobotAction::WaveBack));
+    }
+    return OkStatus();
+  }
+
+ private:
+  double work_ms_;
+  int64_t answers_;
+  uint32_t id_ = 0;
+};
+DEIXIS_REGISTER_OPERATOR(TestResponder);
+
+}  // namespace
+}  // namespace deixis::testing
