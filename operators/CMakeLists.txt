@@ -1,6 +1,7 @@
 # Each operator folder adds itself with deixis_operator(); deixis_operators links them all.
 add_subdirectory(depth_ingest)
 add_subdirectory(skeleton_features)
+add_subdirectory(dtw_bank)
 
 get_property(op_targets GLOBAL PROPERTY DEIXIS_OPERATOR_TARGETS)
 add_library(deixis_operators INTERFACE)

@@ -8,8 +8,8 @@ deixis_test(NAME graph_test
   DEPS deixis_graph deixis_operators)
 
 deixis_test(NAME operators_test
-  SRCS operators/features_test.cc operators/hr2i_reader_test.cc
-  DEPS deixis_features deixis_ingest)
+  SRCS operators/features_test.cc operators/hr2i_reader_test.cc operators/streaming_dtw_test.cc
+  DEPS deixis_features deixis_ingest deixis_dtw)
 
 add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})
