@@ -157,8 +157,10 @@ TEST(StreamingDtw, FindsAPlantedGestureWithItsBeginAndEnd) {
   d.dims = 1;
   auto matches = Streaming(ref, s, d, 0.5f);
   ASSERT_EQ(matches.size(), 2u);
-  EXPECT_EQ(matches[0].begin, 10);
-  EXPECT_EQ(matches[0].end, 18);  // frame 19 costs no less: among equal costs the earliest end wins
+  // The slowed copy spans frames 10-19; its repeated first and last values cost nothing to skip,
+  // and among equal costs the tightest alignment wins (latest start, earliest end).
+  EXPECT_EQ(matches[0].begin, 11);
+  EXPECT_EQ(matches[0].end, 18);
   EXPECT_EQ(matches[0].cost, 0.0f);
   EXPECT_EQ(matches[1].begin, 40);
   EXPECT_EQ(matches[1].end, 44);
