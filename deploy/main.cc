@@ -12,6 +12,7 @@
 #include "graph/profile.h"
 #include "graph/registry.h"
 #include "graph/report.h"
+#include "deploy/recognition_commands.h"
 
 namespace {
 
@@ -165,6 +166,32 @@ int main(int argc, char** argv) {
   run->add_option("--duration", duration, "stop after this many seconds of (clock) time");
   run->add_flag("--quiet", quiet, "do not print health events");
 
+  deixis::cli::TrainArgs train_args;
+  auto* train = app.add_subcommand("train", "LOSOCV grid search of the recognisers' parameters");
+  train->add_option("--data", train_args.data, "dataset folders (layout of ../shared/data/hr2i_hupba)")
+      ->required()->expected(1, -1);
+  train->add_option("--out", train_args.out, "write the chosen parameters here")->required();
+  train->add_option("--models", train_args.models, "folder with the reference recordings (default: hr2i_extras beside the data)");
+  train->add_option("--grid", train_args.grid, "override a range: NAME=FROM:TO:STEP or NAME=VALUE")->expected(0, -1);
+  train->add_flag("--no-cv", train_args.no_cv, "skip the leave-one-subject-out folds");
+  train->add_option("--json", train_args.json, "write the figures as JSON");
+  train->add_option("--plots", train_args.plots, "write the two Fig. 8 plots (SVG) into this folder");
+
+  deixis::cli::EvalArgs eval_args;
+  auto* evalc = app.add_subcommand("eval", "F1 / Jaccard per gesture on labelled recordings");
+  evalc->add_option("--data", eval_args.data, "dataset folders")->required()->expected(1, -1);
+  evalc->add_option("--params", eval_args.params, "parameters written by deixis train")->required();
+  evalc->add_option("--json", eval_args.json, "write the figures as JSON");
+  evalc->add_option("--plots", eval_args.plots, "write the two Fig. 8 plots (SVG) into this folder");
+
+  deixis::cli::ModelArgs model_args;
+  auto* model = app.add_subcommand("model", "build a gesture's reference model from a labelled example");
+  model->add_option("--from", model_args.from, "a skeleton CSV (with _faces.csv for nod/negate)")->required();
+  model->add_option("--gesture", model_args.gesture, "wave, nod or negate")->required();
+  model->add_option("--into", model_args.into, "the parameter file whose model it replaces")->required();
+  model->add_option("--begin", model_args.begin, "first frame of the example (1-based)");
+  model->add_option("--end", model_args.end, "last frame of the example (1-based)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -174,5 +201,8 @@ int main(int argc, char** argv) {
   if (*check) return Check(profile);
   if (*describe) return Describe(json);
   if (*run) return Run(profile, process, fast, report, duration, quiet);
+  if (*train) return deixis::cli::Train(train_args);
+  if (*evalc) return deixis::cli::Eval(eval_args);
+  if (*model) return deixis::cli::Model(model_args);
   return 2;
 }

@@ -1,0 +1,446 @@
+#include "deploy/evaluation/recognition_eval.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+#include <thread>
+
+#include "operators/skeleton_features/features.h"
+
+namespace deixis::eval {
+
+using gestures::GestureParams;
+
+PreparedSequence Prepare(const ingest::Sequence& s) {
+  PreparedSequence p;
+  p.name = s.name;
+  p.subject = s.subject;
+  p.frames = static_cast<int>(s.recording.frames.size());
+  const features::ArmFeatureOptions opt;  // the paper's features
+  for (const auto& f : s.recording.frames) {
+    for (auto [side, dst] : {std::pair{features::Side::kLeft, &p.left},
+                             std::pair{features::Side::kRight, &p.right}}) {
+      const features::ArmFeatures a = features::ComputeArm(f.skeleton, side, opt);
+      dst->push_back({a.valid, a.neck_hand, a.elbow_angle, a.hip_hand, a.hand, a.elbow});
+    }
+    p.face.push_back(f.face);
+  }
+  for (const auto& iv : s.labels) p.truth[static_cast<int>(iv.gesture)].push_back({iv.begin, iv.end});
+  return p;
+}
+
+Status LoadModelSources(const std::string& dir, ModelSources* out) {
+  *out = ModelSources{};
+  out->wave_path = dir + "/HelloModel/HelloModel.csv";
+  out->nod_path = dir + "/YesFacialModel/YesFacialModel.csv";
+  out->negate_path = dir + "/NoFacialModel/NoFacialModel.csv";
+  ingest::Recording r;
+  DEIXIS_RETURN_IF_ERROR(ingest::ReadHr2iRecording(out->wave_path, &r));
+  for (const auto& f : r.frames) {
+    const features::ArmFeatures a = features::ComputeArm(f.skeleton, features::Side::kRight, {});
+    if (a.valid) out->wave.push_back({a.neck_hand, a.elbow_angle, 0});
+  }
+  for (auto [path, dst] : {std::pair{&out->nod_path, &out->nod}, std::pair{&out->negate_path, &out->negate}}) {
+    DEIXIS_RETURN_IF_ERROR(ingest::ReadHr2iRecording(*path, &r));
+    if (!r.has_faces) return NotFound(fmt::format("{}: the model needs its _faces.csv", *path));
+    for (const auto& f : r.frames) dst->push_back(f.face);
+  }
+  if (out->wave.size() < 2) return DataLoss(out->wave_path + ": no usable wave frames");
+  return OkStatus();
+}
+
+std::vector<dtw::Feature> FaceModel(const std::vector<kinect::FaceAngles>& faces,
+                                    const gestures::FaceParams& p) {
+  features::FaceFeatureSampler s(p.every_f, p.threshold_deg);
+  std::vector<dtw::Feature> out;
+  for (const auto& f : faces) {
+    auto x = s.Push(f);
+    if (x.valid) out.push_back({float(x.pitch), float(x.roll), float(x.yaw)});
+  }
+  return out;
+}
+
+void FaceSamples(const std::vector<kinect::FaceAngles>& faces, const gestures::FaceParams& p,
+                 std::vector<gestures::FrameInput>* frames) {
+  features::FaceFeatureSampler s(p.every_f, p.threshold_deg);
+  for (size_t i = 0; i < faces.size(); ++i) {
+    auto x = s.Push(faces[i]);
+    auto& f = (*frames)[i];
+    f.face_valid = x.valid;
+    f.pitch = x.pitch;
+    f.roll = x.roll;
+    f.yaw = x.yaw;
+  }
+}
+
+namespace {
+
+std::vector<gestures::FrameInput> Frames(const PreparedSequence& s) {
+  std::vector<gestures::FrameInput> f(s.frames);
+  for (int i = 0; i < s.frames; ++i) {
+    f[i].index = i;
+    f[i].left = s.left[i];
+    f[i].right = s.right[i];
+  }
+  return f;
+}
+
+void RunBank(const std::vector<gestures::FrameInput>& frames, const GestureParams& p, unsigned kinds,
+             std::array<std::vector<Span>, kGestures>* out) {
+  gestures::DtwBank bank(p, kinds);
+  std::vector<gestures::Detection> det;
+  for (const auto& f : frames) bank.Push(f, &det);
+  bank.Flush(&det);
+  for (const auto& d : det)
+    (*out)[static_cast<int>(d.kind)].push_back({static_cast<int>(d.begin), static_cast<int>(d.end)});
+}
+
+void RunPoint(const std::vector<gestures::FrameInput>& frames, const GestureParams& p,
+              std::array<std::vector<Span>, kGestures>* out) {
+  gestures::PointDetector pd(p.point);
+  std::vector<gestures::PointDetector::Event> ev;
+  for (const auto& f : frames) pd.Push(f, &ev);
+  pd.Flush(frames.empty() ? 0 : frames.back().index, &ev);
+  for (const auto& e : ev)
+    if (e.type == gestures::PointDetector::Event::Type::kEnded)
+      (*out)[3].push_back({static_cast<int>(e.begin), static_cast<int>(e.end)});
+}
+
+constexpr unsigned kWaveBit = 1u, kHeadBits = 2u | 4u;
+
+}  // namespace
+
+std::array<std::vector<Span>, kGestures> Detect(const PreparedSequence& s, const GestureParams& p) {
+  std::array<std::vector<Span>, kGestures> out;
+  std::vector<gestures::FrameInput> frames = Frames(s);
+  FaceSamples(s.face, p.face, &frames);
+  RunBank(frames, p, kWaveBit | kHeadBits, &out);
+  RunPoint(frames, p, &out);
+  for (auto& v : out)
+    std::sort(v.begin(), v.end(), [](const Span& a, const Span& b) { return a.begin < b.begin; });
+  return out;
+}
+
+namespace {
+std::vector<float> Range(float from, float to, float step) {
+  std::vector<float> v;
+  const int n = static_cast<int>(std::floor((to - from) / step + 1e-6)) + 1;
+  for (int i = 0; i < n; ++i) v.push_back(from + step * i);
+  return v;
+}
+std::vector<int> IntRange(int from, int to, int step) {
+  std::vector<int> v;
+  for (int x = from; x <= to; x += step) v.push_back(x);
+  return v;
+}
+}  // namespace
+
+Grid PaperGrid() {
+  Grid g;
+  g.mu_wave = Range(6.75f, 9.5f, 0.25f);
+  g.alpha = Range(0.1f, 0.55f, 0.05f);
+  g.mu_face = Range(4.5f, 20.0f, 0.5f);
+  g.threshold_deg = Range(5, 30, 5);
+  g.every_f = IntRange(1, 20, 1);
+  g.min_hand_hip_m = Range(0.1f, 0.45f, 0.05f);
+  g.min_elbow_rad = Range(2.0f, 2.55f, 0.05f);
+  g.point_frames = IntRange(5, 30, 5);
+  return g;
+}
+
+Status OverrideGrid(const std::string& spec, Grid* g) {
+  const size_t eq = spec.find('=');
+  if (eq == std::string::npos) return InvalidArgument(fmt::format("grid override '{}': use NAME=FROM:TO:STEP or NAME=VALUE", spec));
+  const std::string name = spec.substr(0, eq), val = spec.substr(eq + 1);
+  float from, to, step;
+  std::vector<float> values;
+  if (std::sscanf(val.c_str(), "%f:%f:%f", &from, &to, &step) == 3) {
+    if (!(step > 0) || to < from) return InvalidArgument(fmt::format("grid override '{}': empty range", spec));
+    values = Range(from, to, step);
+  } else if (std::sscanf(val.c_str(), "%f", &from) == 1) {
+    values = {from};
+  } else {
+    return InvalidArgument(fmt::format("grid override '{}': not a number or FROM:TO:STEP", spec));
+  }
+  auto ints = [&] {
+    std::vector<int> v;
+    for (float x : values) v.push_back(static_cast<int>(std::lround(x)));
+    return v;
+  };
+  if (name == "mu_wave") g->mu_wave = values;
+  else if (name == "alpha") g->alpha = values;
+  else if (name == "mu_face") g->mu_face = values;
+  else if (name == "threshold_deg" || name == "D") g->threshold_deg = values;
+  else if (name == "every_f" || name == "F") g->every_f = ints();
+  else if (name == "min_hand_hip_m" || name == "T_d") g->min_hand_hip_m = values;
+  else if (name == "min_elbow_rad" || name == "T_ea") g->min_elbow_rad = values;
+  else if (name == "point_frames" || name == "F_p") g->point_frames = ints();
+  else
+    return InvalidArgument(fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, F_p)", spec));
+  return OkStatus();
+}
+
+size_t GridSize(const Grid& g) {
+  return g.mu_wave.size() * g.alpha.size() +
+         g.mu_face.size() * g.threshold_deg.size() * g.every_f.size() +
+         g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size();
+}
+
+Summary MeanStd(const std::vector<double>& v) {
+  std::vector<double> x;
+  for (double d : v)
+    if (!std::isnan(d)) x.push_back(d);
+  Summary s;
+  if (x.empty()) return {std::nan(""), std::nan("")};
+  s.mean = std::accumulate(x.begin(), x.end(), 0.0) / x.size();
+  if (x.size() > 1) {
+    double ss = 0;
+    for (double d : x) ss += (d - s.mean) * (d - s.mean);
+    s.std = std::sqrt(ss / (x.size() - 1));
+  }
+  return s;
+}
+
+EvalReport Score(const std::vector<PreparedSequence>& seqs,
+                 const std::function<const GestureParams&(const std::string&)>& params) {
+  EvalReport r;
+  std::vector<double> overlaps, dncs;
+  for (int k = 1; k <= 9; ++k) overlaps.push_back(k / 10.0);
+  for (int k = 1; k <= 15; ++k) dncs.push_back(k);
+  std::vector<std::string> subjects;
+  for (const auto& s : seqs)
+    if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end()) subjects.push_back(s.subject);
+  // counts[g][subject][overlap], jaccards[g][subject][dnc] -> list over sequences
+  std::array<std::map<std::string, std::vector<Counts>>, kGestures> counts;
+  std::array<std::map<std::string, std::vector<std::vector<double>>>, kGestures> jac;
+  for (int g = 0; g < kGestures; ++g) {
+    r.gestures[g].subjects = subjects;
+    r.gestures[g].overlaps = overlaps;
+    r.gestures[g].dncs = dncs;
+    for (const auto& sub : subjects) {
+      counts[g][sub].assign(overlaps.size(), Counts{});
+      jac[g][sub].assign(dncs.size(), {});
+    }
+  }
+  for (const auto& s : seqs) {
+    const auto det = Detect(s, params(s.subject));
+    for (int g = 0; g < kGestures; ++g) {
+      for (size_t k = 0; k < overlaps.size(); ++k)
+        counts[g][s.subject][k] += MatchByOverlap(s.truth[g], det[g], overlaps[k]);
+      for (size_t k = 0; k < dncs.size(); ++k)
+        jac[g][s.subject][k].push_back(JaccardDnc(s.truth[g], det[g], s.frames, static_cast<int>(dncs[k])));
+      GestureScores& gs = r.gestures[g];
+      gs.sequences.push_back(s.name);
+      gs.seq_f1_at_04.push_back(MatchByOverlap(s.truth[g], det[g], 0.4).F1());
+      gs.seq_jaccard_at_7.push_back(JaccardDnc(s.truth[g], det[g], s.frames, 7));
+    }
+  }
+  for (int g = 0; g < kGestures; ++g) {
+    GestureScores& gs = r.gestures[g];
+    for (const auto& sub : subjects) {
+      std::vector<double> f1, jc;
+      for (const Counts& c : counts[g][sub]) f1.push_back(c.F1());
+      for (const auto& v : jac[g][sub]) jc.push_back(MeanStd(v).mean);
+      gs.f1_curve.push_back(f1);
+      gs.jaccard_curve.push_back(jc);
+      gs.f1_at_04.push_back(f1[3]);
+      gs.jaccard_at_7.push_back(jc[6]);
+    }
+  }
+  return r;
+}
+
+namespace {
+
+// Per configuration and sequence: the counts at overlap 0.4 and the Jaccard at 7 frames, for the
+// gestures the configuration decides.
+struct Cell {
+  Counts c[2];
+  double j[2];
+};
+
+// Runs `eval(config, seq)` over every configuration and sequence on all cores.
+std::vector<std::vector<Cell>> Table(size_t configs, const std::vector<PreparedSequence>& seqs,
+                                     const std::function<Cell(size_t, const PreparedSequence&)>& eval) {
+  std::vector<std::vector<Cell>> t(configs, std::vector<Cell>(seqs.size()));
+  const unsigned n = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned w = 0; w < n; ++w)
+    pool.emplace_back([&, w] {
+      for (size_t c = w; c < configs; c += n)
+        for (size_t s = 0; s < seqs.size(); ++s) t[c][s] = eval(c, seqs[s]);
+    });
+  for (auto& th : pool) th.join();
+  return t;
+}
+
+// The configuration with the best pooled F1 at overlap 0.4 (mean over its gestures), then the
+// best mean Jaccard, over the sequences not of `left_out`; the first in grid order on a tie.
+size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
+              const std::string& left_out, int gestures) {
+  size_t best = 0;
+  double best_f1 = -1, best_j = -1;
+  for (size_t c = 0; c < t.size(); ++c) {
+    Counts pooled[2];
+    double jsum = 0;
+    int jn = 0;
+    for (size_t s = 0; s < seqs.size(); ++s) {
+      if (seqs[s].subject == left_out) continue;
+      for (int g = 0; g < gestures; ++g) {
+        pooled[g] += t[c][s].c[g];
+        if (!std::isnan(t[c][s].j[g])) {
+          jsum += t[c][s].j[g];
+          ++jn;
+        }
+      }
+    }
+    double f1 = 0;
+    for (int g = 0; g < gestures; ++g) f1 += pooled[g].F1() / gestures;
+    const double j = jn ? jsum / jn : 0;
+    if (f1 > best_f1 + 1e-12 || (std::fabs(f1 - best_f1) <= 1e-12 && j > best_j + 1e-12)) {
+      best = c;
+      best_f1 = f1;
+      best_j = j;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& models,
+             const TrainOptions& opt, TrainResult* out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Grid& g = opt.grid;
+  auto say = [&](const std::string& s) {
+    if (opt.progress) opt.progress(s);
+  };
+  if (seqs.empty()) return InvalidArgument("no sequences to train on");
+  GestureParams base;
+  base.wave.model = models.wave;
+
+  // Wave: μ_wave × α.
+  struct WaveCfg { float mu, alpha; };
+  std::vector<WaveCfg> wave;
+  for (float mu : g.mu_wave)
+    for (float a : g.alpha) wave.push_back({mu, a});
+  std::vector<std::vector<gestures::FrameInput>> frames;
+  for (const auto& s : seqs) frames.push_back(Frames(s));
+  auto seq_index = [&](const PreparedSequence& s) { return static_cast<size_t>(&s - seqs.data()); };
+  say(fmt::format("wave: {} configurations x {} sequences", wave.size(), seqs.size()));
+  auto wave_t = Table(wave.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+    GestureParams p = base;
+    p.wave.mu = wave[c].mu;
+    p.wave.alpha = wave[c].alpha;
+    std::array<std::vector<Span>, kGestures> det;
+    RunBank(frames[seq_index(s)], p, kWaveBit, &det);
+    Cell cell{};
+    cell.c[0] = MatchByOverlap(s.truth[0], det[0], 0.4);
+    cell.j[0] = JaccardDnc(s.truth[0], det[0], s.frames, 7);
+    return cell;
+  });
+
+  // Face: F × D × μ (μ_nod = μ_negate, as in the paper). Models and samples depend on F and D.
+  struct FaceCfg { int f; float d, mu; };
+  std::vector<FaceCfg> face;
+  for (int f : g.every_f)
+    for (float d : g.threshold_deg)
+      for (float mu : g.mu_face) face.push_back({f, d, mu});
+  say(fmt::format("nod/negate: {} configurations x {} sequences", face.size(), seqs.size()));
+  std::map<std::pair<int, float>, std::vector<std::vector<gestures::FrameInput>>> face_frames;
+  std::map<std::pair<int, float>, std::pair<std::vector<dtw::Feature>, std::vector<dtw::Feature>>> face_models;
+  for (int f : g.every_f)
+    for (float d : g.threshold_deg) {
+      gestures::FaceParams fp{f, d};
+      auto& ff = face_frames[{f, d}];
+      for (const auto& s : seqs) {
+        std::vector<gestures::FrameInput> fr(s.frames);
+        for (int i = 0; i < s.frames; ++i) fr[i].index = i;
+        FaceSamples(s.face, fp, &fr);
+        ff.push_back(std::move(fr));
+      }
+      face_models[{f, d}] = {FaceModel(models.nod, fp), FaceModel(models.negate, fp)};
+    }
+  auto face_t = Table(face.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+    GestureParams p = base;
+    p.face = {face[c].f, face[c].d};
+    p.nod.mu = p.negate.mu = face[c].mu;
+    const auto& m = face_models.at({face[c].f, face[c].d});
+    p.nod.model = m.first;
+    p.negate.model = m.second;
+    Cell cell{};
+    if (p.nod.model.empty() || p.negate.model.empty()) {  // F and D leave no movement in a model
+      cell.c[0] = MatchByOverlap(s.truth[1], {}, 0.4);
+      cell.c[1] = MatchByOverlap(s.truth[2], {}, 0.4);
+      cell.j[0] = JaccardDnc(s.truth[1], {}, s.frames, 7);
+      cell.j[1] = JaccardDnc(s.truth[2], {}, s.frames, 7);
+      return cell;
+    }
+    std::array<std::vector<Span>, kGestures> det;
+    RunBank(face_frames.at({face[c].f, face[c].d})[seq_index(s)], p, kHeadBits, &det);
+    for (int k = 0; k < 2; ++k) {
+      cell.c[k] = MatchByOverlap(s.truth[1 + k], det[1 + k], 0.4);
+      cell.j[k] = JaccardDnc(s.truth[1 + k], det[1 + k], s.frames, 7);
+    }
+    return cell;
+  });
+
+  // Pointing: T_d × T_ea × F_p.
+  struct PointCfg { float td, tea; int fp; };
+  std::vector<PointCfg> point;
+  for (float td : g.min_hand_hip_m)
+    for (float tea : g.min_elbow_rad)
+      for (int fp : g.point_frames) point.push_back({td, tea, fp});
+  say(fmt::format("point_at: {} configurations x {} sequences", point.size(), seqs.size()));
+  auto point_t = Table(point.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+    GestureParams p = base;
+    p.point.min_hand_hip_m = point[c].td;
+    p.point.min_elbow_rad = point[c].tea;
+    p.point.frames = point[c].fp;
+    std::array<std::vector<Span>, kGestures> det;
+    RunPoint(frames[seq_index(s)], p, &det);
+    Cell cell{};
+    cell.c[0] = MatchByOverlap(s.truth[3], det[3], 0.4);
+    cell.j[0] = JaccardDnc(s.truth[3], det[3], s.frames, 7);
+    return cell;
+  });
+
+  auto params_for = [&](const std::string& left_out) {
+    GestureParams p = base;
+    const WaveCfg& w = wave[Choose(wave_t, seqs, left_out, 1)];
+    p.wave.mu = w.mu;
+    p.wave.alpha = w.alpha;
+    const FaceCfg& f = face[Choose(face_t, seqs, left_out, 2)];
+    p.face = {f.f, f.d};
+    p.nod.mu = p.negate.mu = f.mu;
+    p.nod.model = face_models.at({f.f, f.d}).first;
+    p.negate.model = face_models.at({f.f, f.d}).second;
+    const PointCfg& pc = point[Choose(point_t, seqs, left_out, 1)];
+    p.point.min_hand_hip_m = pc.td;
+    p.point.min_elbow_rad = pc.tea;
+    p.point.frames = pc.fp;
+    return p;
+  };
+
+  out->params = params_for("");  // no subject left out: every sequence
+  out->folds.clear();
+  std::vector<std::string> subjects;
+  for (const auto& s : seqs)
+    if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end()) subjects.push_back(s.subject);
+  if (opt.cross_validate && subjects.size() > 1) {
+    for (const auto& sub : subjects) out->folds.push_back({sub, params_for(sub)});
+    std::map<std::string, const GestureParams*> by_subject;
+    for (const auto& f : out->folds) by_subject[f.left_out] = &f.params;
+    out->losocv = Score(seqs, [&](const std::string& s) -> const GestureParams& { return *by_subject.at(s); });
+  }
+  out->configurations = wave.size() + face.size() + point.size();
+  out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return OkStatus();
+}
+
+}  // namespace deixis::eval

@@ -1,0 +1,108 @@
+// Offline evaluation and training of the gesture recognisers (paper section 3.1): the recognisers
+// of operators/dtw_bank run over labelled recordings; the paper's grid search with
+// leave-one-subject-out cross-validation chooses their parameters.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "deploy/evaluation/metrics.h"
+#include "operators/common/gesture_params.h"
+#include "operators/depth_ingest/datasets.h"
+#include "operators/dtw_bank/gesture_bank.h"
+
+namespace deixis::eval {
+
+inline constexpr int kGestures = 4;  // wave, nod, negate, point_at (ingest::Gesture order)
+
+// A sequence with its per-frame features computed once.
+struct PreparedSequence {
+  std::string name, subject;
+  int frames = 0;
+  std::vector<gestures::ArmInput> left, right;
+  std::vector<kinect::FaceAngles> face;
+  std::array<std::vector<Span>, kGestures> truth;
+};
+PreparedSequence Prepare(const ingest::Sequence& s);
+
+// The reference recordings the models are built from.
+struct ModelSources {
+  std::vector<dtw::Feature> wave;  // (δw, θw) of the right arm, every frame
+  std::vector<kinect::FaceAngles> nod, negate;  // face angles, every frame
+  std::string wave_path, nod_path, negate_path;
+};
+// From a folder in the layout of ../shared/data/hr2i_extras (HelloModel/, YesFacialModel/,
+// NoFacialModel/).
+Status LoadModelSources(const std::string& dir, ModelSources* out);
+// Eq. 1 over a face recording: the samples of F and D.
+std::vector<dtw::Feature> FaceModel(const std::vector<kinect::FaceAngles>& faces,
+                                    const gestures::FaceParams& p);
+// The face features of eq. 1 for every frame (valid only on sampled frames with a face).
+void FaceSamples(const std::vector<kinect::FaceAngles>& faces, const gestures::FaceParams& p,
+                 std::vector<gestures::FrameInput>* frames);
+
+// Detections per gesture over one sequence with `p` (point_at: each whole hold).
+std::array<std::vector<Span>, kGestures> Detect(const PreparedSequence& s,
+                                                const gestures::GestureParams& p);
+
+struct Grid {
+  std::vector<float> mu_wave, alpha, mu_face, threshold_deg;
+  std::vector<int> every_f;
+  std::vector<float> min_hand_hip_m, min_elbow_rad;
+  std::vector<int> point_frames;
+};
+// The ranges of paper 3.1.1 (T_d: its "step 0.5" is read as 0.05; F_p, not given, 5..30 step 5).
+Grid PaperGrid();
+// Overrides one range: "mu_wave=6.75:9.5:0.25" (from:to:step) or "every_f=4" (a single value).
+Status OverrideGrid(const std::string& spec, Grid* g);
+size_t GridSize(const Grid& g);
+
+// Scores of one gesture over a set of subjects: per subject, then mean and std across them.
+struct GestureScores {
+  std::vector<std::string> subjects;
+  std::vector<double> f1_at_04, jaccard_at_7;          // per subject
+  std::vector<std::string> sequences;
+  std::vector<double> seq_f1_at_04, seq_jaccard_at_7;  // per sequence
+  std::vector<double> overlaps, dncs;                  // curve abscissae
+  std::vector<std::vector<double>> f1_curve, jaccard_curve;  // [subject][point]
+};
+
+struct Summary {
+  double mean = 0, std = 0;
+};
+Summary MeanStd(const std::vector<double>& v);  // NaNs left out; sample std
+
+struct EvalReport {
+  std::array<GestureScores, kGestures> gestures;
+};
+
+// Scores fixed parameters on `seqs` (each sequence scored with `params[subject]` when given per
+// subject, as in LOSOCV, else with `params[""]`).
+EvalReport Score(const std::vector<PreparedSequence>& seqs,
+                 const std::function<const gestures::GestureParams&(const std::string& subject)>& params);
+
+struct TrainOptions {
+  Grid grid = PaperGrid();
+  bool cross_validate = true;
+  std::function<void(const std::string&)> progress;  // one line at a time
+};
+
+struct FoldChoice {
+  std::string left_out;
+  gestures::GestureParams params;
+};
+
+struct TrainResult {
+  gestures::GestureParams params;    // chosen on every subject: what a profile uses
+  std::vector<FoldChoice> folds;     // chosen without each subject
+  EvalReport losocv;                 // each subject scored with its fold's parameters
+  double seconds = 0;
+  size_t configurations = 0;
+};
+
+Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& models,
+             const TrainOptions& opt, TrainResult* out);
+
+}  // namespace deixis::eval

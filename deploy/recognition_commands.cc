@@ -1,0 +1,303 @@
+#include "deploy/recognition_commands.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "deploy/evaluation/recognition_eval.h"
+#include "operators/skeleton_features/features.h"
+
+namespace deixis::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using eval::kGestures;
+
+const char* kNames[kGestures] = {"wave", "nod", "negate", "point_at"};
+const char* kColors[kGestures] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd"};
+
+nlohmann::json Num(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
+
+bool LoadData(const std::vector<std::string>& dirs, std::vector<eval::PreparedSequence>* seqs,
+              std::vector<std::string>* warnings) {
+  for (const auto& d : dirs) {
+    ingest::Dataset ds;
+    Status st = ingest::LoadDataset(d, &ds);
+    if (!st.ok()) {
+      std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+      return false;
+    }
+    for (const auto& w : ds.warnings) {
+      std::fprintf(stderr, "warning: %s\n", w.c_str());
+      warnings->push_back(w);
+    }
+    for (const auto& s : ds.sequences) seqs->push_back(eval::Prepare(s));
+  }
+  if (seqs->empty()) {
+    std::fprintf(stderr, "deixis: no sequences in %s\n", fmt::format("{}", fmt::join(dirs, ", ")).c_str());
+    return false;
+  }
+  return true;
+}
+
+nlohmann::json ParamsJson(const gestures::GestureParams& p) {
+  return {{"wave", {{"mu", p.wave.mu}, {"alpha", p.wave.alpha}}},
+          {"face", {{"every_f", p.face.every_f}, {"threshold_deg", p.face.threshold_deg}}},
+          {"nod", {{"mu", p.nod.mu}}},
+          {"negate", {{"mu", p.negate.mu}}},
+          {"point", {{"min_hand_hip_m", p.point.min_hand_hip_m},
+                     {"min_elbow_rad", p.point.min_elbow_rad},
+                     {"frames", p.point.frames}}}};
+}
+
+nlohmann::json ReportJson(const eval::EvalReport& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int g = 0; g < kGestures; ++g) {
+    const eval::GestureScores& s = r.gestures[g];
+    const auto f1 = eval::MeanStd(s.f1_at_04), jc = eval::MeanStd(s.jaccard_at_7);
+    nlohmann::json gj{{"f1_at_0.4", {{"mean", Num(f1.mean)}, {"std", Num(f1.std)}}},
+                      {"jaccard_at_7", {{"mean", Num(jc.mean)}, {"std", Num(jc.std)}}}};
+    gj["subjects"] = nlohmann::json::object();
+    for (size_t k = 0; k < s.subjects.size(); ++k)
+      gj["subjects"][s.subjects[k]] = {{"f1_at_0.4", Num(s.f1_at_04[k])}, {"jaccard_at_7", Num(s.jaccard_at_7[k])}};
+    gj["sequences"] = nlohmann::json::object();
+    for (size_t k = 0; k < s.sequences.size(); ++k)
+      gj["sequences"][s.sequences[k]] = {{"f1_at_0.4", Num(s.seq_f1_at_04[k])},
+                                         {"jaccard_at_7", Num(s.seq_jaccard_at_7[k])}};
+    auto curve = [&](const std::vector<double>& xs, const std::vector<std::vector<double>>& per_subject,
+                     const char* xname) {
+      nlohmann::json c{{xname, xs}};
+      std::vector<nlohmann::json> mean, sd;
+      for (size_t i = 0; i < xs.size(); ++i) {
+        std::vector<double> col;
+        for (const auto& row : per_subject) col.push_back(row[i]);
+        auto m = eval::MeanStd(col);
+        mean.push_back(Num(m.mean));
+        sd.push_back(Num(m.std));
+      }
+      c["mean"] = mean;
+      c["std"] = sd;
+      return c;
+    };
+    gj["f1_curve"] = curve(s.overlaps, s.f1_curve, "overlap");
+    gj["jaccard_curve"] = curve(s.dncs, s.jaccard_curve, "do_not_care");
+    j[kNames[g]] = gj;
+  }
+  return j;
+}
+
+void PrintReport(const eval::EvalReport& r, const char* title) {
+  std::printf("%s\n  %-9s %-22s %-22s\n", title, "gesture", "F1 at overlap 0.4", "Jaccard at 7 dnc");
+  for (int g = 0; g < kGestures; ++g) {
+    const auto f1 = eval::MeanStd(r.gestures[g].f1_at_04), jc = eval::MeanStd(r.gestures[g].jaccard_at_7);
+    std::printf("  %-9s %.3f ± %.3f          %.3f ± %.3f\n", kNames[g], f1.mean, f1.std, jc.mean, jc.std);
+  }
+  std::printf("  (mean ± std over %zu subjects)\n", r.gestures[0].subjects.size());
+}
+
+// One Fig. 8 panel: a line per gesture, mean over subjects with ±std bars.
+std::string Svg(const eval::EvalReport& r, bool f1, const std::string& title) {
+  const double W = 560, H = 380, L = 60, R = 130, T = 40, B = 50;
+  const auto& xs0 = f1 ? r.gestures[0].overlaps : r.gestures[0].dncs;
+  const double xmin = xs0.front(), xmax = xs0.back();
+  auto X = [&](double x) { return L + (x - xmin) / (xmax - xmin) * (W - L - R); };
+  auto Y = [&](double y) { return H - B - y * (H - T - B); };
+  std::string s = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
+      "font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      "<text x=\"{}\" y=\"22\" font-size=\"14\">{}</text>\n",
+      W, H, L, title);
+  for (int k = 0; k <= 10; ++k) {
+    const double y = k / 10.0;
+    s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>"
+                     "<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:.1f}</text>\n",
+                     L, W - R, Y(y), Y(y), L - 6, Y(y) + 4, y);
+  }
+  for (double x : xs0)
+    s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", X(x), H - B + 18,
+                     f1 ? fmt::format("{:.1f}", x) : fmt::format("{:.0f}", x));
+  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", (L + W - R) / 2, H - 12,
+                   f1 ? "overlap threshold for a true positive" : "\"do not care\" frames");
+  s += fmt::format("<text x=\"16\" y=\"{}\" transform=\"rotate(-90 16 {})\" text-anchor=\"middle\">{}</text>\n",
+                   (T + H - B) / 2, (T + H - B) / 2, f1 ? "F1" : "Jaccard index");
+  s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"black\"/>\n", L, W - R, Y(0), Y(0));
+  s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"black\"/>\n", L, L, Y(0), Y(1));
+  for (int g = 0; g < kGestures; ++g) {
+    const auto& gs = r.gestures[g];
+    const auto& xs = f1 ? gs.overlaps : gs.dncs;
+    const auto& rows = f1 ? gs.f1_curve : gs.jaccard_curve;
+    std::string pts;
+    for (size_t i = 0; i < xs.size(); ++i) {
+      std::vector<double> col;
+      for (const auto& row : rows) col.push_back(row[i]);
+      const auto m = eval::MeanStd(col);
+      if (std::isnan(m.mean)) continue;
+      pts += fmt::format("{:.1f},{:.1f} ", X(xs[i]), Y(m.mean));
+      s += fmt::format("<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1:.1f}\" y2=\"{2:.1f}\" stroke=\"{3}\" "
+                       "stroke-opacity=\"0.5\"/>\n",
+                       X(xs[i]), Y(std::min(1.0, m.mean + m.std)), Y(std::max(0.0, m.mean - m.std)), kColors[g]);
+    }
+    s += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n", pts, kColors[g]);
+    s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"2\"/>"
+                     "<text x=\"{}\" y=\"{}\">{}</text>\n",
+                     W - R + 12, W - R + 32, T + 20 + 20 * g, T + 20 + 20 * g, kColors[g], W - R + 38,
+                     T + 24 + 20 * g, kNames[g]);
+  }
+  return s + "</svg>\n";
+}
+
+bool WritePlots(const std::string& dir, const eval::EvalReport& r, const std::string& what) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  for (bool f1 : {true, false}) {
+    const std::string path = dir + (f1 ? "/f1_vs_overlap.svg" : "/jaccard_vs_dnc.svg");
+    std::ofstream f(path);
+    f << Svg(r, f1, fmt::format("{}: {}", f1 ? "F1 by overlap threshold" : "Jaccard index by do-not-care frames", what));
+    if (!f) {
+      std::fprintf(stderr, "deixis: cannot write %s\n", path.c_str());
+      return false;
+    }
+    std::printf("plot: %s\n", path.c_str());
+  }
+  return true;
+}
+
+bool WriteJson(const std::string& path, const nlohmann::json& j) {
+  std::ofstream f(path);
+  f << j.dump(2) << "\n";
+  if (!f) std::fprintf(stderr, "deixis: cannot write %s\n", path.c_str());
+  return static_cast<bool>(f);
+}
+
+}  // namespace
+
+int Train(const TrainArgs& a) {
+  std::vector<eval::PreparedSequence> seqs;
+  std::vector<std::string> warnings;
+  if (!LoadData(a.data, &seqs, &warnings)) return 1;
+  const std::string models_dir =
+      a.models.empty() ? (fs::path(a.data.front()).parent_path() / "hr2i_extras").string() : a.models;
+  eval::ModelSources models;
+  if (Status st = eval::LoadModelSources(models_dir, &models); !st.ok()) {
+    std::fprintf(stderr, "deixis: reference models: %s (give --models DIR)\n", st.message().c_str());
+    return 1;
+  }
+  eval::TrainOptions opt;
+  for (const auto& g : a.grid)
+    if (Status st = eval::OverrideGrid(g, &opt.grid); !st.ok()) {
+      std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+      return 2;
+    }
+  opt.cross_validate = !a.no_cv;
+  opt.progress = [](const std::string& s) {
+    std::printf("  %s\n", s.c_str());
+    std::fflush(stdout);
+  };
+  std::printf("train: %zu sequences, %zu configurations, models from %s\n", seqs.size(),
+              eval::GridSize(opt.grid), models_dir.c_str());
+  eval::TrainResult res;
+  if (Status st = eval::Train(seqs, models, opt, &res); !st.ok()) {
+    std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+    return 1;
+  }
+  std::printf("grid search done in %.2f s (%zu configurations; leave-one-subject-out over %zu folds)\n",
+              res.seconds, res.configurations, res.folds.size());
+  for (const auto& f : res.folds)
+    std::printf("  without subject %s: %s\n", f.left_out.c_str(), ParamsJson(f.params).dump().c_str());
+  if (!res.folds.empty()) PrintReport(res.losocv, "leave-one-subject-out (each subject scored with parameters trained without it):");
+  res.params.provenance = fmt::format("deixis train --data {} ({} sequences), models from {}",
+                                      fmt::join(a.data, " "), seqs.size(), models_dir);
+  if (Status st = gestures::WriteGestureParams(a.out, res.params); !st.ok()) {
+    std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+    return 1;
+  }
+  std::printf("parameters (trained on all %zu sequences): %s\nwritten to %s\n", seqs.size(),
+              ParamsJson(res.params).dump().c_str(), a.out.c_str());
+  if (!a.plots.empty() && !res.folds.empty() && !WritePlots(a.plots, res.losocv, "LOSOCV")) return 1;
+  if (!a.json.empty()) {
+    nlohmann::json j{{"command", "train"}, {"data", a.data}, {"models", models_dir}, {"params", a.out},
+                     {"seconds", res.seconds}, {"configurations", res.configurations},
+                     {"chosen", ParamsJson(res.params)}, {"warnings", warnings}};
+    j["folds"] = nlohmann::json::array();
+    for (const auto& f : res.folds) j["folds"].push_back({{"left_out", f.left_out}, {"params", ParamsJson(f.params)}});
+    if (!res.folds.empty()) j["gestures"] = ReportJson(res.losocv);
+    if (!WriteJson(a.json, j)) return 1;
+  }
+  return 0;
+}
+
+int Eval(const EvalArgs& a) {
+  gestures::GestureParams p;
+  if (Status st = gestures::ReadGestureParams(a.params, &p); !st.ok()) {
+    std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+    return 1;
+  }
+  std::vector<eval::PreparedSequence> seqs;
+  std::vector<std::string> warnings;
+  if (!LoadData(a.data, &seqs, &warnings)) return 1;
+  eval::EvalReport r = eval::Score(seqs, [&](const std::string&) -> const gestures::GestureParams& { return p; });
+  PrintReport(r, fmt::format("eval of {} on {} sequences:", a.params, seqs.size()).c_str());
+  if (!a.plots.empty() && !WritePlots(a.plots, r, "eval")) return 1;
+  if (!a.json.empty()) {
+    nlohmann::json j{{"command", "eval"}, {"data", a.data}, {"params", a.params},
+                     {"gestures", ReportJson(r)}, {"warnings", warnings}};
+    if (!WriteJson(a.json, j)) return 1;
+  }
+  return 0;
+}
+
+int Model(const ModelArgs& a) {
+  gestures::GestureParams p;
+  if (Status st = gestures::ReadGestureParams(a.into, &p); !st.ok()) {
+    std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+    return 1;
+  }
+  ingest::Recording rec;
+  if (Status st = ingest::ReadHr2iRecording(a.from, &rec); !st.ok()) {
+    std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+    return 1;
+  }
+  const int n = static_cast<int>(rec.frames.size());
+  const int b = a.begin < 0 ? 0 : a.begin - 1, e = a.end < 0 ? n - 1 : a.end - 1;
+  if (b < 0 || e >= n || b > e) {
+    std::fprintf(stderr, "deixis: frames %d-%d are outside %s (1-%d)\n", b + 1, e + 1, a.from.c_str(), n);
+    return 1;
+  }
+  if (a.gesture == "wave") {
+    p.wave.model.clear();
+    for (int i = b; i <= e; ++i) {
+      auto f = features::ComputeArm(rec.frames[i].skeleton, features::Side::kRight, {});
+      if (f.valid) p.wave.model.push_back({f.neck_hand, f.elbow_angle, 0});
+    }
+  } else if (a.gesture == "nod" || a.gesture == "negate") {
+    if (!rec.has_faces) {
+      std::fprintf(stderr, "deixis: %s has no _faces.csv beside it\n", a.from.c_str());
+      return 1;
+    }
+    std::vector<kinect::FaceAngles> faces;
+    for (int i = b; i <= e; ++i) faces.push_back(rec.frames[i].face);
+    (a.gesture == "nod" ? p.nod : p.negate).model = eval::FaceModel(faces, p.face);
+  } else {
+    std::fprintf(stderr, "deixis: --gesture must be wave, nod or negate\n");
+    return 2;
+  }
+  const size_t len = a.gesture == "wave" ? p.wave.model.size()
+                                         : (a.gesture == "nod" ? p.nod.model.size() : p.negate.model.size());
+  if (len < 2) {
+    std::fprintf(stderr, "deixis: the example gives a model of %zu frames (at F=%d, D=%g)\n", len,
+                 p.face.every_f, p.face.threshold_deg);
+    return 1;
+  }
+  if (Status st = gestures::WriteGestureParams(a.into, p); !st.ok()) {
+    std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+    return 1;
+  }
+  std::printf("%s model of %zu frames from %s frames %d-%d written into %s\n", a.gesture.c_str(), len,
+              a.from.c_str(), b + 1, e + 1, a.into.c_str());
+  return 0;
+}
+
+}  // namespace deixis::cli

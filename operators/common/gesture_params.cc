@@ -1,0 +1,105 @@
+#include "operators/common/gesture_params.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+
+namespace deixis::gestures {
+namespace {
+
+std::vector<dtw::Feature> ReadModel(const YAML::Node& n, int dims, const std::string& what) {
+  std::vector<dtw::Feature> out;
+  if (!n || !n.IsSequence() || n.size() == 0)
+    throw std::runtime_error(what + ": `model` must be a non-empty list of frames");
+  for (const auto& row : n) {
+    if (!row.IsSequence() || static_cast<int>(row.size()) != dims)
+      throw std::runtime_error(fmt::format("{}: line {}: a model frame has {} values", what,
+                                           row.Mark().line + 1, dims));
+    dtw::Feature f{0, 0, 0};
+    for (int k = 0; k < dims; ++k) f[k] = row[k].as<float>();
+    out.push_back(f);
+  }
+  return out;
+}
+
+void WriteModel(YAML::Emitter& e, const std::vector<dtw::Feature>& m, int dims) {
+  e << YAML::Key << "model" << YAML::Value << YAML::BeginSeq;
+  for (const auto& f : m) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (int k = 0; k < dims; ++k) e << f[k];
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndSeq;
+}
+
+}  // namespace
+
+Status ReadGestureParams(const std::string& path, GestureParams* out) {
+  try {
+    YAML::Node root = YAML::LoadFile(path);
+    GestureParams p;
+    auto w = root["wave"];
+    p.wave.mu = w["mu"].as<float>();
+    p.wave.alpha = w["alpha"].as<float>();
+    p.wave.model = ReadModel(w["model"], 2, path + ": wave");
+    auto f = root["face"];
+    p.face.every_f = f["every_f"].as<int>();
+    p.face.threshold_deg = f["threshold_deg"].as<float>();
+    for (auto [name, head] : {std::pair{"nod", &p.nod}, std::pair{"negate", &p.negate}}) {
+      head->mu = root[name]["mu"].as<float>();
+      head->model = ReadModel(root[name]["model"], 3, path + ": " + name);
+    }
+    auto pt = root["point"];
+    p.point.min_hand_hip_m = pt["min_hand_hip_m"].as<float>();
+    p.point.min_elbow_rad = pt["min_elbow_rad"].as<float>();
+    p.point.frames = pt["frames"].as<int>();
+    p.point.max_hand_step_m = pt["max_hand_step_m"].as<float>();
+    if (root["max_gap_frames"]) p.max_gap_frames = root["max_gap_frames"].as<int>();
+    if (root["provenance"]) p.provenance = root["provenance"].as<std::string>();
+    if (p.face.every_f < 1 || p.point.frames < 1 || !(p.wave.alpha >= 0 && p.wave.alpha <= 1))
+      return InvalidArgument(fmt::format("{}: every_f and frames must be >= 1, alpha in [0, 1]", path));
+    *out = std::move(p);
+    return OkStatus();
+  } catch (const YAML::BadFile&) {
+    return NotFound(fmt::format("{}: cannot open the gesture parameters", path));
+  } catch (const YAML::Exception& e) {
+    return DataLoss(fmt::format("{}:{}: {}", path, e.mark.line + 1, e.msg));
+  } catch (const std::exception& e) {
+    return DataLoss(e.what());
+  }
+}
+
+Status WriteGestureParams(const std::string& path, const GestureParams& p) {
+  YAML::Emitter e;
+  e << YAML::Comment("deixis gesture parameters and reference models, written by `deixis train`");
+  e << YAML::BeginMap;
+  e << YAML::Key << "provenance" << YAML::Value << p.provenance;
+  e << YAML::Key << "max_gap_frames" << YAML::Value << p.max_gap_frames;
+  e << YAML::Key << "wave" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "mu" << YAML::Value << p.wave.mu;
+  e << YAML::Key << "alpha" << YAML::Value << p.wave.alpha;
+  WriteModel(e, p.wave.model, 2);
+  e << YAML::EndMap;
+  e << YAML::Key << "face" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "every_f" << YAML::Value << p.face.every_f;
+  e << YAML::Key << "threshold_deg" << YAML::Value << p.face.threshold_deg << YAML::EndMap;
+  for (auto [name, head] : {std::pair{"nod", &p.nod}, std::pair{"negate", &p.negate}}) {
+    e << YAML::Key << name << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "mu" << YAML::Value << head->mu;
+    WriteModel(e, head->model, 3);
+    e << YAML::EndMap;
+  }
+  e << YAML::Key << "point" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "min_hand_hip_m" << YAML::Value << p.point.min_hand_hip_m;
+  e << YAML::Key << "min_elbow_rad" << YAML::Value << p.point.min_elbow_rad;
+  e << YAML::Key << "frames" << YAML::Value << p.point.frames;
+  e << YAML::Key << "max_hand_step_m" << YAML::Value << p.point.max_hand_step_m << YAML::EndMap;
+  e << YAML::EndMap;
+  std::ofstream f(path);
+  if (!f) return NotFound(fmt::format("{}: cannot write", path));
+  f << e.c_str() << "\n";
+  return f ? OkStatus() : DataLoss(fmt::format("{}: write failed", path));
+}
+
+}  // namespace deixis::gestures

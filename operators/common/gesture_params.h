@@ -1,0 +1,49 @@
+// The trained gesture parameters and reference models: one YAML file, written by `deixis train`,
+// read by skeleton_features (F and D of eq. 1), dtw_bank (models and thresholds) and
+// pointing_estimator (the static pointing thresholds).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "graph/status.h"
+#include "operators/dtw_bank/streaming_dtw.h"
+
+namespace deixis::gestures {
+
+struct WaveParams {
+  float mu = 8.0f;        // μ_wave, DTW cost threshold (eq. 5)
+  float alpha = 0.3f;     // d = α|Δδw| + (1−α)|Δθw| (eq. 4)
+  std::vector<dtw::Feature> model;  // R_wave: (δw, θw) per frame
+};
+
+struct FaceParams {
+  int every_f = 1;        // F of eq. 1 (frames)
+  float threshold_deg = 10;  // D of eq. 1 (degrees)
+};
+
+struct HeadParams {
+  float mu = 8.0f;        // μ_nod or μ_negate (Hamming cost)
+  std::vector<dtw::Feature> model;  // R_g: (f_pitch, f_roll, f_yaw) per sample, for F and D above
+};
+
+struct PointParams {
+  float min_hand_hip_m = 0.3f;     // T_d (m)
+  float min_elbow_rad = 2.4f;      // T_ea (rad)
+  int frames = 10;                 // F_p (frames)
+  float max_hand_step_m = 0.04f;   // "d_E(ρ_i, ρ_{i−1}) ≈ 0": the largest hand step that is still (m)
+};
+
+struct GestureParams {
+  WaveParams wave;
+  FaceParams face;
+  HeadParams nod, negate;
+  PointParams point;
+  int max_gap_frames = 15;  // a longer loss of tracking restarts the DTW (frames)
+  std::string provenance;   // what it was trained on, by which command
+};
+
+Status ReadGestureParams(const std::string& path, GestureParams* out);
+Status WriteGestureParams(const std::string& path, const GestureParams& p);
+
+}  // namespace deixis::gestures

@@ -1,0 +1,123 @@
+#include "operators/depth_ingest/datasets.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+namespace deixis::ingest {
+
+const char* GestureName(Gesture g) {
+  switch (g) {
+    case Gesture::kWave: return "wave";
+    case Gesture::kNod: return "nod";
+    case Gesture::kNegate: return "negate";
+    case Gesture::kPointAt: return "point_at";
+  }
+  return "?";
+}
+
+namespace {
+
+std::vector<std::string> SplitTrim(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) {
+    size_t a = f.find_first_not_of(" \t\r"), b = f.find_last_not_of(" \t\r");
+    out.push_back(a == std::string::npos ? "" : f.substr(a, b - a + 1));
+  }
+  while (!out.empty() && out.back().empty()) out.pop_back();
+  return out;
+}
+
+bool ToInt(const std::string& s, int* v) {
+  try {
+    size_t used = 0;
+    *v = std::stoi(s, &used);
+    return used == s.size();
+  } catch (...) {
+    return false;
+  }
+}
+
+}  // namespace
+
+Status ReadHr2iGroundTruth(const std::string& path, std::string* subject,
+                           std::vector<Interval>* labels, std::vector<std::string>* warnings) {
+  std::ifstream in(path);
+  if (!in) return NotFound(fmt::format("{}: cannot open", path));
+  std::string line;
+  int n = 0;
+  auto error = [&](const std::string& what) { return DataLoss(fmt::format("{}:{}: {}", path, n, what)); };
+  if (!std::getline(in, line) || (++n, line.rfind("sep=", 0) != 0)) return error("expected `sep=, `");
+  if (!std::getline(in, line)) return error("missing header");
+  ++n;
+  const std::vector<std::string> header = SplitTrim(line);
+  const bool header_has_user = !header.empty() && header[0] == "UserId";
+  while (std::getline(in, line)) {
+    ++n;
+    std::vector<std::string> f = SplitTrim(line);
+    if (f.empty()) continue;
+    if (f.size() != 4 && f.size() != 3)
+      return error(fmt::format("{} fields, expected UserId, GestureType, FirstFrame, LastFrame", f.size()));
+    if (f.size() == 4 && !header_has_user && warnings != nullptr && n == 3)
+      warnings->push_back(fmt::format("{}:2: the header lacks UserId but the rows have 4 fields; "
+                                      "read by position (UserId first)",
+                                      path));
+    const size_t o = f.size() == 4 ? 1 : 0;
+    int type, first, last;
+    if (!ToInt(f[o], &type) || !ToInt(f[o + 1], &first) || !ToInt(f[o + 2], &last))
+      return error(fmt::format("`{}` is not three integers", line));
+    if (o == 1 && subject != nullptr) *subject = f[0];
+    if (type == -1) continue;
+    if (type < 0 || type > 3) return error(fmt::format("unknown GestureType {}", type));
+    if (first < 1 || last < 1) return error("frames count from 1");
+    if (first > last) {
+      if (warnings != nullptr)
+        warnings->push_back(fmt::format("{}:{}: {} interval {}-{} starts after it ends: rejected "
+                                        "(no label for this instance)",
+                                        path, n, GestureName(static_cast<Gesture>(type)), first, last));
+      continue;
+    }
+    labels->push_back({static_cast<Gesture>(type), first - 1, last - 1});
+  }
+  return OkStatus();
+}
+
+Status LoadDataset(const std::string& dir, Dataset* out) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return NotFound(fmt::format("{}: not a folder", dir));
+  const std::regex seq_re("HuPBA_seqs([0-9]+)\\.csv");
+  std::vector<std::pair<int, fs::path>> found;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, m, seq_re)) found.push_back({std::stoi(m[1]), e.path()});
+  }
+  if (found.empty())
+    return NotFound(fmt::format("{}: no HuPBA_seqsN.csv sequences (the hr2i_hupba layout)", dir));
+  std::sort(found.begin(), found.end());
+  for (const auto& [num, path] : found) {
+    Sequence s;
+    s.name = path.stem().string();
+    DEIXIS_RETURN_IF_ERROR(ReadHr2iRecording(path.string(), &s.recording));
+    const fs::path gt = path.parent_path() / "GT" / ("gt_" + s.name + ".csv");
+    if (!fs::exists(gt, ec)) return NotFound(fmt::format("{}: no ground truth for {}", gt.string(), s.name));
+    DEIXIS_RETURN_IF_ERROR(ReadHr2iGroundTruth(gt.string(), &s.subject, &s.labels, &out->warnings));
+    if (s.subject.empty()) s.subject = s.name;
+    const int frames = static_cast<int>(s.recording.frames.size());
+    for (const Interval& iv : s.labels)
+      if (iv.end >= frames)
+        return DataLoss(fmt::format("{}: a {} label ends at frame {} but the sequence has {} frames",
+                                    gt.string(), GestureName(iv.gesture), iv.end + 1, frames));
+    out->sequences.push_back(std::move(s));
+  }
+  return OkStatus();
+}
+
+}  // namespace deixis::ingest

@@ -1,0 +1,52 @@
+// Labelled datasets in the layout of a ../shared/data folder, for training and evaluation.
+//
+// Layouts understood (each folder's PROVENANCE.md gives the format):
+//   hr2i_hupba   HuPBA_seqsN.csv (+ _faces.csv) and GT/gt_HuPBA_seqsN.csv
+//                (UserId, GestureType, FirstFrame, LastFrame; 1-based frames; 0 WAVE, 1 NOD,
+//                2 NEGATE, 3 POINT_AT, -1 other)
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "graph/status.h"
+#include "operators/depth_ingest/hr2i_reader.h"
+
+namespace deixis::ingest {
+
+enum class Gesture { kWave = 0, kNod = 1, kNegate = 2, kPointAt = 3 };
+inline constexpr int kGestureCount = 4;
+const char* GestureName(Gesture g);
+
+// A labelled instance, 0-based frames, inclusive.
+struct Interval {
+  Gesture gesture;
+  int begin, end;
+};
+
+struct Sequence {
+  std::string name;        // e.g. HuPBA_seqs10
+  std::string subject;     // who performed it (LOSOCV folds)
+  Recording recording;
+  std::vector<Interval> labels;  // the four gestures; "other" (-1) segments are not kept
+};
+
+struct Dataset {
+  std::vector<Sequence> sequences;
+  std::vector<std::string> warnings;  // defects found in the labels and how they were handled
+};
+
+// Reads one ground-truth file. Known defects (PROVENANCE.md), handled explicitly:
+//  - a header that lacks `UserId` while the rows have 4 fields: fields are read by position;
+//  - an interval whose start is after its end (gt_HuPBA_seqs28: `5, 3, 468, 211`): the row is
+//    rejected with a warning naming file and line; swapping would label 211-468, which the data
+//    contradicts (the arm is down after 211), so no label is better than a wrong one. That
+//    instance then counts neither as a hit nor as a miss; a detection there is a false positive.
+// Anything else malformed is an error naming file and line.
+Status ReadHr2iGroundTruth(const std::string& path, std::string* subject,
+                           std::vector<Interval>* labels, std::vector<std::string>* warnings);
+
+// Loads every sequence of a dataset folder (recognised by its layout).
+Status LoadDataset(const std::string& dir, Dataset* out);
+
+}  // namespace deixis::ingest

@@ -1,0 +1,93 @@
+#include "operators/dtw_bank/gesture_bank.h"
+
+namespace deixis::gestures {
+
+namespace {
+dtw::Distance WaveDistance(float alpha) {
+  dtw::Distance d;
+  d.kind = dtw::Distance::Kind::kWeightedL1;
+  d.dims = 2;
+  d.weights = {alpha, 1.0f - alpha, 0.0f};
+  return d;
+}
+dtw::Distance HeadDistance() {
+  dtw::Distance d;
+  d.kind = dtw::Distance::Kind::kHamming;
+  d.dims = 3;
+  return d;
+}
+}  // namespace
+
+DtwBank::DtwBank(const GestureParams& p, unsigned kinds) : kinds_(kinds) {
+  const int64_t gap = p.max_gap_frames, face_gap = p.max_gap_frames + p.face.every_f;
+  rec_.push_back({Kind::kWave, Side::kLeft, dtw::StreamingDtw(p.wave.model, WaveDistance(p.wave.alpha), p.wave.mu), gap});
+  rec_.push_back({Kind::kWave, Side::kRight, dtw::StreamingDtw(p.wave.model, WaveDistance(p.wave.alpha), p.wave.mu), gap});
+  rec_.push_back({Kind::kNod, Side::kNone, dtw::StreamingDtw(p.nod.model, HeadDistance(), p.nod.mu), face_gap});
+  rec_.push_back({Kind::kNegate, Side::kNone, dtw::StreamingDtw(p.negate.model, HeadDistance(), p.negate.mu), face_gap});
+}
+
+void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vector<Detection>* out) {
+  // A long loss of tracking: what came before cannot continue into what comes after.
+  if (r.last >= 0 && index - r.last > r.max_gap) {
+    if (auto m = r.dtw.Flush()) out->push_back({r.kind, r.arm, m->begin, m->end, m->cost, index});
+    r.dtw.Reset();
+  }
+  r.last = index;
+  if (auto m = r.dtw.Push(index, s)) out->push_back({r.kind, r.arm, m->begin, m->end, m->cost, index});
+}
+
+void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
+  const bool wave = kinds_ & (1u << static_cast<int>(Kind::kWave));
+  if (wave && f.left.valid) Feed(rec_[0], f.index, {f.left.neck_hand, f.left.elbow_angle, 0}, out);
+  if (wave && f.right.valid) Feed(rec_[1], f.index, {f.right.neck_hand, f.right.elbow_angle, 0}, out);
+  if (f.face_valid) {
+    const dtw::Feature s{float(f.pitch), float(f.roll), float(f.yaw)};
+    if (kinds_ & (1u << static_cast<int>(Kind::kNod))) Feed(rec_[2], f.index, s, out);
+    if (kinds_ & (1u << static_cast<int>(Kind::kNegate))) Feed(rec_[3], f.index, s, out);
+  }
+}
+
+void DtwBank::Flush(std::vector<Detection>* out) {
+  for (auto& r : rec_)
+    if (auto m = r.dtw.Flush()) out->push_back({r.kind, r.arm, m->begin, m->end, m->cost, r.last});
+}
+
+void PointDetector::Step(Hold& h, Side side, const ArmInput& a, int64_t index, std::vector<Event>* out) {
+  constexpr int64_t kMaxLostFrames = 2;
+  auto end_hold = [&] {
+    if (h.recognized) out->push_back({Event::Type::kEnded, side, h.begin, h.last});
+    h = Hold{};
+  };
+  if (!a.valid) {
+    if (h.count > 0 && index - h.last > kMaxLostFrames) end_hold();
+    return;
+  }
+  const bool pose = a.hip_hand > p_.min_hand_hip_m && a.elbow_angle > p_.min_elbow_rad;
+  const bool still = h.count == 0 || (a.hand - h.hand).norm() <= p_.max_hand_step_m;
+  if (!pose || !still || (h.count > 0 && index - h.last > kMaxLostFrames + 1)) {
+    end_hold();
+    if (!pose) return;
+  }
+  if (h.count == 0) h.begin = index;
+  ++h.count;
+  h.last = index;
+  h.hand = a.hand;
+  if (!h.recognized && h.count >= p_.frames) {
+    h.recognized = true;
+    out->push_back({Event::Type::kRecognized, side, h.begin, index});
+  }
+}
+
+void PointDetector::Push(const FrameInput& f, std::vector<Event>* out) {
+  Step(left_, Side::kLeft, f.left, f.index, out);
+  Step(right_, Side::kRight, f.right, f.index, out);
+}
+
+void PointDetector::Flush(int64_t, std::vector<Event>* out) {
+  for (auto [h, side] : {std::pair{&left_, Side::kLeft}, std::pair{&right_, Side::kRight}}) {
+    if (h->recognized) out->push_back({Event::Type::kEnded, side, h->begin, h->last});
+    *h = Hold{};
+  }
+}
+
+}  // namespace deixis::gestures

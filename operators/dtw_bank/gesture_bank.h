@@ -1,0 +1,93 @@
+// The gesture recognisers as plain logic: the DTW bank (wave with either arm, nod, negate; paper
+// 2.1.2) and the static pointing detector (2.1.3, eq. 8). No runtime types: the operators and the
+// offline evaluation both drive these.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "operators/common/gesture_params.h"
+#include "operators/dtw_bank/streaming_dtw.h"
+
+namespace deixis::gestures {
+
+// Same numbering as msg::GestureKind and the datasets' GestureType.
+enum class Kind { kWave = 0, kNod = 1, kNegate = 2, kPointAt = 3 };
+enum class Side { kNone = 0, kLeft = 1, kRight = 2 };
+
+struct ArmInput {
+  bool valid = false;
+  float neck_hand = 0, elbow_angle = 0, hip_hand = 0;
+  Eigen::Vector3f hand{0, 0, 0}, elbow{0, 0, 0};
+};
+
+struct FrameInput {
+  int64_t index = 0;       // frame index in the stream, strictly increasing
+  ArmInput left, right;
+  bool face_valid = false; // a sampled frame of eq. 1 with a face
+  int8_t pitch = 0, roll = 0, yaw = 0;
+};
+
+struct Detection {
+  Kind kind;
+  Side arm;
+  int64_t begin, end;     // frame indices, inclusive
+  float cost;             // DTW cost (0 for pointing)
+  int64_t reported_at;    // frame index at which it was known
+};
+
+// The DTW bank. Output order is fixed (wave left, wave right, nod, negate) whatever the timing.
+// The paper runs one thread per gesture; here the four O(m) updates take about a microsecond per
+// frame together (bench/recognition_bench), far less than handing work to threads would cost, so
+// they run one after the other on the operator's thread.
+class DtwBank {
+ public:
+  // `kinds`: bit k enables Kind k (the offline grid search runs one gesture at a time).
+  explicit DtwBank(const GestureParams& p, unsigned kinds = 0x7);
+  void Push(const FrameInput& f, std::vector<Detection>* out);
+  void Flush(std::vector<Detection>* out);  // end of stream: report what is held
+
+ private:
+  struct Recogniser {
+    Kind kind;
+    Side arm;
+    dtw::StreamingDtw dtw;
+    int64_t max_gap;  // frames; the face is sampled every F frames, so its gap allows F more
+    int64_t last = -1;
+  };
+  void Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vector<Detection>* out);
+  std::vector<Recogniser> rec_;
+  unsigned kinds_;
+};
+
+// Eq. 8: pointing is recognised when for F_p consecutive frames δp > T_d, θp > T_ea and the hand
+// moves less than `max_hand_step_m` from one frame to the next. Up to two frames of lost tracking
+// inside a hold are tolerated (the Kinect drops joints for a frame now and then); a longer loss or
+// a frame that breaks the conditions ends the hold.
+class PointDetector {
+ public:
+  struct Event {
+    enum class Type { kRecognized, kEnded } type;
+    Side arm;
+    int64_t begin, end;  // kRecognized: the F_p frames so far; kEnded: the whole hold
+  };
+  explicit PointDetector(const PointParams& p) : p_(p) {}
+  void Push(const FrameInput& f, std::vector<Event>* out);
+  void Flush(int64_t last_index, std::vector<Event>* out);
+
+ private:
+  struct Hold {
+    int count = 0;
+    int64_t begin = 0, last = -1;
+    Eigen::Vector3f hand{0, 0, 0};
+    bool recognized = false;
+  };
+  void Step(Hold& h, Side side, const ArmInput& a, int64_t index, std::vector<Event>* out);
+  PointParams p_;
+  Hold left_, right_;
+};
+
+}  // namespace deixis::gestures
