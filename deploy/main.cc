@@ -174,6 +174,8 @@ int main(int argc, char** argv) {
   train->add_option("--models", train_args.models, "folder with the reference recordings (default: hr2i_extras beside the data)");
   train->add_option("--grid", train_args.grid, "override a range: NAME=FROM:TO:STEP or NAME=VALUE")->expected(0, -1);
   train->add_flag("--no-cv", train_args.no_cv, "skip the leave-one-subject-out folds");
+  train->add_option("--face-method", train_args.face_method, "paper (eq. 1 + DTW) or swings (head oscillation)")
+      ->check(CLI::IsMember({"paper", "swings"}));
   train->add_option("--json", train_args.json, "write the figures as JSON");
   train->add_option("--plots", train_args.plots, "write the two Fig. 8 plots (SVG) into this folder");
 

@@ -43,11 +43,18 @@ bool LoadData(const std::vector<std::string>& dirs, std::vector<eval::PreparedSe
   return true;
 }
 
+nlohmann::json Head(const gestures::FaceParams& f, const gestures::HeadParams& h) {
+  if (f.method == "swings")
+    return {{"amplitude_deg", h.swings.amplitude_deg}, {"min_swings", h.swings.min_swings},
+            {"max_swing_frames", h.swings.max_swing_frames}, {"dominance", h.swings.dominance}};
+  return {{"mu", h.mu}};
+}
+
 nlohmann::json ParamsJson(const gestures::GestureParams& p) {
   return {{"wave", {{"mu", p.wave.mu}, {"alpha", p.wave.alpha}}},
-          {"face", {{"every_f", p.face.every_f}, {"threshold_deg", p.face.threshold_deg}}},
-          {"nod", {{"mu", p.nod.mu}}},
-          {"negate", {{"mu", p.negate.mu}}},
+          {"face", {{"method", p.face.method}, {"every_f", p.face.every_f}, {"threshold_deg", p.face.threshold_deg}}},
+          {"nod", Head(p.face, p.nod)},
+          {"negate", Head(p.face, p.negate)},
           {"point", {{"min_hand_hip_m", p.point.min_hand_hip_m},
                      {"min_elbow_rad", p.point.min_elbow_rad},
                      {"frames", p.point.frames}}}};
@@ -192,6 +199,7 @@ int Train(const TrainArgs& a) {
       return 2;
     }
   opt.cross_validate = !a.no_cv;
+  opt.face_method = a.face_method;
   opt.progress = [](const std::string& s) {
     std::printf("  %s\n", s.c_str());
     std::fflush(stdout);
@@ -239,11 +247,24 @@ int Eval(const EvalArgs& a) {
   std::vector<std::string> warnings;
   if (!LoadData(a.data, &seqs, &warnings)) return 1;
   eval::EvalReport r = eval::Score(seqs, [&](const std::string&) -> const gestures::GestureParams& { return p; });
+  // The detections themselves, per sequence and gesture, beside the labels (derived figures only).
+  nlohmann::json events = nlohmann::json::object();
+  for (const auto& s : seqs) {
+    const auto det = eval::Detect(s, p);
+    nlohmann::json sj = nlohmann::json::object();
+    for (int g = 0; g < kGestures; ++g) {
+      nlohmann::json d = nlohmann::json::array(), t = nlohmann::json::array();
+      for (const auto& x : det[g]) d.push_back({x.begin, x.end});
+      for (const auto& x : s.truth[g]) t.push_back({x.begin, x.end});
+      sj[kNames[g]] = {{"detected", d}, {"labelled", t}};
+    }
+    events[s.name] = sj;
+  }
   PrintReport(r, fmt::format("eval of {} on {} sequences:", a.params, seqs.size()).c_str());
   if (!a.plots.empty() && !WritePlots(a.plots, r, "eval")) return 1;
   if (!a.json.empty()) {
     nlohmann::json j{{"command", "eval"}, {"data", a.data}, {"params", a.params},
-                     {"gestures", ReportJson(r)}, {"warnings", warnings}};
+                     {"gestures", ReportJson(r)}, {"events", events}, {"warnings", warnings}};
     if (!WriteJson(a.json, j)) return 1;
   }
   return 0;

@@ -11,6 +11,7 @@ struct TrainArgs {
   std::vector<std::string> data;
   std::string out, models, json, plots;
   std::vector<std::string> grid;
+  std::string face_method = "paper";
   bool no_cv = false;
 };
 int Train(const TrainArgs& a);

@@ -29,6 +29,10 @@ PreparedSequence Prepare(const ingest::Sequence& s) {
       dst->push_back({a.valid, a.neck_hand, a.elbow_angle, a.hip_hand, a.hand, a.elbow});
     }
     p.face.push_back(f.face);
+    bool hv = false;
+    float hp = 0, ht = 0;
+    gestures::HeadAngles(f.skeleton, &hv, &hp, &ht);
+    p.head.push_back({hv ? 1.0f : 0.0f, hp, ht});
   }
   for (const auto& iv : s.labels) p.truth[static_cast<int>(iv.gesture)].push_back({iv.begin, iv.end});
   return p;
@@ -86,6 +90,10 @@ std::vector<gestures::FrameInput> Frames(const PreparedSequence& s) {
     f[i].index = i;
     f[i].left = s.left[i];
     f[i].right = s.right[i];
+    f[i].face = s.face[i];
+    f[i].head_valid = s.head[i][0] > 0;
+    f[i].head_pitch = s.head[i][1];
+    f[i].head_tilt = s.head[i][2];
   }
   return f;
 }
@@ -96,8 +104,19 @@ void RunBank(const std::vector<gestures::FrameInput>& frames, const GestureParam
   std::vector<gestures::Detection> det;
   for (const auto& f : frames) bank.Push(f, &det);
   bank.Flush(&det);
-  for (const auto& d : det)
-    (*out)[static_cast<int>(d.kind)].push_back({static_cast<int>(d.begin), static_cast<int>(d.end)});
+  // Continuations extend the gesture they continue (same kind and arm).
+  std::map<std::pair<int, int>, size_t> open;  // (kind, arm) -> index of its last span
+  for (const auto& d : det) {
+    auto& spans = (*out)[static_cast<int>(d.kind)];
+    const auto key = std::pair{static_cast<int>(d.kind), static_cast<int>(d.arm)};
+    auto it = open.find(key);
+    if (d.continuation && it != open.end()) {
+      spans[it->second].end = std::max<int>(spans[it->second].end, static_cast<int>(d.end));
+      continue;
+    }
+    open[key] = spans.size();
+    spans.push_back({static_cast<int>(d.begin), static_cast<int>(d.end)});
+  }
 }
 
 void RunPoint(const std::vector<gestures::FrameInput>& frames, const GestureParams& p,
@@ -140,16 +159,25 @@ std::vector<int> IntRange(int from, int to, int step) {
 }
 }  // namespace
 
+// μ ranges: the paper's [6.75, 9.5] and [4.5, 20] are extended down to 0.5. Our costs are the sums
+// of eq. 4 and eq. 3 along the path as written, and true waves cost 1-3 with the authors' own
+// HelloModel (bench: `deixis eval`), so the paper's range, fitted to its own implementation's
+// scale (which the paper does not define further), would only admit false positives; the paper's
+// values stay inside the extended range.
 Grid PaperGrid() {
   Grid g;
-  g.mu_wave = Range(6.75f, 9.5f, 0.25f);
+  g.mu_wave = Range(0.5f, 9.5f, 0.25f);
   g.alpha = Range(0.1f, 0.55f, 0.05f);
-  g.mu_face = Range(4.5f, 20.0f, 0.5f);
+  g.mu_face = Range(0.5f, 20.0f, 0.5f);
   g.threshold_deg = Range(5, 30, 5);
   g.every_f = IntRange(1, 20, 1);
   g.min_hand_hip_m = Range(0.1f, 0.45f, 0.05f);
   g.min_elbow_rad = Range(2.0f, 2.55f, 0.05f);
   g.point_frames = IntRange(5, 30, 5);
+  g.swing_amplitude_deg = Range(1, 20, 1);
+  g.swing_min = {1, 2, 3};
+  g.swing_max_frames = IntRange(10, 60, 5);
+  g.swing_dominance = {1.0f, 1.5f, 2.0f, 3.0f};
   return g;
 }
 
@@ -180,6 +208,10 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
   else if (name == "min_hand_hip_m" || name == "T_d") g->min_hand_hip_m = values;
   else if (name == "min_elbow_rad" || name == "T_ea") g->min_elbow_rad = values;
   else if (name == "point_frames" || name == "F_p") g->point_frames = ints();
+  else if (name == "swing_amplitude_deg") g->swing_amplitude_deg = values;
+  else if (name == "swing_min") g->swing_min = ints();
+  else if (name == "swing_max_frames") g->swing_max_frames = ints();
+  else if (name == "swing_dominance") g->swing_dominance = values;
   else
     return InvalidArgument(fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, F_p)", spec));
   return OkStatus();
@@ -188,6 +220,7 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
 size_t GridSize(const Grid& g) {
   return g.mu_wave.size() * g.alpha.size() +
          g.mu_face.size() * g.threshold_deg.size() * g.every_f.size() +
+         2 * g.swing_amplitude_deg.size() * g.swing_min.size() * g.swing_max_frames.size() * g.swing_dominance.size() +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size();
 }
 
@@ -356,7 +389,9 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   std::map<std::pair<int, float>, std::pair<std::vector<dtw::Feature>, std::vector<dtw::Feature>>> face_models;
   for (int f : g.every_f)
     for (float d : g.threshold_deg) {
-      gestures::FaceParams fp{f, d};
+      gestures::FaceParams fp;
+      fp.every_f = f;
+      fp.threshold_deg = d;
       auto& ff = face_frames[{f, d}];
       for (const auto& s : seqs) {
         std::vector<gestures::FrameInput> fr(s.frames);
@@ -368,7 +403,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     }
   auto face_t = Table(face.size(), seqs, [&](size_t c, const PreparedSequence& s) {
     GestureParams p = base;
-    p.face = {face[c].f, face[c].d};
+    p.face.every_f = face[c].f;
+    p.face.threshold_deg = face[c].d;
     p.nod.mu = p.negate.mu = face[c].mu;
     const auto& m = face_models.at({face[c].f, face[c].d});
     p.nod.model = m.first;
@@ -389,6 +425,32 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     }
     return cell;
   });
+
+  // Head swings (our method): each gesture on its own.
+  std::vector<gestures::SwingParams> swings;
+  std::vector<std::vector<Cell>> nod_t, negate_t;
+  if (opt.face_method == "swings") {
+    for (float a : g.swing_amplitude_deg)
+      for (int n : g.swing_min)
+        for (int mf : g.swing_max_frames)
+          for (float dom : g.swing_dominance) swings.push_back({a, n, mf, dom});
+    say(fmt::format("head swings: {} configurations x {} sequences, for nod and for negate", swings.size(), seqs.size()));
+    for (int k = 0; k < 2; ++k) {
+      const int gi = 1 + k;
+      auto t = Table(swings.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+        GestureParams p = base;
+        p.face.method = "swings";
+        p.nod.swings = p.negate.swings = swings[c];
+        std::array<std::vector<Span>, kGestures> det;
+        RunBank(frames[seq_index(s)], p, 1u << gi, &det);
+        Cell cell{};
+        cell.c[0] = MatchByOverlap(s.truth[gi], det[gi], 0.4);
+        cell.j[0] = JaccardDnc(s.truth[gi], det[gi], s.frames, 7);
+        return cell;
+      });
+      (k == 0 ? nod_t : negate_t) = std::move(t);
+    }
+  }
 
   // Pointing: T_d × T_ea × F_p.
   struct PointCfg { float td, tea; int fp; };
@@ -416,10 +478,16 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     p.wave.mu = w.mu;
     p.wave.alpha = w.alpha;
     const FaceCfg& f = face[Choose(face_t, seqs, left_out, 2)];
-    p.face = {f.f, f.d};
+    p.face.every_f = f.f;
+    p.face.threshold_deg = f.d;
     p.nod.mu = p.negate.mu = f.mu;
     p.nod.model = face_models.at({f.f, f.d}).first;
     p.negate.model = face_models.at({f.f, f.d}).second;
+    if (opt.face_method == "swings") {
+      p.face.method = "swings";
+      p.nod.swings = swings[Choose(nod_t, seqs, left_out, 1)];
+      p.negate.swings = swings[Choose(negate_t, seqs, left_out, 1)];
+    }
     const PointCfg& pc = point[Choose(point_t, seqs, left_out, 1)];
     p.point.min_hand_hip_m = pc.td;
     p.point.min_elbow_rad = pc.tea;
@@ -438,7 +506,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     for (const auto& f : out->folds) by_subject[f.left_out] = &f.params;
     out->losocv = Score(seqs, [&](const std::string& s) -> const GestureParams& { return *by_subject.at(s); });
   }
-  out->configurations = wave.size() + face.size() + point.size();
+  out->configurations = wave.size() + face.size() + 2 * swings.size() + point.size();
   out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return OkStatus();
 }

@@ -23,6 +23,7 @@ struct PreparedSequence {
   int frames = 0;
   std::vector<gestures::ArmInput> left, right;
   std::vector<kinect::FaceAngles> face;
+  std::vector<std::array<float, 3>> head;  // valid (0/1), pitch, tilt of the head joint
   std::array<std::vector<Span>, kGestures> truth;
 };
 PreparedSequence Prepare(const ingest::Sequence& s);
@@ -52,8 +53,12 @@ struct Grid {
   std::vector<int> every_f;
   std::vector<float> min_hand_hip_m, min_elbow_rad;
   std::vector<int> point_frames;
+  // face method "swings" (nod and negate chosen separately)
+  std::vector<float> swing_amplitude_deg, swing_dominance;
+  std::vector<int> swing_min, swing_max_frames;
 };
-// The ranges of paper 3.1.1 (T_d: its "step 0.5" is read as 0.05; F_p, not given, 5..30 step 5).
+// The ranges of paper 3.1.1 (T_d: its "step 0.5" is read as 0.05; F_p, not given, 5..30 step 5),
+// with the two μ ranges extended downwards (see the .cc), plus the ranges of the head-swing method.
 Grid PaperGrid();
 // Overrides one range: "mu_wave=6.75:9.5:0.25" (from:to:step) or "every_f=4" (a single value).
 Status OverrideGrid(const std::string& spec, Grid* g);
@@ -85,6 +90,7 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
 
 struct TrainOptions {
   Grid grid = PaperGrid();
+  std::string face_method = "paper";  // or "swings"
   bool cross_validate = true;
   std::function<void(const std::string&)> progress;  // one line at a time
 };

@@ -44,11 +44,20 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     p.wave.alpha = w["alpha"].as<float>();
     p.wave.model = ReadModel(w["model"], 2, path + ": wave");
     auto f = root["face"];
+    if (f["method"]) p.face.method = f["method"].as<std::string>();
+    if (p.face.method != "paper" && p.face.method != "swings")
+      return InvalidArgument(fmt::format("{}: face method '{}': use paper or swings", path, p.face.method));
     p.face.every_f = f["every_f"].as<int>();
     p.face.threshold_deg = f["threshold_deg"].as<float>();
     for (auto [name, head] : {std::pair{"nod", &p.nod}, std::pair{"negate", &p.negate}}) {
       head->mu = root[name]["mu"].as<float>();
       head->model = ReadModel(root[name]["model"], 3, path + ": " + name);
+      if (auto sw = root[name]["swings"]) {
+        head->swings.amplitude_deg = sw["amplitude_deg"].as<float>();
+        head->swings.min_swings = sw["min_swings"].as<int>();
+        head->swings.max_swing_frames = sw["max_swing_frames"].as<int>();
+        head->swings.dominance = sw["dominance"].as<float>();
+      }
     }
     auto pt = root["point"];
     p.point.min_hand_hip_m = pt["min_hand_hip_m"].as<float>();
@@ -56,6 +65,7 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     p.point.frames = pt["frames"].as<int>();
     p.point.max_hand_step_m = pt["max_hand_step_m"].as<float>();
     if (root["max_gap_frames"]) p.max_gap_frames = root["max_gap_frames"].as<int>();
+    if (root["merge_gap_frames"]) p.merge_gap_frames = root["merge_gap_frames"].as<int>();
     if (root["provenance"]) p.provenance = root["provenance"].as<std::string>();
     if (p.face.every_f < 1 || p.point.frames < 1 || !(p.wave.alpha >= 0 && p.wave.alpha <= 1))
       return InvalidArgument(fmt::format("{}: every_f and frames must be >= 1, alpha in [0, 1]", path));
@@ -76,17 +86,24 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::BeginMap;
   e << YAML::Key << "provenance" << YAML::Value << p.provenance;
   e << YAML::Key << "max_gap_frames" << YAML::Value << p.max_gap_frames;
+  e << YAML::Key << "merge_gap_frames" << YAML::Value << p.merge_gap_frames;
   e << YAML::Key << "wave" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "mu" << YAML::Value << p.wave.mu;
   e << YAML::Key << "alpha" << YAML::Value << p.wave.alpha;
   WriteModel(e, p.wave.model, 2);
   e << YAML::EndMap;
   e << YAML::Key << "face" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "method" << YAML::Value << p.face.method;
   e << YAML::Key << "every_f" << YAML::Value << p.face.every_f;
   e << YAML::Key << "threshold_deg" << YAML::Value << p.face.threshold_deg << YAML::EndMap;
   for (auto [name, head] : {std::pair{"nod", &p.nod}, std::pair{"negate", &p.negate}}) {
     e << YAML::Key << name << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "mu" << YAML::Value << head->mu;
+    e << YAML::Key << "swings" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    e << YAML::Key << "amplitude_deg" << YAML::Value << head->swings.amplitude_deg;
+    e << YAML::Key << "min_swings" << YAML::Value << head->swings.min_swings;
+    e << YAML::Key << "max_swing_frames" << YAML::Value << head->swings.max_swing_frames;
+    e << YAML::Key << "dominance" << YAML::Value << head->swings.dominance << YAML::EndMap;
     WriteModel(e, head->model, 3);
     e << YAML::EndMap;
   }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "graph/status.h"
+#include "operators/dtw_bank/head_swings.h"
 #include "operators/dtw_bank/streaming_dtw.h"
 
 namespace deixis::gestures {
@@ -18,6 +19,9 @@ struct WaveParams {
 };
 
 struct FaceParams {
+  // "paper": eq. 1 features and DTW against a template (Hamming, eq. 3);
+  // "swings": the head-oscillation detector of head_swings.h (our improvement).
+  std::string method = "paper";
   int every_f = 1;        // F of eq. 1 (frames)
   float threshold_deg = 10;  // D of eq. 1 (degrees)
 };
@@ -25,6 +29,7 @@ struct FaceParams {
 struct HeadParams {
   float mu = 8.0f;        // μ_nod or μ_negate (Hamming cost)
   std::vector<dtw::Feature> model;  // R_g: (f_pitch, f_roll, f_yaw) per sample, for F and D above
+  SwingParams swings;     // for method "swings"
 };
 
 struct PointParams {
@@ -40,6 +45,9 @@ struct GestureParams {
   HeadParams nod, negate;
   PointParams point;
   int max_gap_frames = 15;  // a longer loss of tracking restarts the DTW (frames)
+  // A match beginning within this many frames of the previous one of the same recogniser
+  // continues that gesture (frames; not in the paper: its DTW stops at the first match).
+  int merge_gap_frames = 10;
   std::string provenance;   // what it was trained on, by which command
 };
 

@@ -1,6 +1,21 @@
 #include "operators/dtw_bank/gesture_bank.h"
 
+#include <cmath>
+
 namespace deixis::gestures {
+
+void HeadAngles(const kinect::Skeleton& s, bool* valid, float* pitch, float* tilt) {
+  *valid = s.Usable(kinect::kHead) && s.Usable(kinect::kNeck);
+  if (!*valid) return;
+  const Eigen::Vector3f d = s.joint[kinect::kHead] - s.joint[kinect::kNeck];
+  if (!(d.y() > 0.02f)) {
+    *valid = false;
+    return;
+  }
+  constexpr float kDeg = 180.0f / static_cast<float>(M_PI);
+  *pitch = std::atan2(d.z(), d.y()) * kDeg;
+  *tilt = std::atan2(d.x(), d.y()) * kDeg;
+}
 
 namespace {
 dtw::Distance WaveDistance(float alpha) {
@@ -18,7 +33,12 @@ dtw::Distance HeadDistance() {
 }
 }  // namespace
 
-DtwBank::DtwBank(const GestureParams& p, unsigned kinds) : kinds_(kinds) {
+DtwBank::DtwBank(const GestureParams& p, unsigned kinds)
+    : swings_(p.face.method == "swings"),
+      nod_swings_(p.nod.swings),
+      negate_swings_(p.negate.swings),
+      kinds_(kinds),
+      merge_gap_(p.merge_gap_frames) {
   const int64_t gap = p.max_gap_frames, face_gap = p.max_gap_frames + p.face.every_f;
   rec_.push_back({Kind::kWave, Side::kLeft, dtw::StreamingDtw(p.wave.model, WaveDistance(p.wave.alpha), p.wave.mu), gap});
   rec_.push_back({Kind::kWave, Side::kRight, dtw::StreamingDtw(p.wave.model, WaveDistance(p.wave.alpha), p.wave.mu), gap});
@@ -26,30 +46,64 @@ DtwBank::DtwBank(const GestureParams& p, unsigned kinds) : kinds_(kinds) {
   rec_.push_back({Kind::kNegate, Side::kNone, dtw::StreamingDtw(p.negate.model, HeadDistance(), p.negate.mu), face_gap});
 }
 
+void DtwBank::Report(Recogniser& r, const dtw::Match& m, int64_t at, std::vector<Detection>* out) {
+  const bool cont = m.begin - r.last_end <= merge_gap_;
+  out->push_back({r.kind, r.arm, m.begin, m.end, m.cost, at, cont});
+  r.last_end = m.end;
+}
+
 void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vector<Detection>* out) {
   // A long loss of tracking: what came before cannot continue into what comes after.
   if (r.last >= 0 && index - r.last > r.max_gap) {
-    if (auto m = r.dtw.Flush()) out->push_back({r.kind, r.arm, m->begin, m->end, m->cost, index});
+    if (auto m = r.dtw.Flush()) Report(r, *m, index, out);
     r.dtw.Reset();
+    r.last_end = -1000000;
   }
   r.last = index;
-  if (auto m = r.dtw.Push(index, s)) out->push_back({r.kind, r.arm, m->begin, m->end, m->cost, index});
+  if (auto m = r.dtw.Push(index, s)) Report(r, *m, index, out);
 }
 
 void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
   const bool wave = kinds_ & (1u << static_cast<int>(Kind::kWave));
   if (wave && f.left.valid) Feed(rec_[0], f.index, {f.left.neck_hand, f.left.elbow_angle, 0}, out);
   if (wave && f.right.valid) Feed(rec_[1], f.index, {f.right.neck_hand, f.right.elbow_angle, 0}, out);
-  if (f.face_valid) {
+  if (swings_) {
+    if (kinds_ & (1u << static_cast<int>(Kind::kNod))) {
+      scratch_.clear();
+      nod_swings_.Push(f.index, f.head_valid, f.head_pitch, f.head_tilt, &scratch_);
+      Swings(nod_swings_, Kind::kNod, scratch_, out);
+    }
+    if (kinds_ & (1u << static_cast<int>(Kind::kNegate))) {
+      scratch_.clear();
+      negate_swings_.Push(f.index, f.face.tracked, f.face.yaw, f.face.pitch, &scratch_);
+      Swings(negate_swings_, Kind::kNegate, scratch_, out);
+    }
+  } else if (f.face_valid) {
     const dtw::Feature s{float(f.pitch), float(f.roll), float(f.yaw)};
     if (kinds_ & (1u << static_cast<int>(Kind::kNod))) Feed(rec_[2], f.index, s, out);
     if (kinds_ & (1u << static_cast<int>(Kind::kNegate))) Feed(rec_[3], f.index, s, out);
   }
 }
 
+// A recognised oscillation is the gesture; its end, when the swings stop, is a continuation.
+void DtwBank::Swings(HeadSwings&, Kind kind, const std::vector<HeadSwings::Event>& ev,
+                     std::vector<Detection>* out) {
+  for (const auto& e : ev)
+    out->push_back({kind, Side::kNone, e.begin, e.end, 0.0f, e.end,
+                    e.type == HeadSwings::Event::Type::kEnded});
+}
+
 void DtwBank::Flush(std::vector<Detection>* out) {
   for (auto& r : rec_)
-    if (auto m = r.dtw.Flush()) out->push_back({r.kind, r.arm, m->begin, m->end, m->cost, r.last});
+    if (auto m = r.dtw.Flush()) Report(r, *m, r.last, out);
+  if (swings_) {
+    scratch_.clear();
+    nod_swings_.Flush(&scratch_);
+    Swings(nod_swings_, Kind::kNod, scratch_, out);
+    scratch_.clear();
+    negate_swings_.Flush(&scratch_);
+    Swings(negate_swings_, Kind::kNegate, scratch_, out);
+  }
 }
 
 void PointDetector::Step(Hold& h, Side side, const ArmInput& a, int64_t index, std::vector<Event>* out) {

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "operators/common/gesture_params.h"
+#include "operators/common/kinect.h"
 #include "operators/dtw_bank/streaming_dtw.h"
 
 namespace deixis::gestures {
@@ -29,7 +30,14 @@ struct FrameInput {
   ArmInput left, right;
   bool face_valid = false; // a sampled frame of eq. 1 with a face
   int8_t pitch = 0, roll = 0, yaw = 0;
+  kinect::FaceAngles face;  // the raw angles, every frame (method "swings")
+  // The head joint about the neck, from the skeleton (degrees): forward pitch and sideways tilt.
+  bool head_valid = false;
+  float head_pitch = 0, head_tilt = 0;
 };
+
+// The head joint's pitch and tilt about the neck (degrees), for FrameInput.
+void HeadAngles(const kinect::Skeleton& s, bool* valid, float* pitch, float* tilt);
 
 struct Detection {
   Kind kind;
@@ -37,6 +45,10 @@ struct Detection {
   int64_t begin, end;     // frame indices, inclusive
   float cost;             // DTW cost (0 for pointing)
   int64_t reported_at;    // frame index at which it was known
+  // True when it begins within `merge_gap_frames` of the previous match of the same recogniser:
+  // the same gesture going on (a wave is several oscillations, each matching the model). The
+  // first match is the gesture; continuations only extend its end.
+  bool continuation = false;
 };
 
 // The DTW bank. Output order is fixed (wave left, wave right, nod, negate) whatever the timing.
@@ -57,10 +69,17 @@ class DtwBank {
     dtw::StreamingDtw dtw;
     int64_t max_gap;  // frames; the face is sampled every F frames, so its gap allows F more
     int64_t last = -1;
+    int64_t last_end = -1000000;  // end of the last reported match
   };
   void Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vector<Detection>* out);
+  void Report(Recogniser& r, const dtw::Match& m, int64_t at, std::vector<Detection>* out);
+  void Swings(HeadSwings& h, Kind kind, const std::vector<HeadSwings::Event>& ev, std::vector<Detection>* out);
   std::vector<Recogniser> rec_;
+  bool swings_ = false;
+  HeadSwings nod_swings_, negate_swings_;
+  std::vector<HeadSwings::Event> scratch_;
   unsigned kinds_;
+  int64_t merge_gap_;
 };
 
 // Eq. 8: pointing is recognised when for F_p consecutive frames δp > T_d, θp > T_ea and the hand

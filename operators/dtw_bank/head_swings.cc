@@ -1,0 +1,80 @@
+#include "operators/dtw_bank/head_swings.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace deixis::gestures {
+
+void HeadSwings::EndGesture(std::vector<Event>* out) {
+  if (recognized_) out->push_back({Event::Type::kEnded, turns_.front().index, turns_.back().index});
+  recognized_ = false;
+  turns_.clear();
+}
+
+void HeadSwings::Flush(std::vector<Event>* out) {
+  EndGesture(out);
+  have_extreme_ = false;
+  direction_ = 0;
+}
+
+void HeadSwings::Push(int64_t index, bool valid, float v, float other, std::vector<Event>* out) {
+  if (!valid || !std::isfinite(v) || !std::isfinite(other)) return;
+  if (last_index_ >= 0 && index - last_index_ > p_.max_swing_frames) Flush(out);
+  last_index_ = index;
+  if (!have_extreme_) {
+    extreme_ = {index, v};
+    have_extreme_ = true;
+    direction_ = 0;
+    return;
+  }
+  // A run of swings that has gone quiet for too long is over.
+  if (!turns_.empty() && index - turns_.back().index > p_.max_swing_frames) {
+    EndGesture(out);
+  }
+  if (!turns_.empty()) {
+    other_min_ = std::min(other_min_, other);
+    other_max_ = std::max(other_max_, other);
+  }
+  if (direction_ == 0) {
+    // Waiting for the first move of the amplitude away from a reference, which follows slow drift.
+    if (std::fabs(v - extreme_.value) >= p_.amplitude_deg) {
+      direction_ = v > extreme_.value ? 1 : -1;
+      turns_ = {extreme_};  // the starting point is the first turning point
+      other_min_ = other_max_ = other;
+      extreme_ = {index, v};
+    } else if (index - extreme_.index > p_.max_swing_frames) {
+      extreme_ = {index, v};
+    }
+    return;
+  }
+  const bool extends = direction_ > 0 ? v >= extreme_.value : v <= extreme_.value;
+  if (extends) {
+    extreme_ = {index, v};
+    return;
+  }
+  if (std::fabs(v - extreme_.value) < p_.amplitude_deg) return;
+  // Came back by the amplitude: the extreme was a turning point.
+  if (turns_.empty() || extreme_.index - turns_.back().index > p_.max_swing_frames) {
+    EndGesture(out);
+    turns_ = {extreme_};
+    other_min_ = other_max_ = other;
+  } else {
+    turns_.push_back(extreme_);
+  }
+  direction_ = -direction_;
+  extreme_ = {index, v};
+  const int swings = static_cast<int>(turns_.size()) - 1;
+  if (!recognized_ && swings >= p_.min_swings) {
+    float lo = turns_.front().value, hi = lo;
+    for (const Turn& t : turns_) {
+      lo = std::min(lo, t.value);
+      hi = std::max(hi, t.value);
+    }
+    if (other_max_ - other_min_ <= (hi - lo) / p_.dominance) {
+      recognized_ = true;
+      out->push_back({Event::Type::kRecognized, turns_.front().index, index});
+    }
+  }
+}
+
+}  // namespace deixis::gestures
