@@ -35,6 +35,7 @@ PreparedSequence Prepare(const ingest::Sequence& s) {
     p.head.push_back({hv ? 1.0f : 0.0f, hp, ht});
   }
   for (const auto& iv : s.labels) p.truth[static_cast<int>(iv.gesture)].push_back({iv.begin, iv.end});
+  for (int g = 0; g < kGestures; ++g) p.unscored[g] = s.unscored[g];
   return p;
 }
 
@@ -263,6 +264,7 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
   for (const auto& s : seqs) {
     const auto det = Detect(s, params(s.subject));
     for (int g = 0; g < kGestures; ++g) {
+      if (s.unscored[g]) continue;
       for (size_t k = 0; k < overlaps.size(); ++k)
         counts[g][s.subject][k] += MatchByOverlap(s.truth[g], det[g], overlaps[k]);
       for (size_t k = 0; k < dncs.size(); ++k)
@@ -315,7 +317,7 @@ std::vector<std::vector<Cell>> Table(size_t configs, const std::vector<PreparedS
 // The configuration with the best pooled F1 at overlap 0.4 (mean over its gestures), then the
 // best mean Jaccard, over the sequences not of `left_out`; the first in grid order on a tie.
 size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
-              const std::string& left_out, int gestures) {
+              const std::string& left_out, int group_first, int gestures) {
   size_t best = 0;
   double best_f1 = -1, best_j = -1;
   for (size_t c = 0; c < t.size(); ++c) {
@@ -325,6 +327,7 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
     for (size_t s = 0; s < seqs.size(); ++s) {
       if (seqs[s].subject == left_out) continue;
       for (int g = 0; g < gestures; ++g) {
+        if (seqs[s].unscored[group_first + g]) continue;
         pooled[g] += t[c][s].c[g];
         if (!std::isnan(t[c][s].j[g])) {
           jsum += t[c][s].j[g];
@@ -474,10 +477,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
 
   auto params_for = [&](const std::string& left_out) {
     GestureParams p = base;
-    const WaveCfg& w = wave[Choose(wave_t, seqs, left_out, 1)];
+    const WaveCfg& w = wave[Choose(wave_t, seqs, left_out, 0, 1)];
     p.wave.mu = w.mu;
     p.wave.alpha = w.alpha;
-    const FaceCfg& f = face[Choose(face_t, seqs, left_out, 2)];
+    const FaceCfg& f = face[Choose(face_t, seqs, left_out, 1, 2)];
     p.face.every_f = f.f;
     p.face.threshold_deg = f.d;
     p.nod.mu = p.negate.mu = f.mu;
@@ -485,10 +488,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     p.negate.model = face_models.at({f.f, f.d}).second;
     if (opt.face_method == "swings") {
       p.face.method = "swings";
-      p.nod.swings = swings[Choose(nod_t, seqs, left_out, 1)];
-      p.negate.swings = swings[Choose(negate_t, seqs, left_out, 1)];
+      p.nod.swings = swings[Choose(nod_t, seqs, left_out, 1, 1)];
+      p.negate.swings = swings[Choose(negate_t, seqs, left_out, 2, 1)];
     }
-    const PointCfg& pc = point[Choose(point_t, seqs, left_out, 1)];
+    const PointCfg& pc = point[Choose(point_t, seqs, left_out, 3, 1)];
     p.point.min_hand_hip_m = pc.td;
     p.point.min_elbow_rad = pc.tea;
     p.point.frames = pc.fp;

@@ -25,6 +25,7 @@ struct PreparedSequence {
   std::vector<kinect::FaceAngles> face;
   std::vector<std::array<float, 3>> head;  // valid (0/1), pitch, tilt of the head joint
   std::array<std::vector<Span>, kGestures> truth;
+  std::array<bool, kGestures> unscored{};  // labels known to be broken: not scored
 };
 PreparedSequence Prepare(const ingest::Sequence& s);
 

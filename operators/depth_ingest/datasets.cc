@@ -47,7 +47,8 @@ bool ToInt(const std::string& s, int* v) {
 }  // namespace
 
 Status ReadHr2iGroundTruth(const std::string& path, std::string* subject,
-                           std::vector<Interval>* labels, std::vector<std::string>* warnings) {
+                           std::vector<Interval>* labels, std::vector<std::string>* warnings,
+                           std::array<bool, kGestureCount>* unscored) {
   std::ifstream in(path);
   if (!in) return NotFound(fmt::format("{}: cannot open", path));
   std::string line;
@@ -78,9 +79,11 @@ Status ReadHr2iGroundTruth(const std::string& path, std::string* subject,
     if (first < 1 || last < 1) return error("frames count from 1");
     if (first > last) {
       if (warnings != nullptr)
-        warnings->push_back(fmt::format("{}:{}: {} interval {}-{} starts after it ends: rejected "
-                                        "(no label for this instance)",
-                                        path, n, GestureName(static_cast<Gesture>(type)), first, last));
+        warnings->push_back(fmt::format("{}:{}: {} interval {}-{} starts after it ends: rejected; "
+                                        "this sequence is left out of the {} scores",
+                                        path, n, GestureName(static_cast<Gesture>(type)), first, last,
+                                        GestureName(static_cast<Gesture>(type))));
+      if (unscored != nullptr) (*unscored)[type] = true;
       continue;
     }
     labels->push_back({static_cast<Gesture>(type), first - 1, last - 1});
@@ -108,7 +111,7 @@ Status LoadDataset(const std::string& dir, Dataset* out) {
     DEIXIS_RETURN_IF_ERROR(ReadHr2iRecording(path.string(), &s.recording));
     const fs::path gt = path.parent_path() / "GT" / ("gt_" + s.name + ".csv");
     if (!fs::exists(gt, ec)) return NotFound(fmt::format("{}: no ground truth for {}", gt.string(), s.name));
-    DEIXIS_RETURN_IF_ERROR(ReadHr2iGroundTruth(gt.string(), &s.subject, &s.labels, &out->warnings));
+    DEIXIS_RETURN_IF_ERROR(ReadHr2iGroundTruth(gt.string(), &s.subject, &s.labels, &out->warnings, &s.unscored));
     if (s.subject.empty()) s.subject = s.name;
     const int frames = static_cast<int>(s.recording.frames.size());
     for (const Interval& iv : s.labels)

@@ -6,6 +6,7 @@
 //                2 NEGATE, 3 POINT_AT, -1 other)
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,8 @@ struct Sequence {
   std::string subject;     // who performed it (LOSOCV folds)
   Recording recording;
   std::vector<Interval> labels;  // the four gestures; "other" (-1) segments are not kept
+  // Gestures whose labels in this sequence are known to be broken: left out of its scores.
+  std::array<bool, kGestureCount> unscored{};
 };
 
 struct Dataset {
@@ -40,11 +43,13 @@ struct Dataset {
 //  - a header that lacks `UserId` while the rows have 4 fields: fields are read by position;
 //  - an interval whose start is after its end (gt_HuPBA_seqs28: `5, 3, 468, 211`): the row is
 //    rejected with a warning naming file and line; swapping would label 211-468, which the data
-//    contradicts (the arm is down after 211), so no label is better than a wrong one. That
-//    instance then counts neither as a hit nor as a miss; a detection there is a false positive.
+//    contradicts (the arm is down after 211). Since that gesture's truth in that sequence is then
+//    unknown, the sequence is left out of that gesture's scores (`unscored`): neither a hit, a
+//    miss nor a false positive can be counted against an unknown label.
 // Anything else malformed is an error naming file and line.
 Status ReadHr2iGroundTruth(const std::string& path, std::string* subject,
-                           std::vector<Interval>* labels, std::vector<std::string>* warnings);
+                           std::vector<Interval>* labels, std::vector<std::string>* warnings,
+                           std::array<bool, kGestureCount>* unscored = nullptr);
 
 // Loads every sequence of a dataset folder (recognised by its layout).
 Status LoadDataset(const std::string& dir, Dataset* out);
