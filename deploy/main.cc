@@ -127,6 +127,19 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
     std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
     return 1;
   }
+  // What was recognised, as it happens: one line per gesture.
+  for (const auto& t : spec.topics) {
+    if (t.type != "GestureEvent") continue;
+    const int64_t t0 = opt.clock->NowNs();
+    exec->Tap(t.name, [t0, name = t.name](const deixis::graph::MessagePtr& m) {
+      const auto* g = m->As<deixis::msg::GestureEvent>();
+      if (g == nullptr) return;
+      const char* arm = g->arm() == deixis::msg::Arm::Left ? " (left arm)" : g->arm() == deixis::msg::Arm::Right ? " (right arm)" : "";
+      std::printf("  %8.3f s  %s: %s%s, frames %u-%u\n", (g->end_ns() - t0) / 1e9, name.c_str(),
+                  deixis::msg::EnumNameGestureKind(g->gesture()), arm, g->begin_frame(), g->end_frame());
+      std::fflush(stdout);
+    }).ok();
+  }
   g_running = exec.get();
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
@@ -176,6 +189,7 @@ int main(int argc, char** argv) {
   train->add_flag("--no-cv", train_args.no_cv, "skip the leave-one-subject-out folds");
   train->add_option("--face-method", train_args.face_method, "paper (eq. 1 + DTW) or swings (head oscillation)")
       ->check(CLI::IsMember({"paper", "swings"}));
+  train->add_flag("--normalize-wave", train_args.normalize_wave, "divide δw by the arm length");
   train->add_option("--json", train_args.json, "write the figures as JSON");
   train->add_option("--plots", train_args.plots, "write the two Fig. 8 plots (SVG) into this folder");
 

@@ -21,8 +21,8 @@ const char* kColors[kGestures] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd"};
 
 nlohmann::json Num(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
 
-bool LoadData(const std::vector<std::string>& dirs, std::vector<eval::PreparedSequence>* seqs,
-              std::vector<std::string>* warnings) {
+bool LoadData(const std::vector<std::string>& dirs, bool normalize_wave,
+              std::vector<eval::PreparedSequence>* seqs, std::vector<std::string>* warnings) {
   for (const auto& d : dirs) {
     ingest::Dataset ds;
     Status st = ingest::LoadDataset(d, &ds);
@@ -34,7 +34,7 @@ bool LoadData(const std::vector<std::string>& dirs, std::vector<eval::PreparedSe
       std::fprintf(stderr, "warning: %s\n", w.c_str());
       warnings->push_back(w);
     }
-    for (const auto& s : ds.sequences) seqs->push_back(eval::Prepare(s));
+    for (const auto& s : ds.sequences) seqs->push_back(eval::Prepare(s, normalize_wave));
   }
   if (seqs->empty()) {
     std::fprintf(stderr, "deixis: no sequences in %s\n", fmt::format("{}", fmt::join(dirs, ", ")).c_str());
@@ -51,7 +51,7 @@ nlohmann::json Head(const gestures::FaceParams& f, const gestures::HeadParams& h
 }
 
 nlohmann::json ParamsJson(const gestures::GestureParams& p) {
-  return {{"wave", {{"mu", p.wave.mu}, {"alpha", p.wave.alpha}}},
+  return {{"wave", {{"mu", p.wave.mu}, {"alpha", p.wave.alpha}, {"normalize", p.wave.normalize}}},
           {"face", {{"method", p.face.method}, {"every_f", p.face.every_f}, {"threshold_deg", p.face.threshold_deg}}},
           {"nod", Head(p.face, p.nod)},
           {"negate", Head(p.face, p.negate)},
@@ -184,11 +184,11 @@ bool WriteJson(const std::string& path, const nlohmann::json& j) {
 int Train(const TrainArgs& a) {
   std::vector<eval::PreparedSequence> seqs;
   std::vector<std::string> warnings;
-  if (!LoadData(a.data, &seqs, &warnings)) return 1;
+  if (!LoadData(a.data, a.normalize_wave, &seqs, &warnings)) return 1;
   const std::string models_dir =
       a.models.empty() ? (fs::path(a.data.front()).parent_path() / "hr2i_extras").string() : a.models;
   eval::ModelSources models;
-  if (Status st = eval::LoadModelSources(models_dir, &models); !st.ok()) {
+  if (Status st = eval::LoadModelSources(models_dir, &models, a.normalize_wave); !st.ok()) {
     std::fprintf(stderr, "deixis: reference models: %s (give --models DIR)\n", st.message().c_str());
     return 1;
   }
@@ -200,6 +200,7 @@ int Train(const TrainArgs& a) {
     }
   opt.cross_validate = !a.no_cv;
   opt.face_method = a.face_method;
+  opt.normalize_wave = a.normalize_wave;
   opt.progress = [](const std::string& s) {
     std::printf("  %s\n", s.c_str());
     std::fflush(stdout);
@@ -245,7 +246,7 @@ int Eval(const EvalArgs& a) {
   }
   std::vector<eval::PreparedSequence> seqs;
   std::vector<std::string> warnings;
-  if (!LoadData(a.data, &seqs, &warnings)) return 1;
+  if (!LoadData(a.data, p.wave.normalize, &seqs, &warnings)) return 1;
   eval::EvalReport r = eval::Score(seqs, [&](const std::string&) -> const gestures::GestureParams& { return p; });
   // The detections themselves, per sequence and gesture, beside the labels (derived figures only).
   nlohmann::json events = nlohmann::json::object();
@@ -276,37 +277,28 @@ int Model(const ModelArgs& a) {
     std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
     return 1;
   }
-  ingest::Recording rec;
-  if (Status st = ingest::ReadHr2iRecording(a.from, &rec); !st.ok()) {
-    std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
-    return 1;
-  }
-  const int n = static_cast<int>(rec.frames.size());
-  const int b = a.begin < 0 ? 0 : a.begin - 1, e = a.end < 0 ? n - 1 : a.end - 1;
-  if (b < 0 || e >= n || b > e) {
-    std::fprintf(stderr, "deixis: frames %d-%d are outside %s (1-%d)\n", b + 1, e + 1, a.from.c_str(), n);
-    return 1;
-  }
+  const gestures::ModelSource src{a.from, a.begin < 0 ? 0 : a.begin, a.end < 0 ? 0 : a.end};
+  Status st;
+  size_t len = 0;
   if (a.gesture == "wave") {
-    p.wave.model.clear();
-    for (int i = b; i <= e; ++i) {
-      auto f = features::ComputeArm(rec.frames[i].skeleton, features::Side::kRight, {});
-      if (f.valid) p.wave.model.push_back({f.neck_hand, f.elbow_angle, 0});
-    }
+    st = gestures::BuildWaveModel(src, p.wave.normalize, &p.wave.model);
+    p.wave.source = src;
+    len = p.wave.model.size();
   } else if (a.gesture == "nod" || a.gesture == "negate") {
-    if (!rec.has_faces) {
-      std::fprintf(stderr, "deixis: %s has no _faces.csv beside it\n", a.from.c_str());
-      return 1;
-    }
     std::vector<kinect::FaceAngles> faces;
-    for (int i = b; i <= e; ++i) faces.push_back(rec.frames[i].face);
-    (a.gesture == "nod" ? p.nod : p.negate).model = eval::FaceModel(faces, p.face);
+    st = gestures::LoadFaceAngles(src, &faces);
+    gestures::HeadParams& h = a.gesture == "nod" ? p.nod : p.negate;
+    h.model = gestures::FaceModel(faces, p.face);
+    h.source = src;
+    len = h.model.size();
   } else {
     std::fprintf(stderr, "deixis: --gesture must be wave, nod or negate\n");
     return 2;
   }
-  const size_t len = a.gesture == "wave" ? p.wave.model.size()
-                                         : (a.gesture == "nod" ? p.nod.model.size() : p.negate.model.size());
+  if (!st.ok()) {
+    std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+    return 1;
+  }
   if (len < 2) {
     std::fprintf(stderr, "deixis: the example gives a model of %zu frames (at F=%d, D=%g)\n", len,
                  p.face.every_f, p.face.threshold_deg);
@@ -316,8 +308,8 @@ int Model(const ModelArgs& a) {
     std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
     return 1;
   }
-  std::printf("%s model of %zu frames from %s frames %d-%d written into %s\n", a.gesture.c_str(), len,
-              a.from.c_str(), b + 1, e + 1, a.into.c_str());
+  std::printf("%s model of %zu frames from %s (frames %d-%d; 0 = its ends) set in %s\n", a.gesture.c_str(),
+              len, a.from.c_str(), src.begin, src.end, a.into.c_str());
   return 0;
 }
 

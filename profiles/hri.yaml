@@ -1,7 +1,7 @@
 # The deixis graph, declared once (DESIGN.md section 3). Deployment profiles extend it and only
 # place and tune its operators. This is the part of the graph that is built so far: the sensor side
-# and the skeleton features (paper 2.1.1); the DTW bank, pointing, segmentation, dialogue and
-# actuation join it as they land.
+# the skeleton features (paper 2.1.1) and the DTW bank (2.1.2); pointing, segmentation, dialogue
+# and actuation join it as they land.
 name: hri
 operators:
   # The sensor side: plays a Kinect v2 recording of the paper's authors as a live 30 Hz stream.
@@ -14,15 +14,25 @@ operators:
       rate_hz: 30          # Hz, the Kinect v2 body frame rate
     outputs: {body: body, depth: depth}
 
-  # Paper 2.1.1: wave and point features of both arms and the facial features of eq. 1.
+  # Paper 2.1.1: wave and point features of both arms, the facial features of eq. 1 (F and D
+  # from the trained parameters) and the raw head angles.
   features:
     type: skeleton_features
     params:
-      normalize_wave_distance: false   # the paper's δw, in metres
-      face_every_f: 1                  # frames; F of eq. 1
-      face_threshold_deg: 10           # degrees; D of eq. 1
+      gestures: gestures/hupba.yaml    # trained by `deixis train --face-method swings` on HuPBA users 2-5
     inputs:
       # 30 Hz expected: three missing frames in a row (100 ms of silence) is a lost sensor.
       body: {topic: body, period_ms: 100, queue: 8, policy: keep_last}
     outputs: {features: features}
     budget_ms: 2           # ms per frame; the features cost microseconds
+
+  # Paper 2.1.2: the dynamic gestures (wave with either arm by streaming DTW; nod and head shake by
+  # the head-swing detector, our replacement for eq. 1 + DTW, see README's method section).
+  dtw:
+    type: dtw_bank
+    params:
+      gestures: gestures/hupba.yaml
+    inputs:
+      features: {topic: features, period_ms: 100, queue: 8, policy: keep_last}
+    outputs: {gestures: gestures}
+    budget_ms: 2           # ms per frame; the whole bank costs about a microsecond

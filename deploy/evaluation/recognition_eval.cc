@@ -16,12 +16,13 @@ namespace deixis::eval {
 
 using gestures::GestureParams;
 
-PreparedSequence Prepare(const ingest::Sequence& s) {
+PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave) {
   PreparedSequence p;
   p.name = s.name;
   p.subject = s.subject;
   p.frames = static_cast<int>(s.recording.frames.size());
-  const features::ArmFeatureOptions opt;  // the paper's features
+  features::ArmFeatureOptions opt;  // the paper's features
+  opt.normalize_wave_distance = normalize_wave;
   for (const auto& f : s.recording.frames) {
     for (auto [side, dst] : {std::pair{features::Side::kLeft, &p.left},
                              std::pair{features::Side::kRight, &p.right}}) {
@@ -39,35 +40,15 @@ PreparedSequence Prepare(const ingest::Sequence& s) {
   return p;
 }
 
-Status LoadModelSources(const std::string& dir, ModelSources* out) {
+Status LoadModelSources(const std::string& dir, ModelSources* out, bool normalize_wave) {
   *out = ModelSources{};
   out->wave_path = dir + "/HelloModel/HelloModel.csv";
   out->nod_path = dir + "/YesFacialModel/YesFacialModel.csv";
   out->negate_path = dir + "/NoFacialModel/NoFacialModel.csv";
-  ingest::Recording r;
-  DEIXIS_RETURN_IF_ERROR(ingest::ReadHr2iRecording(out->wave_path, &r));
-  for (const auto& f : r.frames) {
-    const features::ArmFeatures a = features::ComputeArm(f.skeleton, features::Side::kRight, {});
-    if (a.valid) out->wave.push_back({a.neck_hand, a.elbow_angle, 0});
-  }
-  for (auto [path, dst] : {std::pair{&out->nod_path, &out->nod}, std::pair{&out->negate_path, &out->negate}}) {
-    DEIXIS_RETURN_IF_ERROR(ingest::ReadHr2iRecording(*path, &r));
-    if (!r.has_faces) return NotFound(fmt::format("{}: the model needs its _faces.csv", *path));
-    for (const auto& f : r.frames) dst->push_back(f.face);
-  }
-  if (out->wave.size() < 2) return DataLoss(out->wave_path + ": no usable wave frames");
+  DEIXIS_RETURN_IF_ERROR(gestures::BuildWaveModel({out->wave_path}, normalize_wave, &out->wave));
+  DEIXIS_RETURN_IF_ERROR(gestures::LoadFaceAngles({out->nod_path}, &out->nod));
+  DEIXIS_RETURN_IF_ERROR(gestures::LoadFaceAngles({out->negate_path}, &out->negate));
   return OkStatus();
-}
-
-std::vector<dtw::Feature> FaceModel(const std::vector<kinect::FaceAngles>& faces,
-                                    const gestures::FaceParams& p) {
-  features::FaceFeatureSampler s(p.every_f, p.threshold_deg);
-  std::vector<dtw::Feature> out;
-  for (const auto& f : faces) {
-    auto x = s.Push(f);
-    if (x.valid) out.push_back({float(x.pitch), float(x.roll), float(x.yaw)});
-  }
-  return out;
 }
 
 void FaceSamples(const std::vector<kinect::FaceAngles>& faces, const gestures::FaceParams& p,
@@ -359,6 +340,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   if (seqs.empty()) return InvalidArgument("no sequences to train on");
   GestureParams base;
   base.wave.model = models.wave;
+  base.wave.normalize = opt.normalize_wave;
+  base.wave.source = {models.wave_path};
+  base.nod.source = {models.nod_path};
+  base.negate.source = {models.negate_path};
 
   // Wave: μ_wave × α.
   struct WaveCfg { float mu, alpha; };
@@ -402,7 +387,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
         FaceSamples(s.face, fp, &fr);
         ff.push_back(std::move(fr));
       }
-      face_models[{f, d}] = {FaceModel(models.nod, fp), FaceModel(models.negate, fp)};
+      face_models[{f, d}] = {gestures::FaceModel(models.nod, fp), gestures::FaceModel(models.negate, fp)};
     }
   auto face_t = Table(face.size(), seqs, [&](size_t c, const PreparedSequence& s) {
     GestureParams p = base;

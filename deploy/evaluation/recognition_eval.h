@@ -27,7 +27,8 @@ struct PreparedSequence {
   std::array<std::vector<Span>, kGestures> truth;
   std::array<bool, kGestures> unscored{};  // labels known to be broken: not scored
 };
-PreparedSequence Prepare(const ingest::Sequence& s);
+// `normalize_wave`: δw divided by the arm length (must match the parameters used with it).
+PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave = false);
 
 // The reference recordings the models are built from.
 struct ModelSources {
@@ -37,10 +38,7 @@ struct ModelSources {
 };
 // From a folder in the layout of ../shared/data/hr2i_extras (HelloModel/, YesFacialModel/,
 // NoFacialModel/).
-Status LoadModelSources(const std::string& dir, ModelSources* out);
-// Eq. 1 over a face recording: the samples of F and D.
-std::vector<dtw::Feature> FaceModel(const std::vector<kinect::FaceAngles>& faces,
-                                    const gestures::FaceParams& p);
+Status LoadModelSources(const std::string& dir, ModelSources* out, bool normalize_wave = false);
 // The face features of eq. 1 for every frame (valid only on sampled frames with a face).
 void FaceSamples(const std::vector<kinect::FaceAngles>& faces, const gestures::FaceParams& p,
                  std::vector<gestures::FrameInput>* frames);
@@ -92,6 +90,7 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
 struct TrainOptions {
   Grid grid = PaperGrid();
   std::string face_method = "paper";  // or "swings"
+  bool normalize_wave = false;        // the sequences must have been prepared the same way
   bool cross_validate = true;
   std::function<void(const std::string&)> progress;  // one line at a time
 };

@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <fstream>
+
+#include "operators/depth_ingest/hr2i_reader.h"
+#include "operators/skeleton_features/features.h"
 
 namespace deixis::gestures {
 namespace {
@@ -33,7 +37,73 @@ void WriteModel(YAML::Emitter& e, const std::vector<dtw::Feature>& m, int dims) 
   e << YAML::EndSeq;
 }
 
+ModelSource ReadSource(const YAML::Node& n, const std::string& params_path) {
+  ModelSource s;
+  s.path = n["path"].as<std::string>();
+  if (std::filesystem::path(s.path).is_relative())
+    s.path = (std::filesystem::path(params_path).parent_path() / s.path).lexically_normal().string();
+  if (n["begin"]) s.begin = n["begin"].as<int>();
+  if (n["end"]) s.end = n["end"].as<int>();
+  return s;
+}
+
+void WriteSource(YAML::Emitter& e, const ModelSource& s, const std::string& params_path) {
+  std::error_code ec;
+  std::filesystem::path dir = std::filesystem::absolute(std::filesystem::path(params_path)).parent_path();
+  std::filesystem::path rel = std::filesystem::relative(std::filesystem::absolute(s.path), dir, ec);
+  e << YAML::Key << "source" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "path" << YAML::Value << (ec || rel.empty() ? s.path : rel.string());
+  e << YAML::Key << "begin" << YAML::Value << s.begin << YAML::Key << "end" << YAML::Value << s.end;
+  e << YAML::EndMap;
+}
+
+// Frames [begin, end] (1-based, 0 = all) of a recording of `n` frames, as 0-based [b, e].
+Status Range(const ModelSource& src, size_t n, size_t* b, size_t* e) {
+  *b = src.begin > 0 ? static_cast<size_t>(src.begin - 1) : 0;
+  *e = src.end > 0 ? static_cast<size_t>(src.end - 1) : n - 1;
+  if (*b > *e || *e >= n)
+    return InvalidArgument(fmt::format("{}: frames {}-{} are outside 1-{}", src.path, src.begin, src.end, n));
+  return OkStatus();
+}
+
 }  // namespace
+
+Status BuildWaveModel(const ModelSource& src, bool normalize, std::vector<dtw::Feature>* out) {
+  ingest::Recording r;
+  DEIXIS_RETURN_IF_ERROR(ingest::ReadHr2iRecording(src.path, &r));
+  size_t b, e;
+  DEIXIS_RETURN_IF_ERROR(Range(src, r.frames.size(), &b, &e));
+  features::ArmFeatureOptions opt;
+  opt.normalize_wave_distance = normalize;
+  out->clear();
+  for (size_t i = b; i <= e; ++i) {
+    const features::ArmFeatures a = features::ComputeArm(r.frames[i].skeleton, features::Side::kRight, opt);
+    if (a.valid) out->push_back({a.neck_hand, a.elbow_angle, 0});
+  }
+  if (out->size() < 2) return DataLoss(fmt::format("{}: fewer than 2 usable wave frames", src.path));
+  return OkStatus();
+}
+
+Status LoadFaceAngles(const ModelSource& src, std::vector<kinect::FaceAngles>* out) {
+  ingest::Recording r;
+  DEIXIS_RETURN_IF_ERROR(ingest::ReadHr2iRecording(src.path, &r));
+  if (!r.has_faces) return NotFound(fmt::format("{}: a face model needs the _faces.csv beside it", src.path));
+  size_t b, e;
+  DEIXIS_RETURN_IF_ERROR(Range(src, r.frames.size(), &b, &e));
+  out->clear();
+  for (size_t i = b; i <= e; ++i) out->push_back(r.frames[i].face);
+  return OkStatus();
+}
+
+std::vector<dtw::Feature> FaceModel(const std::vector<kinect::FaceAngles>& faces, const FaceParams& p) {
+  features::FaceFeatureSampler s(p.every_f, p.threshold_deg);
+  std::vector<dtw::Feature> out;
+  for (const auto& f : faces) {
+    auto x = s.Push(f);
+    if (x.valid) out.push_back({float(x.pitch), float(x.roll), float(x.yaw)});
+  }
+  return out;
+}
 
 Status ReadGestureParams(const std::string& path, GestureParams* out) {
   try {
@@ -42,7 +112,12 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     auto w = root["wave"];
     p.wave.mu = w["mu"].as<float>();
     p.wave.alpha = w["alpha"].as<float>();
-    p.wave.model = ReadModel(w["model"], 2, path + ": wave");
+    if (w["normalize"]) p.wave.normalize = w["normalize"].as<bool>();
+    if (w["source"]) {
+      p.wave.source = ReadSource(w["source"], path);
+    } else {
+      p.wave.model = ReadModel(w["model"], 2, path + ": wave");
+    }
     auto f = root["face"];
     if (f["method"]) p.face.method = f["method"].as<std::string>();
     if (p.face.method != "paper" && p.face.method != "swings")
@@ -51,7 +126,11 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     p.face.threshold_deg = f["threshold_deg"].as<float>();
     for (auto [name, head] : {std::pair{"nod", &p.nod}, std::pair{"negate", &p.negate}}) {
       head->mu = root[name]["mu"].as<float>();
-      head->model = ReadModel(root[name]["model"], 3, path + ": " + name);
+      if (root[name]["source"]) {
+        head->source = ReadSource(root[name]["source"], path);
+      } else {
+        head->model = ReadModel(root[name]["model"], 3, path + ": " + name);
+      }
       if (auto sw = root[name]["swings"]) {
         head->swings.amplitude_deg = sw["amplitude_deg"].as<float>();
         head->swings.min_swings = sw["min_swings"].as<int>();
@@ -69,6 +148,13 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     if (root["provenance"]) p.provenance = root["provenance"].as<std::string>();
     if (p.face.every_f < 1 || p.point.frames < 1 || !(p.wave.alpha >= 0 && p.wave.alpha <= 1))
       return InvalidArgument(fmt::format("{}: every_f and frames must be >= 1, alpha in [0, 1]", path));
+    if (!p.wave.source.empty()) DEIXIS_RETURN_IF_ERROR(BuildWaveModel(p.wave.source, p.wave.normalize, &p.wave.model));
+    for (HeadParams* head : {&p.nod, &p.negate}) {
+      if (head->source.empty()) continue;
+      std::vector<kinect::FaceAngles> faces;
+      DEIXIS_RETURN_IF_ERROR(LoadFaceAngles(head->source, &faces));
+      head->model = FaceModel(faces, p.face);
+    }
     *out = std::move(p);
     return OkStatus();
   } catch (const YAML::BadFile&) {
@@ -90,7 +176,8 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::Key << "wave" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "mu" << YAML::Value << p.wave.mu;
   e << YAML::Key << "alpha" << YAML::Value << p.wave.alpha;
-  WriteModel(e, p.wave.model, 2);
+  e << YAML::Key << "normalize" << YAML::Value << p.wave.normalize;
+  if (!p.wave.source.empty()) WriteSource(e, p.wave.source, path); else WriteModel(e, p.wave.model, 2);
   e << YAML::EndMap;
   e << YAML::Key << "face" << YAML::Value << YAML::Flow << YAML::BeginMap;
   e << YAML::Key << "method" << YAML::Value << p.face.method;
@@ -104,7 +191,7 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
     e << YAML::Key << "min_swings" << YAML::Value << head->swings.min_swings;
     e << YAML::Key << "max_swing_frames" << YAML::Value << head->swings.max_swing_frames;
     e << YAML::Key << "dominance" << YAML::Value << head->swings.dominance << YAML::EndMap;
-    WriteModel(e, head->model, 3);
+    if (!head->source.empty()) WriteSource(e, head->source, path); else WriteModel(e, head->model, 3);
     e << YAML::EndMap;
   }
   e << YAML::Key << "point" << YAML::Value << YAML::Flow << YAML::BeginMap;

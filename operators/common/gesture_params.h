@@ -7,14 +7,28 @@
 #include <vector>
 
 #include "graph/status.h"
+#include "operators/common/kinect.h"
 #include "operators/dtw_bank/head_swings.h"
 #include "operators/dtw_bank/streaming_dtw.h"
 
 namespace deixis::gestures {
 
+// Where a reference model comes from: a recording and its frames (1-based, inclusive; 0: all).
+// The parameter file names the source rather than holding the model's numbers, because the
+// recordings' terms forbid copying them into the project; the model is rebuilt from it on load.
+struct ModelSource {
+  std::string path;
+  int begin = 0, end = 0;
+  bool empty() const { return path.empty(); }
+};
+
 struct WaveParams {
+  // δw divided by the arm length (paper 2.1.1 suggests it, its tests did not use it); the model
+  // and the stream must agree, so it lives here.
+  bool normalize = false;
   float mu = 8.0f;        // μ_wave, DTW cost threshold (eq. 5)
   float alpha = 0.3f;     // d = α|Δδw| + (1−α)|Δθw| (eq. 4)
+  ModelSource source;     // the right arm of this recording's frames
   std::vector<dtw::Feature> model;  // R_wave: (δw, θw) per frame
 };
 
@@ -28,6 +42,7 @@ struct FaceParams {
 
 struct HeadParams {
   float mu = 8.0f;        // μ_nod or μ_negate (Hamming cost)
+  ModelSource source;     // a recording with its face file
   std::vector<dtw::Feature> model;  // R_g: (f_pitch, f_roll, f_yaw) per sample, for F and D above
   SwingParams swings;     // for method "swings"
 };
@@ -51,7 +66,15 @@ struct GestureParams {
   std::string provenance;   // what it was trained on, by which command
 };
 
+// Reads a parameter file and builds the models from their sources (paths relative to the file).
 Status ReadGestureParams(const std::string& path, GestureParams* out);
+// Writes `p`; a model with a source is written as its source, otherwise inline.
 Status WriteGestureParams(const std::string& path, const GestureParams& p);
+
+// The models, built from recordings.
+Status BuildWaveModel(const ModelSource& src, bool normalize, std::vector<dtw::Feature>* out);
+Status LoadFaceAngles(const ModelSource& src, std::vector<kinect::FaceAngles>* out);
+// Eq. 1 over a face recording: its samples for F and D.
+std::vector<dtw::Feature> FaceModel(const std::vector<kinect::FaceAngles>& faces, const FaceParams& p);
 
 }  // namespace deixis::gestures

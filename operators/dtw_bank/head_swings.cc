@@ -17,12 +17,13 @@ void HeadSwings::Flush(std::vector<Event>* out) {
   direction_ = 0;
 }
 
+
 void HeadSwings::Push(int64_t index, bool valid, float v, float other, std::vector<Event>* out) {
   if (!valid || !std::isfinite(v) || !std::isfinite(other)) return;
   if (last_index_ >= 0 && index - last_index_ > p_.max_swing_frames) Flush(out);
   last_index_ = index;
   if (!have_extreme_) {
-    extreme_ = {index, v};
+    lo_ = hi_ = extreme_ = {index, v};
     have_extreme_ = true;
     direction_ = 0;
     return;
@@ -36,13 +37,15 @@ void HeadSwings::Push(int64_t index, bool valid, float v, float other, std::vect
     other_max_ = std::max(other_max_, other);
   }
   if (direction_ == 0) {
-    // Waiting for the first move of the amplitude away from a reference, which follows slow drift.
-    if (std::fabs(v - extreme_.value) >= p_.amplitude_deg) {
-      direction_ = v > extreme_.value ? 1 : -1;
-      turns_ = {extreme_};  // the starting point is the first turning point
+    // Waiting for the first move of the amplitude away from the lowest or highest recent angle,
+    // which becomes the first turning point. Stale extremes follow slow drift.
+    if (index - lo_.index > p_.max_swing_frames || v <= lo_.value) lo_ = {index, v};
+    if (index - hi_.index > p_.max_swing_frames || v >= hi_.value) hi_ = {index, v};
+    if (v - lo_.value >= p_.amplitude_deg || hi_.value - v >= p_.amplitude_deg) {
+      const bool rising = v - lo_.value >= p_.amplitude_deg;
+      direction_ = rising ? 1 : -1;
+      turns_ = {rising ? lo_ : hi_};
       other_min_ = other_max_ = other;
-      extreme_ = {index, v};
-    } else if (index - extreme_.index > p_.max_swing_frames) {
       extreme_ = {index, v};
     }
     return;

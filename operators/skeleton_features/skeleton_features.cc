@@ -2,6 +2,8 @@
 
 #include "graph/registry.h"
 #include "operators/common/body_convert.h"
+#include "operators/common/gesture_params.h"
+#include "operators/dtw_bank/gesture_bank.h"
 
 namespace deixis::ops {
 namespace {
@@ -19,20 +21,24 @@ graph::Contract SkeletonFeatures::GetContract() {
                                 "paper 2.1.1: wave, point and face features of a tracked body")
       .In(kBody)
       .Out(kFeatures)
-      .Bool("normalize_wave_distance", false, "divide δw by the arm length (paper: not used)")
+      .Path("gestures", "", "trained gesture parameters (deixis train): F, D of eq. 1, δw normalisation")
       .String("min_tracking", "inferred", {"inferred", "tracked"},
               "lowest joint tracking state a feature may use")
-      .Int("face_every_f", 1, 1, 60, "frames", "F of eq. 1: sample one frame out of every F")
-      .Double("face_threshold_deg", 10.0, 0.0, 90.0, "deg", "D of eq. 1: smallest change that counts")
       .Build();
 }
 
-SkeletonFeatures::SkeletonFeatures(const graph::Params& p)
-    : face_(static_cast<int>(p.GetInt("face_every_f")),
-            static_cast<float>(p.GetDouble("face_threshold_deg"))) {
-  arm_opt_.normalize_wave_distance = p.GetBool("normalize_wave_distance");
+SkeletonFeatures::SkeletonFeatures(const graph::Params& p) : gestures_path_(p.GetString("gestures")) {
   arm_opt_.min_tracking = p.GetString("min_tracking") == "tracked" ? kinect::Tracking::kTracked
                                                                    : kinect::Tracking::kInferred;
+}
+
+Status SkeletonFeatures::Open(graph::Context&) {
+  if (gestures_path_.empty()) return InvalidArgument("needs `gestures:`, the parameters written by deixis train");
+  gestures::GestureParams g;
+  DEIXIS_RETURN_IF_ERROR(gestures::ReadGestureParams(gestures_path_, &g));
+  face_ = features::FaceFeatureSampler(g.face.every_f, g.face.threshold_deg);
+  arm_opt_.normalize_wave_distance = g.wave.normalize;
+  return OkStatus();
 }
 
 Status SkeletonFeatures::Process(graph::Context& ctx) {
@@ -46,7 +52,11 @@ Status SkeletonFeatures::Process(graph::Context& ctx) {
   const kinect::Skeleton s = kinect::SkeletonFromMessage(*body);
   const features::ArmFeatures left = features::ComputeArm(s, features::Side::kLeft, arm_opt_);
   const features::ArmFeatures right = features::ComputeArm(s, features::Side::kRight, arm_opt_);
-  const features::FaceFeatureSampler::Sample f = face_.Push(kinect::FaceFromMessage(*body));
+  const kinect::FaceAngles angles = kinect::FaceFromMessage(*body);
+  const features::FaceFeatureSampler::Sample f = face_.Push(angles);
+  bool head_valid = false;
+  float head_pitch = 0, head_tilt = 0;
+  gestures::HeadAngles(s, &head_valid, &head_pitch, &head_tilt);
 
   auto& fbb = ctx.builder();
   auto hdr = ctx.MakeHeader(kFeatures, body->header() ? body->header()->stamp_ns() : ctx.NowNs());
@@ -58,6 +68,9 @@ Status SkeletonFeatures::Process(graph::Context& ctx) {
   b.add_right(&r);
   const msg::FaceFeatures face(f.valid, f.pitch, f.roll, f.yaw);
   b.add_face(&face);
+  const msg::HeadAngles head(angles.tracked, angles.pitch, angles.yaw, angles.roll, head_valid,
+                             head_pitch, head_tilt);
+  b.add_head(&head);
   ctx.Emit(kFeatures, b.Finish());
   return OkStatus();
 }

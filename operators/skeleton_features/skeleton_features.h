@@ -5,15 +5,16 @@
 // Outputs
 //   features  FeatureFrame  δw θw δp ρp per arm (invalid when a joint is missing or NaN), and the
 //                           facial features of eq. 1 on the sampled frames
+//                           and the raw head angles (face tracker and skeleton)
 // Parameters
-//   normalize_wave_distance  bool   δw divided by the arm length (default false: the paper's)
-//   min_tracking             string joints must be at least `inferred` or `tracked`
-//   face_every_f             int    F of eq. 1: one frame out of every F is sampled (frames)
-//   face_threshold_deg       double D of eq. 1: smallest change that counts (degrees)
+//   gestures      path    the trained gesture parameters (deixis train): F and D of eq. 1 and
+//                         whether δw is normalised by the arm length come from there, so that
+//                         the features always match the models the DTW bank compares them with
+//   min_tracking  string  joints must be at least `inferred` or `tracked`
 // Profile
 //   features:
 //     type: skeleton_features
-//     params: {face_every_f: 5, face_threshold_deg: 10}
+//     params: {gestures: gestures/hupba.yaml}
 //     inputs: {body: {topic: body, period_ms: 100}}
 //     outputs: {features: features}
 #pragma once
@@ -31,11 +32,13 @@ class SkeletonFeatures final : public graph::Operator {
   static graph::Contract GetContract();
 
   explicit SkeletonFeatures(const graph::Params& p);
+  Status Open(graph::Context& ctx) override;
   Status Process(graph::Context& ctx) override;
 
  private:
+  std::string gestures_path_;
   features::ArmFeatureOptions arm_opt_;
-  features::FaceFeatureSampler face_;
+  features::FaceFeatureSampler face_{1, 10.0f};
   uint64_t body_id_ = 0;
 };
 

@@ -1,0 +1,85 @@
+#include "operators/dtw_bank/dtw_bank.h"
+
+#include "graph/registry.h"
+
+namespace deixis::ops {
+
+graph::Contract DtwBankOp::GetContract() {
+  return graph::ContractBuilder("dtw_bank", "paper 2.1.2: wave, nod and negate by streaming DTW")
+      .In(kFeatures)
+      .Out(kGestures)
+      .Path("gestures", "", "trained gesture parameters and reference models (deixis train)")
+      .Build();
+}
+
+DtwBankOp::DtwBankOp(const graph::Params& p) : path_(p.GetString("gestures")) { frames_.fill(-1); }
+
+Status DtwBankOp::Open(graph::Context&) {
+  if (path_.empty()) return InvalidArgument("needs `gestures:`, the parameters written by deixis train");
+  gestures::GestureParams g;
+  DEIXIS_RETURN_IF_ERROR(gestures::ReadGestureParams(path_, &g));
+  bank_ = std::make_unique<gestures::DtwBank>(g);
+  out_.reserve(8);
+  return OkStatus();
+}
+
+int64_t DtwBankOp::StampOf(int64_t frame) const {
+  const size_t k = static_cast<size_t>(frame) % kHistory;
+  return frames_[k] == frame ? stamps_[k] : 0;
+}
+
+namespace {
+gestures::ArmInput Arm(const msg::ArmFeatures* a) {
+  gestures::ArmInput in;
+  if (a == nullptr || !a->valid()) return in;
+  in.valid = true;
+  in.neck_hand = a->neck_hand();
+  in.elbow_angle = a->elbow_angle();
+  in.hip_hand = a->hip_hand();
+  in.hand = {a->hand().x(), a->hand().y(), a->hand().z()};
+  in.elbow = {a->elbow().x(), a->elbow().y(), a->elbow().z()};
+  return in;
+}
+}  // namespace
+
+Status DtwBankOp::Process(graph::Context& ctx) {
+  const msg::FeatureFrame* f = ctx.Get(kFeatures);
+  if (f == nullptr || f->header() == nullptr) return InvalidArgument("feature frame without a header");
+  const int64_t index = f->frame_index();
+  frames_[index % kHistory] = index;
+  stamps_[index % kHistory] = f->header()->stamp_ns();
+
+  gestures::FrameInput in;
+  in.index = index;
+  in.left = Arm(f->left());
+  in.right = Arm(f->right());
+  if (const msg::FaceFeatures* face = f->face(); face != nullptr && face->valid()) {
+    in.face_valid = true;
+    in.pitch = face->pitch();
+    in.roll = face->roll();
+    in.yaw = face->yaw();
+  }
+  if (const msg::HeadAngles* h = f->head(); h != nullptr) {
+    in.face = {h->face_valid(), h->face_pitch(), h->face_yaw(), h->face_roll()};
+    in.head_valid = h->skeleton_valid();
+    in.head_pitch = h->skeleton_pitch();
+    in.head_tilt = h->skeleton_tilt();
+  }
+  out_.clear();
+  bank_->Push(in, &out_);
+  for (const gestures::Detection& d : out_) {
+    if (d.continuation) continue;  // the same gesture going on: already announced
+    const int64_t end_ns = StampOf(d.end), begin_ns = StampOf(d.begin);
+    auto& fbb = ctx.builder();
+    auto hdr = ctx.MakeHeader(kGestures, end_ns != 0 ? end_ns : f->header()->stamp_ns());
+    ctx.Emit(kGestures, msg::CreateGestureEvent(fbb, hdr, static_cast<msg::GestureKind>(d.kind),
+                                                static_cast<msg::Arm>(d.arm),
+                                                static_cast<uint32_t>(d.begin),
+                                                static_cast<uint32_t>(d.end), begin_ns, end_ns, d.cost));
+  }
+  return OkStatus();
+}
+
+DEIXIS_REGISTER_OPERATOR(DtwBankOp);
+
+}  // namespace deixis::ops

@@ -1,0 +1,19 @@
+# deixis gesture parameters and reference models, written by `deixis train`
+provenance: deixis train --data ../shared/data/hr2i_hupba (20 sequences), models from ../shared/data/hr2i_extras
+max_gap_frames: 15
+merge_gap_frames: 10
+wave:
+  mu: 3.75
+  alpha: 0.550000012
+  normalize: false
+  source: {path: ../../../shared/data/hr2i_extras/HelloModel/HelloModel.csv, begin: 0, end: 0}
+face: {method: swings, every_f: 4, threshold_deg: 10}
+nod:
+  mu: 7
+  swings: {amplitude_deg: 6, min_swings: 2, max_swing_frames: 55, dominance: 3}
+  source: {path: ../../../shared/data/hr2i_extras/YesFacialModel/YesFacialModel.csv, begin: 0, end: 0}
+negate:
+  mu: 7
+  swings: {amplitude_deg: 20, min_swings: 2, max_swing_frames: 45, dominance: 1.5}
+  source: {path: ../../../shared/data/hr2i_extras/NoFacialModel/NoFacialModel.csv, begin: 0, end: 0}
+point: {min_hand_hip_m: 0.400000006, min_elbow_rad: 2.1500001, frames: 25, max_hand_step_m: 0.0399999991}

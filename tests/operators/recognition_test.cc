@@ -1,0 +1,309 @@
+// Recognition logic: the metrics of paper 3.1, the labels' known defects, the static pointing
+// detector, the head-swing detector, the DTW bank's merging, the parameter file, and LOSOCV on
+// the real HuPBA recordings.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "deploy/evaluation/metrics.h"
+#include "deploy/evaluation/recognition_eval.h"
+#include "operators/common/gesture_params.h"
+#include "operators/depth_ingest/datasets.h"
+#include "operators/dtw_bank/gesture_bank.h"
+#include "operators/dtw_bank/head_swings.h"
+#include "tests/operators/data_dir.h"
+
+namespace deixis {
+namespace {
+
+using eval::Span;
+
+std::string Temp(const std::string& name, const std::string& text) {
+  auto dir = std::filesystem::temp_directory_path() / "deixis-recognition-test";
+  std::filesystem::create_directories(dir);
+  auto p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+// ---- metrics ----
+
+TEST(Metrics, OverlapIsIntersectionOverUnionOfFrames) {
+  EXPECT_DOUBLE_EQ(eval::Overlap({0, 9}, {5, 14}), 5.0 / 15.0);
+  EXPECT_DOUBLE_EQ(eval::Overlap({0, 9}, {0, 9}), 1.0);
+  EXPECT_DOUBLE_EQ(eval::Overlap({0, 9}, {10, 19}), 0.0);
+}
+
+// A detection shifted by three frames is perfect once 7 do-not-care frames hide the boundaries.
+TEST(Metrics, JaccardIgnoresDoNotCareFramesAroundLabelledBoundaries) {
+  const std::vector<Span> truth{{20, 39}};
+  const std::vector<Span> shifted{{23, 42}};
+  // dnc 1 leaves out frames 20 and 39: T = 21..38, D = 23..42 without 39.
+  EXPECT_NEAR(eval::JaccardDnc(truth, shifted, 100, 1), 16.0 / 21.0, 1e-12);
+  EXPECT_DOUBLE_EQ(eval::JaccardDnc(truth, shifted, 100, 7), 1.0);
+  EXPECT_DOUBLE_EQ(eval::JaccardDnc(truth, {}, 100, 7), 0.0);
+  EXPECT_TRUE(std::isnan(eval::JaccardDnc({}, {}, 100, 7)));
+}
+
+// Each labelled instance is matched once; the extra detection is a false positive.
+TEST(Metrics, F1MatchesOneToOneAtTheOverlapThreshold) {
+  const std::vector<Span> truth{{10, 29}, {60, 79}};
+  const std::vector<Span> det{{12, 30}, {14, 28}, {100, 110}};
+  eval::Counts c = eval::MatchByOverlap(truth, det, 0.4);
+  EXPECT_EQ(c.tp, 1);
+  EXPECT_EQ(c.fp, 2);
+  EXPECT_EQ(c.fn, 1);
+  EXPECT_DOUBLE_EQ(c.F1(), 2.0 / 5.0);
+  // At an overlap threshold above what the best detection reaches, nothing matches.
+  EXPECT_EQ(eval::MatchByOverlap(truth, {{25, 40}}, 0.4).tp, 0);
+}
+
+// ---- labels ----
+
+TEST(Labels, AHeaderWithoutUserIdIsReadByPosition) {
+  std::string path = Temp("gt_a.csv", "sep=, \nGestureType, FirstFrame, LastFrame\n5, 0, 75, 125\n5, -1, 130, 140\n");
+  std::string subject;
+  std::vector<ingest::Interval> labels;
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(ingest::ReadHr2iGroundTruth(path, &subject, &labels, &warnings).ok());
+  EXPECT_EQ(subject, "5");
+  ASSERT_EQ(labels.size(), 1u);  // the "other" segment is not kept
+  EXPECT_EQ(labels[0].gesture, ingest::Gesture::kWave);
+  EXPECT_EQ(labels[0].begin, 74);  // 1-based in the file
+  EXPECT_EQ(labels[0].end, 124);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("read by position"), std::string::npos);
+}
+
+TEST(Labels, AnInvertedIntervalIsRejectedWithAWarningAndLeftUnscored) {
+  std::string path = Temp("gt_b.csv", "sep=, \nUserId, GestureType, FirstFrame, LastFrame\n5, 3, 468, 211\n5, 1, 250, 319\n");
+  std::string subject;
+  std::vector<ingest::Interval> labels;
+  std::vector<std::string> warnings;
+  std::array<bool, ingest::kGestureCount> unscored{};
+  ASSERT_TRUE(ingest::ReadHr2iGroundTruth(path, &subject, &labels, &warnings, &unscored).ok());
+  ASSERT_EQ(labels.size(), 1u);
+  EXPECT_EQ(labels[0].gesture, ingest::Gesture::kNod);
+  EXPECT_TRUE(unscored[3]);
+  EXPECT_FALSE(unscored[1]);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find(path + ":3: point_at interval 468-211 starts after it ends"), std::string::npos)
+      << warnings[0];
+}
+
+TEST(Labels, AMalformedRowNamesFileAndLine) {
+  std::string path = Temp("gt_c.csv", "sep=, \nUserId, GestureType, FirstFrame, LastFrame\n5, 3, x, 211\n");
+  std::string subject;
+  std::vector<ingest::Interval> labels;
+  Status st = ingest::ReadHr2iGroundTruth(path, &subject, &labels, nullptr);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.message().rfind(path + ":3:", 0), 0u) << st.message();
+}
+
+// ---- static pointing (eq. 8) ----
+
+gestures::FrameInput Pointing(int64_t i, bool pose, float hand_x = 0.4f) {
+  gestures::FrameInput f;
+  f.index = i;
+  f.right.valid = true;
+  f.right.hip_hand = pose ? 0.5f : 0.1f;
+  f.right.elbow_angle = pose ? 3.0f : 1.5f;
+  f.right.hand = {hand_x, 0.8f, 2.0f};
+  f.left.valid = true;  // left arm resting
+  f.left.hip_hand = 0.1f;
+  f.left.elbow_angle = 3.0f;
+  return f;
+}
+
+TEST(PointDetector, RecognisesAHoldAfterFpFramesAndReportsItsWholeExtent) {
+  gestures::PointParams p;
+  p.frames = 10;
+  gestures::PointDetector d(p);
+  std::vector<gestures::PointDetector::Event> ev;
+  for (int i = 0; i < 5; ++i) d.Push(Pointing(i, false), &ev);
+  for (int i = 5; i < 40; ++i) d.Push(Pointing(i, true), &ev);
+  for (int i = 40; i < 45; ++i) d.Push(Pointing(i, false), &ev);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].type, gestures::PointDetector::Event::Type::kRecognized);
+  EXPECT_EQ(ev[0].arm, gestures::Side::kRight);
+  EXPECT_EQ(ev[0].begin, 5);
+  EXPECT_EQ(ev[0].end, 14);  // after F_p = 10 frames
+  EXPECT_EQ(ev[1].type, gestures::PointDetector::Event::Type::kEnded);
+  EXPECT_EQ(ev[1].end, 39);
+}
+
+TEST(PointDetector, AMovingHandIsNotPointing) {
+  gestures::PointParams p;
+  p.frames = 10;
+  p.max_hand_step_m = 0.02f;
+  gestures::PointDetector d(p);
+  std::vector<gestures::PointDetector::Event> ev;
+  for (int i = 0; i < 40; ++i) d.Push(Pointing(i, true, 0.05f * i), &ev);  // 5 cm per frame
+  EXPECT_TRUE(ev.empty());
+}
+
+TEST(PointDetector, ToleratesTwoLostFramesButNotThree) {
+  gestures::PointParams p;
+  p.frames = 10;
+  for (int lost : {2, 3}) {
+    gestures::PointDetector d(p);
+    std::vector<gestures::PointDetector::Event> ev;
+    for (int i = 0; i < 8; ++i) d.Push(Pointing(i, true), &ev);
+    for (int i = 8; i < 8 + lost; ++i) {
+      gestures::FrameInput f = Pointing(i, true);
+      f.right.valid = false;
+      d.Push(f, &ev);
+    }
+    for (int i = 8 + lost; i < 12 + lost; ++i) d.Push(Pointing(i, true), &ev);
+    if (lost == 2) {
+      ASSERT_EQ(ev.size(), 1u) << "lost " << lost;
+      EXPECT_EQ(ev[0].begin, 0);
+    } else {
+      EXPECT_TRUE(ev.empty()) << "lost " << lost;  // the hold restarted after the gap
+    }
+  }
+}
+
+// ---- head swings ----
+
+std::vector<gestures::HeadSwings::Event> Swing(float amp_value, float amp_other, int period, int frames,
+                                               const gestures::SwingParams& p) {
+  gestures::HeadSwings h(p);
+  std::vector<gestures::HeadSwings::Event> ev;
+  for (int i = 0; i < 30; ++i) h.Push(i, true, 0, 0, &ev);  // still
+  for (int i = 30; i < 30 + frames; ++i) {
+    const float ph = 2.0f * static_cast<float>(M_PI) * (i - 30) / period;
+    h.Push(i, true, amp_value * std::sin(ph), amp_other * std::sin(ph + 1.0f), &ev);
+  }
+  for (int i = 30 + frames; i < 120 + frames; ++i) h.Push(i, true, 0, 0, &ev);
+  h.Flush(&ev);
+  return ev;
+}
+
+TEST(HeadSwings, RecognisesAnOscillationAndItsExtent) {
+  gestures::SwingParams p{6.0f, 2, 20, 1.5f};
+  auto ev = Swing(10, 1, 24, 48, p);  // two periods of ±10°
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].type, gestures::HeadSwings::Event::Type::kRecognized);
+  EXPECT_EQ(ev[1].type, gestures::HeadSwings::Event::Type::kEnded);
+  EXPECT_GE(ev[1].begin, 28);
+  EXPECT_LE(ev[1].end, 80);
+}
+
+TEST(HeadSwings, IgnoresSmallSwingsAndSwingsOfTheOtherAxis) {
+  gestures::SwingParams p{6.0f, 2, 20, 1.5f};
+  EXPECT_TRUE(Swing(2, 0, 24, 48, p).empty());    // below the amplitude
+  EXPECT_TRUE(Swing(10, 12, 24, 48, p).empty());  // the other axis moves as much: not dominant
+}
+
+// ---- the bank ----
+
+gestures::GestureParams BankParams() {
+  gestures::GestureParams p;
+  p.wave.model = {{0.3f, 1.0f, 0}, {0.6f, 2.0f, 0}, {0.3f, 1.0f, 0}};
+  p.wave.mu = 0.5f;
+  p.wave.alpha = 0.5f;
+  p.nod.model = p.negate.model = {{1, 0, 0}, {-1, 0, 0}};
+  p.merge_gap_frames = 10;
+  return p;
+}
+
+// Three oscillations in a row are one wave: the first match and two continuations.
+TEST(DtwBank, ConsecutiveMatchesOfAWaveAreContinuations) {
+  gestures::DtwBank bank(BankParams(), 1u);
+  std::vector<gestures::Detection> out;
+  int64_t i = 0;
+  auto push = [&](float d, float t) {
+    gestures::FrameInput f;
+    f.index = i++;
+    f.right = {true, d, t, 0};
+    bank.Push(f, &out);
+  };
+  for (int k = 0; k < 5; ++k) push(0.1f, 3.0f);
+  for (int rep = 0; rep < 3; ++rep) {
+    push(0.3f, 1.0f);
+    push(0.6f, 2.0f);
+    push(0.3f, 1.0f);
+  }
+  for (int k = 0; k < 30; ++k) push(0.1f, 3.0f);
+  bank.Flush(&out);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_FALSE(out[0].continuation);
+  EXPECT_TRUE(out[1].continuation);
+  EXPECT_TRUE(out[2].continuation);
+  EXPECT_EQ(out[0].arm, gestures::Side::kRight);
+  EXPECT_EQ(out[0].begin, 5);
+}
+
+// ---- the parameter file ----
+
+TEST(GestureParams, RoundTripsThroughItsFile) {
+  gestures::GestureParams p = BankParams();
+  p.face.method = "swings";
+  p.nod.swings = {7, 3, 33, 2.5f};
+  p.point.frames = 17;
+  const std::string path = Temp("params.yaml", "");
+  ASSERT_TRUE(gestures::WriteGestureParams(path, p).ok());
+  gestures::GestureParams q;
+  Status st = gestures::ReadGestureParams(path, &q);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_EQ(q.face.method, "swings");
+  EXPECT_EQ(q.nod.swings.min_swings, 3);
+  EXPECT_EQ(q.nod.swings.max_swing_frames, 33);
+  EXPECT_EQ(q.point.frames, 17);
+  ASSERT_EQ(q.wave.model.size(), 3u);
+  EXPECT_FLOAT_EQ(q.wave.model[1][1], 2.0f);
+}
+
+TEST(GestureParams, ABrokenFileIsAClearError) {
+  gestures::GestureParams q;
+  Status st = gestures::ReadGestureParams(Temp("bad.yaml", "wave: {mu: 3, alpha: 0.5, model: [[1, 2, 3]]}\n"), &q);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("a model frame has 2 values"), std::string::npos) << st.message();
+}
+
+// ---- on the real recordings ----
+
+// The shipped parameters build their models from the authors' reference recordings.
+TEST(GestureParams, TheShippedParametersLoadWithTheirModels) {
+  DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");
+  gestures::GestureParams p;
+  Status st = gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/hupba.yaml", &p);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_EQ(p.wave.model.size(), 36u);
+  EXPECT_FALSE(p.nod.model.empty());
+}
+
+// Leave-one-subject-out over the HuPBA users, as in paper 3.1.1: the figures must not fall below
+// what this implementation reached when it was written (wave 0.94, nod 0.58, negate 0.70,
+// point 0.91 with the head-swing method), less a small margin; the paper had 0.84, 0.60, 0.61, 0.82.
+TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
+  DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
+  DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
+  ingest::Dataset ds;
+  ASSERT_TRUE(ingest::LoadDataset(dir, &ds).ok());
+  std::vector<eval::PreparedSequence> seqs;
+  for (const auto& s : ds.sequences) seqs.push_back(eval::Prepare(s));
+  eval::ModelSources models;
+  ASSERT_TRUE(eval::LoadModelSources(extras, &models).ok());
+  eval::TrainOptions opt;
+  opt.face_method = "swings";
+  eval::TrainResult res;
+  ASSERT_TRUE(eval::Train(seqs, models, opt, &res).ok());
+  ASSERT_EQ(res.folds.size(), 4u);
+  const double floor[4] = {0.90, 0.50, 0.65, 0.87};
+  for (int g = 0; g < 4; ++g) {
+    const auto f1 = eval::MeanStd(res.losocv.gestures[g].f1_at_04);
+    EXPECT_GE(f1.mean, floor[g]) << ingest::GestureName(static_cast<ingest::Gesture>(g));
+  }
+  // Deterministic: the same data gives the same choice.
+  eval::TrainResult again;
+  ASSERT_TRUE(eval::Train(seqs, models, opt, &again).ok());
+  EXPECT_EQ(again.params.wave.mu, res.params.wave.mu);
+  EXPECT_EQ(again.params.nod.swings.amplitude_deg, res.params.nod.swings.amplitude_deg);
+}
+
+}  // namespace
+}  // namespace deixis
