@@ -99,6 +99,10 @@ nlohmann::json ReportJson(const eval::EvalReport& r) {
 void PrintReport(const eval::EvalReport& r, const char* title) {
   std::printf("%s\n  %-9s %-22s %-22s\n", title, "gesture", "F1 at overlap 0.4", "Jaccard at 7 dnc");
   for (int g = 0; g < kGestures; ++g) {
+    if (r.gestures[g].sequences.empty()) {
+      std::printf("  %-9s not labelled in these data\n", kNames[g]);
+      continue;
+    }
     const auto f1 = eval::MeanStd(r.gestures[g].f1_at_04), jc = eval::MeanStd(r.gestures[g].jaccard_at_7);
     std::printf("  %-9s %.3f ± %.3f          %.3f ± %.3f\n", kNames[g], f1.mean, f1.std, jc.mean, jc.std);
   }

@@ -37,7 +37,18 @@ PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave) {
   }
   for (const auto& iv : s.labels) p.truth[static_cast<int>(iv.gesture)].push_back({iv.begin, iv.end});
   for (int g = 0; g < kGestures; ++g) p.unscored[g] = s.unscored[g];
+  p.clip = s.clip;
   return p;
+}
+
+Counts CountsFor(const PreparedSequence& s, int g, const std::vector<Span>& detected, double min_overlap) {
+  if (!s.clip) return MatchByOverlap(s.truth[g], detected, min_overlap);
+  Counts c;
+  const bool labelled = !s.truth[g].empty(), found = !detected.empty();
+  c.tp = labelled && found;
+  c.fn = labelled && !found;
+  c.fp = !labelled && found;
+  return c;
 }
 
 Status LoadModelSources(const std::string& dir, ModelSources* out, bool normalize_wave) {
@@ -233,6 +244,7 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
   // counts[g][subject][overlap], jaccards[g][subject][dnc] -> list over sequences
   std::array<std::map<std::string, std::vector<Counts>>, kGestures> counts;
   std::array<std::map<std::string, std::vector<std::vector<double>>>, kGestures> jac;
+  std::array<std::map<std::string, int>, kGestures> scored;  // scored sequences per subject
   for (int g = 0; g < kGestures; ++g) {
     r.gestures[g].subjects = subjects;
     r.gestures[g].overlaps = overlaps;
@@ -246,13 +258,14 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
     const auto det = Detect(s, params(s.subject));
     for (int g = 0; g < kGestures; ++g) {
       if (s.unscored[g]) continue;
+      ++scored[g][s.subject];
       for (size_t k = 0; k < overlaps.size(); ++k)
-        counts[g][s.subject][k] += MatchByOverlap(s.truth[g], det[g], overlaps[k]);
+        counts[g][s.subject][k] += CountsFor(s, g, det[g], overlaps[k]);
       for (size_t k = 0; k < dncs.size(); ++k)
         jac[g][s.subject][k].push_back(JaccardDnc(s.truth[g], det[g], s.frames, static_cast<int>(dncs[k])));
       GestureScores& gs = r.gestures[g];
       gs.sequences.push_back(s.name);
-      gs.seq_f1_at_04.push_back(MatchByOverlap(s.truth[g], det[g], 0.4).F1());
+      gs.seq_f1_at_04.push_back(CountsFor(s, g, det[g], 0.4).F1());
       gs.seq_jaccard_at_7.push_back(JaccardDnc(s.truth[g], det[g], s.frames, 7));
     }
   }
@@ -260,7 +273,8 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
     GestureScores& gs = r.gestures[g];
     for (const auto& sub : subjects) {
       std::vector<double> f1, jc;
-      for (const Counts& c : counts[g][sub]) f1.push_back(c.F1());
+      const bool any = scored[g][sub] > 0;  // else this subject says nothing about g
+      for (const Counts& c : counts[g][sub]) f1.push_back(any ? c.F1() : std::nan(""));
       for (const auto& v : jac[g][sub]) jc.push_back(MeanStd(v).mean);
       gs.f1_curve.push_back(f1);
       gs.jaccard_curve.push_back(jc);
@@ -361,7 +375,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     std::array<std::vector<Span>, kGestures> det;
     RunBank(frames[seq_index(s)], p, kWaveBit, &det);
     Cell cell{};
-    cell.c[0] = MatchByOverlap(s.truth[0], det[0], 0.4);
+    cell.c[0] = CountsFor(s, 0, det[0], 0.4);
     cell.j[0] = JaccardDnc(s.truth[0], det[0], s.frames, 7);
     return cell;
   });
@@ -408,7 +422,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     std::array<std::vector<Span>, kGestures> det;
     RunBank(face_frames.at({face[c].f, face[c].d})[seq_index(s)], p, kHeadBits, &det);
     for (int k = 0; k < 2; ++k) {
-      cell.c[k] = MatchByOverlap(s.truth[1 + k], det[1 + k], 0.4);
+      cell.c[k] = CountsFor(s, 1 + k, det[1 + k], 0.4);
       cell.j[k] = JaccardDnc(s.truth[1 + k], det[1 + k], s.frames, 7);
     }
     return cell;
@@ -432,7 +446,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
         std::array<std::vector<Span>, kGestures> det;
         RunBank(frames[seq_index(s)], p, 1u << gi, &det);
         Cell cell{};
-        cell.c[0] = MatchByOverlap(s.truth[gi], det[gi], 0.4);
+        cell.c[0] = CountsFor(s, gi, det[gi], 0.4);
         cell.j[0] = JaccardDnc(s.truth[gi], det[gi], s.frames, 7);
         return cell;
       });
@@ -455,7 +469,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     std::array<std::vector<Span>, kGestures> det;
     RunPoint(frames[seq_index(s)], p, &det);
     Cell cell{};
-    cell.c[0] = MatchByOverlap(s.truth[3], det[3], 0.4);
+    cell.c[0] = CountsFor(s, 3, det[3], 0.4);
     cell.j[0] = JaccardDnc(s.truth[3], det[3], s.frames, 7);
     return cell;
   });

@@ -25,8 +25,12 @@ struct PreparedSequence {
   std::vector<kinect::FaceAngles> face;
   std::vector<std::array<float, 3>> head;  // valid (0/1), pitch, tilt of the head joint
   std::array<std::vector<Span>, kGestures> truth;
-  std::array<bool, kGestures> unscored{};  // labels known to be broken: not scored
+  std::array<bool, kGestures> unscored{};  // labels known to be broken or absent: not scored
+  bool clip = false;                       // a segmented clip: scored per clip
 };
+
+// The counts of gesture g in one sequence: by overlap for streams, per clip for clips.
+Counts CountsFor(const PreparedSequence& s, int g, const std::vector<Span>& detected, double min_overlap);
 // `normalize_wave`: δw divided by the arm length (must match the parameters used with it).
 PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave = false);
 

@@ -1,10 +1,13 @@
 #include "operators/depth_ingest/datasets.h"
 
+#include "operators/depth_ingest/kinect_v1_readers.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -91,11 +94,98 @@ Status ReadHr2iGroundTruth(const std::string& path, std::string* subject,
   return OkStatus();
 }
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// actionLabel.txt: blocks of `sSS_eEE` then `<action>: <start> <end>` lines (frame numbers).
+Status ReadUtLabels(const std::string& path, std::map<std::string, std::pair<int, int>>* waves) {
+  std::ifstream in(path);
+  if (!in) return NotFound(fmt::format("{}: cannot open", path));
+  std::string line, block;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    std::istringstream ss(line);
+    std::string first;
+    if (!(ss >> first)) continue;
+    if (first.back() != ':') {
+      block = first;
+      continue;
+    }
+    if (first != "waveHands:") continue;
+    std::string a, b;
+    ss >> a >> b;
+    int s0, s1;
+    if (!ToInt(a, &s0) || !ToInt(b, &s1))
+      return DataLoss(fmt::format("{}:{}: waveHands interval `{} {}` is not two frame numbers", path, n, a, b));
+    if (block.empty()) return DataLoss(fmt::format("{}:{}: a label before any `sSS_eEE` line", path, n));
+    (*waves)[block] = {s0, s1};
+  }
+  return OkStatus();
+}
+
+Status LoadUtKinect(const std::string& dir, Dataset* out) {
+  std::map<std::string, std::pair<int, int>> waves;
+  DEIXIS_RETURN_IF_ERROR(ReadUtLabels(dir + "/actionLabel.txt", &waves));
+  const std::regex re("joints_(s[0-9]+)_(e[0-9]+)\\.txt");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (std::regex_match(e.path().filename().string(), re)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    std::smatch m;
+    const std::string name = f.filename().string();
+    std::regex_match(name, m, re);
+    Sequence s;
+    s.name = m[1].str() + "_" + m[2].str();
+    s.subject = m[1].str();
+    int first = 0;
+    DEIXIS_RETURN_IF_ERROR(ReadUtKinectJoints(f.string(), &s.recording, &first));
+    auto it = waves.find(s.name);
+    if (it == waves.end()) return NotFound(fmt::format("{}/actionLabel.txt: no labels for {}", dir, s.name));
+    const int n = static_cast<int>(s.recording.frames.size());
+    const int b = std::clamp(it->second.first - first, 0, n - 1), e = std::clamp(it->second.second - first, 0, n - 1);
+    s.labels.push_back({Gesture::kWave, b, e});
+    s.unscored = {false, true, true, true};
+    out->sequences.push_back(std::move(s));
+  }
+  return OkStatus();
+}
+
+Status LoadMsr(const std::string& dir, Dataset* out) {
+  const std::regex re("a([0-9]+)_(s[0-9]+)_(e[0-9]+)_skeleton3D\\.txt");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (std::regex_match(e.path().filename().string(), re)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    std::smatch m;
+    const std::string name = f.filename().string();
+    std::regex_match(name, m, re);
+    Sequence s;
+    s.name = f.stem().string();
+    s.subject = m[2].str();
+    s.clip = true;
+    DEIXIS_RETURN_IF_ERROR(ReadMsrAction3D(f.string(), &s.recording));
+    const int action = std::stoi(m[1].str());
+    if (action == 1 || action == 2 || action == 11)
+      s.labels.push_back({Gesture::kWave, 0, static_cast<int>(s.recording.frames.size()) - 1});
+    s.unscored = {false, true, true, true};
+    out->sequences.push_back(std::move(s));
+  }
+  return OkStatus();
+}
+
+}  // namespace
+
 Status LoadDataset(const std::string& dir, Dataset* out) {
-  namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return NotFound(fmt::format("{}: not a folder", dir));
-  const std::regex seq_re("HuPBA_seqs([0-9]+)\\.csv");
+  if (fs::exists(fs::path(dir) / "actionLabel.txt", ec)) return LoadUtKinect(dir, out);
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find("_skeleton3D.txt") != std::string::npos) return LoadMsr(dir, out);
+  const std::regex seq_re("HuPBA_seqs([0-9]+)\\.csv");  // the hr2i_hupba layout
   std::vector<std::pair<int, fs::path>> found;
   for (const auto& e : fs::directory_iterator(dir)) {
     std::smatch m;
@@ -103,7 +193,9 @@ Status LoadDataset(const std::string& dir, Dataset* out) {
     if (std::regex_match(name, m, seq_re)) found.push_back({std::stoi(m[1]), e.path()});
   }
   if (found.empty())
-    return NotFound(fmt::format("{}: no HuPBA_seqsN.csv sequences (the hr2i_hupba layout)", dir));
+    return NotFound(fmt::format("{}: no dataset recognised (hr2i_hupba, utkinect_action3d or "
+                                "msr_action3d layout)",
+                                dir));
   std::sort(found.begin(), found.end());
   for (const auto& [num, path] : found) {
     Sequence s;

@@ -4,6 +4,10 @@
 //   hr2i_hupba   HuPBA_seqsN.csv (+ _faces.csv) and GT/gt_HuPBA_seqsN.csv
 //                (UserId, GestureType, FirstFrame, LastFrame; 1-based frames; 0 WAVE, 1 NOD,
 //                2 NEGATE, 3 POINT_AT, -1 other)
+//   utkinect     joints_sSS_eEE.txt and actionLabel.txt: continuous streams, `waveHands` is the
+//                wave; only waves are scored (the other gestures do not occur)
+//   msr_action3d aAA_sSS_eEE_skeleton3D.txt clips: a01 high arm wave, a02 horizontal arm wave and
+//                a11 two hand wave are waves; scored per clip, waves only
 #pragma once
 
 #include <array>
@@ -30,8 +34,12 @@ struct Sequence {
   std::string subject;     // who performed it (LOSOCV folds)
   Recording recording;
   std::vector<Interval> labels;  // the four gestures; "other" (-1) segments are not kept
-  // Gestures whose labels in this sequence are known to be broken: left out of its scores.
+  // Gestures whose labels in this sequence are known to be broken, or that the dataset does not
+  // label at all: left out of its scores.
   std::array<bool, kGestureCount> unscored{};
+  // A segmented clip (one action) rather than a stream: scored per clip (a wave clip with any wave
+  // detected is a hit, any other clip with one a false positive).
+  bool clip = false;
 };
 
 struct Dataset {
