@@ -51,7 +51,11 @@ nlohmann::json Head(const gestures::FaceParams& f, const gestures::HeadParams& h
 }
 
 nlohmann::json ParamsJson(const gestures::GestureParams& p) {
-  return {{"wave", {{"mu", p.wave.mu}, {"alpha", p.wave.alpha}, {"normalize", p.wave.normalize}}},
+  nlohmann::json wave = p.wave.method == "swings"
+      ? nlohmann::json{{"method", "swings"}, {"amplitude_cm", p.wave.swings.amplitude_deg}, {"min_swings", p.wave.swings.min_swings},
+                       {"max_swing_frames", p.wave.swings.max_swing_frames}, {"dominance", p.wave.swings.dominance}}
+      : nlohmann::json{{"method", "dtw"}, {"mu", p.wave.mu}, {"alpha", p.wave.alpha}, {"normalize", p.wave.normalize}};
+  return {{"wave", wave},
           {"face", {{"method", p.face.method}, {"every_f", p.face.every_f}, {"threshold_deg", p.face.threshold_deg}}},
           {"nod", Head(p.face, p.nod)},
           {"negate", Head(p.face, p.negate)},
@@ -205,6 +209,7 @@ int Train(const TrainArgs& a) {
   opt.cross_validate = !a.no_cv;
   opt.face_method = a.face_method;
   opt.normalize_wave = a.normalize_wave;
+  opt.wave_method = a.wave_method;
   opt.progress = [](const std::string& s) {
     std::printf("  %s\n", s.c_str());
     std::fflush(stdout);

@@ -12,6 +12,7 @@ struct TrainArgs {
   std::string out, models, json, plots;
   std::vector<std::string> grid;
   std::string face_method = "paper";
+  std::string wave_method = "dtw";
   bool normalize_wave = false;
   bool no_cv = false;
 };

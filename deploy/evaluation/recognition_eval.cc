@@ -27,7 +27,7 @@ PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave) {
     for (auto [side, dst] : {std::pair{features::Side::kLeft, &p.left},
                              std::pair{features::Side::kRight, &p.right}}) {
       const features::ArmFeatures a = features::ComputeArm(f.skeleton, side, opt);
-      dst->push_back({a.valid, a.neck_hand, a.elbow_angle, a.hip_hand, a.hand, a.elbow});
+      dst->push_back({a.valid, a.neck_hand, a.elbow_angle, a.hip_hand, a.hand, a.elbow, a.shoulder});
     }
     p.face.push_back(f.face);
     bool hv = false;
@@ -171,6 +171,7 @@ Grid PaperGrid() {
   g.swing_min = {1, 2, 3};
   g.swing_max_frames = IntRange(10, 60, 5);
   g.swing_dominance = {1.0f, 1.5f, 2.0f, 3.0f};
+  g.hand_amplitude_cm = Range(5, 40, 2.5f);
   return g;
 }
 
@@ -205,6 +206,7 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
   else if (name == "swing_min") g->swing_min = ints();
   else if (name == "swing_max_frames") g->swing_max_frames = ints();
   else if (name == "swing_dominance") g->swing_dominance = values;
+  else if (name == "hand_amplitude_cm") g->hand_amplitude_cm = values;
   else
     return InvalidArgument(fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, F_p)", spec));
   return OkStatus();
@@ -213,7 +215,8 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
 size_t GridSize(const Grid& g) {
   return g.mu_wave.size() * g.alpha.size() +
          g.mu_face.size() * g.threshold_deg.size() * g.every_f.size() +
-         2 * g.swing_amplitude_deg.size() * g.swing_min.size() * g.swing_max_frames.size() * g.swing_dominance.size() +
+         (2 * g.swing_amplitude_deg.size() + g.hand_amplitude_cm.size()) * g.swing_min.size() *
+             g.swing_max_frames.size() * g.swing_dominance.size() +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size();
 }
 
@@ -380,6 +383,28 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     return cell;
   });
 
+  // Wave by hand swings (our method), when asked for: replaces the DTW choice.
+  std::vector<gestures::SwingParams> hand;
+  std::vector<std::vector<Cell>> hand_t;
+  if (opt.wave_method == "swings") {
+    for (float a : g.hand_amplitude_cm)
+      for (int n : g.swing_min)
+        for (int mf : g.swing_max_frames)
+          for (float dom : g.swing_dominance) hand.push_back({a, n, mf, dom});
+    say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(), seqs.size()));
+    hand_t = Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+      GestureParams p = base;
+      p.wave.method = "swings";
+      p.wave.swings = hand[c];
+      std::array<std::vector<Span>, kGestures> det;
+      RunBank(frames[seq_index(s)], p, kWaveBit, &det);
+      Cell cell{};
+      cell.c[0] = CountsFor(s, 0, det[0], 0.4);
+      cell.j[0] = JaccardDnc(s.truth[0], det[0], s.frames, 7);
+      return cell;
+    });
+  }
+
   // Face: F × D × μ (μ_nod = μ_negate, as in the paper). Models and samples depend on F and D.
   struct FaceCfg { int f; float d, mu; };
   std::vector<FaceCfg> face;
@@ -479,6 +504,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     const WaveCfg& w = wave[Choose(wave_t, seqs, left_out, 0, 1)];
     p.wave.mu = w.mu;
     p.wave.alpha = w.alpha;
+    if (opt.wave_method == "swings") {
+      p.wave.method = "swings";
+      p.wave.swings = hand[Choose(hand_t, seqs, left_out, 0, 1)];
+    }
     const FaceCfg& f = face[Choose(face_t, seqs, left_out, 1, 2)];
     p.face.every_f = f.f;
     p.face.threshold_deg = f.d;
@@ -508,7 +537,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     for (const auto& f : out->folds) by_subject[f.left_out] = &f.params;
     out->losocv = Score(seqs, [&](const std::string& s) -> const GestureParams& { return *by_subject.at(s); });
   }
-  out->configurations = wave.size() + face.size() + 2 * swings.size() + point.size();
+  out->configurations = wave.size() + hand.size() + face.size() + 2 * swings.size() + point.size();
   out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return OkStatus();
 }

@@ -57,7 +57,7 @@ struct Grid {
   std::vector<float> min_hand_hip_m, min_elbow_rad;
   std::vector<int> point_frames;
   // face method "swings" (nod and negate chosen separately)
-  std::vector<float> swing_amplitude_deg, swing_dominance;
+  std::vector<float> swing_amplitude_deg, swing_dominance, hand_amplitude_cm;
   std::vector<int> swing_min, swing_max_frames;
 };
 // The ranges of paper 3.1.1 (T_d: its "step 0.5" is read as 0.05; F_p, not given, 5..30 step 5),
@@ -95,6 +95,7 @@ struct TrainOptions {
   Grid grid = PaperGrid();
   std::string face_method = "paper";  // or "swings"
   bool normalize_wave = false;        // the sequences must have been prepared the same way
+  std::string wave_method = "dtw";    // or "swings"
   bool cross_validate = true;
   std::function<void(const std::string&)> progress;  // one line at a time
 };

@@ -113,6 +113,15 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     p.wave.mu = w["mu"].as<float>();
     p.wave.alpha = w["alpha"].as<float>();
     if (w["normalize"]) p.wave.normalize = w["normalize"].as<bool>();
+    if (w["method"]) p.wave.method = w["method"].as<std::string>();
+    if (p.wave.method != "dtw" && p.wave.method != "swings")
+      return InvalidArgument(fmt::format("{}: wave method '{}': use dtw or swings", path, p.wave.method));
+    if (auto sw = w["swings"]) {
+      p.wave.swings.amplitude_deg = sw["amplitude_cm"].as<float>();
+      p.wave.swings.min_swings = sw["min_swings"].as<int>();
+      p.wave.swings.max_swing_frames = sw["max_swing_frames"].as<int>();
+      p.wave.swings.dominance = sw["dominance"].as<float>();
+    }
     if (w["source"]) {
       p.wave.source = ReadSource(w["source"], path);
     } else {
@@ -177,6 +186,12 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::Key << "mu" << YAML::Value << p.wave.mu;
   e << YAML::Key << "alpha" << YAML::Value << p.wave.alpha;
   e << YAML::Key << "normalize" << YAML::Value << p.wave.normalize;
+  e << YAML::Key << "method" << YAML::Value << p.wave.method;
+  e << YAML::Key << "swings" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "amplitude_cm" << YAML::Value << p.wave.swings.amplitude_deg;
+  e << YAML::Key << "min_swings" << YAML::Value << p.wave.swings.min_swings;
+  e << YAML::Key << "max_swing_frames" << YAML::Value << p.wave.swings.max_swing_frames;
+  e << YAML::Key << "dominance" << YAML::Value << p.wave.swings.dominance << YAML::EndMap;
   if (!p.wave.source.empty()) WriteSource(e, p.wave.source, path); else WriteModel(e, p.wave.model, 2);
   e << YAML::EndMap;
   e << YAML::Key << "face" << YAML::Value << YAML::Flow << YAML::BeginMap;

@@ -38,6 +38,7 @@ gestures::ArmInput Arm(const msg::ArmFeatures* a) {
   in.hip_hand = a->hip_hand();
   in.hand = {a->hand().x(), a->hand().y(), a->hand().z()};
   in.elbow = {a->elbow().x(), a->elbow().y(), a->elbow().z()};
+  in.shoulder = {a->shoulder().x(), a->shoulder().y(), a->shoulder().z()};
   return in;
 }
 }  // namespace

@@ -35,8 +35,11 @@ dtw::Distance HeadDistance() {
 
 DtwBank::DtwBank(const GestureParams& p, unsigned kinds)
     : swings_(p.face.method == "swings"),
+      wave_swings_(p.wave.method == "swings"),
       nod_swings_(p.nod.swings),
       negate_swings_(p.negate.swings),
+      left_swings_(p.wave.swings),
+      right_swings_(p.wave.swings),
       kinds_(kinds),
       merge_gap_(p.merge_gap_frames) {
   const int64_t gap = p.max_gap_frames, face_gap = p.max_gap_frames + p.face.every_f;
@@ -65,8 +68,12 @@ void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vec
 
 void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
   const bool wave = kinds_ & (1u << static_cast<int>(Kind::kWave));
-  if (wave && f.left.valid) Feed(rec_[0], f.index, {f.left.neck_hand, f.left.elbow_angle, 0}, out);
-  if (wave && f.right.valid) Feed(rec_[1], f.index, {f.right.neck_hand, f.right.elbow_angle, 0}, out);
+  if (wave && wave_swings_) {
+    HandSwing(left_swings_, Side::kLeft, f.left, f.index, out);
+    HandSwing(right_swings_, Side::kRight, f.right, f.index, out);
+  }
+  if (wave && !wave_swings_ && f.left.valid) Feed(rec_[0], f.index, {f.left.neck_hand, f.left.elbow_angle, 0}, out);
+  if (wave && !wave_swings_ && f.right.valid) Feed(rec_[1], f.index, {f.right.neck_hand, f.right.elbow_angle, 0}, out);
   if (swings_) {
     if (kinds_ & (1u << static_cast<int>(Kind::kNod))) {
       scratch_.clear();
@@ -93,7 +100,25 @@ void DtwBank::Swings(HeadSwings&, Kind kind, const std::vector<HeadSwings::Event
                     e.type == HeadSwings::Event::Type::kEnded});
 }
 
+// A wave as the hand swinging sideways about the shoulder (cm) more than up and down, while the
+// hand is raised (no lower than 5 cm under the elbow). Model-free, so that bent-elbow waves
+// (HuPBA) and straight-arm waves (UTKinect, MSR Action3D) are the same gesture.
+void DtwBank::HandSwing(HeadSwings& h, Side side, const ArmInput& a, int64_t index, std::vector<Detection>* out) {
+  const bool raised = a.valid && a.hand.y() > a.elbow.y() - 0.05f;
+  scratch_.clear();
+  h.Push(index, raised, 100.0f * (a.hand.x() - a.shoulder.x()), 100.0f * (a.hand.y() - a.shoulder.y()), &scratch_);
+  for (const auto& e : scratch_)
+    out->push_back({Kind::kWave, side, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded});
+}
+
 void DtwBank::Flush(std::vector<Detection>* out) {
+  if (wave_swings_)
+    for (auto [h, side] : {std::pair{&left_swings_, Side::kLeft}, std::pair{&right_swings_, Side::kRight}}) {
+      scratch_.clear();
+      h->Flush(&scratch_);
+      for (const auto& e : scratch_)
+        out->push_back({Kind::kWave, side, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded});
+    }
   for (auto& r : rec_)
     if (auto m = r.dtw.Flush()) Report(r, *m, r.last, out);
   if (swings_) {

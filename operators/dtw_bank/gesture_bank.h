@@ -22,7 +22,7 @@ enum class Side { kNone = 0, kLeft = 1, kRight = 2 };
 struct ArmInput {
   bool valid = false;
   float neck_hand = 0, elbow_angle = 0, hip_hand = 0;
-  Eigen::Vector3f hand{0, 0, 0}, elbow{0, 0, 0};
+  Eigen::Vector3f hand{0, 0, 0}, elbow{0, 0, 0}, shoulder{0, 0, 0};
 };
 
 struct FrameInput {
@@ -75,8 +75,9 @@ class DtwBank {
   void Report(Recogniser& r, const dtw::Match& m, int64_t at, std::vector<Detection>* out);
   void Swings(HeadSwings& h, Kind kind, const std::vector<HeadSwings::Event>& ev, std::vector<Detection>* out);
   std::vector<Recogniser> rec_;
-  bool swings_ = false;
-  HeadSwings nod_swings_, negate_swings_;
+  void HandSwing(HeadSwings& h, Side side, const ArmInput& a, int64_t index, std::vector<Detection>* out);
+  bool swings_ = false, wave_swings_ = false;
+  HeadSwings nod_swings_, negate_swings_, left_swings_, right_swings_;
   std::vector<HeadSwings::Event> scratch_;
   unsigned kinds_;
   int64_t merge_gap_;

@@ -38,6 +38,7 @@ ArmFeatures ComputeArm(const kinect::Skeleton& s, Side side, const ArmFeatureOpt
   f.hip_hand = (s.joint[hip] - s.joint[hand]).norm();
   f.hand = s.joint[hand];
   f.elbow = s.joint[elbow];
+  f.shoulder = s.joint[shoulder];
   f.valid = true;
   return f;
 }

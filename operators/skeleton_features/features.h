@@ -25,6 +25,7 @@ struct ArmFeatures {
   float hip_hand = 0;      // δp = |hand − hip| on the same side
   Eigen::Vector3f hand{0, 0, 0};   // ρp
   Eigen::Vector3f elbow{0, 0, 0};
+  Eigen::Vector3f shoulder{0, 0, 0};
 };
 
 // The angle at `b` between b→a and b→c, radians; NaN when a leg has zero length.

@@ -11,7 +11,8 @@ namespace {
 msg::ArmFeatures ToMessage(const features::ArmFeatures& a) {
   return msg::ArmFeatures(a.valid, a.neck_hand, a.elbow_angle, a.hip_hand,
                           msg::Vec3(a.hand.x(), a.hand.y(), a.hand.z()),
-                          msg::Vec3(a.elbow.x(), a.elbow.y(), a.elbow.z()));
+                          msg::Vec3(a.elbow.x(), a.elbow.y(), a.elbow.z()),
+                          msg::Vec3(a.shoulder.x(), a.shoulder.y(), a.shoulder.z()));
 }
 
 }  // namespace
