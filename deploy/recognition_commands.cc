@@ -142,7 +142,11 @@ std::string Svg(const eval::EvalReport& r, bool f1, const std::string& title) {
   s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"black\"/>\n", L, L, Y(0), Y(1));
   for (int g = 0; g < kGestures; ++g) {
     const auto& gs = r.gestures[g];
-    const auto& xs = f1 ? gs.overlaps : gs.dncs;
+    const auto& xs0g = f1 ? gs.overlaps : gs.dncs;
+    // Shift each gesture's points a little sideways so that the ±std bars do not hide each other.
+    std::vector<double> xs;
+    const double dx = (xmax - xmin) / 200.0 * (g - 1.5);
+    for (double x : xs0g) xs.push_back(x + dx);
     const auto& rows = f1 ? gs.f1_curve : gs.jaccard_curve;
     std::string pts;
     for (size_t i = 0; i < xs.size(); ++i) {

@@ -1,6 +1,8 @@
 // The reader of the authors' Kinect v2 CSV recordings: real files read whole and row-aligned,
 // malformed ones fail with FILE:LINE.
+#include "operators/depth_ingest/datasets.h"
 #include "operators/depth_ingest/hr2i_reader.h"
+#include "operators/depth_ingest/kinect_v1_readers.h"
 
 #include <gtest/gtest.h>
 
@@ -94,6 +96,67 @@ TEST(Hr2iReader, ReadsEveryDevSequenceWithItsFaces) {
   EXPECT_EQ(frames, 13562u);
   EXPECT_GT(no_face, 0u);
   EXPECT_LT(no_face, frames / 2);
+}
+
+}  // namespace
+}  // namespace deixis::ingest
+
+namespace deixis::ingest {
+namespace {
+
+// UTKinect: 20-joint rows at 7-15 Hz become a 30 Hz stream; each episode has its wave label.
+TEST(KinectV1Readers, UtKinectEpisodesBecomeThirtyHertzStreamsWithTheirWave) {
+  DEIXIS_REQUIRE_DATA(dir, "utkinect_action3d");
+  Dataset ds;
+  Status st = LoadDataset(dir, &ds);
+  ASSERT_TRUE(st.ok()) << st.message();
+  ASSERT_EQ(ds.sequences.size(), 14u);
+  double mean_sum = 0;
+  for (const auto& s : ds.sequences) {
+    ASSERT_EQ(s.labels.size(), 1u) << s.name;
+    EXPECT_EQ(s.labels[0].gesture, Gesture::kWave);
+    EXPECT_LT(s.labels[0].begin, s.labels[0].end);
+    EXPECT_TRUE(s.unscored[1] && s.unscored[2] && s.unscored[3]);
+    // During the wave the higher hand is on average near head height (PROVENANCE: −0.02 m).
+    double sum = 0;
+    for (int i = s.labels[0].begin; i <= s.labels[0].end; ++i) {
+      const auto& f = s.recording.frames[i].skeleton;
+      sum += std::max(f.joint[kinect::kHandLeft].y(), f.joint[kinect::kHandRight].y()) - f.joint[kinect::kHead].y();
+    }
+    mean_sum += sum / (s.labels[0].end - s.labels[0].begin + 1);
+  }
+  EXPECT_NEAR(mean_sum / ds.sequences.size(), -0.02, 0.1);
+  Recording rec;
+  int first = 0;
+  ASSERT_TRUE(ReadUtKinectJoints(dir + "/joints_s04_e01.txt", &rec, &first).ok());
+  EXPECT_EQ(first, 300);  // the first row's frame number
+}
+
+// MSR Action3D: 15 fps clips become 30 Hz; a01, a02 and a11 are waves.
+TEST(KinectV1Readers, MsrClipsAreLabelledByTheirActionNumber) {
+  DEIXIS_REQUIRE_DATA(dir, "msr_action3d");
+  Dataset ds;
+  Status st = LoadDataset(dir, &ds);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_EQ(ds.sequences.size(), 412u);
+  int waves = 0;
+  for (const auto& s : ds.sequences) {
+    EXPECT_TRUE(s.clip);
+    waves += !s.labels.empty();
+  }
+  EXPECT_EQ(waves, 63);  // 21 each of a01, a02, a11 (PROVENANCE)
+}
+
+TEST(KinectV1Readers, AClipThatIsNotWholeFramesIsAClearError) {
+  auto p = std::filesystem::temp_directory_path() / "a01_s01_e01_skeleton3D.txt";
+  {
+    std::ofstream f(p);
+    for (int i = 0; i < 19; ++i) f << "0.1 0.2 2.0 1\n";
+  }
+  Recording rec;
+  Status st = ReadMsrAction3D(p.string(), &rec);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("not a whole number of 20-joint frames"), std::string::npos) << st.message();
 }
 
 }  // namespace
