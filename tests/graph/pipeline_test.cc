@@ -30,11 +30,13 @@ TEST(Pipeline, SimProfileAnnouncesTheGesturesOfHupbaSequence10InOrder) {
   EXPECT_EQ(events[0].kind, msg::GestureKind::Negate);
   EXPECT_EQ(events[1].kind, msg::GestureKind::Nod);
   EXPECT_EQ(events[2].kind, msg::GestureKind::Wave);
-  // Each announced gesture overlaps its labelled interval (0-based here).
+  // Each is announced (its `end` is the frame it was recognised at) before its labelled interval
+  // is over and not more than 2 s (60 frames) before it begins: the head shake here starts about
+  // 45 frames before its annotated start (0-based labels).
   const std::pair<uint32_t, uint32_t> labels[3] = {{587, 654}, {692, 788}, {814, 881}};
   for (int k = 0; k < 3; ++k) {
-    EXPECT_LE(events[k].begin, labels[k].second) << k;
-    EXPECT_GE(events[k].end, labels[k].first) << k;
+    EXPECT_LE(events[k].end, labels[k].second) << k;
+    EXPECT_GE(events[k].end + 60, labels[k].first) << k;
   }
   EXPECT_EQ(r.period_misses + r.budget_misses, 0u);
   EXPECT_EQ(FindTopic(r, "body")->messages, 1036u);
