@@ -189,8 +189,8 @@ int main(int argc, char** argv) {
   train->add_flag("--no-cv", train_args.no_cv, "skip the leave-one-subject-out folds");
   train->add_option("--face-method", train_args.face_method, "paper (eq. 1 + DTW) or swings (head oscillation)")
       ->check(CLI::IsMember({"paper", "swings"}));
-  train->add_option("--wave-method", train_args.wave_method, "dtw (the paper) or swings (hand oscillation)")
-      ->check(CLI::IsMember({"dtw", "swings"}));
+  train->add_option("--wave-method", train_args.wave_method, "dtw (the paper), swings (hand oscillation) or both")
+      ->check(CLI::IsMember({"dtw", "swings", "both"}));
   train->add_flag("--normalize-wave", train_args.normalize_wave, "divide δw by the arm length");
   train->add_option("--json", train_args.json, "write the figures as JSON");
   train->add_option("--plots", train_args.plots, "write the two Fig. 8 plots (SVG) into this folder");

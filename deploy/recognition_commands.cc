@@ -51,10 +51,15 @@ nlohmann::json Head(const gestures::FaceParams& f, const gestures::HeadParams& h
 }
 
 nlohmann::json ParamsJson(const gestures::GestureParams& p) {
-  nlohmann::json wave = p.wave.method == "swings"
-      ? nlohmann::json{{"method", "swings"}, {"amplitude_cm", p.wave.swings.amplitude_deg}, {"min_swings", p.wave.swings.min_swings},
-                       {"max_swing_frames", p.wave.swings.max_swing_frames}, {"dominance", p.wave.swings.dominance}}
-      : nlohmann::json{{"method", "dtw"}, {"mu", p.wave.mu}, {"alpha", p.wave.alpha}, {"normalize", p.wave.normalize}};
+  nlohmann::json wave{{"method", p.wave.method}};
+  if (p.wave.method != "swings") {
+    wave["mu"] = p.wave.mu;
+    wave["alpha"] = p.wave.alpha;
+    wave["normalize"] = p.wave.normalize;
+  }
+  if (p.wave.method != "dtw")
+    wave["swings"] = {{"amplitude_cm", p.wave.swings.amplitude_deg}, {"min_swings", p.wave.swings.min_swings},
+                      {"max_swing_frames", p.wave.swings.max_swing_frames}, {"dominance", p.wave.swings.dominance}};
   return {{"wave", wave},
           {"face", {{"method", p.face.method}, {"every_f", p.face.every_f}, {"threshold_deg", p.face.threshold_deg}}},
           {"nod", Head(p.face, p.nod)},

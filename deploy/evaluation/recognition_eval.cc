@@ -386,15 +386,22 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   // Wave by hand swings (our method), when asked for: replaces the DTW choice.
   std::vector<gestures::SwingParams> hand;
   std::vector<std::vector<Cell>> hand_t;
-  if (opt.wave_method == "swings") {
+  if (opt.wave_method != "dtw") {
     for (float a : g.hand_amplitude_cm)
       for (int n : g.swing_min)
         for (int mf : g.swing_max_frames)
           for (float dom : g.swing_dominance) hand.push_back({a, n, mf, dom});
     say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(), seqs.size()));
-    hand_t = Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+  }
+  // For "both", the swings are chosen together with each fold's DTW choice (below).
+  auto hand_table = [&](const WaveCfg* with_dtw) {
+    return Table(hand.size(), seqs, [&, with_dtw](size_t c, const PreparedSequence& s) {
       GestureParams p = base;
-      p.wave.method = "swings";
+      p.wave.method = with_dtw ? "both" : "swings";
+      if (with_dtw) {
+        p.wave.mu = with_dtw->mu;
+        p.wave.alpha = with_dtw->alpha;
+      }
       p.wave.swings = hand[c];
       std::array<std::vector<Span>, kGestures> det;
       RunBank(frames[seq_index(s)], p, kWaveBit, &det);
@@ -403,7 +410,9 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       cell.j[0] = JaccardDnc(s.truth[0], det[0], s.frames, 7);
       return cell;
     });
-  }
+  };
+  if (opt.wave_method == "swings") hand_t = hand_table(nullptr);
+  std::map<size_t, std::vector<std::vector<Cell>>> both_t;  // by DTW choice
 
   // Face: F × D × μ (μ_nod = μ_negate, as in the paper). Models and samples depend on F and D.
   struct FaceCfg { int f; float d, mu; };
@@ -507,6 +516,11 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     if (opt.wave_method == "swings") {
       p.wave.method = "swings";
       p.wave.swings = hand[Choose(hand_t, seqs, left_out, 0, 1)];
+    } else if (opt.wave_method == "both") {
+      const size_t wi = Choose(wave_t, seqs, left_out, 0, 1);
+      if (both_t.count(wi) == 0) both_t[wi] = hand_table(&wave[wi]);
+      p.wave.method = "both";
+      p.wave.swings = hand[Choose(both_t[wi], seqs, left_out, 0, 1)];
     }
     const FaceCfg& f = face[Choose(face_t, seqs, left_out, 1, 2)];
     p.face.every_f = f.f;

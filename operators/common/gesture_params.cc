@@ -114,8 +114,8 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     p.wave.alpha = w["alpha"].as<float>();
     if (w["normalize"]) p.wave.normalize = w["normalize"].as<bool>();
     if (w["method"]) p.wave.method = w["method"].as<std::string>();
-    if (p.wave.method != "dtw" && p.wave.method != "swings")
-      return InvalidArgument(fmt::format("{}: wave method '{}': use dtw or swings", path, p.wave.method));
+    if (p.wave.method != "dtw" && p.wave.method != "swings" && p.wave.method != "both")
+      return InvalidArgument(fmt::format("{}: wave method '{}': use dtw, swings or both", path, p.wave.method));
     if (auto sw = w["swings"]) {
       p.wave.swings.amplitude_deg = sw["amplitude_cm"].as<float>();
       p.wave.swings.min_swings = sw["min_swings"].as<int>();

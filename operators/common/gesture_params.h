@@ -24,7 +24,7 @@ struct ModelSource {
 
 struct WaveParams {
   // "dtw": the paper's features and DTW against a template; "swings": the hand swinging sideways
-  // while raised (gesture_bank.cc), our model-free alternative.
+  // while raised (gesture_bank.cc), our model-free alternative; "both": either of them.
   std::string method = "dtw";
   SwingParams swings{10.0f, 2, 20, 1.5f};  // for "swings": amplitude in cm
   // δw divided by the arm length (paper 2.1.1 suggests it, its tests did not use it); the model

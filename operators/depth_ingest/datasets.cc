@@ -153,6 +153,56 @@ Status LoadUtKinect(const std::string& dir, Dataset* out) {
   return OkStatus();
 }
 
+Status LoadTestSequences(const std::string& dir, Dataset* out) {
+  const std::regex re("TestSequence([0-9]+)\\.csv");
+  std::vector<std::pair<int, fs::path>> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, m, re)) files.push_back({std::stoi(m[1].str()), e.path()});
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& [num, f] : files) {
+    Sequence s;
+    s.name = f.stem().string();
+    s.subject = s.name;  // unknown users
+    DEIXIS_RETURN_IF_ERROR(ReadHr2iRecording(f.string(), &s.recording));
+    const std::string gt = (fs::path(dir) / fmt::format("gt_testseq{}.csv", num)).string();
+    std::ifstream in(gt);
+    if (!in) return NotFound(fmt::format("{}: cannot open (the labels of {})", gt, s.name));
+    std::string line;
+    int n = 0;
+    std::vector<Interval> raw;
+    while (std::getline(in, line)) {
+      ++n;
+      if (n <= 2) continue;  // sep=, and the header
+      std::vector<std::string> fld = SplitTrim(line);
+      if (fld.empty()) continue;
+      int type, first, last;
+      if (fld.size() != 3 || !ToInt(fld[0], &type) || !ToInt(fld[1], &first) || !ToInt(fld[2], &last))
+        return DataLoss(fmt::format("{}:{}: expected GestureType, FirstFrame, LastFrame", gt, n));
+      if (type != 0 && type != 1) return DataLoss(fmt::format("{}:{}: GestureType {} (0 wave, 1 point_at)", gt, n, type));
+      if (first > last) return DataLoss(fmt::format("{}:{}: interval {}-{} starts after it ends", gt, n, first, last));
+      raw.push_back({type == 0 ? Gesture::kWave : Gesture::kPointAt, first - 1, last - 1});
+    }
+    std::sort(raw.begin(), raw.end(), [](const Interval& a, const Interval& b) { return a.begin < b.begin; });
+    for (const Interval& iv : raw) {
+      Interval* prev = nullptr;
+      for (auto& l : s.labels)
+        if (l.gesture == iv.gesture) prev = &l;
+      if (prev != nullptr && iv.begin - prev->end <= 10) {
+        prev->end = std::max(prev->end, iv.end);
+      } else {
+        s.labels.push_back(iv);
+      }
+    }
+    s.unscored = {false, true, true, false};
+    out->sequences.push_back(std::move(s));
+  }
+  if (out->sequences.empty()) return NotFound(fmt::format("{}: no TestSequenceN.csv", dir));
+  return OkStatus();
+}
+
 Status LoadMsr(const std::string& dir, Dataset* out) {
   const std::regex re("a([0-9]+)_(s[0-9]+)_(e[0-9]+)_skeleton3D\\.txt");
   std::vector<fs::path> files;
@@ -183,6 +233,7 @@ Status LoadDataset(const std::string& dir, Dataset* out) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return NotFound(fmt::format("{}: not a folder", dir));
   if (fs::exists(fs::path(dir) / "actionLabel.txt", ec)) return LoadUtKinect(dir, out);
+  if (fs::exists(fs::path(dir) / "gt_testseq0.csv", ec)) return LoadTestSequences(dir, out);
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().find("_skeleton3D.txt") != std::string::npos) return LoadMsr(dir, out);
   const std::regex seq_re("HuPBA_seqs([0-9]+)\\.csv");  // the hr2i_hupba layout

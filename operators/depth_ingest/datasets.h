@@ -6,6 +6,11 @@
 //                2 NEGATE, 3 POINT_AT, -1 other)
 //   utkinect     joints_sSS_eEE.txt and actionLabel.txt: continuous streams, `waveHands` is the
 //                wave; only waves are scored (the other gestures do not occur)
+//   hr2i_extras/TestSequence  TestSequenceN.csv and gt_testseqN.csv (GestureType, FirstFrame,
+//                LastFrame; 1-based; 0 WAVE, 1 POINT_AT); the users are not known, so each sequence is
+//                its own subject; wave labels there mark each oscillation, so labels of one gesture
+//                that touch (at most 10 frames apart) are merged into one instance, as HuPBA labels
+//                a whole waving; nod and negate are not scored
 //   msr_action3d aAA_sSS_eEE_skeleton3D.txt clips: a01 high arm wave, a02 horizontal arm wave and
 //                a11 two hand wave are waves; scored per clip, waves only
 #pragma once

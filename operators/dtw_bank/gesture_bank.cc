@@ -35,13 +35,16 @@ dtw::Distance HeadDistance() {
 
 DtwBank::DtwBank(const GestureParams& p, unsigned kinds)
     : swings_(p.face.method == "swings"),
-      wave_swings_(p.wave.method == "swings"),
+      wave_swings_(p.wave.method != "dtw"),
+      wave_dtw_(p.wave.method != "swings"),
       nod_swings_(p.nod.swings),
       negate_swings_(p.negate.swings),
       left_swings_(p.wave.swings),
       right_swings_(p.wave.swings),
       kinds_(kinds),
       merge_gap_(p.merge_gap_frames) {
+  for (auto& k : last_end_)
+    for (auto& a : k) a = -1000000;
   const int64_t gap = p.max_gap_frames, face_gap = p.max_gap_frames + p.face.every_f;
   rec_.push_back({Kind::kWave, Side::kLeft, dtw::StreamingDtw(p.wave.model, WaveDistance(p.wave.alpha), p.wave.mu), gap});
   rec_.push_back({Kind::kWave, Side::kRight, dtw::StreamingDtw(p.wave.model, WaveDistance(p.wave.alpha), p.wave.mu), gap});
@@ -49,10 +52,15 @@ DtwBank::DtwBank(const GestureParams& p, unsigned kinds)
   rec_.push_back({Kind::kNegate, Side::kNone, dtw::StreamingDtw(p.negate.model, HeadDistance(), p.negate.mu), face_gap});
 }
 
+void DtwBank::Emit(Detection d, std::vector<Detection>* out) {
+  int64_t& last = last_end_[static_cast<int>(d.kind)][static_cast<int>(d.arm)];
+  if (d.begin - last <= merge_gap_) d.continuation = true;
+  last = std::max(last, d.end);
+  out->push_back(d);
+}
+
 void DtwBank::Report(Recogniser& r, const dtw::Match& m, int64_t at, std::vector<Detection>* out) {
-  const bool cont = m.begin - r.last_end <= merge_gap_;
-  out->push_back({r.kind, r.arm, m.begin, m.end, m.cost, at, cont});
-  r.last_end = m.end;
+  Emit({r.kind, r.arm, m.begin, m.end, m.cost, at, false}, out);
 }
 
 void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vector<Detection>* out) {
@@ -60,7 +68,6 @@ void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vec
   if (r.last >= 0 && index - r.last > r.max_gap) {
     if (auto m = r.dtw.Flush()) Report(r, *m, index, out);
     r.dtw.Reset();
-    r.last_end = -1000000;
   }
   r.last = index;
   if (auto m = r.dtw.Push(index, s)) Report(r, *m, index, out);
@@ -72,8 +79,8 @@ void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
     HandSwing(left_swings_, Side::kLeft, f.left, f.index, out);
     HandSwing(right_swings_, Side::kRight, f.right, f.index, out);
   }
-  if (wave && !wave_swings_ && f.left.valid) Feed(rec_[0], f.index, {f.left.neck_hand, f.left.elbow_angle, 0}, out);
-  if (wave && !wave_swings_ && f.right.valid) Feed(rec_[1], f.index, {f.right.neck_hand, f.right.elbow_angle, 0}, out);
+  if (wave && wave_dtw_ && f.left.valid) Feed(rec_[0], f.index, {f.left.neck_hand, f.left.elbow_angle, 0}, out);
+  if (wave && wave_dtw_ && f.right.valid) Feed(rec_[1], f.index, {f.right.neck_hand, f.right.elbow_angle, 0}, out);
   if (swings_) {
     if (kinds_ & (1u << static_cast<int>(Kind::kNod))) {
       scratch_.clear();
@@ -96,8 +103,7 @@ void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
 void DtwBank::Swings(HeadSwings&, Kind kind, const std::vector<HeadSwings::Event>& ev,
                      std::vector<Detection>* out) {
   for (const auto& e : ev)
-    out->push_back({kind, Side::kNone, e.begin, e.end, 0.0f, e.end,
-                    e.type == HeadSwings::Event::Type::kEnded});
+    Emit({kind, Side::kNone, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded}, out);
 }
 
 // A wave as the hand swinging sideways about the shoulder (cm) more than up and down, while the
@@ -108,7 +114,7 @@ void DtwBank::HandSwing(HeadSwings& h, Side side, const ArmInput& a, int64_t ind
   scratch_.clear();
   h.Push(index, raised, 100.0f * (a.hand.x() - a.shoulder.x()), 100.0f * (a.hand.y() - a.shoulder.y()), &scratch_);
   for (const auto& e : scratch_)
-    out->push_back({Kind::kWave, side, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded});
+    Emit({Kind::kWave, side, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded}, out);
 }
 
 void DtwBank::Flush(std::vector<Detection>* out) {
@@ -117,7 +123,7 @@ void DtwBank::Flush(std::vector<Detection>* out) {
       scratch_.clear();
       h->Flush(&scratch_);
       for (const auto& e : scratch_)
-        out->push_back({Kind::kWave, side, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded});
+        Emit({Kind::kWave, side, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded}, out);
     }
   for (auto& r : rec_)
     if (auto m = r.dtw.Flush()) Report(r, *m, r.last, out);

@@ -69,14 +69,17 @@ class DtwBank {
     dtw::StreamingDtw dtw;
     int64_t max_gap;  // frames; the face is sampled every F frames, so its gap allows F more
     int64_t last = -1;
-    int64_t last_end = -1000000;  // end of the last reported match
   };
   void Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vector<Detection>* out);
   void Report(Recogniser& r, const dtw::Match& m, int64_t at, std::vector<Detection>* out);
+  // Appends `d`, marking it a continuation when it begins within merge_gap_frames of the last
+  // detection of the same gesture and arm, whichever recogniser made that one.
+  void Emit(Detection d, std::vector<Detection>* out);
+  int64_t last_end_[4][3];
   void Swings(HeadSwings& h, Kind kind, const std::vector<HeadSwings::Event>& ev, std::vector<Detection>* out);
   std::vector<Recogniser> rec_;
   void HandSwing(HeadSwings& h, Side side, const ArmInput& a, int64_t index, std::vector<Detection>* out);
-  bool swings_ = false, wave_swings_ = false;
+  bool swings_ = false, wave_swings_ = false, wave_dtw_ = true;
   HeadSwings nod_swings_, negate_swings_, left_swings_, right_swings_;
   std::vector<HeadSwings::Event> scratch_;
   unsigned kinds_;
