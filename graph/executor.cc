@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <thread>
 
+#include <malloc.h>
+
 namespace deixis::graph {
 namespace {
 
@@ -120,6 +122,15 @@ class ExecutorImpl {
   ExecutorImpl(const GraphSpec& spec, ExecutorOptions opt) : spec_(spec), opt_(std::move(opt)) {}
 
   Status Init(const Registry& reg) {
+    // Large messages (a 512x424 depth frame is 424 KiB) would each be mmap'd by glibc and
+    // munmap'd when the last reader drops them; every munmap shoots down TLBs on the other cores
+    // and stalls them. Measured with bench/hop_bench: a threaded 512 KiB hop took 51 µs p50
+    // against 11 µs for 64 B; with the heap reused it is flat. So keep big blocks on the heap.
+    static std::once_flag malloc_tuned;
+    std::call_once(malloc_tuned, [] {
+      mallopt(M_MMAP_THRESHOLD, 64 << 20);
+      mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    });
     clock_ = opt_.clock;
     if (clock_ == nullptr) return InvalidArgument("executor needs a clock");
     threaded_ = opt_.mode == ExecutorOptions::Mode::kThreaded;
