@@ -1,7 +1,7 @@
 # The deixis graph, declared once (DESIGN.md section 3). Deployment profiles extend it and only
 # place and tune its operators. This is the part of the graph that is built so far: the sensor side
-# the skeleton features (paper 2.1.1) and the DTW bank (2.1.2); pointing, segmentation, dialogue
-# and actuation join it as they land.
+# the skeleton features (2.1.1), the DTW bank (2.1.2), pointing (2.1.3-2.1.4) and the objects near
+# the pointed location (2.1.5); the dialogue and actuation join it as they land.
 name: hri
 operators:
   # The sensor side: plays a Kinect v2 recording of the paper's authors as a live 30 Hz stream.
@@ -36,3 +36,30 @@ operators:
       features: {topic: features, period_ms: 100, queue: 8, policy: keep_last}
     outputs: {gestures: gestures}
     budget_ms: 2           # ms per frame; the whole bank costs about a microsecond
+
+  # Paper 2.1.3-2.1.4: the static pointing gesture and where on the floor it points.
+  pointing:
+    type: pointing_estimator
+    params:
+      gestures: gestures/hupba.yaml
+      backward_m: 0.10     # m; users point beyond the object (paper 2.1.4)
+      average_frames: 10   # frames; the arm joints averaged, as in the paper
+    inputs:
+      features: {topic: features, period_ms: 100, queue: 8, policy: keep_last}
+      # The floor comes from the segmenter, which in turn waits for a target: a declared loop.
+      floor: {topic: floor, back_edge: true, queue: 2, policy: keep_last}
+    outputs: {gestures: gestures.point, target: pointing.target}
+    budget_ms: 2
+
+  # Paper 2.1.4-2.1.5: floor calibration and the objects near the pointed location.
+  segmenter:
+    type: cluster_segmenter
+    params:
+      radius_m: 0.55             # m; the paper's r
+      cluster_tolerance_m: 0.03  # m; d_th
+      max_tilt_deg: 15           # deg; a floor normal further from the sensor's y axis is not the floor
+    inputs:
+      depth: {topic: depth, queue: 2, policy: keep_last}   # only the latest image matters
+      target: {topic: pointing.target, queue: 4, policy: keep_last}
+    outputs: {floor: floor, objects: objects}
+    budget_ms: 30          # ms; a calibration frame, far more than a crop-and-cluster

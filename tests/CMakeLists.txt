@@ -9,8 +9,8 @@ deixis_test(NAME graph_test
 
 deixis_test(NAME operators_test
   SRCS operators/features_test.cc operators/hr2i_reader_test.cc operators/streaming_dtw_test.cc
-       operators/recognition_test.cc
-  DEPS deixis_features deixis_ingest deixis_dtw deixis_eval)
+       operators/recognition_test.cc operators/segmentation_test.cc
+  DEPS deixis_features deixis_ingest deixis_dtw deixis_eval deixis_pointing)
 
 add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})

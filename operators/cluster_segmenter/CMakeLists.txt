@@ -1,0 +1,5 @@
+add_library(deixis_segmentation STATIC geometry.cc)
+target_include_directories(deixis_segmentation PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(deixis_segmentation PUBLIC Eigen3::Eigen)
+
+deixis_operator(NAME cluster_segmenter SRCS cluster_segmenter.cc DEPS deixis_segmentation)

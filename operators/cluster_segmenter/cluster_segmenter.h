@@ -1,0 +1,62 @@
+// cluster_segmenter: the floor plane and the objects near the pointed location (paper 2.1.4-2.1.5).
+//
+// Inputs
+//   depth    DepthFrame      depth images (512x424 for a Kinect v2), millimetres
+//   target   PointingTarget  the pointed location (pointing_estimator)
+// Outputs
+//   floor    FloorPlane        the reference floor: calibrated by RANSAC on the first depth frame
+//                              (the plane whose normal is within max_tilt_deg of the sensor's y
+//                              axis), refined every refine_every frames; or, when that fails (a
+//                              tilted sensor, no floor in view), the three floor points of the
+//                              profile, with a health event saying so
+//   objects  ObjectCandidates  the clusters within radius_m of a pointed location, minus the
+//                              floor; possibly none
+// Parameters (units in the contract: deixis describe)
+// Profile
+//   segmenter:
+//     type: cluster_segmenter
+//     params: {radius_m: 0.55, cluster_tolerance_m: 0.03}
+//     inputs: {depth: depth, target: pointing.target}
+//     outputs: {floor: floor, objects: objects}
+#pragma once
+
+#include <optional>
+#include <random>
+
+#include "graph/operator.h"
+#include "operators/cluster_segmenter/geometry.h"
+
+namespace deixis::ops {
+
+class ClusterSegmenter final : public graph::Operator {
+ public:
+  static constexpr graph::Input<msg::DepthFrame> kDepth{"depth", "depth images"};
+  static constexpr graph::Input<msg::PointingTarget> kTarget{"target", "the pointed location"};
+  static constexpr graph::Output<msg::FloorPlane> kFloor{"floor", "the reference floor"};
+  static constexpr graph::Output<msg::ObjectCandidates> kObjects{"objects", "objects near the target"};
+  static graph::Contract GetContract();
+
+  explicit ClusterSegmenter(const graph::Params& p);
+  Status Open(graph::Context& ctx) override;
+  Status Process(graph::Context& ctx) override;
+
+ private:
+  Status OnDepth(graph::Context& ctx, const msg::DepthFrame& f);
+  Status OnTarget(graph::Context& ctx, const msg::PointingTarget& t);
+  void PublishFloor(graph::Context& ctx, msg::FloorSource source, int inliers, int64_t stamp);
+
+  seg::RansacOptions ransac_;
+  int stride_, refine_every_;
+  float radius_, tolerance_, min_height_;
+  int min_points_, max_points_;
+  std::optional<seg::Plane> fallback_;  // from the three floor points, when given
+  std::string fallback_text_;
+  std::optional<seg::Plane> floor_;
+  bool fallback_used_ = false;
+  int frames_ = 0;
+  graph::MessagePtr last_depth_;
+  seg::Points scratch_, crop_;
+  std::mt19937 rng_{12345};
+};
+
+}  // namespace deixis::ops
