@@ -24,6 +24,8 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io segmentation surface kdtree search filters sample_consensus)
+find_package(TIFF REQUIRED)
 
 enable_testing()
 

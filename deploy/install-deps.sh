@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libpcl-dev
   cyclonedds-dev cyclonedds-tools libiceoryx-posh-dev iceoryx iproute2
   libflatbuffers-dev flatbuffers-compiler
-  libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libtiff-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

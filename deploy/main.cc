@@ -13,6 +13,7 @@
 #include "graph/registry.h"
 #include "graph/report.h"
 #include "deploy/recognition_commands.h"
+#include "deploy/segment_command.h"
 
 namespace {
 
@@ -210,6 +211,18 @@ int main(int argc, char** argv) {
   model->add_option("--begin", model_args.begin, "first frame of the example (1-based)");
   model->add_option("--end", model_args.end, "last frame of the example (1-based)");
 
+  deixis::cli::SegmentArgs seg_args;
+  auto* segment = app.add_subcommand("segment", "the plane and object clusters of one PCD file or depth image");
+  segment->add_option("CLOUD", seg_args.cloud, "a .pcd file or a 16-bit depth .tiff (mm)")->required();
+  segment->add_option("--target", seg_args.target, "X,Y,Z: only cluster within --radius of it (m, y up)");
+  segment->add_option("--radius", seg_args.radius, "m (default 0.55)");
+  segment->add_option("--tolerance", seg_args.tolerance, "d_th of the clustering, m (default 0.02)");
+  segment->add_option("--threshold", seg_args.threshold, "plane inlier distance, m (default 0.015)");
+  segment->add_option("--max-tilt", seg_args.max_tilt, "largest angle of the plane's normal to the y axis, deg (default 90: the dominant plane)");
+  segment->add_option("--min-points", seg_args.min_points, "smallest cluster (default 50)");
+  segment->add_option("--intrinsics", seg_args.intrinsics, "fx,fy,cx,cy for a depth image");
+  segment->add_option("--json", seg_args.json, "write the result as JSON");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -222,5 +235,6 @@ int main(int argc, char** argv) {
   if (*train) return deixis::cli::Train(train_args);
   if (*evalc) return deixis::cli::Eval(eval_args);
   if (*model) return deixis::cli::Model(model_args);
+  if (*segment) return deixis::cli::Segment(seg_args);
   return 2;
 }

@@ -3,3 +3,9 @@ target_include_directories(deixis_ingest PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(deixis_ingest PUBLIC deixis_features fmt::fmt)
 
 deixis_operator(NAME depth_ingest SRCS depth_ingest.cc DEPS deixis_ingest)
+
+# PCL's headers are slow: they stay in this one translation unit.
+add_library(deixis_cloud_io STATIC cloud_io.cc)
+target_include_directories(deixis_cloud_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(deixis_cloud_io PUBLIC Eigen3::Eigen fmt::fmt PRIVATE pcl_io pcl_common TIFF::TIFF)
+target_include_directories(deixis_cloud_io SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
