@@ -12,5 +12,9 @@ deixis_test(NAME operators_test
        operators/recognition_test.cc operators/segmentation_test.cc
   DEPS deixis_features deixis_ingest deixis_dtw deixis_eval deixis_pointing)
 
+deixis_test(NAME clouds_test
+  SRCS operators/real_clouds_test.cc
+  DEPS deixis_segmentation deixis_cloud_io)
+
 add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,153 @@
+// Segmentation on real clouds: the mOSD table-top scenes scored against their per-point labels,
+// and PCL's floor scenes checked against what inspection of them shows.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "operators/cluster_segmenter/segment.h"
+#include "operators/depth_ingest/cloud_io.h"
+#include "tests/operators/data_dir.h"
+
+namespace deixis {
+namespace {
+
+seg::SegmentOptions Options() {
+  seg::SegmentOptions o;
+  o.ransac.max_tilt_deg = 90;    // the dominant plane: these cameras look down at the table
+  o.ransac.threshold_m = 0.015f;
+  o.min_height_m = 0.015f;
+  o.tolerance_m = 0.02f;
+  o.min_points = 50;
+  return o;
+}
+
+struct Scores {
+  double plane_precision, plane_recall;
+  std::map<int, std::pair<double, double>> objects;  // object -> (precision, recall) of its best cluster
+  std::map<int, int> clusters_holding;               // object -> clusters holding > 10% of it
+};
+
+Scores ScoreMosd(const std::string& path) {
+  ingest::Cloud c;
+  Status st = ingest::LoadPcd(path, &c);
+  EXPECT_TRUE(st.ok()) << st.message();
+  seg::Points pts;
+  std::vector<int> label;  // 1 table, k >= 2 object k, 0 none
+  for (size_t i = 0; i < c.points.size(); ++i) {
+    if (!c.points[i].allFinite()) continue;
+    pts.push_back(c.points[i]);
+    const uint32_t l = c.labels[i];
+    label.push_back(l == 0 ? 0 : l < 10 ? 1 : static_cast<int>(l / 10));
+  }
+  std::mt19937 rng(1);
+  seg::SegmentResult r;
+  st = seg::Segment(pts, Options(), rng, &r);
+  EXPECT_TRUE(st.ok()) << st.message();
+  Scores s{};
+  int tp = 0, plane_pred = 0, plane_true = 0;
+  std::map<int, int> object_size;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const bool pred = std::fabs(r.plane.Distance(pts[i])) <= 0.015f;
+    plane_pred += pred;
+    plane_true += label[i] == 1;
+    tp += pred && label[i] == 1;
+    if (label[i] >= 2) ++object_size[label[i]];
+  }
+  s.plane_precision = double(tp) / plane_pred;
+  s.plane_recall = double(tp) / plane_true;
+  for (const auto& [obj, size] : object_size) {
+    int best = -1, best_in = 0, holding = 0;
+    for (size_t k = 0; k < r.clusters.size(); ++k) {
+      int in = 0;
+      for (int i : r.clusters[k]) in += label[i] == obj;
+      if (in > 0.1 * size) ++holding;
+      if (in > best_in) {
+        best_in = in;
+        best = static_cast<int>(k);
+      }
+    }
+    const double precision = best < 0 ? 0 : double(best_in) / r.clusters[best].size();
+    s.objects[obj] = {precision, double(best_in) / size};
+    s.clusters_holding[obj] = holding;
+  }
+  return s;
+}
+
+// The table found as the plane, and each labelled object as one cluster, except where Euclidean
+// clustering cannot: in learn30 ("occluded objects") object 3 is seen as two pieces 8 cm apart on
+// either side of object 2 in front of it, and no distance threshold joins them without also
+// joining one to the occluder (0.02-0.03 m: two pieces; 0.04 m and up: one piece merged with
+// object 2). That split is asserted as it is, so that a change shows. The floors are what this
+// implementation reached when written, less a margin; the figures are printed.
+TEST(Mosd, EveryLabelledObjectIsOneClusterAndTheTableIsThePlane) {
+  DEIXIS_REQUIRE_DATA(dir, "mosd_tabletop");
+  const std::map<std::string, int> objects = {{"learn5", 2}, {"learn30", 2}, {"learn40", 3}};
+  for (const auto& [scene, count] : objects) {
+    Scores s = ScoreMosd(dir + "/" + scene + ".pcd");
+    std::printf("%s: plane precision %.3f recall %.3f\n", scene.c_str(), s.plane_precision, s.plane_recall);
+    EXPECT_GE(s.plane_precision, 0.95) << scene;
+    EXPECT_GE(s.plane_recall, 0.95) << scene;
+    ASSERT_EQ(static_cast<int>(s.objects.size()), count) << scene;
+    for (const auto& [obj, pr] : s.objects) {
+      std::printf("  object %d: precision %.3f recall %.3f, clusters holding >10%%: %d\n", obj, pr.first,
+                  pr.second, s.clusters_holding[obj]);
+      const bool occluded = scene == "learn30" && obj == 3;
+      EXPECT_EQ(s.clusters_holding[obj], occluded ? 2 : 1) << scene << " object " << obj;
+      EXPECT_GE(pr.first, 0.90) << scene << " object " << obj;
+      EXPECT_GE(pr.second, occluded ? 0.5 : 0.80) << scene << " object " << obj;
+    }
+  }
+}
+
+// PCL's carpet floor scene: by inspection (PROVENANCE and a look at the cloud) the floor is 0.71 m
+// under the camera and holds 73% of the points; on it a laptop (about 38 x 28 cm) and a cardboard
+// box (about 21 x 24 cm) in the foreground, under 1 m away.
+TEST(FloorScenes, TheCarpetFloorAndItsTwoForegroundObjects) {
+  DEIXIS_REQUIRE_DATA(dir, "pcl_floor_scenes");
+  ingest::Cloud c;
+  Status st = ingest::LoadPcd(dir + "/grabber_sequences/pcd/frame_20121214T142255.814212.pcd", &c);
+  ASSERT_TRUE(st.ok()) << st.message();
+  seg::Points pts;
+  for (const auto& p : c.points)
+    if (p.allFinite()) pts.push_back(p);
+  EXPECT_EQ(pts.size(), 271575u);
+  std::mt19937 rng(1);
+  seg::SegmentResult r;
+  ASSERT_TRUE(seg::Segment(pts, Options(), rng, &r).ok());
+  EXPECT_NEAR(std::fabs(r.plane.d), 0.71, 0.02);
+  EXPECT_NEAR(double(r.plane_inliers) / pts.size(), 0.73, 0.03);
+  int foreground = 0;
+  for (const auto& s : r.stats)
+    if (s.centroid.z() < 1.0f && s.points > 5000) ++foreground;
+  EXPECT_EQ(foreground, 2);
+}
+
+// The depth TIFF of the same scene back-projects onto the same floor.
+TEST(FloorScenes, TheDepthImageGivesTheSameFloor) {
+  DEIXIS_REQUIRE_DATA(dir, "pcl_floor_scenes");
+  ingest::DepthImage img;
+  Status st = ingest::LoadDepthTiff(dir + "/grabber_sequences/tiff/frame_20121214T142255.814212_depth.tiff", &img);
+  ASSERT_TRUE(st.ok()) << st.message();
+  ASSERT_EQ(img.width, 640);
+  seg::Points pts;
+  seg::DepthToPoints(img.depth_mm.data(), img.width, img.height, {525, 525, 320, 240}, 1, 10000, &pts);
+  std::mt19937 rng(1);
+  seg::SegmentResult r;
+  ASSERT_TRUE(seg::Segment(pts, Options(), rng, &r).ok());
+  EXPECT_NEAR(std::fabs(r.plane.d), 0.71, 0.02);
+}
+
+TEST(CloudIo, ABrokenFileIsAClearError) {
+  auto p = std::filesystem::temp_directory_path() / "broken.pcd";
+  std::ofstream(p) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA ascii\n1 2 3\n";
+  ingest::Cloud c;
+  Status st = ingest::LoadPcd(p.string(), &c);
+  EXPECT_FALSE(st.ok());
+  ingest::DepthImage img;
+  EXPECT_FALSE(ingest::LoadDepthTiff(p.string(), &img).ok());
+}
+
+}  // namespace
+}  // namespace deixis
