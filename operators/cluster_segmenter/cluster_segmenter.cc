@@ -61,6 +61,7 @@ ClusterSegmenter::ClusterSegmenter(const graph::Params& p)
       min_height_(static_cast<float>(p.GetDouble("min_height_m"))),
       min_points_(static_cast<int>(p.GetInt("min_cluster_points"))),
       max_points_(static_cast<int>(p.GetInt("max_cluster_points"))),
+      objects_{radius_, min_height_, tolerance_, min_points_, max_points_},
       fallback_text_(p.GetString("floor_points")) {
   ransac_.threshold_m = static_cast<float>(p.GetDouble("ransac_threshold_m"));
   ransac_.max_tilt_deg = static_cast<float>(p.GetDouble("max_tilt_deg"));
@@ -145,32 +146,8 @@ Status ClusterSegmenter::OnTarget(graph::Context& ctx, const msg::PointingTarget
   if (t.status() == msg::PointingStatus::Ok && floor_ && last_depth_ != nullptr) {
     const msg::DepthFrame* f = last_depth_->As<msg::DepthFrame>();
     const auto* k = f->intrinsics();
-    const int w = f->width(), h = f->height();
-    // Crop first: only the pixels whose rays can reach the sphere around the target (its
-    // bounding box projected into the image), at full resolution.
-    int u0 = 0, u1 = -1, v0 = 0, v1 = -1;
-    const float zn = center.z() - radius_;
-    if (center.z() + radius_ > 0.1f) {
-      const float z = std::max(zn, 0.1f);
-      auto u = [&](float x) { return k->cx() + k->fx() * x / z; };
-      auto v = [&](float y) { return k->cy() - k->fy() * y / z; };
-      u0 = std::max(0, static_cast<int>(std::floor(std::min(u(center.x() - radius_), u(center.x() + radius_)))));
-      u1 = std::min(w - 1, static_cast<int>(std::ceil(std::max(u(center.x() - radius_), u(center.x() + radius_)))));
-      v0 = std::max(0, static_cast<int>(std::floor(std::min(v(center.y() + radius_), v(center.y() - radius_)))));
-      v1 = std::min(h - 1, static_cast<int>(std::ceil(std::max(v(center.y() + radius_), v(center.y() - radius_)))));
-    }
-    scratch_.clear();
-    const uint16_t* depth = f->depth_mm()->data();
-    for (int v = v0; v <= v1; ++v)
-      for (int u = u0; u <= u1; ++u) {
-        const uint16_t d = depth[static_cast<size_t>(v) * w + u];
-        if (d == 0) continue;
-        const float z = d * 0.001f;
-        scratch_.emplace_back((u - k->cx()) / k->fx() * z, (k->cy() - v) / k->fy() * z, z);
-      }
-    seg::CropAboveFloor(scratch_, center, radius_, *floor_, min_height_, &crop_);
-    for (const auto& c : seg::EuclideanClusters(crop_, tolerance_, min_points_, max_points_))
-      found.push_back(seg::Describe(crop_, c, *floor_));
+    seg::DetectObjects(f->depth_mm()->data(), f->width(), f->height(), {k->fx(), k->fy(), k->cx(), k->cy()}, *floor_,
+                       center, objects_, &scratch_, &crop_, &found);
   }
   std::vector<flatbuffers::Offset<msg::ObjectCandidate>> cands;
   for (const auto& c : found) {

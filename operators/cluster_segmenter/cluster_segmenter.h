@@ -24,7 +24,7 @@
 #include <random>
 
 #include "graph/operator.h"
-#include "operators/cluster_segmenter/geometry.h"
+#include "operators/cluster_segmenter/segment.h"
 
 namespace deixis::ops {
 
@@ -49,6 +49,7 @@ class ClusterSegmenter final : public graph::Operator {
   int stride_, refine_every_;
   float radius_, tolerance_, min_height_;
   int min_points_, max_points_;
+  seg::ObjectOptions objects_;
   std::optional<seg::Plane> fallback_;  // from the three floor points, when given
   std::string fallback_text_;
   std::optional<seg::Plane> floor_;

@@ -5,7 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <array>
 
 namespace deixis::seg {
 
@@ -102,48 +102,114 @@ void CropAboveFloor(const Points& pts, const Eigen::Vector3f& center, float radi
 }
 
 namespace {
-struct CellKey {
-  int x, y, z;
-  bool operator==(const CellKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct CellHash {
-  size_t operator()(const CellKey& k) const {
-    return (static_cast<size_t>(k.x) * 73856093u) ^ (static_cast<size_t>(k.y) * 19349663u) ^
-           (static_cast<size_t>(k.z) * 83492791u);
+
+// Cells of the clustering grid, packed into one 64-bit key (21 bits per axis, offset to be positive).
+uint64_t PackCell(int x, int y, int z) {
+  constexpr int kOff = 1 << 20;
+  return (static_cast<uint64_t>(x + kOff) << 42) | (static_cast<uint64_t>(y + kOff) << 21) |
+         static_cast<uint64_t>(z + kOff);
+}
+
+// An open-addressing table from a cell to its range in the points sorted by cell: no allocation per
+// cell (a hash map of vectors spent most of its time in malloc).
+class CellTable {
+ public:
+  explicit CellTable(size_t cells) {
+    size_t cap = 16;
+    while (cap < 2 * cells) cap <<= 1;
+    keys_.assign(cap, kEmpty);
+    ranges_.resize(cap);
+    mask_ = cap - 1;
   }
+  struct Cell {
+    uint32_t begin, end;
+    // Points of the cell already in a cluster are swapped to its front: [begin, undone) are taken,
+    // [undone, end) remain, so a cell is scanned only for what it still holds.
+    uint32_t undone;
+  };
+  void Insert(uint64_t key, uint32_t begin, uint32_t end) {
+    size_t i = Hash(key) & mask_;
+    while (keys_[i] != kEmpty) i = (i + 1) & mask_;
+    keys_[i] = key;
+    ranges_[i] = {begin, end, begin};
+  }
+  Cell* Find(uint64_t key) {
+    for (size_t i = Hash(key) & mask_;; i = (i + 1) & mask_) {
+      if (keys_[i] == key) return &ranges_[i];
+      if (keys_[i] == kEmpty) return nullptr;
+    }
+  }
+
+ private:
+  static constexpr uint64_t kEmpty = ~uint64_t{0};
+  static size_t Hash(uint64_t k) {
+    k ^= k >> 33;
+    k *= 0xff51afd7ed558ccdULL;
+    k ^= k >> 33;
+    return static_cast<size_t>(k);
+  }
+  std::vector<uint64_t> keys_;
+  std::vector<Cell> ranges_;
+  size_t mask_ = 0;
 };
+
 }  // namespace
 
 std::vector<std::vector<int>> EuclideanClusters(const Points& pts, float tolerance, int min_size,
                                                 int max_size) {
+  const int n = static_cast<int>(pts.size());
   const float inv = 1.0f / tolerance, tol2 = tolerance * tolerance;
-  std::unordered_map<CellKey, std::vector<int>, CellHash> grid;
-  grid.reserve(pts.size());
-  auto key = [&](const Eigen::Vector3f& p) {
-    return CellKey{static_cast<int>(std::floor(p.x() * inv)), static_cast<int>(std::floor(p.y() * inv)),
-                   static_cast<int>(std::floor(p.z() * inv))};
-  };
-  for (int i = 0; i < static_cast<int>(pts.size()); ++i) grid[key(pts[i])].push_back(i);
+  std::vector<std::array<int, 3>> cell(n);
+  std::vector<std::pair<uint64_t, int>> order(n);
+  for (int i = 0; i < n; ++i) {
+    cell[i] = {static_cast<int>(std::floor(pts[i].x() * inv)), static_cast<int>(std::floor(pts[i].y() * inv)),
+               static_cast<int>(std::floor(pts[i].z() * inv))};
+    order[i] = {PackCell(cell[i][0], cell[i][1], cell[i][2]), i};
+  }
+  std::sort(order.begin(), order.end());
+  size_t cells = 0;
+  for (int i = 0; i < n; ++i) cells += i == 0 || order[i].first != order[i - 1].first;
+  CellTable table(cells);
+  for (int i = 0; i < n;) {
+    int j = i;
+    while (j < n && order[j].first == order[i].first) ++j;
+    table.Insert(order[i].first, static_cast<uint32_t>(i), static_cast<uint32_t>(j));
+    i = j;
+  }
   std::vector<char> done(pts.size(), 0);
+  std::vector<uint32_t> where(n);  // position of each point in `order`
+  for (int k = 0; k < n; ++k) where[order[k].second] = static_cast<uint32_t>(k);
+  std::vector<CellTable::Cell*> home(n);
+  for (int i = 0; i < n; ++i) home[i] = table.Find(PackCell(cell[i][0], cell[i][1], cell[i][2]));
   std::vector<std::vector<int>> out;
   std::vector<int> queue;
-  for (int seed = 0; seed < static_cast<int>(pts.size()); ++seed) {
+  auto take = [&](int j) {
+    done[j] = 1;
+    CellTable::Cell* c = home[j];
+    const uint32_t k = where[j], front = c->undone++;
+    std::swap(order[k], order[front]);
+    where[order[k].second] = k;
+    where[order[front].second] = front;
+    queue.push_back(j);
+  };
+  for (int seed = 0; seed < n; ++seed) {
     if (done[seed]) continue;
-    queue.assign(1, seed);
-    done[seed] = 1;
+    queue.clear();
+    take(seed);
     for (size_t q = 0; q < queue.size(); ++q) {
-      const Eigen::Vector3f& p = pts[queue[q]];
-      const CellKey c = key(p);
+      const int a = queue[q];
+      const Eigen::Vector3f p = pts[a];
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dz = -1; dz <= 1; ++dz) {
-            auto it = grid.find({c.x + dx, c.y + dy, c.z + dz});
-            if (it == grid.end()) continue;
-            for (int j : it->second)
-              if (!done[j] && (pts[j] - p).squaredNorm() <= tol2) {
-                done[j] = 1;
-                queue.push_back(j);
-              }
+            CellTable::Cell* r = table.Find(PackCell(cell[a][0] + dx, cell[a][1] + dy, cell[a][2] + dz));
+            if (r == nullptr) continue;
+            // take() moves the taken point to the front, behind `undone`: what is at k afterwards
+            // was already looked at, so k simply goes on.
+            for (uint32_t k = r->undone; k < r->end; ++k) {
+              const int j = order[k].second;
+              if ((pts[j] - p).squaredNorm() <= tol2) take(j);
+            }
           }
     }
     if (static_cast<int>(queue.size()) >= min_size && static_cast<int>(queue.size()) <= max_size) {
@@ -151,7 +217,7 @@ std::vector<std::vector<int>> EuclideanClusters(const Points& pts, float toleran
       out.push_back(queue);
     }
   }
-  // Largest first, then by first index: a fixed order whatever the hash iteration did.
+  // Largest first, then by first index: a fixed order.
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
     return a.size() != b.size() ? a.size() > b.size() : a.front() < b.front();
   });

@@ -42,4 +42,33 @@ Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, 
   return OkStatus();
 }
 
+void DetectObjects(const uint16_t* depth, int w, int h, const Intrinsics& k, const Plane& floor,
+                   const Eigen::Vector3f& c, const ObjectOptions& opt, Points* scratch, Points* crop,
+                   std::vector<ClusterStats>* out) {
+  out->clear();
+  scratch->clear();
+  const float r = opt.radius_m;
+  if (c.z() + r > 0.1f) {
+    // The sphere's bounding box seen from the sensor: at its nearest depth it is widest.
+    const float z = std::max(c.z() - r, 0.1f);
+    auto u = [&](float x) { return k.cx + k.fx * x / z; };
+    auto v = [&](float y) { return k.cy - k.fy * y / z; };
+    const int u0 = std::max(0, static_cast<int>(std::floor(u(c.x() - r))));
+    const int u1 = std::min(w - 1, static_cast<int>(std::ceil(u(c.x() + r))));
+    const int v0 = std::max(0, static_cast<int>(std::floor(v(c.y() + r))));
+    const int v1 = std::min(h - 1, static_cast<int>(std::ceil(v(c.y() - r))));
+    const float ifx = 1.0f / k.fx, ify = 1.0f / k.fy;
+    for (int vv = v0; vv <= v1; ++vv)
+      for (int uu = u0; uu <= u1; ++uu) {
+        const uint16_t d = depth[static_cast<size_t>(vv) * w + uu];
+        if (d == 0) continue;
+        const float zz = d * 0.001f;
+        scratch->emplace_back((uu - k.cx) * ifx * zz, (k.cy - vv) * ify * zz, zz);
+      }
+  }
+  CropAboveFloor(*scratch, c, r, floor, opt.min_height_m, crop);
+  for (const auto& idx : EuclideanClusters(*crop, opt.tolerance_m, opt.min_points, opt.max_points))
+    out->push_back(Describe(*crop, idx, floor));
+}
+
 }  // namespace deixis::seg

@@ -32,4 +32,16 @@ struct SegmentResult {
 // `pts` must be finite. Fails when no plane is found.
 Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, SegmentResult* out);
 
+// The objects near a pointed location once the floor is known (paper 2.1.5), doing only the work
+// the answer needs: back-project just the pixels whose rays can reach the sphere of `radius`
+// around `target` (its bounding box projected into the image), at full resolution; keep the points
+// in the sphere and above the floor; cluster them. `scratch` and `crop` are reused buffers.
+struct ObjectOptions {
+  float radius_m = 0.55f, min_height_m = 0.015f, tolerance_m = 0.03f;
+  int min_points = 30, max_points = 200000;
+};
+void DetectObjects(const uint16_t* depth_mm, int width, int height, const Intrinsics& k, const Plane& floor,
+                   const Eigen::Vector3f& target, const ObjectOptions& opt, Points* scratch, Points* crop,
+                   std::vector<ClusterStats>* out);
+
 }  // namespace deixis::seg

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "operators/cluster_segmenter/geometry.h"
+#include "operators/cluster_segmenter/synthetic_scene.h"
 #include "operators/pointing_estimator/pointing.h"
 
 namespace deixis {
@@ -14,44 +15,14 @@ namespace {
 constexpr int kW = 512, kH = 424;
 const seg::Intrinsics kK{365.0f, 365.0f, 256.0f, 212.0f};
 
-struct Box {
-  Eigen::Vector3f lo, hi;  // axis-aligned, camera space
-};
+using seg::Box;
 
-// Ray-casts a depth image (mm) of a floor (y = −height, or tilted by `tilt_deg` about x) and boxes.
 std::vector<uint16_t> Render(float height, const std::vector<Box>& boxes, float tilt_deg = 0) {
-  std::vector<uint16_t> depth(kW * kH, 0);
-  const Eigen::Vector3f n = Eigen::AngleAxisf(tilt_deg * float(M_PI) / 180, Eigen::Vector3f::UnitX()) *
-                            Eigen::Vector3f::UnitY();
-  for (int v = 0; v < kH; ++v)
-    for (int u = 0; u < kW; ++u) {
-      const Eigen::Vector3f d((u - kK.cx) / kK.fx, (kK.cy - v) / kK.fy, 1.0f);
-      float best = std::numeric_limits<float>::infinity();
-      const float dn = d.dot(n);
-      if (dn < 0) best = -height / dn;  // n·(t d) + height = 0
-      for (const Box& b : boxes) {
-        float t0 = 0, t1 = best;
-        bool hit = true;
-        for (int a = 0; a < 3 && hit; ++a) {
-          if (std::fabs(d[a]) < 1e-9f) {
-            hit = d[a] * 0 >= b.lo[a] && 0 <= b.hi[a];
-            continue;
-          }
-          float ta = b.lo[a] / d[a], tb = b.hi[a] / d[a];
-          if (ta > tb) std::swap(ta, tb);
-          t0 = std::max(t0, ta);
-          t1 = std::min(t1, tb);
-          hit = t0 <= t1;
-        }
-        if (hit && t0 > 0 && t0 < best) best = t0;
-      }
-      if (std::isfinite(best) && best * d.z() < 8.0f) depth[v * kW + u] = static_cast<uint16_t>(std::lround(best * d.z() * 1000));
-    }
-  return depth;
+  return seg::RenderBoxes(kW, kH, kK, height, boxes, tilt_deg);
 }
 
 Box OnFloor(float x, float z, float sx, float sz, float height, float floor_h) {
-  return {{x - sx / 2, -floor_h, z - sz / 2}, {x + sx / 2, -floor_h + height, z + sz / 2}};
+  return seg::BoxOnFloor(x, z, sx, sz, height, floor_h);
 }
 
 // The paper's set-up: two milk bottles and a cookie box about 3 m away, sensor 0.7 m up.

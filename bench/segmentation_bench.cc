@@ -1,0 +1,202 @@
+// The object-detection step (paper 2.1.5: from a depth frame and a pointed location to the object
+// candidates) and the floor calibration, deixis against the plain PCL pipeline, in one run.
+//
+//   deixis  DetectObjects: the floor is known from calibration; only the pixels that can reach the
+//           sphere around the target are back-projected, then cropped, then clustered (hash grid).
+//   PCL     the whole cloud at full resolution: SACSegmentation (plane) + ExtractIndices +
+//           EuclideanClusterExtraction (KdTree) + ProjectInliers and ConvexHull per cluster; no
+//           crop first (the paper's description).
+// Calibration: deixis FitPlane (RANSAC, adaptive stopping, normal constrained inside the loop) on
+// every 4th pixel, against PCL's SACSegmentation on the same points.
+//
+//   build/bench/segmentation_bench [--reps N] [--data DIR]
+#include <fmt/format.h>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/filters/extract_indices.h>
+#include <pcl/filters/project_inliers.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/surface/convex_hull.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "operators/cluster_segmenter/segment.h"
+#include "operators/cluster_segmenter/synthetic_scene.h"
+#include "operators/depth_ingest/cloud_io.h"
+
+namespace {
+
+using namespace deixis;
+
+struct Figures {
+  double median, p99;
+  size_t result;
+};
+
+Figures Time(int reps, const std::function<size_t()>& fn) {
+  std::vector<double> ms;
+  size_t result = 0;
+  for (int i = 0; i < reps; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    result = fn();
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  return {ms[ms.size() / 2], ms[std::min(ms.size() - 1, static_cast<size_t>(0.99 * ms.size()))], result};
+}
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const seg::Points& pts) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr c(new pcl::PointCloud<pcl::PointXYZ>);
+  c->reserve(pts.size());
+  for (const auto& p : pts) c->push_back({p.x(), p.y(), p.z()});
+  return c;
+}
+
+// The plain PCL pipeline on a whole cloud; returns the number of clusters.
+size_t PclPipeline(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, float tolerance) {
+  pcl::SACSegmentation<pcl::PointXYZ> sac;
+  sac.setModelType(pcl::SACMODEL_PLANE);
+  sac.setMethodType(pcl::SAC_RANSAC);
+  sac.setDistanceThreshold(0.015);
+  sac.setMaxIterations(200);
+  sac.setInputCloud(cloud);
+  pcl::PointIndices::Ptr inliers(new pcl::PointIndices);
+  pcl::ModelCoefficients::Ptr coeff(new pcl::ModelCoefficients);
+  sac.segment(*inliers, *coeff);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr rest(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::ExtractIndices<pcl::PointXYZ> ex;
+  ex.setInputCloud(cloud);
+  ex.setIndices(inliers);
+  ex.setNegative(true);
+  ex.filter(*rest);
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(rest);
+  std::vector<pcl::PointIndices> clusters;
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(tolerance);
+  ec.setMinClusterSize(30);
+  ec.setMaxClusterSize(10000000);
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(rest);
+  ec.extract(clusters);
+  double area = 0;
+  for (const auto& c : clusters) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr part(new pcl::PointCloud<pcl::PointXYZ>), flat(new pcl::PointCloud<pcl::PointXYZ>),
+        hull(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::copyPointCloud(*rest, c, *part);
+    pcl::ProjectInliers<pcl::PointXYZ> proj;
+    proj.setModelType(pcl::SACMODEL_PLANE);
+    proj.setInputCloud(part);
+    proj.setModelCoefficients(coeff);
+    proj.filter(*flat);
+    pcl::ConvexHull<pcl::PointXYZ> ch;
+    ch.setInputCloud(flat);
+    ch.setDimension(2);
+    ch.reconstruct(*hull);
+    area += static_cast<double>(hull->size());  // (its area is not needed for the timing)
+  }
+  return clusters.size() + (area < 0 ? 1 : 0);
+}
+
+size_t PclPlane(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud) {
+  pcl::SACSegmentation<pcl::PointXYZ> sac;
+  sac.setModelType(pcl::SACMODEL_PLANE);
+  sac.setMethodType(pcl::SAC_RANSAC);
+  sac.setDistanceThreshold(0.02);
+  sac.setMaxIterations(500);
+  sac.setInputCloud(cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coeff;
+  sac.segment(inliers, coeff);
+  return inliers.indices.size();
+}
+
+void Row(const char* what, const Figures& f, const char* unit) {
+  fmt::print("  {:<62} median {:8.2f} ms   p99 {:8.2f} ms   ({} {})\n", what, f.median, f.p99, f.result, unit);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int reps = 100;
+  std::string data = "../shared/data";
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--data") && i + 1 < argc) data = argv[++i];
+  }
+  // Synthetic Kinect v2 frame: the paper's scene, sensor 0.7 m above the floor, objects at 3 m.
+  const int w = 512, h = 424;
+  const seg::Intrinsics k{365, 365, 256, 212};
+  const std::vector<seg::Box> scene = {seg::BoxOnFloor(-0.25f, 2.9f, 0.08f, 0.08f, 0.25f, 0.7f),
+                                       seg::BoxOnFloor(0.0f, 3.0f, 0.08f, 0.08f, 0.25f, 0.7f),
+                                       seg::BoxOnFloor(0.28f, 2.95f, 0.20f, 0.06f, 0.30f, 0.7f)};
+  const auto depth = seg::RenderBoxes(w, h, k, 0.7f, scene);
+  seg::Points full, quarter;
+  seg::DepthToPoints(depth.data(), w, h, k, 1, 8000, &full);
+  seg::DepthToPoints(depth.data(), w, h, k, 4, 8000, &quarter);
+  const seg::Plane floor{{0, 1, 0}, 0.7f};
+  const Eigen::Vector3f target(0.0f, -0.7f, 3.0f);
+  seg::Points scratch, crop;
+  std::vector<seg::ClusterStats> found;
+  fmt::print("synthetic Kinect v2 frame 512x424 ({} points), paper's scene at 3 m, {} repetitions\n", full.size(), reps);
+  Row("deixis: object detection (crop first, floor known)", Time(reps, [&] {
+        seg::DetectObjects(depth.data(), w, h, k, floor, target, {}, &scratch, &crop, &found);
+        return found.size();
+      }), "objects");
+  auto cloud = ToPcl(full);
+  Row("PCL: SAC + ExtractIndices + Euclidean clusters + hulls (full)", Time(std::max(5, reps / 10), [&] {
+        return PclPipeline(cloud, 0.03f);
+      }), "clusters");
+  std::mt19937 rng(1);
+  Row("deixis: floor calibration (every 4th pixel)", Time(reps, [&] {
+        seg::DepthToPoints(depth.data(), w, h, k, 4, 8000, &quarter);
+        auto fit = seg::FitPlane(quarter, {}, rng);
+        return fit ? static_cast<size_t>(fit->inliers) : 0;
+      }), "inliers");
+  auto qcloud = ToPcl(quarter);
+  Row("PCL: SACSegmentation on the same points", Time(reps, [&] { return PclPlane(qcloud); }), "inliers");
+
+  // A real cloud: mOSD learn5 (Kinect, 640x480), target at the larger object.
+  const std::string mosd = data + "/mosd_tabletop/learn5.pcd";
+  if (std::filesystem::exists(mosd)) {
+    ingest::Cloud c;
+    if (ingest::LoadPcd(mosd, &c).ok()) {
+      seg::Points pts;
+      for (const auto& p : c.points)
+        if (p.allFinite()) pts.push_back(p);
+      seg::SegmentOptions opt;
+      opt.ransac.max_tilt_deg = 90;
+      opt.ransac.threshold_m = 0.015f;
+      opt.tolerance_m = 0.02f;
+      seg::SegmentResult r;
+      seg::Segment(pts, opt, rng, &r);
+      const seg::Plane table = r.plane;
+      const Eigen::Vector3f at = r.stats.empty() ? Eigen::Vector3f(0, 0, 0.6f) : r.stats[0].centroid;
+      fmt::print("real cloud {} ({} points), target at its first object, {} repetitions\n", mosd, pts.size(), reps);
+      Row("deixis: crop + clusters (plane known)", Time(reps, [&] {
+            seg::CropAboveFloor(pts, at, 0.3f, table, 0.015f, &crop);
+            return seg::EuclideanClusters(crop, 0.02f, 50, 10000000).size();
+          }), "objects");
+      auto pc = ToPcl(pts);
+      Row("PCL: SAC + ExtractIndices + Euclidean clusters + hulls (full)", Time(std::max(5, reps / 10), [&] {
+            return PclPipeline(pc, 0.02f);
+          }), "clusters");
+      seg::SegmentOptions plane_only = opt;
+      Row("deixis: plane (RANSAC) on the whole cloud", Time(reps, [&] {
+            auto fit = seg::FitPlane(pts, plane_only.ransac, rng);
+            return fit ? static_cast<size_t>(fit->inliers) : 0;
+          }), "inliers");
+      Row("PCL: SACSegmentation on the whole cloud", Time(std::max(5, reps / 4), [&] { return PclPlane(pc); }), "inliers");
+    }
+  } else {
+    fmt::print("({} not found: real-cloud rows skipped)\n", mosd);
+  }
+  return 0;
+}
