@@ -1,11 +1,12 @@
 add_library(deixis_test_operators OBJECT graph/test_operators.cc)
-target_link_libraries(deixis_test_operators PUBLIC deixis_graph)
+target_link_libraries(deixis_test_operators PUBLIC deixis_graph deixis_segmentation)
 target_include_directories(deixis_test_operators PUBLIC ${PROJECT_SOURCE_DIR})
 
 deixis_test(NAME graph_test
   SRCS graph/executor_test.cc graph/deadline_test.cc graph/profile_test.cc graph/histogram_test.cc
-       graph/message_test.cc graph/pipeline_test.cc $<TARGET_OBJECTS:deixis_test_operators>
-  DEPS deixis_graph deixis_operators)
+       graph/message_test.cc graph/pipeline_test.cc graph/segmenter_test.cc
+       $<TARGET_OBJECTS:deixis_test_operators>
+  DEPS deixis_graph deixis_operators deixis_segmentation)
 
 deixis_test(NAME operators_test
   SRCS operators/features_test.cc operators/hr2i_reader_test.cc operators/streaming_dtw_test.cc

@@ -87,7 +87,12 @@ std::optional<PlaneFit> FitPlane(const Points& pts, const RansacOptions& opt, st
   Points inl;
   for (const auto& p : pts)
     if (std::fabs(best.Distance(p)) <= opt.threshold_m) inl.push_back(p);
-  if (auto refined = FitLeastSquares(inl); refined && std::fabs(refined->n.dot(axis)) >= cos_tilt) best = *refined;
+  // The least-squares plane of the inliers is the real one: a band of a tilted floor can pass the
+  // tilt test by chance (a 15° plane crossing a 30° floor holds a strip of it), but its inliers,
+  // refitted, show the true tilt.
+  auto refined = FitLeastSquares(inl);
+  if (!refined || std::fabs(refined->n.dot(axis)) < cos_tilt) return std::nullopt;
+  best = *refined;
   int count = 0;
   for (const auto& p : pts) count += std::fabs(best.Distance(p)) <= opt.threshold_m;
   return PlaneFit{best, count, iterations};

@@ -51,7 +51,8 @@ struct PlaneFit {
   int iterations = 0;
 };
 
-// RANSAC over `pts` among planes near `axis`, refined by least squares on the inliers.
+// RANSAC over `pts` among planes near `axis`, refined by least squares on the inliers; nullopt when
+// none is found or the refined plane is tilted more than allowed.
 // Hand-written (not PCL's SACSegmentation) because the constraint on the normal is applied inside
 // the loop and the sample count adapts to the inlier ratio: see bench/segmentation_bench.
 std::optional<PlaneFit> FitPlane(const Points& pts, const RansacOptions& opt, std::mt19937& rng);

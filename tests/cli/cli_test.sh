@@ -38,4 +38,15 @@ if [ -d "$src/../shared/data/hr2i_hupba" ]; then
 else
   echo "skip run checks: ../shared/data/hr2i_hupba is not here"
 fi
+
+if [ -d "$src/../shared/data/mosd_tabletop" ]; then
+  "$deixis" segment "$src/../shared/data/mosd_tabletop/learn5.pcd" --json "$tmp/seg.json" >"$tmp/seg.txt"; rc=$?
+  check "segment of a PCD exits 0" '[ $rc -eq 0 ]'
+  check "segment finds the two objects of learn5" 'grep -q "^2 clusters above it" "$tmp/seg.txt"'
+  check "segment --json has the plane and clusters" 'grep -q "\"coefficients\"" "$tmp/seg.json" && grep -q "\"hull_area_m2\"" "$tmp/seg.json"'
+  "$deixis" segment /nonexistent.pcd 2>"$tmp/segerr"; rc=$?
+  check "segment of a missing file exits 1 with a message" '[ $rc -eq 1 ] && grep -q "nonexistent.pcd" "$tmp/segerr"'
+else
+  echo "skip segment checks: ../shared/data/mosd_tabletop is not here"
+fi
 exit $fail

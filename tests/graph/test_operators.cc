@@ -210,3 +210,94 @@ DEIXIS_REGISTER_OPERATOR(TestResponder);
 
 }  // namespace
 }  // namespace deixis::testing
+
+// ---- scene sources for the segmenter ----
+
+#include "operators/cluster_segmenter/synthetic_scene.h"
+
+namespace deixis::testing {
+namespace {
+
+// Depth frames of the paper's scene (floor 0.7 m down, two bottles and a box at 3 m), every period.
+class TestDepthScene final : public graph::Operator {
+ public:
+  static constexpr graph::Output<msg::DepthFrame> kOut{"depth", "rendered depth frames"};
+  static graph::Contract GetContract() {
+    return graph::ContractBuilder("test_depth_scene", "test: rendered Kinect v2 depth frames")
+        .Out(kOut)
+        .Int("count", 3, 1, 1000, "", "frames")
+        .Double("tilt_deg", 0, -90, 90, "deg", "floor tilt about x")
+        .Bool("corrupt", false, "send frames whose pixel count does not match their size")
+        .Build();
+  }
+  explicit TestDepthScene(const graph::Params& p)
+      : count_(p.GetInt("count")), tilt_(static_cast<float>(p.GetDouble("tilt_deg"))), corrupt_(p.GetBool("corrupt")) {}
+  Status Open(graph::Context& ctx) override {
+    const seg::Intrinsics k{365, 365, 256, 212};
+    depth_ = seg::RenderBoxes(512, 424, k, 0.7f,
+                              {seg::BoxOnFloor(-0.25f, 2.9f, 0.08f, 0.08f, 0.25f, 0.7f),
+                               seg::BoxOnFloor(0.0f, 3.0f, 0.08f, 0.08f, 0.25f, 0.7f),
+                               seg::BoxOnFloor(0.28f, 2.95f, 0.20f, 0.06f, 0.30f, 0.7f)},
+                              tilt_);
+    ctx.ScheduleAt(ctx.NowNs());
+    return OkStatus();
+  }
+  Status OnTimer(graph::Context& ctx) override {
+    if (n_ >= count_) return EndOfStream();
+    auto& fbb = ctx.builder();
+    auto data = fbb.CreateVector(depth_.data(), corrupt_ ? depth_.size() / 2 : depth_.size());
+    const msg::Intrinsics k(365, 365, 256, 212);
+    auto hdr = ctx.MakeHeader(kOut, ctx.NowNs());
+    ctx.Emit(kOut, msg::CreateDepthFrame(fbb, hdr, static_cast<uint32_t>(n_), 512, 424, &k, data));
+    ++n_;
+    ctx.ScheduleAt(ctx.NowNs() + 33'000'000);
+    return OkStatus();
+  }
+
+ private:
+  int64_t count_;
+  float tilt_;
+  bool corrupt_;
+  int64_t n_ = 0;
+  std::vector<uint16_t> depth_;
+};
+DEIXIS_REGISTER_OPERATOR(TestDepthScene);
+
+// One pointed location, some time after the start.
+class TestTarget final : public graph::Operator {
+ public:
+  static constexpr graph::Output<msg::PointingTarget> kOut{"target", "a pointed location"};
+  static graph::Contract GetContract() {
+    return graph::ContractBuilder("test_target", "test: one pointed location")
+        .Out(kOut)
+        .Double("x", 0, -10, 10, "m", "")
+        .Double("z", 3, 0, 20, "m", "")
+        .Double("at_ms", 100, 0, 1e6, "ms", "when")
+        .Build();
+  }
+  explicit TestTarget(const graph::Params& p)
+      : x_(static_cast<float>(p.GetDouble("x"))), z_(static_cast<float>(p.GetDouble("z"))),
+        at_(static_cast<int64_t>(p.GetDouble("at_ms") * 1e6)) {}
+  Status Open(graph::Context& ctx) override {
+    ctx.ScheduleAt(ctx.NowNs() + at_);
+    return OkStatus();
+  }
+  Status OnTimer(graph::Context& ctx) override {
+    if (sent_) return EndOfStream();
+    sent_ = true;
+    auto& fbb = ctx.builder();
+    auto hdr = ctx.MakeHeader(kOut, ctx.NowNs());
+    const msg::Vec3 hand(0.3f, 0.2f, 2.0f), dir(0, -0.7f, 0.7f), target(x_, -0.7f, z_);
+    ctx.Emit(kOut, msg::CreatePointingTarget(fbb, hdr, msg::PointingStatus::Ok, msg::Arm::Right, &hand, &dir, &target, ctx.NowNs()));
+    return OkStatus();
+  }
+
+ private:
+  float x_, z_;
+  int64_t at_;
+  bool sent_ = false;
+};
+DEIXIS_REGISTER_OPERATOR(TestTarget);
+
+}  // namespace
+}  // namespace deixis::testing

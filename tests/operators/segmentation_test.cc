@@ -61,7 +61,7 @@ TEST(Floor, RansacFindsTheFloorUnderTheSensor) {
 // A sensor tilted by 30° sees no floor within 15° of its y axis: no plane, so the caller falls
 // back to the three floor points.
 TEST(Floor, ATiltedSensorFindsNoFloorAndThreePointsGiveIt) {
-  auto depth = Render(0.7f, {}, 30.0f);
+  auto depth = Render(0.7f, {}, -30.0f);
   seg::Points pts;
   seg::DepthToPoints(depth.data(), kW, kH, kK, 4, 8000, &pts);
   std::mt19937 rng(1);
