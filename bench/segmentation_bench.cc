@@ -184,6 +184,11 @@ int main(int argc, char** argv) {
             seg::CropAboveFloor(pts, at, 0.3f, table, 0.015f, &crop);
             return seg::EuclideanClusters(crop, 0.02f, 50, 10000000).size();
           }), "objects");
+      Row("deixis: crop + 5 mm voxels + clusters (plane known)", Time(reps, [&] {
+            seg::CropAboveFloor(pts, at, 0.3f, table, 0.015f, &crop);
+            seg::VoxelDownsample(crop, 0.005f, &scratch);
+            return seg::EuclideanClusters(scratch, 0.02f, 10, 10000000).size();
+          }), "objects");
       auto pc = ToPcl(pts);
       Row("PCL: SAC + ExtractIndices + Euclidean clusters + hulls (full)", Time(std::max(5, reps / 10), [&] {
             return PclPipeline(pc, 0.02f);

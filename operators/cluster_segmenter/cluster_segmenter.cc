@@ -24,6 +24,7 @@ graph::Contract ClusterSegmenter::GetContract() {
       .Double("radius_m", 0.55, 0.05, 5, "m", "r: objects are searched within this distance of the target")
       .Double("cluster_tolerance_m", 0.03, 0.002, 0.5, "m", "d_th of Euclidean cluster extraction")
       .Double("min_height_m", 0.015, 0, 0.5, "m", "points closer than this to the floor are floor")
+      .Double("voxel_m", 0, 0, 0.1, "m", "cluster on a voxel grid of this edge (0: every point)")
       .Int("min_cluster_points", 30, 1, 1000000, "points", "smaller clusters are noise")
       .Int("max_cluster_points", 200000, 1, 10000000, "points", "larger clusters are not objects")
       .Build();
@@ -61,7 +62,7 @@ ClusterSegmenter::ClusterSegmenter(const graph::Params& p)
       min_height_(static_cast<float>(p.GetDouble("min_height_m"))),
       min_points_(static_cast<int>(p.GetInt("min_cluster_points"))),
       max_points_(static_cast<int>(p.GetInt("max_cluster_points"))),
-      objects_{radius_, min_height_, tolerance_, min_points_, max_points_},
+      objects_{radius_, min_height_, tolerance_, min_points_, max_points_, static_cast<float>(p.GetDouble("voxel_m"))},
       fallback_text_(p.GetString("floor_points")) {
   ransac_.threshold_m = static_cast<float>(p.GetDouble("ransac_threshold_m"));
   ransac_.max_tilt_deg = static_cast<float>(p.GetDouble("max_tilt_deg"));

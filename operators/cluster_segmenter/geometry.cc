@@ -98,6 +98,32 @@ std::optional<PlaneFit> FitPlane(const Points& pts, const RansacOptions& opt, st
   return PlaneFit{best, count, iterations};
 }
 
+void VoxelDownsample(const Points& pts, float voxel, Points* out) {
+  out->clear();
+  if (!(voxel > 0)) {
+    *out = pts;
+    return;
+  }
+  const float inv = 1.0f / voxel;
+  std::vector<std::pair<uint64_t, int>> order(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector3f& p = pts[i];
+    constexpr int kOff = 1 << 20;
+    order[i] = {(static_cast<uint64_t>(static_cast<int>(std::floor(p.x() * inv)) + kOff) << 42) |
+                    (static_cast<uint64_t>(static_cast<int>(std::floor(p.y() * inv)) + kOff) << 21) |
+                    static_cast<uint64_t>(static_cast<int>(std::floor(p.z() * inv)) + kOff),
+                static_cast<int>(i)};
+  }
+  std::sort(order.begin(), order.end());
+  for (size_t i = 0; i < order.size();) {
+    size_t j = i;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    while (j < order.size() && order[j].first == order[i].first) sum += pts[order[j++].second].cast<double>();
+    out->push_back((sum / static_cast<double>(j - i)).cast<float>());
+    i = j;
+  }
+}
+
 void CropAboveFloor(const Points& pts, const Eigen::Vector3f& center, float radius, const Plane& floor,
                     float min_height, Points* out) {
   out->clear();

@@ -60,6 +60,10 @@ std::optional<PlaneFit> FitPlane(const Points& pts, const RansacOptions& opt, st
 // Least-squares plane of points (smallest eigenvector of their covariance), normal up.
 std::optional<Plane> FitLeastSquares(const Points& pts);
 
+// One point per occupied voxel of edge `voxel` (the mean of its points), in a fixed order; for the
+// work that does not need full resolution. `voxel` <= 0 copies.
+void VoxelDownsample(const Points& pts, float voxel, Points* out);
+
 // Points within `radius` of `center`, keeping those more than `min_height` above `floor`.
 void CropAboveFloor(const Points& pts, const Eigen::Vector3f& center, float radius, const Plane& floor,
                     float min_height, Points* out);

@@ -67,6 +67,10 @@ void DetectObjects(const uint16_t* depth, int w, int h, const Intrinsics& k, con
       }
   }
   CropAboveFloor(*scratch, c, r, floor, opt.min_height_m, crop);
+  if (opt.voxel_m > 0) {
+    VoxelDownsample(*crop, opt.voxel_m, scratch);
+    crop->swap(*scratch);
+  }
   for (const auto& idx : EuclideanClusters(*crop, opt.tolerance_m, opt.min_points, opt.max_points))
     out->push_back(Describe(*crop, idx, floor));
 }

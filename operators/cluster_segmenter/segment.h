@@ -39,6 +39,9 @@ Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, 
 struct ObjectOptions {
   float radius_m = 0.55f, min_height_m = 0.015f, tolerance_m = 0.03f;
   int min_points = 30, max_points = 200000;
+  // > 0: cluster the cropped points on a voxel grid of this edge (point counts are then voxels).
+  // For close, dense views; at the paper's 3 m a Kinect v2 gives a point every ~8 mm anyway.
+  float voxel_m = 0;
 };
 void DetectObjects(const uint16_t* depth_mm, int width, int height, const Intrinsics& k, const Plane& floor,
                    const Eigen::Vector3f& target, const ObjectOptions& opt, Points* scratch, Points* crop,

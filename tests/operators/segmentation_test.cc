@@ -160,3 +160,18 @@ TEST(Hull, AreaOfAUnitSquareWithInteriorPoints) {
 
 }  // namespace
 }  // namespace deixis
+
+namespace deixis {
+namespace {
+
+TEST(Voxels, OnePointPerOccupiedVoxelAtItsMean) {
+  seg::Points pts = {{0.001f, 0.001f, 0.001f}, {0.003f, 0.003f, 0.003f}, {0.012f, 0, 0}};
+  seg::Points out;
+  seg::VoxelDownsample(pts, 0.01f, &out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_NEAR(out[0].x(), 0.002f, 1e-6);
+  EXPECT_NEAR(out[1].x(), 0.012f, 1e-6);
+}
+
+}  // namespace
+}  // namespace deixis
