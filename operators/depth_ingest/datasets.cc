@@ -125,21 +125,28 @@ Status ReadUtLabels(const std::string& path, std::map<std::string, std::pair<int
   return OkStatus();
 }
 
+// The files of `dir` whose names match `re`, sorted by name, with their match groups.
+std::vector<std::pair<fs::path, std::vector<std::string>>> Matching(const std::string& dir, const std::regex& re) {
+  std::vector<std::pair<fs::path, std::vector<std::string>>> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (!std::regex_match(name, m, re)) continue;
+    std::vector<std::string> groups;
+    for (size_t g = 0; g < m.size(); ++g) groups.push_back(m[g].str());
+    out.push_back({e.path(), groups});
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 Status LoadUtKinect(const std::string& dir, Dataset* out) {
   std::map<std::string, std::pair<int, int>> waves;
   DEIXIS_RETURN_IF_ERROR(ReadUtLabels(dir + "/actionLabel.txt", &waves));
-  const std::regex re("joints_(s[0-9]+)_(e[0-9]+)\\.txt");
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (std::regex_match(e.path().filename().string(), re)) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  for (const auto& f : files) {
-    std::smatch m;
-    const std::string name = f.filename().string();
-    std::regex_match(name, m, re);
+  for (const auto& [f, m] : Matching(dir, std::regex("joints_(s[0-9]+)_(e[0-9]+)\\.txt"))) {
     Sequence s;
-    s.name = m[1].str() + "_" + m[2].str();
-    s.subject = m[1].str();
+    s.name = m[1] + "_" + m[2];
+    s.subject = m[1];
     int first = 0;
     DEIXIS_RETURN_IF_ERROR(ReadUtKinectJoints(f.string(), &s.recording, &first));
     auto it = waves.find(s.name);
@@ -204,21 +211,13 @@ Status LoadTestSequences(const std::string& dir, Dataset* out) {
 }
 
 Status LoadMsr(const std::string& dir, Dataset* out) {
-  const std::regex re("a([0-9]+)_(s[0-9]+)_(e[0-9]+)_skeleton3D\\.txt");
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (std::regex_match(e.path().filename().string(), re)) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  for (const auto& f : files) {
-    std::smatch m;
-    const std::string name = f.filename().string();
-    std::regex_match(name, m, re);
+  for (const auto& [f, m] : Matching(dir, std::regex("a([0-9]+)_(s[0-9]+)_(e[0-9]+)_skeleton3D\\.txt"))) {
     Sequence s;
     s.name = f.stem().string();
-    s.subject = m[2].str();
+    s.subject = m[2];
     s.clip = true;
     DEIXIS_RETURN_IF_ERROR(ReadMsrAction3D(f.string(), &s.recording));
-    const int action = std::stoi(m[1].str());
+    const int action = std::stoi(m[1]);
     if (action == 1 || action == 2 || action == 11)
       s.labels.push_back({Gesture::kWave, 0, static_cast<int>(s.recording.frames.size()) - 1});
     s.unscored = {false, true, true, true};

@@ -1,6 +1,7 @@
 #include "operators/dtw_bank/dtw_bank.h"
 
 #include "graph/registry.h"
+#include "operators/common/feature_convert.h"
 
 namespace deixis::ops {
 
@@ -28,21 +29,6 @@ int64_t DtwBankOp::StampOf(int64_t frame) const {
   return frames_[k] == frame ? stamps_[k] : 0;
 }
 
-namespace {
-gestures::ArmInput Arm(const msg::ArmFeatures* a) {
-  gestures::ArmInput in;
-  if (a == nullptr || !a->valid()) return in;
-  in.valid = true;
-  in.neck_hand = a->neck_hand();
-  in.elbow_angle = a->elbow_angle();
-  in.hip_hand = a->hip_hand();
-  in.hand = {a->hand().x(), a->hand().y(), a->hand().z()};
-  in.elbow = {a->elbow().x(), a->elbow().y(), a->elbow().z()};
-  in.shoulder = {a->shoulder().x(), a->shoulder().y(), a->shoulder().z()};
-  return in;
-}
-}  // namespace
-
 Status DtwBankOp::Process(graph::Context& ctx) {
   const msg::FeatureFrame* f = ctx.Get(kFeatures);
   if (f == nullptr || f->header() == nullptr) return InvalidArgument("feature frame without a header");
@@ -52,8 +38,8 @@ Status DtwBankOp::Process(graph::Context& ctx) {
 
   gestures::FrameInput in;
   in.index = index;
-  in.left = Arm(f->left());
-  in.right = Arm(f->right());
+  in.left = gestures::ArmFromMessage(f->left());
+  in.right = gestures::ArmFromMessage(f->right());
   if (const msg::FaceFeatures* face = f->face(); face != nullptr && face->valid()) {
     in.face_valid = true;
     in.pitch = face->pitch();

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "graph/registry.h"
+#include "operators/common/feature_convert.h"
 
 namespace deixis::ops {
 
@@ -36,17 +37,6 @@ Status PointingEstimator::Open(graph::Context&) {
 
 namespace {
 msg::Vec3 V(const Eigen::Vector3f& v) { return msg::Vec3(v.x(), v.y(), v.z()); }
-gestures::ArmInput Arm(const msg::ArmFeatures* a) {
-  gestures::ArmInput in;
-  if (a == nullptr || !a->valid()) return in;
-  in.valid = true;
-  in.neck_hand = a->neck_hand();
-  in.elbow_angle = a->elbow_angle();
-  in.hip_hand = a->hip_hand();
-  in.hand = {a->hand().x(), a->hand().y(), a->hand().z()};
-  in.elbow = {a->elbow().x(), a->elbow().y(), a->elbow().z()};
-  return in;
-}
 }  // namespace
 
 Status PointingEstimator::Process(graph::Context& ctx) {
@@ -61,8 +51,8 @@ Status PointingEstimator::Process(graph::Context& ctx) {
   if (f == nullptr || f->header() == nullptr) return InvalidArgument("feature frame without a header");
   gestures::FrameInput in;
   in.index = f->frame_index();
-  in.left = Arm(f->left());
-  in.right = Arm(f->right());
+  in.left = gestures::ArmFromMessage(f->left());
+  in.right = gestures::ArmFromMessage(f->right());
   stamps_[in.index % stamps_.size()] = f->header()->stamp_ns();
   if (in.left.valid) left_.Push(in.left.elbow, in.left.hand);
   if (in.right.valid) right_.Push(in.right.elbow, in.right.hand);
