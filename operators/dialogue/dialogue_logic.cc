@@ -1,0 +1,141 @@
+#include "operators/dialogue/dialogue_logic.h"
+
+#include <algorithm>
+
+namespace deixis::dialogue {
+
+const char* StateName(State s) {
+  switch (s) {
+    case State::kIdle: return "idle";
+    case State::kSearching: return "searching";
+    case State::kAsking: return "asking";
+    case State::kDelivering: return "delivering";
+  }
+  return "?";
+}
+
+const std::vector<Transition> kTransitions = {
+    {State::kIdle, "wave", State::kIdle, "wave back, greet"},
+    {State::kIdle, "point_at(target)", State::kSearching, "say 'let me see', drive towards the target"},
+    {State::kSearching, "candidates: 0", State::kIdle, "say there is nothing there (NoObject)"},
+    {State::kSearching, "candidates: 1", State::kDelivering, "get off, walk to it, show it (Chosen)"},
+    {State::kSearching, "candidates: 2 or 3", State::kAsking, "ask about one candidate"},
+    {State::kAsking, "yes", State::kDelivering, "that candidate (Chosen)"},
+    {State::kAsking, "no, one left", State::kDelivering, "the remaining one (Chosen)"},
+    {State::kAsking, "no, two left", State::kAsking, "ask about another"},
+    {State::kAsking, "timeout, first", State::kAsking, "ask again"},
+    {State::kAsking, "timeout, second", State::kIdle, "apologise (GaveUp)"},
+    {State::kDelivering, "done", State::kIdle, ""},
+};
+
+Output Dialogue::OnWave() {
+  Output o;
+  o.commands.push_back({Command::Kind::kWaveBack, "", {}});
+  o.commands.push_back({Command::Kind::kSay, "Hello! Nice to see you.", {}});
+  return o;
+}
+
+Output Dialogue::OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot) {
+  Output o;
+  if (state_ != State::kIdle) return o;  // one request at a time
+  if (!target) {
+    o.commands.push_back({Command::Kind::kSay, "Sorry, I could not tell where you are pointing.", {}});
+    return o;
+  }
+  Eigen::Vector3f d = *target - robot;
+  d.y() = 0;
+  const float len = d.norm();
+  const Eigen::Vector3f goal = len > p_.approach_m ? Eigen::Vector3f(robot + d * ((len - p_.approach_m) / len)) : robot;
+  o.commands.push_back({Command::Kind::kSay, "Let me see.", {}});
+  o.commands.push_back({Command::Kind::kDriveTo, "", goal});
+  state_ = State::kSearching;
+  return o;
+}
+
+Output Dialogue::Choose(int c) {
+  Output o;
+  o.decision = Decision{Decision::Outcome::kChosen, c, cand_[c].centroid};
+  o.commands.push_back({Command::Kind::kSay, "I will show you the object.", {}});
+  o.commands.push_back({Command::Kind::kGetOff, "", {}});
+  o.commands.push_back({Command::Kind::kWalkTo, "", cand_[c].centroid});
+  o.commands.push_back({Command::Kind::kShowObject, "", cand_[c].centroid});
+  state_ = State::kDelivering;
+  asking_.reset();
+  return o;
+}
+
+Output Dialogue::OnCandidates(const std::vector<Candidate>& c, int64_t now_ns) {
+  Output o;
+  if (state_ != State::kSearching) return o;
+  cand_ = c;
+  alive_.assign(c.size(), true);
+  if (c.empty()) {
+    o.decision = Decision{Decision::Outcome::kNoObject};
+    o.commands.push_back({Command::Kind::kSay, "I do not see any object there.", {}});
+    state_ = State::kIdle;
+    return o;
+  }
+  if (c.size() == 1) return Choose(0);
+  return Ask(1, now_ns);
+}
+
+Output Dialogue::Ask(int attempt, int64_t now_ns) {
+  std::vector<int> live;
+  for (size_t i = 0; i < cand_.size(); ++i)
+    if (alive_[i]) live.push_back(static_cast<int>(i));
+  Question q;
+  q.attempt = attempt;
+  if (attempt > 1 && asking_) {
+    q = *asking_;
+    q.attempt = attempt;
+  } else {
+    std::sort(live.begin(), live.end(), [&](int a, int b) { return cand_[a].hull_area > cand_[b].hull_area; });
+    const bool clear = live.size() >= 2 && cand_[live[1]].hull_area > 0 &&
+                       cand_[live[0]].hull_area >= p_.biggest_ratio * cand_[live[1]].hull_area;
+    if (clear) {
+      q = {Question::Kind::kBiggest, live[0], attempt, "Is it the biggest one?"};
+    } else {
+      // The user's right is the sensor's +x (they face it): the rightmost for them.
+      const int right = *std::max_element(live.begin(), live.end(), [&](int a, int b) {
+        return cand_[a].centroid.x() < cand_[b].centroid.x();
+      });
+      q = {Question::Kind::kRelative, right, attempt, "Is it the one on your right?"};
+    }
+  }
+  Output o;
+  o.question = q;
+  o.commands.push_back({Command::Kind::kSay, attempt > 1 ? "Sorry, once more: " + q.text : q.text, {}});
+  asking_ = q;
+  asked_at_ = now_ns;
+  state_ = State::kAsking;
+  return o;
+}
+
+Output Dialogue::OnAnswer(bool yes, int64_t now_ns) {
+  if (state_ != State::kAsking || !asking_) return {};
+  const int c = asking_->candidate;
+  if (yes) return Choose(c);
+  alive_[c] = false;
+  const auto left = std::count(alive_.begin(), alive_.end(), true);
+  if (left == 1) return Choose(static_cast<int>(std::find(alive_.begin(), alive_.end(), true) - alive_.begin()));
+  asking_.reset();
+  return Ask(1, now_ns);
+}
+
+Output Dialogue::OnTime(int64_t now_ns) {
+  if (state_ != State::kAsking || !asking_ || now_ns < asked_at_ + p_.answer_timeout_ns) return {};
+  if (asking_->attempt < 2) return Ask(2, now_ns);
+  Output o;
+  o.decision = Decision{Decision::Outcome::kGaveUp};
+  o.commands.push_back({Command::Kind::kSay, "Sorry, I did not understand. Let us try again later.", {}});
+  state_ = State::kIdle;
+  asking_.reset();
+  return o;
+}
+
+Output Dialogue::OnDelivered() {
+  if (state_ == State::kDelivering) state_ = State::kIdle;
+  return {};
+}
+
+}  // namespace deixis::dialogue

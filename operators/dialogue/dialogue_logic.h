@@ -1,0 +1,102 @@
+// The interaction's state machine (paper 2.1.5 and 2.2) as plain logic: what the robot says and
+// does in answer to gestures, object candidates and yes/no answers, and when it gives up.
+//
+// States and transitions (deixis describe prints the same table from kTransitions):
+//   idle       --wave-->                  idle        wave back, greet
+//   idle       --point_at(target)-->      searching   "let me see", drive towards the target
+//   searching  --candidates: 0-->         idle        "I see nothing there"        (Decision NoObject)
+//   searching  --candidates: 1-->         delivering  get off, walk to it, show it  (Decision Chosen)
+//   searching  --candidates: 2 or 3-->    asking      ask about one candidate
+//   asking     --yes-->                   delivering  that candidate                (Decision Chosen)
+//   asking     --no, one left-->          delivering  the remaining one             (Decision Chosen)
+//   asking     --no, two left-->          asking      ask about another
+//   asking     --timeout, first time-->   asking      ask again
+//   asking     --timeout, second time-->  idle        apologise                     (Decision GaveUp)
+//   delivering --done-->                  idle
+// A question is "is it the biggest one?" when the largest hull area exceeds every other by
+// `biggest_ratio`, otherwise about the position as the user sees it ("is it the one on your
+// right?": the user faces the sensor, so their right is the sensor's +x).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace deixis::dialogue {
+
+enum class State { kIdle, kSearching, kAsking, kDelivering };
+const char* StateName(State s);
+
+struct Candidate {
+  Eigen::Vector3f centroid{0, 0, 0};
+  float hull_area = 0;
+};
+
+struct Command {
+  enum class Kind { kSay, kWaveBack, kDriveTo, kGetOff, kWalkTo, kShowObject } kind;
+  std::string text;                 // kSay
+  Eigen::Vector3f goal{0, 0, 0};    // kDriveTo, kWalkTo, kShowObject
+};
+
+struct Question {
+  enum class Kind { kBiggest, kRelative } kind;
+  int candidate;                    // index into the candidates
+  int attempt;                      // 1, then 2 when repeated after a timeout
+  std::string text;
+};
+
+struct Decision {
+  enum class Outcome { kChosen, kNoObject, kGaveUp } outcome;
+  int candidate = -1;
+  Eigen::Vector3f object{0, 0, 0};
+};
+
+struct Output {
+  std::vector<Command> commands;
+  std::optional<Question> question;
+  std::optional<Decision> decision;
+};
+
+struct Params {
+  float biggest_ratio = 1.5f;        // hull areas "clearly differ" beyond this ratio
+  int64_t answer_timeout_ns = 8'000'000'000;
+  float approach_m = 0.6f;           // the base stops this far short of the target
+};
+
+struct Transition {
+  State from;
+  const char* event;
+  State to;
+  const char* does;
+};
+extern const std::vector<Transition> kTransitions;
+
+class Dialogue {
+ public:
+  explicit Dialogue(const Params& p) : p_(p) {}
+  State state() const { return state_; }
+
+  Output OnWave();
+  // A point_at with its floor target (nullopt: no target could be computed).
+  Output OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot);
+  Output OnCandidates(const std::vector<Candidate>& c, int64_t now_ns);
+  Output OnAnswer(bool yes, int64_t now_ns);
+  Output OnTime(int64_t now_ns);          // handles the answer timeout
+  Output OnDelivered();                   // the robot has shown the object
+  int64_t deadline_ns() const { return state_ == State::kAsking ? asked_at_ + p_.answer_timeout_ns : -1; }
+
+ private:
+  Output Ask(int attempt, int64_t now_ns);
+  Output Choose(int candidate);
+  State state_ = State::kIdle;
+  Params p_;
+  std::vector<Candidate> cand_;
+  std::vector<bool> alive_;
+  std::optional<Question> asking_;
+  int64_t asked_at_ = 0;
+};
+
+}  // namespace deixis::dialogue

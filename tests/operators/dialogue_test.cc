@@ -1,0 +1,119 @@
+// The dialogue on scripted events: every branch of the state machine.
+#include "operators/dialogue/dialogue_logic.h"
+
+#include <gtest/gtest.h>
+
+namespace deixis::dialogue {
+namespace {
+
+const Eigen::Vector3f kRobot(0, -0.7f, 0);
+const Eigen::Vector3f kTarget(0, -0.7f, 3);
+
+Candidate C(float x, float area) { return {{x, -0.6f, 3.0f}, area}; }
+
+Dialogue Searching() {
+  Dialogue d({});
+  Output o = d.OnPoint(kTarget, kRobot);
+  EXPECT_EQ(d.state(), State::kSearching);
+  EXPECT_EQ(o.commands.back().kind, Command::Kind::kDriveTo);
+  EXPECT_NEAR(o.commands.back().goal.z(), 3.0f - 0.6f, 1e-5);  // stops short of the target
+  return d;
+}
+
+bool Shows(const Output& o, int candidate, const std::vector<Candidate>& c) {
+  return o.decision && o.decision->outcome == Decision::Outcome::kChosen && o.decision->candidate == candidate &&
+         !o.commands.empty() && o.commands.back().kind == Command::Kind::kShowObject &&
+         o.commands.back().goal.isApprox(c[candidate].centroid);
+}
+
+TEST(Dialogue, AWaveIsAnsweredWithAWaveAndAGreeting) {
+  Dialogue d({});
+  Output o = d.OnWave();
+  ASSERT_EQ(o.commands.size(), 2u);
+  EXPECT_EQ(o.commands[0].kind, Command::Kind::kWaveBack);
+  EXPECT_EQ(o.commands[1].kind, Command::Kind::kSay);
+  EXPECT_EQ(d.state(), State::kIdle);
+}
+
+TEST(Dialogue, NoCandidateSaysSoAndReturns) {
+  Dialogue d = Searching();
+  Output o = d.OnCandidates({}, 0);
+  ASSERT_TRUE(o.decision);
+  EXPECT_EQ(o.decision->outcome, Decision::Outcome::kNoObject);
+  EXPECT_EQ(d.state(), State::kIdle);
+}
+
+TEST(Dialogue, OneCandidateIsTakenWithoutAQuestion) {
+  Dialogue d = Searching();
+  std::vector<Candidate> c = {C(0, 0.01f)};
+  Output o = d.OnCandidates(c, 0);
+  EXPECT_FALSE(o.question);
+  EXPECT_TRUE(Shows(o, 0, c));
+  EXPECT_EQ(d.state(), State::kDelivering);
+  d.OnDelivered();
+  EXPECT_EQ(d.state(), State::kIdle);
+}
+
+TEST(Dialogue, ClearlyDifferentSizesAskAboutTheBiggest) {
+  Dialogue d = Searching();
+  std::vector<Candidate> c = {C(-0.2f, 0.004f), C(0.2f, 0.012f)};
+  Output o = d.OnCandidates(c, 0);
+  ASSERT_TRUE(o.question);
+  EXPECT_EQ(o.question->kind, Question::Kind::kBiggest);
+  EXPECT_EQ(o.question->candidate, 1);
+  EXPECT_TRUE(Shows(d.OnAnswer(true, 1), 1, c));
+}
+
+TEST(Dialogue, SimilarSizesAskAboutTheUsersRightAndNoLeavesTheOther) {
+  Dialogue d = Searching();
+  std::vector<Candidate> c = {C(-0.2f, 0.010f), C(0.2f, 0.011f)};
+  Output o = d.OnCandidates(c, 0);
+  ASSERT_TRUE(o.question);
+  EXPECT_EQ(o.question->kind, Question::Kind::kRelative);
+  EXPECT_EQ(o.question->candidate, 1);  // the user's right: larger x
+  EXPECT_TRUE(Shows(d.OnAnswer(false, 1), 0, c));
+}
+
+// Three candidates: "the biggest?" no, then about the remaining two.
+TEST(Dialogue, ThreeCandidatesNarrowDownWithTwoQuestions) {
+  Dialogue d = Searching();
+  std::vector<Candidate> c = {C(-0.25f, 0.003f), C(0.0f, 0.0032f), C(0.28f, 0.012f)};
+  Output o1 = d.OnCandidates(c, 0);
+  ASSERT_TRUE(o1.question);
+  EXPECT_EQ(o1.question->kind, Question::Kind::kBiggest);
+  EXPECT_EQ(o1.question->candidate, 2);
+  Output o2 = d.OnAnswer(false, 1);
+  ASSERT_TRUE(o2.question);
+  EXPECT_EQ(o2.question->kind, Question::Kind::kRelative);
+  EXPECT_EQ(o2.question->candidate, 1);  // the rightmost of the two left
+  EXPECT_EQ(d.state(), State::kAsking);
+  EXPECT_TRUE(Shows(d.OnAnswer(false, 2), 0, c));
+}
+
+TEST(Dialogue, ATimeoutRepeatsTheQuestionOnceThenGivesUpPolitely) {
+  Params p;
+  p.answer_timeout_ns = 1000;
+  Dialogue d(p);
+  d.OnPoint(kTarget, kRobot);
+  d.OnCandidates({C(-0.2f, 0.01f), C(0.2f, 0.01f)}, 0);
+  EXPECT_TRUE(d.OnTime(999).commands.empty());  // not yet
+  Output again = d.OnTime(1000);
+  ASSERT_TRUE(again.question);
+  EXPECT_EQ(again.question->attempt, 2);
+  Output gave_up = d.OnTime(2000);
+  ASSERT_TRUE(gave_up.decision);
+  EXPECT_EQ(gave_up.decision->outcome, Decision::Outcome::kGaveUp);
+  EXPECT_EQ(d.state(), State::kIdle);
+}
+
+TEST(Dialogue, APointWithoutATargetIsExplainedAndAnswersOutsideAQuestionAreIgnored) {
+  Dialogue d({});
+  Output o = d.OnPoint(std::nullopt, kRobot);
+  ASSERT_EQ(o.commands.size(), 1u);
+  EXPECT_EQ(d.state(), State::kIdle);
+  EXPECT_TRUE(d.OnAnswer(true, 0).commands.empty());
+  EXPECT_FALSE(d.OnAnswer(false, 0).decision);
+}
+
+}  // namespace
+}  // namespace deixis::dialogue
