@@ -5,6 +5,7 @@ add_subdirectory(dtw_bank)
 add_subdirectory(cluster_segmenter)
 add_subdirectory(pointing_estimator)
 add_subdirectory(dialogue)
+add_subdirectory(actuation)
 
 get_property(op_targets GLOBAL PROPERTY DEIXIS_OPERATOR_TARGETS)
 add_library(deixis_operators INTERFACE)

@@ -1,7 +1,7 @@
 # The deixis graph, declared once (DESIGN.md section 3). Deployment profiles extend it and only
 # place and tune its operators. This is the part of the graph that is built so far: the sensor side
-# the skeleton features (2.1.1), the DTW bank (2.1.2), pointing (2.1.3-2.1.4) and the objects near
-# the pointed location (2.1.5); the dialogue and actuation join it as they land.
+# the skeleton features (2.1.1), the DTW bank (2.1.2), pointing (2.1.3-2.1.4), the objects near the
+# pointed location (2.1.5), the dialogue and the (simulated) robots (2.2).
 name: hri
 operators:
   # The sensor side: plays a Kinect v2 recording of the paper's authors as a live 30 Hz stream.
@@ -63,3 +63,36 @@ operators:
       target: {topic: pointing.target, queue: 4, policy: keep_last}
     outputs: {floor: floor, objects: objects}
     budget_ms: 30          # ms; a calibration frame, far more than a crop-and-cluster
+
+  # Paper 2.1.5 and 2.2: answers gestures, asks yes/no questions, picks the object.
+  dialogue:
+    type: dialogue
+    params:
+      biggest_ratio: 1.5       # "the biggest?" when hull areas differ by this much
+      answer_timeout_s: 8      # s; asked again once, then given up
+      approach_m: 0.6          # m; the base stops this far short of the pointed location
+    inputs:
+      gestures: {topic: gestures, queue: 8, policy: keep_last}
+      targets: {topic: pointing.target, queue: 4, policy: keep_last}
+      objects: {topic: objects, queue: 4, policy: keep_last}
+      status: {topic: robot.status, back_edge: true, queue: 16, policy: keep_last}
+    outputs: {commands: robot.commands, questions: dialogue.questions, decisions: dialogue.decisions}
+    budget_ms: 1
+
+  # Paper 2.2: the Wifibot and the NAO, simulated with realistic timings.
+  actuation:
+    type: actuation
+    params:
+      backend: sim
+      max_goal_distance_m: 6     # m; safety: further goals are refused
+      max_base_speed_m_s: 0.4    # m/s; safety
+    inputs:
+      commands: {topic: robot.commands, queue: 32, policy: block}
+    outputs: {status: robot.status}
+    budget_ms: 1
+
+deadlines:
+  end_to_end:
+    # The paper answers in under two seconds; the robot's first command should leave far sooner.
+    - {name: gesture_to_response, from: gestures, to: robot.commands, budget_ms: 300}
+    - {name: point_to_response, from: pointing.target, to: robot.commands, budget_ms: 300}

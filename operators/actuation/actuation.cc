@@ -1,0 +1,64 @@
+#include "operators/actuation/actuation.h"
+
+#include "graph/registry.h"
+
+namespace deixis::ops {
+
+graph::Contract Actuation::GetContract() {
+  return graph::ContractBuilder("actuation", "paper 2.2: the robots do what the dialogue decided")
+      .In(kCommands)
+      .Out(kStatus)
+      .String("backend", "sim", {"sim"}, "the robot backend")
+      .Double("max_goal_distance_m", 6.0, 0.1, 50.0, "m", "goals further than this are refused")
+      .Double("max_base_speed_m_s", 0.4, 0.05, 2.0, "m/s", "the base never drives faster")
+      .Build();
+}
+
+Actuation::Actuation(const graph::Params& p) {
+  robot::Limits l;
+  l.max_goal_distance_m = static_cast<float>(p.GetDouble("max_goal_distance_m"));
+  l.max_base_speed_m_s = static_cast<float>(p.GetDouble("max_base_speed_m_s"));
+  backend_ = std::make_unique<robot::SimRobot>(l);
+}
+
+void Actuation::Publish(graph::Context& ctx) {
+  for (const auto& s : out_) {
+    auto& fbb = ctx.builder();
+    auto detail = s.detail.empty() ? 0 : fbb.CreateString(s.detail);
+    auto hdr = ctx.MakeHeader(kStatus, s.at_ns);
+    ctx.Emit(kStatus, msg::CreateRobotStatus(fbb, hdr, s.command_id, static_cast<msg::RobotAction>(static_cast<int>(s.kind)),
+                                             static_cast<msg::RobotState>(static_cast<int>(s.state)),  // same order
+                                             s.progress, detail));
+  }
+  out_.clear();
+  const int64_t next = backend_->NextEventNs();
+  if (next >= 0 && next != scheduled_) {
+    ctx.ScheduleAt(next);
+    scheduled_ = next;
+  }
+}
+
+Status Actuation::Process(graph::Context& ctx) {
+  const msg::RobotCommand* c = ctx.Get(kCommands);
+  if (c == nullptr) return OkStatus();
+  const int action = static_cast<int>(c->action());
+  if (action > static_cast<int>(dialogue::Command::Kind::kShowObject))
+    return InvalidArgument("robot command with an action the simulated robot does not know");
+  dialogue::Command cmd{static_cast<dialogue::Command::Kind>(action), c->text() ? c->text()->str() : "",
+                        c->goal() ? Eigen::Vector3f(c->goal()->x(), c->goal()->y(), c->goal()->z()) : Eigen::Vector3f::Zero()};
+  backend_->Advance(ctx.NowNs(), &out_);
+  backend_->Submit(c->id(), cmd, ctx.NowNs(), &out_);
+  Publish(ctx);
+  return OkStatus();
+}
+
+Status Actuation::OnTimer(graph::Context& ctx) {
+  scheduled_ = -1;
+  backend_->Advance(ctx.NowNs(), &out_);
+  Publish(ctx);
+  return OkStatus();
+}
+
+DEIXIS_REGISTER_OPERATOR(Actuation);
+
+}  // namespace deixis::ops

@@ -1,0 +1,38 @@
+// actuation: executes robot commands on a backend and reports their progress.
+//
+// Inputs
+//   commands  RobotCommand  what to say and do
+// Outputs
+//   status    RobotStatus   accepted / refused (with the reason), started, half-way, completed
+// Parameters
+//   backend              string  sim (the simulated Wifibot + NAO); a real robot backend implements
+//                                robot::Backend
+//   max_goal_distance_m  double  goals further than this are refused whatever the command says
+//   max_base_speed_m_s   double  the base never drives faster
+#pragma once
+
+#include <memory>
+
+#include "graph/operator.h"
+#include "operators/actuation/sim_robot.h"
+
+namespace deixis::ops {
+
+class Actuation final : public graph::Operator {
+ public:
+  static constexpr graph::Input<msg::RobotCommand> kCommands{"commands", "robot commands"};
+  static constexpr graph::Output<msg::RobotStatus> kStatus{"status", "command progress"};
+  static graph::Contract GetContract();
+
+  explicit Actuation(const graph::Params& p);
+  Status Process(graph::Context& ctx) override;
+  Status OnTimer(graph::Context& ctx) override;
+
+ private:
+  void Publish(graph::Context& ctx);
+  std::unique_ptr<robot::Backend> backend_;
+  std::vector<robot::Status> out_;
+  int64_t scheduled_ = -1;
+};
+
+}  // namespace deixis::ops

@@ -1,0 +1,76 @@
+// The robot side behind one interface, and its simulated backend: the paper's pair, a wheeled base
+// (Wifibot) that carries the sensor and a small humanoid (NAO) that speaks, waves back, gets off
+// the base, walks to an object and shows it. Plain logic on a given clock.
+//
+// Durations (SimRobot): speech 0.3 s + 0.06 s per character (NAO's text-to-speech pace); wave back
+// 2.5 s; the base turns at up to `max_turn_rad_s` then drives with an acceleration ramp up to
+// `max_base_speed_m_s`; getting off the base 8 s; walking 0.08 m/s (NAO's walk); showing 3 s.
+// Commands run one after another, in the order received.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "operators/dialogue/dialogue_logic.h"
+
+namespace deixis::robot {
+
+struct Limits {
+  float max_goal_distance_m = 6.0f;  // a goal further than this from the robot is refused
+  float max_base_speed_m_s = 0.4f;   // whatever a command would like
+  float base_accel_m_s2 = 0.5f;
+  float max_turn_rad_s = 1.0f;
+  float walk_speed_m_s = 0.08f;
+};
+
+struct Status {
+  enum class State { kAccepted, kProgress, kCompleted, kRefused } state;
+  uint32_t command_id;
+  dialogue::Command::Kind kind;
+  float progress;
+  std::string detail;
+  int64_t at_ns;
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  // Accepts (or refuses, with the reason) a command at `now`.
+  virtual void Submit(uint32_t id, const dialogue::Command& c, int64_t now_ns, std::vector<Status>* out) = 0;
+  // Advances to `now` and reports what started, progressed and finished.
+  virtual void Advance(int64_t now_ns, std::vector<Status>* out) = 0;
+  // When something will next happen (-1: nothing pending).
+  virtual int64_t NextEventNs() const = 0;
+};
+
+class SimRobot final : public Backend {
+ public:
+  explicit SimRobot(const Limits& l) : lim_(l) {}
+  void Submit(uint32_t id, const dialogue::Command& c, int64_t now_ns, std::vector<Status>* out) override;
+  void Advance(int64_t now_ns, std::vector<Status>* out) override;
+  int64_t NextEventNs() const override;
+
+  const Eigen::Vector3f& base() const { return base_; }  // base position, camera frame of its start
+  bool humanoid_on_base() const { return on_base_; }
+
+ private:
+  struct Job {
+    uint32_t id;
+    dialogue::Command cmd;
+    int64_t start = -1, end = -1;
+    bool half_reported = false;
+  };
+  int64_t Duration(const dialogue::Command& c) const;
+  void Start(Job& j, int64_t t, std::vector<Status>* out);
+  Limits lim_;
+  std::deque<Job> queue_;
+  Eigen::Vector3f base_{0, 0, 0}, humanoid_{0, 0, 0};
+  float heading_ = 0;  // radians about y, 0 = facing +z
+  bool on_base_ = true;
+};
+
+}  // namespace deixis::robot

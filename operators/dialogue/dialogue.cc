@@ -1,0 +1,101 @@
+#include "operators/dialogue/dialogue.h"
+
+#include "graph/registry.h"
+
+namespace deixis::ops {
+
+graph::Contract DialogueOp::GetContract() {
+  return graph::ContractBuilder("dialogue", "paper 2.1.5 and 2.2: answers gestures, asks yes/no questions, picks the object")
+      .In(kGestures)
+      .In(kTargets)
+      .In(kObjects)
+      .In(kStatus)
+      .Out(kCommands)
+      .Out(kQuestions)
+      .Out(kDecisions)
+      .Double("biggest_ratio", 1.5, 1.0, 10.0, "", "ask about the biggest when hull areas differ by this ratio")
+      .Double("answer_timeout_s", 8.0, 0.5, 120.0, "s", "repeat the question after this, once, then give up")
+      .Double("approach_m", 0.6, 0.0, 3.0, "m", "the base stops this far short of the pointed location")
+      .Build();
+}
+
+namespace {
+dialogue::Params ToParams(const graph::Params& p) {
+  dialogue::Params d;
+  d.biggest_ratio = static_cast<float>(p.GetDouble("biggest_ratio"));
+  d.answer_timeout_ns = static_cast<int64_t>(p.GetDouble("answer_timeout_s") * 1e9);
+  d.approach_m = static_cast<float>(p.GetDouble("approach_m"));
+  return d;
+}
+msg::Vec3 V(const Eigen::Vector3f& v) { return msg::Vec3(v.x(), v.y(), v.z()); }
+}  // namespace
+
+DialogueOp::DialogueOp(const graph::Params& p) : d_(ToParams(p)) {}
+
+void DialogueOp::Emit(graph::Context& ctx, const dialogue::Output& o, int64_t stamp) {
+  for (const auto& c : o.commands) {
+    auto& fbb = ctx.builder();
+    auto text = c.text.empty() ? 0 : fbb.CreateString(c.text);
+    auto hdr = ctx.MakeHeader(kCommands, stamp);
+    const msg::Vec3 goal = V(c.goal);
+    const uint32_t id = next_id_++;
+    if (c.kind == dialogue::Command::Kind::kShowObject) show_id_ = id;
+    ctx.Emit(kCommands, msg::CreateRobotCommand(fbb, hdr, id, static_cast<msg::RobotAction>(static_cast<int>(c.kind)), &goal, text));
+  }
+  if (o.question) {
+    auto& fbb = ctx.builder();
+    auto text = fbb.CreateString(o.question->text);
+    auto hdr = ctx.MakeHeader(kQuestions, stamp);
+    ctx.Emit(kQuestions, msg::CreateQuestion(fbb, hdr, ++question_id_, static_cast<msg::QuestionKind>(o.question->kind),
+                                             static_cast<uint32_t>(o.question->candidate),
+                                             static_cast<uint8_t>(o.question->attempt), text));
+  }
+  if (o.decision) {
+    auto& fbb = ctx.builder();
+    auto hdr = ctx.MakeHeader(kDecisions, stamp);
+    const msg::Vec3 obj = V(o.decision->object);
+    ctx.Emit(kDecisions, msg::CreateDecision(fbb, hdr, static_cast<msg::DecisionOutcome>(o.decision->outcome),
+                                             o.decision->candidate, &obj));
+  }
+  if (d_.deadline_ns() >= 0 && d_.deadline_ns() != scheduled_) {
+    scheduled_ = d_.deadline_ns();
+    ctx.ScheduleAt(scheduled_);
+  }
+}
+
+Status DialogueOp::Process(graph::Context& ctx) {
+  const int64_t now = ctx.NowNs();
+  if (const msg::GestureEvent* g = ctx.Get(kGestures)) {
+    switch (g->gesture()) {
+      case msg::GestureKind::Wave: Emit(ctx, d_.OnWave(), now); break;
+      case msg::GestureKind::Nod: Emit(ctx, d_.OnAnswer(true, now), now); break;
+      case msg::GestureKind::Negate: Emit(ctx, d_.OnAnswer(false, now), now); break;
+      case msg::GestureKind::PointAt: break;  // acted on with its target
+    }
+  } else if (const msg::PointingTarget* t = ctx.Get(kTargets)) {
+    std::optional<Eigen::Vector3f> target;
+    if (t->status() == msg::PointingStatus::Ok && t->target() != nullptr)
+      target = Eigen::Vector3f(t->target()->x(), t->target()->y(), t->target()->z());
+    Emit(ctx, d_.OnPoint(target, Eigen::Vector3f::Zero()), now);
+  } else if (const msg::ObjectCandidates* o = ctx.Get(kObjects)) {
+    std::vector<dialogue::Candidate> c;
+    if (o->candidates() != nullptr)
+      for (const auto* k : *o->candidates())
+        if (k->centroid() != nullptr)
+          c.push_back({{k->centroid()->x(), k->centroid()->y(), k->centroid()->z()}, k->hull_area()});
+    Emit(ctx, d_.OnCandidates(c, now), now);
+  } else if (const msg::RobotStatus* s = ctx.Get(kStatus)) {
+    if (s->command_id() == show_id_ && s->state() == msg::RobotState::Completed) Emit(ctx, d_.OnDelivered(), now);
+    if (s->command_id() == show_id_ && s->state() == msg::RobotState::Refused) Emit(ctx, d_.OnDelivered(), now);
+  }
+  return OkStatus();
+}
+
+Status DialogueOp::OnTimer(graph::Context& ctx) {
+  Emit(ctx, d_.OnTime(ctx.NowNs()), ctx.NowNs());
+  return OkStatus();
+}
+
+DEIXIS_REGISTER_OPERATOR(DialogueOp);
+
+}  // namespace deixis::ops

@@ -1,0 +1,46 @@
+// dialogue: the interaction's state machine (dialogue_logic.h) in the graph.
+//
+// Inputs
+//   gestures  GestureEvent      wave, nod (yes), negate (no) from dtw_bank
+//   targets   PointingTarget    a point_at's floor location (pointing_estimator)
+//   objects   ObjectCandidates  what is near it (cluster_segmenter)
+//   status    RobotStatus       the robot's progress (actuation); a back edge of the loop
+// Outputs
+//   commands   RobotCommand  what the robot is to say and do
+//   questions  Question      yes/no questions asked
+//   decisions  Decision      the object chosen, none there, or given up
+// Parameters
+//   biggest_ratio     double  ask "the biggest?" when hull areas differ by this ratio
+//   answer_timeout_s  double  repeat the question after this, once, then give up
+//   approach_m        double  the base stops this far short of the pointed location
+// (Spoken yes/no answers join as an input when speech recognition lands.)
+#pragma once
+
+#include "graph/operator.h"
+#include "operators/dialogue/dialogue_logic.h"
+
+namespace deixis::ops {
+
+class DialogueOp final : public graph::Operator {
+ public:
+  static constexpr graph::Input<msg::GestureEvent> kGestures{"gestures", "wave, nod, negate"};
+  static constexpr graph::Input<msg::PointingTarget> kTargets{"targets", "pointed locations"};
+  static constexpr graph::Input<msg::ObjectCandidates> kObjects{"objects", "objects near a target"};
+  static constexpr graph::Input<msg::RobotStatus> kStatus{"status", "robot progress"};
+  static constexpr graph::Output<msg::RobotCommand> kCommands{"commands", "robot commands"};
+  static constexpr graph::Output<msg::Question> kQuestions{"questions", "questions asked"};
+  static constexpr graph::Output<msg::Decision> kDecisions{"decisions", "what was decided"};
+  static graph::Contract GetContract();
+
+  explicit DialogueOp(const graph::Params& p);
+  Status Process(graph::Context& ctx) override;
+  Status OnTimer(graph::Context& ctx) override;
+
+ private:
+  void Emit(graph::Context& ctx, const dialogue::Output& o, int64_t stamp);
+  dialogue::Dialogue d_;
+  uint32_t next_id_ = 1, question_id_ = 0, show_id_ = 0;
+  int64_t scheduled_ = -1;  // the answer deadline a timer is set for
+};
+
+}  // namespace deixis::ops
