@@ -9,6 +9,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools libiceoryx-posh-dev iceoryx iproute2
   libflatbuffers-dev flatbuffers-compiler
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libtiff-dev
+  espeak-ng libespeak-ng-dev pocketsphinx libpocketsphinx-dev pocketsphinx-en-us
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -6,6 +6,7 @@ add_subdirectory(cluster_segmenter)
 add_subdirectory(pointing_estimator)
 add_subdirectory(dialogue)
 add_subdirectory(actuation)
+add_subdirectory(speech)
 
 get_property(op_targets GLOBAL PROPERTY DEIXIS_OPERATOR_TARGETS)
 add_library(deixis_operators INTERFACE)

@@ -18,5 +18,7 @@ deixis_test(NAME clouds_test
   SRCS operators/real_clouds_test.cc
   DEPS deixis_segmentation deixis_cloud_io)
 
+deixis_test(NAME speech_test SRCS operators/speech_test.cc DEPS deixis_speech)
+
 add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,129 @@
+#include "operators/speech/speech.h"
+
+#include <fmt/format.h>
+#include <pocketsphinx.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+extern char** environ;
+
+namespace deixis::speech {
+
+const char* AnswerName(Answer a) {
+  switch (a) {
+    case Answer::kYes: return "yes";
+    case Answer::kNo: return "no";
+    case Answer::kUnknown: return "unknown";
+  }
+  return "?";
+}
+
+Status SpeakToWav(const std::string& text, const std::string& wav_path, int wpm) {
+  const std::string speed = std::to_string(wpm);
+  std::vector<std::string> args = {"espeak-ng", "-v", "en-us", "-s", speed, "-w", wav_path, "--", text};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  if (posix_spawnp(&pid, "espeak-ng", nullptr, nullptr, argv.data(), environ) != 0)
+    return NotFound("espeak-ng is not installed (apt-get install espeak-ng)");
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return Internal(fmt::format("espeak-ng failed to write {}", wav_path));
+  return OkStatus();
+}
+
+Status ReadWav(const std::string& path, Audio* out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return NotFound(fmt::format("{}: cannot open", path));
+  std::vector<char> data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  auto u16 = [&](size_t o) { uint16_t v; std::memcpy(&v, data.data() + o, 2); return v; };
+  auto u32 = [&](size_t o) { uint32_t v; std::memcpy(&v, data.data() + o, 4); return v; };
+  if (data.size() < 12 || std::memcmp(data.data(), "RIFF", 4) != 0 || std::memcmp(data.data() + 8, "WAVE", 4) != 0)
+    return DataLoss(fmt::format("{}: not a RIFF/WAVE file", path));
+  int channels = 0, bits = 0;
+  *out = Audio{};
+  for (size_t o = 12; o + 8 <= data.size();) {
+    const uint32_t size = u32(o + 4);
+    const size_t body = o + 8;
+    if (std::memcmp(data.data() + o, "fmt ", 4) == 0 && size >= 16 && body + 16 <= data.size()) {
+      if (u16(body) != 1) return DataLoss(fmt::format("{}: not PCM", path));
+      channels = u16(body + 2);
+      out->rate = static_cast<int>(u32(body + 4));
+      bits = u16(body + 14);
+    } else if (std::memcmp(data.data() + o, "data", 4) == 0) {
+      if (bits != 16 || channels < 1) return DataLoss(fmt::format("{}: {} bits, {} channels; 16-bit PCM needed", path, bits, channels));
+      // espeak-ng writes a data size of 0x7fffffff when streaming: use what is there.
+      const size_t n = std::min<size_t>(size, data.size() - body) / (2 * static_cast<size_t>(channels));
+      out->samples.resize(n);
+      for (size_t i = 0; i < n; ++i) std::memcpy(&out->samples[i], data.data() + body + i * 2 * channels, 2);
+      return OkStatus();
+    }
+    o = body + size + (size & 1);
+  }
+  return DataLoss(fmt::format("{}: no data chunk", path));
+}
+
+std::vector<int16_t> Resample(const std::vector<int16_t>& in, int from, int to) {
+  if (from == to || in.empty()) return in;
+  const size_t n = static_cast<size_t>(static_cast<double>(in.size()) * to / from);
+  std::vector<int16_t> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double x = static_cast<double>(i) * from / to;
+    const size_t k = static_cast<size_t>(x);
+    const double t = x - static_cast<double>(k);
+    const double a = in[std::min(k, in.size() - 1)], b = in[std::min(k + 1, in.size() - 1)];
+    out[i] = static_cast<int16_t>(std::lround(a + t * (b - a)));
+  }
+  return out;
+}
+
+struct YesNoRecognizer::Impl {
+  cmd_ln_t* config = nullptr;
+  ps_decoder_t* ps = nullptr;
+  ~Impl() {
+    if (ps) ps_free(ps);
+    if (config) cmd_ln_free_r(config);
+  }
+};
+
+YesNoRecognizer::~YesNoRecognizer() = default;
+
+Status YesNoRecognizer::Create(const std::string& dir, std::unique_ptr<YesNoRecognizer>* out) {
+  auto r = std::unique_ptr<YesNoRecognizer>(new YesNoRecognizer());
+  r->impl_ = std::make_unique<Impl>();
+  const std::string hmm = dir + "/en-us", dict = dir + "/cmudict-en-us.dict";
+  r->impl_->config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-logfn",
+                                 "/dev/null", nullptr);
+  if (r->impl_->config == nullptr) return NotFound(fmt::format("pocketsphinx: no model in {} (apt-get install pocketsphinx-en-us)", dir));
+  r->impl_->ps = ps_init(r->impl_->config);
+  if (r->impl_->ps == nullptr) return Internal(fmt::format("pocketsphinx: cannot load the model in {}", dir));
+  // Only the two answers, each optionally repeated, and silence.
+  if (ps_set_jsgf_string(r->impl_->ps, "yesno", "#JSGF V1.0; grammar yesno; public <answer> = (yes | no)+;") != 0 ||
+      ps_set_search(r->impl_->ps, "yesno") != 0)
+    return Internal("pocketsphinx: cannot set the yes/no grammar");
+  *out = std::move(r);
+  return OkStatus();
+}
+
+Recognition YesNoRecognizer::Recognize(const std::vector<int16_t>& pcm) {
+  Recognition r;
+  ps_decoder_t* ps = impl_->ps;
+  if (ps_start_utt(ps) < 0) return r;
+  ps_process_raw(ps, pcm.data(), pcm.size(), FALSE, TRUE);
+  ps_end_utt(ps);
+  int32 score = 0;
+  const char* hyp = ps_get_hyp(ps, &score);
+  if (hyp == nullptr) return r;
+  r.hypothesis = hyp;
+  r.confidence = std::exp(static_cast<double>(ps_get_prob(ps)) * std::log(1.0001));  // logmath base 1.0001
+  const bool yes = r.hypothesis.find("yes") != std::string::npos, no = r.hypothesis.find("no") != std::string::npos;
+  r.answer = yes == no ? Answer::kUnknown : yes ? Answer::kYes : Answer::kNo;
+  return r;
+}
+
+}  // namespace deixis::speech
