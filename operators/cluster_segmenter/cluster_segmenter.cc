@@ -95,7 +95,8 @@ Status ClusterSegmenter::Process(graph::Context& ctx) {
 
 Status ClusterSegmenter::OnDepth(graph::Context& ctx, const msg::DepthFrame& f) {
   const int w = f.width(), h = f.height();
-  if (f.depth_mm() == nullptr || static_cast<int64_t>(f.depth_mm()->size()) != int64_t{w} * h || f.intrinsics() == nullptr) {
+  if (f.depth_mm() == nullptr || static_cast<int64_t>(f.depth_mm()->size()) != int64_t{w} * h || f.intrinsics() == nullptr ||
+      !(f.intrinsics()->fx() > 0) || !(f.intrinsics()->fy() > 0)) {
     last_depth_.reset();
     return InvalidArgument(fmt::format("depth frame {}: {}x{} with {} values", f.frame_index(), w, h,
                                        f.depth_mm() ? f.depth_mm()->size() : 0));
@@ -142,7 +143,9 @@ Status ClusterSegmenter::OnDepth(graph::Context& ctx, const msg::DepthFrame& f) 
 Status ClusterSegmenter::OnTarget(graph::Context& ctx, const msg::PointingTarget& t) {
   auto& fbb = ctx.builder();
   const int64_t stamp = t.header() ? t.header()->stamp_ns() : ctx.NowNs();
+  if (t.target() == nullptr) return InvalidArgument("pointing target without a location");
   const Eigen::Vector3f center(t.target()->x(), t.target()->y(), t.target()->z());
+  if (!center.allFinite()) return InvalidArgument("pointing target with a non-finite location");
   std::vector<seg::ClusterStats> found;
   if (t.status() == msg::PointingStatus::Ok && floor_ && last_depth_ != nullptr) {
     const msg::DepthFrame* f = last_depth_->As<msg::DepthFrame>();
