@@ -12,6 +12,7 @@
 #include "graph/profile.h"
 #include "graph/registry.h"
 #include "graph/report.h"
+#include "operators/dialogue/dialogue_logic.h"
 #include "deploy/recognition_commands.h"
 #include "deploy/segment_command.h"
 
@@ -98,6 +99,13 @@ int Describe(const std::string& json_path) {
                   std::string(deixis::graph::ParamTypeName(p.type)).c_str(),
                   deixis::graph::ParamValueToString(p.default_value).c_str(), range.c_str(),
                   p.unit.empty() ? "" : (" " + p.unit).c_str(), p.doc.c_str());
+    }
+    if (c->type == "dialogue") {
+      // The state machine, from the table the code runs on.
+      std::printf("  states and transitions:\n");
+      for (const auto& t : deixis::dialogue::kTransitions)
+        std::printf("    %-11s --%-20s--> %-11s %s\n", deixis::dialogue::StateName(t.from), t.event,
+                    deixis::dialogue::StateName(t.to), t.does);
     }
     std::printf("\n");
   }
