@@ -7,6 +7,10 @@ hosts:
 processes:
   main: {host: local}
 placement: {default: main}
+operators:
+  actuation:
+    params:
+      speech_dir: ../out/speech   # the robot's utterances, as WAV files (no audio device needed)
 executor:
   mode: threaded       # one thread per operator, steady clock; `deixis run --fast` is single-threaded
   trace: true          # per-hop stamps in every header, for deadlines and profiling

@@ -1,6 +1,11 @@
 #include "operators/actuation/actuation.h"
 
+#include <fmt/format.h>
+
+#include <filesystem>
+
 #include "graph/registry.h"
+#include "operators/speech/speech.h"
 
 namespace deixis::ops {
 
@@ -11,10 +16,11 @@ graph::Contract Actuation::GetContract() {
       .String("backend", "sim", {"sim"}, "the robot backend")
       .Double("max_goal_distance_m", 6.0, 0.1, 50.0, "m", "goals further than this are refused")
       .Double("max_base_speed_m_s", 0.4, 0.05, 2.0, "m/s", "the base never drives faster")
+      .Path("speech_dir", "", "speak every Say with espeak-ng into WAV files here (empty: silent)")
       .Build();
 }
 
-Actuation::Actuation(const graph::Params& p) {
+Actuation::Actuation(const graph::Params& p) : speech_dir_(p.GetString("speech_dir")) {
   robot::Limits l;
   l.max_goal_distance_m = static_cast<float>(p.GetDouble("max_goal_distance_m"));
   l.max_base_speed_m_s = static_cast<float>(p.GetDouble("max_base_speed_m_s"));
@@ -48,6 +54,12 @@ Status Actuation::Process(graph::Context& ctx) {
                         c->goal() ? Eigen::Vector3f(c->goal()->x(), c->goal()->y(), c->goal()->z()) : Eigen::Vector3f::Zero()};
   backend_->Advance(ctx.NowNs(), &out_);
   backend_->Submit(c->id(), cmd, ctx.NowNs(), &out_);
+  if (cmd.kind == dialogue::Command::Kind::kSay && !speech_dir_.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(speech_dir_, ec);
+    const std::string wav = fmt::format("{}/say_{:04d}.wav", speech_dir_, c->id());
+    if (Status st = speech::SpeakToWav(cmd.text, wav); !st.ok()) ctx.Report(msg::Severity::Warning, st.message());
+  }
   Publish(ctx);
   return OkStatus();
 }

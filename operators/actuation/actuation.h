@@ -9,6 +9,8 @@
 //                                robot::Backend
 //   max_goal_distance_m  double  goals further than this are refused whatever the command says
 //   max_base_speed_m_s   double  the base never drives faster
+//   speech_dir           path    when set, every Say is spoken by espeak-ng into a WAV file there
+//                                (say_<id>.wav); a failure to speak is a health event
 #pragma once
 
 #include <memory>
@@ -30,6 +32,7 @@ class Actuation final : public graph::Operator {
 
  private:
   void Publish(graph::Context& ctx);
+  std::string speech_dir_;
   std::unique_ptr<robot::Backend> backend_;
   std::vector<robot::Status> out_;
   int64_t scheduled_ = -1;
