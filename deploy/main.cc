@@ -211,6 +211,11 @@ int main(int argc, char** argv) {
   evalc->add_option("--json", eval_args.json, "write the figures as JSON");
   evalc->add_option("--plots", eval_args.plots, "write the two Fig. 8 plots (SVG) into this folder");
 
+  deixis::cli::StatsArgs stats_args;
+  auto* stats = app.add_subcommand("gesture-stats", "how people perform the gestures in labelled recordings");
+  stats->add_option("--data", stats_args.data, "dataset folders")->required()->expected(1, -1);
+  stats->add_option("--json", stats_args.json, "write the figures as JSON");
+
   deixis::cli::ModelArgs model_args;
   auto* model = app.add_subcommand("model", "build a gesture's reference model from a labelled example");
   model->add_option("--from", model_args.from, "a skeleton CSV (with _faces.csv for nod/negate)")->required();
@@ -243,6 +248,7 @@ int main(int argc, char** argv) {
   if (*train) return deixis::cli::Train(train_args);
   if (*evalc) return deixis::cli::Eval(eval_args);
   if (*model) return deixis::cli::Model(model_args);
+  if (*stats) return deixis::cli::GestureStats(stats_args);
   if (*segment) return deixis::cli::Segment(seg_args);
   return 2;
 }

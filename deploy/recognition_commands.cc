@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "deploy/evaluation/gesture_stats.h"
 #include "deploy/evaluation/recognition_eval.h"
 #include "operators/skeleton_features/features.h"
 
@@ -286,6 +287,32 @@ int Eval(const EvalArgs& a) {
                      {"gestures", ReportJson(r)}, {"events", events}, {"warnings", warnings}};
     if (!WriteJson(a.json, j)) return 1;
   }
+  return 0;
+}
+
+int GestureStats(const StatsArgs& a) {
+  std::vector<ingest::Sequence> seqs;
+  for (const auto& d : a.data) {
+    ingest::Dataset ds;
+    if (Status st = ingest::LoadDataset(d, &ds); !st.ok()) {
+      std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+      return 1;
+    }
+    for (auto& s : ds.sequences) seqs.push_back(std::move(s));
+  }
+  const eval::GestureStats st = eval::MeasureGestures(seqs);
+  nlohmann::json j{{"command", "gesture-stats"}, {"data", a.data}};
+  std::printf("how the gestures are performed (%zu sequences): mean ± std across subjects\n", seqs.size());
+  for (const auto& [g, figures] : st.by_gesture) {
+    std::printf("  %s\n", g.c_str());
+    for (const auto& [name, sp] : figures) {
+      std::printf("    %-30s %8.3f ± %-8.3f (%d subjects, %d instances)\n", name.c_str(), sp.mean, sp.std, sp.subjects,
+                  sp.instances);
+      j["gestures"][g][name] = {{"mean", Num(sp.mean)}, {"std", Num(sp.std)}, {"subjects", sp.subjects},
+                                {"instances", sp.instances}};
+    }
+  }
+  if (!a.json.empty() && !WriteJson(a.json, j)) return 1;
   return 0;
 }
 

@@ -24,6 +24,12 @@ struct EvalArgs {
 };
 int Eval(const EvalArgs& a);
 
+struct StatsArgs {
+  std::vector<std::string> data;
+  std::string json;
+};
+int GestureStats(const StatsArgs& a);
+
 struct ModelArgs {
   std::string from, gesture, into;
   int begin = -1, end = -1;  // 1-based frames of the example (default: the whole file)

@@ -307,3 +307,31 @@ TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
 
 }  // namespace
 }  // namespace deixis
+
+#include "deploy/evaluation/gesture_stats.h"
+
+namespace deixis {
+namespace {
+
+// The figures the simulator's users are drawn from, on HuPBA: within what people physically do
+// (the measured values, printed by `deixis gesture-stats`, are in the README).
+TEST(GestureStats, HupbaFiguresAreThoseOfPeople) {
+  DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
+  ingest::Dataset ds;
+  ASSERT_TRUE(ingest::LoadDataset(dir, &ds).ok());
+  const eval::GestureStats st = eval::MeasureGestures(ds.sequences);
+  const auto& wave = st.by_gesture.at("wave");
+  EXPECT_EQ(wave.at("duration_s").instances, 20);
+  EXPECT_EQ(wave.at("duration_s").subjects, 4);
+  EXPECT_GT(wave.at("frequency_hz").mean, 0.5);
+  EXPECT_LT(wave.at("frequency_hz").mean, 2.5);
+  EXPECT_GT(wave.at("hand_lateral_p2p_m").mean, 0.2);
+  EXPECT_LT(wave.at("hand_lateral_p2p_m").mean, 1.0);
+  EXPECT_GT(st.by_gesture.at("nod").at("head_pitch_p2p_deg").mean, 5);
+  EXPECT_GT(st.by_gesture.at("negate").at("face_yaw_p2p_deg").mean, 20);
+  EXPECT_GT(st.by_gesture.at("point_at").at("elbow_angle_rad").mean, 2.5);  // an outstretched arm
+  EXPECT_EQ(st.by_gesture.at("point_at").at("duration_s").instances, 20);  // 21 less seq 28's broken row
+}
+
+}  // namespace
+}  // namespace deixis

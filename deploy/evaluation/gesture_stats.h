@@ -1,0 +1,26 @@
+// How people perform the gestures, measured on labelled recordings: what the simulator's users
+// are drawn from (duration, amplitude and speed of each gesture, and their spread between people).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "operators/depth_ingest/datasets.h"
+
+namespace deixis::eval {
+
+// One figure over people: the mean over each subject's instances, then mean and std across subjects.
+struct Spread {
+  double mean = 0, std = 0;
+  int subjects = 0, instances = 0;
+};
+
+struct GestureStats {
+  // name -> spread, e.g. "duration_s", "hand_lateral_p2p_m", "frequency_hz"
+  std::map<std::string, std::map<std::string, Spread>> by_gesture;
+};
+
+GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs);
+
+}  // namespace deixis::eval
