@@ -136,10 +136,40 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
     std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
     return 1;
   }
-  // What was recognised, as it happens: one line per gesture.
+  // What happens, as it happens: gestures recognised, questions, decisions, robot commands.
+  const int64_t t0 = opt.clock->NowNs();
+  for (const auto& t : spec.topics) {
+    auto clock = opt.clock;
+    if (t.type == "RobotCommand") {
+      exec->Tap(t.name, [t0, clock](const deixis::graph::MessagePtr& m) {
+        const auto* c = m->As<deixis::msg::RobotCommand>();
+        if (c == nullptr) return;
+        std::string what = deixis::msg::EnumNameRobotAction(c->action());
+        if (c->text()) what += fmt::format(" \"{}\"", c->text()->str());
+        if (c->goal() && c->action() != deixis::msg::RobotAction::Say && c->action() != deixis::msg::RobotAction::WaveBack &&
+            c->action() != deixis::msg::RobotAction::GetOff)
+          what += fmt::format(" to ({:.2f}, {:.2f}, {:.2f})", c->goal()->x(), c->goal()->y(), c->goal()->z());
+        std::printf("  %8.3f s  robot: %s\n", (clock->NowNs() - t0) / 1e9, what.c_str());
+        std::fflush(stdout);
+      }).ok();
+    } else if (t.type == "RobotStatus") {
+      exec->Tap(t.name, [t0](const deixis::graph::MessagePtr& m) {
+        const auto* s = m->As<deixis::msg::RobotStatus>();
+        if (s == nullptr || s->state() != deixis::msg::RobotState::Refused) return;
+        std::printf("  %8.3f s  robot refused command %u: %s\n", (s->header()->stamp_ns() - t0) / 1e9, s->command_id(),
+                    s->detail() ? s->detail()->c_str() : "");
+      }).ok();
+    } else if (t.type == "Decision") {
+      exec->Tap(t.name, [t0, clock](const deixis::graph::MessagePtr& m) {
+        const auto* d = m->As<deixis::msg::Decision>();
+        if (d == nullptr) return;
+        std::printf("  %8.3f s  decision: %s%s\n", (clock->NowNs() - t0) / 1e9, deixis::msg::EnumNameDecisionOutcome(d->outcome()),
+                    d->outcome() == deixis::msg::DecisionOutcome::Chosen ? fmt::format(" object {}", d->object_index()).c_str() : "");
+      }).ok();
+    }
+  }
   for (const auto& t : spec.topics) {
     if (t.type != "GestureEvent") continue;
-    const int64_t t0 = opt.clock->NowNs();
     exec->Tap(t.name, [t0, name = t.name](const deixis::graph::MessagePtr& m) {
       const auto* g = m->As<deixis::msg::GestureEvent>();
       if (g == nullptr) return;
