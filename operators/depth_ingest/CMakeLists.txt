@@ -1,4 +1,4 @@
-add_library(deixis_ingest STATIC hr2i_reader.cc datasets.cc kinect_v1_readers.cc)
+add_library(deixis_ingest STATIC hr2i_reader.cc datasets.cc kinect_v1_readers.cc sim_body.cc)
 target_include_directories(deixis_ingest PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(deixis_ingest PUBLIC deixis_features fmt::fmt)
 

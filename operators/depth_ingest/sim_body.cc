@@ -1,0 +1,161 @@
+#include "operators/depth_ingest/sim_body.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+namespace deixis::sim {
+
+using kinect::Joint;
+
+namespace {
+constexpr double kPi = M_PI;
+float Smooth(double x) { return static_cast<float>(x <= 0 ? 0 : x >= 1 ? 1 : 0.5 - 0.5 * std::cos(kPi * x)); }
+}  // namespace
+
+BodySim::BodySim(const Person& p, std::vector<Gesture> screenplay, uint64_t seed, const Defaults& d)
+    : p_(p), play_(std::move(screenplay)), d_(d), rng_(seed) {
+  for (auto& n : noise_) n.setZero();  // Eigen does not initialise
+}
+
+double BodySim::DurationOf(const Gesture& g) const {
+  if (g.duration_s > 0) return g.duration_s;
+  switch (g.action) {
+    case Action::kWave: return d_.wave_s;
+    case Action::kNod: return d_.nod_s;
+    case Action::kShake: return d_.shake_s;
+    case Action::kPoint: return d_.point_hold_s + 2 * d_.point_raise_s;
+  }
+  return 1;
+}
+
+std::vector<std::pair<double, double>> BodySim::Intervals() const {
+  std::vector<std::pair<double, double>> out;
+  for (const auto& g : play_) out.push_back({g.start_s, g.start_s + DurationOf(g)});
+  return out;
+}
+
+ingest::BodySample BodySim::At(double t) {
+  const float H = p_.height_m;
+  const Eigen::Vector3f base = p_.feet;
+  auto at = [&](float dx, float h, float dz = 0) { return Eigen::Vector3f(base.x() + dx, base.y() + h, base.z() + dz); };
+  std::array<Eigen::Vector3f, kinect::kJointCount> j;
+  // Trunk and legs (facing −z: the person looks at the sensor).
+  j[Joint::kSpineBase] = at(0, 0.53f * H);
+  j[Joint::kSpineMid] = at(0, 0.67f * H);
+  j[Joint::kSpineShoulder] = at(0, 0.818f * H);
+  j[Joint::kNeck] = at(0, 0.86f * H);
+  j[Joint::kHipLeft] = at(-0.095f * H, 0.52f * H);
+  j[Joint::kHipRight] = at(0.095f * H, 0.52f * H);
+  j[Joint::kKneeLeft] = at(-0.09f * H, 0.285f * H);
+  j[Joint::kKneeRight] = at(0.09f * H, 0.285f * H);
+  j[Joint::kAnkleLeft] = at(-0.09f * H, 0.039f * H);
+  j[Joint::kAnkleRight] = at(0.09f * H, 0.039f * H);
+  j[Joint::kFootLeft] = at(-0.09f * H, 0.01f * H, -0.08f);
+  j[Joint::kFootRight] = at(0.09f * H, 0.01f * H, -0.08f);
+  const Eigen::Vector3f shoulder[2] = {at(-0.13f * H, 0.818f * H), at(0.13f * H, 0.818f * H)};
+  j[Joint::kShoulderLeft] = shoulder[0];
+  j[Joint::kShoulderRight] = shoulder[1];
+  const float upper = 0.186f * H, fore = 0.146f * H, hand_len = 0.05f * H;
+
+  // Arms at rest, hanging slightly outwards; gestures blend in.
+  Eigen::Vector3f upper_dir[2] = {Eigen::Vector3f(-0.1f, -1, 0).normalized(), Eigen::Vector3f(0.1f, -1, 0).normalized()};
+  Eigen::Vector3f fore_dir[2] = {Eigen::Vector3f(-0.05f, -1, -0.15f).normalized(), Eigen::Vector3f(0.05f, -1, -0.15f).normalized()};
+  float head_pitch_deg = 0, head_yaw_deg = 0;
+  for (const Gesture& g : play_) {
+    const double dur = DurationOf(g), x = t - g.start_s;
+    if (x < 0 || x > dur) continue;
+    const int s = g.arm == Side::kRight ? 1 : 0;
+    const float out = s == 1 ? 1.0f : -1.0f;  // the arm's outward x
+    switch (g.action) {
+      case Action::kWave: {
+        const float w = std::min(Smooth(x / 0.4), Smooth((dur - x) / 0.4));
+        const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.wave_hz;
+        const double amp = g.amplitude > 0 ? g.amplitude : d_.wave_swing_rad;
+        // Upper arm out to the side and a little forward; the forearm up, swinging sideways.
+        const Eigen::Vector3f u = Eigen::Vector3f(out, 0.05f, -0.25f).normalized();
+        const float phi = static_cast<float>(0.1 * out + amp * std::sin(2 * kPi * hz * x));
+        const Eigen::Vector3f f = Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.15f).normalized();
+        upper_dir[s] = ((1 - w) * upper_dir[s] + w * u).normalized();
+        fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
+        break;
+      }
+      case Action::kPoint: {
+        const double raise = d_.point_raise_s;
+        const float w = std::min(Smooth(x / raise), Smooth((dur - x) / raise));
+        // Aim from the shoulder at the target, with a personal aiming error, the elbow slightly bent.
+        Eigen::Vector3f aim = (g.target - shoulder[s]).normalized();
+        const Eigen::Vector3f axis = aim.cross(Eigen::Vector3f::UnitY()).normalized();
+        aim = Eigen::AngleAxisf(p_.aim_error_deg * static_cast<float>(kPi / 180), axis) * aim;
+        const float bend = static_cast<float>(kPi) - d_.point_elbow_rad;
+        const Eigen::Vector3f u = Eigen::AngleAxisf(bend / 2, axis) * aim;
+        const Eigen::Vector3f f = Eigen::AngleAxisf(-bend / 2, axis) * aim;
+        upper_dir[s] = ((1 - w) * upper_dir[s] + w * u).normalized();
+        fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
+        break;
+      }
+      case Action::kNod: {
+        const float w = std::min(Smooth(x / 0.3), Smooth((dur - x) / 0.3));
+        const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.nod_hz;
+        const double amp = g.amplitude > 0 ? g.amplitude : d_.nod_face_deg;
+        head_pitch_deg += static_cast<float>(w * amp * (1 - std::cos(2 * kPi * hz * x)));  // down and back
+        break;
+      }
+      case Action::kShake: {
+        const float w = std::min(Smooth(x / 0.3), Smooth((dur - x) / 0.3));
+        const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.shake_hz;
+        const double amp = g.amplitude > 0 ? g.amplitude : d_.shake_face_deg;
+        head_yaw_deg += static_cast<float>(w * amp * std::sin(2 * kPi * hz * x));
+        break;
+      }
+    }
+  }
+  const int hands[2] = {Joint::kHandLeft, Joint::kHandRight}, elbows[2] = {Joint::kElbowLeft, Joint::kElbowRight},
+            wrists[2] = {Joint::kWristLeft, Joint::kWristRight}, tips[2] = {Joint::kHandTipLeft, Joint::kHandTipRight},
+            thumbs[2] = {Joint::kThumbLeft, Joint::kThumbRight};
+  for (int s = 0; s < 2; ++s) {
+    const Eigen::Vector3f e = shoulder[s] + upper * upper_dir[s];
+    const Eigen::Vector3f w = e + fore * fore_dir[s];
+    j[elbows[s]] = e;
+    j[wrists[s]] = w;
+    j[hands[s]] = w + hand_len * fore_dir[s];
+    j[tips[s]] = w + 2.2f * hand_len * fore_dir[s];
+    j[thumbs[s]] = w + 1.2f * hand_len * fore_dir[s] + Eigen::Vector3f(0, 0, -0.03f);
+  }
+  // The head joint tilts forward with a nod: about 0.45 of the face's pitch (15° of 35° measured).
+  const float hp = static_cast<float>(0.43 * head_pitch_deg * kPi / 180);
+  const float neck_head = 0.07f * H;
+  j[Joint::kHead] = j[Joint::kNeck] + neck_head * Eigen::Vector3f(0, std::cos(hp), -std::sin(hp));
+
+  ingest::BodySample out;
+  out.body_id = 72057594037930000ull;
+  out.skeleton.tracked = true;
+  // Joint noise is correlated in time (the Kinect smooths its joints): an AR(1) process per joint
+  // with the given standard deviation and a correlation of 0.9 from one frame to the next (HuPBA's
+  // head joint moves by tenths of a degree per frame about the neck when still).
+  std::normal_distribution<float> jitter(0, 1);
+  std::uniform_real_distribution<float> u01(0, 1);
+  const bool dropout = u01(rng_) < p_.dropout_probability;
+  constexpr float kCorr = 0.9f;
+  const float innovation = p_.joint_noise_m * std::sqrt(1 - kCorr * kCorr);
+  for (int k = 0; k < kinect::kJointCount; ++k) {
+    noise_[k] = kCorr * noise_[k] + innovation * Eigen::Vector3f(jitter(rng_), jitter(rng_), jitter(rng_));
+    out.skeleton.joint[k] = j[k] + noise_[k];
+    out.skeleton.tracking[k] = kinect::Tracking::kTracked;
+  }
+  if (dropout)
+    for (int k : {Joint::kElbowRight, Joint::kWristRight, Joint::kHandRight}) out.skeleton.tracking[k] = kinect::Tracking::kNotTracked;
+  // The face: lost when the head is bowed far down (as in HuPBA's nods: 33% of frames without a face).
+  std::normal_distribution<float> face_noise(0, 1.5f);
+  const float pitch = head_pitch_deg + face_noise(rng_), yaw = head_yaw_deg + face_noise(rng_);
+  out.face.tracked = pitch < 30.0f && std::fabs(yaw) < 60.0f;
+  if (out.face.tracked) {
+    out.face.pitch = pitch;
+    out.face.yaw = yaw;
+    out.face.roll = face_noise(rng_);
+  }
+  return out;
+}
+
+}  // namespace deixis::sim

@@ -1,0 +1,77 @@
+// The simulated person (issue: the simulator): a Kinect v2 skeleton of a given height standing on
+// the floor facing the sensor, animated through a screenplay of gestures whose durations,
+// amplitudes and speeds default to what people do in the real recordings (`deixis gesture-stats`
+// on ../shared/data/hr2i_hupba; README "How people perform the gestures"). Plain logic, seeded:
+// the same seed gives the same frames.
+//
+// Body proportions are Drillis & Contini's (segment lengths as fractions of the height).
+// Coordinates: camera space, metres, y up, z forward; the person faces the sensor, so their right
+// is +x (as the Kinect reports it).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "operators/depth_ingest/hr2i_reader.h"
+
+namespace deixis::sim {
+
+enum class Action { kWave, kPoint, kNod, kShake };
+enum class Side { kLeft, kRight };
+
+struct Gesture {
+  Action action;
+  double start_s = 0;
+  double duration_s = 0;              // 0: the measured mean for the action
+  Side arm = Side::kRight;
+  Eigen::Vector3f target{0, 0, 0};    // kPoint: a point on the floor
+  double frequency_hz = 0;            // 0: the measured mean
+  double amplitude = 0;               // 0: the measured mean (wave: forearm swing, rad; nod/shake: deg)
+};
+
+struct Person {
+  float height_m = 1.72f;
+  Eigen::Vector3f feet{0, -0.7f, 2.3f};  // between the feet, on the floor
+  float joint_noise_m = 0.0025f;         // Kinect v2 joint jitter (smoothed by the SDK: see At())
+  float dropout_probability = 0.005f;    // a frame whose arm joints are lost
+  float aim_error_deg = 4.0f;            // where the arm actually points, around the target
+};
+
+// The measured means (HuPBA users 2-5): wave 2.2 s at 1.0 Hz; nod 3.1 s at 0.73 Hz with a 15°
+// swing of the head joint and 35° of the face; head shake 3.0 s at 1.08 Hz, 75° of yaw; point
+// held 1.6 s with the elbow at 2.86 rad.
+struct Defaults {
+  double wave_s = 2.2, wave_hz = 1.0, wave_swing_rad = 0.7;
+  double nod_s = 3.1, nod_hz = 0.73, nod_face_deg = 17.5;
+  double shake_s = 3.0, shake_hz = 1.08, shake_face_deg = 37.5;
+  double point_hold_s = 1.6, point_raise_s = 0.5;
+  float point_elbow_rad = 2.86f;
+};
+
+class BodySim {
+ public:
+  BodySim(const Person& p, std::vector<Gesture> screenplay, uint64_t seed, const Defaults& d = {});
+  // The body at time t (seconds from the start), with noise and dropouts.
+  ingest::BodySample At(double t);
+  // The labelled interval [begin, end] (seconds) of each gesture of the screenplay.
+  std::vector<std::pair<double, double>> Intervals() const;
+
+ private:
+  struct Active {
+    const Gesture* g;
+    double phase;   // seconds since its start
+    double weight;  // 0..1, ramps in and out
+  };
+  double DurationOf(const Gesture& g) const;
+  Person p_;
+  std::vector<Gesture> play_;
+  Defaults d_;
+  std::mt19937_64 rng_;
+  std::array<Eigen::Vector3f, kinect::kJointCount> noise_{};
+};
+
+}  // namespace deixis::sim

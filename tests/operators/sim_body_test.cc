@@ -1,0 +1,124 @@
+// The simulated person is recognised like a real one: its gestures, fed through the same features
+// and recognisers with the parameters trained on the real recordings (never tuned on simulation),
+// are found where the screenplay put them; and pointing lands near the object pointed at.
+#include "operators/depth_ingest/sim_body.h"
+
+#include <gtest/gtest.h>
+
+#include "operators/dtw_bank/gesture_bank.h"
+#include "operators/pointing_estimator/pointing.h"
+#include "operators/skeleton_features/features.h"
+#include "tests/operators/data_dir.h"
+
+namespace deixis::sim {
+namespace {
+
+struct Found {
+  std::vector<gestures::Detection> dynamic;
+  std::vector<gestures::PointDetector::Event> points;
+  std::vector<Eigen::Vector3f> targets;
+};
+
+Found Recognise(BodySim& body, double seconds, const gestures::GestureParams& p) {
+  gestures::DtwBank bank(p);
+  gestures::PointDetector pd(p.point);
+  features::FaceFeatureSampler face(p.face.every_f, p.face.threshold_deg);
+  pointing::ArmAverager right(10);
+  Found f;
+  const seg::Plane floor{{0, 1, 0}, 0.7f};
+  for (int i = 0; i < static_cast<int>(seconds * 30); ++i) {
+    const ingest::BodySample b = body.At(i / 30.0);
+    gestures::FrameInput in;
+    in.index = i;
+    for (auto [side, dst] : {std::pair{features::Side::kLeft, &in.left}, std::pair{features::Side::kRight, &in.right}}) {
+      const auto a = features::ComputeArm(b.skeleton, side, {});
+      *dst = {a.valid, a.neck_hand, a.elbow_angle, a.hip_hand, a.hand, a.elbow, a.shoulder};
+    }
+    const auto fs = face.Push(b.face);
+    in.face_valid = fs.valid;
+    in.pitch = fs.pitch;
+    in.roll = fs.roll;
+    in.yaw = fs.yaw;
+    in.face = b.face;
+    gestures::HeadAngles(b.skeleton, &in.head_valid, &in.head_pitch, &in.head_tilt);
+    if (in.right.valid) right.Push(in.right.elbow, in.right.hand);
+    bank.Push(in, &f.dynamic);
+    const size_t before = f.points.size();
+    pd.Push(in, &f.points);
+    for (size_t k = before; k < f.points.size(); ++k)
+      if (f.points[k].type == gestures::PointDetector::Event::Type::kRecognized)
+        f.targets.push_back(pointing::Intersect(right.elbow(), right.hand(), floor, 0.10f).point);
+  }
+  bank.Flush(&f.dynamic);
+  return f;
+}
+
+gestures::GestureParams Shipped() {
+  gestures::GestureParams p;
+  Status st = gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/hupba.yaml", &p);
+  EXPECT_TRUE(st.ok()) << st.message();
+  return p;
+}
+
+// The paper's screenplay for one user: wave, point at an object, nod, shake.
+TEST(SimBody, ItsGesturesAreRecognisedWithTheParametersTrainedOnRealPeople) {
+  DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");  // the reference models
+  const gestures::GestureParams p = Shipped();
+  const Eigen::Vector3f object(0.3f, -0.7f, 3.0f);
+  Person person;
+  person.feet = {-0.4f, -0.7f, 2.2f};
+  BodySim body(person,
+               {{Action::kWave, 1.0}, {Action::kPoint, 5.0, 0, Side::kRight, object}, {Action::kNod, 10.0},
+                {Action::kShake, 15.0}},
+               42);
+  Found f = Recognise(body, 20.0, p);
+  auto found = [&](gestures::Kind k, double from_s, double to_s) {
+    for (const auto& d : f.dynamic)
+      if (d.kind == k && !d.continuation && d.end >= from_s * 30 && d.begin <= to_s * 30) return true;
+    return false;
+  };
+  EXPECT_TRUE(found(gestures::Kind::kWave, 1.0, 3.2));
+  EXPECT_TRUE(found(gestures::Kind::kNod, 10.0, 13.1));
+  EXPECT_TRUE(found(gestures::Kind::kNegate, 15.0, 18.0));
+  EXPECT_FALSE(found(gestures::Kind::kWave, 4.0, 20.0));  // nothing else is a wave
+  ASSERT_EQ(f.targets.size(), 1u);
+  // The aiming error (4°) and the backward correction (0.10 m) move it a little: within 0.35 m.
+  const Eigen::Vector3f d = f.targets[0] - object;
+  EXPECT_LT(std::hypot(d.x(), d.z()), 0.35f) << f.targets[0].transpose();
+}
+
+TEST(SimBody, TheSameSeedGivesTheSameFrames) {
+  BodySim a(Person{}, {{Action::kWave, 0.5}}, 7), b(Person{}, {{Action::kWave, 0.5}}, 7), c(Person{}, {{Action::kWave, 0.5}}, 8);
+  bool differ = false;
+  for (int i = 0; i < 60; ++i) {
+    const auto x = a.At(i / 30.0), y = b.At(i / 30.0), z = c.At(i / 30.0);
+    for (int k = 0; k < kinect::kJointCount; ++k) {
+      EXPECT_EQ(x.skeleton.joint[k], y.skeleton.joint[k]);
+      differ |= x.skeleton.joint[k] != z.skeleton.joint[k];
+    }
+  }
+  EXPECT_TRUE(differ);
+}
+
+// The simulated wave has the measured shape: hand swinging about 0.5 m sideways, elbow ~1.7 rad.
+TEST(SimBody, ASimulatedWaveLooksLikeTheMeasuredOnes) {
+  Person quiet;
+  quiet.joint_noise_m = 0;
+  quiet.dropout_probability = 0;
+  BodySim body(quiet, {{Action::kWave, 0.0, 3.0}}, 1);
+  float lo = 1e9, hi = -1e9, angle_sum = 0;
+  int n = 0;
+  for (int i = 15; i < 75; ++i) {
+    const auto s = body.At(i / 30.0).skeleton;
+    const auto a = features::ComputeArm(s, features::Side::kRight, {});
+    lo = std::min(lo, a.hand.x() - s.joint[kinect::kShoulderRight].x());
+    hi = std::max(hi, a.hand.x() - s.joint[kinect::kShoulderRight].x());
+    angle_sum += a.elbow_angle;
+    ++n;
+  }
+  EXPECT_NEAR(hi - lo, 0.51f, 0.15f);
+  EXPECT_NEAR(angle_sum / n, 1.70f, 0.25f);
+}
+
+}  // namespace
+}  // namespace deixis::sim
