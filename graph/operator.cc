@@ -65,37 +65,48 @@ const ParamSpec* Contract::FindParam(std::string_view name) const {
   return nullptr;
 }
 
-ContractBuilder& ContractBuilder::Bool(std::string name, bool def, std::string doc) {
-  ParamSpec p{std::move(name), ParamType::kBool, def};
+namespace {
+ParamSpec Spec(std::string name, ParamType type, ParamValue def, std::string doc) {
+  ParamSpec p;
+  p.name = std::move(name);
+  p.type = type;
+  p.default_value = std::move(def);
   p.doc = std::move(doc);
-  c_.params.push_back(std::move(p));
+  return p;
+}
+}  // namespace
+
+ContractBuilder& ContractBuilder::Bool(std::string name, bool def, std::string doc) {
+  c_.params.push_back(Spec(std::move(name), ParamType::kBool, def, std::move(doc)));
   return *this;
 }
 ContractBuilder& ContractBuilder::Int(std::string name, int64_t def, int64_t min, int64_t max,
                                       std::string unit, std::string doc) {
-  ParamSpec p{std::move(name), ParamType::kInt, def, double(min), double(max), std::move(unit),
-              std::move(doc)};
+  ParamSpec p = Spec(std::move(name), ParamType::kInt, def, std::move(doc));
+  p.min = static_cast<double>(min);
+  p.max = static_cast<double>(max);
+  p.unit = std::move(unit);
   c_.params.push_back(std::move(p));
   return *this;
 }
 ContractBuilder& ContractBuilder::Double(std::string name, double def, double min, double max,
                                          std::string unit, std::string doc) {
-  ParamSpec p{std::move(name), ParamType::kDouble, def, min, max, std::move(unit), std::move(doc)};
+  ParamSpec p = Spec(std::move(name), ParamType::kDouble, def, std::move(doc));
+  p.min = min;
+  p.max = max;
+  p.unit = std::move(unit);
   c_.params.push_back(std::move(p));
   return *this;
 }
 ContractBuilder& ContractBuilder::String(std::string name, std::string def,
                                          std::vector<std::string> choices, std::string doc) {
-  ParamSpec p{std::move(name), ParamType::kString, std::move(def)};
-  p.doc = std::move(doc);
+  ParamSpec p = Spec(std::move(name), ParamType::kString, std::move(def), std::move(doc));
   p.choices = std::move(choices);
   c_.params.push_back(std::move(p));
   return *this;
 }
-
 ContractBuilder& ContractBuilder::Path(std::string name, std::string def, std::string doc) {
-  ParamSpec p{std::move(name), ParamType::kString, std::move(def)};
-  p.doc = std::move(doc);
+  ParamSpec p = Spec(std::move(name), ParamType::kString, std::move(def), std::move(doc));
   p.is_path = true;
   c_.params.push_back(std::move(p));
   return *this;
