@@ -211,12 +211,15 @@ class ExecutorImpl {
 
   Status Run() {
     wall_start_ = SteadyNs();
-    for (auto& n : nodes_) {
-      Status st = n->op->Open(n->ctx);
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+      NodeState& n = *nodes_[i];
+      Status st = n.op->Open(n.ctx);
       if (!st.ok()) {
-        stop_reason_ = fmt::format("error: {} failed to open: {}", n->spec->name, st.message());
+        // Close what was opened, in reverse, so that nothing is left half set up.
+        for (size_t k = i; k-- > 0;) (void)nodes_[k]->op->Close(nodes_[k]->ctx);
+        stop_reason_ = fmt::format("error: {} failed to open: {}", n.spec->name, st.message());
         wall_end_ = SteadyNs();
-        return FailedPrecondition(fmt::format("operator '{}' failed to open: {}", n->spec->name,
+        return FailedPrecondition(fmt::format("operator '{}' failed to open: {}", n.spec->name,
                                               st.message()));
       }
     }

@@ -613,6 +613,14 @@ class Loader {
                                     op.name, in.port, in.topic, fmt::join(names, ", ")));
           continue;
         }
+        if (it->second.producer < 0 && in.policy == QueuePolicy::kBlock) {
+          // The runtime publishes health from every thread while holding one lock: a blocking
+          // reader of it could stall (or, if it reports trouble itself, deadlock) the graph.
+          Error(in.loc, fmt::format("input '{}.{}' reads the runtime's topic '{}' with policy block: "
+                                    "use keep_last",
+                                    op.name, in.port, in.topic));
+          continue;
+        }
         const std::string& want = c->inputs[c->InputIndex(in.port)].type;
         if (it->second.type != want) {
           std::string who = it->second.producer < 0
