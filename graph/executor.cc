@@ -108,7 +108,7 @@ struct NodeState {
   std::vector<std::unique_ptr<InputState>> inputs;
   std::vector<int> out_topics;
   std::priority_queue<int64_t, std::vector<int64_t>, std::greater<>> timers;
-  bool ended = false;
+  std::atomic<bool> ended{false};
   std::mutex mu;
   std::condition_variable cv, space_cv;
   std::thread thread;
@@ -550,7 +550,18 @@ class ExecutorImpl {
                                  msg::TypeName<msg::DeadlineMiss>(), fbb.Release()));
   }
 
+  bool AnySourceAlive() const {
+    bool any_source = false;
+    for (const auto& n : nodes_)
+      if (n->inputs.empty()) {
+        any_source = true;
+        if (!n->ended) return true;
+      }
+    return !any_source;
+  }
+
   int64_t NextPeriodCheck() const {
+    if (!AnySourceAlive()) return INT64_MAX;
     int64_t t = INT64_MAX;
     for (const auto& n : nodes_)
       for (const auto& in : n->inputs)
@@ -563,6 +574,8 @@ class ExecutorImpl {
   }
 
   void CheckPeriods(int64_t now) {
+    // Once every source has ended its stream, silence is expected, not a missed period.
+    if (!AnySourceAlive()) return;
     for (auto& n : nodes_)
       for (auto& in : n->inputs) {
         const int64_t period = in->spec->period_ns;

@@ -1,5 +1,5 @@
-# The embedded default: the whole graph in one process on this machine (README's first command).
-# Until the simulator lands (issue 5) the sensor side plays a real recording from ../shared/data.
+# The embedded default: the whole graph in one process on this machine, on the simulated sensor
+# (profiles/scenarios/default.yaml) and the simulated robot (README's first command).
 extends: hri.yaml
 name: sim
 hosts:
@@ -8,9 +8,14 @@ processes:
   main: {host: local}
 placement: {default: main}
 operators:
+  ingest:
+    params:
+      source: sim
+      scenario: scenarios/default.yaml
+      depth_rate_hz: 5             # Hz; the segmenter needs only the latest depth image
   actuation:
     params:
-      speech_dir: ../out/speech   # the robot's utterances, as WAV files (no audio device needed)
+      speech_dir: ../out/speech    # the robot's utterances, as WAV files (no audio device needed)
 executor:
   mode: threaded       # one thread per operator, steady clock; `deixis run --fast` is single-threaded
   trace: true          # per-hop stamps in every header, for deadlines and profiling

@@ -132,12 +132,12 @@ ingest::BodySample BodySim::At(double t) {
   out.body_id = 72057594037930000ull;
   out.skeleton.tracked = true;
   // Joint noise is correlated in time (the Kinect smooths its joints): an AR(1) process per joint
-  // with the given standard deviation and a correlation of 0.9 from one frame to the next (HuPBA's
+  // with the given standard deviation and a correlation of 0.95 from one frame to the next (HuPBA's
   // head joint moves by tenths of a degree per frame about the neck when still).
   std::normal_distribution<float> jitter(0, 1);
   std::uniform_real_distribution<float> u01(0, 1);
   const bool dropout = u01(rng_) < p_.dropout_probability;
-  constexpr float kCorr = 0.9f;
+  constexpr float kCorr = 0.95f;
   const float innovation = p_.joint_noise_m * std::sqrt(1 - kCorr * kCorr);
   for (int k = 0; k < kinect::kJointCount; ++k) {
     noise_[k] = kCorr * noise_[k] + innovation * Eigen::Vector3f(jitter(rng_), jitter(rng_), jitter(rng_));

@@ -36,7 +36,7 @@ struct Gesture {
 struct Person {
   float height_m = 1.72f;
   Eigen::Vector3f feet{0, -0.7f, 2.3f};  // between the feet, on the floor
-  float joint_noise_m = 0.0025f;         // Kinect v2 joint jitter (smoothed by the SDK: see At())
+  float joint_noise_m = 0.0015f;         // Kinect v2 joint jitter (smoothed by the SDK: see At())
   float dropout_probability = 0.005f;    // a frame whose arm joints are lost
   float aim_error_deg = 4.0f;            // where the arm actually points, around the target
 };

@@ -25,7 +25,7 @@ check "describe lists skeleton_features" 'grep -q "^skeleton_features" "$tmp/d.t
 check "describe --json has every contract" 'grep -q "\"type\": \"depth_ingest\"" "$tmp/d.json"'
 
 if [ -d "$src/../shared/data/hr2i_hupba" ]; then
-  "$deixis" run "$src/profiles/sim.yaml" --fast --report "$tmp/r.json" >"$tmp/out"; rc=$?
+  "$deixis" run "$src/profiles/recording.yaml" --fast --report "$tmp/r.json" >"$tmp/out"; rc=$?
   check "run --fast exits 0" '[ $rc -eq 0 ]'
   check "run report counts 1036 frames" 'grep -q "\"messages\": 1036" "$tmp/r.json"'
   check "summary is printed" 'grep -q "ended: sources ended" "$tmp/out"'

@@ -9,7 +9,7 @@
 namespace deixis::testing {
 namespace {
 
-TEST(Pipeline, SimProfileAnnouncesTheGesturesOfHupbaSequence10InOrder) {
+TEST(Pipeline, RecordingProfileAnnouncesTheGesturesOfHupbaSequence10InOrder) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   graph::GraphSpec spec;
   std::vector<graph::ProfileError> errors;

@@ -41,7 +41,8 @@ TEST(Profiles, SimPutsEverythingInOneProcessWithDefaultsFilledIn) {
   EXPECT_EQ(features.budget_ns, 2'000'000);
   // Relative paths resolve against the profile's folder.
   const auto& ingest = spec.operators[spec.OperatorIndex("ingest")];
-  EXPECT_TRUE(fs::path(ingest.params.GetString("path")).is_absolute());
+  EXPECT_EQ(ingest.params.GetString("source"), "sim");
+  EXPECT_TRUE(fs::path(ingest.params.GetString("scenario")).is_absolute());
 }
 
 struct Expectation {

@@ -1,0 +1,44 @@
+// Scenario files for the simulated sensor (profiles/scenarios/*.yaml): where the sensor, the person
+// and the objects are, and what the person does when.
+//
+//   sensor_height_m: 0.7          # the Kinect on the wheeled base
+//   duration_s: 30
+//   seed: 1
+//   person: {height_m: 1.72, x: -0.5, z: 2.2}
+//   objects:                      # on the floor, camera space x and z (m)
+//     - {kind: bottle, x: -0.2, z: 3.0}
+//     - {kind: box, x: 0.3, z: 3.0}
+//   screenplay:
+//     - {at_s: 1, do: wave}
+//     - {at_s: 5, do: point, object: 1, arm: right}
+//     - {at_s: 12, do: nod}
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "graph/status.h"
+#include "operators/cluster_segmenter/synthetic_scene.h"
+#include "operators/depth_ingest/sim_body.h"
+
+namespace deixis::sim {
+
+struct SceneObject {
+  std::string kind;  // bottle (8 x 25 x 8 cm) or box (20 x 30 x 6 cm, a cookie box)
+  float x = 0, z = 0;
+};
+
+struct Scenario {
+  float sensor_height_m = 0.7f;
+  double duration_s = 30;
+  uint64_t seed = 1;
+  Person person;
+  std::vector<SceneObject> objects;
+  std::vector<Gesture> screenplay;
+  std::vector<seg::Box> Boxes() const;  // the objects as boxes on the floor
+};
+
+// A malformed file fails with FILE:LINE: what.
+Status ReadScenario(const std::string& path, Scenario* out);
+
+}  // namespace deixis::sim
