@@ -13,7 +13,7 @@ TEST(Pipeline, RecordingProfileAnnouncesTheGesturesOfHupbaSequence10InOrder) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   graph::GraphSpec spec;
   std::vector<graph::ProfileError> errors;
-  ASSERT_TRUE(graph::LoadProfile(std::string(DEIXIS_SOURCE_DIR) + "/profiles/sim.yaml",
+  ASSERT_TRUE(graph::LoadProfile(std::string(DEIXIS_SOURCE_DIR) + "/profiles/recording.yaml",
                                  graph::Registry::Global(), &spec, &errors));
   TestRun run(spec);
   struct Ev {
