@@ -6,7 +6,7 @@ deixis_test(NAME graph_test
   SRCS graph/executor_test.cc graph/deadline_test.cc graph/profile_test.cc graph/histogram_test.cc
        graph/message_test.cc graph/pipeline_test.cc graph/segmenter_test.cc
        $<TARGET_OBJECTS:deixis_test_operators>
-  DEPS deixis_graph deixis_operators deixis_segmentation)
+  DEPS deixis_graph deixis_operators deixis_segmentation Eigen3::Eigen)
 
 deixis_test(NAME operators_test
   SRCS operators/features_test.cc operators/hr2i_reader_test.cc operators/streaming_dtw_test.cc

@@ -3,6 +3,9 @@
 // wave 815-882, 1-based). Derived figures only; the recording is read from ../shared/data.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <algorithm>
+
 #include "tests/graph/test_util.h"
 #include "tests/operators/data_dir.h"
 
@@ -40,6 +43,47 @@ TEST(Pipeline, RecordingProfileAnnouncesTheGesturesOfHupbaSequence10InOrder) {
   }
   EXPECT_EQ(r.period_misses + r.budget_misses, 0u);
   EXPECT_EQ(FindTopic(r, "body")->messages, 1036u);
+}
+
+}  // namespace
+}  // namespace deixis::testing
+
+namespace deixis::testing {
+namespace {
+
+// The main job on the virtual clock: the simulated user of profiles/scenarios/default.yaml waves,
+// points at the cookie box among two bottles, is asked "is it the biggest one?", nods; the robot
+// shows the cookie box. (The recognisers run with the parameters trained on the real recordings.)
+TEST(Pipeline, TheSimulatedUserTestEndsWithTheCookieBoxShown) {
+  DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");  // the gesture models are rebuilt from it
+  graph::GraphSpec spec;
+  std::vector<graph::ProfileError> errors;
+  ASSERT_TRUE(graph::LoadProfile(std::string(DEIXIS_SOURCE_DIR) + "/profiles/sim.yaml", graph::Registry::Global(),
+                                 &spec, &errors));
+  TestRun run(spec);
+  std::vector<std::pair<msg::DecisionOutcome, Eigen::Vector3f>> decisions;
+  std::vector<msg::RobotAction> actions;
+  std::vector<std::string> questions;
+  ASSERT_TRUE(run.exec->Tap("dialogue.decisions", [&](const graph::MessagePtr& m) {
+                     auto* d = m->As<msg::Decision>();
+                     decisions.push_back({d->outcome(), {d->object()->x(), d->object()->y(), d->object()->z()}});
+                   }).ok());
+  ASSERT_TRUE(run.exec->Tap("robot.commands", [&](const graph::MessagePtr& m) {
+                     actions.push_back(m->As<msg::RobotCommand>()->action());
+                   }).ok());
+  ASSERT_TRUE(run.exec->Tap("dialogue.questions", [&](const graph::MessagePtr& m) {
+                     questions.push_back(m->As<msg::Question>()->text()->str());
+                   }).ok());
+  graph::RunReport r = run.Run();
+  ASSERT_EQ(decisions.size(), 1u);
+  EXPECT_EQ(decisions[0].first, msg::DecisionOutcome::Chosen);
+  EXPECT_NEAR(decisions[0].second.x(), 0.45f, 0.06f);  // the cookie box, not a bottle
+  EXPECT_NEAR(decisions[0].second.z(), 3.0f, 0.1f);
+  ASSERT_EQ(questions.size(), 1u);
+  EXPECT_EQ(questions[0], "Is it the biggest one?");
+  EXPECT_EQ(actions.front(), msg::RobotAction::WaveBack);
+  EXPECT_NE(std::find(actions.begin(), actions.end(), msg::RobotAction::ShowObject), actions.end());
+  EXPECT_EQ(r.period_misses, 0u);
 }
 
 }  // namespace
