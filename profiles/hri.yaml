@@ -89,7 +89,7 @@ operators:
     inputs:
       commands: {topic: robot.commands, queue: 32, policy: block}
     outputs: {status: robot.status}
-    budget_ms: 1
+    budget_ms: 60          # ms; speaking a sentence into a WAV with espeak-ng takes 25-30 ms
 
 deadlines:
   end_to_end:
