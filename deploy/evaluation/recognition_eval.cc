@@ -393,15 +393,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
           for (float dom : g.swing_dominance) hand.push_back({a, n, mf, dom});
     say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(), seqs.size()));
   }
-  // For "both", the swings are chosen together with each fold's DTW choice (below).
-  auto hand_table = [&](const WaveCfg* with_dtw) {
-    return Table(hand.size(), seqs, [&, with_dtw](size_t c, const PreparedSequence& s) {
+  auto hand_table = [&] {
+    return Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {
       GestureParams p = base;
-      p.wave.method = with_dtw ? "both" : "swings";
-      if (with_dtw) {
-        p.wave.mu = with_dtw->mu;
-        p.wave.alpha = with_dtw->alpha;
-      }
+      p.wave.method = "swings";
       p.wave.swings = hand[c];
       std::array<std::vector<Span>, kGestures> det;
       RunBank(frames[seq_index(s)], p, kWaveBit, &det);
@@ -411,8 +406,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       return cell;
     });
   };
-  if (opt.wave_method == "swings") hand_t = hand_table(nullptr);
-  std::map<size_t, std::vector<std::vector<Cell>>> both_t;  // by DTW choice
+  // Each detector is tuned to find the waves on its own, then either counts ("both"): tuning the
+  // swings given the DTW's choice picked swings that add nothing on HuPBA (the DTW already finds
+  // its bent-elbow waves) and so never fire on the straight-arm waves of other people.
+  if (opt.wave_method != "dtw") hand_t = hand_table();
 
   // Face: F × D × μ (μ_nod = μ_negate, as in the paper). Models and samples depend on F and D.
   struct FaceCfg { int f; float d, mu; };
@@ -517,10 +514,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       p.wave.method = "swings";
       p.wave.swings = hand[Choose(hand_t, seqs, left_out, 0, 1)];
     } else if (opt.wave_method == "both") {
-      const size_t wi = Choose(wave_t, seqs, left_out, 0, 1);
-      if (both_t.count(wi) == 0) both_t[wi] = hand_table(&wave[wi]);
       p.wave.method = "both";
-      p.wave.swings = hand[Choose(both_t[wi], seqs, left_out, 0, 1)];
+      p.wave.swings = hand[Choose(hand_t, seqs, left_out, 0, 1)];
     }
     const FaceCfg& f = face[Choose(face_t, seqs, left_out, 1, 2)];
     p.face.every_f = f.f;

@@ -70,7 +70,12 @@ void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vec
     r.dtw.Reset();
   }
   r.last = index;
-  if (auto m = r.dtw.Push(index, s)) Report(r, *m, index, out);
+  // Announce the gesture as soon as eq. 5 holds (as the paper does), and report its best alignment
+  // when it is final: that one continues the announced gesture.
+  std::optional<dtw::Match> onset;
+  std::optional<dtw::Match> m = r.dtw.Push(index, s, &onset);
+  if (m) Report(r, *m, index, out);
+  if (onset) Report(r, *onset, index, out);
 }
 
 void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {

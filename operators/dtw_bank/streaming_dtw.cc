@@ -26,7 +26,7 @@ std::optional<Match> StreamingDtw::Flush() {
   return out;
 }
 
-std::optional<Match> StreamingDtw::Push(int64_t t, const Feature& s) {
+std::optional<Match> StreamingDtw::Push(int64_t t, const Feature& s, std::optional<Match>* onset) {
   const size_t m = ref_.size();
   if (m == 0) return std::nullopt;
   // Row 0 is zero at every frame, with the path starting at this frame.
@@ -71,6 +71,7 @@ std::optional<Match> StreamingDtw::Push(int64_t t, const Feature& s) {
     }
   }
   if (cost_[m - 1] <= mu_ && cost_[m - 1] < cand_cost_) {
+    if (onset != nullptr && !(cand_cost_ <= mu_)) *onset = Match{start_[m - 1], t, cost_[m - 1], t};
     cand_cost_ = cost_[m - 1];
     cand_begin_ = start_[m - 1];
     cand_end_ = t;

@@ -58,8 +58,10 @@ class StreamingDtw {
   StreamingDtw(std::vector<Feature> reference, Distance distance, float threshold);
 
   // Feeds frame `index` (strictly increasing; gaps in the indices are allowed and simply not
-  // seen by the recurrence). Returns a match when one is reported at this frame.
-  std::optional<Match> Push(int64_t index, const Feature& s);
+  // seen by the recurrence). Returns a match when one is reported at this frame. `onset`, when
+  // given, is set when a new candidate first falls under μ at this frame (eq. 5 holds for the
+  // first time): the gesture is there, though its best alignment is not final yet.
+  std::optional<Match> Push(int64_t index, const Feature& s, std::optional<Match>* onset = nullptr);
   // Reports the held candidate, if any (end of stream, or a long gap in tracking).
   std::optional<Match> Flush();
   // Forgets everything: the next frame starts afresh.

@@ -6,6 +6,8 @@ wave:
   mu: 3.75
   alpha: 0.550000012
   normalize: false
+  method: dtw
+  swings: {amplitude_cm: 10, min_swings: 2, max_swing_frames: 20, dominance: 1.5}
   source: {path: ../../../shared/data/hr2i_extras/HelloModel/HelloModel.csv, begin: 0, end: 0}
 face: {method: paper, every_f: 4, threshold_deg: 10}
 nod:

@@ -210,7 +210,8 @@ gestures::GestureParams BankParams() {
   return p;
 }
 
-// Three oscillations in a row are one wave: the first match and two continuations.
+// Three oscillations in a row are one wave: announced once (when eq. 5 first holds), everything
+// after it (the final alignments, the next oscillations) continues it.
 TEST(DtwBank, ConsecutiveMatchesOfAWaveAreContinuations) {
   gestures::DtwBank bank(BankParams(), 1u);
   std::vector<gestures::Detection> out;
@@ -229,12 +230,13 @@ TEST(DtwBank, ConsecutiveMatchesOfAWaveAreContinuations) {
   }
   for (int k = 0; k < 30; ++k) push(0.1f, 3.0f);
   bank.Flush(&out);
-  ASSERT_EQ(out.size(), 3u);
+  ASSERT_GE(out.size(), 3u);
   EXPECT_FALSE(out[0].continuation);
-  EXPECT_TRUE(out[1].continuation);
-  EXPECT_TRUE(out[2].continuation);
+  for (size_t k = 1; k < out.size(); ++k) EXPECT_TRUE(out[k].continuation) << k;
   EXPECT_EQ(out[0].arm, gestures::Side::kRight);
   EXPECT_EQ(out[0].begin, 5);
+  EXPECT_EQ(out[0].reported_at, out[0].end);  // announced at the frame it was recognised
+  EXPECT_EQ(out.back().end, 13);              // the last oscillation's end
 }
 
 // ---- the parameter file ----
