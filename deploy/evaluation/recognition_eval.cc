@@ -312,6 +312,37 @@ std::vector<std::vector<Cell>> Table(size_t configs, const std::vector<PreparedS
   return t;
 }
 
+// Runs the recognisers of `gestures` (all DTW/swing ones, or the pointing detector) with `p` on
+// one sequence's frames and scores each of them; `run` false scores no detection at all.
+Cell Evaluate(const std::vector<gestures::FrameInput>& frames, const PreparedSequence& s, const GestureParams& p,
+              std::initializer_list<int> which, bool run = true) {
+  std::array<std::vector<Span>, kGestures> det;
+  if (run) {
+    unsigned bits = 0;
+    for (int g : which) bits |= g == 3 ? 0u : 1u << g;
+    if (bits != 0) RunBank(frames, p, bits, &det);
+    if (std::find(which.begin(), which.end(), 3) != which.end()) RunPoint(frames, p, &det);
+  }
+  Cell cell{};
+  int k = 0;
+  for (int g : which) {
+    cell.c[k] = CountsFor(s, g, det[g], 0.4);
+    cell.j[k] = JaccardDnc(s.truth[g], det[g], s.frames, 7);
+    ++k;
+  }
+  return cell;
+}
+
+// Every combination of the swing detector's ranges, for the given amplitudes.
+std::vector<gestures::SwingParams> SwingGrid(const std::vector<float>& amplitudes, const Grid& g) {
+  std::vector<gestures::SwingParams> out;
+  for (float a : amplitudes)
+    for (int n : g.swing_min)
+      for (int mf : g.swing_max_frames)
+        for (float dom : g.swing_dominance) out.push_back({a, n, mf, dom});
+  return out;
+}
+
 // The configuration with the best pooled F1 at overlap 0.4 (mean over its gestures), then the
 // best mean Jaccard, over the sequences not of `left_out`; the first in grid order on a tie.
 size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
@@ -375,41 +406,25 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     GestureParams p = base;
     p.wave.mu = wave[c].mu;
     p.wave.alpha = wave[c].alpha;
-    std::array<std::vector<Span>, kGestures> det;
-    RunBank(frames[seq_index(s)], p, kWaveBit, &det);
-    Cell cell{};
-    cell.c[0] = CountsFor(s, 0, det[0], 0.4);
-    cell.j[0] = JaccardDnc(s.truth[0], det[0], s.frames, 7);
-    return cell;
+    return Evaluate(frames[seq_index(s)], s, p, {0});
   });
 
-  // Wave by hand swings (our method), when asked for: replaces the DTW choice.
+  // Wave by hand swings (our method), when asked for. Each detector is tuned to find the waves on
+  // its own, then either counts ("both"): tuning the swings given the DTW's choice picked swings
+  // that add nothing on HuPBA (the DTW already finds its bent-elbow waves) and so never fire on the
+  // straight-arm waves of other people.
   std::vector<gestures::SwingParams> hand;
   std::vector<std::vector<Cell>> hand_t;
   if (opt.wave_method != "dtw") {
-    for (float a : g.hand_amplitude_cm)
-      for (int n : g.swing_min)
-        for (int mf : g.swing_max_frames)
-          for (float dom : g.swing_dominance) hand.push_back({a, n, mf, dom});
+    hand = SwingGrid(g.hand_amplitude_cm, g);
     say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(), seqs.size()));
-  }
-  auto hand_table = [&] {
-    return Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+    hand_t = Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {
       GestureParams p = base;
       p.wave.method = "swings";
       p.wave.swings = hand[c];
-      std::array<std::vector<Span>, kGestures> det;
-      RunBank(frames[seq_index(s)], p, kWaveBit, &det);
-      Cell cell{};
-      cell.c[0] = CountsFor(s, 0, det[0], 0.4);
-      cell.j[0] = JaccardDnc(s.truth[0], det[0], s.frames, 7);
-      return cell;
+      return Evaluate(frames[seq_index(s)], s, p, {0});
     });
-  };
-  // Each detector is tuned to find the waves on its own, then either counts ("both"): tuning the
-  // swings given the DTW's choice picked swings that add nothing on HuPBA (the DTW already finds
-  // its bent-elbow waves) and so never fire on the straight-arm waves of other people.
-  if (opt.wave_method != "dtw") hand_t = hand_table();
+  }
 
   // Face: F × D × μ (μ_nod = μ_negate, as in the paper). Models and samples depend on F and D.
   struct FaceCfg { int f; float d, mu; };
@@ -442,31 +457,16 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     const auto& m = face_models.at({face[c].f, face[c].d});
     p.nod.model = m.first;
     p.negate.model = m.second;
-    Cell cell{};
-    if (p.nod.model.empty() || p.negate.model.empty()) {  // F and D leave no movement in a model
-      cell.c[0] = MatchByOverlap(s.truth[1], {}, 0.4);
-      cell.c[1] = MatchByOverlap(s.truth[2], {}, 0.4);
-      cell.j[0] = JaccardDnc(s.truth[1], {}, s.frames, 7);
-      cell.j[1] = JaccardDnc(s.truth[2], {}, s.frames, 7);
-      return cell;
-    }
-    std::array<std::vector<Span>, kGestures> det;
-    RunBank(face_frames.at({face[c].f, face[c].d})[seq_index(s)], p, kHeadBits, &det);
-    for (int k = 0; k < 2; ++k) {
-      cell.c[k] = CountsFor(s, 1 + k, det[1 + k], 0.4);
-      cell.j[k] = JaccardDnc(s.truth[1 + k], det[1 + k], s.frames, 7);
-    }
-    return cell;
+    // F and D may leave no movement in a model: then nothing can be detected.
+    return Evaluate(face_frames.at({face[c].f, face[c].d})[seq_index(s)], s, p, {1, 2},
+                    !p.nod.model.empty() && !p.negate.model.empty());
   });
 
   // Head swings (our method): each gesture on its own.
   std::vector<gestures::SwingParams> swings;
   std::vector<std::vector<Cell>> nod_t, negate_t;
   if (opt.face_method == "swings") {
-    for (float a : g.swing_amplitude_deg)
-      for (int n : g.swing_min)
-        for (int mf : g.swing_max_frames)
-          for (float dom : g.swing_dominance) swings.push_back({a, n, mf, dom});
+    swings = SwingGrid(g.swing_amplitude_deg, g);
     say(fmt::format("head swings: {} configurations x {} sequences, for nod and for negate", swings.size(), seqs.size()));
     for (int k = 0; k < 2; ++k) {
       const int gi = 1 + k;
@@ -474,12 +474,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
         GestureParams p = base;
         p.face.method = "swings";
         p.nod.swings = p.negate.swings = swings[c];
-        std::array<std::vector<Span>, kGestures> det;
-        RunBank(frames[seq_index(s)], p, 1u << gi, &det);
-        Cell cell{};
-        cell.c[0] = CountsFor(s, gi, det[gi], 0.4);
-        cell.j[0] = JaccardDnc(s.truth[gi], det[gi], s.frames, 7);
-        return cell;
+        return Evaluate(frames[seq_index(s)], s, p, {gi});
       });
       (k == 0 ? nod_t : negate_t) = std::move(t);
     }
@@ -497,12 +492,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     p.point.min_hand_hip_m = point[c].td;
     p.point.min_elbow_rad = point[c].tea;
     p.point.frames = point[c].fp;
-    std::array<std::vector<Span>, kGestures> det;
-    RunPoint(frames[seq_index(s)], p, &det);
-    Cell cell{};
-    cell.c[0] = CountsFor(s, 3, det[3], 0.4);
-    cell.j[0] = JaccardDnc(s.truth[3], det[3], s.frames, 7);
-    return cell;
+    return Evaluate(frames[seq_index(s)], s, p, {3});
   });
 
   auto params_for = [&](const std::string& left_out) {
