@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -15,6 +17,7 @@
 #include "operators/dialogue/dialogue_logic.h"
 #include "deploy/recognition_commands.h"
 #include "deploy/segment_command.h"
+#include "deploy/simulate_command.h"
 
 namespace {
 
@@ -61,7 +64,8 @@ int Check(const std::string& path) {
 nlohmann::json ContractJson(const Contract& c) {
   nlohmann::json j{{"type", c.type}, {"doc", c.doc}};
   j["inputs"] = nlohmann::json::array();
-  for (const auto& p : c.inputs) j["inputs"].push_back({{"name", p.name}, {"type", p.type}, {"doc", p.doc}});
+  for (const auto& p : c.inputs)
+    j["inputs"].push_back({{"name", p.name}, {"type", p.type}, {"doc", p.doc}, {"optional", p.optional}});
   j["outputs"] = nlohmann::json::array();
   for (const auto& p : c.outputs) j["outputs"].push_back({{"name", p.name}, {"type", p.type}, {"doc", p.doc}});
   j["params"] = nlohmann::json::array();
@@ -87,7 +91,8 @@ int Describe(const std::string& json_path) {
     all.push_back(ContractJson(*c));
     std::printf("%s\n  %s\n", c->type.c_str(), c->doc.c_str());
     for (const auto& p : c->inputs)
-      std::printf("  in   %-14s %-16s %s\n", p.name.c_str(), p.type.c_str(), p.doc.c_str());
+      std::printf("  in   %-14s %-16s %s%s\n", p.name.c_str(), p.type.c_str(), p.doc.c_str(),
+                  p.optional ? " (optional)" : "");
     for (const auto& p : c->outputs)
       std::printf("  out  %-14s %-16s %s\n", p.name.c_str(), p.type.c_str(), p.doc.c_str());
     for (const auto& p : c->params) {
@@ -155,6 +160,9 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
     } else if (t.type == "RobotStatus") {
       exec->Tap(t.name, [t0](const deixis::graph::MessagePtr& m) {
         const auto* s = m->As<deixis::msg::RobotStatus>();
+        if (s != nullptr && s->state() == deixis::msg::RobotState::Completed && s->action() != deixis::msg::RobotAction::Say)
+          std::printf("  %8.3f s  robot: %s done\n", (s->header()->stamp_ns() - t0) / 1e9,
+                      deixis::msg::EnumNameRobotAction(s->action()));
         if (s == nullptr || s->state() != deixis::msg::RobotState::Refused) return;
         std::printf("  %8.3f s  robot refused command %u: %s\n", (s->header()->stamp_ns() - t0) / 1e9, s->command_id(),
                     s->detail() ? s->detail()->c_str() : "");
@@ -168,6 +176,26 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
       }).ok();
     }
   }
+  for (const auto& t : spec.topics) {
+    if (t.type != "TruthEvent") continue;
+    exec->Tap(t.name, [t0](const deixis::graph::MessagePtr& m) {
+      const auto* x = m->As<deixis::msg::TruthEvent>();
+      if (x == nullptr || x->kind() == deixis::msg::TruthKind::Scene) return;
+      const char* arm = x->arm() == deixis::msg::Arm::Left ? " with the left arm" : x->arm() == deixis::msg::Arm::Right ? " with the right arm" : "";
+      std::string what = x->kind() == deixis::msg::TruthKind::Voice
+                             ? fmt::format("said \"{}\"", x->text() ? x->text()->str() : "")
+                             : fmt::format("{}{}", deixis::msg::EnumNameGestureKind(x->gesture()), arm);
+      if (x->answer_to()) what += fmt::format(" (answering question {})", x->answer_to());
+      std::printf("  %8.3f s  user %s, %.2f-%.2f s\n", (x->end_ns() - t0) / 1e9, what.c_str(), (x->begin_ns() - t0) / 1e9,
+                  (x->end_ns() - t0) / 1e9);
+      std::fflush(stdout);
+    }).ok();
+  }
+  // With a simulated user, the run is scored like one of the paper's user tests (simulate does
+  // the same over many users).
+  deixis::eval::Episode episode;
+  const bool has_truth = std::any_of(spec.topics.begin(), spec.topics.end(), [](const auto& t) { return t.type == "TruthEvent"; });
+  if (has_truth) deixis::cli::AttachEpisode(*exec, spec, opt.clock, &episode);
   for (const auto& t : spec.topics) {
     if (t.type != "GestureEvent") continue;
     exec->Tap(t.name, [t0, name = t.name](const deixis::graph::MessagePtr& m) {
@@ -185,6 +213,18 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
   deixis::Status st = exec->Run();
   g_running = nullptr;
   deixis::graph::RunReport r = exec->Report();
+  if (has_truth && !episode.truth.empty()) {
+    const deixis::eval::EpisodeScore sc = deixis::eval::ScoreEpisode(episode);
+    std::printf("user test (gesture end, or a point's start, to the robot's response):\n");
+    for (const auto& g : sc.gestures)
+      std::printf("  %-9s %s%s\n", deixis::eval::GKindName(g.kind), g.recognised ? "recognised" : "NOT recognised",
+                  g.response_s ? fmt::format(", response {:+.2f} s", *g.response_s).c_str() : "");
+    if (sc.utterances) std::printf("  voice     %d of %d answers understood\n", sc.utterances_understood, sc.utterances);
+    if (sc.attempted)
+      std::printf("  object    %s%s%s\n", sc.success ? "the right one shown" : ("failed: " + sc.failure).c_str(),
+                  sc.pointing_error_m ? fmt::format("; pointed {:.2f} m from it", *sc.pointing_error_m).c_str() : "",
+                  sc.detection_ms ? fmt::format("; candidates in {:.1f} ms", *sc.detection_ms).c_str() : "");
+  }
   std::printf("%s", deixis::graph::ReportSummary(r).c_str());
   if (!report.empty() && !WriteJson(report, deixis::graph::ReportToJson(r))) return 1;
   if (!st.ok()) {
@@ -255,6 +295,16 @@ int main(int argc, char** argv) {
   model->add_option("--end", model_args.end, "last frame of the example (1-based)");
 
   deixis::cli::SegmentArgs seg_args;
+  deixis::cli::SimulateOptions sim_opt;
+  sim_opt.profile = "profiles/sim.yaml";
+  auto* simulate = app.add_subcommand("simulate", "Monte-Carlo user tests in simulation: the paper's Tables 2 and 3");
+  simulate->add_option("--users", sim_opt.users, "simulated users (default 30, as the paper's tests)");
+  simulate->add_option("--seed", sim_opt.seed, "the same seed gives the same users and results");
+  simulate->add_option("--profile", sim_opt.profile, "the graph to run them through (default profiles/sim.yaml)");
+  simulate->add_option("--out", sim_opt.out_dir, "where each user's scenario, profile and ground truth go");
+  simulate->add_option("--voice-share", sim_opt.voice_share, "share of users answering by voice (default 0.25)")->check(CLI::Range(0.0, 1.0));
+  simulate->add_option("--threads", sim_opt.threads, "users run in parallel (default: the cores)");
+  simulate->add_option("--json", sim_opt.json, "write the figures as JSON");
   auto* segment = app.add_subcommand("segment", "the plane and object clusters of one PCD file or depth image");
   segment->add_option("CLOUD", seg_args.cloud, "a .pcd file or a 16-bit depth .tiff (mm)")->required();
   segment->add_option("--target", seg_args.target, "X,Y,Z: only cluster within --radius of it (m, y up)");
@@ -280,5 +330,6 @@ int main(int argc, char** argv) {
   if (*model) return deixis::cli::Model(model_args);
   if (*stats) return deixis::cli::GestureStats(stats_args);
   if (*segment) return deixis::cli::Segment(seg_args);
+  if (*simulate) return deixis::cli::Simulate(sim_opt);
   return 2;
 }

@@ -550,10 +550,18 @@ class ExecutorImpl {
                                  msg::TypeName<msg::DeadlineMiss>(), fbb.Release()));
   }
 
+  // A source is an operator that reads nothing but feedback (no inputs, or only back edges: the
+  // simulated user listens to the robot's questions, yet its stream is what drives the graph).
+  static bool IsSource(const NodeState& n) {
+    for (const auto& in : n.spec->inputs)
+      if (!in.back_edge) return false;
+    return true;
+  }
+
   bool AnySourceAlive() const {
     bool any_source = false;
     for (const auto& n : nodes_)
-      if (n->inputs.empty()) {
+      if (IsSource(*n)) {
         any_source = true;
         if (!n->ended) return true;
       }
@@ -702,7 +710,8 @@ const std::string& Context::name() const { return node_->spec->name; }
 const Params& Context::params() const { return node_->spec->params; }
 
 bool Context::IsInput(std::string_view port) const {
-  return input_index_ >= 0 && node_->contract->inputs[input_index_].name == port;
+  // input_index_ counts the wired inputs (the profile's order); optional ones may be missing.
+  return input_index_ >= 0 && node_->spec->inputs[input_index_].port == port;
 }
 int Context::OutputIndex(std::string_view port) const {
   int i = node_->contract->OutputIndex(port);

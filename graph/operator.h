@@ -77,6 +77,7 @@ struct PortSpec {
   std::string name;
   std::string type;  // message type name, e.g. "BodyFrame"
   std::string doc;
+  bool optional = false;  // an input that a profile may leave unwired
 };
 
 // What an operator type consumes, produces and accepts: the one source for the loader's checks,
@@ -117,6 +118,13 @@ class ContractBuilder {
   template <msg::MessageType T>
   ContractBuilder& In(const Input<T>& p) {
     c_.inputs.push_back({std::string(p.name), std::string(msg::TypeName<T>()), std::string(p.doc)});
+    return *this;
+  }
+  // An input a profile may leave unwired (e.g. the simulated user's view of the robot, which a
+  // real sensor does not have).
+  template <msg::MessageType T>
+  ContractBuilder& InOptional(const Input<T>& p) {
+    c_.inputs.push_back({std::string(p.name), std::string(msg::TypeName<T>()), std::string(p.doc), true});
     return *this;
   }
   template <msg::MessageType T>

@@ -449,6 +449,7 @@ class Loader {
         const RawInput* ri = nullptr;
         for (const auto& x : r.inputs)
           if (x.port == port.name) ri = &x;
+        if (ri == nullptr && port.optional) continue;
         if (ri == nullptr) {
           Error(r.loc, fmt::format("input '{}' ({}) of operator '{}' is not wired: add it under "
                                    "`inputs:` with the topic it reads",

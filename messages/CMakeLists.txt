@@ -1,5 +1,5 @@
 # Generated flatbuffers headers are built once, into the build folder, and never committed.
-set(DEIXIS_SCHEMAS header body depth features gesture pointing floor objects dialogue robot health)
+set(DEIXIS_SCHEMAS header body depth features gesture pointing floor objects dialogue robot health audio truth)
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen/messages)
 set(gen_headers)
 set(schema_files)

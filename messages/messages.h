@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "messages/audio_generated.h"
 #include "messages/body_generated.h"
 #include "messages/depth_generated.h"
 #include "messages/dialogue_generated.h"
@@ -16,6 +17,7 @@
 #include "messages/objects_generated.h"
 #include "messages/pointing_generated.h"
 #include "messages/robot_generated.h"
+#include "messages/truth_generated.h"
 
 namespace deixis::msg {
 
@@ -34,7 +36,9 @@ namespace deixis::msg {
   X(RobotCommand)               \
   X(RobotStatus)                \
   X(DeadlineMiss)               \
-  X(HealthEvent)
+  X(HealthEvent)                \
+  X(AudioFrame)                 \
+  X(TruthEvent)
 
 // The runtime reads the header of any message without knowing its type, so `header` must be field 0
 // (vtable offset 4) of every message table: checked at compile time here.

@@ -12,7 +12,14 @@ operators:
       # HuPBA sequence 10 (user 2): a point, a head shake, a nod and a wave.
       path: ../../shared/data/hr2i_hupba/HuPBA_seqs10.csv
       rate_hz: 30          # Hz, the Kinect v2 body frame rate
-    outputs: {body: body, depth: depth}
+    # Only the simulated user (source: sim) listens to the robot, to answer its questions and to go
+    # on once it is done; a recording or a real sensor ignores these.
+    inputs:
+      questions: {topic: dialogue.questions, back_edge: true, queue: 4, policy: keep_last}
+      commands: {topic: robot.commands, back_edge: true, queue: 32, policy: keep_last}
+      status: {topic: robot.status, back_edge: true, queue: 64, policy: keep_last}
+      decisions: {topic: dialogue.decisions, back_edge: true, queue: 4, policy: keep_last}
+    outputs: {body: body, depth: depth, audio: audio, truth: sim.truth}
 
   # Paper 2.1.1: wave and point features of both arms, the facial features of eq. 1 (F and D
   # from the trained parameters) and the raw head angles.
@@ -64,18 +71,30 @@ operators:
     outputs: {floor: floor, objects: objects}
     budget_ms: 30          # ms; a calibration frame, far more than a crop-and-cluster
 
+  # Paper 2.1.5: yes/no answers by voice, recognised by pocketsphinx (US English, two-word grammar).
+  speech:
+    type: speech_input
+    params:
+      min_confidence: 0.0      # every yes/no hypothesis counts; the grammar knows only these words
+    inputs:
+      audio: {topic: audio, queue: 4, policy: keep_last}
+    outputs: {answers: dialogue.answers}
+    budget_ms: 500         # ms per utterance; pocketsphinx decodes a second of speech in ~0.1 s
+
   # Paper 2.1.5 and 2.2: answers gestures, asks yes/no questions, picks the object.
   dialogue:
     type: dialogue
     params:
       biggest_ratio: 1.5       # "the biggest?" when hull areas differ by this much
-      answer_timeout_s: 8      # s; asked again once, then given up
+      answer_timeout_s: 8      # s from the end of the question; asked again once, then given up
+      search_timeout_s: 10     # s; no candidates by then: "I cannot see anything there"
       approach_m: 0.6          # m; the base stops this far short of the pointed location
     inputs:
       gestures: {topic: gestures, queue: 8, policy: keep_last}
       targets: {topic: pointing.target, queue: 4, policy: keep_last}
       objects: {topic: objects, queue: 4, policy: keep_last}
       status: {topic: robot.status, back_edge: true, queue: 16, policy: keep_last}
+      answers: {topic: dialogue.answers, queue: 4, policy: keep_last}
     outputs: {commands: robot.commands, questions: dialogue.questions, decisions: dialogue.decisions}
     budget_ms: 1
 
@@ -96,3 +115,4 @@ deadlines:
     # The paper answers in under two seconds; the robot's first command should leave far sooner.
     - {name: gesture_to_response, from: gestures, to: robot.commands, budget_ms: 300}
     - {name: point_to_response, from: pointing.target, to: robot.commands, budget_ms: 300}
+    - {name: spoken_answer_to_response, from: dialogue.answers, to: robot.commands, budget_ms: 300}

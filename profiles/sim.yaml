@@ -13,6 +13,7 @@ operators:
       source: sim
       scenario: scenarios/default.yaml
       depth_rate_hz: 5             # Hz; the segmenter needs only the latest depth image
+      truth: ../out/ground_truth.json   # what the simulated user did and meant, beside the run
   actuation:
     params:
       speech_dir: ../out/speech    # the robot's utterances, as WAV files (no audio device needed)

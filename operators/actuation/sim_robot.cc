@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 
 namespace deixis::robot {
@@ -42,7 +44,7 @@ void SimRobot::Submit(uint32_t id, const dialogue::Command& c, int64_t now, std:
   if (c.kind == Kind::kDriveTo || c.kind == Kind::kWalkTo) {
     // Safety: the goal must be near where the robot will be when it starts (its last goal).
     Eigen::Vector3f from = c.kind == Kind::kDriveTo ? base_ : humanoid_;
-    for (const Job& j : queue_)
+    for (const Job& j : queue_[kBody])
       if (j.cmd.kind == c.kind) from = j.cmd.goal;
     Eigen::Vector3f d = c.goal - from;
     d.y() = 0;
@@ -53,8 +55,9 @@ void SimRobot::Submit(uint32_t id, const dialogue::Command& c, int64_t now, std:
     }
   }
   out->push_back({Status::State::kAccepted, id, c.kind, 0, "", now});
-  queue_.push_back({id, c});
-  if (queue_.size() == 1) Start(queue_.front(), now, out);
+  auto& q = queue_[c.kind == Kind::kSay ? kVoice : kBody];
+  q.push_back({id, c});
+  if (q.size() == 1) Start(q.front(), now, out);
 }
 
 void SimRobot::Start(Job& j, int64_t t, std::vector<Status>* out) {
@@ -64,13 +67,23 @@ void SimRobot::Start(Job& j, int64_t t, std::vector<Status>* out) {
 }
 
 void SimRobot::Advance(int64_t now, std::vector<Status>* out) {
-  while (!queue_.empty()) {
-    Job& j = queue_.front();
-    if (!j.half_reported && now >= j.start + (j.end - j.start) / 2 && j.end > j.start) {
+  // The two channels advance in time order, so that statuses come out sorted.
+  for (;;) {
+    int c = -1;
+    int64_t best = INT64_MAX;
+    for (int k = 0; k < 2; ++k)
+      if (!queue_[k].empty()) {
+        const int64_t t = NextOf(queue_[k].front());
+        if (t <= now && t < best) best = t, c = k;
+      }
+    if (c < 0) return;
+    auto& q = queue_[c];
+    Job& j = q.front();
+    if (!j.half_reported && j.end > j.start && best < j.end) {
       j.half_reported = true;
-      out->push_back({Status::State::kProgress, j.id, j.cmd.kind, 0.5f, "", j.start + (j.end - j.start) / 2});
+      out->push_back({Status::State::kProgress, j.id, j.cmd.kind, 0.5f, "", best});
+      continue;
     }
-    if (now < j.end) return;
     switch (j.cmd.kind) {
       case Kind::kDriveTo: {
         Eigen::Vector3f d = j.cmd.goal - base_;
@@ -85,15 +98,18 @@ void SimRobot::Advance(int64_t now, std::vector<Status>* out) {
     }
     out->push_back({Status::State::kCompleted, j.id, j.cmd.kind, 1.0f, "", j.end});
     const int64_t t = j.end;
-    queue_.pop_front();
-    if (!queue_.empty()) Start(queue_.front(), t, out);
+    q.pop_front();
+    if (!q.empty()) Start(q.front(), t, out);
   }
 }
 
+int64_t SimRobot::NextOf(const Job& j) { return j.half_reported || j.end == j.start ? j.end : j.start + (j.end - j.start) / 2; }
+
 int64_t SimRobot::NextEventNs() const {
-  if (queue_.empty()) return -1;
-  const Job& j = queue_.front();
-  return j.half_reported || j.end == j.start ? j.end : j.start + (j.end - j.start) / 2;
+  int64_t t = -1;
+  for (const auto& q : queue_)
+    if (!q.empty()) t = t < 0 ? NextOf(q.front()) : std::min(t, NextOf(q.front()));
+  return t;
 }
 
 }  // namespace deixis::robot

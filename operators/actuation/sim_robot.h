@@ -5,7 +5,9 @@
 // Durations (SimRobot): speech 0.3 s + 0.06 s per character (NAO's text-to-speech pace); wave back
 // 2.5 s; the base turns at up to `max_turn_rad_s` then drives with an acceleration ramp up to
 // `max_base_speed_m_s`; getting off the base 8 s; walking 0.08 m/s (NAO's walk); showing 3 s.
-// Commands run one after another, in the order received.
+// Two channels, as on the NAO: speech, and motion (the base's and the humanoid's); each runs its
+// commands one after another in the order received, and the two run at the same time (the robot
+// greets while it waves back, asks while it drives).
 #pragma once
 
 #include <cstdint>
@@ -64,10 +66,12 @@ class SimRobot final : public Backend {
     int64_t start = -1, end = -1;
     bool half_reported = false;
   };
+  static constexpr int kVoice = 0, kBody = 1;
+  static int64_t NextOf(const Job& j);
   int64_t Duration(const dialogue::Command& c) const;
   void Start(Job& j, int64_t t, std::vector<Status>* out);
   Limits lim_;
-  std::deque<Job> queue_;
+  std::deque<Job> queue_[2];  // kVoice, kBody
   Eigen::Vector3f base_{0, 0, 0}, humanoid_{0, 0, 0};
   float heading_ = 0;  // radians about y, 0 = facing +z
   bool on_base_ = true;

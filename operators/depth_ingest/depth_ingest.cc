@@ -1,19 +1,33 @@
 #include "operators/depth_ingest/depth_ingest.h"
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "graph/registry.h"
+#include "operators/depth_ingest/sim_render.h"
 
 namespace deixis::ops {
 
 graph::Contract DepthIngest::GetContract() {
   return graph::ContractBuilder("depth_ingest", "sensor side: bodies and depth images at 30 Hz")
+      .InOptional(kQuestions)
+      .InOptional(kCommands)
+      .InOptional(kStatus)
+      .InOptional(kDecisions)
       .Out(kBody)
       .Out(kDepth)
+      .Out(kAudio)
+      .Out(kTruth)
       .String("source", "recording", {"recording", "sim"}, "where frames come from")
       .Path("path", "", "recording file (relative: from the profile's folder)")
       .Path("scenario", "", "scenario file (source sim)")
+      .Path("truth", "", "write the ground truth here as JSON at the end (source sim; empty: do not)")
+      .Bool("render_person", true, "draw the person into the depth images (source sim)")
       .Double("depth_rate_hz", 5.0, 0.1, 30.0, "Hz", "depth frames per second (source sim)")
       .Double("rate_hz", 30.0, 0.1, 1000.0, "Hz", "frame rate of the stream")
       .Bool("loop", false, "play the recording again at its end")
@@ -22,40 +36,92 @@ graph::Contract DepthIngest::GetContract() {
 
 DepthIngest::DepthIngest(const graph::Params& p)
     : source_(p.GetString("source")), path_(p.GetString("path")), scenario_path_(p.GetString("scenario")),
+      truth_path_(p.GetString("truth")), render_person_(p.GetBool("render_person")),
       rate_hz_(p.GetDouble("rate_hz")), depth_rate_hz_(p.GetDouble("depth_rate_hz")), loop_(p.GetBool("loop")) {}
 
 namespace {
 constexpr int kW = 512, kH = 424;
 const seg::Intrinsics kKinect{365.0f, 365.0f, 256.0f, 212.0f};  // Kinect v2 depth camera, nominal
+constexpr double kTailS = 3.0;  // the stream goes on this long after the user's last gesture
+
+msg::GestureKind KindOf(sim::Action a) {
+  switch (a) {
+    case sim::Action::kWave: return msg::GestureKind::Wave;
+    case sim::Action::kNod: return msg::GestureKind::Nod;
+    case sim::Action::kShake: return msg::GestureKind::Negate;
+    case sim::Action::kPoint: return msg::GestureKind::PointAt;
+  }
+  return msg::GestureKind::Wave;
+}
+
+// xorshift64 and the sum of four 16-bit uniforms: a fast near-normal deviate (mean 0, sd 1).
+float NearNormal(uint64_t* state) {
+  uint64_t& x = *state;
+  x ^= x << 13;
+  x ^= x >> 7;
+  x ^= x << 17;
+  const float n = (static_cast<float>(x & 0xFFFF) + static_cast<float>((x >> 16) & 0xFFFF) +
+                   static_cast<float>((x >> 32) & 0xFFFF) + static_cast<float>((x >> 48) & 0xFFFF)) / 65535.0f - 2.0f;
+  return n * 1.732f;
+}
 }  // namespace
 
 Status DepthIngest::Open(graph::Context& ctx) {
-  if (source_ == "sim") {
-    if (scenario_path_.empty()) return InvalidArgument("source `sim` needs `scenario`");
-    DEIXIS_RETURN_IF_ERROR(sim::ReadScenario(scenario_path_, &scenario_));
-    body_ = std::make_unique<sim::BodySim>(scenario_.person, scenario_.screenplay, scenario_.seed);
-    scene_ = seg::RenderBoxes(kW, kH, kKinect, scenario_.sensor_height_m, scenario_.Boxes());
-    noisy_.resize(scene_.size());
-    noise_state_ ^= scenario_.seed * 0x2545F4914F6CDD1Dull;
-    t0_ = ctx.NowNs();
-    ctx.ScheduleAt(t0_);
-    return OkStatus();
-  }
+  t0_ = ctx.NowNs();
+  if (source_ == "sim") return OpenSim(ctx);
   if (path_.empty()) return InvalidArgument("source `recording` needs `path`");
   DEIXIS_RETURN_IF_ERROR(ingest::ReadHr2iRecording(path_, &rec_));
-  t0_ = ctx.NowNs();
   ctx.ScheduleAt(t0_);
+  return OkStatus();
+}
+
+Status DepthIngest::OpenSim(graph::Context& ctx) {
+  if (scenario_path_.empty()) return InvalidArgument("source `sim` needs `scenario`");
+  DEIXIS_RETURN_IF_ERROR(sim::ReadScenario(scenario_path_, &scenario_));
+  body_ = std::make_unique<sim::BodySim>(scenario_.person, scenario_.screenplay, scenario_.seed, scenario_.style);
+  for (const auto& g : body_->gestures()) performed_.push_back({g});
+  user_ = std::make_unique<sim::SimUser>(scenario_.user, scenario_.ObjectPositions(), scenario_.after_done,
+                                         scenario_.LastScriptedEnd(), scenario_.seed * 31 + 7);
+  user_->SetMeant(scenario_.meant_object);
+  if (scenario_.user.answers == sim::AnswerBy::kVoice) {
+    // The user's voice: espeak-ng at their pitch and pace, 16 kHz as a microphone would give it.
+    for (auto [text, out] : {std::pair{"yes", &voice_yes_}, std::pair{"no", &voice_no_}}) {
+      speech::Audio a;
+      DEIXIS_RETURN_IF_ERROR(speech::Synthesize(text, scenario_.voice_wpm, scenario_.voice_pitch, &a));
+      out->rate = 16000;
+      out->samples = speech::Resample(a.samples, a.rate, 16000);
+    }
+  }
+  scene_ = seg::RenderBoxes(kW, kH, kKinect, scenario_.sensor_height_m, scenario_.Boxes());
+  noisy_.resize(scene_.size());
+  noise_state_ ^= scenario_.seed * 0x2545F4914F6CDD1Dull;
+  ctx.ScheduleAt(t0_);
+  return OkStatus();
+}
+
+Status DepthIngest::Process(graph::Context& ctx) {
+  if (user_ == nullptr) return OkStatus();  // a recording does not listen
+  const double now = Seconds(ctx.NowNs());
+  if (const msg::Question* q = ctx.Get(kQuestions)) {
+    const Eigen::Vector3f about = q->about() ? Eigen::Vector3f(q->about()->x(), q->about()->y(), q->about()->z())
+                                             : Eigen::Vector3f::Zero();
+    user_->OnQuestion(q->id(), about, q->text() ? q->text()->str() : "", now);
+  } else if (const msg::RobotCommand* c = ctx.Get(kCommands)) {
+    user_->OnCommand(c->id(), c->action() == msg::RobotAction::Say, c->text() ? c->text()->str() : "", now);
+  } else if (const msg::RobotStatus* s = ctx.Get(kStatus)) {
+    if (s->state() == msg::RobotState::Completed || s->state() == msg::RobotState::Refused ||
+        s->state() == msg::RobotState::Failed)
+      user_->OnCommandFinished(s->command_id(), now);
+  } else if (ctx.Get(kDecisions) != nullptr) {
+    user_->OnDecision(now);
+  }
   return OkStatus();
 }
 
 Status DepthIngest::OnTimer(graph::Context& ctx) {
   const int64_t now = ctx.NowNs();
   if (body_ != nullptr) {
-    const double t = frame_index_ / rate_hz_;
-    if (t > scenario_.duration_s) return EndOfStream();
-    const int every = std::max(1, static_cast<int>(std::lround(rate_hz_ / depth_rate_hz_)));
-    if (frame_index_ % every == 0) EmitDepth(ctx, now);
-    EmitBody(ctx, body_->At(t), now);
+    DEIXIS_RETURN_IF_ERROR(TickSim(ctx, now));
   } else {
     if (next_ >= rec_.frames.size()) {
       if (!loop_) return EndOfStream();
@@ -69,27 +135,52 @@ Status DepthIngest::OnTimer(graph::Context& ctx) {
   return OkStatus();
 }
 
-// Kinect v2 depth noise: about 1.5 mm at 1 m, growing with the square of the distance; a fast
-// generator (xorshift, the sum of four uniforms as a near-normal), seeded by the scenario.
-void DepthIngest::EmitDepth(graph::Context& ctx, int64_t now) {
-  auto next = [this] {
-    noise_state_ ^= noise_state_ << 13;
-    noise_state_ ^= noise_state_ >> 7;
-    noise_state_ ^= noise_state_ << 17;
-    return noise_state_;
-  };
-  for (size_t i = 0; i < scene_.size(); ++i) {
-    const uint16_t d = scene_[i];
-    if (d == 0) {
-      noisy_[i] = 0;
-      continue;
+Status DepthIngest::TickSim(graph::Context& ctx, int64_t now) {
+  const double t = frame_index_ / rate_hz_;
+  if (frame_index_ == 0) EmitTruthScene(ctx, now);
+  // What the user starts now: answers (gestures or words) and the rest of the screenplay.
+  for (const sim::Reaction& r : user_->Due(t)) {
+    if (r.kind == sim::Reaction::Kind::kGesture) {
+      performed_.push_back({body_->Add(r.gesture), r.answer_to, r.yes});
+      user_->BusyUntil(performed_.back().g.start_s + performed_.back().g.duration_s);
+    } else {
+      const auto& v = r.yes ? voice_yes_ : voice_no_;
+      const double len = static_cast<double>(v.samples.size()) / std::max(1, v.rate);
+      utterances_.push_back({r.at_s, r.at_s + len, r.yes, r.answer_to});
+      user_->BusyUntil(r.at_s + len);
     }
-    const uint64_t r = next();
-    const float n = (static_cast<float>(r & 0xFFFF) + static_cast<float>((r >> 16) & 0xFFFF) +
-                     static_cast<float>((r >> 32) & 0xFFFF) + static_cast<float>((r >> 48) & 0xFFFF)) / 65535.0f - 2.0f;
+  }
+  // The stream ends when the user has nothing more to do, a little after their last gesture.
+  double last_end = 0;
+  for (const auto& p : performed_) last_end = std::max(last_end, p.g.start_s + p.g.duration_s);
+  for (const auto& u : utterances_) last_end = std::max(last_end, u.end_s);
+  const auto quiet = user_->QuietAfter();
+  if (t > scenario_.duration_s || (quiet && t > std::max(last_end, *quiet) + kTailS)) return EndOfStream();
+
+  const ingest::BodySample sample = body_->At(t);
+  const int every = std::max(1, static_cast<int>(std::lround(rate_hz_ / depth_rate_hz_)));
+  if (frame_index_ % every == 0) EmitDepth(ctx, now);
+  EmitBody(ctx, sample, now);
+  for (auto& p : performed_)
+    if (!p.published && p.g.start_s + p.g.duration_s <= t) {
+      EmitTruthGesture(ctx, p, now);
+      p.published = true;
+    }
+  for (auto& u : utterances_)
+    if (!u.sent && u.end_s <= t) EmitUtterance(ctx, u, now);
+  return OkStatus();
+}
+
+// Kinect v2 depth noise: about 1.5 mm at 1 m, growing with the square of the distance; seeded by
+// the scenario. The person is drawn over the static scene (floor and objects) first.
+void DepthIngest::EmitDepth(graph::Context& ctx, int64_t now) {
+  noisy_ = scene_;
+  if (render_person_) sim::RenderBody(body_->true_joints(), body_->height(), kKinect, kW, kH, &noisy_);
+  for (uint16_t& d : noisy_) {
+    if (d == 0) continue;
     const float z = d * 0.001f;
     const float sigma_mm = 1.5f * z * z;
-    noisy_[i] = static_cast<uint16_t>(std::max(1.0f, std::round(d + n * 1.732f * sigma_mm)));
+    d = static_cast<uint16_t>(std::max(1.0f, std::round(d + NearNormal(&noise_state_) * sigma_mm)));
   }
   auto& fbb = ctx.builder();
   auto data = fbb.CreateVector(noisy_);
@@ -116,6 +207,87 @@ void DepthIngest::EmitBody(graph::Context& ctx, const ingest::BodySample& s, int
   b.add_face_tracked(s.face.tracked);
   b.add_face(&face);
   ctx.Emit(kBody, b.Finish());
+}
+
+void DepthIngest::EmitTruthScene(graph::Context& ctx, int64_t now) {
+  auto& fbb = ctx.builder();
+  std::vector<msg::TruthObject> objs;
+  for (const auto& o : scenario_.objects)
+    objs.emplace_back(msg::Vec3(o.x, -scenario_.sensor_height_m, o.z), static_cast<uint8_t>(o.kind == "box"));
+  auto ov = fbb.CreateVectorOfStructs(objs);
+  auto hdr = ctx.MakeHeader(kTruth, now);
+  ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Scene, msg::GestureKind::Wave, msg::Arm::None, now,
+                                         now, 0, scenario_.meant_object, ov));
+}
+
+void DepthIngest::EmitTruthGesture(graph::Context& ctx, const Performed& p, int64_t now) {
+  auto& fbb = ctx.builder();
+  auto hdr = ctx.MakeHeader(kTruth, now);
+  const msg::Arm arm = p.g.action == sim::Action::kWave || p.g.action == sim::Action::kPoint
+                           ? (p.g.arm == sim::Side::kLeft ? msg::Arm::Left : msg::Arm::Right)
+                           : msg::Arm::None;
+  ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Gesture, KindOf(p.g.action), arm, Ns(p.g.start_s),
+                                         Ns(p.g.start_s + p.g.duration_s), p.answer_to, user_->meant()));
+}
+
+void DepthIngest::EmitUtterance(graph::Context& ctx, Utterance& u, int64_t now) {
+  u.sent = true;
+  const auto& v = u.yes ? voice_yes_ : voice_no_;
+  // The room: background noise 30 dB below the voice's peak, a new draw for every utterance.
+  int peak = 1;
+  for (int16_t x : v.samples) peak = std::max(peak, std::abs(static_cast<int>(x)));
+  const float sd = peak * 0.0316f / 3;
+  std::vector<int16_t> pcm(v.samples.size());
+  for (size_t i = 0; i < pcm.size(); ++i)
+    pcm[i] = static_cast<int16_t>(std::clamp(v.samples[i] + NearNormal(&noise_state_) * sd, -32768.0f, 32767.0f));
+  {
+    auto& fbb = ctx.builder();
+    auto samples = fbb.CreateVector(pcm);
+    auto hdr = ctx.MakeHeader(kAudio, Ns(u.begin_s));
+    ctx.Emit(kAudio, msg::CreateAudioFrame(fbb, hdr, static_cast<uint32_t>(v.rate), samples));
+  }
+  auto& fbb = ctx.builder();
+  auto text = fbb.CreateString(u.yes ? "yes" : "no");
+  auto hdr = ctx.MakeHeader(kTruth, now);
+  ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Voice, msg::GestureKind::Wave, msg::Arm::None,
+                                         Ns(u.begin_s), Ns(u.end_s), u.answer_to, user_->meant(), 0, text));
+}
+
+// The ground truth beside the run: the scene, the object meant, and every gesture and utterance
+// with its labelled interval (seconds from the start of the stream).
+Status DepthIngest::Close(graph::Context&) {
+  if (body_ == nullptr || truth_path_.empty()) return OkStatus();
+  nlohmann::json j;
+  j["scenario"] = scenario_path_;
+  j["seed"] = scenario_.seed;
+  j["sensor_height_m"] = scenario_.sensor_height_m;
+  j["person"] = {{"height_m", scenario_.person.height_m},
+                 {"feet", {scenario_.person.feet.x(), scenario_.person.feet.y(), scenario_.person.feet.z()}}};
+  j["objects"] = nlohmann::json::array();
+  for (const auto& o : scenario_.objects)
+    j["objects"].push_back({{"kind", o.kind}, {"position", {o.x, -scenario_.sensor_height_m, o.z}}});
+  j["meant_object"] = user_->meant();
+  j["gestures"] = nlohmann::json::array();
+  for (const auto& p : performed_) {
+    nlohmann::json g{{"gesture", msg::EnumNameGestureKind(KindOf(p.g.action))},
+                     {"begin_s", p.g.start_s},
+                     {"end_s", p.g.start_s + p.g.duration_s},
+                     {"performed", p.published}};
+    if (p.g.action == sim::Action::kWave || p.g.action == sim::Action::kPoint)
+      g["arm"] = p.g.arm == sim::Side::kLeft ? "left" : "right";
+    if (p.answer_to) g["answers_question"] = p.answer_to;
+    j["gestures"].push_back(g);
+  }
+  j["utterances"] = nlohmann::json::array();
+  for (const auto& u : utterances_)
+    j["utterances"].push_back({{"text", u.yes ? "yes" : "no"}, {"begin_s", u.begin_s}, {"end_s", u.end_s},
+                               {"answers_question", u.answer_to}, {"performed", u.sent}});
+  std::error_code ec;
+  if (auto dir = std::filesystem::path(truth_path_).parent_path(); !dir.empty()) std::filesystem::create_directories(dir, ec);
+  std::ofstream f(truth_path_);
+  if (!f) return Internal(fmt::format("{}: cannot write the ground truth", truth_path_));
+  f << j.dump(2) << "\n";
+  return f ? OkStatus() : Internal(fmt::format("{}: cannot write the ground truth", truth_path_));
 }
 
 DEIXIS_REGISTER_OPERATOR(DepthIngest);

@@ -1,22 +1,32 @@
-// depth_ingest: the sensor side. Plays a recording as a live 30 Hz stream.
+// depth_ingest: the sensor side. Plays a recording, or the simulated world, as a live 30 Hz stream.
 //
 // Sources: `recording` plays a Kinect v2 skeleton CSV of ../shared/data (hr2i_hupba, hr2i_extras)
 // with its face file at `rate_hz`, stamping each frame with the clock (so downstream latencies are
 // measured from the moment a frame "arrives"); these recordings have no depth images, so `depth`
 // stays silent with them. `sim` plays a scenario (profiles/scenarios): the simulated person
-// (sim_body.h) at `rate_hz` and 512x424 depth frames of the floor and the objects at
-// `depth_rate_hz`, with Kinect v2 intrinsics and depth noise growing with the square of the
-// distance (the person is not in the depth images yet).
+// (sim_body.h) at `rate_hz`, and 512x424 depth frames of the floor, the objects and the person
+// (sim_render.h) at `depth_rate_hz`, with Kinect v2 intrinsics and depth noise growing with the
+// square of the distance. The simulated user reacts to the robot (sim_user.h): it hears the
+// questions (optional inputs, wired in profiles/sim.yaml), answers them with a nod, a head shake
+// or by voice (an espeak-ng utterance on `audio`), and goes on with its screenplay when the robot
+// is done. What the user did and meant is published on `truth` and written to the `truth` file.
 //
-// Inputs
-//   (none: a source)
+// Inputs (all optional; only the simulated user listens)
+//   questions  Question      the robot's questions
+//   commands   RobotCommand  what the robot was told (the user hears its Says)
+//   status     RobotStatus   when the robot has finished
+//   decisions  Decision      the end of the robot's task
 // Outputs
 //   body   BodyFrame   one body per frame, joints in Kinect v2 order, face angles in degrees
 //   depth  DepthFrame  512x424 depth images in millimetres (when the source has them)
+//   audio  AudioFrame  the simulated user's spoken answers, one utterance each
+//   truth  TruthEvent  ground truth (source sim): the scene, then each gesture and utterance
 // Parameters
 //   source         string  recording or sim
 //   path           path    the recording (relative paths: from the profile's folder)
 //   scenario       path    the scenario (source sim)
+//   truth          path    where to write the ground truth as JSON at the end (source sim)
+//   render_person  bool    draw the person into the depth images (source sim)
 //   depth_rate_hz  double  depth frames per second (source sim)
 //   rate_hz  double  frames per second
 //   loop     bool    start again at the end instead of ending the stream
@@ -27,31 +37,66 @@
 //     outputs: {body: body, depth: depth}
 #pragma once
 
-#include "graph/operator.h"
 #include <memory>
 
+#include "graph/operator.h"
 #include "operators/depth_ingest/hr2i_reader.h"
 #include "operators/depth_ingest/scenario.h"
+#include "operators/depth_ingest/sim_user.h"
+#include "operators/speech/speech.h"
 
 namespace deixis::ops {
 
 class DepthIngest final : public graph::Operator {
  public:
+  static constexpr graph::Input<msg::Question> kQuestions{"questions", "the robot's questions (simulated user)"};
+  static constexpr graph::Input<msg::RobotCommand> kCommands{"commands", "robot commands (simulated user)"};
+  static constexpr graph::Input<msg::RobotStatus> kStatus{"status", "robot progress (simulated user)"};
+  static constexpr graph::Input<msg::Decision> kDecisions{"decisions", "the robot's decisions (simulated user)"};
   static constexpr graph::Output<msg::BodyFrame> kBody{"body", "tracked body, one per frame"};
   static constexpr graph::Output<msg::DepthFrame> kDepth{"depth", "depth image, millimetres"};
+  static constexpr graph::Output<msg::AudioFrame> kAudio{"audio", "spoken answers (source sim)"};
+  static constexpr graph::Output<msg::TruthEvent> kTruth{"truth", "ground truth (source sim)"};
   static graph::Contract GetContract();
 
   explicit DepthIngest(const graph::Params& p);
   Status Open(graph::Context& ctx) override;
+  Status Process(graph::Context& ctx) override;
   Status OnTimer(graph::Context& ctx) override;
+  Status Close(graph::Context& ctx) override;
 
  private:
+  struct Utterance {
+    double begin_s, end_s;
+    bool yes;
+    uint32_t answer_to;
+    bool sent = false;
+  };
+  struct Performed {
+    sim::Gesture g;
+    uint32_t answer_to = 0;
+    bool yes = false;
+    bool published = false;
+  };
+  Status OpenSim(graph::Context& ctx);
+  Status TickSim(graph::Context& ctx, int64_t now);
   void EmitBody(graph::Context& ctx, const ingest::BodySample& s, int64_t now);
   void EmitDepth(graph::Context& ctx, int64_t now);
-  std::string source_, path_, scenario_path_;
+  void EmitTruthScene(graph::Context& ctx, int64_t now);
+  void EmitTruthGesture(graph::Context& ctx, const Performed& p, int64_t now);
+  void EmitUtterance(graph::Context& ctx, Utterance& u, int64_t now);
+  int64_t Ns(double s) const { return t0_ + static_cast<int64_t>(std::llround(s * 1e9)); }
+  double Seconds(int64_t ns) const { return (ns - t0_) / 1e9; }
+
+  std::string source_, path_, scenario_path_, truth_path_;
+  bool render_person_;
   double rate_hz_, depth_rate_hz_;
   sim::Scenario scenario_;
   std::unique_ptr<sim::BodySim> body_;
+  std::unique_ptr<sim::SimUser> user_;
+  std::vector<Performed> performed_;
+  std::vector<Utterance> utterances_;
+  speech::Audio voice_yes_, voice_no_;
   std::vector<uint16_t> scene_, noisy_;
   uint64_t noise_state_ = 0x9E3779B97F4A7C15ull;
   bool loop_;

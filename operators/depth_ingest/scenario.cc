@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+
 namespace deixis::sim {
 
 std::vector<seg::Box> Scenario::Boxes() const {
@@ -12,6 +14,29 @@ std::vector<seg::Box> Scenario::Boxes() const {
     else out.push_back(seg::BoxOnFloor(o.x, o.z, 0.08f, 0.08f, 0.25f, sensor_height_m));
   }
   return out;
+}
+
+std::vector<Eigen::Vector3f> Scenario::ObjectPositions() const {
+  std::vector<Eigen::Vector3f> out;
+  for (const auto& o : objects) out.emplace_back(o.x, -sensor_height_m, o.z);
+  return out;
+}
+
+double Scenario::LastScriptedEnd() const {
+  double end = 0;
+  for (const auto& g : screenplay) {
+    double d = g.duration_s;
+    if (d <= 0) {
+      switch (g.action) {
+        case Action::kWave: d = style.wave_s; break;
+        case Action::kNod: d = style.nod_s; break;
+        case Action::kShake: d = style.shake_s; break;
+        case Action::kPoint: d = style.point_hold_s + 2 * style.point_raise_s; break;
+      }
+    }
+    end = std::max(end, g.start_s + d * 1.3);
+  }
+  return end;
 }
 
 Status ReadScenario(const std::string& path, Scenario* out) {
@@ -34,6 +59,45 @@ Status ReadScenario(const std::string& path, Scenario* out) {
         return InvalidArgument(fmt::format("{}:{}: object kind '{}': use bottle or box", path, line(o), obj.kind));
       s.objects.push_back(obj);
     }
+    if (auto u = r["user"]) {
+      if (auto a = u["answers"]) {
+        const std::string v = a.as<std::string>();
+        if (v == "gesture") s.user.answers = AnswerBy::kGesture;
+        else if (v == "voice") s.user.answers = AnswerBy::kVoice;
+        else if (v == "none") s.user.answers = AnswerBy::kNone;
+        else return InvalidArgument(fmt::format("{}:{}: `answers: {}`: use gesture, voice or none", path, line(a), v));
+      }
+      if (u["reaction_s"]) s.user.reaction_s = u["reaction_s"].as<double>();
+      if (auto v = u["voice"]) {
+        if (v["pitch"]) s.voice_pitch = v["pitch"].as<int>();
+        if (v["wpm"]) s.voice_wpm = v["wpm"].as<int>();
+      }
+      if (auto a = u["aim_deg"]) {
+        if (a["elevation"]) s.person.aim_elevation_deg = a["elevation"].as<float>();
+        if (a["azimuth"]) s.person.aim_azimuth_deg = a["azimuth"].as<float>();
+        if (a["overshoot_m"]) s.person.overshoot_m = a["overshoot_m"].as<float>();
+      }
+      if (auto st = u["style"]) {
+        for (const auto& kv : st) {
+          const std::string k = kv.first.as<std::string>();
+          const double v = kv.second.as<double>();
+          double* f = k == "wave_s" ? &s.style.wave_s : k == "wave_hz" ? &s.style.wave_hz
+                    : k == "wave_swing_rad" ? &s.style.wave_swing_rad : k == "nod_s" ? &s.style.nod_s
+                    : k == "nod_hz" ? &s.style.nod_hz : k == "nod_face_deg" ? &s.style.nod_face_deg
+                    : k == "shake_s" ? &s.style.shake_s : k == "shake_hz" ? &s.style.shake_hz
+                    : k == "shake_face_deg" ? &s.style.shake_face_deg : k == "point_hold_s" ? &s.style.point_hold_s
+                    : nullptr;
+          if (k == "point_elbow_rad") {
+            s.style.point_elbow_rad = static_cast<float>(v);
+          } else if (f == nullptr) {
+            return InvalidArgument(fmt::format("{}:{}: unknown style figure '{}'", path, line(kv.first), k));
+          } else {
+            *f = v;
+          }
+          if (!(v > 0)) return InvalidArgument(fmt::format("{}:{}: style figure '{}' must be positive", path, line(kv.first), k));
+        }
+      }
+    }
     for (const auto& g : r["screenplay"]) {
       Gesture x;
       const std::string what = g["do"].as<std::string>();
@@ -42,7 +106,10 @@ Status ReadScenario(const std::string& path, Scenario* out) {
       else if (what == "nod") x.action = Action::kNod;
       else if (what == "shake") x.action = Action::kShake;
       else return InvalidArgument(fmt::format("{}:{}: `do: {}`: use wave, point, nod or shake", path, line(g), what));
-      x.start_s = g["at_s"].as<double>();
+      const bool after = static_cast<bool>(g["after_done_s"]);
+      if (after == static_cast<bool>(g["at_s"]))
+        return InvalidArgument(fmt::format("{}:{}: give a step either `at_s` or `after_done_s`", path, line(g)));
+      x.start_s = after ? g["after_done_s"].as<double>() : g["at_s"].as<double>();
       if (g["duration_s"]) x.duration_s = g["duration_s"].as<double>();
       if (g["arm"]) x.arm = g["arm"].as<std::string>() == "left" ? Side::kLeft : Side::kRight;
       if (x.action == Action::kPoint) {
@@ -50,8 +117,9 @@ Status ReadScenario(const std::string& path, Scenario* out) {
         if (k < 0 || k >= static_cast<int>(s.objects.size()))
           return InvalidArgument(fmt::format("{}:{}: object {} does not exist ({} objects)", path, line(g), k, s.objects.size()));
         x.target = {s.objects[k].x, -s.sensor_height_m, s.objects[k].z};
+        s.meant_object = k;
       }
-      s.screenplay.push_back(x);
+      (after ? s.after_done : s.screenplay).push_back(x);
     }
     *out = std::move(s);
     return OkStatus();

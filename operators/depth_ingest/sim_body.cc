@@ -14,9 +14,63 @@ constexpr double kPi = M_PI;
 float Smooth(double x) { return static_cast<float>(x <= 0 ? 0 : x >= 1 ? 1 : 0.5 - 0.5 * std::cos(kPi * x)); }
 }  // namespace
 
+Defaults DrawStyle(std::mt19937_64& rng) {
+  auto draw = [&](double mean, double sd, double lo, double hi) {
+    return std::clamp(std::normal_distribution<double>(mean, sd)(rng), lo, hi);
+  };
+  Defaults d;
+  d.wave_s = draw(2.225, 0.420, 1.2, 4.0);
+  d.wave_hz = draw(0.993, 0.303, 0.5, 2.0);
+  d.wave_swing_rad = draw(1.398, 0.099, 0.9, 1.9) / 2;
+  d.nod_s = draw(3.088, 0.727, 1.5, 5.0);
+  d.nod_hz = draw(0.731, 0.200, 0.4, 1.5);
+  d.nod_face_deg = draw(35.302, 10.325, 12.0, 60.0) / 2;
+  d.shake_s = draw(3.017, 0.348, 1.5, 5.0);
+  d.shake_hz = draw(1.079, 0.192, 0.6, 1.8);
+  d.shake_face_deg = draw(74.758, 7.597, 40.0, 100.0) / 2;
+  d.point_hold_s = draw(1.626, 0.477, 0.7, 3.0);
+  d.point_elbow_rad = static_cast<float>(draw(2.861, 0.130, 2.4, 3.1));
+  return d;
+}
+
 BodySim::BodySim(const Person& p, std::vector<Gesture> screenplay, uint64_t seed, const Defaults& d)
-    : p_(p), play_(std::move(screenplay)), d_(d), rng_(seed) {
+    : p_(p), d_(d), rng_(seed), style_rng_(seed ^ 0x5DEECE66Dull) {
   for (auto& n : noise_) n.setZero();  // Eigen does not initialise
+  for (auto& n : truth_) n.setZero();
+  for (auto& g : screenplay) play_.push_back(Instantiate(g));
+}
+
+// Fills what a gesture leaves open from the person's style, varied a little from one repetition
+// to the next (people do not repeat themselves exactly).
+Gesture BodySim::Instantiate(Gesture g) {
+  std::normal_distribution<double> vary(1.0, d_.repeat_spread);
+  auto around = [&](double v) { return v * std::clamp(vary(style_rng_), 0.7, 1.3); };
+  switch (g.action) {
+    case Action::kWave:
+      if (g.duration_s <= 0) g.duration_s = around(d_.wave_s);
+      if (g.frequency_hz <= 0) g.frequency_hz = around(d_.wave_hz);
+      if (g.amplitude <= 0) g.amplitude = around(d_.wave_swing_rad);
+      break;
+    case Action::kNod:
+      if (g.duration_s <= 0) g.duration_s = around(d_.nod_s);
+      if (g.frequency_hz <= 0) g.frequency_hz = around(d_.nod_hz);
+      if (g.amplitude <= 0) g.amplitude = around(d_.nod_face_deg);
+      break;
+    case Action::kShake:
+      if (g.duration_s <= 0) g.duration_s = around(d_.shake_s);
+      if (g.frequency_hz <= 0) g.frequency_hz = around(d_.shake_hz);
+      if (g.amplitude <= 0) g.amplitude = around(d_.shake_face_deg);
+      break;
+    case Action::kPoint:
+      if (g.duration_s <= 0) g.duration_s = around(d_.point_hold_s) + 2 * d_.point_raise_s;
+      break;
+  }
+  return g;
+}
+
+const Gesture& BodySim::Add(Gesture g) {
+  play_.push_back(Instantiate(g));
+  return play_.back();
 }
 
 double BodySim::DurationOf(const Gesture& g) const {
@@ -85,12 +139,19 @@ ingest::BodySample BodySim::At(double t) {
         const double raise = d_.point_raise_s;
         const float w = std::min(Smooth(x / raise), Smooth((dur - x) / raise));
         // Aim from the shoulder at the target, with a personal aiming error, the elbow slightly bent.
-        Eigen::Vector3f aim = (g.target - shoulder[s]).normalized();
+        constexpr float kDeg = static_cast<float>(kPi / 180);
+        Eigen::Vector3f away = g.target - shoulder[s];
+        away.y() = 0;
+        const Eigen::Vector3f aimed_at = g.target + p_.overshoot_m * away.normalized();
+        Eigen::Vector3f aim = (aimed_at - shoulder[s]).normalized();
         const Eigen::Vector3f axis = aim.cross(Eigen::Vector3f::UnitY()).normalized();
-        aim = Eigen::AngleAxisf(p_.aim_error_deg * static_cast<float>(kPi / 180), axis) * aim;
+        aim = Eigen::AngleAxisf(p_.aim_elevation_deg * kDeg, axis) * aim;
+        aim = Eigen::AngleAxisf(p_.aim_azimuth_deg * kDeg, Eigen::Vector3f::UnitY()) * aim;
+        // The forearm (elbow to hand: the paper's pointing ray) aims at the target; the upper arm
+        // hangs below it by the elbow's bend.
         const float bend = static_cast<float>(kPi) - d_.point_elbow_rad;
-        const Eigen::Vector3f u = Eigen::AngleAxisf(bend / 2, axis) * aim;
-        const Eigen::Vector3f f = Eigen::AngleAxisf(-bend / 2, axis) * aim;
+        const Eigen::Vector3f u = Eigen::AngleAxisf(-bend, axis) * aim;
+        const Eigen::Vector3f f = aim;
         upper_dir[s] = ((1 - w) * upper_dir[s] + w * u).normalized();
         fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
         break;
@@ -139,6 +200,7 @@ ingest::BodySample BodySim::At(double t) {
   const bool dropout = u01(rng_) < p_.dropout_probability;
   constexpr float kCorr = 0.95f;
   const float innovation = p_.joint_noise_m * std::sqrt(1 - kCorr * kCorr);
+  truth_ = j;
   for (int k = 0; k < kinect::kJointCount; ++k) {
     noise_[k] = kCorr * noise_[k] + innovation * Eigen::Vector3f(jitter(rng_), jitter(rng_), jitter(rng_));
     out.skeleton.joint[k] = j[k] + noise_[k];

@@ -38,27 +38,52 @@ struct Person {
   Eigen::Vector3f feet{0, -0.7f, 2.3f};  // between the feet, on the floor
   float joint_noise_m = 0.0015f;         // Kinect v2 joint jitter (smoothed by the SDK: see At())
   float dropout_probability = 0.005f;    // a frame whose arm joints are lost
-  float aim_error_deg = 4.0f;            // where the arm actually points, around the target
+  // Where the arm actually points, around the target: a personal bias (degrees) in elevation
+  // (+: points further) and azimuth (+: to the sensor's +x). Not measured in ../shared/data (no
+  // recording there has the pointed object's position): an assumption, see README.
+  float aim_elevation_deg = 0.0f;
+  float aim_azimuth_deg = 0.0f;
+  // People point beyond the object (paper 2.1.4, which moves the pointed location back by 10 cm
+  // for it): the forearm aims this far past it, along the floor.
+  float overshoot_m = 0.10f;
 };
 
-// The measured means (HuPBA users 2-5): wave 2.2 s at 1.0 Hz; nod 3.1 s at 0.73 Hz with a 15°
-// swing of the head joint and 35° of the face; head shake 3.0 s at 1.08 Hz, 75° of yaw; point
-// held 1.6 s with the elbow at 2.86 rad.
+// How one person performs the gestures (their "style"). The defaults are the measured means over
+// HuPBA users 2-5 (`deixis gesture-stats --data ../shared/data/hr2i_hupba`, mean ± std across
+// subjects): wave 2.2 ± 0.4 s at 0.99 ± 0.30 Hz, elbow swinging 1.40 ± 0.10 rad peak to peak;
+// nod 3.1 ± 0.7 s at 0.73 ± 0.20 Hz with 15 ± 7° of the head joint and 35 ± 10° of the face;
+// head shake 3.0 ± 0.35 s at 1.08 ± 0.19 Hz with 75 ± 8° of yaw; point held 1.6 ± 0.5 s with the
+// elbow at 2.86 ± 0.13 rad. DrawStyle() draws a person from those spreads.
 struct Defaults {
   double wave_s = 2.2, wave_hz = 1.0, wave_swing_rad = 0.7;
   double nod_s = 3.1, nod_hz = 0.73, nod_face_deg = 17.5;
   double shake_s = 3.0, shake_hz = 1.08, shake_face_deg = 37.5;
   double point_hold_s = 1.6, point_raise_s = 0.5;
   float point_elbow_rad = 2.86f;
+  // The spread of one person's repetitions around their own style (relative std of duration,
+  // frequency and amplitude), from the same recordings: within a subject about 10%.
+  double repeat_spread = 0.10;
 };
+
+// A person drawn from the population the recordings measure (the spreads above, clipped to what
+// people can do); the same rng state gives the same person.
+Defaults DrawStyle(std::mt19937_64& rng);
 
 class BodySim {
  public:
   BodySim(const Person& p, std::vector<Gesture> screenplay, uint64_t seed, const Defaults& d = {});
   // The body at time t (seconds from the start), with noise and dropouts.
   ingest::BodySample At(double t);
+  // The same body without noise or dropouts (what the depth camera sees of it).
+  const std::array<Eigen::Vector3f, kinect::kJointCount>& true_joints() const { return truth_; }
+  // A gesture decided on during the run (an answer to a question); returns it as performed, with
+  // its duration, frequency and amplitude filled in.
+  const Gesture& Add(Gesture g);
+  // The screenplay as performed: every gesture with its duration, frequency and amplitude.
+  const std::vector<Gesture>& gestures() const { return play_; }
   // The labelled interval [begin, end] (seconds) of each gesture of the screenplay.
   std::vector<std::pair<double, double>> Intervals() const;
+  float height() const { return p_.height_m; }
 
  private:
   struct Active {
@@ -67,11 +92,12 @@ class BodySim {
     double weight;  // 0..1, ramps in and out
   };
   double DurationOf(const Gesture& g) const;
+  Gesture Instantiate(Gesture g);
   Person p_;
   std::vector<Gesture> play_;
   Defaults d_;
-  std::mt19937_64 rng_;
-  std::array<Eigen::Vector3f, kinect::kJointCount> noise_{};
+  std::mt19937_64 rng_, style_rng_;
+  std::array<Eigen::Vector3f, kinect::kJointCount> noise_{}, truth_{};
 };
 
 }  // namespace deixis::sim

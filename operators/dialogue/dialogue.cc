@@ -10,12 +10,15 @@ graph::Contract DialogueOp::GetContract() {
       .In(kTargets)
       .In(kObjects)
       .In(kStatus)
+      .In(kAnswers)
       .Out(kCommands)
       .Out(kQuestions)
       .Out(kDecisions)
       .Double("biggest_ratio", 1.5, 1.0, 10.0, "", "ask about the biggest when hull areas differ by this ratio")
       .Double("answer_timeout_s", 8.0, 0.5, 120.0, "s", "repeat the question after this, once, then give up")
+      .Double("search_timeout_s", 10.0, 0.5, 120.0, "s", "no candidates this long after a point: say nothing is seen")
       .Double("approach_m", 0.6, 0.0, 3.0, "m", "the base stops this far short of the pointed location")
+      .Bool("acknowledge_unasked", true, "acknowledge a yes/no when nothing was asked")
       .Build();
 }
 
@@ -25,6 +28,8 @@ dialogue::Params ToParams(const graph::Params& p) {
   d.biggest_ratio = static_cast<float>(p.GetDouble("biggest_ratio"));
   d.answer_timeout_ns = static_cast<int64_t>(p.GetDouble("answer_timeout_s") * 1e9);
   d.approach_m = static_cast<float>(p.GetDouble("approach_m"));
+  d.search_timeout_ns = static_cast<int64_t>(p.GetDouble("search_timeout_s") * 1e9);
+  d.acknowledge_unasked = p.GetBool("acknowledge_unasked");
   return d;
 }
 msg::Vec3 V(const Eigen::Vector3f& v) { return msg::Vec3(v.x(), v.y(), v.z()); }
@@ -40,15 +45,17 @@ void DialogueOp::Emit(graph::Context& ctx, const dialogue::Output& o, int64_t st
     const msg::Vec3 goal = V(c.goal);
     const uint32_t id = next_id_++;
     if (c.kind == dialogue::Command::Kind::kShowObject) show_id_ = id;
+    if (c.kind == dialogue::Command::Kind::kSay && o.question) question_say_id_ = id;
     ctx.Emit(kCommands, msg::CreateRobotCommand(fbb, hdr, id, static_cast<msg::RobotAction>(static_cast<int>(c.kind)), &goal, text));
   }
   if (o.question) {
     auto& fbb = ctx.builder();
     auto text = fbb.CreateString(o.question->text);
     auto hdr = ctx.MakeHeader(kQuestions, stamp);
+    const msg::Vec3 about = V(o.question->about);
     ctx.Emit(kQuestions, msg::CreateQuestion(fbb, hdr, ++question_id_, static_cast<msg::QuestionKind>(o.question->kind),
                                              static_cast<uint32_t>(o.question->candidate),
-                                             static_cast<uint8_t>(o.question->attempt), text));
+                                             static_cast<uint8_t>(o.question->attempt), text, &about));
   }
   if (o.decision) {
     auto& fbb = ctx.builder();
@@ -76,7 +83,7 @@ Status DialogueOp::Process(graph::Context& ctx) {
     std::optional<Eigen::Vector3f> target;
     if (t->status() == msg::PointingStatus::Ok && t->target() != nullptr)
       target = Eigen::Vector3f(t->target()->x(), t->target()->y(), t->target()->z());
-    Emit(ctx, d_.OnPoint(target, Eigen::Vector3f::Zero()), now);
+    Emit(ctx, d_.OnPoint(target, Eigen::Vector3f::Zero(), now), now);
   } else if (const msg::ObjectCandidates* o = ctx.Get(kObjects)) {
     std::vector<dialogue::Candidate> c;
     if (o->candidates() != nullptr)
@@ -84,7 +91,15 @@ Status DialogueOp::Process(graph::Context& ctx) {
         if (k->centroid() != nullptr)
           c.push_back({{k->centroid()->x(), k->centroid()->y(), k->centroid()->z()}, k->hull_area()});
     Emit(ctx, d_.OnCandidates(c, now), now);
+  } else if (const msg::Answer* a = ctx.Get(kAnswers)) {
+    if (a->value() != msg::AnswerValue::Unknown) Emit(ctx, d_.OnAnswer(a->value() == msg::AnswerValue::Yes, now), now);
   } else if (const msg::RobotStatus* s = ctx.Get(kStatus)) {
+    const bool finished = s->state() == msg::RobotState::Completed || s->state() == msg::RobotState::Refused ||
+                          s->state() == msg::RobotState::Failed;
+    if (finished && s->command_id() == question_say_id_) {
+      d_.OnQuestionSpoken(now);
+      Emit(ctx, {}, now);  // reschedules the answer timer
+    }
     if (s->command_id() == show_id_ && s->state() == msg::RobotState::Completed) Emit(ctx, d_.OnDelivered(), now);
     if (s->command_id() == show_id_ && s->state() == msg::RobotState::Refused) Emit(ctx, d_.OnDelivered(), now);
   }

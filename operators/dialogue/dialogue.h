@@ -5,6 +5,8 @@
 //   targets   PointingTarget    a point_at's floor location (pointing_estimator)
 //   objects   ObjectCandidates  what is near it (cluster_segmenter)
 //   status    RobotStatus       the robot's progress (actuation); a back edge of the loop
+//   answers   Answer            spoken yes/no (speech_input); whichever of a nod/shake and a spoken
+//                               answer comes first answers the question
 // Outputs
 //   commands   RobotCommand  what the robot is to say and do
 //   questions  Question      yes/no questions asked
@@ -13,7 +15,7 @@
 //   biggest_ratio     double  ask "the biggest?" when hull areas differ by this ratio
 //   answer_timeout_s  double  repeat the question after this, once, then give up
 //   approach_m        double  the base stops this far short of the pointed location
-// (Spoken yes/no answers join as an input when speech recognition lands.)
+//   acknowledge_unasked  bool  say "Yes/No, understood." to a yes/no when nothing was asked
 #pragma once
 
 #include "graph/operator.h"
@@ -27,6 +29,7 @@ class DialogueOp final : public graph::Operator {
   static constexpr graph::Input<msg::PointingTarget> kTargets{"targets", "pointed locations"};
   static constexpr graph::Input<msg::ObjectCandidates> kObjects{"objects", "objects near a target"};
   static constexpr graph::Input<msg::RobotStatus> kStatus{"status", "robot progress"};
+  static constexpr graph::Input<msg::Answer> kAnswers{"answers", "spoken yes/no answers"};
   static constexpr graph::Output<msg::RobotCommand> kCommands{"commands", "robot commands"};
   static constexpr graph::Output<msg::Question> kQuestions{"questions", "questions asked"};
   static constexpr graph::Output<msg::Decision> kDecisions{"decisions", "what was decided"};
@@ -40,6 +43,7 @@ class DialogueOp final : public graph::Operator {
   void Emit(graph::Context& ctx, const dialogue::Output& o, int64_t stamp);
   dialogue::Dialogue d_;
   uint32_t next_id_ = 1, question_id_ = 0, show_id_ = 0;
+  uint32_t question_say_id_ = 0;  // the Say that asks the current question
   int64_t scheduled_ = -1;  // the answer deadline a timer is set for
 };
 

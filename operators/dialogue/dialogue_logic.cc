@@ -20,12 +20,15 @@ const std::vector<Transition> kTransitions = {
     {State::kSearching, "candidates: 0", State::kIdle, "say there is nothing there (NoObject)"},
     {State::kSearching, "candidates: 1", State::kDelivering, "get off, walk to it, show it (Chosen)"},
     {State::kSearching, "candidates: 2 or 3", State::kAsking, "ask about one candidate"},
+    {State::kSearching, "timeout", State::kIdle, "say it cannot see there (NoObject)"},
     {State::kAsking, "yes", State::kDelivering, "that candidate (Chosen)"},
     {State::kAsking, "no, one left", State::kDelivering, "the remaining one (Chosen)"},
     {State::kAsking, "no, two left", State::kAsking, "ask about another"},
+    {State::kAsking, "question spoken", State::kAsking, "start the answer timeout"},
     {State::kAsking, "timeout, first", State::kAsking, "ask again"},
     {State::kAsking, "timeout, second", State::kIdle, "apologise (GaveUp)"},
     {State::kDelivering, "done", State::kIdle, ""},
+    {State::kIdle, "yes/no, not asked", State::kIdle, "acknowledge it"},
 };
 
 Output Dialogue::OnWave() {
@@ -35,7 +38,7 @@ Output Dialogue::OnWave() {
   return o;
 }
 
-Output Dialogue::OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot) {
+Output Dialogue::OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot, int64_t now_ns) {
   Output o;
   if (state_ != State::kIdle) return o;  // one request at a time
   if (!target) {
@@ -49,6 +52,7 @@ Output Dialogue::OnPoint(const std::optional<Eigen::Vector3f>& target, const Eig
   o.commands.push_back({Command::Kind::kSay, "Let me see.", {}});
   o.commands.push_back({Command::Kind::kDriveTo, "", goal});
   state_ = State::kSearching;
+  searched_at_ = now_ns;
   return o;
 }
 
@@ -102,16 +106,23 @@ Output Dialogue::Ask(int attempt, int64_t now_ns) {
       q = {Question::Kind::kRelative, right, attempt, "Is it the one on your right?"};
     }
   }
+  q.about = cand_[q.candidate].centroid;
   Output o;
   o.question = q;
   o.commands.push_back({Command::Kind::kSay, attempt > 1 ? "Sorry, once more: " + q.text : q.text, {}});
   asking_ = q;
   asked_at_ = now_ns;
+  spoken_ = false;
   state_ = State::kAsking;
   return o;
 }
 
 Output Dialogue::OnAnswer(bool yes, int64_t now_ns) {
+  if (state_ == State::kIdle && p_.acknowledge_unasked) {
+    Output o;
+    o.commands.push_back({Command::Kind::kSay, yes ? "Yes, understood." : "No, understood.", {}});
+    return o;
+  }
   if (state_ != State::kAsking || !asking_) return {};
   const int c = asking_->candidate;
   if (yes) return Choose(c);
@@ -122,8 +133,21 @@ Output Dialogue::OnAnswer(bool yes, int64_t now_ns) {
   return Ask(1, now_ns);
 }
 
+void Dialogue::OnQuestionSpoken(int64_t now_ns) {
+  if (state_ != State::kAsking || spoken_) return;
+  spoken_ = true;
+  asked_at_ = now_ns;
+}
+
 Output Dialogue::OnTime(int64_t now_ns) {
-  if (state_ != State::kAsking || !asking_ || now_ns < asked_at_ + p_.answer_timeout_ns) return {};
+  if (state_ == State::kSearching && now_ns >= deadline_ns()) {
+    Output o;
+    o.decision = Decision{Decision::Outcome::kNoObject};
+    o.commands.push_back({Command::Kind::kSay, "Sorry, I cannot see anything there.", {}});
+    state_ = State::kIdle;
+    return o;
+  }
+  if (state_ != State::kAsking || !asking_ || now_ns < deadline_ns()) return {};
   if (asking_->attempt < 2) return Ask(2, now_ns);
   Output o;
   o.decision = Decision{Decision::Outcome::kGaveUp};

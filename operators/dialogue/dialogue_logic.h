@@ -7,12 +7,15 @@
 //   searching  --candidates: 0-->         idle        "I see nothing there"        (Decision NoObject)
 //   searching  --candidates: 1-->         delivering  get off, walk to it, show it  (Decision Chosen)
 //   searching  --candidates: 2 or 3-->    asking      ask about one candidate
+//   searching  --timeout-->               idle        "I cannot see there"         (Decision NoObject)
 //   asking     --yes-->                   delivering  that candidate                (Decision Chosen)
 //   asking     --no, one left-->          delivering  the remaining one             (Decision Chosen)
 //   asking     --no, two left-->          asking      ask about another
+//   asking     --question spoken-->       asking      the answer timeout starts
 //   asking     --timeout, first time-->   asking      ask again
 //   asking     --timeout, second time-->  idle        apologise                     (Decision GaveUp)
 //   delivering --done-->                  idle
+//   idle       --yes/no, not asked-->     idle        acknowledge ("Yes, understood.")
 // A question is "is it the biggest one?" when the largest hull area exceeds every other by
 // `biggest_ratio`, otherwise about the position as the user sees it ("is it the one on your
 // right?": the user faces the sensor, so their right is the sensor's +x).
@@ -46,6 +49,7 @@ struct Question {
   int candidate;                    // index into the candidates
   int attempt;                      // 1, then 2 when repeated after a timeout
   std::string text;
+  Eigen::Vector3f about{0, 0, 0};   // that candidate's centroid
 };
 
 struct Decision {
@@ -63,7 +67,10 @@ struct Output {
 struct Params {
   float biggest_ratio = 1.5f;        // hull areas "clearly differ" beyond this ratio
   int64_t answer_timeout_ns = 8'000'000'000;
+  int64_t search_timeout_ns = 10'000'000'000;  // no candidates this long after a point: nothing seen
   float approach_m = 0.6f;           // the base stops this far short of the target
+  bool acknowledge_unasked = true;   // a yes/no while idle is acknowledged (the paper's user test
+                                     // timed the answer to nods and shakes made after the task)
 };
 
 struct Transition {
@@ -81,12 +88,20 @@ class Dialogue {
 
   Output OnWave();
   // A point_at with its floor target (nullopt: no target could be computed).
-  Output OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot);
+  Output OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot, int64_t now_ns = 0);
   Output OnCandidates(const std::vector<Candidate>& c, int64_t now_ns);
   Output OnAnswer(bool yes, int64_t now_ns);
+  // The robot has finished saying the question (it may have been busy driving): the user's time to
+  // answer starts now. Until then the timeout waits (at most four times as long, for a robot that
+  // never reports).
+  void OnQuestionSpoken(int64_t now_ns);
   Output OnTime(int64_t now_ns);          // handles the answer timeout
   Output OnDelivered();                   // the robot has shown the object
-  int64_t deadline_ns() const { return state_ == State::kAsking ? asked_at_ + p_.answer_timeout_ns : -1; }
+  int64_t deadline_ns() const {
+    if (state_ == State::kSearching) return searched_at_ + p_.search_timeout_ns;
+    if (state_ != State::kAsking) return -1;
+    return spoken_ ? asked_at_ + p_.answer_timeout_ns : asked_at_ + 4 * p_.answer_timeout_ns;
+  }
 
  private:
   Output Ask(int attempt, int64_t now_ns);
@@ -96,7 +111,8 @@ class Dialogue {
   std::vector<Candidate> cand_;
   std::vector<bool> alive_;
   std::optional<Question> asking_;
-  int64_t asked_at_ = 0;
+  int64_t asked_at_ = 0, searched_at_ = 0;
+  bool spoken_ = false;
 };
 
 }  // namespace deixis::dialogue

@@ -11,3 +11,5 @@ target_include_directories(deixis_speech PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(deixis_speech SYSTEM PRIVATE ${POCKETSPHINX_INCLUDE} ${SPHINXBASE_INCLUDE}
                            ${SPHINXBASE_INCLUDE}/..)
 target_link_libraries(deixis_speech PUBLIC fmt::fmt PRIVATE ${POCKETSPHINX_LIB} ${SPHINXBASE_LIB})
+
+deixis_operator(NAME speech_input SRCS speech_input.cc DEPS deixis_speech)

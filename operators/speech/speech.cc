@@ -5,6 +5,9 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -37,26 +40,24 @@ Status SpeakToWav(const std::string& text, const std::string& wav_path, int wpm)
   return OkStatus();
 }
 
-Status ReadWav(const std::string& path, Audio* out) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return NotFound(fmt::format("{}: cannot open", path));
-  std::vector<char> data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+namespace {
+Status ParseWav(const std::vector<char>& data, const std::string& what, Audio* out) {
   auto u16 = [&](size_t o) { uint16_t v; std::memcpy(&v, data.data() + o, 2); return v; };
   auto u32 = [&](size_t o) { uint32_t v; std::memcpy(&v, data.data() + o, 4); return v; };
   if (data.size() < 12 || std::memcmp(data.data(), "RIFF", 4) != 0 || std::memcmp(data.data() + 8, "WAVE", 4) != 0)
-    return DataLoss(fmt::format("{}: not a RIFF/WAVE file", path));
+    return DataLoss(fmt::format("{}: not a RIFF/WAVE file", what));
   int channels = 0, bits = 0;
   *out = Audio{};
   for (size_t o = 12; o + 8 <= data.size();) {
     const uint32_t size = u32(o + 4);
     const size_t body = o + 8;
     if (std::memcmp(data.data() + o, "fmt ", 4) == 0 && size >= 16 && body + 16 <= data.size()) {
-      if (u16(body) != 1) return DataLoss(fmt::format("{}: not PCM", path));
+      if (u16(body) != 1) return DataLoss(fmt::format("{}: not PCM", what));
       channels = u16(body + 2);
       out->rate = static_cast<int>(u32(body + 4));
       bits = u16(body + 14);
     } else if (std::memcmp(data.data() + o, "data", 4) == 0) {
-      if (bits != 16 || channels < 1) return DataLoss(fmt::format("{}: {} bits, {} channels; 16-bit PCM needed", path, bits, channels));
+      if (bits != 16 || channels < 1) return DataLoss(fmt::format("{}: {} bits, {} channels; 16-bit PCM needed", what, bits, channels));
       // espeak-ng writes a data size of 0x7fffffff when streaming: use what is there.
       const size_t n = std::min<size_t>(size, data.size() - body) / (2 * static_cast<size_t>(channels));
       out->samples.resize(n);
@@ -65,7 +66,51 @@ Status ReadWav(const std::string& path, Audio* out) {
     }
     o = body + size + (size & 1);
   }
-  return DataLoss(fmt::format("{}: no data chunk", path));
+  return DataLoss(fmt::format("{}: no data chunk", what));
+}
+}  // namespace
+
+Status ReadWav(const std::string& path, Audio* out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return NotFound(fmt::format("{}: cannot open", path));
+  std::vector<char> data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return ParseWav(data, path, out);
+}
+
+Status Synthesize(const std::string& text, int wpm, int pitch, Audio* out) {
+  int fd[2];
+  if (pipe(fd) != 0) return Internal("cannot make a pipe for espeak-ng");
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, fd[1], 1);
+  posix_spawn_file_actions_addclose(&fa, fd[0]);
+  const std::string speed = std::to_string(wpm), p = std::to_string(pitch);
+  std::vector<std::string> args = {"espeak-ng", "-v", "en-us", "-s", speed, "-p", p, "--stdout", "--", text};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  const int spawned = posix_spawnp(&pid, "espeak-ng", &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(fd[1]);
+  if (spawned != 0) {
+    close(fd[0]);
+    return NotFound("espeak-ng is not installed (apt-get install espeak-ng)");
+  }
+  std::vector<char> data;
+  char buf[65536];
+  for (ssize_t n; (n = read(fd[0], buf, sizeof buf)) != 0;) {
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    data.insert(data.end(), buf, buf + n);
+  }
+  close(fd[0]);
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return Internal(fmt::format("espeak-ng failed to speak \"{}\"", text));
+  return ParseWav(data, "espeak-ng's output", out);
 }
 
 std::vector<int16_t> Resample(const std::vector<int16_t>& in, int from, int to) {

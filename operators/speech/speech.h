@@ -13,13 +13,16 @@
 
 namespace deixis::speech {
 
-// Writes `text` spoken by espeak-ng (US English) to a WAV file.
-Status SpeakToWav(const std::string& text, const std::string& wav_path, int words_per_minute = 150);
-
 struct Audio {
   int rate = 0;
   std::vector<int16_t> samples;  // mono
 };
+
+// Writes `text` spoken by espeak-ng (US English) to a WAV file.
+Status SpeakToWav(const std::string& text, const std::string& wav_path, int words_per_minute = 150);
+
+// `text` spoken by espeak-ng (US English) at `words_per_minute` and `pitch` (0-99), in memory.
+Status Synthesize(const std::string& text, int words_per_minute, int pitch, Audio* out);
 // A PCM WAV file, 16-bit, mono or the first channel of several.
 Status ReadWav(const std::string& path, Audio* out);
 // Linear-interpolation resampling (enough for speech recognition at 16 kHz).

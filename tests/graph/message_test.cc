@@ -51,7 +51,7 @@ TEST(Messages, GarbageIsRefused) {
 TEST(Messages, EveryTypeIsKnownByName) {
   size_t n = 0;
   const msg::MessageTypeInfo* all = msg::AllMessageTypes(&n);
-  EXPECT_EQ(n, 14u);
+  EXPECT_EQ(n, 16u);
   for (size_t i = 0; i < n; ++i) EXPECT_EQ(msg::FindMessageType(all[i].name), &all[i]);
 }
 

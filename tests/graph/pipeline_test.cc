@@ -77,8 +77,8 @@ TEST(Pipeline, TheSimulatedUserTestEndsWithTheCookieBoxShown) {
   graph::RunReport r = run.Run();
   ASSERT_EQ(decisions.size(), 1u);
   EXPECT_EQ(decisions[0].first, msg::DecisionOutcome::Chosen);
-  EXPECT_NEAR(decisions[0].second.x(), 0.45f, 0.06f);  // the cookie box, not a bottle
-  EXPECT_NEAR(decisions[0].second.z(), 3.0f, 0.1f);
+  EXPECT_NEAR(decisions[0].second.x(), 0.35f, 0.06f);  // the cookie box, not a bottle
+  EXPECT_NEAR(decisions[0].second.z(), 3.05f, 0.1f);
   ASSERT_EQ(questions.size(), 1u);
   EXPECT_EQ(questions[0], "Is it the biggest one?");
   EXPECT_EQ(actions.front(), msg::RobotAction::WaveBack);

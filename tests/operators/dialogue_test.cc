@@ -96,23 +96,63 @@ TEST(Dialogue, ATimeoutRepeatsTheQuestionOnceThenGivesUpPolitely) {
   Dialogue d(p);
   d.OnPoint(kTarget, kRobot);
   d.OnCandidates({C(-0.2f, 0.01f), C(0.2f, 0.01f)}, 0);
-  EXPECT_TRUE(d.OnTime(999).commands.empty());  // not yet
-  Output again = d.OnTime(1000);
+  // The robot is still driving: the question is not said yet, so the user's time has not started.
+  EXPECT_TRUE(d.OnTime(1000).commands.empty());
+  EXPECT_EQ(d.deadline_ns(), 4000);  // unless the robot never reports, at four times the timeout
+  d.OnQuestionSpoken(500);
+  EXPECT_TRUE(d.OnTime(1499).commands.empty());  // not yet
+  Output again = d.OnTime(1500);
   ASSERT_TRUE(again.question);
   EXPECT_EQ(again.question->attempt, 2);
-  Output gave_up = d.OnTime(2000);
+  EXPECT_TRUE(d.OnTime(2000).commands.empty());  // the repeat is not said yet either
+  d.OnQuestionSpoken(1500);
+  Output gave_up = d.OnTime(2500);
   ASSERT_TRUE(gave_up.decision);
   EXPECT_EQ(gave_up.decision->outcome, Decision::Outcome::kGaveUp);
   EXPECT_EQ(d.state(), State::kIdle);
 }
 
-TEST(Dialogue, APointWithoutATargetIsExplainedAndAnswersOutsideAQuestionAreIgnored) {
+TEST(Dialogue, APointWithoutATargetIsExplainedAndAnswersOutsideAQuestionAreOnlyAcknowledged) {
   Dialogue d({});
   Output o = d.OnPoint(std::nullopt, kRobot);
   ASSERT_EQ(o.commands.size(), 1u);
   EXPECT_EQ(d.state(), State::kIdle);
+  Output yes = d.OnAnswer(true, 0);
+  ASSERT_EQ(yes.commands.size(), 1u);
+  EXPECT_EQ(yes.commands[0].text, "Yes, understood.");
+  EXPECT_FALSE(yes.decision);
+  EXPECT_EQ(d.OnAnswer(false, 0).commands[0].text, "No, understood.");
+  EXPECT_EQ(d.state(), State::kIdle);
+  Params quiet;
+  quiet.acknowledge_unasked = false;
+  Dialogue q(quiet);
+  EXPECT_TRUE(q.OnAnswer(true, 0).commands.empty());
+  // While searching (the robot drives to the target), a stray nod changes nothing.
+  d.OnPoint(kTarget, kRobot);
   EXPECT_TRUE(d.OnAnswer(true, 0).commands.empty());
-  EXPECT_FALSE(d.OnAnswer(false, 0).decision);
+  EXPECT_EQ(d.state(), State::kSearching);
+}
+
+TEST(Dialogue, ASearchThatNeverReturnsCandidatesEndsWithNoObject) {
+  Params p;
+  p.search_timeout_ns = 1000;
+  Dialogue d(p);
+  d.OnPoint(kTarget, kRobot, 100);
+  EXPECT_EQ(d.deadline_ns(), 1100);
+  EXPECT_TRUE(d.OnTime(1099).commands.empty());
+  Output o = d.OnTime(1100);
+  ASSERT_TRUE(o.decision);
+  EXPECT_EQ(o.decision->outcome, Decision::Outcome::kNoObject);
+  EXPECT_EQ(d.state(), State::kIdle);
+  EXPECT_FALSE(d.OnPoint(kTarget, kRobot, 2000).commands.empty());  // a new point is heard again
+}
+
+TEST(Dialogue, AQuestionSaysWhereItsCandidateIs) {
+  Dialogue d({});
+  d.OnPoint(kTarget, kRobot);
+  Output o = d.OnCandidates({C(-0.2f, 0.01f), C(0.2f, 0.01f)}, 0);
+  ASSERT_TRUE(o.question);
+  EXPECT_FLOAT_EQ(o.question->about.x(), 0.2f);  // the one on the user's right: sensor's +x
 }
 
 }  // namespace

@@ -9,22 +9,31 @@ namespace {
 
 using Kind = dialogue::Command::Kind;
 
-TEST(SimRobot, RunsCommandsInOrderWithTheirDurations) {
+TEST(SimRobot, SpeaksWhileItMovesAndRunsEachChannelInOrder) {
   SimRobot r({});
   std::vector<Status> out;
   r.Submit(1, {Kind::kWaveBack, "", {}}, 0, &out);
   r.Submit(2, {Kind::kSay, "Hello!", {}}, 0, &out);
-  ASSERT_EQ(out.size(), 3u);  // accepted, started, accepted
-  EXPECT_EQ(out[0].state, Status::State::kAccepted);
+  r.Submit(3, {Kind::kShowObject, "", {0, -0.7f, 1.0f}}, 0, &out);
+  r.Submit(4, {Kind::kSay, "Look.", {}}, 0, &out);
+  // Accepted and started: the wave and the greeting at once; the show and "Look." wait their turn.
+  ASSERT_EQ(out.size(), 6u);
   EXPECT_EQ(out[1].state, Status::State::kProgress);
+  EXPECT_EQ(out[1].command_id, 1u);
+  EXPECT_EQ(out[3].state, Status::State::kProgress);
+  EXPECT_EQ(out[3].command_id, 2u);
   out.clear();
   r.Advance(10'000'000'000, &out);
   std::vector<std::pair<uint32_t, int64_t>> done;
   for (const auto& s : out)
     if (s.state == Status::State::kCompleted) done.push_back({s.command_id, s.at_ns});
-  ASSERT_EQ(done.size(), 2u);
-  EXPECT_EQ(done[0], std::make_pair(1u, int64_t{2'500'000'000}));                // wave back 2.5 s
-  EXPECT_EQ(done[1].second, 2'500'000'000 + static_cast<int64_t>((0.3 + 0.06 * 6) * 1e9));  // then speech
+  const int64_t hello = static_cast<int64_t>((0.3 + 0.06 * 6) * 1e9), look = static_cast<int64_t>((0.3 + 0.06 * 5) * 1e9);
+  ASSERT_EQ(done.size(), 4u);  // in time order
+  EXPECT_EQ(done[0], std::make_pair(2u, hello));
+  EXPECT_EQ(done[1], std::make_pair(4u, hello + look));
+  EXPECT_EQ(done[2], std::make_pair(1u, int64_t{2'500'000'000}));  // wave back 2.5 s
+  EXPECT_EQ(done[3], std::make_pair(3u, int64_t{5'500'000'000}));  // then showing, 3 s
+  for (size_t i = 1; i < out.size(); ++i) EXPECT_LE(out[i - 1].at_ns, out[i].at_ns);
   EXPECT_EQ(r.NextEventNs(), -1);
 }
 

@@ -64,9 +64,11 @@ gestures::GestureParams Shipped() {
 TEST(SimBody, ItsGesturesAreRecognisedWithTheParametersTrainedOnRealPeople) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");  // the reference models
   const gestures::GestureParams p = Shipped();
-  const Eigen::Vector3f object(0.3f, -0.7f, 3.0f);
+  // The paper's set-up: the object about 3 m from the sensor, the user 1.5 m to its side.
+  const Eigen::Vector3f object(0.1f, -0.7f, 3.1f);
   Person person;
-  person.feet = {-0.4f, -0.7f, 2.2f};
+  person.feet = {-1.3f, -0.7f, 2.3f};
+  person.aim_elevation_deg = 2.0f;
   BodySim body(person,
                {{Action::kWave, 1.0}, {Action::kPoint, 5.0, 0, Side::kRight, object}, {Action::kNod, 10.0},
                 {Action::kShake, 15.0}},
@@ -82,7 +84,8 @@ TEST(SimBody, ItsGesturesAreRecognisedWithTheParametersTrainedOnRealPeople) {
   EXPECT_TRUE(found(gestures::Kind::kNegate, 15.0, 18.0));
   EXPECT_FALSE(found(gestures::Kind::kWave, 4.0, 20.0));  // nothing else is a wave
   ASSERT_EQ(f.targets.size(), 1u);
-  // The aiming error (4°) and the backward correction (0.10 m) move it a little: within 0.35 m.
+  // The aiming error (2°), the overshoot (0.10 m) and the backward correction (0.10 m) move it a
+  // little: within 0.35 m.
   const Eigen::Vector3f d = f.targets[0] - object;
   EXPECT_LT(std::hypot(d.x(), d.z()), 0.35f) << f.targets[0].transpose();
 }
