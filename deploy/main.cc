@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 
 #include <csignal>
 #include <cstdio>
@@ -296,7 +297,8 @@ int main(int argc, char** argv) {
 
   deixis::cli::SegmentArgs seg_args;
   deixis::cli::SimulateOptions sim_opt;
-  sim_opt.profile = "profiles/sim.yaml";
+  // The embedded default: from the checkout one stands in, else the one this program was built from.
+  sim_opt.profile = std::filesystem::exists("profiles/sim.yaml") ? "profiles/sim.yaml" : DEIXIS_SOURCE_DIR "/profiles/sim.yaml";
   auto* simulate = app.add_subcommand("simulate", "Monte-Carlo user tests in simulation: the paper's Tables 2 and 3");
   simulate->add_option("--users", sim_opt.users, "simulated users (default 30, as the paper's tests)");
   simulate->add_option("--seed", sim_opt.seed, "the same seed gives the same users and results");

@@ -44,7 +44,7 @@ void AttachEpisode(graph::Executor& exec, const graph::GraphSpec& spec, graph::C
         } else if (x->kind() == msg::TruthKind::Gesture) {
           e->truth.push_back({static_cast<eval::GKind>(x->gesture()), x->begin_ns(), x->end_ns(), x->answer_to()});
         } else {
-          e->utterances.push_back({x->text() && x->text()->str() == "yes", x->begin_ns(), x->end_ns()});
+          e->utterances.push_back({x->text() && x->text()->str() == "yes", x->begin_ns(), x->end_ns(), WallS()});
         }
       });
     } else if (t.type == "GestureEvent") {
@@ -87,7 +87,7 @@ void AttachEpisode(graph::Executor& exec, const graph::GraphSpec& spec, graph::C
       });
     } else if (t.type == "Answer") {
       (void)exec.Tap(t.name, [e, clock](const graph::MessagePtr& m) {
-        if (const auto* a = m->As<msg::Answer>()) e->spoken.push_back({static_cast<int>(a->value()), clock->NowNs()});
+        if (const auto* a = m->As<msg::Answer>()) e->spoken.push_back({static_cast<int>(a->value()), clock->NowNs(), WallS()});
       });
     }
   }

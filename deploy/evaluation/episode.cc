@@ -81,12 +81,9 @@ EpisodeScore ScoreEpisode(const Episode& e, float radius_m) {
       if (a.at_ns < u.end_ns || a.at_ns > u.end_ns + kLateNs) continue;
       if (a.value == (u.yes ? 1 : 0)) {
         ++sc.utterances_understood;
-        for (const auto& c : e.commands)
-          if (c.at_ns >= a.at_ns) {
-            if (auto s = e.started_ns.find(c.id); s != e.started_ns.end())
-              sc.voice_response_s.push_back((s->second - u.end_ns) / 1e9);
-            break;
-          }
+        double compute = 0;
+        if (auto start = ResponseStart(e, a.at_ns, a.wall_s, &compute))
+          sc.voice_response_s.push_back(*start - u.end_ns / 1e9 + compute + std::max(0.0, a.wall_s - u.wall_s));
       }
       break;
     }
@@ -136,7 +133,7 @@ EpisodeScore ScoreEpisode(const Episode& e, float radius_m) {
   }
   bool shown = false;
   for (const auto& c : e.commands)
-    if (c.action == kShowObject && c.at_ns >= d->at_ns && e.completed_ns.count(c.id)) shown = true;
+    if (c.action == kShowObject && c.at_ns >= target->at_ns && e.completed_ns.count(c.id)) shown = true;
   if (!shown) {
     sc.failure = "navigation_error";
     return sc;

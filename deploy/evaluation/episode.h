@@ -8,7 +8,10 @@
 //   its labelled interval (one event per gesture).
 // - Response time: from the gesture's end (dynamic gestures) or start (pointing, as the paper times
 //   static gestures) to the start of the robot's response: the first command the dialogue issued
-//   at or after the recognition, started by the robot. Negative when the robot starts answering
+//   at or after the recognition, started by the robot, plus the compute measured between the two
+//   (on the virtual clock of `--fast` and simulate, compute takes no clock time).
+// - A voiced answer: from the end of the utterance to the robot's response, with the speech
+//   recogniser's measured compute. Negative when the robot starts answering
 //   before the user has finished (the DTW announces a wave at its first matching frame).
 // - Object detection time: from the pointed location to the candidates (measured compute, ms).
 // - Success: the robot shows an object within 0.15 m of the one meant. Failures by cause, the first
@@ -40,6 +43,7 @@ struct Episode {
   struct Utterance {
     bool yes;
     int64_t begin_ns, end_ns;
+    double wall_s = 0;  // when it was heard (steady clock)
   };
   struct Recognised {
     GKind kind;
@@ -71,6 +75,7 @@ struct Episode {
   struct Answer {
     int value;         // msg::AnswerValue: 0 no, 1 yes, 2 unknown
     int64_t at_ns;
+    double wall_s = 0;
   };
 
   std::vector<Eigen::Vector3f> objects;

@@ -233,6 +233,13 @@ void DepthIngest::EmitTruthGesture(graph::Context& ctx, const Performed& p, int6
 void DepthIngest::EmitUtterance(graph::Context& ctx, Utterance& u, int64_t now) {
   u.sent = true;
   const auto& v = u.yes ? voice_yes_ : voice_no_;
+  {  // The truth first: whoever scores the answer sees what was said before what was heard.
+    auto& fbb = ctx.builder();
+    auto text = fbb.CreateString(u.yes ? "yes" : "no");
+    auto hdr = ctx.MakeHeader(kTruth, now);
+    ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Voice, msg::GestureKind::Wave, msg::Arm::None,
+                                           Ns(u.begin_s), Ns(u.end_s), u.answer_to, user_->meant(), 0, text));
+  }
   // The room: background noise 30 dB below the voice's peak, a new draw for every utterance.
   int peak = 1;
   for (int16_t x : v.samples) peak = std::max(peak, std::abs(static_cast<int>(x)));
@@ -240,17 +247,10 @@ void DepthIngest::EmitUtterance(graph::Context& ctx, Utterance& u, int64_t now) 
   std::vector<int16_t> pcm(v.samples.size());
   for (size_t i = 0; i < pcm.size(); ++i)
     pcm[i] = static_cast<int16_t>(std::clamp(v.samples[i] + NearNormal(&noise_state_) * sd, -32768.0f, 32767.0f));
-  {
-    auto& fbb = ctx.builder();
-    auto samples = fbb.CreateVector(pcm);
-    auto hdr = ctx.MakeHeader(kAudio, Ns(u.begin_s));
-    ctx.Emit(kAudio, msg::CreateAudioFrame(fbb, hdr, static_cast<uint32_t>(v.rate), samples));
-  }
   auto& fbb = ctx.builder();
-  auto text = fbb.CreateString(u.yes ? "yes" : "no");
-  auto hdr = ctx.MakeHeader(kTruth, now);
-  ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Voice, msg::GestureKind::Wave, msg::Arm::None,
-                                         Ns(u.begin_s), Ns(u.end_s), u.answer_to, user_->meant(), 0, text));
+  auto samples = fbb.CreateVector(pcm);
+  auto hdr = ctx.MakeHeader(kAudio, Ns(u.begin_s));
+  ctx.Emit(kAudio, msg::CreateAudioFrame(fbb, hdr, static_cast<uint32_t>(v.rate), samples));
 }
 
 // The ground truth beside the run: the scene, the object meant, and every gesture and utterance

@@ -30,6 +30,21 @@ if [ -d "$src/../shared/data/hr2i_hupba" ]; then
   check "run report counts 1036 frames" 'grep -q "\"messages\": 1036" "$tmp/r.json"'
   check "summary is printed" 'grep -q "ended: sources ended" "$tmp/out"'
 
+  "$deixis" run "$src/profiles/sim.yaml" --fast >"$tmp/fast"; rc=$?
+  check "the simulated user test on the virtual clock exits 0" '[ $rc -eq 0 ]'
+  check "and ends with the object meant shown" 'grep -q "object    the right one shown" "$tmp/fast"'
+  check "its timeline says what the user did" 'grep -q "user PointAt with the right arm" "$tmp/fast"'
+  check "and the ground truth is written beside the run" 'grep -q "\"meant_object\": 2" "$src/out/ground_truth.json"'
+
+  "$deixis" simulate --users 4 --seed 9 --out "$tmp/simu" --json "$tmp/simu.json" >"$tmp/simu.txt"; rc=$?
+  check "simulate exits 0" '[ $rc -eq 0 ]'
+  check "simulate prints Table 2 and Table 3" 'grep -q "^Table 2" "$tmp/simu.txt" && grep -q "^Table 3" "$tmp/simu.txt"'
+  check "simulate --json has the figures" 'grep -q "\"recognition_rate\"" "$tmp/simu.json" && grep -q "\"success_rate\"" "$tmp/simu.json" && grep -q "\"disambiguation_failure\"" "$tmp/simu.json"'
+  check "each simulated user can be run again" '[ -f "$tmp/simu/user_003/profile.yaml" ] && [ -f "$tmp/simu/user_003/ground_truth.json" ]'
+  "$deixis" simulate --users 3 --seed 9 --out "$tmp/simu2" --json "$tmp/simu2.json" >/dev/null
+  "$deixis" simulate --users 3 --seed 9 --out "$tmp/simu3" --json "$tmp/simu3.json" >/dev/null
+  check "the same seed gives the same users and outcomes" '[ -s "$tmp/simu2.json" ] && grep -q "\"successes\"" "$tmp/simu2.json" && diff <(grep -v wall_s "$tmp/simu2.json" | grep -v "\"mean\"\|\"std\"\|\"p95\"") <(grep -v wall_s "$tmp/simu3.json" | grep -v "\"mean\"\|\"std\"\|\"p95\"") >/dev/null'
+
   "$deixis" run "$src/profiles/sim.yaml" --report "$tmp/s.json" >"$tmp/sout" &
   pid=$!
   sleep 1; kill -INT $pid; wait $pid; rc=$?

@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <fstream>
+#include <iterator>
 
 #include "tests/graph/test_util.h"
 #include "tests/operators/data_dir.h"
@@ -84,6 +86,107 @@ TEST(Pipeline, TheSimulatedUserTestEndsWithTheCookieBoxShown) {
   EXPECT_EQ(actions.front(), msg::RobotAction::WaveBack);
   EXPECT_NE(std::find(actions.begin(), actions.end(), msg::RobotAction::ShowObject), actions.end());
   EXPECT_EQ(r.period_misses, 0u);
+}
+
+}  // namespace
+}  // namespace deixis::testing
+
+namespace deixis::testing {
+namespace {
+
+uint64_t Fnv(uint64_t h, const uint8_t* p, size_t n) {
+  for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+struct SimFrames {
+  uint64_t body = 14695981039346656037ull, depth = 14695981039346656037ull;
+  size_t depth_frames = 0;
+  std::vector<uint16_t> first_depth;
+};
+
+SimFrames PlaySim(const std::string& scenario, bool render_person) {
+  const std::string yaml = fmt::format(
+      "name: simonly\nhosts: {{local: {{address: 127.0.0.1}}}}\nprocesses: {{main: {{host: local}}}}\n"
+      "placement: {{default: main}}\noperators:\n  ingest:\n    type: depth_ingest\n"
+      "    params: {{source: sim, scenario: {}, render_person: {}}}\n"
+      "    outputs: {{body: body, depth: depth, audio: audio, truth: truth}}\n",
+      scenario, render_person ? "true" : "false");
+  graph::GraphSpec spec = LoadText(yaml, "simonly.yaml");
+  TestRun run(spec);
+  SimFrames f;
+  EXPECT_TRUE(run.exec->Tap("body", [&](const graph::MessagePtr& m) { f.body = Fnv(f.body, m->data(), m->size()); }).ok());
+  EXPECT_TRUE(run.exec->Tap("depth", [&](const graph::MessagePtr& m) {
+                     f.depth = Fnv(f.depth, m->data(), m->size());
+                     if (f.depth_frames++ == 0) {
+                       const auto* d = m->As<msg::DepthFrame>();
+                       f.first_depth.assign(d->depth_mm()->begin(), d->depth_mm()->end());
+                     }
+                   }).ok());
+  run.Run();
+  return f;
+}
+
+std::string ScenarioWithSeed(int seed, const std::string& answers = "gesture") {
+  std::ifstream in(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/default.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("seed: 1"), 7, fmt::format("seed: {}", seed));
+  text.replace(text.find("answers: gesture"), 16, "answers: " + answers);
+  text.replace(text.find("duration_s: 90"), 14, "duration_s: 12");
+  return WriteTemp(fmt::format("scenario-{}-{}.yaml", seed, answers), text);
+}
+
+TEST(SimSource, TheSameSeedGivesTheSameFramesAndThePersonIsInTheDepthImages) {
+  const SimFrames a = PlaySim(ScenarioWithSeed(1), true), b = PlaySim(ScenarioWithSeed(1), true),
+                  c = PlaySim(ScenarioWithSeed(2), true), bare = PlaySim(ScenarioWithSeed(1), false);
+  EXPECT_GT(a.depth_frames, 50u);  // 12 s at 5 Hz
+  EXPECT_EQ(a.body, b.body);
+  EXPECT_EQ(a.depth, b.depth);
+  EXPECT_NE(a.body, c.body);
+  EXPECT_NE(a.depth, c.depth);
+  // Against the scene without the person: the pixels where something stands 15 cm or more in
+  // front of what is behind it (beyond the depth noise) are the person's, a few thousand at 2.4 m.
+  ASSERT_EQ(a.first_depth.size(), bare.first_depth.size());
+  size_t nearer = 0;
+  for (size_t i = 0; i < a.first_depth.size(); ++i)
+    nearer += a.first_depth[i] != 0 && (bare.first_depth[i] == 0 || a.first_depth[i] + 150 < bare.first_depth[i]);
+  EXPECT_GT(nearer, 3000u);
+  EXPECT_LT(nearer, 30000u);
+}
+
+// A user who answers by voice: espeak-ng speaks "yes", pocketsphinx hears it, the dialogue takes it.
+TEST(Pipeline, AVoicedYesAnswersTheRobotsQuestion) {
+  DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");
+  std::string scen = ScenarioWithSeed(1, "voice");
+  {
+    std::ifstream in(scen);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.replace(text.find("duration_s: 12"), 14, "duration_s: 90");
+    std::ofstream(scen) << text;
+  }
+  const std::string profile = WriteTemp(
+      "voice.yaml", fmt::format("extends: {}/profiles/sim.yaml\nname: voice\noperators:\n  ingest:\n    params:\n"
+                                "      scenario: {}\n      truth: \"\"\n  actuation:\n    params:\n      speech_dir: \"\"\n",
+                                DEIXIS_SOURCE_DIR, scen));
+  graph::GraphSpec spec;
+  std::vector<graph::ProfileError> errors;
+  ASSERT_TRUE(graph::LoadProfile(profile, graph::Registry::Global(), &spec, &errors)) << errors[0].ToString();
+  TestRun run(spec);
+  std::vector<msg::AnswerValue> answers;
+  std::vector<std::pair<msg::DecisionOutcome, float>> decisions;
+  ASSERT_TRUE(run.exec->Tap("dialogue.answers", [&](const graph::MessagePtr& m) {
+                     answers.push_back(m->As<msg::Answer>()->value());
+                   }).ok());
+  ASSERT_TRUE(run.exec->Tap("dialogue.decisions", [&](const graph::MessagePtr& m) {
+                     auto* d = m->As<msg::Decision>();
+                     decisions.push_back({d->outcome(), d->object()->x()});
+                   }).ok());
+  run.Run();
+  ASSERT_EQ(answers.size(), 1u);
+  EXPECT_EQ(answers[0], msg::AnswerValue::Yes);  // "is it the biggest one?" - the box, yes
+  ASSERT_EQ(decisions.size(), 1u);
+  EXPECT_EQ(decisions[0].first, msg::DecisionOutcome::Chosen);
+  EXPECT_NEAR(decisions[0].second, 0.35f, 0.06f);
 }
 
 }  // namespace
