@@ -19,6 +19,7 @@
 #include "deploy/recognition_commands.h"
 #include "deploy/segment_command.h"
 #include "deploy/simulate_command.h"
+#include "operators/speech/speech.h"
 
 namespace {
 
@@ -235,6 +236,32 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
   return 0;
 }
 
+// Yes/no answers from WAV files, with the recogniser the graph's speech_input uses.
+int Listen(const std::vector<std::string>& wavs, const std::string& model, const std::string& json) {
+  std::unique_ptr<deixis::speech::YesNoRecognizer> rec;
+  if (auto st = deixis::speech::YesNoRecognizer::Create(model, &rec); !st.ok()) {
+    std::fprintf(stderr, "deixis listen: %s\n", st.message().c_str());
+    return 1;
+  }
+  nlohmann::json out = nlohmann::json::array();
+  int bad = 0;
+  for (const auto& path : wavs) {
+    deixis::speech::Audio a;
+    if (auto st = deixis::speech::ReadWav(path, &a); !st.ok()) {
+      std::fprintf(stderr, "deixis listen: %s\n", st.message().c_str());
+      ++bad;
+      continue;
+    }
+    const auto r = rec->Recognize(deixis::speech::Resample(a.samples, a.rate, 16000));
+    std::printf("%s: %s (confidence %.2f, heard \"%s\")\n", path.c_str(), deixis::speech::AnswerName(r.answer), r.confidence,
+                r.hypothesis.c_str());
+    out.push_back({{"file", path}, {"answer", deixis::speech::AnswerName(r.answer)}, {"confidence", r.confidence},
+                   {"hypothesis", r.hypothesis}});
+  }
+  if (!json.empty() && !WriteJson(json, out)) return 1;
+  return bad ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -307,6 +334,12 @@ int main(int argc, char** argv) {
   simulate->add_option("--voice-share", sim_opt.voice_share, "share of users answering by voice (default 0.25)")->check(CLI::Range(0.0, 1.0));
   simulate->add_option("--threads", sim_opt.threads, "users run in parallel (default: the cores)");
   simulate->add_option("--json", sim_opt.json, "write the figures as JSON");
+  std::vector<std::string> listen_wavs;
+  std::string listen_json, listen_model = deixis::speech::kDefaultModelDir;
+  auto* listen = app.add_subcommand("listen", "yes/no answers in WAV recordings, recognised by pocketsphinx");
+  listen->add_option("WAV", listen_wavs, "16-bit PCM WAV files (any rate: resampled to 16 kHz)")->required();
+  listen->add_option("--model", listen_model, "pocketsphinx acoustic model folder");
+  listen->add_option("--json", listen_json, "write the answers as JSON");
   auto* segment = app.add_subcommand("segment", "the plane and object clusters of one PCD file or depth image");
   segment->add_option("CLOUD", seg_args.cloud, "a .pcd file or a 16-bit depth .tiff (mm)")->required();
   segment->add_option("--target", seg_args.target, "X,Y,Z: only cluster within --radius of it (m, y up)");
@@ -333,5 +366,6 @@ int main(int argc, char** argv) {
   if (*stats) return deixis::cli::GestureStats(stats_args);
   if (*segment) return deixis::cli::Segment(seg_args);
   if (*simulate) return deixis::cli::Simulate(sim_opt);
+  if (*listen) return Listen(listen_wavs, listen_model, listen_json);
   return 2;
 }

@@ -211,7 +211,7 @@ int Simulate(const SimulateOptions& o) {
       std::ofstream(dir / "profile.yaml")
           << "# deixis simulate: user " << i << "; replay with `deixis run " << (dir / "profile.yaml").string() << " --fast`\n"
           << "extends: " << profile << "\nname: simulate\noperators:\n  ingest:\n    params:\n      scenario: scenario.yaml\n"
-          << "      truth: ground_truth.json\n  actuation:\n    params:\n      speech_dir: \"\"\n";
+          << "      truth: ground_truth.json\n  actuation:\n    params:\n      speech_out: none\n";
       graph::GraphSpec spec;
       std::vector<graph::ProfileError> perr;
       if (!graph::LoadProfile((dir / "profile.yaml").string(), graph::Registry::Global(), &spec, &perr)) {

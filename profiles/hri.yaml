@@ -108,7 +108,7 @@ operators:
     inputs:
       commands: {topic: robot.commands, queue: 32, policy: block}
     outputs: {status: robot.status}
-    budget_ms: 60          # ms; speaking a sentence into a WAV with espeak-ng takes 25-30 ms
+    budget_ms: 10          # ms; espeak-ng is started beside the graph (about a millisecond), never waited for
 
 deadlines:
   end_to_end:

@@ -16,7 +16,8 @@ operators:
       truth: ../out/ground_truth.json   # what the simulated user did and meant, beside the run
   actuation:
     params:
-      speech_dir: ../out/speech    # the robot's utterances, as WAV files (no audio device needed)
+      speech_out: auto             # the sound card when there is one, else WAV files in speech_dir
+      speech_dir: ../out/speech
 executor:
   mode: threaded       # one thread per operator, steady clock; `deixis run --fast` is single-threaded
   trace: true          # per-hop stamps in every header, for deadlines and profiling

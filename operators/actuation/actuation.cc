@@ -16,11 +16,13 @@ graph::Contract Actuation::GetContract() {
       .String("backend", "sim", {"sim"}, "the robot backend")
       .Double("max_goal_distance_m", 6.0, 0.1, 50.0, "m", "goals further than this are refused")
       .Double("max_base_speed_m_s", 0.4, 0.05, 2.0, "m/s", "the base never drives faster")
-      .Path("speech_dir", "", "speak every Say with espeak-ng into WAV files here (empty: silent)")
+      .String("speech_out", "auto", {"auto", "device", "wav", "none"}, "where the robot's Says are spoken")
+      .Path("speech_dir", "", "the WAV files of the Says (speech_out wav, or auto without a sound card)")
       .Build();
 }
 
-Actuation::Actuation(const graph::Params& p) : speech_dir_(p.GetString("speech_dir")) {
+Actuation::Actuation(const graph::Params& p) : speech_out_(p.GetString("speech_out")), speech_dir_(p.GetString("speech_dir")) {
+  if (speech_out_ == "auto") speech_out_ = speech::AudioDevicePresent() ? "device" : speech_dir_.empty() ? "none" : "wav";
   robot::Limits l;
   l.max_goal_distance_m = static_cast<float>(p.GetDouble("max_goal_distance_m"));
   l.max_base_speed_m_s = static_cast<float>(p.GetDouble("max_base_speed_m_s"));
@@ -54,18 +56,42 @@ Status Actuation::Process(graph::Context& ctx) {
                         c->goal() ? Eigen::Vector3f(c->goal()->x(), c->goal()->y(), c->goal()->z()) : Eigen::Vector3f::Zero()};
   backend_->Advance(ctx.NowNs(), &out_);
   backend_->Submit(c->id(), cmd, ctx.NowNs(), &out_);
-  if (cmd.kind == dialogue::Command::Kind::kSay && !speech_dir_.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(speech_dir_, ec);
-    const std::string wav = fmt::format("{}/say_{:04d}.wav", speech_dir_, c->id());
-    if (Status st = speech::SpeakToWav(cmd.text, wav); !st.ok()) ctx.Report(msg::Severity::Warning, st.message());
+  Reap(ctx, false);
+  if (cmd.kind == dialogue::Command::Kind::kSay && (speech_out_ == "device" || (speech_out_ == "wav" && !speech_dir_.empty()))) {
+    std::string wav;
+    if (speech_out_ == "wav") {
+      std::error_code ec;
+      std::filesystem::create_directories(speech_dir_, ec);
+      wav = fmt::format("{}/say_{:04d}.wav", speech_dir_, c->id());
+    }
+    int pid = 0;
+    if (Status st = speech::StartSpeaking(cmd.text, wav, 150, &pid); st.ok()) speaking_.push_back(pid);
+    else ctx.Report(msg::Severity::Warning, st.message());
   }
   Publish(ctx);
   return OkStatus();
 }
 
+void Actuation::Reap(graph::Context& ctx, bool wait) {
+  for (size_t i = 0; i < speaking_.size();) {
+    Status st;
+    if (!speech::Finished(speaking_[i], wait, &st)) {
+      ++i;
+      continue;
+    }
+    if (!st.ok()) ctx.Report(msg::Severity::Warning, st.message());
+    speaking_.erase(speaking_.begin() + static_cast<long>(i));
+  }
+}
+
+Status Actuation::Close(graph::Context& ctx) {
+  Reap(ctx, true);  // every WAV is complete when the run ends
+  return OkStatus();
+}
+
 Status Actuation::OnTimer(graph::Context& ctx) {
   scheduled_ = -1;
+  Reap(ctx, false);
   backend_->Advance(ctx.NowNs(), &out_);
   Publish(ctx);
   return OkStatus();

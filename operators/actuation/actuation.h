@@ -9,8 +9,11 @@
 //                                robot::Backend
 //   max_goal_distance_m  double  goals further than this are refused whatever the command says
 //   max_base_speed_m_s   double  the base never drives faster
-//   speech_dir           path    when set, every Say is spoken by espeak-ng into a WAV file there
-//                                (say_<id>.wav); a failure to speak is a health event
+//   speech_out           string  where the robot's Says are spoken by espeak-ng: `device` (the sound
+//                                card), `wav` (files in speech_dir), `auto` (the sound card when the
+//                                machine has one, else WAV files when speech_dir is set), `none`
+//   speech_dir           path    the WAV files' folder (say_<id>.wav)
+// espeak-ng runs beside the graph (never waited for in Process); one that fails is a health event.
 #pragma once
 
 #include <memory>
@@ -29,10 +32,13 @@ class Actuation final : public graph::Operator {
   explicit Actuation(const graph::Params& p);
   Status Process(graph::Context& ctx) override;
   Status OnTimer(graph::Context& ctx) override;
+  Status Close(graph::Context& ctx) override;
 
  private:
   void Publish(graph::Context& ctx);
-  std::string speech_dir_;
+  void Reap(graph::Context& ctx, bool wait);
+  std::string speech_out_, speech_dir_;
+  std::vector<int> speaking_;  // espeak-ng processes not yet collected
   std::unique_ptr<robot::Backend> backend_;
   std::vector<robot::Status> out_;
   int64_t scheduled_ = -1;

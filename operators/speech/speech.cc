@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
+#include <filesystem>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -23,6 +25,46 @@ const char* AnswerName(Answer a) {
     case Answer::kUnknown: return "unknown";
   }
   return "?";
+}
+
+Status StartSpeaking(const std::string& text, const std::string& wav_path, int wpm, int* pid_out) {
+  const std::string speed = std::to_string(wpm);
+  std::vector<std::string> args = {"espeak-ng", "-v", "en-us", "-s", speed};
+  if (!wav_path.empty()) args.insert(args.end(), {"-w", wav_path});
+  args.insert(args.end(), {"--", text});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  if (posix_spawnp(&pid, "espeak-ng", nullptr, nullptr, argv.data(), environ) != 0)
+    return NotFound("espeak-ng is not installed (apt-get install espeak-ng)");
+  *pid_out = pid;
+  return OkStatus();
+}
+
+bool Finished(int pid, bool wait, Status* result) {
+  int status = 0;
+  const pid_t r = waitpid(pid, &status, wait ? 0 : WNOHANG);
+  if (r == 0) return false;
+  if (r < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    *result = Internal(fmt::format("espeak-ng (pid {}) failed: {}", pid,
+                                   r < 0 ? "lost" : WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status))
+                                                                      : "killed"));
+  else
+    *result = OkStatus();
+  return true;
+}
+
+bool AudioDevicePresent() {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/dev/snd", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("pcmC", 0) == 0 && n.back() == 'p') return true;  // an ALSA playback device
+  }
+  const char* xdg = std::getenv("XDG_RUNTIME_DIR");
+  if (std::getenv("PULSE_SERVER") != nullptr) return true;
+  return xdg != nullptr && (std::filesystem::exists(std::string(xdg) + "/pulse/native", ec) ||
+                            std::filesystem::exists(std::string(xdg) + "/pipewire-0", ec));
 }
 
 Status SpeakToWav(const std::string& text, const std::string& wav_path, int wpm) {

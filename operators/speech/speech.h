@@ -21,6 +21,15 @@ struct Audio {
 // Writes `text` spoken by espeak-ng (US English) to a WAV file.
 Status SpeakToWav(const std::string& text, const std::string& wav_path, int words_per_minute = 150);
 
+// Starts espeak-ng speaking `text` into `wav_path`, or to the audio device when `wav_path` is
+// empty, without waiting for it: the process id is returned, for Finished() to collect.
+Status StartSpeaking(const std::string& text, const std::string& wav_path, int words_per_minute, int* pid);
+// Whether a started espeak-ng has ended (without blocking unless `wait`); a failure is an error.
+bool Finished(int pid, bool wait, Status* result);
+// Whether this machine has a sound card to play on (an ALSA playback device or a PulseAudio /
+// PipeWire server of the user).
+bool AudioDevicePresent();
+
 // `text` spoken by espeak-ng (US English) at `words_per_minute` and `pitch` (0-99), in memory.
 Status Synthesize(const std::string& text, int words_per_minute, int pitch, Audio* out);
 // A PCM WAV file, 16-bit, mono or the first channel of several.

@@ -54,6 +54,14 @@ else
   echo "skip run checks: ../shared/data/hr2i_hupba is not here"
 fi
 
+if command -v espeak-ng >/dev/null; then
+  espeak-ng -v en-us -w "$tmp/no.wav" "no"
+  "$deixis" listen "$tmp/no.wav" --json "$tmp/listen.json" >"$tmp/listen.txt"; rc=$?
+  check "listen hears a spoken no" '[ $rc -eq 0 ] && grep -q "no.wav: no" "$tmp/listen.txt" && grep -q "\"answer\": \"no\"" "$tmp/listen.json"'
+  "$deixis" listen "$tmp/missing.wav" 2>"$tmp/listenerr"; rc=$?
+  check "listen of a missing file exits 1 naming it" '[ $rc -eq 1 ] && grep -q "missing.wav" "$tmp/listenerr"'
+fi
+
 if [ -d "$src/../shared/data/mosd_tabletop" ]; then
   "$deixis" segment "$src/../shared/data/mosd_tabletop/learn5.pcd" --json "$tmp/seg.json" >"$tmp/seg.txt"; rc=$?
   check "segment of a PCD exits 0" '[ $rc -eq 0 ]'

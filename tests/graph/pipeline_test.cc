@@ -166,7 +166,7 @@ TEST(Pipeline, AVoicedYesAnswersTheRobotsQuestion) {
   }
   const std::string profile = WriteTemp(
       "voice.yaml", fmt::format("extends: {}/profiles/sim.yaml\nname: voice\noperators:\n  ingest:\n    params:\n"
-                                "      scenario: {}\n      truth: \"\"\n  actuation:\n    params:\n      speech_dir: \"\"\n",
+                                "      scenario: {}\n      truth: \"\"\n  actuation:\n    params:\n      speech_out: none\n",
                                 DEIXIS_SOURCE_DIR, scen));
   graph::GraphSpec spec;
   std::vector<graph::ProfileError> errors;
