@@ -13,6 +13,8 @@
 #include <random>
 #include <thread>
 
+#include <unistd.h>
+
 #include "graph/registry.h"
 #include "messages/messages.h"
 #include "operators/depth_ingest/sim_body.h"
@@ -237,14 +239,14 @@ int Simulate(const SimulateOptions& o) {
       scores[i] = eval::ScoreEpisode(ep);
       const int n = ++done;
       std::lock_guard<std::mutex> lk(print_mu);
-      if (n % 10 == 0 || n == o.users) std::fprintf(stderr, "\r  %d/%d users", n, o.users);
+      if (isatty(2) && (n % 10 == 0 || n == o.users)) std::fprintf(stderr, "\r  %d/%d users", n, o.users);
     }
   };
   const int threads = std::max(1, o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<std::thread> pool;
   for (int k = 0; k < std::min(threads, o.users); ++k) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  std::fprintf(stderr, "\n");
+  if (isatty(2)) std::fprintf(stderr, "\n");
   const double wall = WallS() - t_start;
   int failed_runs = 0;
   for (int i = 0; i < o.users; ++i)
