@@ -1,5 +1,5 @@
 add_library(deixis_test_operators OBJECT graph/test_operators.cc)
-target_link_libraries(deixis_test_operators PUBLIC deixis_graph deixis_segmentation)
+target_link_libraries(deixis_test_operators PUBLIC deixis_graph deixis_segmentation deixis_speech)
 target_include_directories(deixis_test_operators PUBLIC ${PROJECT_SOURCE_DIR})
 
 deixis_test(NAME graph_test

@@ -1,5 +1,7 @@
 #include "operators/speech/speech_input.h"
 
+#include <fmt/format.h>
+
 #include "graph/registry.h"
 
 namespace deixis::ops {
@@ -22,7 +24,12 @@ Status SpeechInput::Process(graph::Context& ctx) {
   const msg::AudioFrame* a = ctx.Get(kAudio);
   if (a == nullptr) return OkStatus();
   speech::Recognition r;
-  if (a->samples() != nullptr && a->samples()->size() > 0 && a->sample_rate() > 0) {
+  const size_t n = a->samples() ? a->samples()->size() : 0;
+  if (a->sample_rate() < 4000 || a->sample_rate() > 192000 || n > size_t{a->sample_rate()} * 30) {
+    // Not an utterance a microphone gives (and resampling it could take any amount of memory).
+    ctx.Report(msg::Severity::Warning, fmt::format("audio of {} samples at {} Hz: not recognised (4-192 kHz, at most 30 s)",
+                                                   n, a->sample_rate()));
+  } else if (n > 0) {
     std::vector<int16_t> pcm(a->samples()->begin(), a->samples()->end());
     r = rec_->Recognize(speech::Resample(pcm, static_cast<int>(a->sample_rate()), 16000));
   }

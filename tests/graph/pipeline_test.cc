@@ -154,6 +154,31 @@ TEST(SimSource, TheSameSeedGivesTheSameFramesAndThePersonIsInTheDepthImages) {
   EXPECT_LT(nearer, 30000u);
 }
 
+// speech_input hears "yes" and "no"; an empty utterance and one at 1 Hz are Unknown answers (the
+// second also a health event), and nothing else is lost.
+TEST(SpeechInput, HearsYesAndNoAndSurvivesUtterancesNoMicrophoneGives) {
+  graph::GraphSpec spec = LoadText(
+      "name: speech\nhosts: {local: {address: 127.0.0.1}}\nprocesses: {main: {host: local}}\n"
+      "placement: {default: main}\noperators:\n  mic:\n    type: test_audio\n    outputs: {audio: audio}\n"
+      "  speech:\n    type: speech_input\n    inputs: {audio: audio}\n    outputs: {answers: answers}\n",
+      "speech.yaml");
+  TestRun run(spec);
+  std::vector<msg::AnswerValue> answers;
+  std::vector<std::string> health;
+  ASSERT_TRUE(run.exec->Tap("answers", [&](const graph::MessagePtr& m) { answers.push_back(m->As<msg::Answer>()->value()); }).ok());
+  ASSERT_TRUE(run.exec->Tap("health.events", [&](const graph::MessagePtr& m) {
+                     health.push_back(m->As<msg::HealthEvent>()->what()->str());
+                   }).ok());
+  graph::RunReport r = run.Run();
+  ASSERT_EQ(answers.size(), 4u);
+  EXPECT_EQ(answers[0], msg::AnswerValue::Yes);
+  EXPECT_EQ(answers[1], msg::AnswerValue::Unknown);
+  EXPECT_EQ(answers[2], msg::AnswerValue::Unknown);
+  EXPECT_EQ(answers[3], msg::AnswerValue::No);
+  ASSERT_EQ(health.size(), 1u);
+  EXPECT_NE(health[0].find("at 1 Hz"), std::string::npos) << health[0];
+}
+
 // A user who answers by voice: espeak-ng speaks "yes", pocketsphinx hears it, the dialogue takes it.
 TEST(Pipeline, AVoicedYesAnswersTheRobotsQuestion) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "graph/registry.h"
+#include "operators/speech/speech.h"
 
 namespace deixis::testing {
 
@@ -298,6 +299,40 @@ class TestTarget final : public graph::Operator {
   bool sent_ = false;
 };
 DEIXIS_REGISTER_OPERATOR(TestTarget);
+
+// Utterances, one every 100 ms: "yes" spoken by espeak-ng, then two that no microphone gives (an
+// empty one and one at 1 Hz), then "no".
+class TestAudio final : public graph::Operator {
+ public:
+  static constexpr graph::Output<msg::AudioFrame> kOut{"audio", "utterances"};
+  static graph::Contract GetContract() {
+    return graph::ContractBuilder("test_audio", "test: spoken and malformed utterances").Out(kOut).Build();
+  }
+  explicit TestAudio(const graph::Params&) {}
+  Status Open(graph::Context& ctx) override {
+    DEIXIS_RETURN_IF_ERROR(speech::Synthesize("yes", 150, 50, &yes_));
+    DEIXIS_RETURN_IF_ERROR(speech::Synthesize("no", 150, 50, &no_));
+    ctx.ScheduleAt(ctx.NowNs() + 100'000'000);
+    return OkStatus();
+  }
+  Status OnTimer(graph::Context& ctx) override {
+    if (n_ == 4) return EndOfStream();
+    const speech::Audio bad1{16000, {}}, bad2{1, std::vector<int16_t>(1000, 5)};
+    const speech::Audio& a = n_ == 0 ? yes_ : n_ == 1 ? bad1 : n_ == 2 ? bad2 : no_;
+    ++n_;
+    auto& fbb = ctx.builder();
+    auto samples = fbb.CreateVector(a.samples);
+    auto hdr = ctx.MakeHeader(kOut, ctx.NowNs());
+    ctx.Emit(kOut, msg::CreateAudioFrame(fbb, hdr, static_cast<uint32_t>(a.rate), samples));
+    ctx.ScheduleAt(ctx.NowNs() + 100'000'000);
+    return OkStatus();
+  }
+
+ private:
+  speech::Audio yes_, no_;
+  int n_ = 0;
+};
+DEIXIS_REGISTER_OPERATOR(TestAudio);
 
 }  // namespace
 }  // namespace deixis::testing
