@@ -208,6 +208,19 @@ ingest::BodySample BodySim::At(double t) {
   }
   if (dropout)
     for (int k : {Joint::kElbowRight, Joint::kWristRight, Joint::kHandRight}) out.skeleton.tracking[k] = kinect::Tracking::kNotTracked;
+  // Now and then the sensor loses the whole body for a moment (a Poisson process in time).
+  const double dt = last_t_ < 0 ? 0 : std::max(0.0, t - last_t_);
+  last_t_ = t;
+  if (t >= lost_until_ && u01(rng_) < p_.body_losses_per_min / 60.0 * dt) lost_until_ = t + 0.2 + 0.8 * u01(rng_);
+  if (t < lost_until_) {
+    out.skeleton.tracked = false;
+    for (int k = 0; k < kinect::kJointCount; ++k) {
+      out.skeleton.joint[k].setZero();
+      out.skeleton.tracking[k] = kinect::Tracking::kNotTracked;
+    }
+    out.face.tracked = false;
+    return out;
+  }
   // The face: lost when the head is bowed far down (as in HuPBA's nods: 33% of frames without a face).
   std::normal_distribution<float> face_noise(0, 1.5f);
   const float pitch = head_pitch_deg + face_noise(rng_), yaw = head_yaw_deg + face_noise(rng_);

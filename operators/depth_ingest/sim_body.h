@@ -38,6 +38,7 @@ struct Person {
   Eigen::Vector3f feet{0, -0.7f, 2.3f};  // between the feet, on the floor
   float joint_noise_m = 0.0015f;         // Kinect v2 joint jitter (smoothed by the SDK: see At())
   float dropout_probability = 0.005f;    // a frame whose arm joints are lost
+  float body_losses_per_min = 0.5f;      // the whole body lost for 0.2-1 s (tracked = false)
   // Where the arm actually points, around the target: a personal bias (degrees) in elevation
   // (+: points further) and azimuth (+: to the sensor's +x). Not measured in ../shared/data (no
   // recording there has the pointed object's position): an assumption, see README.
@@ -98,6 +99,7 @@ class BodySim {
   Defaults d_;
   std::mt19937_64 rng_, style_rng_;
   std::array<Eigen::Vector3f, kinect::kJointCount> noise_{}, truth_{};
+  double last_t_ = -1, lost_until_ = -1;
 };
 
 }  // namespace deixis::sim
