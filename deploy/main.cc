@@ -19,6 +19,9 @@
 #include "deploy/recognition_commands.h"
 #include "deploy/segment_command.h"
 #include "deploy/simulate_command.h"
+#include "graph/capture.h"
+#include "graph/mcap.h"
+#include "graph/replay.h"
 #include "operators/speech/speech.h"
 
 namespace {
@@ -121,7 +124,7 @@ int Describe(const std::string& json_path) {
 }
 
 int Run(const std::string& path, const std::string& process, bool fast, const std::string& report,
-        double duration, bool quiet) {
+        double duration, bool quiet, std::string record_out = "", std::vector<std::string> record_topics = {}) {
   deixis::graph::GraphSpec spec;
   if (!Load(path, &spec)) return 1;
   deixis::graph::SteadyClock steady;
@@ -209,11 +212,32 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
       std::fflush(stdout);
     }).ok();
   }
+  // Capture: `deixis record`, or the profile's `record:` section.
+  if (record_out.empty() && spec.record.enabled) {
+    record_out = spec.record.out;
+    record_topics = spec.record.topics;
+  }
+  std::unique_ptr<deixis::graph::Recorder> recorder;
+  if (!record_out.empty()) {
+    if (auto st = deixis::graph::Recorder::Start(*exec, spec, opt.clock, opt.clock->is_virtual(), record_topics, record_out, &recorder);
+        !st.ok()) {
+      std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+      return 1;
+    }
+  }
   g_running = exec.get();
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   deixis::Status st = exec->Run();
   g_running = nullptr;
+  if (recorder) {
+    if (auto rs = recorder->Finish(); !rs.ok()) {
+      std::fprintf(stderr, "deixis: %s\n", rs.message().c_str());
+      return 1;
+    }
+    std::printf("captured %llu messages to %s\n", static_cast<unsigned long long>(recorder->messages()),
+                recorder->path().c_str());
+  }
   deixis::graph::RunReport r = exec->Report();
   if (has_truth && !episode.truth.empty()) {
     const deixis::eval::EpisodeScore sc = deixis::eval::ScoreEpisode(episode);
@@ -233,6 +257,71 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
     std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
     return 1;
   }
+  return 0;
+}
+
+int ReplayCommand(const std::string& capture, const std::string& profile, bool update, double tolerance_ms,
+                  const std::string& json) {
+  deixis::graph::GraphSpec spec;
+  if (!Load(profile, &spec)) return 1;
+  deixis::graph::ReplayOptions o;
+  o.update = update;
+  if (tolerance_ms >= 0) o.time_tolerance_ns = static_cast<int64_t>(tolerance_ms * 1e6);
+  deixis::graph::ReplayResult r;
+  if (auto st = deixis::graph::Replay(capture, spec, Registry::Global(), o, &r); !st.ok()) {
+    std::fprintf(stderr, "deixis replay: %s\n", st.message().c_str());
+    return 1;
+  }
+  const double speed = r.wall_s > 0 ? r.capture_s / r.wall_s : 0;
+  std::printf("replay of %s (%s clock) through %s: %zu input messages on %zu topics, %zu outputs compared on %zu "
+              "topics; %.2f s of capture in %.3f s (%.0fx real time); masked: header.trace; time tolerance %.3f ms\n",
+              capture.c_str(), r.capture_clock.c_str(), profile.c_str(), r.inputs, r.input_topics.size(), r.compared,
+              r.per_topic.size(), r.capture_s, r.wall_s, speed, r.tolerance_ns / 1e6);
+  for (const auto& [topic, n] : r.per_topic) std::printf("  %-22s %zu\n", topic.c_str(), n);
+  nlohmann::json j{{"capture", capture}, {"profile", profile}, {"inputs", r.inputs}, {"compared", r.compared},
+                   {"capture_s", r.capture_s}, {"wall_s", r.wall_s}, {"speed", speed}, {"tolerance_ms", r.tolerance_ns / 1e6},
+                   {"updated", update}, {"per_topic", r.per_topic}};
+  if (r.first && !update) {
+    const auto& d = *r.first;
+    std::printf("DIFFERENT: topic %s, message seq %llu (#%zu), field %s: capture %s, replay %s\n", d.topic.c_str(),
+                static_cast<unsigned long long>(d.seq), d.index, d.field.field.c_str(), d.field.expected.c_str(),
+                d.field.got.c_str());
+    j["first_difference"] = {{"topic", d.topic}, {"seq", d.seq}, {"index", d.index}, {"field", d.field.field},
+                             {"capture", d.field.expected}, {"replay", d.field.got}};
+  } else {
+    std::printf(update ? "updated: the capture now holds this replay's outputs\n" : "identical\n");
+    j["first_difference"] = nullptr;
+  }
+  if (!json.empty() && !WriteJson(json, j)) return 1;
+  return r.first && !update ? 1 : 0;
+}
+
+int Inspect(const std::string& capture, const std::string& json) {
+  std::unique_ptr<deixis::mcap::Reader> r;
+  if (auto st = deixis::mcap::Reader::Open(capture, &r); !st.ok()) {
+    std::fprintf(stderr, "deixis inspect: %s\n", st.message().c_str());
+    return 1;
+  }
+  std::map<uint16_t, std::pair<uint64_t, uint64_t>> counts;  // channel -> messages, bytes
+  for (const auto& m : r->messages()) {
+    counts[m.channel_id].first++;
+    counts[m.channel_id].second += m.data.size();
+  }
+  const double span = r->messages().empty() ? 0 : (r->messages().back().log_time - r->messages().front().log_time) / 1e9;
+  std::printf("%s: %zu messages on %zu channels in %llu chunks, %.3f s%s%s\n", capture.c_str(), r->messages().size(),
+              r->channels().size(), static_cast<unsigned long long>(r->chunks()), span, r->truncated() ? "; INCOMPLETE: " : "",
+              r->truncated() ? r->note().c_str() : "");
+  nlohmann::json j{{"file", capture}, {"messages", r->messages().size()}, {"chunks", r->chunks()}, {"span_s", span},
+                   {"complete", !r->truncated()}};
+  j["channels"] = nlohmann::json::object();
+  for (const auto& c : r->channels()) {
+    const auto n = counts[c.id];
+    const deixis::mcap::Schema* s = r->FindSchema(c.schema_id);
+    std::printf("  %-22s %-18s %7llu messages %11llu bytes\n", c.topic.c_str(), s ? s->name.c_str() : "?",
+                static_cast<unsigned long long>(n.first), static_cast<unsigned long long>(n.second));
+    j["channels"][c.topic] = {{"schema", s ? s->name : ""}, {"encoding", c.message_encoding}, {"messages", n.first}, {"bytes", n.second}};
+  }
+  if (!json.empty() && !WriteJson(json, j)) return 1;
   return 0;
 }
 
@@ -334,6 +423,29 @@ int main(int argc, char** argv) {
   simulate->add_option("--voice-share", sim_opt.voice_share, "share of users answering by voice (default 0.25)")->check(CLI::Range(0.0, 1.0));
   simulate->add_option("--threads", sim_opt.threads, "users run in parallel (default: the cores)");
   simulate->add_option("--json", sim_opt.json, "write the figures as JSON");
+  std::string rec_profile, rec_out, rec_topics, rec_report;
+  bool rec_fast = false;
+  double rec_duration = -1;
+  auto* record = app.add_subcommand("record", "run the graph and capture its messages to MCAP");
+  record->add_option("PROFILE", rec_profile, "profile YAML")->required();
+  record->add_option("--out", rec_out, "the capture (.mcap)")->required();
+  record->add_option("--topics", rec_topics, "comma-separated topics (default: all)");
+  record->add_flag("--fast", rec_fast, "virtual clock, single thread");
+  record->add_option("--duration", rec_duration, "stop after this many seconds of (clock) time");
+  record->add_option("--report", rec_report, "write the run report as JSON");
+  std::string rp_capture, rp_profile, rp_json;
+  bool rp_update = false;
+  double rp_tolerance_ms = -1;
+  auto* replay = app.add_subcommand("replay", "feed a capture's sources to the graph and compare every output");
+  replay->add_option("CAPTURE", rp_capture, "the capture (.mcap)")->required();
+  replay->add_option("PROFILE", rp_profile, "profile YAML")->required();
+  replay->add_flag("--update", rp_update, "rewrite the capture's outputs with this replay's");
+  replay->add_option("--tolerance-ms", rp_tolerance_ms, "times (*_ns fields) may differ by this much (default: 0 for a virtual-clock capture, 5 for a live one)");
+  replay->add_option("--json", rp_json, "write the summary as JSON");
+  std::string in_capture, in_json;
+  auto* inspect = app.add_subcommand("inspect", "channels, messages and time span of a capture");
+  inspect->add_option("CAPTURE", in_capture, "the capture (.mcap)")->required();
+  inspect->add_option("--json", in_json, "write it as JSON");
   std::vector<std::string> listen_wavs;
   std::string listen_json, listen_model = deixis::speech::kDefaultModelDir;
   auto* listen = app.add_subcommand("listen", "yes/no answers in WAV recordings, recognised by pocketsphinx");
@@ -360,6 +472,18 @@ int main(int argc, char** argv) {
   if (*check) return Check(profile);
   if (*describe) return Describe(json);
   if (*run) return Run(profile, process, fast, report, duration, quiet);
+  if (*record) {
+    std::vector<std::string> topics;
+    for (size_t a = 0; a < rec_topics.size();) {
+      size_t b = rec_topics.find(',', a);
+      if (b == std::string::npos) b = rec_topics.size();
+      if (b > a) topics.push_back(rec_topics.substr(a, b - a));
+      a = b + 1;
+    }
+    return Run(rec_profile, "", rec_fast, rec_report, rec_duration, true, rec_out, topics);
+  }
+  if (*replay) return ReplayCommand(rp_capture, rp_profile, rp_update, rp_tolerance_ms, rp_json);
+  if (*inspect) return Inspect(in_capture, in_json);
   if (*train) return deixis::cli::Train(train_args);
   if (*evalc) return deixis::cli::Eval(eval_args);
   if (*model) return deixis::cli::Model(model_args);

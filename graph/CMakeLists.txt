@@ -1,9 +1,13 @@
 add_library(deixis_graph STATIC
+  capture.cc
+  compare.cc
   executor.cc
+  mcap.cc
   message.cc
   operator.cc
   profile.cc
   registry.cc
+  replay.cc
   report.cc)
 target_include_directories(deixis_graph PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(deixis_graph

@@ -169,7 +169,8 @@ class ExecutorImpl {
       n->spec = &os;
       n->contract = reg.Find(os.type);
       if (n->contract == nullptr) return NotFound(fmt::format("operator type '{}' not registered", os.type));
-      n->op = reg.Create(os.type, os.params);
+      if (opt_.make_operator) n->op = opt_.make_operator(os);
+      if (n->op == nullptr) n->op = reg.Create(os.type, os.params);
       n->ctx.exec_ = this;
       n->ctx.node_ = n.get();
       n->ctx.rng_.seed(Fnv1a(os.name, spec_.executor.seed));
@@ -729,6 +730,9 @@ flatbuffers::Offset<msg::Header> Context::MakeHeaderFor(int output, int64_t stam
 void Context::EmitBuffer(int output, std::string_view type) {
   auto buf = std::make_shared<const MessageBuffer>(type, builder_.Release());
   exec_->Publish(node_->out_topics[output], std::move(buf));
+}
+void Context::EmitMessage(int output, MessagePtr message) {
+  exec_->Publish(node_->out_topics[output], std::move(message));
 }
 void Context::ScheduleAt(int64_t t_ns) { exec_->ScheduleAt(node_, t_ns); }
 void Context::Report(msg::Severity severity, std::string what) {

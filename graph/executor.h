@@ -42,6 +42,9 @@ struct ExecutorOptions {
   std::string process;             // run only the operators placed here ("" : the only process)
   double duration_s = -1;          // < 0: the profile's executor.duration_s
   bool quiet = false;              // no health lines on stderr
+  // When set and it returns an operator for a spec, that instance runs instead of the registry's
+  // (replay puts its captured sources in place of the real ones).
+  std::function<std::unique_ptr<Operator>(const OperatorSpec&)> make_operator;
 };
 
 struct TopicReport {

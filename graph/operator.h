@@ -192,6 +192,9 @@ class Context {
     EmitBuffer(OutputIndex(port.name), msg::TypeName<T>());
   }
 
+  // Publishes a whole message as it is, header included, on output `output` (in the profile's
+  // order): for replaying captured messages, which keep their own sequence numbers and stamps.
+  void EmitMessage(int output, MessagePtr message);
   // Requests an OnTimer call at `t_ns` (several may be pending).
   void ScheduleAt(int64_t t_ns);
   // Reports bad input or trouble as a HealthEvent on `health.events`; the graph goes on.

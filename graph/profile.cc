@@ -67,6 +67,7 @@ struct RawProfile {
   std::map<std::string, Src> hosts, processes;
   std::optional<Src> default_process;
   std::optional<Src> executor;
+  std::optional<Src> record;
 };
 
 class Loader {
@@ -123,7 +124,7 @@ class Loader {
     }
     const bool deployment = static_cast<bool>(root["extends"]);
     CheckKeys(top, {"extends", "name", "description", "operators", "deadlines", "hosts", "processes",
-                    "placement", "executor"},
+                    "placement", "executor", "record"},
               "a profile");
     if (deployment) {
       Src ext{root["extends"], path};
@@ -170,6 +171,7 @@ class Loader {
       }
     }
     if (auto ex = Child(top, "executor")) raw->executor = ex;
+    if (auto rec = Child(top, "record")) raw->record = rec;
     return true;
   }
 
@@ -566,6 +568,31 @@ class Loader {
         if (ex.node["duration_s"])
           g->executor.duration_s =
               Scalar<double>({ex.node["duration_s"], ex.file}, "duration_s", "a number", 0);
+      }
+    }
+    if (raw.record) {
+      const Src& rec = *raw.record;
+      if (IsMap(rec, "`record`")) {
+        CheckKeys(rec, {"topics", "out"}, "`record`");
+        g->record.enabled = true;
+        if (!rec.node["out"]) {
+          Error(rec.loc(), "`record` needs `out:`, the capture file to write");
+        } else {
+          const std::string out = Scalar<std::string>({rec.node["out"], rec.file}, "out", "a path", "");
+          g->record.out = fs::path(out).is_absolute() ? out : (fs::path(rec.file).parent_path() / out).lexically_normal().string();
+        }
+        if (auto t = rec.node["topics"]) {
+          if (!t.IsSequence()) {
+            Error({rec.file, t.Mark().line + 1}, "`record: topics` must be a list of topic names");
+          } else {
+            for (const auto& name : t) {
+              const std::string topic = name.as<std::string>("");
+              if (g->TopicIndex(topic) < 0)
+                Error({rec.file, name.Mark().line + 1}, fmt::format("`record` names topic '{}', which no operator produces", topic));
+              g->record.topics.push_back(topic);
+            }
+          }
+        }
       }
     }
     if (!g->end_to_end.empty() && !g->executor.trace)

@@ -96,6 +96,13 @@ struct ExecutorSpec {
   double duration_s = 0;          // stop after this much (clock) time; 0: when the sources end
 };
 
+// `record:` of a profile: capture these topics (all when empty) of every run to `out` (MCAP).
+struct RecordSpec {
+  bool enabled = false;
+  std::vector<std::string> topics;
+  std::string out;  // resolved against the profile's folder
+};
+
 struct TopicSpec {
   std::string name;
   std::string type;
@@ -122,6 +129,7 @@ struct GraphSpec {
   std::vector<HostSpec> hosts;
   std::vector<ProcessSpec> processes;
   ExecutorSpec executor;
+  RecordSpec record;
 
   int OperatorIndex(const std::string& name) const;
   int TopicIndex(std::string_view name) const;

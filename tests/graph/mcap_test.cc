@@ -1,0 +1,106 @@
+// The MCAP writer and reader (graph/mcap.h): what is written is read back; a file cut off
+// mid-write is read up to its last whole chunk; a corrupt one fails naming the offset. The
+// independent check is @mcap/core's reader (tests/capture/mcap_core_check.mjs, in ctest).
+#include "graph/mcap.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "messages/schemas.h"
+
+namespace deixis::mcap {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / "deixis-tests";
+  std::filesystem::create_directories(dir);
+  return (dir / (std::to_string(::getpid()) + "-" + name)).string();
+}
+
+// 300 messages on two channels, 10 ms apart, in chunks of at most 4 KiB.
+std::string WriteSample(const std::string& name, bool close = true) {
+  const std::string path = TempPath(name);
+  std::unique_ptr<Writer> w;
+  EXPECT_TRUE(Writer::Open(path, "deixis-test", &w, 4096).ok());
+  const uint16_t s = w->AddSchema("deixis.msg.BodyFrame", "flatbuffer", {1, 2, 3});
+  const uint16_t a = w->AddChannel(s, "body", "flatbuffer", {{"type", "BodyFrame"}});
+  const uint16_t b = w->AddChannel(s, "other", "flatbuffer");
+  for (uint32_t i = 0; i < 300; ++i) {
+    std::vector<uint8_t> data(50 + i % 7, static_cast<uint8_t>(i));
+    EXPECT_TRUE(w->Write(i % 3 == 0 ? b : a, i, 1'000'000'000ull + i * 10'000'000ull, i, data.data(), data.size()).ok());
+  }
+  if (close) EXPECT_TRUE(w->Close().ok());
+  else w.release();  // never closed: as if the power went (its chunks were flushed as they closed)
+  return path;
+}
+
+TEST(Mcap, WhatIsWrittenIsReadBackInTimeOrderWithItsChannelsAndSchemas) {
+  const std::string path = WriteSample("sample.mcap");
+  std::unique_ptr<Reader> r;
+  Status st = Reader::Open(path, &r);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_FALSE(r->truncated());
+  ASSERT_EQ(r->messages().size(), 300u);
+  ASSERT_EQ(r->channels().size(), 2u);
+  EXPECT_EQ(r->channels()[0].metadata.at("type"), "BodyFrame");
+  ASSERT_NE(r->FindSchema(r->channels()[0].schema_id), nullptr);
+  EXPECT_EQ(r->FindSchema(r->channels()[0].schema_id)->data, (std::vector<uint8_t>{1, 2, 3}));
+  EXPECT_GT(r->chunks(), 5u);
+  for (uint32_t i = 0; i < 300; ++i) {
+    EXPECT_EQ(r->messages()[i].sequence, i);
+    EXPECT_EQ(r->messages()[i].data.size(), 50u + i % 7);
+  }
+  std::vector<Message> range;
+  ASSERT_TRUE(r->ReadRange(2'000'000'000ull, 2'100'000'000ull, &range).ok());
+  ASSERT_EQ(range.size(), 10u);  // 2.00 s ... 2.09 s
+  EXPECT_EQ(range.front().sequence, 100u);
+}
+
+TEST(Mcap, ACaptureCutOffMidWriteIsReadUpToItsLastWholeChunk) {
+  const std::string path = WriteSample("cut.mcap");
+  const auto size = std::filesystem::file_size(path);
+  std::filesystem::resize_file(path, size * 6 / 10);  // somewhere inside a chunk
+  std::unique_ptr<Reader> r;
+  Status st = Reader::Open(path, &r);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_TRUE(r->truncated());
+  EXPECT_NE(r->note().find("cut off"), std::string::npos) << r->note();
+  EXPECT_GT(r->messages().size(), 100u);
+  EXPECT_LT(r->messages().size(), 300u);
+  for (size_t i = 0; i < r->messages().size(); ++i) EXPECT_EQ(r->messages()[i].sequence, i);  // a prefix
+
+  const std::string never = WriteSample("never_closed.mcap", false);
+  ASSERT_TRUE(Reader::Open(never, &r).ok());
+  EXPECT_TRUE(r->truncated());
+  EXPECT_GT(r->messages().size(), 250u);  // all but the last, open chunk
+}
+
+TEST(Mcap, ACorruptCaptureFailsNamingTheOffset) {
+  const std::string path = WriteSample("corrupt.mcap");
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(900);
+  f.put('\x5a');
+  f.close();
+  std::unique_ptr<Reader> r;
+  Status st = Reader::Open(path, &r);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("offset"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("corrupt"), std::string::npos) << st.message();
+  std::ofstream(TempPath("notmcap.mcap")) << "hello";
+  st = Reader::Open(TempPath("notmcap.mcap"), &r);
+  EXPECT_NE(st.message().find("offset 0: not an MCAP file"), std::string::npos) << st.message();
+}
+
+TEST(Mcap, EveryMessageTypeHasItsBinarySchema) {
+  const uint8_t* data = nullptr;
+  size_t size = 0;
+  ASSERT_TRUE(msg::BinarySchema("BodyFrame", &data, &size));
+  EXPECT_GT(size, 200u);
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(data) + 4, 4), "BFBS");  // reflection's file identifier
+  EXPECT_FALSE(msg::BinarySchema("NoSuchType", &data, &size));
+}
+
+}  // namespace
+}  // namespace deixis::mcap
