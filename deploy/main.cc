@@ -21,6 +21,8 @@
 #include "deploy/simulate_command.h"
 #include "graph/capture.h"
 #include "graph/mcap.h"
+#include "graph/message.h"
+#include "graph/message_text.h"
 #include "graph/replay.h"
 #include "operators/speech/speech.h"
 
@@ -296,11 +298,53 @@ int ReplayCommand(const std::string& capture, const std::string& profile, bool u
   return r.first && !update ? 1 : 0;
 }
 
-int Inspect(const std::string& capture, const std::string& json) {
+int Inspect(const std::string& capture, const std::string& json, const std::string& topic, bool events) {
   std::unique_ptr<deixis::mcap::Reader> r;
   if (auto st = deixis::mcap::Reader::Open(capture, &r); !st.ok()) {
     std::fprintf(stderr, "deixis inspect: %s\n", st.message().c_str());
     return 1;
+  }
+  // A topic's messages, or the gesture events, verified before they are read.
+  auto messages_of = [&](const deixis::mcap::Channel& c, auto&& fn) -> bool {
+    const auto it = c.metadata.find("type");
+    const std::string type = it == c.metadata.end() ? "" : it->second;
+    for (const auto& m : r->messages()) {
+      if (m.channel_id != c.id) continue;
+      deixis::graph::MessagePtr msg;
+      if (auto st = deixis::graph::MessageFromBytes(type, m.data, &msg); !st.ok()) {
+        std::fprintf(stderr, "deixis inspect: %s: topic %s message %u: %s\n", capture.c_str(), c.topic.c_str(), m.sequence,
+                     st.message().c_str());
+        return false;
+      }
+      fn(m, type, msg);
+    }
+    return true;
+  };
+  if (!topic.empty()) {
+    const deixis::mcap::Channel* c = r->FindChannel(topic);
+    if (c == nullptr) {
+      std::fprintf(stderr, "deixis inspect: %s has no topic '%s'\n", capture.c_str(), topic.c_str());
+      return 1;
+    }
+    bool ok = true;
+    const bool read = messages_of(*c, [&](const deixis::mcap::Message& m, const std::string& type, const deixis::graph::MessagePtr& msg) {
+      std::string text;
+      if (auto st = deixis::graph::MessageToJson(type, msg->data(), &text); !st.ok()) ok = false;
+      std::printf("{\"log_time\": %llu, \"message\": %s}\n", static_cast<unsigned long long>(m.log_time), text.c_str());
+    });
+    return read && ok ? 0 : 1;
+  }
+  if (events) {
+    for (const auto& c : r->channels()) {
+      if (c.metadata.count("type") == 0 || c.metadata.at("type") != "GestureEvent") continue;
+      if (!messages_of(c, [&](const deixis::mcap::Message&, const std::string&, const deixis::graph::MessagePtr& msg) {
+            const auto* g = msg->As<deixis::msg::GestureEvent>();
+            std::printf("%s %s %s %u %u\n", c.topic.c_str(), deixis::msg::EnumNameGestureKind(g->gesture()),
+                        deixis::msg::EnumNameArm(g->arm()), g->begin_frame(), g->end_frame());
+          }))
+        return 1;
+    }
+    return 0;
   }
   std::map<uint16_t, std::pair<uint64_t, uint64_t>> counts;  // channel -> messages, bytes
   for (const auto& m : r->messages()) {
@@ -442,10 +486,13 @@ int main(int argc, char** argv) {
   replay->add_flag("--update", rp_update, "rewrite the capture's outputs with this replay's");
   replay->add_option("--tolerance-ms", rp_tolerance_ms, "times (*_ns fields) may differ by this much (default: 0 for a virtual-clock capture, 5 for a live one)");
   replay->add_option("--json", rp_json, "write the summary as JSON");
-  std::string in_capture, in_json;
+  std::string in_capture, in_json, in_topic;
+  bool in_events = false;
   auto* inspect = app.add_subcommand("inspect", "channels, messages and time span of a capture");
   inspect->add_option("CAPTURE", in_capture, "the capture (.mcap)")->required();
   inspect->add_option("--json", in_json, "write it as JSON");
+  inspect->add_option("--topic", in_topic, "print that topic's messages, one JSON line each (log time, message)");
+  inspect->add_flag("--events", in_events, "print the recognised gestures: topic gesture arm begin_frame end_frame");
   std::vector<std::string> listen_wavs;
   std::string listen_json, listen_model = deixis::speech::kDefaultModelDir;
   auto* listen = app.add_subcommand("listen", "yes/no answers in WAV recordings, recognised by pocketsphinx");
@@ -483,7 +530,7 @@ int main(int argc, char** argv) {
     return Run(rec_profile, "", rec_fast, rec_report, rec_duration, true, rec_out, topics);
   }
   if (*replay) return ReplayCommand(rp_capture, rp_profile, rp_update, rp_tolerance_ms, rp_json);
-  if (*inspect) return Inspect(in_capture, in_json);
+  if (*inspect) return Inspect(in_capture, in_json, in_topic, in_events);
   if (*train) return deixis::cli::Train(train_args);
   if (*evalc) return deixis::cli::Eval(eval_args);
   if (*model) return deixis::cli::Model(model_args);

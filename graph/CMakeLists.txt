@@ -3,6 +3,7 @@ add_library(deixis_graph STATIC
   compare.cc
   executor.cc
   mcap.cc
+  message_text.cc
   message.cc
   operator.cc
   profile.cc

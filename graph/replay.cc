@@ -116,6 +116,10 @@ Status Replay(const std::string& capture, const GraphSpec& spec, const Registry&
   opt.mode = ExecutorOptions::Mode::kSingle;
   opt.clock = &clock;
   opt.quiet = true;
+  // The replay ends where the capture ends (a run stopped by --duration or a signal stops there
+  // too): 1 µs past its last message.
+  if (!reader->messages().empty())
+    opt.duration_s = (static_cast<int64_t>(reader->messages().back().log_time) - start_ns + 1000) / 1e9;
   opt.make_operator = [&](const OperatorSpec& op) -> std::unique_ptr<Operator> {
     if (!IsSourceSpec(op)) return nullptr;
     return std::make_unique<CapturedSource>(std::move(feeds[op.name]));
