@@ -26,3 +26,7 @@ add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TAR
 add_test(NAME replay_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay/replay_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(replay_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+add_test(NAME mcap_core_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/capture/mcap_core_test.sh $<TARGET_FILE:deixis>
+         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/node)
+set_tests_properties(mcap_core_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
