@@ -1,6 +1,7 @@
 // deixis: the command line (DESIGN.md section 9). Exit codes: 0 success, 1 a failed check or bad
 // input (with a message saying what and where), 2 a usage error.
 #include <CLI/CLI.hpp>
+#include <flatbuffers/reflection.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -24,6 +25,9 @@
 #include "graph/message.h"
 #include "graph/message_text.h"
 #include "graph/replay.h"
+#ifdef DEIXIS_HAVE_FOXGLOVE
+#include "graph/viz/visualize.h"
+#endif
 #include "operators/speech/speech.h"
 
 namespace {
@@ -126,7 +130,8 @@ int Describe(const std::string& json_path) {
 }
 
 int Run(const std::string& path, const std::string& process, bool fast, const std::string& report,
-        double duration, bool quiet, std::string record_out = "", std::vector<std::string> record_topics = {}) {
+        double duration, bool quiet, std::string record_out = "", std::vector<std::string> record_topics = {},
+        bool visualize = false) {
   deixis::graph::GraphSpec spec;
   if (!Load(path, &spec)) return 1;
   deixis::graph::SteadyClock steady;
@@ -218,10 +223,23 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
   if (record_out.empty() && spec.record.enabled) {
     record_out = spec.record.out;
     record_topics = spec.record.topics;
+    visualize = spec.record.visualize;
   }
   std::unique_ptr<deixis::graph::Recorder> recorder;
+  std::unique_ptr<deixis::graph::Visualization> viz;
+  if (visualize) {
+#ifdef DEIXIS_HAVE_FOXGLOVE
+    viz = std::make_unique<deixis::viz::FoxgloveScene>();
+#else
+    std::fprintf(stderr, "deixis: this build has no visualization channels: Foxglove's schemas come from the npm "
+                         "package @foxglove/schemas, which deploy/install-deps.sh installs into build/node "
+                         "(then configure again)\n");
+    return 1;
+#endif
+  }
   if (!record_out.empty()) {
-    if (auto st = deixis::graph::Recorder::Start(*exec, spec, opt.clock, opt.clock->is_virtual(), record_topics, record_out, &recorder);
+    if (auto st = deixis::graph::Recorder::Start(*exec, spec, opt.clock, opt.clock->is_virtual(), record_topics, record_out,
+                                                 &recorder, viz.get());
         !st.ok()) {
       std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
       return 1;
@@ -347,16 +365,36 @@ int Inspect(const std::string& capture, const std::string& json, const std::stri
     return 0;
   }
   std::map<uint16_t, std::pair<uint64_t, uint64_t>> counts;  // channel -> messages, bytes
+  // Every message is verified against the schema stored with its channel (flatbuffers reflection),
+  // ours and Foxglove's alike.
+  std::map<uint16_t, const deixis::mcap::Channel*> channel_of;
+  for (const auto& c : r->channels()) channel_of[c.id] = &c;
+  uint64_t bad = 0;
   for (const auto& m : r->messages()) {
     counts[m.channel_id].first++;
     counts[m.channel_id].second += m.data.size();
+    const auto* c = channel_of.count(m.channel_id) ? channel_of[m.channel_id] : nullptr;
+    const deixis::mcap::Schema* s = c ? r->FindSchema(c->schema_id) : nullptr;
+    bool ok = false;
+    if (s != nullptr && s->encoding == "flatbuffer" && !s->data.empty()) {
+      flatbuffers::Verifier sv(s->data.data(), s->data.size());
+      if (reflection::VerifySchemaBuffer(sv)) {
+        const reflection::Schema* schema = reflection::GetSchema(s->data.data());
+        ok = schema->root_table() != nullptr &&
+             flatbuffers::Verify(*schema, *schema->root_table(), m.data.data(), m.data.size());
+      }
+    }
+    if (!ok && bad++ == 0)
+      std::fprintf(stderr, "deixis inspect: %s: message %u of channel %s does not verify against its schema\n", capture.c_str(),
+                   m.sequence, c ? c->topic.c_str() : "?");
   }
   const double span = r->messages().empty() ? 0 : (r->messages().back().log_time - r->messages().front().log_time) / 1e9;
-  std::printf("%s: %zu messages on %zu channels in %llu chunks, %.3f s%s%s\n", capture.c_str(), r->messages().size(),
-              r->channels().size(), static_cast<unsigned long long>(r->chunks()), span, r->truncated() ? "; INCOMPLETE: " : "",
-              r->truncated() ? r->note().c_str() : "");
+  std::printf("%s: %zu messages on %zu channels in %llu chunks, %.3f s; %s%s%s\n", capture.c_str(), r->messages().size(),
+              r->channels().size(), static_cast<unsigned long long>(r->chunks()), span,
+              bad ? fmt::format("{} messages do NOT verify against their schemas", bad).c_str() : "every message verifies against its schema",
+              r->truncated() ? "; INCOMPLETE: " : "", r->truncated() ? r->note().c_str() : "");
   nlohmann::json j{{"file", capture}, {"messages", r->messages().size()}, {"chunks", r->chunks()}, {"span_s", span},
-                   {"complete", !r->truncated()}};
+                   {"complete", !r->truncated()}, {"unverified", bad}};
   j["channels"] = nlohmann::json::object();
   for (const auto& c : r->channels()) {
     const auto n = counts[c.id];
@@ -366,7 +404,7 @@ int Inspect(const std::string& capture, const std::string& json, const std::stri
     j["channels"][c.topic] = {{"schema", s ? s->name : ""}, {"encoding", c.message_encoding}, {"messages", n.first}, {"bytes", n.second}};
   }
   if (!json.empty() && !WriteJson(json, j)) return 1;
-  return 0;
+  return bad ? 1 : 0;
 }
 
 // Yes/no answers from WAV files, with the recogniser the graph's speech_input uses.
@@ -468,7 +506,7 @@ int main(int argc, char** argv) {
   simulate->add_option("--threads", sim_opt.threads, "users run in parallel (default: the cores)");
   simulate->add_option("--json", sim_opt.json, "write the figures as JSON");
   std::string rec_profile, rec_out, rec_topics, rec_report;
-  bool rec_fast = false;
+  bool rec_fast = false, rec_visualize = false;
   double rec_duration = -1;
   auto* record = app.add_subcommand("record", "run the graph and capture its messages to MCAP");
   record->add_option("PROFILE", rec_profile, "profile YAML")->required();
@@ -477,6 +515,7 @@ int main(int argc, char** argv) {
   record->add_flag("--fast", rec_fast, "virtual clock, single thread");
   record->add_option("--duration", rec_duration, "stop after this many seconds of (clock) time");
   record->add_option("--report", rec_report, "write the run report as JSON");
+  record->add_flag("--visualize", rec_visualize, "add Foxglove channels: skeleton, floor, pointing ray, objects, depth cloud");
   std::string rp_capture, rp_profile, rp_json;
   bool rp_update = false;
   double rp_tolerance_ms = -1;
@@ -527,7 +566,7 @@ int main(int argc, char** argv) {
       if (b > a) topics.push_back(rec_topics.substr(a, b - a));
       a = b + 1;
     }
-    return Run(rec_profile, "", rec_fast, rec_report, rec_duration, true, rec_out, topics);
+    return Run(rec_profile, "", rec_fast, rec_report, rec_duration, true, rec_out, topics, rec_visualize);
   }
   if (*replay) return ReplayCommand(rp_capture, rp_profile, rp_update, rp_tolerance_ms, rp_json);
   if (*inspect) return Inspect(in_capture, in_json, in_topic, in_events);

@@ -10,9 +10,11 @@
 namespace deixis::graph {
 
 Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock, bool virtual_clock,
-                       const std::vector<std::string>& topics, const std::string& path, std::unique_ptr<Recorder>* out) {
+                       const std::vector<std::string>& topics, const std::string& path, std::unique_ptr<Recorder>* out,
+                       Visualization* viz) {
   auto r = std::unique_ptr<Recorder>(new Recorder());
   r->path_ = path;
+  r->viz_ = viz;
   DEIXIS_RETURN_IF_ERROR(mcap::Writer::Open(path, "deixis", &r->w_));
   Recorder* self = r.get();
   for (const auto& t : spec.topics) {
@@ -29,13 +31,14 @@ Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock
          {"clock", virtual_clock ? "virtual" : "steady"},
          {"start_ns", std::to_string(clock->NowNs())},  // the run's start: replay starts its clock there
          {"profile", spec.file}});
-    Status st = exec.Tap(t.name, [self, channel, clock](const MessagePtr& m) {
+    Status st = exec.Tap(t.name, [self, channel, clock, type = t.type](const MessagePtr& m) {
       const msg::Header* h = msg::HeaderOf(m->data());
       const int64_t now = clock->NowNs();
       std::lock_guard<std::mutex> lk(self->mu_);
       if (!self->error_.ok()) return;
       self->error_ = self->w_->Write(channel, h ? static_cast<uint32_t>(h->seq()) : 0, static_cast<uint64_t>(std::max<int64_t>(now, 0)),
                                      h ? static_cast<uint64_t>(std::max<int64_t>(h->stamp_ns(), 0)) : 0, m->data(), m->size());
+      if (self->viz_ != nullptr) self->WriteViz(type, m, now);
     });
     if (!st.ok()) {
       if (!topics.empty()) return st;  // asked for by name: it must be here
@@ -45,6 +48,26 @@ Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock
     if (spec.TopicIndex(name) < 0) return InvalidArgument(fmt::format("no topic '{}' to record", name));
   *out = std::move(r);
   return OkStatus();
+}
+
+void Recorder::WriteViz(std::string_view type, const MessagePtr& m, int64_t now) {
+  std::vector<Visualization::Out> outs;
+  viz_->Derive(type, m->data(), now, &outs);
+  for (auto& o : outs) {
+    auto it = viz_channels_.find(o.topic);
+    if (it == viz_channels_.end()) {
+      std::vector<uint8_t> bfbs;
+      if (!viz_->Schema(o.schema, &bfbs)) {
+        error_ = Internal(fmt::format("no binary schema for {}", o.schema));
+        return;
+      }
+      const uint16_t schema = w_->AddSchema(o.schema, "flatbuffer", bfbs);
+      it = viz_channels_.emplace(o.topic, w_->AddChannel(schema, o.topic, "flatbuffer", {{"visualization", "foxglove"}})).first;
+    }
+    const uint64_t t = static_cast<uint64_t>(std::max<int64_t>(now, 0));
+    error_ = w_->Write(it->second, viz_seq_[o.topic]++, t, t, o.data.data(), o.data.size());
+    if (!error_.ok()) return;
+  }
 }
 
 uint64_t Recorder::messages() const {

@@ -3,7 +3,9 @@
 // schema), channel metadata saying the message type, the producer and the clock.
 #pragma once
 
+#include <map>
 #include <memory>
+#include <string_view>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -15,13 +17,30 @@
 
 namespace deixis::graph {
 
+// Visualization channels derived from the raw topics as they are recorded (graph/viz: Foxglove's
+// own schemas, so that the capture opens in Foxglove as a 3D scene with no plug-in).
+class Visualization {
+ public:
+  virtual ~Visualization() = default;
+  struct Out {
+    std::string topic, schema;  // schema: e.g. "foxglove.SceneUpdate"
+    std::vector<uint8_t> data;
+  };
+  // What a message of `type` becomes, at `log_ns`.
+  virtual void Derive(std::string_view type, const uint8_t* data, int64_t log_ns, std::vector<Out>* out) = 0;
+  // The binary schema of a Foxglove type.
+  virtual bool Schema(const std::string& name, std::vector<uint8_t>* bfbs) const = 0;
+};
+
 class Recorder {
  public:
   // Taps `topics` (empty: every topic of the process, the runtime's health topics too) of `exec`
   // before it runs. The log time of a message is `clock`'s time when it was published; its
   // publish time is its header's stamp.
+  // With `viz`, its channels are added too (it must outlive the recorder).
   static Status Start(Executor& exec, const GraphSpec& spec, const Clock* clock, bool virtual_clock,
-                      const std::vector<std::string>& topics, const std::string& path, std::unique_ptr<Recorder>* out);
+                      const std::vector<std::string>& topics, const std::string& path, std::unique_ptr<Recorder>* out,
+                      Visualization* viz = nullptr);
   // Writes the summary; the capture is readable (up to its last chunk) even without it.
   Status Finish();
   uint64_t messages() const;
@@ -31,7 +50,11 @@ class Recorder {
   Recorder() = default;
   std::string path_;
   mutable std::mutex mu_;
+  void WriteViz(std::string_view type, const MessagePtr& m, int64_t now);  // under mu_
   std::unique_ptr<mcap::Writer> w_;
+  Visualization* viz_ = nullptr;
+  std::map<std::string, uint16_t> viz_channels_;
+  std::map<std::string, uint32_t> viz_seq_;
   Status error_;
 };
 

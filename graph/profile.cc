@@ -573,7 +573,9 @@ class Loader {
     if (raw.record) {
       const Src& rec = *raw.record;
       if (IsMap(rec, "`record`")) {
-        CheckKeys(rec, {"topics", "out"}, "`record`");
+        CheckKeys(rec, {"topics", "out", "visualize"}, "`record`");
+        if (rec.node["visualize"])
+          g->record.visualize = Scalar<bool>({rec.node["visualize"], rec.file}, "visualize", "true or false", false);
         g->record.enabled = true;
         if (!rec.node["out"]) {
           Error(rec.loc(), "`record` needs `out:`, the capture file to write");

@@ -101,6 +101,7 @@ struct RecordSpec {
   bool enabled = false;
   std::vector<std::string> topics;
   std::string out;  // resolved against the profile's folder
+  bool visualize = false;  // add Foxglove visualization channels
 };
 
 struct TopicSpec {

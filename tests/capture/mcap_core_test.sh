@@ -18,6 +18,20 @@ run_check() {
   fi
 }
 run_check "$src/tests/replay/sim_short.mcap"
+# With the Foxglove channels (when this build has them): every message, Foxglove's too, verifies
+# against the schema stored with it, and @mcap/core reads them all.
+if "$deixis" record "$src/tests/replay/sim_short.yaml" --fast --visualize --out "$tmp/viz.mcap" >/dev/null 2>"$tmp/viz.err"; then
+  "$deixis" inspect "$tmp/viz.mcap" >"$tmp/viz.txt"
+  if grep -q "every message verifies against its schema" "$tmp/viz.txt" && grep -q "/viz/skeleton .*foxglove.SceneUpdate" "$tmp/viz.txt" \
+     && grep -q "/viz/depth .*foxglove.PointCloud" "$tmp/viz.txt" && grep -q "/viz/objects" "$tmp/viz.txt"; then
+    echo "ok   the visualization channels are there and verify"
+  else
+    echo "FAIL the visualization channels"; cat "$tmp/viz.txt"; fail=1
+  fi
+  run_check "$tmp/viz.mcap"
+else
+  echo "note: no visualization channels in this build: $(cat "$tmp/viz.err")"
+fi
 if [ -d "$src/../shared/data/hr2i_hupba" ]; then
   "$deixis" record "$src/profiles/recording.yaml" --fast --out "$tmp/hupba.mcap" >/dev/null && run_check "$tmp/hupba.mcap"
 fi
