@@ -19,6 +19,7 @@
 #include "operators/dialogue/dialogue_logic.h"
 #include "deploy/recognition_commands.h"
 #include "deploy/segment_command.h"
+#include "deploy/profile_command.h"
 #include "deploy/simulate_command.h"
 #include "graph/capture.h"
 #include "graph/mcap.h"
@@ -525,6 +526,12 @@ int main(int argc, char** argv) {
   replay->add_flag("--update", rp_update, "rewrite the capture's outputs with this replay's");
   replay->add_option("--tolerance-ms", rp_tolerance_ms, "times (*_ns fields) may differ by this much (default: 0 for a virtual-clock capture, 5 for a live one)");
   replay->add_option("--json", rp_json, "write the summary as JSON");
+  deixis::cli::ProfileOptions prof;
+  auto* profilec = app.add_subcommand("profile", "a latency profiling run: percentiles, Chrome trace, HTML report");
+  profilec->add_option("PROFILE", prof.profile, "profile YAML")->required();
+  profilec->add_option("--out", prof.out_dir, "folder for profile.json, trace.json and report.html")->required();
+  profilec->add_option("--duration", prof.duration_s, "stop after this many seconds");
+  profilec->add_option("--process", prof.process, "profile only the operators placed in this process");
   std::string in_capture, in_json, in_topic;
   bool in_events = false;
   auto* inspect = app.add_subcommand("inspect", "channels, messages and time span of a capture");
@@ -569,6 +576,7 @@ int main(int argc, char** argv) {
     return Run(rec_profile, "", rec_fast, rec_report, rec_duration, true, rec_out, topics, rec_visualize);
   }
   if (*replay) return ReplayCommand(rp_capture, rp_profile, rp_update, rp_tolerance_ms, rp_json);
+  if (*profilec) return deixis::cli::Profile(prof);
   if (*inspect) return Inspect(in_capture, in_json, in_topic, in_events);
   if (*train) return deixis::cli::Train(train_args);
   if (*evalc) return deixis::cli::Eval(eval_args);

@@ -45,6 +45,14 @@ if [ -d "$src/../shared/data/hr2i_hupba" ]; then
   "$deixis" simulate --users 3 --seed 9 --out "$tmp/simu3" --json "$tmp/simu3.json" >/dev/null
   check "the same seed gives the same users and outcomes" '[ -s "$tmp/simu2.json" ] && grep -q "\"successes\"" "$tmp/simu2.json" && diff <(grep -v wall_s "$tmp/simu2.json" | grep -v "\"mean\"\|\"std\"\|\"p95\"") <(grep -v wall_s "$tmp/simu3.json" | grep -v "\"mean\"\|\"std\"\|\"p95\"") >/dev/null'
 
+  "$deixis" profile "$src/tests/replay/sim_short.yaml" --out "$tmp/prof" --duration 8 >"$tmp/prof.txt"; rc=$?
+  check "profile exits 0 and writes its report" '[ $rc -eq 0 ] && [ -s "$tmp/prof/report.html" ] && [ -s "$tmp/prof/profile.json" ]'
+  check "profile measures every operator and end-to-end latency" 'grep -q "^features " "$tmp/prof.txt" && grep -q "gesture end -> first robot command" "$tmp/prof.txt" && grep -q "\"from_origin\"" "$tmp/prof/profile.json"'
+  check "the HTML report has histograms and a timeline" 'grep -q "<svg" "$tmp/prof/report.html" && grep -q "Timeline" "$tmp/prof/report.html"'
+  if command -v node >/dev/null; then
+    check "the trace is valid Chrome trace event JSON" 'node "$src/tests/capture/chrome_trace_check.mjs" "$tmp/prof/trace.json"'
+  fi
+
   "$deixis" run "$src/profiles/sim.yaml" --report "$tmp/s.json" >"$tmp/sout" &
   pid=$!
   sleep 1; kill -INT $pid; wait $pid; rc=$?
