@@ -206,6 +206,12 @@ int Profile(const ProfileOptions& o) {
   j["gesture_end_to_first_command"] = to_command.Json();
   j["gesture_end_to_robot_start"] = to_start.Json();
   j["deadline_misses"] = {{"period", r.period_misses}, {"budget", r.budget_misses}, {"end_to_end", r.end_to_end_misses}};
+  // Every invocation (also those that emit nothing, like the DTW bank on most frames), as the
+  // executor measured it.
+  j["handling"] = nlohmann::json::object();
+  for (const auto& op : r.operators)
+    j["handling"][op.name] = {{"handled", op.handled}, {"timers", op.timers}, {"p50_us", op.p50_ns / 1e3},
+                              {"p99_us", op.p99_ns / 1e3}, {"max_us", op.max_ns / 1e3}};
 
   // Chrome trace events: one track (thread) per operator, one slice per message it emitted.
   nlohmann::json events = nlohmann::json::array();
@@ -237,10 +243,16 @@ int Profile(const ProfileOptions& o) {
   };
   std::vector<std::pair<std::string, const Samples*>> rows;
   for (const auto& [n, s] : op_latency) rows.push_back({node_name(n), &s});
-  table("Operators (received to emitted)", rows);
+  table("Operators: input handed over to message emitted (from the trace stamps)", rows);
   html += "<div>";
   for (const auto& [n, s] : op_latency) html += HistogramSvg(s, node_name(n));
   html += "</div>";
+  html += "<h2>Every invocation (the executor's own measure)</h2><table><tr><th></th><th>handled</th><th>timers</th>"
+          "<th>p50 µs</th><th>p99 µs</th><th>max µs</th></tr>";
+  for (const auto& op : r.operators)
+    html += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.1f}</td><td>{:.1f}</td><td>{:.1f}</td></tr>", Html(op.name),
+                        op.handled, op.timers, op.p50_ns / 1e3, op.p99_ns / 1e3, op.max_ns / 1e3);
+  html += "</table>";
   rows.clear();
   for (const auto& [k, s] : edge_latency) rows.push_back({spec.topics[k.first].name + " → " + node_name(k.second), &s});
   table("Edges (published to received)", rows);
