@@ -212,12 +212,15 @@ class ExecutorImpl {
 
   Status Run() {
     wall_start_ = SteadyNs();
-    for (size_t i = 0; i < nodes_.size(); ++i) {
+    // Consumers first, sources last: a source starts its stream (reads the clock for its first
+    // frame) only once everything downstream is ready, so a slow Open (the gesture models are
+    // rebuilt from recordings) never makes a live source's first frames pile up and drop.
+    for (size_t i = nodes_.size(); i-- > 0;) {
       NodeState& n = *nodes_[i];
       Status st = n.op->Open(n.ctx);
       if (!st.ok()) {
         // Close what was opened, in reverse, so that nothing is left half set up.
-        for (size_t k = i; k-- > 0;) (void)nodes_[k]->op->Close(nodes_[k]->ctx);
+        for (size_t k = i + 1; k < nodes_.size(); ++k) (void)nodes_[k]->op->Close(nodes_[k]->ctx);
         stop_reason_ = fmt::format("error: {} failed to open: {}", n.spec->name, st.message());
         wall_end_ = SteadyNs();
         return FailedPrecondition(fmt::format("operator '{}' failed to open: {}", n.spec->name,
