@@ -30,3 +30,11 @@ set_tests_properties(replay_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 add_test(NAME mcap_core_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/capture/mcap_core_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/node)
 set_tests_properties(mcap_core_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The DDS transport, with a second process.
+add_executable(dds_peer graph/dds_peer.cc)
+target_link_libraries(dds_peer PRIVATE deixis_dds)
+target_include_directories(dds_peer PRIVATE ${PROJECT_SOURCE_DIR})
+deixis_test(NAME dds_test SRCS graph/dds_test.cc DEPS deixis_dds)
+target_compile_definitions(dds_test PRIVATE DEIXIS_DDS_PEER="$<TARGET_FILE:dds_peer>")
+add_dependencies(dds_test dds_peer)

@@ -1,0 +1,285 @@
+// The one translation unit with Cyclone DDS in it (graph/dds_transport.h).
+#include "graph/dds_transport.h"
+
+#include <dds/dds.h>
+#include <dds/ddsc/dds_loan_api.h>  // dds.h does not include it: without it the loan calls compile as implicit declarations
+#include <dds/ddsi/ddsi_serdata.h>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstring>
+#include <mutex>
+#include <thread>
+
+#include "envelope.h"  // idlc's, in the build folder
+
+namespace deixis::graph::dds {
+
+namespace {
+
+const dds_topic_descriptor_t* kDescriptors[] = {&deixis_dds_Envelope4K_desc, &deixis_dds_Envelope64K_desc,
+                                                &deixis_dds_Envelope512K_desc, &deixis_dds_Envelope2M_desc};
+const size_t kSampleSizes[] = {sizeof(deixis_dds_Envelope4K), sizeof(deixis_dds_Envelope64K),
+                               sizeof(deixis_dds_Envelope512K), sizeof(deixis_dds_Envelope2M)};
+static_assert(sizeof(deixis_dds_Envelope4K::data) == kSizeClasses[0]);
+static_assert(sizeof(deixis_dds_Envelope2M::data) == kSizeClasses[3]);
+constexpr size_t kHeader = 8;  // offset and size before data[] in every envelope
+
+// All envelopes share the layout {uint32 offset; uint32 size; octet data[N]}.
+struct EnvelopeView {
+  uint32_t offset, size;
+  uint8_t data[1];
+};
+
+Status DdsError(const std::string& what, dds_return_t rc) {
+  return Internal(fmt::format("DDS: {}: {}", what, dds_strretcode(rc)));
+}
+
+dds_qos_t* MessageQos() {
+  // What shared memory allows: volatile, keep-last at most 16, no DDS deadline (the runtime
+  // monitors deadlines itself from the headers' stamps).
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 8);
+  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+  return q;
+}
+
+class DdsWriter final : public Writer {
+ public:
+  DdsWriter(dds_entity_t w, int cls, std::string topic) : w_(w), cls_(cls), topic_(std::move(topic)) {
+    zero_copy_ = dds_is_loan_available(w_);
+    if (!zero_copy_) heap_.resize(kSampleSizes[cls_]);
+  }
+  ~DdsWriter() override { dds_delete(w_); }
+  bool zero_copy() const override { return zero_copy_; }
+  Status Loan(uint8_t** data, size_t* capacity) override {
+    if (loaned_ != nullptr) return FailedPrecondition(fmt::format("topic {}: a loan is already out", topic_));
+    void* sample = nullptr;
+    if (zero_copy_) {
+      if (dds_return_t rc = dds_loan_sample(w_, &sample); rc != DDS_RETCODE_OK)
+        return DdsError(fmt::format("loaning a sample on {}", topic_), rc);
+    } else {
+      sample = heap_.data();
+    }
+    loaned_ = static_cast<EnvelopeView*>(sample);
+    *data = loaned_->data;
+    *capacity = kSizeClasses[cls_];
+    return OkStatus();
+  }
+  Status Publish(size_t size) override {
+    if (loaned_ == nullptr) return FailedPrecondition(fmt::format("topic {}: nothing loaned to publish", topic_));
+    if (size > kSizeClasses[cls_])
+      return InvalidArgument(fmt::format("topic {}: a {} byte message does not fit its {} byte envelope", topic_, size,
+                                         kSizeClasses[cls_]));
+    loaned_->offset = static_cast<uint32_t>(kSizeClasses[cls_] - size);
+    loaned_->size = static_cast<uint32_t>(size);
+    EnvelopeView* s = loaned_;
+    loaned_ = nullptr;
+    if (dds_return_t rc = dds_write(w_, s); rc != DDS_RETCODE_OK) return DdsError(fmt::format("writing on {}", topic_), rc);
+    return OkStatus();
+  }
+  Status Write(const uint8_t* data, size_t size) override {
+    if (size > kSizeClasses[cls_])
+      return InvalidArgument(fmt::format("topic {}: a {} byte message does not fit its {} byte envelope", topic_, size,
+                                         kSizeClasses[cls_]));
+    uint8_t* buf = nullptr;
+    size_t cap = 0;
+    DEIXIS_RETURN_IF_ERROR(Loan(&buf, &cap));
+    std::memcpy(buf + cap - size, data, size);
+    return Publish(size);
+  }
+
+ private:
+  dds_entity_t w_;
+  int cls_;
+  std::string topic_;
+  bool zero_copy_ = false;
+  std::vector<uint8_t> heap_;
+  EnvelopeView* loaned_ = nullptr;
+};
+
+class DdsReader final : public Reader {
+ public:
+  DdsReader(dds_entity_t participant, dds_entity_t r, int cls, std::function<void(const uint8_t*, size_t)> fn)
+      : r_(r), cls_(cls), fn_(std::move(fn)) {
+    zero_copy_ = dds_is_shared_memory_available(r_);
+    ws_ = dds_create_waitset(participant);
+    cond_ = dds_create_readcondition(r_, DDS_ANY_STATE);
+    stop_ = dds_create_guardcondition(participant);
+    dds_waitset_attach(ws_, cond_, 0);
+    dds_waitset_attach(ws_, stop_, 1);
+    heap_.resize(kSampleSizes[cls_]);
+    thread_ = std::thread([this] { Loop(); });
+  }
+  ~DdsReader() override {
+    dds_set_guardcondition(stop_, true);
+    thread_.join();
+    dds_delete(ws_);
+    dds_delete(cond_);
+    dds_delete(stop_);
+    dds_delete(r_);
+  }
+  bool zero_copy() const override { return zero_copy_; }
+
+ private:
+  void Loop() {
+    for (;;) {
+      dds_attach_t triggered[2];
+      const dds_return_t n = dds_waitset_wait(ws_, triggered, 2, DDS_MSECS(200));
+      bool stop = false;
+      for (dds_return_t i = 0; i < n; ++i) stop |= triggered[i] == 1;
+      if (stop) return;
+      Drain();
+    }
+  }
+  void Drain() {
+    for (;;) {
+      struct ddsi_serdata* sd[16];
+      dds_sample_info_t info[16];
+      const dds_return_t n = dds_takecdr(r_, sd, 16, info, DDS_ANY_STATE);
+      if (n <= 0) return;
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (info[i].valid_data) {
+          const EnvelopeView* env = nullptr;
+          if (sd[i]->iox_chunk != nullptr) {
+            env = static_cast<const EnvelopeView*>(sd[i]->iox_chunk);  // in place, in shared memory
+          } else if (ddsi_serdata_to_sample(sd[i], heap_.data(), nullptr, nullptr)) {
+            env = reinterpret_cast<const EnvelopeView*>(heap_.data());
+          }
+          // A malformed envelope (offset and size outside its data) is dropped, never read.
+          if (env != nullptr && env->size > 0 && static_cast<uint64_t>(env->offset) + env->size <= kSizeClasses[cls_])
+            fn_(env->data + env->offset, env->size);
+        }
+        ddsi_serdata_unref(sd[i]);
+      }
+    }
+  }
+  dds_entity_t r_, ws_ = 0, cond_ = 0, stop_ = 0;
+  int cls_;
+  std::function<void(const uint8_t*, size_t)> fn_;
+  bool zero_copy_ = false;
+  std::vector<uint8_t> heap_;
+  std::thread thread_;
+};
+
+class DdsParticipant final : public Participant {
+ public:
+  DdsParticipant(dds_entity_t p, dds_entity_t domain, std::string system, bool shm)
+      : p_(p), domain_(domain), system_(std::move(system)), shm_(shm) {}
+  ~DdsParticipant() override {
+    dds_delete(p_);
+    // The domain too, when this participant made it: it holds the process's registration with
+    // RouDi, which otherwise waits for this process to go before it can stop.
+    if (domain_ > 0) dds_delete(domain_);
+  }
+  bool shared_memory() const override { return shm_; }
+
+  Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out) override {
+    int cls = 0;
+    dds_entity_t t = 0;
+    DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, &t, &cls));
+    dds_qos_t* q = MessageQos();
+    const dds_entity_t w = dds_create_writer(p_, t, q, nullptr);
+    dds_delete_qos(q);
+    if (w < 0) return DdsError(fmt::format("creating the writer of {}", topic), w);
+    *out = std::make_unique<DdsWriter>(w, cls, topic);
+    return OkStatus();
+  }
+  Status CreateReader(const std::string& topic, size_t max_bytes, std::function<void(const uint8_t*, size_t)> fn,
+                      std::unique_ptr<Reader>* out) override {
+    int cls = 0;
+    dds_entity_t t = 0;
+    DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, &t, &cls));
+    dds_qos_t* q = MessageQos();
+    const dds_entity_t r = dds_create_reader(p_, t, q, nullptr);
+    dds_delete_qos(q);
+    if (r < 0) return DdsError(fmt::format("creating the reader of {}", topic), r);
+    *out = std::make_unique<DdsReader>(p_, r, cls, std::move(fn));
+    return OkStatus();
+  }
+
+ private:
+  Status Topic(const std::string& topic, size_t max_bytes, dds_entity_t* t, int* cls) {
+    *cls = SizeClassFor(max_bytes);
+    if (*cls < 0)
+      return InvalidArgument(fmt::format("topic {}: messages of up to {} bytes exceed the largest envelope ({} bytes)", topic,
+                                         max_bytes, kSizeClasses[3]));
+    // DDS topic names allow letters, digits and underscores: "<system>_<topic with . as _>".
+    std::string name = system_ + "_" + topic;
+    for (char& c : name)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+    dds_qos_t* q = MessageQos();
+    *t = dds_create_topic(p_, kDescriptors[*cls], name.c_str(), q, nullptr);
+    dds_delete_qos(q);
+    if (*t < 0) return DdsError(fmt::format("creating topic {}", name), *t);
+    return OkStatus();
+  }
+  dds_entity_t p_, domain_;
+  std::string system_;
+  bool shm_;
+};
+
+std::mutex g_domains_mu;
+
+}  // namespace
+
+int SizeClassFor(size_t max_bytes) {
+  for (int i = 0; i < 4; ++i)
+    if (max_bytes <= kSizeClasses[i]) return i;
+  return -1;
+}
+
+bool RouDiRunning() {
+  // RouDi holds an exclusive lock on this file while it runs (stale files from a crash are not).
+  const int fd = ::open("/tmp/iox-unique-roudi.lock", O_RDONLY);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  if (!held) ::flock(fd, LOCK_UN);
+  ::close(fd);
+  return held;
+}
+
+std::string CycloneConfig(const Options& o, bool shared_memory) {
+  std::string peers;
+  for (const auto& p : o.peers) peers += fmt::format("<Peer address=\"{}\"/>", p);
+  return fmt::format(
+      "<CycloneDDS><Domain id=\"any\">"
+      "<General><Interfaces><NetworkInterface address=\"{}\"/></Interfaces>"
+      "<AllowMulticast>{}</AllowMulticast></General>"
+      "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>"
+      "<Peers>{}</Peers></Discovery>"
+      "<SharedMemory><Enable>{}</Enable><LogLevel>warn</LogLevel></SharedMemory>"
+      "</Domain></CycloneDDS>",
+      o.address, o.multicast ? "true" : "false", peers, shared_memory ? "true" : "false");
+}
+
+std::string RouDiConfig(const std::vector<size_t>& payload_classes, int chunks_per_class) {
+  std::string toml = "[general]\nversion = 1\n\n[[segment]]\n\n";
+  for (size_t p : payload_classes)
+    toml += fmt::format("[[segment.mempool]]\nsize = {}\ncount = {}\n\n", (p + kHeader + 104 + 63) / 64 * 64, chunks_per_class);
+  return toml;
+}
+
+Status Participant::Create(const Options& o, std::unique_ptr<Participant>* out, std::string* warning) {
+  const bool shm = o.shared_memory && RouDiRunning();
+  if (o.shared_memory && !shm && warning != nullptr)
+    *warning = "iceoryx's RouDi is not running: the DDS topics go over the network path (no shared memory)";
+  dds_entity_t domain = 0;
+  {
+    std::lock_guard<std::mutex> lk(g_domains_mu);
+    const std::string xml = CycloneConfig(o, shm);
+    domain = dds_create_domain(o.domain, xml.c_str());
+    // Already made in this process (a second participant): it keeps its first configuration.
+    if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) return DdsError("creating the domain", domain);
+  }
+  const dds_entity_t p = dds_create_participant(o.domain, nullptr, nullptr);
+  if (p < 0) return DdsError("creating the participant", p);
+  *out = std::make_unique<DdsParticipant>(p, domain > 0 ? domain : 0, o.system, shm);
+  return OkStatus();
+}
+
+}  // namespace deixis::graph::dds

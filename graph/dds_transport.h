@@ -1,0 +1,81 @@
+// Messages between processes and hosts over Cyclone DDS (Debian's 0.10.2, C API), wrapped once
+// here: the only place that includes DDS headers. On one host, when iceoryx's RouDi runs, a
+// writer loans a fixed-size sample from shared memory, the flatbuffer is built straight into it,
+// and a reader reads it in place (dds_takecdr and the serdata's iceoryx chunk); otherwise, and
+// between hosts, the same topics go over UDP. Every participant gets an explicit Cyclone
+// configuration (interface, unicast peers, multicast off by default), never the machine's default
+// interface by accident; systems are kept apart by a topic-name prefix, not by partitions (which
+// Cyclone 0.10.2 ignores on the shared-memory path).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graph/status.h"
+
+namespace deixis::graph::dds {
+
+// The envelopes' payload sizes (messages/envelope.idl). A topic uses the smallest that holds its
+// largest message; a message larger than its topic's class is refused with the sizes.
+inline constexpr size_t kSizeClasses[] = {4096, 65536, 524288, 2097152};
+int SizeClassFor(size_t max_bytes);  // index into kSizeClasses, or -1 when none is large enough
+
+// iceoryx's RouDi daemon is running on this host (in this mount namespace): it holds its lock.
+bool RouDiRunning();
+
+struct Options {
+  uint32_t domain = 0;
+  std::string system = "deixis";      // topic names: "<system>/<topic>"
+  std::string address = "127.0.0.1";  // the network interface (by address) to use
+  std::vector<std::string> peers;     // unicast discovery peers
+  bool multicast = false;
+  bool shared_memory = true;          // used when RouDi runs
+};
+
+// The Cyclone DDS XML for `o` (what `deixis deploy --print` shows).
+std::string CycloneConfig(const Options& o, bool shared_memory);
+
+// The iceoryx RouDi configuration (TOML) with memory pools for these payload classes: each chunk
+// needs payload + 104 bytes (the chunk header and the envelope's offset and size), with headroom.
+std::string RouDiConfig(const std::vector<size_t>& payload_classes, int chunks_per_class);
+
+class Writer {
+ public:
+  virtual ~Writer() = default;
+  // Memory for one message of up to `capacity` bytes (the topic's class): in shared memory when
+  // the path is zero-copy, else a heap sample. Build the flatbuffer so that it ends at
+  // data + capacity (a flatbuffers builder over it does), then Publish its size.
+  virtual Status Loan(uint8_t** data, size_t* capacity) = 0;
+  virtual Status Publish(size_t size) = 0;
+  // Copies `size` bytes into a sample and writes it.
+  virtual Status Write(const uint8_t* data, size_t size) = 0;
+  virtual bool zero_copy() const = 0;  // loans come from shared memory
+};
+
+class Reader {
+ public:
+  virtual ~Reader() = default;
+  virtual bool zero_copy() const = 0;
+};
+
+class Participant {
+ public:
+  // Shared memory is used only when asked and RouDi runs (creating a shared-memory participant
+  // without RouDi blocks for a minute and aborts the process); else the network path, with one
+  // warning in `warning`.
+  static Status Create(const Options& o, std::unique_ptr<Participant>* out, std::string* warning);
+  virtual ~Participant() = default;
+  virtual bool shared_memory() const = 0;
+  virtual Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out) = 0;
+  // `on_message` runs on the reader's own thread with the message's bytes, valid during the call
+  // (in shared memory: the chunk itself).
+  virtual Status CreateReader(const std::string& topic, size_t max_bytes,
+                              std::function<void(const uint8_t* data, size_t size)> on_message,
+                              std::unique_ptr<Reader>* out) = 0;
+};
+
+}  // namespace deixis::graph::dds

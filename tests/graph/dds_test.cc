@@ -1,0 +1,197 @@
+// The DDS transport (graph/dds_transport.h), with a second process (dds_peer) on this host: the
+// network path carries the bytes as they were; with RouDi running, the message is built in a loaned
+// shared-memory chunk and read in place, without a copy on either side (proved by address: the
+// same /dev/shm segment and offset in both processes); without RouDi, shared memory falls back to
+// the network path with a warning, at once; oversized messages are refused with the sizes.
+#include "graph/dds_transport.h"
+
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "tests/graph/shm_maps.h"
+
+extern char** environ;
+
+namespace deixis::graph::dds {
+namespace {
+
+struct Received {
+  std::mutex mu;
+  std::condition_variable cv;
+  std::vector<std::vector<uint8_t>> messages;
+  std::vector<std::pair<std::string, size_t>> where;  // shm segment and offset ("" when not in shm)
+  void Add(const uint8_t* d, size_t n) {
+    std::lock_guard<std::mutex> lk(mu);
+    messages.emplace_back(d, d + n);
+    std::string seg;
+    size_t off = 0;
+    where.push_back(testing::ShmOffset(d, &seg, &off) ? std::make_pair(seg, off) : std::make_pair(std::string(), size_t{0}));
+    cv.notify_all();
+  }
+  bool WaitFor(size_t n, int seconds) {
+    std::unique_lock<std::mutex> lk(mu);
+    return cv.wait_for(lk, std::chrono::seconds(seconds), [&] { return messages.size() >= n; });
+  }
+};
+
+// Starts dds_peer with its stdout into `out`.
+pid_t StartPeer(const std::vector<std::string>& args, const std::string& out) {
+  std::vector<std::string> a = {DEIXIS_DDS_PEER};
+  a.insert(a.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+std::string Slurp(const std::string& path) {
+  std::ifstream f(path);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+// Runs dds_peer; returns its stdout.
+std::string RunPeer(const std::vector<std::string>& args) {
+  const std::string out = (std::filesystem::temp_directory_path() / ("dds_peer_" + std::to_string(::getpid()) + ".txt")).string();
+  std::vector<std::string> a = {DEIXIS_DDS_PEER};
+  a.insert(a.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid;
+  EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::ifstream f(out);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+TEST(Dds, TheNetworkPathCarriesTheBytesBetweenProcesses) {
+  Options o;
+  o.domain = 41;
+  o.shared_memory = false;
+  std::unique_ptr<Participant> p;
+  ASSERT_TRUE(Participant::Create(o, &p, nullptr).ok());
+  EXPECT_FALSE(p->shared_memory());
+  Received got;
+  std::unique_ptr<Reader> r;
+  ASSERT_TRUE(p->CreateReader("net_test", 1000, [&](const uint8_t* d, size_t n) { got.Add(d, n); }, &r).ok());
+  const std::string peer = RunPeer({"write", "41", "net_test", "1000", "5", "net"});
+  ASSERT_TRUE(got.WaitFor(5, 10)) << peer;
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_EQ(got.messages[i].size(), 1000u);
+    for (size_t k = 0; k < 1000; ++k) ASSERT_EQ(got.messages[i][k], static_cast<uint8_t>(i + k));
+  }
+}
+
+TEST(Dds, OversizedMessagesAreRefusedWithTheirSizes) {
+  Options o;
+  o.domain = 42;
+  o.shared_memory = false;
+  std::unique_ptr<Participant> p;
+  ASSERT_TRUE(Participant::Create(o, &p, nullptr).ok());
+  std::unique_ptr<Writer> w;
+  Status st = p->CreateWriter("big", 3 << 20, &w);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("exceed the largest envelope (2097152 bytes)"), std::string::npos) << st.message();
+  ASSERT_TRUE(p->CreateWriter("small", 100, &w).ok());
+  std::vector<uint8_t> msg(5000, 1);
+  st = w->Write(msg.data(), msg.size());
+  EXPECT_NE(st.message().find("a 5000 byte message does not fit its 4096 byte envelope"), std::string::npos) << st.message();
+}
+
+TEST(Dds, WithoutRouDiSharedMemoryFallsBackToTheNetworkAtOnce) {
+  if (RouDiRunning()) GTEST_SKIP() << "a RouDi runs on this host";
+  Options o;
+  o.domain = 43;
+  o.shared_memory = true;
+  std::unique_ptr<Participant> p;
+  std::string warning;
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(Participant::Create(o, &p, &warning).ok());
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));  // not the 60 s block
+  EXPECT_FALSE(p->shared_memory());
+  EXPECT_NE(warning.find("RouDi is not running"), std::string::npos);
+}
+
+class RouDi {
+ public:
+  RouDi() {
+    const std::string cfg = (std::filesystem::temp_directory_path() / "deixis-test-roudi.toml").string();
+    std::ofstream(cfg) << RouDiConfig({4096, 65536, 524288}, 64);
+    std::vector<std::string> a = {"iox-roudi", "-c", cfg, "-l", "warning"};
+    std::vector<char*> argv;
+    for (auto& s : a) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    if (posix_spawnp(&pid_, "iox-roudi", nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    for (int i = 0; i < 50 && pid_ > 0 && !RouDiRunning(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ~RouDi() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      int status = 0;
+      for (int i = 0; i < 50 && waitpid(pid_, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (waitpid(pid_, &status, WNOHANG) == 0) {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &status, 0);
+      }
+    }
+  }
+  bool up() const { return pid_ > 0 && RouDiRunning(); }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// Both ends are child processes: RouDi, when it stops, terminates the processes still registered
+// with it, and iceoryx's registration lasts as long as the process.
+TEST(Dds, SharedMemoryCarriesAMessageWithoutACopyOnEitherSide) {
+  if (RouDiRunning()) GTEST_SKIP() << "another RouDi runs on this host: this test starts its own";
+  RouDi roudi;
+  if (!roudi.up()) GTEST_SKIP() << "iox-roudi could not be started (apt-get install iceoryx)";
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string rout = (dir / ("dds_reader_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string wout = (dir / ("dds_writer_" + std::to_string(::getpid()) + ".txt")).string();
+  const pid_t reader = StartPeer({"read", "44", "shm_test", "60000", "3", "shm"}, rout);
+  for (int i = 0; i < 50 && Slurp(rout).find("ready") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const pid_t writer = StartPeer({"write", "44", "shm_test", "60000", "3", "shm"}, wout);
+  int status = 0;
+  waitpid(writer, &status, 0);
+  waitpid(reader, &status, 0);
+  const std::string r = Slurp(rout), w = Slurp(wout);
+  EXPECT_NE(r.find("ready zero-copy"), std::string::npos) << r;
+  for (int i = 0; i < 3; ++i) {
+    // The writer built message i at SEGMENT+OFFSET in shared memory; the reader read it there.
+    const std::string tag = "message " + std::to_string(i) + " at ";
+    const size_t wp = w.find(tag), rp = r.find(tag);
+    ASSERT_NE(wp, std::string::npos) << w;
+    ASSERT_NE(rp, std::string::npos) << r;
+    const std::string wat = w.substr(wp + tag.size(), w.find('\n', wp) - wp - tag.size());
+    const std::string rat = r.substr(rp + tag.size(), r.find(' ', rp + tag.size()) - rp - tag.size());
+    EXPECT_EQ(wat.rfind("/dev/shm/", 0), 0u) << "the writer did not build in shared memory: " << wat;
+    EXPECT_EQ(rat, wat) << "reader:\n" << r << "writer:\n" << w;
+    EXPECT_NE(r.find(tag + rat + " intact"), std::string::npos) << r;
+  }
+}
+
+}  // namespace
+}  // namespace deixis::graph::dds
