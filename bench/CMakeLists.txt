@@ -12,3 +12,7 @@ target_link_libraries(segmentation_bench PRIVATE deixis_segmentation deixis_clou
   pcl_segmentation pcl_surface pcl_filters pcl_search pcl_kdtree pcl_sample_consensus pcl_common)
 target_include_directories(segmentation_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(segmentation_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+add_executable(transport_bench transport_bench.cc)
+target_link_libraries(transport_bench PRIVATE deixis_dds fmt::fmt)
+target_include_directories(transport_bench PRIVATE ${PROJECT_SOURCE_DIR})
