@@ -19,6 +19,7 @@
 #include "operators/dialogue/dialogue_logic.h"
 #include "deploy/recognition_commands.h"
 #include "deploy/segment_command.h"
+#include "deploy/deploy_command.h"
 #include "deploy/profile_command.h"
 #include "deploy/simulate_command.h"
 #include "graph/capture.h"
@@ -526,6 +527,12 @@ int main(int argc, char** argv) {
   replay->add_flag("--update", rp_update, "rewrite the capture's outputs with this replay's");
   replay->add_option("--tolerance-ms", rp_tolerance_ms, "times (*_ns fields) may differ by this much (default: 0 for a virtual-clock capture, 5 for a live one)");
   replay->add_option("--json", rp_json, "write the summary as JSON");
+  std::string dep_profile, dep_host;
+  bool dep_print = false;
+  auto* deploy = app.add_subcommand("deploy", "start (or print) what runs on one host, supervised");
+  deploy->add_option("PROFILE", dep_profile, "profile YAML")->required();
+  deploy->add_option("--host", dep_host, "the host, as the profile names it")->required();
+  deploy->add_flag("--print", dep_print, "print the processes and the generated Cyclone DDS and RouDi configurations");
   deixis::cli::ProfileOptions prof;
   auto* profilec = app.add_subcommand("profile", "a latency profiling run: percentiles, Chrome trace, HTML report");
   profilec->add_option("PROFILE", prof.profile, "profile YAML")->required();
@@ -577,6 +584,7 @@ int main(int argc, char** argv) {
   }
   if (*replay) return ReplayCommand(rp_capture, rp_profile, rp_update, rp_tolerance_ms, rp_json);
   if (*profilec) return deixis::cli::Profile(prof);
+  if (*deploy) return deixis::cli::Deploy(dep_profile, dep_host, dep_print, std::filesystem::canonical("/proc/self/exe").string());
   if (*inspect) return Inspect(in_capture, in_json, in_topic, in_events);
   if (*train) return deixis::cli::Train(train_args);
   if (*evalc) return deixis::cli::Eval(eval_args);

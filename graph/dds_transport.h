@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "graph/status.h"
@@ -23,6 +24,14 @@ namespace deixis::graph::dds {
 // largest message; a message larger than its topic's class is refused with the sizes.
 inline constexpr size_t kSizeClasses[] = {4096, 65536, 524288, 2097152};
 int SizeClassFor(size_t max_bytes);  // index into kSizeClasses, or -1 when none is large enough
+
+// The largest message of a deixis message type that crosses processes (its topic's class).
+inline size_t MaxMessageBytes(std::string_view type) {
+  if (type == "DepthFrame") return 524288;   // 512 x 424 x 2 bytes and the header
+  if (type == "AudioFrame") return 2097152;  // up to a minute at 16 kHz
+  if (type == "ObjectCandidates" || type == "FeatureFrame") return 65536;
+  return 4096;
+}
 
 // iceoryx's RouDi daemon is running on this host (in this mount namespace): it holds its lock.
 bool RouDiRunning();

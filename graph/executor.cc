@@ -1,5 +1,7 @@
 #include "graph/executor.h"
 
+#include "graph/dds_transport.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -85,6 +87,7 @@ struct TopicState {
   std::atomic<uint64_t> count{0};
   std::vector<std::pair<NodeState*, int>> subs;
   std::vector<std::function<void(const MessagePtr&)>> taps;
+  std::string transport = "in process";  // or: dds shared memory, dds udp
   std::vector<int> e2e_from, e2e_to;
 };
 
@@ -183,15 +186,29 @@ class ExecutorImpl {
         const InputSpec& in = n->spec->inputs[k];
         int t = spec_.TopicIndex(in.topic);
         const TopicSpec& ts = spec_.topics[t];
-        if (ts.producer >= 0 && node_of[ts.producer] < 0)
-          return FailedPrecondition(fmt::format(
-              "input '{}.{}' reads topic '{}' from process '{}': crossing processes needs the DDS "
-              "transport, which this build does not have yet",
-              n->spec->name, in.port, in.topic, spec_.operators[ts.producer].process));
+        if (ts.producer >= 0 && node_of[ts.producer] < 0) {
+          if (!threaded_)
+            return FailedPrecondition(fmt::format(
+                "input '{}.{}' reads topic '{}' from process '{}': a process fed by others needs the threaded "
+                "executor (`executor: {{mode: threaded}}`, not --fast)",
+                n->spec->name, in.port, in.topic, spec_.operators[ts.producer].process));
+          if (std::find(remote_in_.begin(), remote_in_.end(), t) == remote_in_.end()) remote_in_.push_back(t);
+        }
         n->inputs.push_back(std::make_unique<InputState>(&in, t));
         topics_[t].subs.push_back({n.get(), static_cast<int>(k)});
       }
     }
+    // Topics made here and read in another process.
+    for (size_t t = 0; t < spec_.topics.size(); ++t) {
+      const TopicSpec& ts = spec_.topics[t];
+      if (ts.producer < 0 || node_of[ts.producer] < 0) continue;
+      bool remote = false;
+      for (const auto& op : spec_.operators)
+        if (op.process != process_)
+          for (const auto& in : op.inputs) remote |= in.topic == ts.name;
+      if (remote) remote_out_.push_back(static_cast<int>(t));
+    }
+    if (!remote_in_.empty() || !remote_out_.empty()) DEIXIS_RETURN_IF_ERROR(StartTransport());
     e2e_ = std::vector<EndToEndState>(spec_.end_to_end.size());
     for (size_t i = 0; i < spec_.end_to_end.size(); ++i) {
       const EndToEndSpec& e = spec_.end_to_end[i];
@@ -202,6 +219,59 @@ class ExecutorImpl {
     }
     return OkStatus();
   }
+
+  // Cyclone DDS for the topics that cross processes: a writer (a tap) for each made here and read
+  // elsewhere, a reader feeding the local subscribers for each made elsewhere. Shared memory
+  // between processes of one host when RouDi runs, else UDP; what each topic took is in the report.
+  Status StartTransport() {
+    dds::Options o;
+    o.domain = spec_.transport.domain;
+    o.system = spec_.transport.system;
+    o.multicast = spec_.transport.multicast;
+    o.shared_memory = spec_.transport.shared_memory;
+    std::string host;
+    for (const auto& p : spec_.processes)
+      if (p.name == process_) host = p.host;
+    for (const auto& h : spec_.hosts) {
+      if (h.name == host) o.address = h.address;
+      if (std::find(o.peers.begin(), o.peers.end(), h.address) == o.peers.end()) o.peers.push_back(h.address);
+    }
+    std::string warning;
+    DEIXIS_RETURN_IF_ERROR(dds::Participant::Create(o, &participant_, &warning));
+    if (!warning.empty()) std::fprintf(stderr, "deixis: %s\n", warning.c_str());
+    for (int t : remote_out_) {
+      const TopicSpec& ts = spec_.topics[t];
+      std::unique_ptr<dds::Writer> w;
+      DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w));
+      topics_[t].transport = w->zero_copy() ? "dds shared memory" : "dds udp";
+      dds::Writer* wp = w.get();
+      writers_.push_back(std::move(w));
+      topics_[t].taps.push_back([this, wp](const MessagePtr& m) {
+        if (Status st = wp->Write(m->data(), m->size()); !st.ok()) PublishHealth(msg::Severity::Error, "transport", st.message());
+      });
+    }
+    for (int t : remote_in_) {
+      const TopicSpec& ts = spec_.topics[t];
+      std::unique_ptr<dds::Reader> r;
+      DEIXIS_RETURN_IF_ERROR(participant_->CreateReader(
+          ts.name, dds::MaxMessageBytes(ts.type),
+          [this, t, type = ts.type, name = ts.name](const uint8_t* data, size_t size) {
+            if (stopping_.load(std::memory_order_acquire)) return;
+            MessagePtr m;
+            if (Status st = MessageFromBytes(type, std::vector<uint8_t>(data, data + size), &m); !st.ok()) {
+              PublishHealth(msg::Severity::Warning, "transport",
+                            fmt::format("topic {}: a message from another process was dropped: {}", name, st.message()));
+              return;
+            }
+            Publish(t, std::move(m));
+          },
+          &r));
+      topics_[t].transport = r->zero_copy() ? "dds shared memory" : "dds udp";
+      readers_.push_back(std::move(r));
+    }
+    return OkStatus();
+  }
+
 
   Status Tap(std::string_view topic, std::function<void(const MessagePtr&)> fn) {
     int t = spec_.TopicIndex(topic);
@@ -328,7 +398,8 @@ class ExecutorImpl {
         stop_reason_ = "stop requested";
         break;
       }
-      if (work_.load(std::memory_order_acquire) == 0) {
+      // A process fed by others runs until it is stopped (or its duration): its inputs may come at any time.
+      if (remote_in_.empty() && work_.load(std::memory_order_acquire) == 0) {
         stop_reason_ = "sources ended";
         break;
       }
@@ -350,6 +421,7 @@ class ExecutorImpl {
       n->cv.notify_all();
       n->space_cv.notify_all();
     }
+    readers_.clear();  // their threads publish into the graph: gone before the workers
     for (auto& n : nodes_) n->thread.join();
   }
 
@@ -658,6 +730,7 @@ class ExecutorImpl {
     r.clock_time_s = (clock_end_ - clock_start_) / 1e9;
     for (const auto& t : topics_) {
       TopicReport tr{t.spec->name, t.spec->type, t.count.load()};
+      tr.transport = t.transport;
       for (const auto& [node, port] : t.subs) tr.drops += node->inputs[port]->drops;
       r.topics.push_back(tr);
     }
@@ -694,6 +767,10 @@ class ExecutorImpl {
   std::vector<std::unique_ptr<NodeState>> nodes_;  // topological order
   std::vector<TopicState> topics_;
   std::vector<EndToEndState> e2e_;
+  std::vector<int> remote_in_, remote_out_;  // topics crossing to or from other processes
+  std::unique_ptr<dds::Participant> participant_;
+  std::vector<std::unique_ptr<dds::Writer>> writers_;
+  std::vector<std::unique_ptr<dds::Reader>> readers_;
   int deadline_topic_ = -1, health_topic_ = -1;
   std::atomic<bool> stop_requested_{false}, stopping_{false};
   std::atomic<int64_t> work_{0};

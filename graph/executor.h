@@ -51,6 +51,7 @@ struct TopicReport {
   std::string name, type;
   uint64_t messages = 0;
   uint64_t drops = 0;  // over all its subscribers' queues
+  std::string transport;  // in process, dds shared memory, dds udp
 };
 struct OperatorReport {
   std::string name, type;

@@ -68,6 +68,7 @@ struct RawProfile {
   std::optional<Src> default_process;
   std::optional<Src> executor;
   std::optional<Src> record;
+  std::optional<Src> transport;
 };
 
 class Loader {
@@ -124,7 +125,7 @@ class Loader {
     }
     const bool deployment = static_cast<bool>(root["extends"]);
     CheckKeys(top, {"extends", "name", "description", "operators", "deadlines", "hosts", "processes",
-                    "placement", "executor", "record"},
+                    "placement", "executor", "record", "transport"},
               "a profile");
     if (deployment) {
       Src ext{root["extends"], path};
@@ -172,6 +173,7 @@ class Loader {
     }
     if (auto ex = Child(top, "executor")) raw->executor = ex;
     if (auto rec = Child(top, "record")) raw->record = rec;
+    if (auto tr = Child(top, "transport")) raw->transport = tr;
     return true;
   }
 
@@ -568,6 +570,23 @@ class Loader {
         if (ex.node["duration_s"])
           g->executor.duration_s =
               Scalar<double>({ex.node["duration_s"], ex.file}, "duration_s", "a number", 0);
+      }
+    }
+    g->transport.system = g->name;
+    if (raw.transport) {
+      const Src& tr = *raw.transport;
+      if (IsMap(tr, "`transport`")) {
+        CheckKeys(tr, {"domain", "system", "shared_memory", "multicast"}, "`transport`");
+        if (tr.node["domain"]) {
+          const int64_t d = Scalar<int64_t>({tr.node["domain"], tr.file}, "domain", "an integer", 0);
+          if (d < 0 || d > 230) Error({tr.file, tr.node["domain"].Mark().line + 1}, fmt::format("DDS domain {} is out of range [0, 230]", d));
+          g->transport.domain = static_cast<uint32_t>(std::clamp<int64_t>(d, 0, 230));
+        }
+        if (tr.node["system"]) g->transport.system = Scalar<std::string>({tr.node["system"], tr.file}, "system", "a name", g->name);
+        if (tr.node["shared_memory"])
+          g->transport.shared_memory = Scalar<bool>({tr.node["shared_memory"], tr.file}, "shared_memory", "true or false", true);
+        if (tr.node["multicast"])
+          g->transport.multicast = Scalar<bool>({tr.node["multicast"], tr.file}, "multicast", "true or false", false);
       }
     }
     if (raw.record) {

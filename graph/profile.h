@@ -96,6 +96,15 @@ struct ExecutorSpec {
   double duration_s = 0;          // stop after this much (clock) time; 0: when the sources end
 };
 
+// `transport:` of a profile: how topics cross processes and hosts (Cyclone DDS). Which path a
+// topic takes (in process, shared memory, UDP) follows from the placement; a profile never says.
+struct TransportSpec {
+  uint32_t domain = 0;
+  std::string system;         // topic-name prefix that keeps systems apart (default: the profile's name)
+  bool shared_memory = true;  // between processes of one host, when iceoryx's RouDi runs
+  bool multicast = false;     // discovery by unicast to the hosts' addresses unless set
+};
+
 // `record:` of a profile: capture these topics (all when empty) of every run to `out` (MCAP).
 struct RecordSpec {
   bool enabled = false;
@@ -131,6 +140,7 @@ struct GraphSpec {
   std::vector<ProcessSpec> processes;
   ExecutorSpec executor;
   RecordSpec record;
+  TransportSpec transport;
 
   int OperatorIndex(const std::string& name) const;
   int TopicIndex(std::string_view name) const;

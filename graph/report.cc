@@ -19,7 +19,7 @@ nlohmann::json ReportToJson(const RunReport& r) {
   j["stop_reason"] = r.stop_reason;
   j["topics"] = nlohmann::json::object();
   for (const auto& t : r.topics)
-    j["topics"][t.name] = {{"type", t.type}, {"messages", t.messages}, {"drops", t.drops}};
+    j["topics"][t.name] = {{"type", t.type}, {"messages", t.messages}, {"drops", t.drops}, {"transport", t.transport}};
   j["operators"] = nlohmann::json::object();
   for (const auto& o : r.operators)
     j["operators"][o.name] = {{"type", o.type},       {"handled", o.handled},

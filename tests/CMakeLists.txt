@@ -38,3 +38,7 @@ target_include_directories(dds_peer PRIVATE ${PROJECT_SOURCE_DIR})
 deixis_test(NAME dds_test SRCS graph/dds_test.cc DEPS deixis_dds)
 target_compile_definitions(dds_test PRIVATE DEIXIS_DDS_PEER="$<TARGET_FILE:dds_peer>")
 add_dependencies(dds_test dds_peer)
+
+add_test(NAME two_processes_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transport/two_processes_test.sh $<TARGET_FILE:deixis>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(two_processes_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)

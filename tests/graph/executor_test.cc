@@ -189,10 +189,11 @@ placement: {default: p1}
   Status st = graph::Executor::Create(spec, graph::Registry::Global(), opt, &exec);
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("--process"), std::string::npos) << st.message();
+  // A process fed by another needs the threaded executor (its inputs come over DDS at any time).
   opt.process = "p2";
   st = graph::Executor::Create(spec, graph::Registry::Global(), opt, &exec);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("DDS"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("needs the threaded executor"), std::string::npos) << st.message();
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, ExecutorModes, ::testing::Values(false, true),

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Two processes on one host (ctest): the kinect side and the robot side of a short simulated user
+# test, over loopback UDP, then over shared memory with a RouDi of their own; the robot side must
+# make the same decisions and robot commands as the whole graph in one process, and the report
+# must say which path each crossing topic took.
+set -u
+deixis="$1"; src="$2"
+tmp=$(mktemp -d)
+roudi=""
+cleanup() { [ -n "$roudi" ] && kill "$roudi" 2>/dev/null; wait 2>/dev/null; rm -rf "$tmp"; }
+trap cleanup EXIT
+fail=0
+check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+if [ ! -d "$src/../shared/data/hr2i_extras" ]; then echo "skip: ../shared/data is not here (the gesture models)"; exit 77; fi
+profile="$src/tests/transport/two_short.yaml"
+
+# What one process does.
+"$deixis" run "$src/tests/replay/sim_short.yaml" --fast >"$tmp/one.txt" 2>&1
+grep -E "robot: [A-Za-z]+|decision:" "$tmp/one.txt" | grep -v " done$" | sed -E 's/^ +[0-9.]+ s  //' >"$tmp/one.events"
+
+run_pair() {  # $1: tag
+  "$deixis" run "$profile" --process robot --duration 40 --report "$tmp/$1_robot.json" >"$tmp/$1_robot.txt" 2>&1 &
+  local rp=$!
+  sleep 1
+  "$deixis" run "$profile" --process kinect --duration 30 --report "$tmp/$1_kinect.json" >"$tmp/$1_kinect.txt" 2>&1
+  wait $rp
+  grep -E "robot: [A-Za-z]+|decision:" "$tmp/$1_robot.txt" | grep -v " done$" | sed -E 's/^ +[0-9.]+ s  //' >"$tmp/$1.events"
+}
+
+run_pair udp
+check "over UDP the robot side makes the decisions and commands of one process" 'diff "$tmp/one.events" "$tmp/udp.events"'
+check "the report says the crossing topics went over UDP" 'grep -q "\"transport\": \"dds udp\"" "$tmp/udp_kinect.json"'
+check "and that in-process topics stayed in process" 'grep -q "\"transport\": \"in process\"" "$tmp/udp_kinect.json"'
+check "without RouDi one warning says so" 'grep -q "RouDi is not running" "$tmp/udp_kinect.txt"'
+
+if command -v iox-roudi >/dev/null; then
+  "$deixis" deploy "$profile" --host local --print >"$tmp/print.txt" 2>&1
+  sed -n '/^# RouDi configuration/,/^# end/p' "$tmp/print.txt" | grep -v "^#" >"$tmp/roudi.toml"
+  iox-roudi -c "$tmp/roudi.toml" -l error >"$tmp/roudi.log" 2>&1 &
+  roudi=$!
+  sleep 1
+  run_pair shm
+  check "over shared memory too" 'diff "$tmp/one.events" "$tmp/shm.events"'
+  check "the report says the crossing topics went by shared memory" 'grep -q "\"transport\": \"dds shared memory\"" "$tmp/shm_kinect.json"'
+fi
+[ $fail -eq 0 ] || { echo "--- one process"; cat "$tmp/one.events"; echo "--- robot side (udp)"; cat "$tmp/udp.events"; tail -5 "$tmp/udp_robot.txt"; }
+exit $fail
