@@ -45,6 +45,7 @@ dds_qos_t* MessageQos() {
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 8);
   dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+  dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(2));  // a lost writer is known within 2 s
   return q;
 }
 
@@ -102,10 +103,22 @@ class DdsWriter final : public Writer {
   EnvelopeView* loaned_ = nullptr;
 };
 
+// Liveliness changes of a reader's writers, for its owner.
+struct LivelinessSink {
+  std::function<void(bool)> fn;
+  static void OnChanged(dds_entity_t, const dds_liveliness_changed_status_t status, void* arg) {
+    auto* self = static_cast<LivelinessSink*>(arg);
+    if (!self->fn) return;
+    if (status.alive_count == 0 && status.alive_count_change < 0) self->fn(false);
+    else if (status.alive_count_change > 0 && status.alive_count == 1) self->fn(true);
+  }
+};
+
 class DdsReader final : public Reader {
  public:
-  DdsReader(dds_entity_t participant, dds_entity_t r, int cls, std::function<void(const uint8_t*, size_t)> fn)
-      : r_(r), cls_(cls), fn_(std::move(fn)) {
+  DdsReader(dds_entity_t participant, dds_entity_t r, int cls, std::function<void(const uint8_t*, size_t)> fn,
+            std::unique_ptr<LivelinessSink> sink)
+      : r_(r), cls_(cls), fn_(std::move(fn)), sink_(std::move(sink)) {
     zero_copy_ = dds_is_shared_memory_available(r_);
     ws_ = dds_create_waitset(participant);
     cond_ = dds_create_readcondition(r_, DDS_ANY_STATE);
@@ -163,6 +176,7 @@ class DdsReader final : public Reader {
   std::function<void(const uint8_t*, size_t)> fn_;
   bool zero_copy_ = false;
   std::vector<uint8_t> heap_;
+  std::unique_ptr<LivelinessSink> sink_;  // outlives the reader entity (deleted in the destructor)
   std::thread thread_;
 };
 
@@ -190,15 +204,19 @@ class DdsParticipant final : public Participant {
     return OkStatus();
   }
   Status CreateReader(const std::string& topic, size_t max_bytes, std::function<void(const uint8_t*, size_t)> fn,
-                      std::unique_ptr<Reader>* out) override {
+                      std::unique_ptr<Reader>* out, std::function<void(bool)> on_liveliness) override {
     int cls = 0;
     dds_entity_t t = 0;
     DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, &t, &cls));
     dds_qos_t* q = MessageQos();
-    const dds_entity_t r = dds_create_reader(p_, t, q, nullptr);
+    auto sink = std::make_unique<LivelinessSink>(LivelinessSink{std::move(on_liveliness)});
+    dds_listener_t* l = dds_create_listener(sink.get());
+    dds_lset_liveliness_changed(l, &LivelinessSink::OnChanged);
+    const dds_entity_t r = dds_create_reader(p_, t, q, l);
+    dds_delete_listener(l);
     dds_delete_qos(q);
     if (r < 0) return DdsError(fmt::format("creating the reader of {}", topic), r);
-    *out = std::make_unique<DdsReader>(p_, r, cls, std::move(fn));
+    *out = std::make_unique<DdsReader>(p_, r, cls, std::move(fn), std::move(sink));
     return OkStatus();
   }
 
@@ -251,7 +269,7 @@ std::string CycloneConfig(const Options& o, bool shared_memory) {
       "<General><Interfaces><NetworkInterface address=\"{}\"/></Interfaces>"
       "<AllowMulticast>{}</AllowMulticast></General>"
       "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>"
-      "<Peers>{}</Peers></Discovery>"
+      "<Peers>{}</Peers><LeaseDuration>2s</LeaseDuration></Discovery>"
       "<SharedMemory><Enable>{}</Enable><LogLevel>warn</LogLevel></SharedMemory>"
       "</Domain></CycloneDDS>",
       o.address, o.multicast ? "true" : "false", peers, shared_memory ? "true" : "false");

@@ -81,10 +81,13 @@ class Participant {
   virtual bool shared_memory() const = 0;
   virtual Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out) = 0;
   // `on_message` runs on the reader's own thread with the message's bytes, valid during the call
-  // (in shared memory: the chunk itself).
+  // (in shared memory: the chunk itself). `on_liveliness` (optional) hears when the topic's last
+  // writer is lost (DDS liveliness: its process died or the link is cut; within the 2 s lease) and
+  // when a writer is back.
   virtual Status CreateReader(const std::string& topic, size_t max_bytes,
                               std::function<void(const uint8_t* data, size_t size)> on_message,
-                              std::unique_ptr<Reader>* out) = 0;
+                              std::unique_ptr<Reader>* out,
+                              std::function<void(bool alive)> on_liveliness = nullptr) = 0;
 };
 
 }  // namespace deixis::graph::dds

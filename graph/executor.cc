@@ -265,7 +265,18 @@ class ExecutorImpl {
             }
             Publish(t, std::move(m));
           },
-          &r));
+          &r,
+          [this, name = ts.name](bool alive) {
+            // A lost peer: the same counters and messages as a missed deadline in one process.
+            if (alive) {
+              PublishHealth(msg::Severity::Info, "transport", fmt::format("topic {}: its writer in another process is back", name));
+              return;
+            }
+            const uint64_t n = liveliness_misses_.fetch_add(1) + 1;
+            PublishMiss(msg::DeadlineKind::Liveliness, "transport", name, 2'000'000'000, clock_->NowNs(), n);
+            PublishHealth(msg::Severity::Warning, "transport",
+                          fmt::format("topic {}: its writer in another process is lost (DDS liveliness, 2 s lease)", name));
+          }));
       topics_[t].transport = r->zero_copy() ? "dds shared memory" : "dds udp";
       readers_.push_back(std::move(r));
     }
@@ -745,6 +756,7 @@ class ExecutorImpl {
     r.period_misses = period_misses_.load();
     r.budget_misses = budget_misses_.load();
     r.end_to_end_misses = end_to_end_misses_.load();
+    r.liveliness_misses = liveliness_misses_.load();
     for (const auto& e : e2e_) {
       EndToEndReport er{e.spec->name, e.spec->from, e.spec->to, e.spec->budget_ns, e.count,
                         e.misses, e.unanswered + e.pending.size()};
@@ -775,7 +787,7 @@ class ExecutorImpl {
   std::atomic<bool> stop_requested_{false}, stopping_{false};
   std::atomic<int64_t> work_{0};
   std::atomic<uint64_t> arrival_{0};
-  std::atomic<uint64_t> period_misses_{0}, budget_misses_{0}, end_to_end_misses_{0};
+  std::atomic<uint64_t> period_misses_{0}, budget_misses_{0}, end_to_end_misses_{0}, liveliness_misses_{0};
   std::mutex health_mu_, monitor_mu_;
   flatbuffers::FlatBufferBuilder health_fbb_{256};
   std::map<std::string, uint64_t> health_shown_;

@@ -58,8 +58,8 @@ std::string ReportSummary(const RunReport& r) {
     s += fmt::format(" {}={}{}", t.name, t.messages, t.drops ? fmt::format(" ({} dropped)", t.drops) : "");
   }
   s += "\n";
-  s += fmt::format("  deadline misses: period {}, budget {}, end-to-end {}; health events {}\n",
-                   r.period_misses, r.budget_misses, r.end_to_end_misses, r.health_events);
+  s += fmt::format("  deadline misses: period {}, budget {}, end-to-end {}, liveliness {}; health events {}\n",
+                   r.period_misses, r.budget_misses, r.end_to_end_misses, r.liveliness_misses, r.health_events);
   for (const auto& e : r.end_to_end)
     s += fmt::format("  {} ({} -> {}): {} measured, p50 {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms, "
                      "budget {:.0f} ms, {} late, {} without response\n",

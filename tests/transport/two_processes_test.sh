@@ -33,14 +33,55 @@ check "the report says the crossing topics went over UDP" 'grep -q "\"transport\
 check "and that in-process topics stayed in process" 'grep -q "\"transport\": \"in process\"" "$tmp/udp_kinect.json"'
 check "without RouDi one warning says so" 'grep -q "RouDi is not running" "$tmp/udp_kinect.txt"'
 
+# Two systems side by side (same domain, same host, other topic prefix): the robot of one hears
+# nothing of the other's kinect.
+"$deixis" run "$profile" --process robot --duration 25 --report "$tmp/iso_robot.json" >"$tmp/iso_robot.txt" 2>&1 &
+rp=$!
+sleep 1
+"$deixis" run "$src/tests/transport/two_short_other.yaml" --process kinect --duration 20 >"$tmp/iso_kinect.txt" 2>&1
+wait $rp
+check "two systems side by side do not hear each other" \
+  'grep -q " gestures=0 " "$tmp/iso_robot.txt" && grep -q " robot.commands=0 " "$tmp/iso_robot.txt" && grep -Eq " body=[1-9]" "$tmp/iso_kinect.txt"'
+
+# A lost peer: the kinect process killed mid-run; the robot side reports the liveliness loss (and
+# the silent inputs' period deadlines) and goes on.
+"$deixis" run "$profile" --process robot --duration 20 --report "$tmp/lost_robot.json" >"$tmp/lost_robot.txt" 2>&1 &
+rp=$!
+sleep 1
+"$deixis" run "$profile" --process kinect --duration 30 >"$tmp/lost_kinect.txt" 2>&1 &
+kp=$!
+sleep 7
+kill -9 $kp
+wait $rp
+check "a killed peer is reported as lost (DDS liveliness) within its lease" \
+  'grep -q "is lost (DDS liveliness" "$tmp/lost_robot.txt" && grep -Eq "liveliness [1-9]" "$tmp/lost_robot.txt"'
+
+# deixis deploy: starts the host's processes, restarts one that dies, stops all on SIGTERM.
+"$deixis" deploy "$profile" --host local >"$tmp/deploy.txt" 2>&1 &
+dp=$!
+sleep 4
+robot_pid=$(pgrep -f -- "two_short.yaml --process robot" | head -1)
+[ -n "$robot_pid" ] && kill -9 "$robot_pid"
+sleep 4
+kill -TERM $dp
+wait $dp
+check "deploy starts every process of the host" 'grep -q "started kinect" "$tmp/deploy.txt" && grep -q "started robot" "$tmp/deploy.txt"'
+check "and restarts one that dies, saying so" 'grep -q "robot (pid [0-9]*) ended (signal 9); restarting it in 1 s" "$tmp/deploy.txt" && grep -q "restarted robot" "$tmp/deploy.txt"'
+check "and stops everything on SIGTERM" 'grep -q "deploy: stopped" "$tmp/deploy.txt" && ! pgrep -f -- "two_short.yaml --process" >/dev/null'
+
 if command -v iox-roudi >/dev/null; then
   "$deixis" deploy "$profile" --host local --print >"$tmp/print.txt" 2>&1
   sed -n '/^# RouDi configuration/,/^# end/p' "$tmp/print.txt" | grep -v "^#" >"$tmp/roudi.toml"
   iox-roudi -c "$tmp/roudi.toml" -l error >"$tmp/roudi.log" 2>&1 &
   roudi=$!
-  sleep 1
+  # Ready when it holds its lock (both sides must find it, or one would take the network path).
+  for _ in $(seq 50); do
+    [ -e /tmp/iox-unique-roudi.lock ] && ! flock -n /tmp/iox-unique-roudi.lock true 2>/dev/null && break
+    sleep 0.1
+  done
+  sleep 0.5
   run_pair shm
-  check "over shared memory too" 'diff "$tmp/one.events" "$tmp/shm.events"'
+  check "over shared memory too" 'diff "$tmp/one.events" "$tmp/shm.events"' || { diff "$tmp/one.events" "$tmp/shm.events"; tail -4 "$tmp/shm_robot.txt"; grep -i -E "warn|error|health" "$tmp/shm_robot.txt" "$tmp/shm_kinect.txt" | head; }
   check "the report says the crossing topics went by shared memory" 'grep -q "\"transport\": \"dds shared memory\"" "$tmp/shm_kinect.json"'
 fi
 [ $fail -eq 0 ] || { echo "--- one process"; cat "$tmp/one.events"; echo "--- robot side (udp)"; cat "$tmp/udp.events"; tail -5 "$tmp/udp_robot.txt"; }
