@@ -68,18 +68,11 @@ bool AudioDevicePresent() {
 }
 
 Status SpeakToWav(const std::string& text, const std::string& wav_path, int wpm) {
-  const std::string speed = std::to_string(wpm);
-  std::vector<std::string> args = {"espeak-ng", "-v", "en-us", "-s", speed, "-w", wav_path, "--", text};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid;
-  if (posix_spawnp(&pid, "espeak-ng", nullptr, nullptr, argv.data(), environ) != 0)
-    return NotFound("espeak-ng is not installed (apt-get install espeak-ng)");
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    return Internal(fmt::format("espeak-ng failed to write {}", wav_path));
-  return OkStatus();
+  int pid = 0;
+  DEIXIS_RETURN_IF_ERROR(StartSpeaking(text, wav_path, wpm, &pid));
+  Status done;
+  Finished(pid, true, &done);
+  return done.ok() ? OkStatus() : Internal(fmt::format("espeak-ng failed to write {}: {}", wav_path, done.message()));
 }
 
 namespace {

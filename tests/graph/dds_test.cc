@@ -64,24 +64,13 @@ std::string Slurp(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
-// Runs dds_peer; returns its stdout.
+// Runs dds_peer to its end; returns its stdout.
 std::string RunPeer(const std::vector<std::string>& args) {
   const std::string out = (std::filesystem::temp_directory_path() / ("dds_peer_" + std::to_string(::getpid()) + ".txt")).string();
-  std::vector<std::string> a = {DEIXIS_DDS_PEER};
-  a.insert(a.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& s : a) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid;
-  EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&fa);
+  const pid_t pid = StartPeer(args, out);
   int status = 0;
   waitpid(pid, &status, 0);
-  std::ifstream f(out);
-  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return Slurp(out);
 }
 
 TEST(Dds, TheNetworkPathCarriesTheBytesBetweenProcesses) {
