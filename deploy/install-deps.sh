@@ -6,7 +6,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config procps
   libeigen3-dev libpcl-dev
   cyclonedds-dev cyclonedds-tools libiceoryx-posh-dev iceoryx iproute2
   libflatbuffers-dev flatbuffers-compiler
