@@ -223,6 +223,12 @@ class ExecutorImpl {
   // Cyclone DDS for the topics that cross processes: a writer (a tap) for each made here and read
   // elsewhere, a reader feeding the local subscribers for each made elsewhere. Shared memory
   // between processes of one host when RouDi runs, else UDP; what each topic took is in the report.
+  std::string HostOf(const std::string& process) const {
+    for (const auto& p : spec_.processes)
+      if (p.name == process) return p.host;
+    return "";
+  }
+
   Status StartTransport() {
     dds::Options o;
     o.domain = spec_.transport.domain;
@@ -243,7 +249,15 @@ class ExecutorImpl {
       const TopicSpec& ts = spec_.topics[t];
       std::unique_ptr<dds::Writer> w;
       DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w));
-      topics_[t].transport = w->zero_copy() ? "dds shared memory" : "dds udp";
+      // The path follows the placement: shared memory to readers on this host (when loans are
+      // there), UDP to readers on other hosts.
+      bool same_host = false, other_host = false;
+      for (const auto& op : spec_.operators)
+        if (op.process != process_)
+          for (const auto& in : op.inputs)
+            if (in.topic == ts.name) (HostOf(op.process) == host ? same_host : other_host) = true;
+      const bool shm = w->zero_copy() && same_host;
+      topics_[t].transport = shm && other_host ? "dds shared memory + udp" : shm ? "dds shared memory" : "dds udp";
       dds::Writer* wp = w.get();
       writers_.push_back(std::move(w));
       topics_[t].taps.push_back([this, wp](const MessagePtr& m) {
@@ -277,7 +291,8 @@ class ExecutorImpl {
             PublishHealth(msg::Severity::Warning, "transport",
                           fmt::format("topic {}: its writer in another process is lost (DDS liveliness, 2 s lease)", name));
           }));
-      topics_[t].transport = r->zero_copy() ? "dds shared memory" : "dds udp";
+      topics_[t].transport =
+          r->zero_copy() && HostOf(spec_.operators[ts.producer].process) == host ? "dds shared memory" : "dds udp";
       readers_.push_back(std::move(r));
     }
     return OkStatus();

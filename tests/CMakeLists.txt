@@ -42,3 +42,7 @@ add_dependencies(dds_test dds_peer)
 add_test(NAME two_processes_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transport/two_processes_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(two_processes_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+
+add_test(NAME two_hosts_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transport/two_hosts_test.sh $<TARGET_FILE:deixis>
+         ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(two_hosts_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Two hosts on one machine (ctest, as root): two network namespaces joined by a veth pair, each
+# with its own /tmp and /dev/shm (unshare -m) and its own RouDi, run the kinect-laptop and the
+# robot-laptop sides of profiles/two-laptops.yaml on a short simulated user test. The robot side
+# must make the commands and decisions of the whole graph in one process; cutting the link mid-run
+# must raise the liveliness event within its lease, and restoring it bring the writer back.
+# If the namespaces cannot be made, the test says so and is reported as skipped.
+set -u
+deixis="$1"; src="$2"; work="$3"
+profile="$src/tests/transport/two_hosts.yaml"
+[ -d "$src/../shared/data/hr2i_extras" ] || { echo "skip: ../shared/data is not here (the gesture models)"; exit 77; }
+command -v ip >/dev/null && command -v unshare >/dev/null && command -v iox-roudi >/dev/null \
+  || { echo "skip: needs ip (iproute2), unshare and iox-roudi"; exit 77; }
+n="d$$"
+out="$work/two_hosts_$$"  # outside /tmp: each namespace mounts its own
+mkdir -p "$out"
+cleanup() { ip netns del "a$n" 2>/dev/null; ip netns del "b$n" 2>/dev/null; wait 2>/dev/null; rm -rf "$out"; }
+trap cleanup EXIT
+if ! { ip netns add "a$n" && ip netns add "b$n" && ip link add "va$n" type veth peer name "vb$n" &&
+       ip link set "va$n" netns "a$n" && ip link set "vb$n" netns "b$n" &&
+       ip -n "a$n" addr add 10.77.0.1/24 dev "va$n" && ip -n "b$n" addr add 10.77.0.2/24 dev "vb$n" &&
+       ip -n "a$n" link set "va$n" up && ip -n "b$n" link set "vb$n" up &&
+       ip -n "a$n" link set lo up && ip -n "b$n" link set lo up; } 2>"$out/ns.err"; then
+  echo "skip: cannot make network namespaces here: $(cat "$out/ns.err")"
+  exit 77
+fi
+fail=0
+check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+
+"$deixis" deploy "$profile" --host robot-laptop --print | sed -n '/^# RouDi configuration/,/^# end/p' | grep -v "^#" >"$out/roudi.toml"
+# One host: private /tmp and /dev/shm, its RouDi, then one deixis process.
+host() {  # ns process duration
+  ip netns exec "$1" unshare -m sh -c "mount -t tmpfs tmpfs /tmp && mount -t tmpfs tmpfs /dev/shm || exit 1
+    iox-roudi -c '$out/roudi.toml' -l error >/dev/null 2>&1 & rpid=\$!
+    sleep 1
+    '$deixis' run '$profile' --process $2 --duration $3 --report '$out/$2.json'; r=\$?
+    kill \$rpid; wait \$rpid; exit \$r"
+}
+"$deixis" run "$src/tests/replay/sim_short.yaml" --fast >"$out/one.txt" 2>&1
+grep -E "robot: [A-Za-z]+|decision:" "$out/one.txt" | grep -v " done$" | sed -E 's/^ +[0-9.]+ s  //' >"$out/one.events"
+
+host "b$n" robot 45 >"$out/robot.txt" 2>&1 &
+rp=$!
+sleep 2
+host "a$n" kinect 40 >"$out/kinect.txt" 2>&1 &
+kp=$!
+sleep 25                                  # the task is done by 16 s; then cut the link for 4 s
+ip -n "a$n" link set "va$n" down
+sleep 4
+ip -n "a$n" link set "va$n" up
+wait $kp; wait $rp
+grep -E "robot: [A-Za-z]+|decision:" "$out/robot.txt" | grep -v " done$" | sed -E 's/^ +[0-9.]+ s  //' >"$out/two.events"
+check "across two hosts the robot side makes the commands and decisions of one process" 'diff "$out/one.events" "$out/two.events"'
+check "between the hosts the topics went over UDP, each host with its own RouDi" \
+  'grep -q "\"transport\": \"dds udp\"" "$out/kinect.json" && ! grep -q "RouDi is not running" "$out/kinect.txt"'
+check "cutting the link raises the liveliness event" 'grep -q "is lost (DDS liveliness" "$out/robot.txt"'
+check "and restoring it brings the writer back" 'grep -q "is back" "$out/robot.txt"'
+[ $fail -eq 0 ] || { echo "--- robot"; tail -20 "$out/robot.txt"; echo "--- kinect"; tail -8 "$out/kinect.txt"; }
+exit $fail
