@@ -220,24 +220,22 @@ class ExecutorImpl {
     return OkStatus();
   }
 
-  // Cyclone DDS for the topics that cross processes: a writer (a tap) for each made here and read
-  // elsewhere, a reader feeding the local subscribers for each made elsewhere. Shared memory
-  // between processes of one host when RouDi runs, else UDP; what each topic took is in the report.
   std::string HostOf(const std::string& process) const {
     for (const auto& p : spec_.processes)
       if (p.name == process) return p.host;
     return "";
   }
 
+  // Cyclone DDS for the topics that cross processes: a writer (a tap) for each made here and read
+  // elsewhere, a reader feeding the local subscribers for each made elsewhere. Shared memory
+  // between processes of one host when RouDi runs, else UDP; what each topic took is in the report.
   Status StartTransport() {
     dds::Options o;
     o.domain = spec_.transport.domain;
     o.system = spec_.transport.system;
     o.multicast = spec_.transport.multicast;
     o.shared_memory = spec_.transport.shared_memory;
-    std::string host;
-    for (const auto& p : spec_.processes)
-      if (p.name == process_) host = p.host;
+    const std::string host = HostOf(process_);
     for (const auto& h : spec_.hosts) {
       if (h.name == host) o.address = h.address;
       if (std::find(o.peers.begin(), o.peers.end(), h.address) == o.peers.end()) o.peers.push_back(h.address);
