@@ -753,8 +753,7 @@ class ExecutorImpl {
     r.wall_time_s = (wall_end_ - wall_start_) / 1e9;
     r.clock_time_s = (clock_end_ - clock_start_) / 1e9;
     for (const auto& t : topics_) {
-      TopicReport tr{t.spec->name, t.spec->type, t.count.load()};
-      tr.transport = t.transport;
+      TopicReport tr{t.spec->name, t.spec->type, t.count.load(), 0, t.transport};
       for (const auto& [node, port] : t.subs) tr.drops += node->inputs[port]->drops;
       r.topics.push_back(tr);
     }

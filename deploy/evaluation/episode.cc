@@ -51,9 +51,9 @@ EpisodeScore ScoreEpisode(const Episode& e, float radius_m) {
   EpisodeScore sc;
   std::vector<bool> used(e.recognised.size(), false);
   int64_t point_seen_at = -1;
-  double point_seen_wall = 0;
   for (const auto& t : e.truth) {
-    GestureOutcome o{t.kind};
+    GestureOutcome o;
+    o.kind = t.kind;
     o.is_answer = t.answer_to != 0;
     for (size_t i = 0; i < e.recognised.size(); ++i) {
       const auto& r = e.recognised[i];
@@ -65,10 +65,7 @@ EpisodeScore ScoreEpisode(const Episode& e, float radius_m) {
         const double from = (t.kind == GKind::kPointAt ? t.begin_ns : t.end_ns) / 1e9;
         o.response_s = *start - from + compute;
       }
-      if (t.kind == GKind::kPointAt && point_seen_at < 0) {
-        point_seen_at = r.at_ns;
-        point_seen_wall = r.wall_s;
-      }
+      if (t.kind == GKind::kPointAt && point_seen_at < 0) point_seen_at = r.at_ns;
       break;
     }
     sc.gestures.push_back(o);
@@ -96,7 +93,6 @@ EpisodeScore ScoreEpisode(const Episode& e, float radius_m) {
     sc.failure = "point_not_recognised";
     return sc;
   }
-  (void)point_seen_wall;
   const Episode::Target* target = nullptr;
   for (const auto& t : e.targets)
     if (t.at_ns >= point_seen_at) {

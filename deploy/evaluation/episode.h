@@ -93,7 +93,7 @@ struct Episode {
 };
 
 struct GestureOutcome {
-  GKind kind;
+  GKind kind = GKind::kWave;
   bool recognised = false;
   std::optional<double> response_s;  // recognised and answered by the robot
   bool is_answer = false;
