@@ -54,7 +54,7 @@ class HopSource final : public graph::Operator {
   }
   Status OnTimer(graph::Context& ctx) override {
     if (n_ >= count_) return EndOfStream();
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kOut);
     uint8_t* data = nullptr;
     auto vec = fbb.CreateUninitializedVector(static_cast<size_t>(bytes_ / 2), 2, &data);
     std::memset(data, static_cast<int>(n_), static_cast<size_t>(bytes_ / 2) * 2);

@@ -66,8 +66,9 @@ int Reader(uint32_t domain, bool shm, size_t size, int count) {
   std::condition_variable cv;
   std::vector<int64_t> lat;
   std::unique_ptr<dds::Reader> r;
-  if (!p->CreateReader("bench", size, [&](const uint8_t* d, size_t n) {
+  if (!p->CreateReader("bench", size, [&](dds::Received m) {
         const int64_t now = Now();
+        const uint8_t* d = m.data;
         int64_t sent = 0;
         std::memcpy(&sent, d, sizeof sent);
         std::lock_guard<std::mutex> lk(mu);

@@ -38,14 +38,19 @@ Status DdsError(const std::string& what, dds_return_t rc) {
   return Internal(fmt::format("DDS: {}: {}", what, dds_strretcode(rc)));
 }
 
-dds_qos_t* MessageQos() {
-  // What shared memory allows: volatile, keep-last at most 16, no DDS deadline (the runtime
-  // monitors deadlines itself from the headers' stamps).
+dds_qos_t* MessageQos(const TopicQos& t) {
+  // Shared memory allows only volatile, keep-last at most 16 and no DDS deadline: the runtime
+  // monitors deadlines itself from the headers' stamps.
   dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 8);
-  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+  dds_qset_reliability(q, t.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, t.depth);
+  dds_qset_durability(q, t.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  if (t.transient_local) dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, t.depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(2));  // a lost writer is known within 2 s
+  // A topic shared memory cannot carry is kept off it explicitly: Cyclone takes an entity to
+  // iceoryx only with an infinite DDS deadline, so a finite one (a year: never missed) sends it
+  // over the network path. Both ends get it, so their QoS stay compatible.
+  if (!SharedMemoryCanCarry(t)) dds_qset_deadline(q, DDS_SECS(365LL * 24 * 3600));
   return q;
 }
 
@@ -58,7 +63,11 @@ class DdsWriter final : public Writer {
   ~DdsWriter() override { dds_delete(w_); }
   bool zero_copy() const override { return zero_copy_; }
   Status Loan(uint8_t** data, size_t* capacity) override {
-    if (loaned_ != nullptr) return FailedPrecondition(fmt::format("topic {}: a loan is already out", topic_));
+    if (loaned_ != nullptr) {  // not yet published: the same one
+      *data = loaned_->data;
+      *capacity = kSizeClasses[cls_];
+      return OkStatus();
+    }
     void* sample = nullptr;
     if (zero_copy_) {
       if (dds_return_t rc = dds_loan_sample(w_, &sample); rc != DDS_RETCODE_OK)
@@ -116,7 +125,7 @@ struct LivelinessSink {
 
 class DdsReader final : public Reader {
  public:
-  DdsReader(dds_entity_t participant, dds_entity_t r, int cls, std::function<void(const uint8_t*, size_t)> fn,
+  DdsReader(dds_entity_t participant, dds_entity_t r, int cls, std::function<void(Received)> fn,
             std::unique_ptr<LivelinessSink> sink)
       : r_(r), cls_(cls), fn_(std::move(fn)), sink_(std::move(sink)) {
     zero_copy_ = dds_is_shared_memory_available(r_);
@@ -125,18 +134,21 @@ class DdsReader final : public Reader {
     stop_ = dds_create_guardcondition(participant);
     dds_waitset_attach(ws_, cond_, 0);
     dds_waitset_attach(ws_, stop_, 1);
-    heap_.resize(kSampleSizes[cls_]);
     thread_ = std::thread([this] { Loop(); });
   }
   ~DdsReader() override {
-    dds_set_guardcondition(stop_, true);
-    thread_.join();
+    Stop();
     dds_delete(ws_);
     dds_delete(cond_);
     dds_delete(stop_);
     dds_delete(r_);
   }
   bool zero_copy() const override { return zero_copy_; }
+  void Stop() override {
+    if (!thread_.joinable()) return;
+    dds_set_guardcondition(stop_, true);
+    thread_.join();
+  }
 
  private:
   void Loop() {
@@ -156,26 +168,66 @@ class DdsReader final : public Reader {
       const dds_return_t n = dds_takecdr(r_, sd, 16, info, DDS_ANY_STATE);
       if (n <= 0) return;
       for (dds_return_t i = 0; i < n; ++i) {
-        if (info[i].valid_data) {
-          const EnvelopeView* env = nullptr;
-          if (sd[i]->iox_chunk != nullptr) {
-            env = static_cast<const EnvelopeView*>(sd[i]->iox_chunk);  // in place, in shared memory
-          } else if (ddsi_serdata_to_sample(sd[i], heap_.data(), nullptr, nullptr)) {
-            env = reinterpret_cast<const EnvelopeView*>(heap_.data());
-          }
-          // A malformed envelope (offset and size outside its data) is dropped, never read.
-          if (env != nullptr && env->size > 0 && static_cast<uint64_t>(env->offset) + env->size <= kSizeClasses[cls_])
-            fn_(env->data + env->offset, env->size);
+        if (!info[i].valid_data) {
+          ddsi_serdata_unref(sd[i]);
+          continue;
         }
-        ddsi_serdata_unref(sd[i]);
+        Received m;
+        const EnvelopeView* env = InPlace(sd[i], &m.hold);
+        // A malformed envelope (offset and size outside its data) is dropped, never read.
+        if (env != nullptr && env->size > 0 && static_cast<uint64_t>(env->offset) + env->size <= kSizeClasses[cls_]) {
+          m.data = env->data + env->offset;
+          m.size = env->size;
+          fn_(std::move(m));
+        }
       }
     }
   }
+  // The envelope of a taken sample where it lies, and in `hold` what keeps it there (the sample's
+  // reference, which `sd` hands over). In shared memory that is the iceoryx chunk the writer built
+  // the message in; over the network, the received sample's serialized bytes: a fixed-size
+  // envelope of octets is its own CDR after the 4-byte encapsulation header, when little endian.
+  const EnvelopeView* InPlace(struct ddsi_serdata* sd, std::shared_ptr<const void>* hold) {
+    if (sd->iox_chunk != nullptr) {
+      *hold = std::shared_ptr<const void>(sd, [](const void* p) { ddsi_serdata_unref(static_cast<ddsi_serdata*>(const_cast<void*>(p))); });
+      return static_cast<const EnvelopeView*>(sd->iox_chunk);
+    }
+    const size_t need = kCdrHeader + kHeader + kSizeClasses[cls_];
+    if (ddsi_serdata_size(sd) >= need) {
+      auto ref = std::make_shared<SerRef>();
+      ref->sd = ddsi_serdata_to_ser_ref(sd, 0, need, &ref->iov);
+      const auto* cdr = static_cast<const uint8_t*>(ref->iov.iov_base);
+      ddsi_serdata_unref(sd);  // `ref` holds its own reference
+      if (ref->sd != nullptr && ref->iov.iov_len >= need && (cdr[1] & 1) == 1 /* little endian */) {
+        *hold = ref;
+        return reinterpret_cast<const EnvelopeView*>(cdr + kCdrHeader);
+      }
+      return nullptr;
+    }
+    // Anything else is deserialized into a sample of its own.
+    auto sample = std::make_shared<std::vector<uint8_t>>(kSampleSizes[cls_]);
+    const bool ok = ddsi_serdata_to_sample(sd, sample->data(), nullptr, nullptr);
+    ddsi_serdata_unref(sd);
+    if (!ok) return nullptr;
+    *hold = sample;
+    return reinterpret_cast<const EnvelopeView*>(sample->data());
+  }
+  struct SerRef {
+    struct ddsi_serdata* sd = nullptr;
+    ddsrt_iovec_t iov{};
+    SerRef() = default;
+    SerRef(const SerRef&) = delete;
+    SerRef& operator=(const SerRef&) = delete;
+    ~SerRef() {
+      if (sd != nullptr) ddsi_serdata_to_ser_unref(sd, &iov);
+    }
+  };
+  static constexpr size_t kCdrHeader = 4;
+
   dds_entity_t r_, ws_ = 0, cond_ = 0, stop_ = 0;
   int cls_;
-  std::function<void(const uint8_t*, size_t)> fn_;
+  std::function<void(Received)> fn_;
   bool zero_copy_ = false;
-  std::vector<uint8_t> heap_;
   std::unique_ptr<LivelinessSink> sink_;  // outlives the reader entity (deleted in the destructor)
   std::thread thread_;
 };
@@ -192,23 +244,24 @@ class DdsParticipant final : public Participant {
   }
   bool shared_memory() const override { return shm_; }
 
-  Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out) override {
+  Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out,
+                      const TopicQos& qos) override {
     int cls = 0;
     dds_entity_t t = 0;
-    DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, &t, &cls));
-    dds_qos_t* q = MessageQos();
+    DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, qos, &t, &cls));
+    dds_qos_t* q = MessageQos(qos);
     const dds_entity_t w = dds_create_writer(p_, t, q, nullptr);
     dds_delete_qos(q);
     if (w < 0) return DdsError(fmt::format("creating the writer of {}", topic), w);
     *out = std::make_unique<DdsWriter>(w, cls, topic);
     return OkStatus();
   }
-  Status CreateReader(const std::string& topic, size_t max_bytes, std::function<void(const uint8_t*, size_t)> fn,
-                      std::unique_ptr<Reader>* out, std::function<void(bool)> on_liveliness) override {
+  Status CreateReader(const std::string& topic, size_t max_bytes, std::function<void(Received)> fn,
+                      std::unique_ptr<Reader>* out, std::function<void(bool)> on_liveliness, const TopicQos& qos) override {
     int cls = 0;
     dds_entity_t t = 0;
-    DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, &t, &cls));
-    dds_qos_t* q = MessageQos();
+    DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, qos, &t, &cls));
+    dds_qos_t* q = MessageQos(qos);
     auto sink = std::make_unique<LivelinessSink>(LivelinessSink{std::move(on_liveliness)});
     dds_listener_t* l = dds_create_listener(sink.get());
     dds_lset_liveliness_changed(l, &LivelinessSink::OnChanged);
@@ -221,7 +274,7 @@ class DdsParticipant final : public Participant {
   }
 
  private:
-  Status Topic(const std::string& topic, size_t max_bytes, dds_entity_t* t, int* cls) {
+  Status Topic(const std::string& topic, size_t max_bytes, const TopicQos& qos, dds_entity_t* t, int* cls) {
     *cls = SizeClassFor(max_bytes);
     if (*cls < 0)
       return InvalidArgument(fmt::format("topic {}: messages of up to {} bytes exceed the largest envelope ({} bytes)", topic,
@@ -230,7 +283,7 @@ class DdsParticipant final : public Participant {
     std::string name = system_ + "_" + topic;
     for (char& c : name)
       if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
-    dds_qos_t* q = MessageQos();
+    dds_qos_t* q = MessageQos(qos);
     *t = dds_create_topic(p_, kDescriptors[*cls], name.c_str(), q, nullptr);
     dds_delete_qos(q);
     if (*t < 0) return DdsError(fmt::format("creating topic {}", name), *t);

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "graph/qos.h"
 #include "graph/status.h"
 
 namespace deixis::graph::dds {
@@ -23,6 +24,8 @@ namespace deixis::graph::dds {
 // The envelopes' payload sizes (messages/envelope.idl). A topic uses the smallest that holds its
 // largest message; a message larger than its topic's class is refused with the sizes.
 inline constexpr size_t kSizeClasses[] = {4096, 65536, 524288, 2097152};
+// What shared memory can carry: volatile, keep-last of depth <= 16 (iceoryx's history).
+inline bool SharedMemoryCanCarry(const TopicQos& q) { return !q.transient_local && q.depth <= 16; }
 int SizeClassFor(size_t max_bytes);  // index into kSizeClasses, or -1 when none is large enough
 
 // The largest message of a deixis message type that crosses processes (its topic's class).
@@ -57,7 +60,8 @@ class Writer {
   virtual ~Writer() = default;
   // Memory for one message of up to `capacity` bytes (the topic's class): in shared memory when
   // the path is zero-copy, else a heap sample. Build the flatbuffer so that it ends at
-  // data + capacity (a flatbuffers builder over it does), then Publish its size.
+  // data + capacity (a flatbuffers builder over it does), then Publish its size. Until then the
+  // same loan is handed out again. One thread at a time.
   virtual Status Loan(uint8_t** data, size_t* capacity) = 0;
   virtual Status Publish(size_t size) = 0;
   // Copies `size` bytes into a sample and writes it.
@@ -65,9 +69,21 @@ class Writer {
   virtual bool zero_copy() const = 0;  // loans come from shared memory
 };
 
+// A message received: its bytes, read in place (in shared memory: the chunk the writer built it
+// in; over the network: the received sample's buffer), valid as long as `hold` is: the chunk goes
+// back to its pool when the last copy of `hold` is dropped. Drop every `hold` before the reader.
+struct Received {
+  const uint8_t* data = nullptr;
+  size_t size = 0;
+  std::shared_ptr<const void> hold;
+};
+
 class Reader {
  public:
   virtual ~Reader() = default;
+  // No more callbacks after it returns (the reader's thread is joined); the messages already
+  // handed out stay valid until the reader is deleted.
+  virtual void Stop() = 0;
   virtual bool zero_copy() const = 0;
 };
 
@@ -79,15 +95,16 @@ class Participant {
   static Status Create(const Options& o, std::unique_ptr<Participant>* out, std::string* warning);
   virtual ~Participant() = default;
   virtual bool shared_memory() const = 0;
-  virtual Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out) = 0;
-  // `on_message` runs on the reader's own thread with the message's bytes, valid during the call
-  // (in shared memory: the chunk itself). `on_liveliness` (optional) hears when the topic's last
-  // writer is lost (DDS liveliness: its process died or the link is cut; within the 2 s lease) and
-  // when a writer is back.
-  virtual Status CreateReader(const std::string& topic, size_t max_bytes,
-                              std::function<void(const uint8_t* data, size_t size)> on_message,
-                              std::unique_ptr<Reader>* out,
-                              std::function<void(bool alive)> on_liveliness = nullptr) = 0;
+  // `qos` of both ends must agree (the profile gives both). A topic that shared memory cannot carry
+  // (transient local, or deeper than 16) goes over the network path even on one host.
+  virtual Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out,
+                              const TopicQos& qos = TopicQos{}) = 0;
+  // `on_message` runs on the reader's own thread with each message (see Received). `on_liveliness`
+  // (optional) hears when the topic's last writer is lost (DDS liveliness: its process died or the
+  // link is cut; within the 2 s lease) and when a writer is back.
+  virtual Status CreateReader(const std::string& topic, size_t max_bytes, std::function<void(Received)> on_message,
+                              std::unique_ptr<Reader>* out, std::function<void(bool alive)> on_liveliness = nullptr,
+                              const TopicQos& qos = TopicQos{}) = 0;
 };
 
 }  // namespace deixis::graph::dds

@@ -32,6 +32,47 @@ uint64_t Fnv1a(std::string_view s, uint64_t seed) {
   return h;
 }
 
+// A flatbuffers allocator over a DDS writer's loaned sample: the builder of an output whose topic
+// goes to another process on this host writes the message straight into the shared-memory chunk
+// (flatbuffers build downwards, from the end of the buffer: the message ends where the envelope's
+// data ends, as dds::Writer::Publish expects), so publishing it is handing the chunk over. The
+// builder starts at the loan's full capacity, so it never reallocates within the loan; a message
+// that outgrows it spills onto the heap (and is then refused with its size by the envelope).
+class LoanAllocator final : public flatbuffers::Allocator {
+ public:
+  explicit LoanAllocator(dds::Writer* w) : writer_(w) {}
+  uint8_t* allocate(size_t n) override {
+    if (data_ == nullptr && !writer_->Loan(&data_, &capacity_).ok()) data_ = nullptr;
+    if (data_ != nullptr && !in_use_ && n <= capacity_) {
+      in_use_ = true;
+      return data_ + capacity_ - n;
+    }
+    return new uint8_t[n];
+  }
+  void deallocate(uint8_t* p, size_t) override {
+    if (InLoan(p)) in_use_ = false;  // the loan itself stays out until published (or reused)
+    else delete[] p;
+  }
+  uint8_t* reallocate_downward(uint8_t* old_p, size_t old_size, size_t new_size, size_t in_use_back,
+                               size_t in_use_front) override {
+    uint8_t* p = new uint8_t[new_size];
+    memcpy_downward(old_p, old_size, p, new_size, in_use_back, in_use_front);
+    deallocate(old_p, old_size);
+    return p;
+  }
+  // The finished message lies in the loan, ending at its end.
+  bool Holds(const uint8_t* p, size_t size) const { return InLoan(p) && p + size == data_ + capacity_; }
+  size_t capacity() const { return capacity_; }
+  void Published() { data_ = nullptr, in_use_ = false; }  // the next message gets a new loan
+
+ private:
+  bool InLoan(const uint8_t* p) const { return data_ != nullptr && p >= data_ && p < data_ + capacity_; }
+  dds::Writer* writer_;
+  uint8_t* data_ = nullptr;
+  size_t capacity_ = 0;
+  bool in_use_ = false;
+};
+
 constexpr uint16_t kNoTopic = 0xFFFF;
 constexpr size_t kMaxTraceHops = 32;
 
@@ -89,6 +130,8 @@ struct TopicState {
   std::vector<std::function<void(const MessagePtr&)>> taps;
   std::string transport = "in process";  // or: dds shared memory, dds udp
   std::vector<int> e2e_from, e2e_to;
+  dds::Writer* writer = nullptr;  // read by another process
+  bool zero_copy = false;         // the writer's messages are built in loaned shared memory
 };
 
 struct EndToEndState {
@@ -123,6 +166,17 @@ struct NodeState {
 class ExecutorImpl {
  public:
   ExecutorImpl(const GraphSpec& spec, ExecutorOptions opt) : spec_(spec), opt_(std::move(opt)) {}
+  // Messages from other processes are read in DDS's memory (a shared-memory chunk, a received
+  // sample) until their last holder drops them: stop the readers' threads, drop every message the
+  // operators and queues hold, and only then delete the DDS entities that own that memory.
+  ~ExecutorImpl() {
+    stopping_.store(true, std::memory_order_release);
+    for (auto& r : readers_) r->Stop();
+    nodes_.clear();
+    readers_.clear();
+    writers_.clear();
+    participant_.reset();
+  }
 
   Status Init(const Registry& reg) {
     // Large messages (a 512x424 depth frame is 424 KiB) would each be mmap'd by glibc and
@@ -246,7 +300,8 @@ class ExecutorImpl {
     for (int t : remote_out_) {
       const TopicSpec& ts = spec_.topics[t];
       std::unique_ptr<dds::Writer> w;
-      DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w));
+      const TopicQos qos = spec_.transport.QosOf(ts.name, ts.type);
+      DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w, qos));
       // The path follows the placement: shared memory to readers on this host (when loans are
       // there), UDP to readers on other hosts.
       bool same_host = false, other_host = false;
@@ -256,21 +311,22 @@ class ExecutorImpl {
             if (in.topic == ts.name) (HostOf(op.process) == host ? same_host : other_host) = true;
       const bool shm = w->zero_copy() && same_host;
       topics_[t].transport = shm && other_host ? "dds shared memory + udp" : shm ? "dds shared memory" : "dds udp";
-      dds::Writer* wp = w.get();
+      if (qos.transient_local) topics_[t].transport += " (transient local)";
+      topics_[t].writer = w.get();
+      topics_[t].zero_copy = w->zero_copy();
       writers_.push_back(std::move(w));
-      topics_[t].taps.push_back([this, wp](const MessagePtr& m) {
-        if (Status st = wp->Write(m->data(), m->size()); !st.ok()) PublishHealth(msg::Severity::Error, "transport", st.message());
-      });
     }
     for (int t : remote_in_) {
       const TopicSpec& ts = spec_.topics[t];
       std::unique_ptr<dds::Reader> r;
+      const TopicQos qos = spec_.transport.QosOf(ts.name, ts.type);
       DEIXIS_RETURN_IF_ERROR(participant_->CreateReader(
           ts.name, dds::MaxMessageBytes(ts.type),
-          [this, t, type = ts.type, name = ts.name](const uint8_t* data, size_t size) {
+          [this, t, type = ts.type, name = ts.name](dds::Received in) {
             if (stopping_.load(std::memory_order_acquire)) return;
+            // Verified and read in place: the subscribers get the chunk (or received sample) itself.
             MessagePtr m;
-            if (Status st = MessageFromBytes(type, std::vector<uint8_t>(data, data + size), &m); !st.ok()) {
+            if (Status st = MessageFromView(type, in.data, in.size, std::move(in.hold), &m); !st.ok()) {
               PublishHealth(msg::Severity::Warning, "transport",
                             fmt::format("topic {}: a message from another process was dropped: {}", name, st.message()));
               return;
@@ -288,9 +344,11 @@ class ExecutorImpl {
             PublishMiss(msg::DeadlineKind::Liveliness, "transport", name, 2'000'000'000, clock_->NowNs(), n);
             PublishHealth(msg::Severity::Warning, "transport",
                           fmt::format("topic {}: its writer in another process is lost (DDS liveliness, 2 s lease)", name));
-          }));
+          },
+          qos));
       topics_[t].transport =
           r->zero_copy() && HostOf(spec_.operators[ts.producer].process) == host ? "dds shared memory" : "dds udp";
+      if (qos.transient_local) topics_[t].transport += " (transient local)";
       readers_.push_back(std::move(r));
     }
     return OkStatus();
@@ -488,6 +546,7 @@ class ExecutorImpl {
     ctx.received_ns_ = clock_->NowNs();
     const int64_t s0 = SteadyNs(), c0 = ctx.received_ns_;
     Status st = n->op->Process(ctx);
+    ctx.ClearBuilders();
     const int64_t s1 = SteadyNs(), c1 = clock_->NowNs();
     ctx.input_.reset();
     ctx.input_index_ = -1;
@@ -500,6 +559,7 @@ class ExecutorImpl {
     ctx.received_ns_ = clock_->NowNs();
     const int64_t s0 = SteadyNs(), c0 = ctx.received_ns_;
     Status st = n->op->OnTimer(ctx);
+    ctx.ClearBuilders();
     const int64_t s1 = SteadyNs(), c1 = clock_->NowNs();
     ++n->timer_calls;
     if (st.end_of_stream()) {
@@ -530,7 +590,54 @@ class ExecutorImpl {
 
   // ---- publishing ----
 
+  // A message built on the heap (or handed over whole): to this process's subscribers by reference,
+  // and copied into a sample for another process's.
   void Publish(int topic, MessagePtr msg) {
+    TopicState& t = topics_[topic];
+    if (t.writer != nullptr) {
+      if (Status st = t.writer->Write(msg->data(), msg->size()); !st.ok())
+        PublishHealth(msg::Severity::Error, "transport", st.message());
+    }
+    Deliver(topic, std::move(msg));
+  }
+
+  // Emit of an operator: a message built in loaned shared memory is handed to DDS as it lies (no
+  // copy for the other process); this process's own subscribers, if the topic has any, get a copy,
+  // since the chunk belongs to the readers once written.
+  void EmitBuilt(NodeState* n, int output, std::string_view type) {
+    const int topic = n->out_topics[output];
+    flatbuffers::FlatBufferBuilder& fbb = *n->ctx.builders_[output];
+    auto* loan = static_cast<LoanAllocator*>(n->ctx.allocators_[output].get());
+    if (loan == nullptr) {
+      Publish(topic, std::make_shared<const MessageBuffer>(type, fbb.Release()));
+      return;
+    }
+    TopicState& t = topics_[topic];
+    const uint8_t* data = fbb.GetBufferPointer();
+    const size_t size = fbb.GetSize();
+    MessagePtr local;
+    if (!t.subs.empty() || !t.taps.empty() || !t.e2e_from.empty() || !t.e2e_to.empty())
+      local = std::make_shared<const MessageBuffer>(type, std::vector<uint8_t>(data, data + size));
+    Status st = OkStatus();
+    if (loan->Holds(data, size)) {
+      st = t.writer->Publish(size);
+      fbb.Reset();  // lets go of the chunk; the next message gets a new loan
+      loan->Published();
+    } else {  // it outgrew the loan: Write refuses it with the sizes
+      st = t.writer->Write(data, size);
+      fbb.Reset();
+      loan->Published();
+    }
+    if (!st.ok()) PublishHealth(msg::Severity::Error, "transport", st.message());
+    if (local != nullptr) {
+      Deliver(topic, std::move(local));
+    } else {
+      ++t.next_seq;
+      t.count.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+
+  void Deliver(int topic, MessagePtr msg) {
     TopicState& t = topics_[topic];
     ++t.next_seq;
     t.count.fetch_add(1, std::memory_order_relaxed);
@@ -586,7 +693,7 @@ class ExecutorImpl {
   flatbuffers::Offset<msg::Header> MakeHeader(NodeState* n, int output, int64_t stamp_ns,
                                               const MessagePtr& cause, int cause_input) {
     Context& ctx = n->ctx;
-    auto& fbb = ctx.builder_;
+    auto& fbb = ctx.BuilderFor(output);
     // The hop's "received" time: when the cause was handed over if it is the current input.
     const int64_t received = cause == ctx.input_ ? ctx.received_ns_ : clock_->NowNs();
     const TopicState& out = topics_[n->out_topics[output]];
@@ -831,10 +938,30 @@ flatbuffers::Offset<msg::Header> Context::MakeHeaderFor(int output, int64_t stam
                                                         const MessagePtr& cause, int cause_input) {
   return exec_->MakeHeader(node_, output, stamp_ns, cause, cause_input);
 }
-void Context::EmitBuffer(int output, std::string_view type) {
-  auto buf = std::make_shared<const MessageBuffer>(type, builder_.Release());
-  exec_->Publish(node_->out_topics[output], std::move(buf));
+flatbuffers::FlatBufferBuilder& Context::BuilderFor(int output) {
+  if (builders_.empty()) {
+    builders_.resize(node_->out_topics.size());
+    allocators_.resize(node_->out_topics.size());
+  }
+  std::unique_ptr<flatbuffers::FlatBufferBuilder>& b = builders_[output];
+  if (b == nullptr) {
+    const TopicState& t = exec_->topics_[node_->out_topics[output]];
+    if (t.zero_copy) {
+      auto loan = std::make_unique<LoanAllocator>(t.writer);
+      const size_t capacity = dds::kSizeClasses[dds::SizeClassFor(dds::MaxMessageBytes(t.spec->type))];
+      b = std::make_unique<flatbuffers::FlatBufferBuilder>(capacity, loan.get(), false);
+      allocators_[output] = std::move(loan);
+    } else {
+      b = std::make_unique<flatbuffers::FlatBufferBuilder>(1024);
+    }
+  }
+  return *b;
 }
+void Context::ClearBuilders() {
+  for (auto& b : builders_)
+    if (b != nullptr && b->GetSize() > 0) b->Clear();
+}
+void Context::EmitBuffer(int output, std::string_view type) { exec_->EmitBuilt(node_, output, type); }
 void Context::EmitMessage(int output, MessagePtr message) {
   exec_->Publish(node_->out_topics[output], std::move(message));
 }

@@ -169,8 +169,14 @@ class Context {
     return input_->As<T>();
   }
 
-  // The builder for the next output message (reset after each Emit).
-  flatbuffers::FlatBufferBuilder& builder() { return builder_; }
+  // The builder for the next message on `port`: each output has its own, reset after each Emit.
+  // When the port's topic goes to another process on this host, the builder writes straight into
+  // a shared-memory chunk loaned from DDS, where the other process reads it: build the message
+  // there and nowhere else (MakeHeader and Emit of the same port use this builder).
+  template <msg::MessageType T>
+  flatbuffers::FlatBufferBuilder& builder(const Output<T>& port) {
+    return BuilderFor(OutputIndex(port.name));
+  }
   // A header for the next message on `port`: seq is the topic's next, origin_ns and the trace are
   // carried over from the message being processed (a source starts them at stamp_ns).
   template <msg::MessageType T>
@@ -188,8 +194,9 @@ class Context {
   // Finishes the builder's message and publishes it on `port`, by reference.
   template <msg::MessageType T>
   void Emit(const Output<T>& port, flatbuffers::Offset<T> root) {
-    builder_.Finish(root);
-    EmitBuffer(OutputIndex(port.name), msg::TypeName<T>());
+    const int output = OutputIndex(port.name);
+    BuilderFor(output).Finish(root);
+    EmitBuffer(output, msg::TypeName<T>());
   }
 
   // Publishes a whole message as it is, header included, on output `output` (in the profile's
@@ -206,6 +213,8 @@ class Context {
   friend class ExecutorImpl;
   friend struct NodeState;
   Context() = default;
+  flatbuffers::FlatBufferBuilder& BuilderFor(int output);
+  void ClearBuilders();  // after each call of the operator: nothing half built carries over
   bool IsInput(std::string_view port) const;
   int OutputIndex(std::string_view port) const;
   flatbuffers::Offset<msg::Header> MakeHeaderFor(int output, int64_t stamp_ns,
@@ -217,7 +226,10 @@ class Context {
   int input_index_ = -1;
   MessagePtr input_;
   int64_t received_ns_ = 0;
-  flatbuffers::FlatBufferBuilder builder_{1024};
+  // Per output (made on first use); an output whose messages are built in loaned shared memory
+  // has its allocator (the executor's) in `allocators_`.
+  std::vector<std::unique_ptr<flatbuffers::Allocator>> allocators_;  // outlive their builders
+  std::vector<std::unique_ptr<flatbuffers::FlatBufferBuilder>> builders_;
   std::mt19937_64 rng_;
 };
 

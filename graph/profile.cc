@@ -26,6 +26,13 @@ int GraphSpec::OperatorIndex(const std::string& n) const {
   return -1;
 }
 
+TopicQos DefaultQos(std::string_view message_type) {
+  TopicQos q;
+  q.transient_local = message_type == "FloorPlane";
+  q.depth = q.transient_local ? 1 : 8;
+  return q;
+}
+
 int GraphSpec::TopicIndex(std::string_view n) const {
   for (size_t i = 0; i < topics.size(); ++i)
     if (topics[i].name == n) return static_cast<int>(i);
@@ -89,6 +96,42 @@ class Loader {
         Error({map.file, it->first.Mark().line + 1},
               fmt::format("unknown key '{}' in {} (allowed: {})", key, what, list));
       }
+    }
+  }
+
+  // `transport: qos:`, per topic; every key is checked, the topic must exist.
+  void ParseQos(const Src& qos, GraphSpec* g) {
+    if (!IsMap(qos, "`transport: qos`")) return;
+    for (auto it = qos.node.begin(); it != qos.node.end(); ++it) {
+      const std::string topic = it->first.as<std::string>();
+      const Src q{it->second, qos.file};
+      const int t = g->TopicIndex(topic);
+      if (t < 0) {
+        Error({qos.file, it->first.Mark().line + 1}, fmt::format("`transport: qos` names topic '{}', which no operator makes", topic));
+        continue;
+      }
+      if (!IsMap(q, fmt::format("`transport: qos: {}`", topic))) continue;
+      CheckKeys(q, {"reliability", "depth", "durability"}, fmt::format("`transport: qos: {}`", topic));
+      TopicQos v = DefaultQos(g->topics[t].type);
+      if (q.node["reliability"]) {
+        const auto r = Scalar<std::string>({q.node["reliability"], q.file}, "reliability", "a string", "");
+        if (r != "reliable" && r != "best_effort")
+          Error({q.file, q.node["reliability"].Mark().line + 1}, fmt::format("reliability '{}': use reliable or best_effort", r));
+        v.reliable = r != "best_effort";
+      }
+      if (q.node["durability"]) {
+        const auto d = Scalar<std::string>({q.node["durability"], q.file}, "durability", "a string", "");
+        if (d != "volatile" && d != "transient_local")
+          Error({q.file, q.node["durability"].Mark().line + 1}, fmt::format("durability '{}': use volatile or transient_local", d));
+        v.transient_local = d == "transient_local";
+      }
+      if (q.node["depth"]) {
+        const int64_t d = Scalar<int64_t>({q.node["depth"], q.file}, "depth", "an integer", 8);
+        if (d < 1 || d > 1000)
+          Error({q.file, q.node["depth"].Mark().line + 1}, fmt::format("history depth {} is out of range [1, 1000]", d));
+        v.depth = static_cast<int>(std::clamp<int64_t>(d, 1, 1000));
+      }
+      g->transport.qos[topic] = v;
     }
   }
 
@@ -576,7 +619,7 @@ class Loader {
     if (raw.transport) {
       const Src& tr = *raw.transport;
       if (IsMap(tr, "`transport`")) {
-        CheckKeys(tr, {"domain", "system", "shared_memory", "multicast"}, "`transport`");
+        CheckKeys(tr, {"domain", "system", "shared_memory", "multicast", "qos"}, "`transport`");
         if (tr.node["domain"]) {
           const int64_t d = Scalar<int64_t>({tr.node["domain"], tr.file}, "domain", "an integer", 0);
           if (d < 0 || d > 230) Error({tr.file, tr.node["domain"].Mark().line + 1}, fmt::format("DDS domain {} is out of range [0, 230]", d));
@@ -587,6 +630,7 @@ class Loader {
           g->transport.shared_memory = Scalar<bool>({tr.node["shared_memory"], tr.file}, "shared_memory", "true or false", true);
         if (tr.node["multicast"])
           g->transport.multicast = Scalar<bool>({tr.node["multicast"], tr.file}, "multicast", "true or false", false);
+        if (tr.node["qos"]) ParseQos({tr.node["qos"], tr.file}, g);
       }
     }
     if (raw.record) {

@@ -19,10 +19,12 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "graph/operator.h"
+#include "graph/qos.h"
 #include "graph/registry.h"
 
 namespace deixis::graph {
@@ -98,11 +100,19 @@ struct ExecutorSpec {
 
 // `transport:` of a profile: how topics cross processes and hosts (Cyclone DDS). Which path a
 // topic takes (in process, shared memory, UDP) follows from the placement; a profile never says.
+
 struct TransportSpec {
   uint32_t domain = 0;
   std::string system;         // topic-name prefix that keeps systems apart (default: the profile's name)
   bool shared_memory = true;  // between processes of one host, when iceoryx's RouDi runs
   bool multicast = false;     // discovery by unicast to the hosts' addresses unless set
+  // `qos: {TOPIC: {reliability: reliable|best_effort, depth: N, durability: volatile|transient_local}}`
+  // over DefaultQos of each topic's type.
+  std::map<std::string, TopicQos> qos;
+  TopicQos QosOf(const std::string& topic, std::string_view type) const {
+    auto it = qos.find(topic);
+    return it != qos.end() ? it->second : DefaultQos(type);
+  }
 };
 
 // `record:` of a profile: capture these topics (all when empty) of every run to `out` (MCAP).

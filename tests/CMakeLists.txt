@@ -35,9 +35,14 @@ set_tests_properties(mcap_core_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 add_executable(dds_peer graph/dds_peer.cc)
 target_link_libraries(dds_peer PRIVATE deixis_dds)
 target_include_directories(dds_peer PRIVATE ${PROJECT_SOURCE_DIR})
+# A process of the runtime over DDS (the executor with the test operators).
+add_executable(graph_dds_peer graph/graph_dds_peer.cc $<TARGET_OBJECTS:deixis_test_operators>)
+target_link_libraries(graph_dds_peer PRIVATE deixis_graph deixis_segmentation deixis_speech)
+target_include_directories(graph_dds_peer PRIVATE ${PROJECT_SOURCE_DIR})
 deixis_test(NAME dds_test SRCS graph/dds_test.cc DEPS deixis_dds)
-target_compile_definitions(dds_test PRIVATE DEIXIS_DDS_PEER="$<TARGET_FILE:dds_peer>")
-add_dependencies(dds_test dds_peer)
+target_compile_definitions(dds_test PRIVATE DEIXIS_DDS_PEER="$<TARGET_FILE:dds_peer>"
+                                            DEIXIS_GRAPH_DDS_PEER="$<TARGET_FILE:graph_dds_peer>")
+add_dependencies(dds_test dds_peer graph_dds_peer)
 
 add_test(NAME two_processes_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transport/two_processes_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})

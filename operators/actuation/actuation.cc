@@ -31,7 +31,7 @@ Actuation::Actuation(const graph::Params& p) : speech_out_(p.GetString("speech_o
 
 void Actuation::Publish(graph::Context& ctx) {
   for (const auto& s : out_) {
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kStatus);
     auto detail = s.detail.empty() ? 0 : fbb.CreateString(s.detail);
     auto hdr = ctx.MakeHeader(kStatus, s.at_ns);
     ctx.Emit(kStatus, msg::CreateRobotStatus(fbb, hdr, s.command_id, static_cast<msg::RobotAction>(static_cast<int>(s.kind)),

@@ -76,7 +76,7 @@ Status ClusterSegmenter::Open(graph::Context&) {
 }
 
 void ClusterSegmenter::PublishFloor(graph::Context& ctx, msg::FloorSource source, int inliers, int64_t stamp) {
-  auto& fbb = ctx.builder();
+  auto& fbb = ctx.builder(kFloor);
   auto hdr = ctx.MakeHeader(kFloor, stamp);
   const Eigen::Vector3f p = -floor_->d * floor_->n;  // the floor point nearest the sensor
   const msg::Vec3 point(p.x(), p.y(), p.z());
@@ -141,7 +141,7 @@ Status ClusterSegmenter::OnDepth(graph::Context& ctx, const msg::DepthFrame& f) 
 }
 
 Status ClusterSegmenter::OnTarget(graph::Context& ctx, const msg::PointingTarget& t) {
-  auto& fbb = ctx.builder();
+  auto& fbb = ctx.builder(kObjects);
   const int64_t stamp = t.header() ? t.header()->stamp_ns() : ctx.NowNs();
   if (t.target() == nullptr) return InvalidArgument("pointing target without a location");
   const Eigen::Vector3f center(t.target()->x(), t.target()->y(), t.target()->z());

@@ -182,7 +182,7 @@ void DepthIngest::EmitDepth(graph::Context& ctx, int64_t now) {
     const float sigma_mm = 1.5f * z * z;
     d = static_cast<uint16_t>(std::max(1.0f, std::round(d + NearNormal(&noise_state_) * sigma_mm)));
   }
-  auto& fbb = ctx.builder();
+  auto& fbb = ctx.builder(kDepth);
   auto data = fbb.CreateVector(noisy_);
   const msg::Intrinsics k(kKinect.fx, kKinect.fy, kKinect.cx, kKinect.cy);
   auto hdr = ctx.MakeHeader(kDepth, now);
@@ -190,7 +190,7 @@ void DepthIngest::EmitDepth(graph::Context& ctx, int64_t now) {
 }
 
 void DepthIngest::EmitBody(graph::Context& ctx, const ingest::BodySample& s, int64_t now) {
-  auto& fbb = ctx.builder();
+  auto& fbb = ctx.builder(kBody);
   auto hdr = ctx.MakeHeader(kBody, now);
   std::array<msg::Joint, kinect::kJointCount> joints;
   for (int j = 0; j < kinect::kJointCount; ++j)
@@ -210,7 +210,7 @@ void DepthIngest::EmitBody(graph::Context& ctx, const ingest::BodySample& s, int
 }
 
 void DepthIngest::EmitTruthScene(graph::Context& ctx, int64_t now) {
-  auto& fbb = ctx.builder();
+  auto& fbb = ctx.builder(kTruth);
   std::vector<msg::TruthObject> objs;
   for (const auto& o : scenario_.objects)
     objs.emplace_back(msg::Vec3(o.x, -scenario_.sensor_height_m, o.z), static_cast<uint8_t>(o.kind == "box"));
@@ -221,7 +221,7 @@ void DepthIngest::EmitTruthScene(graph::Context& ctx, int64_t now) {
 }
 
 void DepthIngest::EmitTruthGesture(graph::Context& ctx, const Performed& p, int64_t now) {
-  auto& fbb = ctx.builder();
+  auto& fbb = ctx.builder(kTruth);
   auto hdr = ctx.MakeHeader(kTruth, now);
   const msg::Arm arm = p.g.action == sim::Action::kWave || p.g.action == sim::Action::kPoint
                            ? (p.g.arm == sim::Side::kLeft ? msg::Arm::Left : msg::Arm::Right)
@@ -234,7 +234,7 @@ void DepthIngest::EmitUtterance(graph::Context& ctx, Utterance& u, int64_t now) 
   u.sent = true;
   const auto& v = u.yes ? voice_yes_ : voice_no_;
   {  // The truth first: whoever scores the answer sees what was said before what was heard.
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kTruth);
     auto text = fbb.CreateString(u.yes ? "yes" : "no");
     auto hdr = ctx.MakeHeader(kTruth, now);
     ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Voice, msg::GestureKind::Wave, msg::Arm::None,
@@ -247,7 +247,7 @@ void DepthIngest::EmitUtterance(graph::Context& ctx, Utterance& u, int64_t now) 
   std::vector<int16_t> pcm(v.samples.size());
   for (size_t i = 0; i < pcm.size(); ++i)
     pcm[i] = static_cast<int16_t>(std::clamp(v.samples[i] + NearNormal(&noise_state_) * sd, -32768.0f, 32767.0f));
-  auto& fbb = ctx.builder();
+  auto& fbb = ctx.builder(kAudio);
   auto samples = fbb.CreateVector(pcm);
   auto hdr = ctx.MakeHeader(kAudio, Ns(u.begin_s));
   ctx.Emit(kAudio, msg::CreateAudioFrame(fbb, hdr, static_cast<uint32_t>(v.rate), samples));

@@ -39,7 +39,7 @@ DialogueOp::DialogueOp(const graph::Params& p) : d_(ToParams(p)) {}
 
 void DialogueOp::Emit(graph::Context& ctx, const dialogue::Output& o, int64_t stamp) {
   for (const auto& c : o.commands) {
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kCommands);
     auto text = c.text.empty() ? 0 : fbb.CreateString(c.text);
     auto hdr = ctx.MakeHeader(kCommands, stamp);
     const msg::Vec3 goal = V(c.goal);
@@ -49,7 +49,7 @@ void DialogueOp::Emit(graph::Context& ctx, const dialogue::Output& o, int64_t st
     ctx.Emit(kCommands, msg::CreateRobotCommand(fbb, hdr, id, static_cast<msg::RobotAction>(static_cast<int>(c.kind)), &goal, text));
   }
   if (o.question) {
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kQuestions);
     auto text = fbb.CreateString(o.question->text);
     auto hdr = ctx.MakeHeader(kQuestions, stamp);
     const msg::Vec3 about = V(o.question->about);
@@ -58,7 +58,7 @@ void DialogueOp::Emit(graph::Context& ctx, const dialogue::Output& o, int64_t st
                                              static_cast<uint8_t>(o.question->attempt), text, &about));
   }
   if (o.decision) {
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kDecisions);
     auto hdr = ctx.MakeHeader(kDecisions, stamp);
     const msg::Vec3 obj = V(o.decision->object);
     ctx.Emit(kDecisions, msg::CreateDecision(fbb, hdr, static_cast<msg::DecisionOutcome>(o.decision->outcome),

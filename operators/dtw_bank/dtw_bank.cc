@@ -57,7 +57,7 @@ Status DtwBankOp::Process(graph::Context& ctx) {
   for (const gestures::Detection& d : out_) {
     if (d.continuation) continue;  // the same gesture going on: already announced
     const int64_t end_ns = StampOf(d.end), begin_ns = StampOf(d.begin);
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kGestures);
     auto hdr = ctx.MakeHeader(kGestures, end_ns != 0 ? end_ns : f->header()->stamp_ns());
     ctx.Emit(kGestures, msg::CreateGestureEvent(fbb, hdr, static_cast<msg::GestureKind>(d.kind),
                                                 static_cast<msg::Arm>(d.arm),

@@ -62,7 +62,7 @@ Status PointingEstimator::Process(graph::Context& ctx) {
     if (e.type != gestures::PointDetector::Event::Type::kRecognized) continue;
     const int64_t begin_ns = stamps_[e.begin % stamps_.size()], end_ns = f->header()->stamp_ns();
     {
-      auto& fbb = ctx.builder();
+      auto& fbb = ctx.builder(kGestures);
       auto hdr = ctx.MakeHeader(kGestures, end_ns);
       ctx.Emit(kGestures, msg::CreateGestureEvent(fbb, hdr, msg::GestureKind::PointAt, static_cast<msg::Arm>(e.arm),
                                                   static_cast<uint32_t>(e.begin), static_cast<uint32_t>(e.end),
@@ -72,7 +72,7 @@ Status PointingEstimator::Process(graph::Context& ctx) {
     pointing::Target t;
     if (floor_) t = pointing::Intersect(arm.elbow(), arm.hand(), *floor_, backward_m_);
     else t.hand = arm.hand();
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kTarget);
     auto hdr = ctx.MakeHeader(kTarget, end_ns);
     const msg::Vec3 hand = V(t.hand), dir = V(t.direction), point = V(t.point);
     ctx.Emit(kTarget, msg::CreatePointingTarget(fbb, hdr, static_cast<msg::PointingStatus>(t.status),

@@ -59,7 +59,7 @@ Status SkeletonFeatures::Process(graph::Context& ctx) {
   float head_pitch = 0, head_tilt = 0;
   gestures::HeadAngles(s, &head_valid, &head_pitch, &head_tilt);
 
-  auto& fbb = ctx.builder();
+  auto& fbb = ctx.builder(kFeatures);
   auto hdr = ctx.MakeHeader(kFeatures, body->header() ? body->header()->stamp_ns() : ctx.NowNs());
   msg::FeatureFrameBuilder b(fbb);
   b.add_header(hdr);

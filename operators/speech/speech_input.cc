@@ -36,7 +36,7 @@ Status SpeechInput::Process(graph::Context& ctx) {
   msg::AnswerValue v = msg::AnswerValue::Unknown;
   if (r.answer != speech::Answer::kUnknown && r.confidence >= min_confidence_)
     v = r.answer == speech::Answer::kYes ? msg::AnswerValue::Yes : msg::AnswerValue::No;
-  auto& fbb = ctx.builder();
+  auto& fbb = ctx.builder(kAnswers);
   auto hdr = ctx.MakeHeader(kAnswers, ctx.NowNs());
   ctx.Emit(kAnswers, msg::CreateAnswer(fbb, hdr, 0, v, msg::AnswerSource::Speech, static_cast<float>(r.confidence)));
   return OkStatus();

@@ -35,7 +35,9 @@ int main(int argc, char** argv) {
     std::condition_variable cv;
     int got = 0;
     std::unique_ptr<deixis::graph::dds::Reader> r;
-    auto st = p->CreateReader(topic, size, [&](const uint8_t* d, size_t n) {
+    auto st = p->CreateReader(topic, size, [&](deixis::graph::dds::Received m) {
+      const uint8_t* d = m.data;
+      const size_t n = m.size;
       std::string where = "heap";
       size_t off = 0;
       if (deixis::testing::ShmOffset(d, &where, &off)) where += "+" + std::to_string(off);

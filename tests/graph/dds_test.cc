@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "tests/graph/shm_maps.h"
@@ -25,7 +26,7 @@ extern char** environ;
 namespace deixis::graph::dds {
 namespace {
 
-struct Received {
+struct Got {
   std::mutex mu;
   std::condition_variable cv;
   std::vector<std::vector<uint8_t>> messages;
@@ -44,9 +45,9 @@ struct Received {
   }
 };
 
-// Starts dds_peer with its stdout into `out`.
-pid_t StartPeer(const std::vector<std::string>& args, const std::string& out) {
-  std::vector<std::string> a = {DEIXIS_DDS_PEER};
+// Starts dds_peer (or `binary`) with its stdout into `out`.
+pid_t StartPeer(const std::vector<std::string>& args, const std::string& out, const char* binary = DEIXIS_DDS_PEER) {
+  std::vector<std::string> a = {binary};
   a.insert(a.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& s : a) argv.push_back(s.data());
@@ -80,9 +81,9 @@ TEST(Dds, TheNetworkPathCarriesTheBytesBetweenProcesses) {
   std::unique_ptr<Participant> p;
   ASSERT_TRUE(Participant::Create(o, &p, nullptr).ok());
   EXPECT_FALSE(p->shared_memory());
-  Received got;
+  Got got;
   std::unique_ptr<Reader> r;
-  ASSERT_TRUE(p->CreateReader("net_test", 1000, [&](const uint8_t* d, size_t n) { got.Add(d, n); }, &r).ok());
+  ASSERT_TRUE(p->CreateReader("net_test", 1000, [&](dds::Received m) { got.Add(m.data, m.size); }, &r).ok());
   const std::string peer = RunPeer({"write", "41", "net_test", "1000", "5", "net"});
   ASSERT_TRUE(got.WaitFor(5, 10)) << peer;
   for (int i = 0; i < 5; ++i) {
@@ -180,6 +181,98 @@ TEST(Dds, SharedMemoryCarriesAMessageWithoutACopyOnEitherSide) {
     EXPECT_EQ(rat, wat) << "reader:\n" << r << "writer:\n" << w;
     EXPECT_NE(r.find(tag + rat + " intact"), std::string::npos) << r;
   }
+}
+
+// The runtime itself, two processes of one graph: the source operator's builder writes each frame
+// straight into a loaned shared-memory chunk, and the sink operator in the other process is handed
+// that very chunk (the same /dev/shm segment and offset); nothing copies the message in between.
+std::string WriteProfile(const std::string& name, const std::string& text) {
+  const std::string path = (std::filesystem::temp_directory_path() / (name + std::to_string(::getpid()) + ".yaml")).string();
+  std::ofstream(path) << text;
+  return path;
+}
+std::vector<std::string> Lines(const std::string& text, const std::string& prefix) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    if (l.rfind(prefix, 0) == 0) out.push_back(l.substr(prefix.size()));
+  return out;
+}
+
+TEST(DdsRuntime, AnOperatorBuildsInSharedMemoryAndTheOtherProcessReadsItInPlace) {
+  if (RouDiRunning()) GTEST_SKIP() << "another RouDi runs on this host: this test starts its own";
+  RouDi roudi;
+  if (!roudi.up()) GTEST_SKIP() << "iox-roudi could not be started (apt-get install iceoryx)";
+  const std::string profile = WriteProfile("zero_copy", R"(name: zc
+hosts: {local: {address: 127.0.0.1}}
+processes: {a: {host: local}, b: {host: local}}
+operators:
+  src:
+    type: test_source
+    process: a
+    params: {count: 1000, silent_after: 5, period_ms: 100, payload_bytes: 300000}
+    outputs: {out: frames}
+  sink: {type: test_sink, process: b, inputs: {in: frames}}
+transport: {domain: 46}
+executor: {mode: threaded}
+)");
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string bout = (dir / ("zc_b_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string aout = (dir / ("zc_a_" + std::to_string(::getpid()) + ".txt")).string();
+  const pid_t b = StartPeer({profile, "b", "5"}, bout, DEIXIS_GRAPH_DDS_PEER);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // b's reader is there first
+  const pid_t a = StartPeer({profile, "a", "2.5"}, aout, DEIXIS_GRAPH_DDS_PEER);
+  int status = 0;
+  waitpid(a, &status, 0);
+  waitpid(b, &status, 0);
+  const std::string as = Slurp(aout), bs = Slurp(bout);
+  const auto built = Lines(as, "src frame "), handed = Lines(bs, "sink frame ");
+  ASSERT_EQ(built.size(), 5u) << as;
+  ASSERT_EQ(handed.size(), 5u) << "process b:\n" << bs << "process a:\n" << as;
+  for (size_t i = 0; i < 5; ++i) {
+    EXPECT_NE(built[i].find(" at /dev/shm/"), std::string::npos) << "not built in shared memory: " << built[i];
+    EXPECT_EQ(handed[i], built[i]) << "frame " << i << " was not read where it was built";
+  }
+  EXPECT_NE(as.find("topic frames messages 5 path dds shared memory"), std::string::npos) << as;
+  EXPECT_NE(bs.find("topic frames messages 5 path dds shared memory"), std::string::npos) << bs;
+}
+
+// A transient-local topic (the floor plane's QoS) goes over the network path even with shared
+// memory there, and a reader that joins after the messages were sent gets the last `depth` of them.
+TEST(DdsRuntime, ATransientLocalTopicReachesALateJoinerOverTheNetworkPath) {
+  if (RouDiRunning()) GTEST_SKIP() << "another RouDi runs on this host: this test starts its own";
+  RouDi roudi;
+  if (!roudi.up()) GTEST_SKIP() << "iox-roudi could not be started (apt-get install iceoryx)";
+  const std::string profile = WriteProfile("latched", R"(name: latched
+hosts: {local: {address: 127.0.0.1}}
+processes: {a: {host: local}, b: {host: local}}
+operators:
+  src:
+    type: test_source
+    process: a
+    params: {count: 1000, silent_after: 6, period_ms: 50, payload_bytes: 100}
+    outputs: {out: frames}
+  sink: {type: test_sink, process: b, inputs: {in: frames}}
+transport:
+  domain: 47
+  qos: {frames: {durability: transient_local, depth: 4}}
+executor: {mode: threaded}
+)");
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string bout = (dir / ("tl_b_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string aout = (dir / ("tl_a_" + std::to_string(::getpid()) + ".txt")).string();
+  const pid_t a = StartPeer({profile, "a", "7"}, aout, DEIXIS_GRAPH_DDS_PEER);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // all 6 sent, nobody listening
+  const pid_t b = StartPeer({profile, "b", "3"}, bout, DEIXIS_GRAPH_DDS_PEER);
+  int status = 0;
+  waitpid(b, &status, 0);
+  waitpid(a, &status, 0);
+  const std::string as = Slurp(aout), bs = Slurp(bout);
+  const auto handed = Lines(bs, "sink frame ");
+  ASSERT_EQ(handed.size(), 4u) << "process b:\n" << bs << "process a:\n" << as;
+  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(handed[i].substr(0, 2), std::to_string(i + 2) + " ") << handed[i];
+  EXPECT_NE(bs.find("path dds udp (transient local)"), std::string::npos) << bs;
+  EXPECT_NE(as.find("path dds udp (transient local)"), std::string::npos) << as;
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ void Work(double ms) {
 flatbuffers::Offset<msg::DepthFrame> MakeFrame(graph::Context& ctx,
                                                const graph::Output<msg::DepthFrame>& port,
                                                uint32_t index, int64_t payload_bytes) {
-  auto& fbb = ctx.builder();
+  auto& fbb = ctx.builder(port);
   uint16_t* data = nullptr;
   auto vec = fbb.CreateUninitializedVector(static_cast<size_t>(payload_bytes / 2), &data);
   for (int64_t i = 0; i < payload_bytes / 2; ++i) data[i] = static_cast<uint16_t>(index + i);
@@ -66,7 +66,14 @@ class TestSource final : public graph::Operator {
   Status OnTimer(graph::Context& ctx) override {
     for (int64_t b = 0; b < burst_ && index_ < count_; ++b, ++index_) {
       if (silent_after_ >= 0 && index_ >= silent_after_) continue;
-      ctx.Emit(kOut, MakeFrame(ctx, kOut, static_cast<uint32_t>(index_), payload_));
+      auto frame = MakeFrame(ctx, kOut, static_cast<uint32_t>(index_), payload_);
+      {
+        auto& fbb = ctx.builder(kOut);
+        const uint8_t* last = fbb.GetCurrentBufferPointer() + fbb.GetSize() - 1;
+        std::lock_guard<std::mutex> lk(TheRecorder().mu);
+        TheRecorder().seen[ctx.name()].push_back({last, static_cast<uint32_t>(index_), 0, ctx.NowNs(), last});
+      }
+      ctx.Emit(kOut, frame);
     }
     if (index_ >= count_) return EndOfStream();
     ++ticks_;
@@ -102,7 +109,7 @@ class TestRelay final : public graph::Operator {
     if (fail_every_ > 0 && f->frame_index() % fail_every_ == 0)
       return InvalidArgument(fmt::format("frame {} rejected", f->frame_index()));
     if (n_++ % every_ == 0) Work(work_ms_);
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kOut);
     auto hdr = ctx.MakeHeader(kOut, f->header()->stamp_ns());
     ctx.Emit(kOut, msg::CreateDepthFrame(fbb, hdr, f->frame_index()));
     return OkStatus();
@@ -129,7 +136,8 @@ class TestSink final : public graph::Operator {
     {
       std::lock_guard<std::mutex> lk(TheRecorder().mu);
       TheRecorder().seen[ctx.name()].push_back(
-          {ctx.input()->data(), f->frame_index(), f->header()->seq(), ctx.NowNs()});
+          {ctx.input()->data(), f->frame_index(), f->header()->seq(), ctx.NowNs(),
+           ctx.input()->data() + ctx.input()->size() - 1});
     }
     Work(work_ms_);
     return OkStatus();
@@ -163,7 +171,7 @@ class TestGestures final : public graph::Operator {
   }
   Status OnTimer(graph::Context& ctx) override {
     if (n_ >= count_) return EndOfStream();
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kOut);
     const int64_t now = ctx.NowNs();
     auto hdr = ctx.MakeHeader(kOut, now);  // the gesture ends now
     ctx.Emit(kOut, msg::CreateGestureEvent(fbb, hdr, msg::GestureKind::Wave, msg::Arm::Right, 0, 0,
@@ -195,7 +203,7 @@ class TestResponder final : public graph::Operator {
   Status Process(graph::Context& ctx) override {
     Work(work_ms_);
     for (int64_t i = 0; i < answers_; ++i) {
-      auto& fbb = ctx.builder();
+      auto& fbb = ctx.builder(kOut);
       auto hdr = ctx.MakeHeader(kOut, ctx.NowNs());
       ctx.Emit(kOut, msg::CreateRobotCommand(fbb, hdr, id_++, msg::RobotAction::WaveBack));
     }
@@ -245,7 +253,7 @@ class TestDepthScene final : public graph::Operator {
   }
   Status OnTimer(graph::Context& ctx) override {
     if (n_ >= count_) return EndOfStream();
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kOut);
     auto data = fbb.CreateVector(depth_.data(), corrupt_ ? depth_.size() / 2 : depth_.size());
     const msg::Intrinsics k(365, 365, 256, 212);
     auto hdr = ctx.MakeHeader(kOut, ctx.NowNs());
@@ -286,7 +294,7 @@ class TestTarget final : public graph::Operator {
   Status OnTimer(graph::Context& ctx) override {
     if (sent_) return EndOfStream();
     sent_ = true;
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kOut);
     auto hdr = ctx.MakeHeader(kOut, ctx.NowNs());
     const msg::Vec3 hand(0.3f, 0.2f, 2.0f), dir(0, -0.7f, 0.7f), target(x_, -0.7f, z_);
     ctx.Emit(kOut, msg::CreatePointingTarget(fbb, hdr, msg::PointingStatus::Ok, msg::Arm::Right, &hand, &dir, &target, ctx.NowNs()));
@@ -320,7 +328,7 @@ class TestAudio final : public graph::Operator {
     const speech::Audio bad1{16000, {}}, bad2{1, std::vector<int16_t>(1000, 5)};
     const speech::Audio& a = n_ == 0 ? yes_ : n_ == 1 ? bad1 : n_ == 2 ? bad2 : no_;
     ++n_;
-    auto& fbb = ctx.builder();
+    auto& fbb = ctx.builder(kOut);
     auto samples = fbb.CreateVector(a.samples);
     auto hdr = ctx.MakeHeader(kOut, ctx.NowNs());
     ctx.Emit(kOut, msg::CreateAudioFrame(fbb, hdr, static_cast<uint32_t>(a.rate), samples));

@@ -17,9 +17,11 @@ struct Seen {
   uint32_t frame_index;
   uint64_t seq;
   int64_t at_ns;         // clock when handed over
+  const uint8_t* last = nullptr;  // its last byte (a builder builds from the end: where the producer started)
 };
 
-// What the sinks saw, by sink name. Tests reset it.
+// What the sinks saw, by sink name; and, by source name, where each frame was built (`last`: the
+// last byte of the builder's buffer before Emit). Tests reset it.
 struct Recorder {
   std::mutex mu;
   std::map<std::string, std::vector<Seen>> seen;
