@@ -100,9 +100,17 @@ int Deploy(const std::string& profile, const std::string& host, bool print, cons
   signal(SIGINT, OnStop);
   pid_t roudi = -1;
   if (want_roudi && !graph::dds::RouDiRunning()) {
-    const std::string cfg = (std::filesystem::temp_directory_path() / fmt::format("deixis-roudi-{}.toml", ::getpid())).string();
+    // Where the runtime looks for the pools of the RouDi that runs (dds::RouDiPools); once RouDi
+    // has read it, the file is replaced (atomically: RouDi may still be reading the first one)
+    // by one that names RouDi's pid, so that a stale file is never taken for a later RouDi's.
+    const std::string cfg = graph::dds::kDeployedRouDiConfig;
     std::ofstream(cfg) << roudi_toml;
     roudi = Spawn({"iox-roudi", "-c", cfg, "-l", "warning"});
+    if (roudi > 0) {
+      const std::string next = cfg + ".next";
+      std::ofstream(next) << fmt::format("# pid {}\n", roudi) << roudi_toml;
+      std::filesystem::rename(next, cfg);
+    }
     for (int i = 0; i < 50 && !graph::dds::RouDiRunning(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     std::printf("deploy: RouDi %s (pid %d)\n", graph::dds::RouDiRunning() ? "started" : "did NOT start", roudi);
   }
@@ -152,6 +160,7 @@ int Deploy(const std::string& profile, const std::string& host, bool print, cons
   if (roudi > 0) {
     kill(roudi, SIGTERM);
     waitpid(roudi, nullptr, 0);
+    std::filesystem::remove(graph::dds::kDeployedRouDiConfig);
   }
   std::printf("deploy: stopped\n");
   return 0;

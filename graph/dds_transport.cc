@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cstring>
+#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -38,7 +39,7 @@ Status DdsError(const std::string& what, dds_return_t rc) {
   return Internal(fmt::format("DDS: {}: {}", what, dds_strretcode(rc)));
 }
 
-dds_qos_t* MessageQos(const TopicQos& t) {
+dds_qos_t* MessageQos(const TopicQos& t, bool network_only = false) {
   // Shared memory allows only volatile, keep-last at most 16 and no DDS deadline: the runtime
   // monitors deadlines itself from the headers' stamps.
   dds_qos_t* q = dds_create_qos();
@@ -50,7 +51,7 @@ dds_qos_t* MessageQos(const TopicQos& t) {
   // A topic shared memory cannot carry is kept off it explicitly: Cyclone takes an entity to
   // iceoryx only with an infinite DDS deadline, so a finite one (a year: never missed) sends it
   // over the network path. Both ends get it, so their QoS stay compatible.
-  if (!SharedMemoryCanCarry(t)) dds_qset_deadline(q, DDS_SECS(365LL * 24 * 3600));
+  if (network_only || !SharedMemoryCanCarry(t)) dds_qset_deadline(q, DDS_SECS(365LL * 24 * 3600));
   return q;
 }
 
@@ -234,8 +235,10 @@ class DdsReader final : public Reader {
 
 class DdsParticipant final : public Participant {
  public:
-  DdsParticipant(dds_entity_t p, dds_entity_t domain, std::string system, bool shm)
-      : p_(p), domain_(domain), system_(std::move(system)), shm_(shm) {}
+  DdsParticipant(dds_entity_t p, dds_entity_t domain, std::string system, bool shm, std::vector<size_t> pools,
+                 std::string pools_source)
+      : p_(p), domain_(domain), system_(std::move(system)), shm_(shm), pools_(std::move(pools)),
+        pools_source_(std::move(pools_source)) {}
   ~DdsParticipant() override {
     dds_delete(p_);
     // The domain too, when this participant made it: it holds the process's registration with
@@ -245,11 +248,12 @@ class DdsParticipant final : public Participant {
   bool shared_memory() const override { return shm_; }
 
   Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out,
-                      const TopicQos& qos) override {
+                      const TopicQos& qos, std::string* warning) override {
     int cls = 0;
     dds_entity_t t = 0;
     DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, qos, &t, &cls));
-    dds_qos_t* q = MessageQos(qos);
+    const bool network_only = !PoolsHold(topic, cls, qos, warning);
+    dds_qos_t* q = MessageQos(qos, network_only);
     const dds_entity_t w = dds_create_writer(p_, t, q, nullptr);
     dds_delete_qos(q);
     if (w < 0) return DdsError(fmt::format("creating the writer of {}", topic), w);
@@ -261,7 +265,9 @@ class DdsParticipant final : public Participant {
     int cls = 0;
     dds_entity_t t = 0;
     DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, qos, &t, &cls));
-    dds_qos_t* q = MessageQos(qos);
+    // The reader too: a shared-memory reader on this host ignores what a writer here sends it over
+    // the network, so both ends of a topic the pools cannot hold take the network path.
+    dds_qos_t* q = MessageQos(qos, !PoolsHold(topic, cls, qos, nullptr));
     auto sink = std::make_unique<LivelinessSink>(LivelinessSink{std::move(on_liveliness)});
     dds_listener_t* l = dds_create_listener(sink.get());
     dds_lset_liveliness_changed(l, &LivelinessSink::OnChanged);
@@ -274,6 +280,20 @@ class DdsParticipant final : public Participant {
   }
 
  private:
+  // Whether the running RouDi has a pool for the topic's envelope (else a loan would abort the
+  // process); true when shared memory is not in use or the QoS keeps the topic off it anyway.
+  bool PoolsHold(const std::string& topic, int cls, const TopicQos& qos, std::string* warning) const {
+    if (!shm_ || !SharedMemoryCanCarry(qos)) return true;
+    const size_t need = kSampleSizes[cls] + kChunkOverhead;
+    size_t largest = 0;
+    for (size_t p : pools_) largest = std::max(largest, p);
+    if (largest >= need) return true;
+    if (warning != nullptr)
+      *warning = fmt::format("topic {}: a loan of its {} byte envelope needs a {} byte chunk, but the largest memory "
+                             "pool of the running RouDi ({}) holds {} bytes: over the network path instead",
+                             topic, kSampleSizes[cls], need, pools_source_, largest);
+    return false;
+  }
   Status Topic(const std::string& topic, size_t max_bytes, const TopicQos& qos, dds_entity_t* t, int* cls) {
     *cls = SizeClassFor(max_bytes);
     if (*cls < 0)
@@ -292,6 +312,8 @@ class DdsParticipant final : public Participant {
   dds_entity_t p_, domain_;
   std::string system_;
   bool shm_;
+  std::vector<size_t> pools_;  // payload sizes of the running RouDi's memory pools
+  std::string pools_source_;
 };
 
 std::mutex g_domains_mu;
@@ -314,6 +336,53 @@ bool RouDiRunning() {
   return held;
 }
 
+namespace {
+// The `size = N` of every [[segment.mempool]] of a RouDi TOML file (empty when it has none).
+std::vector<size_t> PoolSizes(const std::string& path) {
+  std::vector<size_t> sizes;
+  std::ifstream f(path);
+  for (std::string line; std::getline(f, line);) {
+    const size_t k = line.find_first_not_of(" \t");
+    if (k == std::string::npos || line.compare(k, 4, "size") != 0) continue;
+    const size_t eq = line.find('=', k);
+    if (eq == std::string::npos) continue;
+    sizes.push_back(std::strtoull(line.c_str() + eq + 1, nullptr, 10));
+  }
+  return sizes;
+}
+// The pid in the "# pid N" line `deixis deploy` adds, if that process is an iox-roudi.
+bool WrittenForLiveRouDi(const std::string& path) {
+  std::ifstream f(path);
+  for (std::string line; std::getline(f, line);) {
+    if (line.rfind("# pid ", 0) != 0) continue;
+    std::ifstream comm("/proc/" + line.substr(6) + "/comm");
+    std::string name;
+    std::getline(comm, name);
+    return name == "iox-roudi";
+  }
+  return false;
+}
+}  // namespace
+
+std::vector<size_t> RouDiPools(const std::string& config, std::string* source) {
+  if (!config.empty()) {
+    *source = config;
+    return PoolSizes(config);
+  }
+  if (WrittenForLiveRouDi(kDeployedRouDiConfig)) {
+    *source = std::string(kDeployedRouDiConfig) + ", written by deixis deploy";
+    return PoolSizes(kDeployedRouDiConfig);
+  }
+  if (std::ifstream("/etc/iceoryx/roudi_config.toml").good()) {
+    *source = "/etc/iceoryx/roudi_config.toml";
+    return PoolSizes("/etc/iceoryx/roudi_config.toml");
+  }
+  // iceoryx 2.0's MePooConfig defaults (a RouDi started without any configuration): checked
+  // against the size of the payload segment such a RouDi reserves (149 MB).
+  *source = "iceoryx's built-in pools";
+  return {128, 1024, 16 << 10, 128 << 10, 512 << 10, 1 << 20, 4 << 20};
+}
+
 std::string CycloneConfig(const Options& o, bool shared_memory) {
   std::string peers;
   for (const auto& p : o.peers) peers += fmt::format("<Peer address=\"{}\"/>", p);
@@ -331,7 +400,7 @@ std::string CycloneConfig(const Options& o, bool shared_memory) {
 std::string RouDiConfig(const std::vector<size_t>& payload_classes, int chunks_per_class) {
   std::string toml = "[general]\nversion = 1\n\n[[segment]]\n\n";
   for (size_t p : payload_classes)
-    toml += fmt::format("[[segment.mempool]]\nsize = {}\ncount = {}\n\n", (p + kHeader + 104 + 63) / 64 * 64, chunks_per_class);
+    toml += fmt::format("[[segment.mempool]]\nsize = {}\ncount = {}\n\n", (p + kHeader + kChunkOverhead + 63) / 64 * 64, chunks_per_class);
   return toml;
 }
 
@@ -349,7 +418,9 @@ Status Participant::Create(const Options& o, std::unique_ptr<Participant>* out, 
   }
   const dds_entity_t p = dds_create_participant(o.domain, nullptr, nullptr);
   if (p < 0) return DdsError("creating the participant", p);
-  *out = std::make_unique<DdsParticipant>(p, domain > 0 ? domain : 0, o.system, shm);
+  std::string source;
+  std::vector<size_t> pools = shm ? RouDiPools(o.roudi_config, &source) : std::vector<size_t>{};
+  *out = std::make_unique<DdsParticipant>(p, domain > 0 ? domain : 0, o.system, shm, std::move(pools), std::move(source));
   return OkStatus();
 }
 

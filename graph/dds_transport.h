@@ -39,6 +39,17 @@ inline size_t MaxMessageBytes(std::string_view type) {
 // iceoryx's RouDi daemon is running on this host (in this mount namespace): it holds its lock.
 bool RouDiRunning();
 
+// Where `deixis deploy` writes the configuration of the RouDi it starts (with that RouDi's pid).
+inline constexpr const char* kDeployedRouDiConfig = "/tmp/deixis-roudi.toml";
+// iceoryx adds this much to every chunk's payload (its chunk header and Cyclone's own header).
+inline constexpr size_t kChunkOverhead = 104;
+
+// The payload sizes of the memory pools of the RouDi that runs here, and where they were read:
+// `config` when given (a RouDi started with `-c config`), else the file `deixis deploy` wrote for
+// the RouDi it started (while that RouDi lives), else /etc/iceoryx/roudi_config.toml (what
+// iox-roudi reads without -c), else iceoryx 2.0's built-in pools (128 B ... 4 MiB).
+std::vector<size_t> RouDiPools(const std::string& config, std::string* source);
+
 struct Options {
   uint32_t domain = 0;
   std::string system = "deixis";      // topic names: "<system>/<topic>"
@@ -46,6 +57,7 @@ struct Options {
   std::vector<std::string> peers;     // unicast discovery peers
   bool multicast = false;
   bool shared_memory = true;          // used when RouDi runs
+  std::string roudi_config;           // the running RouDi's configuration, when deixis did not start it
 };
 
 // The Cyclone DDS XML for `o` (what `deixis deploy --print` shows).
@@ -97,8 +109,11 @@ class Participant {
   virtual bool shared_memory() const = 0;
   // `qos` of both ends must agree (the profile gives both). A topic that shared memory cannot carry
   // (transient local, or deeper than 16) goes over the network path even on one host.
+  // A message of the topic's class larger than every pool of the running RouDi would abort the
+  // process when loaned: such a topic goes over the network path, and `warning` says why, with
+  // the sizes.
   virtual Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out,
-                              const TopicQos& qos = TopicQos{}) = 0;
+                              const TopicQos& qos = TopicQos{}, std::string* warning = nullptr) = 0;
   // `on_message` runs on the reader's own thread with each message (see Received). `on_liveliness`
   // (optional) hears when the topic's last writer is lost (DDS liveliness: its process died or the
   // link is cut; within the 2 s lease) and when a writer is back.

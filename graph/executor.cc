@@ -289,6 +289,7 @@ class ExecutorImpl {
     o.system = spec_.transport.system;
     o.multicast = spec_.transport.multicast;
     o.shared_memory = spec_.transport.shared_memory;
+    o.roudi_config = spec_.transport.roudi_config;
     const std::string host = HostOf(process_);
     for (const auto& h : spec_.hosts) {
       if (h.name == host) o.address = h.address;
@@ -301,7 +302,9 @@ class ExecutorImpl {
       const TopicSpec& ts = spec_.topics[t];
       std::unique_ptr<dds::Writer> w;
       const TopicQos qos = spec_.transport.QosOf(ts.name, ts.type);
-      DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w, qos));
+      std::string too_big;
+      DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w, qos, &too_big));
+      if (!too_big.empty()) std::fprintf(stderr, "deixis: %s\n", too_big.c_str());
       // The path follows the placement: shared memory to readers on this host (when loans are
       // there), UDP to readers on other hosts.
       bool same_host = false, other_host = false;

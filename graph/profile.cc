@@ -619,7 +619,11 @@ class Loader {
     if (raw.transport) {
       const Src& tr = *raw.transport;
       if (IsMap(tr, "`transport`")) {
-        CheckKeys(tr, {"domain", "system", "shared_memory", "multicast", "qos"}, "`transport`");
+        CheckKeys(tr, {"domain", "system", "shared_memory", "multicast", "qos", "roudi_config"}, "`transport`");
+        if (tr.node["roudi_config"]) {
+          const auto c = Scalar<std::string>({tr.node["roudi_config"], tr.file}, "roudi_config", "a file", "");
+          g->transport.roudi_config = c.empty() || fs::path(c).is_absolute() ? c : (fs::path(tr.file).parent_path() / c).lexically_normal().string();
+        }
         if (tr.node["domain"]) {
           const int64_t d = Scalar<int64_t>({tr.node["domain"], tr.file}, "domain", "an integer", 0);
           if (d < 0 || d > 230) Error({tr.file, tr.node["domain"].Mark().line + 1}, fmt::format("DDS domain {} is out of range [0, 230]", d));

@@ -109,6 +109,9 @@ struct TransportSpec {
   // `qos: {TOPIC: {reliability: reliable|best_effort, depth: N, durability: volatile|transient_local}}`
   // over DefaultQos of each topic's type.
   std::map<std::string, TopicQos> qos;
+  // The configuration a RouDi that deixis did not start runs with (`iox-roudi -c FILE`), for the
+  // check of message sizes against its memory pools; see dds::RouDiPools for the default.
+  std::string roudi_config;
   TopicQos QosOf(const std::string& topic, std::string_view type) const {
     auto it = qos.find(topic);
     return it != qos.end() ? it->second : DefaultQos(type);

@@ -2,7 +2,8 @@
 // `topic` (domain `domain`), each built straight into its loaned sample, and prints where each was
 // built: "at SEGMENT+OFFSET" inside a /dev/shm mapping (zero copy), or "heap". `read` prints the
 // same of each message it receives, and whether its bytes are the ones written.
-//   dds_peer write|read DOMAIN TOPIC SIZE COUNT shm|net
+// With ROUDI_CONFIG, that is the configuration the running RouDi was started with (its pools).
+//   dds_peer write|read DOMAIN TOPIC SIZE COUNT shm|net [ROUDI_CONFIG]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -15,12 +16,13 @@
 #include "tests/graph/shm_maps.h"
 
 int main(int argc, char** argv) {
-  if (argc != 7) return 2;
+  if (argc != 7 && argc != 8) return 2;
   const bool reading = std::string(argv[1]) == "read";
   ++argv;
   deixis::graph::dds::Options o;
   o.domain = static_cast<uint32_t>(std::atoi(argv[1]));
   o.shared_memory = std::string(argv[5]) == "shm";
+  if (argc == 8) o.roudi_config = argv[6];
   const std::string topic = argv[2];
   const size_t size = std::strtoul(argv[3], nullptr, 10);
   const int count = std::atoi(argv[4]);
@@ -60,10 +62,13 @@ int main(int argc, char** argv) {
     return got >= count ? 0 : 1;
   }
   std::unique_ptr<deixis::graph::dds::Writer> w;
-  if (auto st = p->CreateWriter(topic, size, &w); !st.ok()) {
+  std::string too_big;
+  if (auto st = p->CreateWriter(topic, size, &w, {}, &too_big); !st.ok()) {
     std::printf("error %s\n", st.message().c_str());
     return 1;
   }
+  if (!too_big.empty()) std::printf("warning %s\n", too_big.c_str());
+  std::printf("writer %s\n", w->zero_copy() ? "zero-copy" : "network");
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
   for (int i = 0; i < count; ++i) {
     uint8_t* data = nullptr;

@@ -124,9 +124,8 @@ TEST(Dds, WithoutRouDiSharedMemoryFallsBackToTheNetworkAtOnce) {
 
 class RouDi {
  public:
-  RouDi() {
-    const std::string cfg = (std::filesystem::temp_directory_path() / "deixis-test-roudi.toml").string();
-    std::ofstream(cfg) << RouDiConfig({4096, 65536, 524288}, 64);
+  explicit RouDi(std::vector<size_t> classes = {4096, 65536, 524288}) {
+    std::ofstream(cfg) << RouDiConfig(classes, 64);
     std::vector<std::string> a = {"iox-roudi", "-c", cfg, "-l", "warning"};
     std::vector<char*> argv;
     for (auto& s : a) argv.push_back(s.data());
@@ -146,10 +145,37 @@ class RouDi {
     }
   }
   bool up() const { return pid_ > 0 && RouDiRunning(); }
+  const std::string cfg = (std::filesystem::temp_directory_path() / "deixis-test-roudi.toml").string();
 
  private:
   pid_t pid_ = -1;
 };
+
+// A RouDi without a pool for the topic's envelope (one deixis did not start, with its own pools):
+// a loan would abort the process, so the topic goes over the network path, with a warning that
+// names the topic and the sizes; the messages still arrive.
+TEST(Dds, ATopicLargerThanEveryPoolOfTheRunningRouDiGoesOverTheNetwork) {
+  if (RouDiRunning()) GTEST_SKIP() << "another RouDi runs on this host: this test starts its own";
+  RouDi roudi({4096, 65536});
+  if (!roudi.up()) GTEST_SKIP() << "iox-roudi could not be started (apt-get install iceoryx)";
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string rout = (dir / ("dds_big_reader_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string wout = (dir / ("dds_big_writer_" + std::to_string(::getpid()) + ".txt")).string();
+  const pid_t reader = StartPeer({"read", "48", "big_test", "300000", "3", "shm", roudi.cfg}, rout);
+  for (int i = 0; i < 50 && Slurp(rout).find("ready") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const pid_t writer = StartPeer({"write", "48", "big_test", "300000", "3", "shm", roudi.cfg}, wout);
+  int status = 0;
+  waitpid(writer, &status, 0);
+  waitpid(reader, &status, 0);
+  const std::string r = Slurp(rout), w = Slurp(wout);
+  EXPECT_NE(w.find("warning topic big_test: a loan of its 524296 byte envelope needs a 524400 byte chunk, but the largest "
+                   "memory pool of the running RouDi (" + roudi.cfg + ") holds 65664 bytes: over the network path instead"),
+            std::string::npos) << w;
+  EXPECT_NE(w.find("writer network"), std::string::npos) << w;
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NE(r.find("message " + std::to_string(i) + " at heap intact"), std::string::npos) << r;
+}
 
 // Both ends are child processes: RouDi, when it stops, terminates the processes still registered
 // with it, and iceoryx's registration lasts as long as the process.
