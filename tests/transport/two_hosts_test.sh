@@ -3,7 +3,9 @@
 # with its own /tmp and /dev/shm (unshare -m) and its own RouDi, run the kinect-laptop and the
 # robot-laptop sides of profiles/two-laptops.yaml on a short simulated user test. The robot side
 # must make the commands and decisions of the whole graph in one process; cutting the link mid-run
-# must raise the liveliness event within its lease, and restoring it bring the writer back.
+# must raise the liveliness event within two leases, and restoring it bring the writer back; the
+# kinect laptop runs under `deixis deploy` (which starts that host's RouDi), and killing its
+# process makes the supervisor restart it and the interaction run again.
 # If the namespaces cannot be made, the test says so and is reported as skipped.
 set -u
 deixis="$1"; src="$2"; work="$3"
@@ -39,21 +41,42 @@ host() {  # ns process duration
 "$deixis" run "$src/tests/replay/sim_short.yaml" --fast >"$out/one.txt" 2>&1
 grep -E "robot: [A-Za-z]+|decision:" "$out/one.txt" | grep -v " done$" | sed -E 's/^ +[0-9.]+ s  //' >"$out/one.events"
 
-host "b$n" robot 45 >"$out/robot.txt" 2>&1 &
+host "b$n" robot 75 >"$out/robot.txt" 2>&1 &
 rp=$!
 sleep 2
-host "a$n" kinect 40 >"$out/kinect.txt" 2>&1 &
-kp=$!
+# The kinect laptop under its supervisor (deploy starts that host's RouDi: none runs in its /tmp).
+ip netns exec "a$n" unshare -m sh -c "mount -t tmpfs tmpfs /tmp && mount -t tmpfs tmpfs /dev/shm || exit 1
+  exec '$deixis' deploy '$profile' --host kinect-laptop" >"$out/deploy.txt" 2>"$out/kinect.txt" &
+dp=$!
 sleep 25                                  # the task is done by 16 s; then cut the link for 4 s
 ip -n "a$n" link set "va$n" down
-sleep 4
+cut_at=$(date +%s.%N)
+lost_after=""
+for i in $(seq 40); do
+  if grep -q "is lost (DDS liveliness" "$out/robot.txt"; then lost_after=$(awk -v a="$(date +%s.%N)" -v b="$cut_at" 'BEGIN { printf "%.1f", a - b }'); break; fi
+  sleep 0.1
+done
+sleep 1
 ip -n "a$n" link set "va$n" up
-wait $kp; wait $rp
+echo "liveliness loss reported ${lost_after:-never} s after the cut (lease 2 s)"
+sleep 8
+# Kill the kinect process: its supervisor restarts it, and the simulated user starts again.
+before_kill=$(grep -cE "robot: [A-Za-z]+|decision:" "$out/robot.txt")
+pkill -9 -f -- "two_hosts.yaml --process kinect"
+sleep 25
+kill -TERM $dp; wait $dp
+wait $rp
 grep -E "robot: [A-Za-z]+|decision:" "$out/robot.txt" | grep -v " done$" | sed -E 's/^ +[0-9.]+ s  //' >"$out/two.events"
-check "across two hosts the robot side makes the commands and decisions of one process" 'diff "$out/one.events" "$out/two.events"'
+one=$(wc -l <"$out/one.events")
+check "across two hosts the robot side makes the commands and decisions of one process" \
+  'diff "$out/one.events" <(head -n "$one" "$out/two.events")'
 check "between the hosts the topics went over UDP, each host with its own RouDi" \
-  'grep -q "\"transport\": \"dds udp\"" "$out/kinect.json" && ! grep -q "RouDi is not running" "$out/kinect.txt"'
-check "cutting the link raises the liveliness event" 'grep -q "is lost (DDS liveliness" "$out/robot.txt"'
+  'grep -q "deploy: RouDi started" "$out/deploy.txt" && grep -q "\"transport\": \"dds udp\"" "$out/robot.json" && ! grep -q "RouDi is not running" "$out/kinect.txt"'
+check "cutting the link raises the liveliness event within two leases" '[ -n "$lost_after" ] && awk -v x="$lost_after" "BEGIN { exit !(x < 4) }"'
 check "and restoring it brings the writer back" 'grep -q "is back" "$out/robot.txt"'
-[ $fail -eq 0 ] || { echo "--- robot"; tail -20 "$out/robot.txt"; echo "--- kinect"; tail -8 "$out/kinect.txt"; }
+check "killing the kinect process makes its supervisor restart it" \
+  'grep -Eq "kinect \(pid [0-9]+\) ended \(signal 9\); restarting it in 1 s" "$out/deploy.txt" && grep -q "restarted kinect" "$out/deploy.txt"'
+check "and the flow resumes: the robot side goes through the interaction again" \
+  '[ "$(wc -l <"$out/two.events")" -ge $((one + 3)) ] && [ "$before_kill" -le "$one" ] && sed -n "$((one + 1)),\$p" "$out/two.events" | grep -qF "$(head -1 "$out/one.events")"'
+[ $fail -eq 0 ] || { echo "--- robot"; tail -30 "$out/robot.txt"; echo "--- deploy"; cat "$out/deploy.txt"; echo "--- kinect"; tail -8 "$out/kinect.txt"; }
 exit $fail
