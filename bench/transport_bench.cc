@@ -55,8 +55,14 @@ Stats Summarize(std::vector<int64_t> v) {
   return s;
 }
 
-// The reader process: prints one latency (ns) per message received, then exits.
-int Reader(uint32_t domain, bool shm, size_t size, int count) {
+// Messages sent (and not measured) before the measured ones: in shared memory every chunk of the
+// pools gets touched once (a first touch of a shared-memory page faults in both processes), as in
+// a system that has been running for a while; over UDP a few (more would only flood the socket).
+int Warmup(bool shm) { return shm ? 48 : 4; }
+
+// The reader process: prints one latency (ns) per message received after the warm-up, then exits.
+// `inline_delivery`: taken on DDS's own thread as it arrives; else on the reader's thread.
+int Reader(uint32_t domain, bool shm, size_t size, int count, bool inline_delivery) {
   dds::Options o;
   o.domain = domain;
   o.shared_memory = shm;
@@ -74,13 +80,14 @@ int Reader(uint32_t domain, bool shm, size_t size, int count) {
         std::lock_guard<std::mutex> lk(mu);
         lat.push_back(now - sent);
         cv.notify_all();
-      }, &r).ok())
+      }, &r, nullptr, {}, inline_delivery).ok())
     return 1;
   std::printf("ready %d\n", r->zero_copy() ? 1 : 0);
   std::fflush(stdout);
   std::unique_lock<std::mutex> lk(mu);
-  cv.wait_for(lk, std::chrono::seconds(30), [&] { return static_cast<int>(lat.size()) >= count; });
-  for (int64_t x : lat) std::printf("%lld\n", static_cast<long long>(x));
+  const int warmup = Warmup(shm);
+  cv.wait_for(lk, std::chrono::seconds(30), [&] { return static_cast<int>(lat.size()) >= warmup + count; });
+  for (size_t i = static_cast<size_t>(warmup); i < lat.size(); ++i) std::printf("%lld\n", static_cast<long long>(lat[i]));
   return 0;
 }
 
@@ -103,10 +110,11 @@ std::string Slurp(const std::string& path) {
 }
 
 // One path and size: `count` messages back to back, then kPacedCount at 30 Hz.
-bool Measure(const char* self, uint32_t domain, bool shm, size_t size, int count, Stats* b2b, Stats* paced, bool* zero_copy) {
+bool Measure(const char* self, uint32_t domain, bool shm, bool inline_delivery, size_t size, int count, Stats* b2b, Stats* paced,
+             bool* zero_copy) {
   const std::string out = (std::filesystem::temp_directory_path() / fmt::format("transport_bench_{}.txt", ::getpid())).string();
   const pid_t reader = Spawn({self, "--reader", std::to_string(domain), shm ? "shm" : "net", std::to_string(size),
-                              std::to_string(count + kPacedCount)}, out);
+                              std::to_string(count + kPacedCount), inline_delivery ? "inline" : "thread"}, out);
   for (int i = 0; i < 100 && Slurp(out).find("ready") == std::string::npos; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   dds::Options o;
   o.domain = domain;
@@ -126,10 +134,11 @@ bool Measure(const char* self, uint32_t domain, bool shm, size_t size, int count
     std::memcpy(m, &t, sizeof t);
     (void)w->Publish(size);
   };
-  for (int i = 0; i < count; ++i) {
+  for (int i = -Warmup(shm); i < count; ++i) {
     send(i);
-    // Back to back, but leaving the reader the time to take each (keep-last 8 would overwrite).
-    std::this_thread::sleep_for(std::chrono::microseconds(size >= 524288 ? 3000 : 300));
+    // Back to back, but leaving the reader the time to take each (keep-last 8 would overwrite):
+    // the same gap for every size in shared memory, a longer one for UDP's large messages.
+    std::this_thread::sleep_for(std::chrono::microseconds(!shm && size >= 524288 ? 3000 : 300));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const auto start = std::chrono::steady_clock::now();
@@ -208,9 +217,9 @@ void InProcess(size_t size, int count, Stats* b2b, Stats* paced) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 6 && std::string(argv[1]) == "--reader")
+  if (argc >= 7 && std::string(argv[1]) == "--reader")
     return Reader(static_cast<uint32_t>(std::atoi(argv[2])), std::string(argv[3]) == "shm", std::strtoul(argv[4], nullptr, 10),
-                  std::atoi(argv[5]));
+                  std::atoi(argv[5]), std::string(argv[6]) == "inline");
   int count = 200;
   std::string svg_path;
   for (int i = 1; i + 1 < argc; ++i) {
@@ -238,9 +247,17 @@ int main(int argc, char** argv) {
     InProcess(size, count, &in.b2b, &in.paced);
     in.zero_copy = true;
     rows.push_back(in);
-    for (bool shm : {true, false}) {
-      Row r{shm ? "DDS shared memory" : "DDS UDP loopback", size};
-      if (!Measure(argv[0], domain++, shm, size, size >= 524288 ? count / 4 : count, &r.b2b, &r.paced, &r.zero_copy))
+    // What the runtime does (delivery on DDS's thread), and a reader with a thread of its own
+    // (what it does for a topic whose subscriber's queue may block), side by side.
+    struct Path {
+      const char* name;
+      bool shm, inline_delivery;
+    };
+    for (const Path& p : {Path{"DDS shared memory", true, true}, Path{"DDS shared memory, thread", true, false},
+                          Path{"DDS UDP loopback", false, true}}) {
+      Row r{p.name, size};
+      if (!Measure(argv[0], domain++, p.shm, p.inline_delivery, size, !p.shm && size >= 524288 ? count / 4 : count, &r.b2b,
+                   &r.paced, &r.zero_copy))
         std::fprintf(stderr, "transport_bench: %s %zu failed\n", r.path.c_str(), size);
       rows.push_back(r);
     }
@@ -265,9 +282,9 @@ int main(int argc, char** argv) {
     for (size_t s : kSizes)
       svg += fmt::format("<text x='{:.1f}' y='{}' text-anchor='middle'>{}</text>", x(s), H - B + 16,
                          s >= 1048576 ? fmt::format("{} MiB", s >> 20) : s >= 1024 ? fmt::format("{} KiB", s >> 10) : fmt::format("{} B", s));
-    const char* colors[] = {"#2a7", "#27c", "#c52"};
-    const char* names[] = {"in-process (by reference)", "DDS shared memory", "DDS UDP loopback"};
-    for (int k = 0; k < 3; ++k)
+    const char* colors[] = {"#2a7", "#27c", "#8ad", "#c52"};
+    const char* names[] = {"in-process (by reference)", "DDS shared memory", "DDS shared memory, thread", "DDS UDP loopback"};
+    for (int k = 0; k < 4; ++k)
       for (int mode = 0; mode < 2; ++mode)
         for (int q = 0; q < 2; ++q) {
           std::string pts;
@@ -279,7 +296,7 @@ int main(int argc, char** argv) {
           svg += fmt::format("<polyline points='{}' fill='none' stroke='{}' stroke-width='{}' {}/>", pts, colors[k], mode == 0 ? 2 : 1,
                              q == 1 ? "stroke-dasharray='4 3'" : "");
         }
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 4; ++k)
       svg += fmt::format("<text x='{}' y='{}' fill='{}'>{} (thick: back to back, thin: 30 Hz)</text>", L + 10, 36 + 14 * k, colors[k], names[k]);
     svg += "</svg>\n";
     std::ofstream(svg_path) << svg;

@@ -113,11 +113,15 @@ class DdsWriter final : public Writer {
   EnvelopeView* loaned_ = nullptr;
 };
 
-// Liveliness changes of a reader's writers, for its owner.
-struct LivelinessSink {
+// A reader's listener: liveliness changes of its writers, for its owner; and, with inline
+// delivery, the arrival of data.
+class DdsReader;
+struct ReaderListener {
   std::function<void(bool)> fn;
+  std::atomic<DdsReader*> reader{nullptr};  // listener mode: Drain on DDS's delivering thread
+  static void OnData(dds_entity_t, void* arg);
   static void OnChanged(dds_entity_t, const dds_liveliness_changed_status_t status, void* arg) {
-    auto* self = static_cast<LivelinessSink*>(arg);
+    auto* self = static_cast<ReaderListener*>(arg);
     if (!self->fn) return;
     if (status.alive_count == 0 && status.alive_count_change < 0) self->fn(false);
     else if (status.alive_count_change > 0 && status.alive_count == 1) self->fn(true);
@@ -127,9 +131,14 @@ struct LivelinessSink {
 class DdsReader final : public Reader {
  public:
   DdsReader(dds_entity_t participant, dds_entity_t r, int cls, std::function<void(Received)> fn,
-            std::unique_ptr<LivelinessSink> sink)
+            std::unique_ptr<ReaderListener> sink, bool inline_delivery)
       : r_(r), cls_(cls), fn_(std::move(fn)), sink_(std::move(sink)) {
     zero_copy_ = dds_is_shared_memory_available(r_);
+    if (inline_delivery) {
+      sink_->reader.store(this);
+      DrainNow();  // what arrived before the listener could reach this reader
+      return;
+    }
     ws_ = dds_create_waitset(participant);
     cond_ = dds_create_readcondition(r_, DDS_ANY_STATE);
     stop_ = dds_create_guardcondition(participant);
@@ -139,13 +148,23 @@ class DdsReader final : public Reader {
   }
   ~DdsReader() override {
     Stop();
-    dds_delete(ws_);
-    dds_delete(cond_);
-    dds_delete(stop_);
+    if (ws_ != 0) {
+      dds_delete(ws_);
+      dds_delete(cond_);
+      dds_delete(stop_);
+    }
     dds_delete(r_);
   }
   bool zero_copy() const override { return zero_copy_; }
+  void DrainNow() {
+    std::lock_guard<std::mutex> lk(drain_mu_);  // the constructor's Drain may still run
+    Drain();
+  }
   void Stop() override {
+    if (sink_->reader.load() != nullptr) {
+      dds_set_listener(r_, nullptr);  // waits for a callback in progress
+      sink_->reader.store(nullptr);
+    }
     if (!thread_.joinable()) return;
     dds_set_guardcondition(stop_, true);
     thread_.join();
@@ -228,10 +247,16 @@ class DdsReader final : public Reader {
   dds_entity_t r_, ws_ = 0, cond_ = 0, stop_ = 0;
   int cls_;
   std::function<void(Received)> fn_;
+  std::mutex drain_mu_;
   bool zero_copy_ = false;
-  std::unique_ptr<LivelinessSink> sink_;  // outlives the reader entity (deleted in the destructor)
+  std::unique_ptr<ReaderListener> sink_;  // outlives the reader entity (deleted in the destructor)
   std::thread thread_;
 };
+
+void ReaderListener::OnData(dds_entity_t, void* arg) {
+  auto* self = static_cast<ReaderListener*>(arg);
+  if (DdsReader* r = self->reader.load()) r->DrainNow();
+}
 
 class DdsParticipant final : public Participant {
  public:
@@ -261,21 +286,24 @@ class DdsParticipant final : public Participant {
     return OkStatus();
   }
   Status CreateReader(const std::string& topic, size_t max_bytes, std::function<void(Received)> fn,
-                      std::unique_ptr<Reader>* out, std::function<void(bool)> on_liveliness, const TopicQos& qos) override {
+                      std::unique_ptr<Reader>* out, std::function<void(bool)> on_liveliness, const TopicQos& qos,
+                      bool inline_delivery) override {
     int cls = 0;
     dds_entity_t t = 0;
     DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, qos, &t, &cls));
     // The reader too: a shared-memory reader on this host ignores what a writer here sends it over
     // the network, so both ends of a topic the pools cannot hold take the network path.
     dds_qos_t* q = MessageQos(qos, !PoolsHold(topic, cls, qos, nullptr));
-    auto sink = std::make_unique<LivelinessSink>(LivelinessSink{std::move(on_liveliness)});
+    auto sink = std::make_unique<ReaderListener>();
+    sink->fn = std::move(on_liveliness);
     dds_listener_t* l = dds_create_listener(sink.get());
-    dds_lset_liveliness_changed(l, &LivelinessSink::OnChanged);
+    dds_lset_liveliness_changed(l, &ReaderListener::OnChanged);
+    if (inline_delivery) dds_lset_data_available(l, &ReaderListener::OnData);
     const dds_entity_t r = dds_create_reader(p_, t, q, l);
     dds_delete_listener(l);
     dds_delete_qos(q);
     if (r < 0) return DdsError(fmt::format("creating the reader of {}", topic), r);
-    *out = std::make_unique<DdsReader>(p_, r, cls, std::move(fn), std::move(sink));
+    *out = std::make_unique<DdsReader>(p_, r, cls, std::move(fn), std::move(sink), inline_delivery);
     return OkStatus();
   }
 

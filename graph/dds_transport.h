@@ -114,12 +114,16 @@ class Participant {
   // the sizes.
   virtual Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out,
                               const TopicQos& qos = TopicQos{}, std::string* warning = nullptr) = 0;
-  // `on_message` runs on the reader's own thread with each message (see Received). `on_liveliness`
+  // `on_message` hears each message (see Received). `on_liveliness`
   // (optional) hears when the topic's last writer is lost (DDS liveliness: its process died or the
   // link is cut; within the 2 s lease) and when a writer is back.
+  // `inline_delivery`: `on_message` runs on DDS's own delivering thread (iceoryx's listener in
+  // shared memory, the receive thread over UDP) as the sample arrives: one thread wake-up less
+  // (measured: bench/transport_bench). It must then never block; otherwise the reader has a thread
+  // of its own, woken by a waitset, that may.
   virtual Status CreateReader(const std::string& topic, size_t max_bytes, std::function<void(Received)> on_message,
                               std::unique_ptr<Reader>* out, std::function<void(bool alive)> on_liveliness = nullptr,
-                              const TopicQos& qos = TopicQos{}) = 0;
+                              const TopicQos& qos = TopicQos{}, bool inline_delivery = false) = 0;
 };
 
 }  // namespace deixis::graph::dds

@@ -73,6 +73,11 @@ class LoanAllocator final : public flatbuffers::Allocator {
   bool in_use_ = false;
 };
 
+std::string QosText(const TopicQos& q) {
+  return fmt::format("{}, keep last {}, {}", q.reliable ? "reliable" : "best effort", q.depth,
+                     q.transient_local ? "transient local" : "volatile");
+}
+
 constexpr uint16_t kNoTopic = 0xFFFF;
 constexpr size_t kMaxTraceHops = 32;
 
@@ -129,6 +134,7 @@ struct TopicState {
   std::vector<std::pair<NodeState*, int>> subs;
   std::vector<std::function<void(const MessagePtr&)>> taps;
   std::string transport = "in process";  // or: dds shared memory, dds udp
+  std::string qos;                        // of a DDS topic, for the report
   std::vector<int> e2e_from, e2e_to;
   dds::Writer* writer = nullptr;  // read by another process
   bool zero_copy = false;         // the writer's messages are built in loaned shared memory
@@ -314,7 +320,7 @@ class ExecutorImpl {
             if (in.topic == ts.name) (HostOf(op.process) == host ? same_host : other_host) = true;
       const bool shm = w->zero_copy() && same_host;
       topics_[t].transport = shm && other_host ? "dds shared memory + udp" : shm ? "dds shared memory" : "dds udp";
-      if (qos.transient_local) topics_[t].transport += " (transient local)";
+      topics_[t].qos = QosText(qos);
       topics_[t].writer = w.get();
       topics_[t].zero_copy = w->zero_copy();
       writers_.push_back(std::move(w));
@@ -323,6 +329,10 @@ class ExecutorImpl {
       const TopicSpec& ts = spec_.topics[t];
       std::unique_ptr<dds::Reader> r;
       const TopicQos qos = spec_.transport.QosOf(ts.name, ts.type);
+      // Delivered on DDS's own thread as it arrives (one wake-up less), unless a subscriber's
+      // queue may block (policy block): then on a thread of the reader's, which may wait.
+      bool may_block = false;
+      for (const auto& [node, port] : topics_[t].subs) may_block |= node->inputs[port]->spec->policy == QueuePolicy::kBlock;
       DEIXIS_RETURN_IF_ERROR(participant_->CreateReader(
           ts.name, dds::MaxMessageBytes(ts.type),
           [this, t, type = ts.type, name = ts.name](dds::Received in) {
@@ -348,10 +358,10 @@ class ExecutorImpl {
             PublishHealth(msg::Severity::Warning, "transport",
                           fmt::format("topic {}: its writer in another process is lost (DDS liveliness, 2 s lease)", name));
           },
-          qos));
+          qos, !may_block));
       topics_[t].transport =
           r->zero_copy() && HostOf(spec_.operators[ts.producer].process) == host ? "dds shared memory" : "dds udp";
-      if (qos.transient_local) topics_[t].transport += " (transient local)";
+      topics_[t].qos = QosText(qos);
       readers_.push_back(std::move(r));
     }
     return OkStatus();
@@ -863,7 +873,7 @@ class ExecutorImpl {
     r.wall_time_s = (wall_end_ - wall_start_) / 1e9;
     r.clock_time_s = (clock_end_ - clock_start_) / 1e9;
     for (const auto& t : topics_) {
-      TopicReport tr{t.spec->name, t.spec->type, t.count.load(), 0, t.transport};
+      TopicReport tr{t.spec->name, t.spec->type, t.count.load(), 0, t.transport, t.qos};
       for (const auto& [node, port] : t.subs) tr.drops += node->inputs[port]->drops;
       r.topics.push_back(tr);
     }

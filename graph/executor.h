@@ -51,7 +51,8 @@ struct TopicReport {
   std::string name, type;
   uint64_t messages = 0;
   uint64_t drops = 0;  // over all its subscribers' queues
-  std::string transport;  // in process, dds shared memory, dds udp
+  std::string transport;  // in process, dds shared memory, dds udp, dds shared memory + udp
+  std::string qos;        // of a DDS topic, e.g. "reliable, keep last 8, volatile" ("" in process)
 };
 struct OperatorReport {
   std::string name, type;

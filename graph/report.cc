@@ -18,8 +18,10 @@ nlohmann::json ReportToJson(const RunReport& r) {
   j["clock_time_s"] = r.clock_time_s;
   j["stop_reason"] = r.stop_reason;
   j["topics"] = nlohmann::json::object();
-  for (const auto& t : r.topics)
+  for (const auto& t : r.topics) {
     j["topics"][t.name] = {{"type", t.type}, {"messages", t.messages}, {"drops", t.drops}, {"transport", t.transport}};
+    if (!t.qos.empty()) j["topics"][t.name]["qos"] = t.qos;
+  }
   j["operators"] = nlohmann::json::object();
   for (const auto& o : r.operators)
     j["operators"][o.name] = {{"type", o.type},       {"handled", o.handled},

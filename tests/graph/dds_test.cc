@@ -236,7 +236,7 @@ operators:
   src:
     type: test_source
     process: a
-    params: {count: 1000, silent_after: 5, period_ms: 100, payload_bytes: 300000}
+    params: {count: 1000, silent_after: 5, period_ms: 100, payload_bytes: 300000, start_ms: 1500}
     outputs: {out: frames}
   sink: {type: test_sink, process: b, inputs: {in: frames}}
 transport: {domain: 46}
@@ -245,9 +245,9 @@ executor: {mode: threaded}
   const auto dir = std::filesystem::temp_directory_path();
   const std::string bout = (dir / ("zc_b_" + std::to_string(::getpid()) + ".txt")).string();
   const std::string aout = (dir / ("zc_a_" + std::to_string(::getpid()) + ".txt")).string();
-  const pid_t b = StartPeer({profile, "b", "5"}, bout, DEIXIS_GRAPH_DDS_PEER);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // b's reader is there first
-  const pid_t a = StartPeer({profile, "a", "2.5"}, aout, DEIXIS_GRAPH_DDS_PEER);
+  const pid_t b = StartPeer({profile, "b", "6"}, bout, DEIXIS_GRAPH_DDS_PEER);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // b's reader is there first
+  const pid_t a = StartPeer({profile, "a", "3.5"}, aout, DEIXIS_GRAPH_DDS_PEER);
   int status = 0;
   waitpid(a, &status, 0);
   waitpid(b, &status, 0);
@@ -297,8 +297,8 @@ executor: {mode: threaded}
   const auto handed = Lines(bs, "sink frame ");
   ASSERT_EQ(handed.size(), 4u) << "process b:\n" << bs << "process a:\n" << as;
   for (size_t i = 0; i < 4; ++i) EXPECT_EQ(handed[i].substr(0, 2), std::to_string(i + 2) + " ") << handed[i];
-  EXPECT_NE(bs.find("path dds udp (transient local)"), std::string::npos) << bs;
-  EXPECT_NE(as.find("path dds udp (transient local)"), std::string::npos) << as;
+  EXPECT_NE(bs.find("path dds udp qos reliable, keep last 4, transient local"), std::string::npos) << bs;
+  EXPECT_NE(as.find("path dds udp qos reliable, keep last 4, transient local"), std::string::npos) << as;
 }
 
 }  // namespace

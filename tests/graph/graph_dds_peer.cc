@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
       }
   }
   for (const auto& t : exec->Report().topics)
-    std::printf("topic %s messages %llu path %s\n", t.name.c_str(), static_cast<unsigned long long>(t.messages), t.transport.c_str());
+    std::printf("topic %s messages %llu path %s qos %s\n", t.name.c_str(), static_cast<unsigned long long>(t.messages),
+                t.transport.c_str(), t.qos.c_str());
   return 0;
 }

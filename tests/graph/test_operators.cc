@@ -52,14 +52,15 @@ class TestSource final : public graph::Operator {
         .Int("burst", 1, 1, 1000, "", "frames per timer call")
         .Int("payload_bytes", 16, 0, 16 << 20, "B", "payload size")
         .Int("silent_after", -1, -1, 1'000'000'000, "", "emit nothing after this many frames")
+        .Double("start_ms", 0, 0, 1e6, "ms", "the first frame this long after Open (a DDS reader elsewhere matches first)")
         .Build();
   }
   explicit TestSource(const graph::Params& p)
       : count_(p.GetInt("count")), period_ns_(static_cast<int64_t>(p.GetDouble("period_ms") * 1e6)),
         burst_(p.GetInt("burst")), payload_(p.GetInt("payload_bytes")),
-        silent_after_(p.GetInt("silent_after")) {}
+        silent_after_(p.GetInt("silent_after")), start_ns_(static_cast<int64_t>(p.GetDouble("start_ms") * 1e6)) {}
   Status Open(graph::Context& ctx) override {
-    t0_ = ctx.NowNs();
+    t0_ = ctx.NowNs() + start_ns_;
     ctx.ScheduleAt(t0_);
     return OkStatus();
   }
@@ -82,7 +83,7 @@ class TestSource final : public graph::Operator {
   }
 
  private:
-  int64_t count_, period_ns_, burst_, payload_, silent_after_;
+  int64_t count_, period_ns_, burst_, payload_, silent_after_, start_ns_;
   int64_t index_ = 0, ticks_ = 0, t0_ = 0;
 };
 DEIXIS_REGISTER_OPERATOR(TestSource);
