@@ -45,6 +45,28 @@ TEST(Profiles, SimPutsEverythingInOneProcessWithDefaultsFilledIn) {
   EXPECT_TRUE(fs::path(ingest.params.GetString("scenario")).is_absolute());
 }
 
+// `transport: qos:` per topic over the defaults of its type: the floor plane is latched.
+TEST(Profiles, TopicQosComesFromTheProfileOverTheTypesDefault) {
+  graph::GraphSpec spec;
+  std::vector<graph::ProfileError> errors;
+  const std::string path = (fs::temp_directory_path() / "qos_profile.yaml").string();
+  std::ofstream(path) << "extends: " << (kSource / "profiles/sim.yaml").string() << "\n"
+                      << "transport: {qos: {body: {reliability: best_effort, depth: 2}}}\n";
+  ASSERT_TRUE(graph::LoadProfile(path, graph::Registry::Global(), &spec, &errors)) << errors[0].ToString();
+  const graph::TopicQos body = spec.transport.QosOf("body", "BodyFrame");
+  EXPECT_FALSE(body.reliable);
+  EXPECT_EQ(body.depth, 2);
+  EXPECT_FALSE(body.transient_local);
+  const graph::TopicQos floor = spec.transport.QosOf("floor", "FloorPlane");
+  EXPECT_TRUE(floor.reliable);
+  EXPECT_TRUE(floor.transient_local);
+  EXPECT_EQ(floor.depth, 1);
+  const graph::TopicQos gestures = spec.transport.QosOf("gestures", "GestureEvent");
+  EXPECT_TRUE(gestures.reliable);
+  EXPECT_EQ(gestures.depth, 8);
+  EXPECT_FALSE(gestures.transient_local);
+}
+
 struct Expectation {
   int line;
   std::string text;
