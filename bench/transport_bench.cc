@@ -304,11 +304,14 @@ int main(int argc, char** argv) {
   }
   std::fflush(stdout);
   if (roudi > 0) {
-    // RouDi, when it stops, terminates the processes still registered with it: this one too.
-    signal(SIGTERM, SIG_IGN);
-    kill(roudi, SIGTERM);
-    int status = 0;
-    waitpid(roudi, &status, 0);
+    // RouDi, when it stops, kills the processes still registered with it, and this one is (an
+    // iceoryx registration lasts as long as the process): a child stops RouDi once we are gone.
+    if (fork() == 0) {
+      for (int i = 0; i < 50 && getppid() != 1 && kill(getppid(), 0) == 0; ++i) usleep(20000);
+      kill(roudi, SIGTERM);
+      _exit(0);
+    }
+    _exit(0);
   }
   return 0;
 }
