@@ -225,33 +225,42 @@ std::vector<std::string> Lines(const std::string& text, const std::string& prefi
   return out;
 }
 
+// Runs process `first.first` of `profile` for `first.second` seconds and, `gap` later, process
+// `second.first` for `second.second` seconds (each a graph_dds_peer); returns their outputs.
+std::pair<std::string, std::string> RunGraphPair(const std::string& profile, std::pair<std::string, std::string> first,
+                                                 std::chrono::milliseconds gap, std::pair<std::string, std::string> second) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string out1 = (dir / ("graph_" + first.first + "_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string out2 = (dir / ("graph_" + second.first + "_" + std::to_string(::getpid()) + ".txt")).string();
+  const pid_t p1 = StartPeer({profile, first.first, first.second}, out1, DEIXIS_GRAPH_DDS_PEER);
+  std::this_thread::sleep_for(gap);
+  const pid_t p2 = StartPeer({profile, second.first, second.second}, out2, DEIXIS_GRAPH_DDS_PEER);
+  int status = 0;
+  waitpid(p1, &status, 0);
+  waitpid(p2, &status, 0);
+  return {Slurp(out1), Slurp(out2)};
+}
+
+// A test source in process a, a test sink in process b, on topic "frames".
+std::string SourceSinkProfile(const std::string& name, const std::string& source_params, const std::string& transport) {
+  return WriteProfile(name, "name: " + name + R"(
+hosts: {local: {address: 127.0.0.1}}
+processes: {a: {host: local}, b: {host: local}}
+operators:
+  src: {type: test_source, process: a, outputs: {out: frames}, params: )" + source_params + R"(}
+  sink: {type: test_sink, process: b, inputs: {in: frames}}
+executor: {mode: threaded}
+transport: )" + transport + "\n");
+}
+
 TEST(DdsRuntime, AnOperatorBuildsInSharedMemoryAndTheOtherProcessReadsItInPlace) {
   if (RouDiRunning()) GTEST_SKIP() << "another RouDi runs on this host: this test starts its own";
   RouDi roudi;
   if (!roudi.up()) GTEST_SKIP() << "iox-roudi could not be started (apt-get install iceoryx)";
-  const std::string profile = WriteProfile("zero_copy", R"(name: zc
-hosts: {local: {address: 127.0.0.1}}
-processes: {a: {host: local}, b: {host: local}}
-operators:
-  src:
-    type: test_source
-    process: a
-    params: {count: 1000, silent_after: 5, period_ms: 100, payload_bytes: 300000, start_ms: 1500}
-    outputs: {out: frames}
-  sink: {type: test_sink, process: b, inputs: {in: frames}}
-transport: {domain: 46}
-executor: {mode: threaded}
-)");
-  const auto dir = std::filesystem::temp_directory_path();
-  const std::string bout = (dir / ("zc_b_" + std::to_string(::getpid()) + ".txt")).string();
-  const std::string aout = (dir / ("zc_a_" + std::to_string(::getpid()) + ".txt")).string();
-  const pid_t b = StartPeer({profile, "b", "6"}, bout, DEIXIS_GRAPH_DDS_PEER);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // b's reader is there first
-  const pid_t a = StartPeer({profile, "a", "3.5"}, aout, DEIXIS_GRAPH_DDS_PEER);
-  int status = 0;
-  waitpid(a, &status, 0);
-  waitpid(b, &status, 0);
-  const std::string as = Slurp(aout), bs = Slurp(bout);
+  const std::string profile = SourceSinkProfile(
+      "zc", "{count: 1000, silent_after: 5, period_ms: 100, payload_bytes: 300000, start_ms: 1500}", "{domain: 46}");
+  // b's reader is there first; a's source starts 1.5 s after its Open, once discovery is done.
+  const auto [bs, as] = RunGraphPair(profile, {"b", "6"}, std::chrono::milliseconds(1000), {"a", "3.5"});
   const auto built = Lines(as, "src frame "), handed = Lines(bs, "sink frame ");
   ASSERT_EQ(built.size(), 5u) << as;
   ASSERT_EQ(handed.size(), 5u) << "process b:\n" << bs << "process a:\n" << as;
@@ -269,31 +278,10 @@ TEST(DdsRuntime, ATransientLocalTopicReachesALateJoinerOverTheNetworkPath) {
   if (RouDiRunning()) GTEST_SKIP() << "another RouDi runs on this host: this test starts its own";
   RouDi roudi;
   if (!roudi.up()) GTEST_SKIP() << "iox-roudi could not be started (apt-get install iceoryx)";
-  const std::string profile = WriteProfile("latched", R"(name: latched
-hosts: {local: {address: 127.0.0.1}}
-processes: {a: {host: local}, b: {host: local}}
-operators:
-  src:
-    type: test_source
-    process: a
-    params: {count: 1000, silent_after: 6, period_ms: 50, payload_bytes: 100}
-    outputs: {out: frames}
-  sink: {type: test_sink, process: b, inputs: {in: frames}}
-transport:
-  domain: 47
-  qos: {frames: {durability: transient_local, depth: 4}}
-executor: {mode: threaded}
-)");
-  const auto dir = std::filesystem::temp_directory_path();
-  const std::string bout = (dir / ("tl_b_" + std::to_string(::getpid()) + ".txt")).string();
-  const std::string aout = (dir / ("tl_a_" + std::to_string(::getpid()) + ".txt")).string();
-  const pid_t a = StartPeer({profile, "a", "7"}, aout, DEIXIS_GRAPH_DDS_PEER);
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // all 6 sent, nobody listening
-  const pid_t b = StartPeer({profile, "b", "3"}, bout, DEIXIS_GRAPH_DDS_PEER);
-  int status = 0;
-  waitpid(b, &status, 0);
-  waitpid(a, &status, 0);
-  const std::string as = Slurp(aout), bs = Slurp(bout);
+  const std::string profile = SourceSinkProfile("latched", "{count: 1000, silent_after: 6, period_ms: 50, payload_bytes: 100}",
+                                                "{domain: 47, qos: {frames: {durability: transient_local, depth: 4}}}");
+  // All six are sent before b starts: nobody listens then.
+  const auto [as, bs] = RunGraphPair(profile, {"a", "7"}, std::chrono::milliseconds(2500), {"b", "3"});
   const auto handed = Lines(bs, "sink frame ");
   ASSERT_EQ(handed.size(), 4u) << "process b:\n" << bs << "process a:\n" << as;
   for (size_t i = 0; i < 4; ++i) EXPECT_EQ(handed[i].substr(0, 2), std::to_string(i + 2) + " ") << handed[i];
