@@ -62,7 +62,6 @@ class LoanAllocator final : public flatbuffers::Allocator {
   }
   // The finished message lies in the loan, ending at its end.
   bool Holds(const uint8_t* p, size_t size) const { return InLoan(p) && p + size == data_ + capacity_; }
-  size_t capacity() const { return capacity_; }
   void Published() { data_ = nullptr, in_use_ = false; }  // the next message gets a new loan
 
  private:
