@@ -39,7 +39,7 @@ target_include_directories(dds_peer PRIVATE ${PROJECT_SOURCE_DIR})
 add_executable(graph_dds_peer graph/graph_dds_peer.cc $<TARGET_OBJECTS:deixis_test_operators>)
 target_link_libraries(graph_dds_peer PRIVATE deixis_graph deixis_segmentation deixis_speech)
 target_include_directories(graph_dds_peer PRIVATE ${PROJECT_SOURCE_DIR})
-deixis_test(NAME dds_test SRCS graph/dds_test.cc DEPS deixis_dds)
+deixis_test(NAME dds_test SRCS graph/dds_test.cc DEPS deixis_dds LOCK iceoryx_roudi)
 target_compile_definitions(dds_test PRIVATE DEIXIS_DDS_PEER="$<TARGET_FILE:dds_peer>"
                                             DEIXIS_GRAPH_DDS_PEER="$<TARGET_FILE:graph_dds_peer>")
 add_dependencies(dds_test dds_peer graph_dds_peer)

@@ -117,7 +117,7 @@ TEST(Dds, WithoutRouDiSharedMemoryFallsBackToTheNetworkAtOnce) {
   std::string warning;
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_TRUE(Participant::Create(o, &p, &warning).ok());
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));  // not the 60 s block
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));  // not the 60 s block
   EXPECT_FALSE(p->shared_memory());
   EXPECT_NE(warning.find("RouDi is not running"), std::string::npos);
 }
