@@ -92,7 +92,8 @@ class Executor {
   ~Executor();
 
   // Calls a function on every message published on `topic`, on the publisher's thread (tests,
-  // recording). Before Run only.
+  // recording). Before Run only. A message from another process lies in DDS's memory: one kept
+  // beyond the executor's life must be copied (MessageFromBytes of its bytes).
   Status Tap(std::string_view topic, std::function<void(const MessagePtr&)> fn);
 
   // Opens the operators, runs until the sources end, the duration passes or Stop is called, then
