@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <mutex>
 
 extern char** environ;
 
@@ -162,10 +163,22 @@ std::vector<int16_t> Resample(const std::vector<int16_t>& in, int from, int to) 
   return out;
 }
 
+// pocketsphinx (with sphinxbase) logs through one process-wide FILE: a decoder made with
+// `-logfn` opens that file and closes the one before, so two recognizers made at once on two
+// threads (`deixis simulate` runs episodes in parallel) can close the same FILE twice and corrupt
+// the heap (seen once: simulate aborting with "unaligned tcache chunk detected"). So decoders are
+// made and freed one at a time, and the log goes to /dev/null once, set by the first; the decoders
+// themselves are independent.
+namespace {
+std::mutex g_pocketsphinx_mu;
+bool g_pocketsphinx_log_set = false;
+}  // namespace
+
 struct YesNoRecognizer::Impl {
   cmd_ln_t* config = nullptr;
   ps_decoder_t* ps = nullptr;
   ~Impl() {
+    std::lock_guard<std::mutex> lk(g_pocketsphinx_mu);
     if (ps) ps_free(ps);
     if (config) cmd_ln_free_r(config);
   }
@@ -177,11 +190,15 @@ Status YesNoRecognizer::Create(const std::string& dir, std::unique_ptr<YesNoReco
   auto r = std::unique_ptr<YesNoRecognizer>(new YesNoRecognizer());
   r->impl_ = std::make_unique<Impl>();
   const std::string hmm = dir + "/en-us", dict = dir + "/cmudict-en-us.dict";
-  r->impl_->config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-logfn",
-                                 "/dev/null", nullptr);
+  std::lock_guard<std::mutex> lk(g_pocketsphinx_mu);
+  r->impl_->config = g_pocketsphinx_log_set
+                         ? cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), nullptr)
+                         : cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-logfn",
+                                       "/dev/null", nullptr);
   if (r->impl_->config == nullptr) return NotFound(fmt::format("pocketsphinx: no model in {} (apt-get install pocketsphinx-en-us)", dir));
   r->impl_->ps = ps_init(r->impl_->config);
   if (r->impl_->ps == nullptr) return Internal(fmt::format("pocketsphinx: cannot load the model in {}", dir));
+  g_pocketsphinx_log_set = true;
   // Only the two answers, each optionally repeated, and silence.
   if (ps_set_jsgf_string(r->impl_->ps, "yesno", "#JSGF V1.0; grammar yesno; public <answer> = (yes | no)+;") != 0 ||
       ps_set_search(r->impl_->ps, "yesno") != 0)
