@@ -33,6 +33,11 @@ struct Out {
     b.insert(b.end(), s.begin(), s.end());
   }
   void bytes(const uint8_t* p, size_t n) { b.insert(b.end(), p, p + n); }
+  // A u32 byte length, then the bytes (MCAP's maps and arrays).
+  void prefixed(const Out& inner) {
+    u32(static_cast<uint32_t>(inner.b.size()));
+    bytes(inner.b.data(), inner.b.size());
+  }
 };
 
 // A record: opcode, u64 length, body.
@@ -65,8 +70,7 @@ std::vector<uint8_t> ChannelBody(const Channel& c) {
     m.str(k);
     m.str(v);
   }
-  o.u32(static_cast<uint32_t>(m.b.size()));
-  o.bytes(m.b.data(), m.b.size());
+  o.prefixed(m);
   return o.b;
 }
 
@@ -238,8 +242,7 @@ Status Writer::Close() {
     counts.u16(ch);
     counts.u64(n);
   }
-  st.u32(static_cast<uint32_t>(counts.b.size()));
-  st.bytes(counts.b.data(), counts.b.size());
+  st.prefixed(counts);
   group(kStatistics, {Record(kStatistics, st.b)});
   recs.clear();
   for (const auto& ci : chunks_) {
@@ -253,8 +256,7 @@ Status Writer::Close() {
       offs.u16(ch);
       offs.u64(off);
     }
-    o.u32(static_cast<uint32_t>(offs.b.size()));
-    o.bytes(offs.b.data(), offs.b.size());
+    o.prefixed(offs);
     o.u64(ci.index_length);
     o.str("");
     o.u64(ci.size);

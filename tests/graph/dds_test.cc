@@ -74,12 +74,17 @@ std::string RunPeer(const std::vector<std::string>& args) {
   return Slurp(out);
 }
 
-TEST(Dds, TheNetworkPathCarriesTheBytesBetweenProcesses) {
+// A participant on the network path only, in `domain`.
+Status NetworkParticipant(uint32_t domain, std::unique_ptr<Participant>* p) {
   Options o;
-  o.domain = 41;
+  o.domain = domain;
   o.shared_memory = false;
+  return Participant::Create(o, p, nullptr);
+}
+
+TEST(Dds, TheNetworkPathCarriesTheBytesBetweenProcesses) {
   std::unique_ptr<Participant> p;
-  ASSERT_TRUE(Participant::Create(o, &p, nullptr).ok());
+  ASSERT_TRUE(NetworkParticipant(41, &p).ok());
   EXPECT_FALSE(p->shared_memory());
   Got got;
   std::unique_ptr<Reader> r;
@@ -93,11 +98,8 @@ TEST(Dds, TheNetworkPathCarriesTheBytesBetweenProcesses) {
 }
 
 TEST(Dds, OversizedMessagesAreRefusedWithTheirSizes) {
-  Options o;
-  o.domain = 42;
-  o.shared_memory = false;
   std::unique_ptr<Participant> p;
-  ASSERT_TRUE(Participant::Create(o, &p, nullptr).ok());
+  ASSERT_TRUE(NetworkParticipant(42, &p).ok());
   std::unique_ptr<Writer> w;
   Status st = p->CreateWriter("big", 3 << 20, &w);
   EXPECT_FALSE(st.ok());
