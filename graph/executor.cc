@@ -136,7 +136,6 @@ struct TopicState {
   std::string qos;                        // of a DDS topic, for the report
   std::vector<int> e2e_from, e2e_to;
   dds::Writer* writer = nullptr;  // read by another process
-  bool zero_copy = false;         // the writer's messages are built in loaned shared memory
 };
 
 struct EndToEndState {
@@ -321,7 +320,6 @@ class ExecutorImpl {
       topics_[t].transport = shm && other_host ? "dds shared memory + udp" : shm ? "dds shared memory" : "dds udp";
       topics_[t].qos = QosText(qos);
       topics_[t].writer = w.get();
-      topics_[t].zero_copy = w->zero_copy();
       writers_.push_back(std::move(w));
     }
     for (int t : remote_in_) {
@@ -958,7 +956,7 @@ flatbuffers::FlatBufferBuilder& Context::BuilderFor(int output) {
   std::unique_ptr<flatbuffers::FlatBufferBuilder>& b = builders_[output];
   if (b == nullptr) {
     const TopicState& t = exec_->topics_[node_->out_topics[output]];
-    if (t.zero_copy) {
+    if (t.writer != nullptr && t.writer->zero_copy()) {  // built in loaned shared memory
       auto loan = std::make_unique<LoanAllocator>(t.writer);
       const size_t capacity = dds::kSizeClasses[dds::SizeClassFor(dds::MaxMessageBytes(t.spec->type))];
       b = std::make_unique<flatbuffers::FlatBufferBuilder>(capacity, loan.get(), false);
