@@ -561,7 +561,17 @@ int main(int argc, char** argv) {
   segment->add_option("--max-tilt", seg_args.max_tilt, "largest angle of the plane's normal to the y axis, deg (default 90: the dominant plane)");
   segment->add_option("--min-points", seg_args.min_points, "smallest cluster (default 50)");
   segment->add_option("--intrinsics", seg_args.intrinsics, "fx,fy,cx,cy for a depth image");
-  segment->add_option("--json", seg_args.json, "write the result as JSON");
+  segment->add_option("--json", seg_args.json, "write the result as JSON (per cluster its point indices in the file's order)");
+  segment->add_option("--method", seg_args.method, "euclidean (the paper's clustering) or organized (separates touching objects; default)");
+  segment->add_option("--concave-deg", seg_args.concave_deg, "organized: a concave crease sharper than this separates (default 25)");
+  deixis::cli::SegmentScoreArgs score_args;
+  auto* segscore = app.add_subcommand("segment-score", "score both segmentation methods on a folder of labelled mOSD scenes, per category");
+  segscore->add_option("DIR", score_args.dir, "a folder of labelled .pcd scenes (mOSD layout)")->required();
+  segscore->add_option("--method", score_args.method, "euclidean, organized or both (default)");
+  segscore->add_option("--categories", score_args.categories, "scene<TAB>category lines (default: the folder's PROVENANCE.md table)");
+  segscore->add_option("--concave-deg", score_args.concave_deg, "organized: crease angle, deg (default 25)");
+  segscore->add_flag("--scenes", score_args.per_scene, "also print every scene");
+  segscore->add_option("--json", score_args.json, "write the figures as JSON");
 
   try {
     app.parse(argc, argv);
@@ -591,6 +601,7 @@ int main(int argc, char** argv) {
   if (*model) return deixis::cli::Model(model_args);
   if (*stats) return deixis::cli::GestureStats(stats_args);
   if (*segment) return deixis::cli::Segment(seg_args);
+  if (*segscore) return deixis::cli::SegmentScore(score_args);
   if (*simulate) return deixis::cli::Simulate(sim_opt);
   if (*listen) return Listen(listen_wavs, listen_model, listen_json);
   return 2;

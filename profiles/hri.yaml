@@ -63,7 +63,8 @@ operators:
     type: cluster_segmenter
     params:
       radius_m: 0.55             # m; the paper's r
-      cluster_tolerance_m: 0.03  # m; d_th
+      method: organized          # depth jumps and concave creases on the depth grid separate touching objects (euclidean: the paper's)
+      cluster_tolerance_m: 0.03  # m; d_th of the paper's Euclidean clustering, when method: euclidean
       max_tilt_deg: 15           # deg; a floor normal further from the sensor's y axis is not the floor
     inputs:
       depth: {topic: depth, queue: 2, policy: keep_last}   # only the latest image matters

@@ -11,12 +11,12 @@ deixis_test(NAME graph_test
 deixis_test(NAME operators_test
   SRCS operators/features_test.cc operators/hr2i_reader_test.cc operators/streaming_dtw_test.cc
        operators/recognition_test.cc operators/segmentation_test.cc operators/dialogue_test.cc
-       operators/robot_test.cc operators/sim_body_test.cc operators/sim_world_test.cc
+       operators/robot_test.cc operators/sim_body_test.cc operators/sim_world_test.cc operators/organized_test.cc
   DEPS deixis_features deixis_ingest deixis_dtw deixis_eval deixis_pointing deixis_dialogue deixis_robot)
 
 deixis_test(NAME clouds_test
   SRCS operators/real_clouds_test.cc
-  DEPS deixis_segmentation deixis_cloud_io)
+  DEPS deixis_segmentation deixis_cloud_io deixis_seg_eval)
 
 deixis_test(NAME speech_test SRCS operators/speech_test.cc DEPS deixis_speech)
 

@@ -22,7 +22,10 @@ graph::Contract ClusterSegmenter::GetContract() {
       .Int("refine_every", 30, 0, 100000, "frames", "re-fit the floor near the reference this often (0: never)")
       .String("floor_points", "", {}, "fallback: three floor points `x,y,z; x,y,z; x,y,z` (m, camera space)")
       .Double("radius_m", 0.55, 0.05, 5, "m", "r: objects are searched within this distance of the target")
-      .Double("cluster_tolerance_m", 0.03, 0.002, 0.5, "m", "d_th of Euclidean cluster extraction")
+      .String("method", "organized", {"organized", "euclidean"},
+              "organized: boundaries on the depth grid separate touching objects; euclidean: the paper's clustering")
+      .Double("concave_deg", 25, 1, 90, "deg", "organized: a concave crease sharper than this separates two objects")
+      .Double("cluster_tolerance_m", 0.03, 0.002, 0.5, "m", "d_th of Euclidean cluster extraction (method euclidean)")
       .Double("min_height_m", 0.015, 0, 0.5, "m", "points closer than this to the floor are floor")
       .Double("voxel_m", 0, 0, 0.1, "m", "cluster on a voxel grid of this edge (0: every point)")
       .Int("min_cluster_points", 30, 1, 1000000, "points", "smaller clusters are noise")
@@ -62,8 +65,15 @@ ClusterSegmenter::ClusterSegmenter(const graph::Params& p)
       min_height_(static_cast<float>(p.GetDouble("min_height_m"))),
       min_points_(static_cast<int>(p.GetInt("min_cluster_points"))),
       max_points_(static_cast<int>(p.GetInt("max_cluster_points"))),
-      objects_{radius_, min_height_, tolerance_, min_points_, max_points_, static_cast<float>(p.GetDouble("voxel_m"))},
       fallback_text_(p.GetString("floor_points")) {
+  objects_.radius_m = radius_;
+  objects_.min_height_m = min_height_;
+  objects_.tolerance_m = tolerance_;
+  objects_.min_points = min_points_;
+  objects_.max_points = max_points_;
+  objects_.voxel_m = static_cast<float>(p.GetDouble("voxel_m"));
+  seg::ParseMethod(p.GetString("method"), &objects_.method);  // one of the contract's choices
+  objects_.organized.concave_deg = static_cast<float>(p.GetDouble("concave_deg"));
   ransac_.threshold_m = static_cast<float>(p.GetDouble("ransac_threshold_m"));
   ransac_.max_tilt_deg = static_cast<float>(p.GetDouble("max_tilt_deg"));
 }
@@ -151,7 +161,7 @@ Status ClusterSegmenter::OnTarget(graph::Context& ctx, const msg::PointingTarget
     const msg::DepthFrame* f = last_depth_->As<msg::DepthFrame>();
     const auto* k = f->intrinsics();
     seg::DetectObjects(f->depth_mm()->data(), f->width(), f->height(), {k->fx(), k->fy(), k->cx(), k->cy()}, *floor_,
-                       center, objects_, &scratch_, &crop_, &found);
+                       center, objects_, &scratch_, &crop_, &found, &organized_);
   }
   std::vector<flatbuffers::Offset<msg::ObjectCandidate>> cands;
   for (const auto& c : found) {

@@ -9,13 +9,14 @@
 //                              axis), refined every refine_every frames; or, when that fails (a
 //                              tilted sensor, no floor in view), the three floor points of the
 //                              profile, with a health event saying so
-//   objects  ObjectCandidates  the clusters within radius_m of a pointed location, minus the
-//                              floor; possibly none
+//   objects  ObjectCandidates  the objects within radius_m of a pointed location, minus the
+//                              floor; possibly none. method organized (default) separates objects
+//                              that touch (organized.h); euclidean is the paper's clustering
 // Parameters (units in the contract: deixis describe)
 // Profile
 //   segmenter:
 //     type: cluster_segmenter
-//     params: {radius_m: 0.55, cluster_tolerance_m: 0.03}
+//     params: {radius_m: 0.55, method: organized}
 //     inputs: {depth: depth, target: pointing.target}
 //     outputs: {floor: floor, objects: objects}
 #pragma once
@@ -57,6 +58,7 @@ class ClusterSegmenter final : public graph::Operator {
   int frames_ = 0;
   graph::MessagePtr last_depth_;
   seg::Points scratch_, crop_;
+  seg::OrganizedScratch organized_;
   std::mt19937 rng_{12345};
 };
 

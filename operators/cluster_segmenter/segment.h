@@ -4,14 +4,26 @@
 
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "graph/status.h"
 #include "operators/cluster_segmenter/geometry.h"
+#include "operators/cluster_segmenter/organized.h"
 
 namespace deixis::seg {
 
+// How the objects above the plane are separated.
+//   kEuclidean  the paper's Euclidean cluster extraction (2.1.5): touching objects come out as one
+//   kOrganized  boundaries on the depth grid (depth jumps, concave creases), organized.h
+enum class Method { kEuclidean, kOrganized };
+const char* MethodName(Method m);
+// "euclidean" or "organized"; false otherwise.
+bool ParseMethod(const std::string& s, Method* m);
+
 struct SegmentOptions {
+  Method method = Method::kEuclidean;
+  OrganizedOptions organized;      // kOrganized: its radius, target and min_height are taken from here below
   RansacOptions ransac;
   int plane_stride = 1;            // fit the plane on every n-th point
   float min_height_m = 0.015f;     // closer to the plane than this: plane
@@ -29,8 +41,16 @@ struct SegmentResult {
   double plane_ms = 0, cluster_ms = 0;
 };
 
-// `pts` must be finite. Fails when no plane is found.
+// `pts` must be finite. Fails when no plane is found. Euclidean clustering only (the points have no grid).
 Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, SegmentResult* out);
+
+// The same on an organized grid (row major, width x height, NaN where there is no measurement), by
+// either method; clusters are indices into the grid (for a PCD file: its point order).
+Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptions& opt, std::mt19937& rng,
+                   SegmentResult* out);
+
+// A depth image as an organized grid: NaN where the depth is 0 or >= max_mm.
+void DepthToGrid(const uint16_t* depth_mm, int width, int height, const Intrinsics& k, uint16_t max_mm, Points* grid);
 
 // The objects near a pointed location once the floor is known (paper 2.1.5), doing only the work
 // the answer needs: back-project just the pixels whose rays can reach the sphere of `radius`
@@ -42,9 +62,13 @@ struct ObjectOptions {
   // > 0: cluster the cropped points on a voxel grid of this edge (point counts are then voxels).
   // For close, dense views; at the paper's 3 m a Kinect v2 gives a point every ~8 mm anyway.
   float voxel_m = 0;
+  Method method = Method::kEuclidean;
+  OrganizedOptions organized;      // kOrganized (focal length, creases, jumps); radius, heights, sizes from above
 };
+// With kOrganized the window is kept as a grid (`scratch`, NaN where empty) and `organized` holds
+// the segmenter's buffers.
 void DetectObjects(const uint16_t* depth_mm, int width, int height, const Intrinsics& k, const Plane& floor,
                    const Eigen::Vector3f& target, const ObjectOptions& opt, Points* scratch, Points* crop,
-                   std::vector<ClusterStats>* out);
+                   std::vector<ClusterStats>* out, OrganizedScratch* organized = nullptr);
 
 }  // namespace deixis::seg

@@ -54,16 +54,6 @@ msg::GestureKind KindOf(sim::Action a) {
   return msg::GestureKind::Wave;
 }
 
-// xorshift64 and the sum of four 16-bit uniforms: a fast near-normal deviate (mean 0, sd 1).
-float NearNormal(uint64_t* state) {
-  uint64_t& x = *state;
-  x ^= x << 13;
-  x ^= x >> 7;
-  x ^= x << 17;
-  const float n = (static_cast<float>(x & 0xFFFF) + static_cast<float>((x >> 16) & 0xFFFF) +
-                   static_cast<float>((x >> 32) & 0xFFFF) + static_cast<float>((x >> 48) & 0xFFFF)) / 65535.0f - 2.0f;
-  return n * 1.732f;
-}
 }  // namespace
 
 Status DepthIngest::Open(graph::Context& ctx) {
@@ -92,7 +82,7 @@ Status DepthIngest::OpenSim(graph::Context& ctx) {
       out->samples = speech::Resample(a.samples, a.rate, 16000);
     }
   }
-  scene_ = seg::RenderBoxes(kW, kH, kKinect, scenario_.sensor_height_m, scenario_.Boxes());
+  scene_ = seg::RenderBoxes(kW, kH, kKinect, scenario_.sensor_height_m, scenario_.Boxes(), 0, scenario_.Cylinders());
   noisy_.resize(scene_.size());
   noise_state_ ^= scenario_.seed * 0x2545F4914F6CDD1Dull;
   ctx.ScheduleAt(t0_);
@@ -176,12 +166,7 @@ Status DepthIngest::TickSim(graph::Context& ctx, int64_t now) {
 void DepthIngest::EmitDepth(graph::Context& ctx, int64_t now) {
   noisy_ = scene_;
   if (render_person_) sim::RenderBody(body_->true_joints(), body_->height(), kKinect, kW, kH, &noisy_);
-  for (uint16_t& d : noisy_) {
-    if (d == 0) continue;
-    const float z = d * 0.001f;
-    const float sigma_mm = 1.5f * z * z;
-    d = static_cast<uint16_t>(std::max(1.0f, std::round(d + NearNormal(&noise_state_) * sigma_mm)));
-  }
+  seg::AddKinectV2Noise(&noisy_, &noise_state_);
   auto& fbb = ctx.builder(kDepth);
   auto data = fbb.CreateVector(noisy_);
   const msg::Intrinsics k(kKinect.fx, kKinect.fy, kKinect.cx, kKinect.cy);
@@ -246,7 +231,7 @@ void DepthIngest::EmitUtterance(graph::Context& ctx, Utterance& u, int64_t now) 
   const float sd = peak * 0.0316f / 3;
   std::vector<int16_t> pcm(v.samples.size());
   for (size_t i = 0; i < pcm.size(); ++i)
-    pcm[i] = static_cast<int16_t>(std::clamp(v.samples[i] + NearNormal(&noise_state_) * sd, -32768.0f, 32767.0f));
+    pcm[i] = static_cast<int16_t>(std::clamp(v.samples[i] + seg::NearNormal(&noise_state_) * sd, -32768.0f, 32767.0f));
   auto& fbb = ctx.builder(kAudio);
   auto samples = fbb.CreateVector(pcm);
   auto hdr = ctx.MakeHeader(kAudio, Ns(u.begin_s));

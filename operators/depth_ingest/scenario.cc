@@ -11,8 +11,15 @@ std::vector<seg::Box> Scenario::Boxes() const {
   std::vector<seg::Box> out;
   for (const auto& o : objects) {
     if (o.kind == "box") out.push_back(seg::BoxOnFloor(o.x, o.z, 0.20f, 0.06f, 0.30f, sensor_height_m));
-    else out.push_back(seg::BoxOnFloor(o.x, o.z, 0.08f, 0.08f, 0.25f, sensor_height_m));
+    else if (o.kind == "bottle") out.push_back(seg::BoxOnFloor(o.x, o.z, 0.08f, 0.08f, 0.25f, sensor_height_m));
   }
+  return out;
+}
+
+std::vector<seg::Cylinder> Scenario::Cylinders() const {
+  std::vector<seg::Cylinder> out;
+  for (const auto& o : objects)
+    if (o.kind == "can") out.push_back(seg::CylinderOnFloor(o.x, o.z, 0.033f, 0.12f, sensor_height_m));
   return out;
 }
 
@@ -55,8 +62,8 @@ Status ReadScenario(const std::string& path, Scenario* out) {
     }
     for (const auto& o : r["objects"]) {
       SceneObject obj{o["kind"].as<std::string>(), o["x"].as<float>(), o["z"].as<float>()};
-      if (obj.kind != "bottle" && obj.kind != "box")
-        return InvalidArgument(fmt::format("{}:{}: object kind '{}': use bottle or box", path, line(o), obj.kind));
+      if (obj.kind != "bottle" && obj.kind != "box" && obj.kind != "can")
+        return InvalidArgument(fmt::format("{}:{}: object kind '{}': use bottle, box or can", path, line(o), obj.kind));
       s.objects.push_back(obj);
     }
     if (auto u = r["user"]) {

@@ -32,7 +32,8 @@
 namespace deixis::sim {
 
 struct SceneObject {
-  std::string kind;  // bottle (8 x 25 x 8 cm) or box (20 x 30 x 6 cm, a cookie box)
+  std::string kind;  // bottle (8 x 25 x 8 cm), box (20 x 30 x 6 cm, a cookie box) or can (6.6 cm
+                     // across, 12 cm high: upright cylinder)
   float x = 0, z = 0;
 };
 
@@ -48,7 +49,8 @@ struct Scenario {
   UserParams user;
   Defaults style;
   int voice_pitch = 50, voice_wpm = 160;
-  std::vector<seg::Box> Boxes() const;  // the objects as boxes on the floor
+  std::vector<seg::Box> Boxes() const;  // the bottles and boxes, on the floor
+  std::vector<seg::Cylinder> Cylinders() const;  // the cans, on the floor
   std::vector<Eigen::Vector3f> ObjectPositions() const;  // footprint centres, on the floor
   double LastScriptedEnd() const;      // when the last fixed-time step ends (with the style's durations)
 };

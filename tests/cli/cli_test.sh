@@ -75,6 +75,12 @@ if [ -d "$src/../shared/data/mosd_tabletop" ]; then
   check "segment of a PCD exits 0" '[ $rc -eq 0 ]'
   check "segment finds the two objects of learn5" 'grep -q "^2 clusters above it" "$tmp/seg.txt"'
   check "segment --json has the plane and clusters" 'grep -q "\"coefficients\"" "$tmp/seg.json" && grep -q "\"hull_area_m2\"" "$tmp/seg.json"'
+  check "segment --json says its frame and gives each cluster's point indices, one per point, within the file" \
+    'node -e "const j=JSON.parse(require(\"fs\").readFileSync(process.argv[1]));if(!/y up/.test(j.frame))process.exit(1);for(const c of j.clusters){if(c.indices.length!==c.points)process.exit(1);if(c.indices.some(i=>i<0||i>=j.width*j.height))process.exit(1)}" "$tmp/seg.json"'
+  "$deixis" segment "$src/../shared/data/mosd_tabletop/learn5.pcd" --method nonsense 2>"$tmp/segerr"; rc=$?
+  check "segment with an unknown method is a usage error" '[ $rc -eq 2 ] && grep -q "euclidean or organized" "$tmp/segerr"'
+  "$deixis" segment-score "$src/../shared/data/mosd_tabletop" --json "$tmp/score.json" >"$tmp/score.txt"; rc=$?
+  check "segment-score scores both methods per category" '[ $rc -eq 0 ] && grep -q "^euclidean" "$tmp/score.txt" && grep -q "^organized" "$tmp/score.txt" && grep -q "stacked boxes" "$tmp/score.txt" && grep -q "\"found\"" "$tmp/score.json"'
   "$deixis" segment /nonexistent.pcd 2>"$tmp/segerr"; rc=$?
   check "segment of a missing file exits 1 with a message" '[ $rc -eq 1 ] && grep -q "nonexistent.pcd" "$tmp/segerr"'
 else

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 
+#include "deploy/evaluation/segmentation_eval.h"
 #include "operators/cluster_segmenter/segment.h"
 #include "operators/depth_ingest/cloud_io.h"
 #include "tests/operators/data_dir.h"
@@ -137,6 +138,56 @@ TEST(FloorScenes, TheDepthImageGivesTheSameFloor) {
   seg::SegmentResult r;
   ASSERT_TRUE(seg::Segment(pts, Options(), rng, &r).ok());
   EXPECT_NEAR(std::fabs(r.plane.d), 0.71, 0.02);
+}
+
+// The organized segmentation on every development scene of mOSD, scored as PROVENANCE.md says (a
+// labelled part found when one cluster holds >= 80 % of it and is >= 80 % the part): a regression
+// floor, the figures when this was written (deixis segment-score ../shared/data/mosd_tabletop).
+// Of the 51 parts it misses four: three flat things lying on the table (under 2 cm: the floor's
+// height threshold takes them) and, in learn36, a small piece (892 points) of a cup joined to the
+// cup's other part.
+TEST(Mosd, TheOrganizedSegmentationFindsTheLabelledPartsOfEveryDevelopmentScene) {
+  DEIXIS_REQUIRE_DATA(dir, "mosd_tabletop");
+  const std::map<std::string, int> floor = {  // parts found, at least
+      {"learn0", 2},  {"learn5", 2},  {"learn8", 2},  {"learn16", 3}, {"learn17", 2},
+      {"learn20", 2}, {"learn24", 3}, {"learn25", 2}, {"learn28", 3}, {"learn30", 3},
+      {"learn32", 3}, {"learn33", 7}, {"learn36", 5}, {"learn40", 3}, {"learn44", 4}};
+  int found = 0, parts = 0, extra = 0, euclidean_found = 0;
+  for (const auto& [scene, at_least] : floor) {
+    eval::SceneScore s, e;
+    ASSERT_TRUE(eval::ScoreScene(dir + "/" + scene + ".pcd", eval::MosdOptions(seg::Method::kOrganized), &s).ok()) << scene;
+    ASSERT_TRUE(eval::ScoreScene(dir + "/" + scene + ".pcd", eval::MosdOptions(seg::Method::kEuclidean), &e).ok()) << scene;
+    ASSERT_FALSE(s.parts.empty()) << scene << ": no labelled part scored";
+    EXPECT_GE(s.Count(eval::PartResult::kFound), at_least) << scene;
+    found += s.Count(eval::PartResult::kFound);
+    euclidean_found += e.Count(eval::PartResult::kFound);
+    parts += static_cast<int>(s.parts.size());
+    extra += s.extra;
+  }
+  std::printf("organized: %d / %d parts found, %d extra clusters; euclidean: %d found\n", found, parts, extra, euclidean_found);
+  EXPECT_EQ(parts, 51);
+  EXPECT_LE(extra, 2);
+  EXPECT_GT(found, euclidean_found + 10);  // what the method is for: touching and stacked objects
+}
+
+// The scoring itself: one cluster per part is found; two parts in one cluster are both
+// under-segmented; a part split in two is over-segmented; a cluster of table is extra.
+TEST(MosdScoring, CountsFoundMergedSplitAndExtraAsDefined) {
+  std::vector<uint32_t> labels(3000, 1);
+  for (int i = 0; i < 1000; ++i) labels[i] = 20;
+  for (int i = 1000; i < 2000; ++i) labels[i] = 30;
+  auto range = [](int a, int b) { std::vector<int> v; for (int i = a; i < b; ++i) v.push_back(i); return v; };
+  auto found = eval::ScoreClusters(labels, {range(0, 1000), range(1000, 2000)});
+  EXPECT_EQ(found.Count(eval::PartResult::kFound), 2);
+  EXPECT_EQ(found.extra, 0);
+  auto merged = eval::ScoreClusters(labels, {range(0, 2000)});
+  EXPECT_EQ(merged.Count(eval::PartResult::kUnder), 2);
+  auto split = eval::ScoreClusters(labels, {range(0, 500), range(500, 1000), range(1000, 2000), range(2000, 2600)});
+  EXPECT_EQ(split.Count(eval::PartResult::kOver), 1);
+  EXPECT_EQ(split.Count(eval::PartResult::kFound), 1);
+  EXPECT_EQ(split.extra, 2);  // the second half of part 20, and the table piece
+  auto none = eval::ScoreClusters(labels, {});
+  EXPECT_EQ(none.Count(eval::PartResult::kLost), 2);
 }
 
 TEST(CloudIo, ABrokenFileIsAClearError) {

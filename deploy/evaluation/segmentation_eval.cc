@@ -1,0 +1,133 @@
+#include "deploy/evaluation/segmentation_eval.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "operators/depth_ingest/cloud_io.h"
+
+namespace deixis::eval {
+
+const char* OutcomeName(PartResult::Outcome o) {
+  switch (o) {
+    case PartResult::kFound: return "found";
+    case PartResult::kUnder: return "under-segmented";
+    case PartResult::kOver: return "over-segmented";
+    case PartResult::kLost: return "lost";
+  }
+  return "?";
+}
+
+int SceneScore::Count(PartResult::Outcome o) const {
+  return static_cast<int>(std::count_if(parts.begin(), parts.end(), [o](const PartResult& p) { return p.outcome == o; }));
+}
+
+SceneScore ScoreClusters(const std::vector<uint32_t>& labels, const std::vector<std::vector<int>>& clusters,
+                         const SegScoreOptions& opt) {
+  SceneScore s;
+  s.clusters = static_cast<int>(clusters.size());
+  std::map<uint32_t, int> part_size;
+  for (uint32_t l : labels)
+    if (l >= 20) ++part_size[l];
+  // overlap[k][label]: points of cluster k with that label.
+  std::vector<std::map<uint32_t, int>> overlap(clusters.size());
+  for (size_t k = 0; k < clusters.size(); ++k)
+    for (int i : clusters[k]) ++overlap[k][labels[static_cast<size_t>(i)]];
+  std::vector<bool> accounted(clusters.size(), false);  // the cluster holding most of some part
+  for (const auto& [label, size] : part_size) {
+    if (size < opt.min_part_points) continue;
+    PartResult p;
+    p.label = label;
+    p.points = size;
+    int best = -1, best_in = 0, holding = 0;
+    for (size_t k = 0; k < clusters.size(); ++k) {
+      auto it = overlap[k].find(label);
+      const int in = it == overlap[k].end() ? 0 : it->second;
+      if (in >= 0.1 * size) ++holding;
+      if (in > best_in) best_in = in, best = static_cast<int>(k);
+    }
+    if (best >= 0) {
+      if (2 * best_in >= size) accounted[static_cast<size_t>(best)] = true;
+      p.recall = double(best_in) / size;
+      p.precision = double(best_in) / clusters[static_cast<size_t>(best)].size();
+    }
+    if (p.recall >= opt.fraction && p.precision >= opt.fraction) p.outcome = PartResult::kFound;
+    else if (p.recall >= 0.5 && p.precision < opt.fraction) p.outcome = PartResult::kUnder;
+    else if (holding >= 2) p.outcome = PartResult::kOver;
+    else p.outcome = PartResult::kLost;
+    s.parts.push_back(p);
+  }
+  s.extra = static_cast<int>(std::count(accounted.begin(), accounted.end(), false));
+  return s;
+}
+
+std::map<std::string, std::string> ReadCategories(const std::string& path) {
+  std::map<std::string, std::string> out;
+  std::ifstream f(path);
+  std::string line;
+  while (std::getline(f, line)) {
+    if (!line.empty() && line[0] == '|') {
+      // | split | scene | category | ...
+      std::vector<std::string> cells;
+      std::stringstream ss(line.substr(1));
+      std::string c;
+      while (std::getline(ss, c, '|')) {
+        c.erase(0, c.find_first_not_of(' '));
+        c.erase(c.find_last_not_of(' ') + 1);
+        cells.push_back(c);
+      }
+      if (cells.size() >= 3 && (cells[0] == "dev" || cells[0] == "test") && !cells[1].empty()) out[cells[1]] = cells[2];
+    } else if (auto tab = line.find('\t'); tab != std::string::npos) {
+      out[line.substr(0, tab)] = line.substr(tab + 1);
+    }
+  }
+  return out;
+}
+
+seg::SegmentOptions MosdOptions(seg::Method method) {
+  seg::SegmentOptions o;
+  o.method = method;
+  o.ransac.max_tilt_deg = 90;
+  o.ransac.threshold_m = 0.015f;
+  o.min_height_m = 0.015f;
+  o.tolerance_m = 0.02f;
+  o.min_points = 50;
+  o.organized.focal_px = 525;
+  return o;
+}
+
+Status ScoreScene(const std::string& pcd, const seg::SegmentOptions& opt, SceneScore* out, const SegScoreOptions& score) {
+  ingest::Cloud c;
+  if (Status st = ingest::LoadPcd(pcd, &c); !st.ok()) return st;
+  if (c.labels.size() != c.points.size()) return InvalidArgument(fmt::format("{}: no `label` field", pcd));
+  std::mt19937 rng(1);
+  seg::SegmentResult r;
+  if (Status st = seg::SegmentGrid(c.points, c.width, c.height, opt, rng, &r); !st.ok())
+    return Status(st.code(), fmt::format("{}: {}", pcd, st.message()));
+  *out = ScoreClusters(c.labels, r.clusters, score);
+  out->scene = std::filesystem::path(pcd).stem().string();
+  out->plane_ms = r.plane_ms;
+  out->cluster_ms = r.cluster_ms;
+  return OkStatus();
+}
+
+std::vector<std::string> ListScenes(const std::string& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".pcd") out.push_back(e.path().string());
+  // Natural order: the number in the name counts.
+  auto key = [](const std::string& p) {
+    const std::string stem = std::filesystem::path(p).stem().string();
+    const size_t d = stem.find_first_of("0123456789");
+    return std::make_pair(stem.substr(0, d), d == std::string::npos ? -1L : std::atol(stem.c_str() + d));
+  };
+  std::sort(out.begin(), out.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
+  return out;
+}
+
+}  // namespace deixis::eval

@@ -1,0 +1,66 @@
+// Segmentation scored against per-point labels (mOSD, ../shared/data/mosd_tabletop/PROVENANCE.md).
+//
+// mOSD labels: 0 no point, 1–9 the supporting table, 20 and up an object part (one decade per
+// object; disjoint pieces of one object have different labels of its decade). A model-free method
+// cannot know that two disjoint pieces belong together, so each distinct label >= 20 with at least
+// `min_part_points` points is one part to find. With P a part and C a cluster:
+//   found       some C holds >= `fraction` of P, and >= `fraction` of C is P (one cluster is the part)
+//   under       not found; the cluster holding most of P holds >= half of it, but less than
+//               `fraction` of that cluster is P (P was merged with something else)
+//   over        not found, not under; two or more clusters each hold >= 10 % of P (P was split)
+//   lost        none of these: most of P is in no cluster (taken for the plane, or fragments)
+//   extra       a cluster that holds the most of no part, or less than half of the part it holds
+//               most of: a fragment of a part, a piece of the table or the background
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "graph/status.h"
+#include "operators/cluster_segmenter/segment.h"
+
+namespace deixis::eval {
+
+struct SegScoreOptions {
+  int min_part_points = 500;
+  double fraction = 0.8;
+};
+
+struct PartResult {
+  uint32_t label = 0;
+  int points = 0;
+  enum Outcome { kFound, kUnder, kOver, kLost } outcome = kLost;
+  double recall = 0, precision = 0;  // of the cluster holding most of the part
+};
+const char* OutcomeName(PartResult::Outcome o);
+
+struct SceneScore {
+  std::string scene, category;
+  std::vector<PartResult> parts;
+  int clusters = 0, extra = 0;
+  double plane_ms = 0, cluster_ms = 0;
+  int Count(PartResult::Outcome o) const;
+};
+
+// Scores clusters (indices into `labels`) against the labels.
+SceneScore ScoreClusters(const std::vector<uint32_t>& labels, const std::vector<std::vector<int>>& clusters,
+                         const SegScoreOptions& opt = {});
+
+// The categories of a mOSD folder: the `| split | scene | category | ...` table of its PROVENANCE.md,
+// or a file of `scene<TAB>category` lines. Scenes not listed are "uncategorised".
+std::map<std::string, std::string> ReadCategories(const std::string& path);
+
+// The mOSD options deixis uses on these table-top scenes: the dominant plane (the camera looks down
+// at the table), 15 mm inliers, Kinect v1 focal length.
+seg::SegmentOptions MosdOptions(seg::Method method);
+
+// Segments and scores one labelled PCD file.
+Status ScoreScene(const std::string& pcd, const seg::SegmentOptions& opt, SceneScore* out,
+                  const SegScoreOptions& score = {});
+
+// Every `*.pcd` of `dir`, in name order (learn2 before learn10).
+std::vector<std::string> ListScenes(const std::string& dir);
+
+}  // namespace deixis::eval
