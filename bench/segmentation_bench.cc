@@ -3,9 +3,12 @@
 //
 //   deixis  DetectObjects: the floor is known from calibration; only the pixels that can reach the
 //           sphere around the target are back-projected, then cropped, then clustered (hash grid).
+//   deixis organized: the same step by the organized segmentation (organized.h) on the window.
+//   PCL fair the same work as deixis's step with PCL's parts: floor known, crop to r first (the
+//           paper's order, 2.1.5), EuclideanClusterExtraction (KdTree), ConvexHull per cluster.
 //   PCL     the whole cloud at full resolution: SACSegmentation (plane) + ExtractIndices +
 //           EuclideanClusterExtraction (KdTree) + ProjectInliers and ConvexHull per cluster; no
-//           crop first (the paper's description).
+//           crop first (what a plain PCL pipeline does; not the paper's order).
 // Calibration: deixis FitPlane (RANSAC, adaptive stopping, normal constrained inside the loop) on
 // every 4th pixel, against PCL's SACSegmentation on the same points.
 //
@@ -105,6 +108,54 @@ size_t PclPipeline(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, float toler
   return clusters.size() + (area < 0 ? 1 : 0);
 }
 
+// The fair baseline: the same work as deixis's step, in PCL: the floor known, the points within
+// `radius` of the target and above the floor kept first (the paper's order, 2.1.5), then
+// EuclideanClusterExtraction (KdTree) and a ConvexHull per cluster, the same thresholds.
+size_t PclCropFirst(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, const seg::Plane& floor, const Eigen::Vector3f& at,
+                    float radius, float min_height, float tolerance) {
+  pcl::PointIndices::Ptr keep(new pcl::PointIndices);
+  const float r2 = radius * radius;
+  for (int i = 0; i < static_cast<int>(cloud->size()); ++i) {
+    const Eigen::Vector3f p = (*cloud)[i].getVector3fMap();
+    if ((p - at).squaredNorm() <= r2 && floor.Distance(p) > min_height) keep->indices.push_back(i);
+  }
+  pcl::PointCloud<pcl::PointXYZ>::Ptr crop(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::ExtractIndices<pcl::PointXYZ> ex;
+  ex.setInputCloud(cloud);
+  ex.setIndices(keep);
+  ex.filter(*crop);
+  if (crop->empty()) return 0;
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(crop);
+  std::vector<pcl::PointIndices> clusters;
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(tolerance);
+  ec.setMinClusterSize(30);
+  ec.setMaxClusterSize(10000000);
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(crop);
+  ec.extract(clusters);
+  pcl::ModelCoefficients::Ptr coeff(new pcl::ModelCoefficients);
+  coeff->values = {floor.n.x(), floor.n.y(), floor.n.z(), floor.d};
+  size_t hull_points = 0;
+  for (const auto& c : clusters) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr part(new pcl::PointCloud<pcl::PointXYZ>), flat(new pcl::PointCloud<pcl::PointXYZ>),
+        hull(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::copyPointCloud(*crop, c, *part);
+    pcl::ProjectInliers<pcl::PointXYZ> proj;
+    proj.setModelType(pcl::SACMODEL_PLANE);
+    proj.setInputCloud(part);
+    proj.setModelCoefficients(coeff);
+    proj.filter(*flat);
+    pcl::ConvexHull<pcl::PointXYZ> ch;
+    ch.setInputCloud(flat);
+    ch.setDimension(2);
+    ch.reconstruct(*hull);
+    hull_points += hull->size();
+  }
+  return clusters.size() + (hull_points == 0 && !clusters.empty() ? 0 : 0);
+}
+
 size_t PclPlane(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud) {
   pcl::SACSegmentation<pcl::PointXYZ> sac;
   sac.setModelType(pcl::SACMODEL_PLANE);
@@ -150,6 +201,19 @@ int main(int argc, char** argv) {
         seg::DetectObjects(depth.data(), w, h, k, floor, target, {}, &scratch, &crop, &found);
         return found.size();
       }), "objects");
+  seg::ObjectOptions organized;
+  organized.method = seg::Method::kOrganized;
+  seg::OrganizedScratch buffers;
+  Row("deixis: object detection, organized (crop window, floor known)", Time(reps, [&] {
+        seg::DetectObjects(depth.data(), w, h, k, floor, target, organized, &scratch, &crop, &found, &buffers);
+        return found.size();
+      }), "objects");
+  {
+    auto fullcloud = ToPcl(full);
+    Row("PCL fair: crop first, floor known, Euclidean clusters + hulls", Time(reps, [&] {
+          return PclCropFirst(fullcloud, floor, target, 0.55f, 0.015f, 0.03f);
+        }), "clusters");
+  }
   auto cloud = ToPcl(full);
   Row("PCL: SAC + ExtractIndices + Euclidean clusters + hulls (full)", Time(std::max(5, reps / 10), [&] {
         return PclPipeline(cloud, 0.03f);
@@ -176,10 +240,31 @@ int main(int argc, char** argv) {
       opt.ransac.threshold_m = 0.015f;
       opt.tolerance_m = 0.02f;
       seg::SegmentResult r;
-      seg::Segment(pts, opt, rng, &r);
+      if (!seg::Segment(pts, opt, rng, &r).ok()) return 1;
       const seg::Plane table = r.plane;
       const Eigen::Vector3f at = r.stats.empty() ? Eigen::Vector3f(0, 0, 0.6f) : r.stats[0].centroid;
       fmt::print("real cloud {} ({} points), target at its first object, {} repetitions\n", mosd, pts.size(), reps);
+      // The step as the segmenter does it, at the paper's r = 0.55 m, full resolution, no voxels.
+      seg::OrganizedOptions oo;
+      oo.focal_px = 525;
+      oo.target = at;
+      oo.radius_m = 0.55f;
+      seg::OrganizedScratch buffers;
+      std::vector<std::vector<int>> regions;
+      Row("deixis: organized segmentation, r 0.55 m (plane known, 640x480 grid)", Time(reps, [&] {
+            seg::OrganizedClusters(c.points.data(), c.width, c.height, table, oo, &buffers, &regions);
+            return regions.size();
+          }), "objects");
+      Row("deixis: crop + Euclidean clusters, r 0.55 m (plane known)", Time(reps, [&] {
+            seg::CropAboveFloor(pts, at, 0.55f, table, 0.015f, &crop);
+            return seg::EuclideanClusters(crop, 0.02f, 50, 10000000).size();
+          }), "objects");
+      {
+        auto pc = ToPcl(pts);
+        Row("PCL fair: crop first r 0.55 m, plane known, Euclidean + hulls", Time(std::max(5, reps / 4), [&] {
+              return PclCropFirst(pc, table, at, 0.55f, 0.015f, 0.02f);
+            }), "clusters");
+      }
       Row("deixis: crop + clusters (plane known)", Time(reps, [&] {
             seg::CropAboveFloor(pts, at, 0.3f, table, 0.015f, &crop);
             return seg::EuclideanClusters(crop, 0.02f, 50, 10000000).size();
