@@ -27,10 +27,12 @@
 //     edges; the same growth takes in the pixels just above the floor whose normal is not the
 //     floor's (an object's foot), which the height threshold alone would lose.
 // Why not PCL's parts: OrganizedConnectedComponentSegmentation with an edge-aware comparator needs
-// PCL's normals and labels over the whole image (PCL's IntegralImageNormalEstimation works on the
-// whole cloud, about 10 ms at 640x480 here before any segmentation), and supervoxels + LCCP take
-// hundreds of milliseconds a frame; this pass works on the crop window only and does the normals,
-// the boundaries and the regions in a few linear sweeps (bench/segmentation_bench).
+// PCL's point types and normals filled for the whole image (IntegralImageNormalEstimation works on
+// the whole organized cloud), and supervoxels + LCCP build an adjacency graph of the whole cloud;
+// this pass works on the crop window only and does the normals, the boundaries and the regions in
+// a few linear sweeps, with a depth-scaled window and the fold cue. (PCL's
+// parts were not benchmarked against it: bench/segmentation_bench has deixis's step beside a PCL
+// baseline that does the same work the paper's way.)
 //
 // Coordinates: camera space as in geometry.h (metres, y up, z forward).
 #pragma once
