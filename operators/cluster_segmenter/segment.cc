@@ -31,6 +31,24 @@ void DepthToGrid(const uint16_t* depth, int width, int height, const Intrinsics&
     }
 }
 
+namespace {
+// The plane step both methods share: RANSAC on every plane_stride-th point; `out` reset to hold it.
+Status FitPlaneOf(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, SegmentResult* out) {
+  Points sample;
+  const Points* fit_on = &pts;
+  if (opt.plane_stride > 1) {
+    for (size_t i = 0; i < pts.size(); i += static_cast<size_t>(opt.plane_stride)) sample.push_back(pts[i]);
+    fit_on = &sample;
+  }
+  auto fit = FitPlane(*fit_on, opt.ransac, rng);
+  if (!fit) return NotFound(fmt::format("no plane within {}° of the axis among {} points", opt.ransac.max_tilt_deg, pts.size()));
+  *out = SegmentResult{};
+  out->plane = fit->plane;
+  for (const auto& p : pts) out->plane_inliers += std::fabs(fit->plane.Distance(p)) <= opt.ransac.threshold_m;
+  return OkStatus();
+}
+}  // namespace
+
 Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptions& opt, std::mt19937& rng,
                    SegmentResult* out) {
   if (static_cast<size_t>(width) * height != grid.size())
@@ -53,17 +71,7 @@ Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptio
   if (height < 2) return InvalidArgument("the organized method needs an organized cloud (this one has one row)");
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  Points sample;
-  const Points* fit_on = &finite;
-  if (opt.plane_stride > 1) {
-    for (size_t i = 0; i < finite.size(); i += static_cast<size_t>(opt.plane_stride)) sample.push_back(finite[i]);
-    fit_on = &sample;
-  }
-  auto fit = FitPlane(*fit_on, opt.ransac, rng);
-  if (!fit) return NotFound(fmt::format("no plane within {}° of the axis among {} points", opt.ransac.max_tilt_deg, finite.size()));
-  *out = SegmentResult{};
-  out->plane = fit->plane;
-  for (const auto& p : finite) out->plane_inliers += std::fabs(fit->plane.Distance(p)) <= opt.ransac.threshold_m;
+  DEIXIS_RETURN_IF_ERROR(FitPlaneOf(finite, opt, rng, out));
   const auto t1 = Clock::now();
   OrganizedOptions o = opt.organized;
   o.min_height_m = opt.min_height_m;
@@ -72,8 +80,8 @@ Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptio
   o.target = opt.target;
   o.radius_m = opt.radius_m;
   OrganizedScratch scratch;
-  OrganizedClusters(grid.data(), width, height, fit->plane, o, &scratch, &out->clusters);
-  for (const auto& c : out->clusters) out->stats.push_back(Describe(grid, c, fit->plane));
+  OrganizedClusters(grid.data(), width, height, out->plane, o, &scratch, &out->clusters);
+  for (const auto& c : out->clusters) out->stats.push_back(Describe(grid, c, out->plane));
   out->plane_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   out->cluster_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   return OkStatus();
@@ -82,17 +90,7 @@ Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptio
 Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, SegmentResult* out) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  Points sample;
-  const Points* fit_on = &pts;
-  if (opt.plane_stride > 1) {
-    for (size_t i = 0; i < pts.size(); i += static_cast<size_t>(opt.plane_stride)) sample.push_back(pts[i]);
-    fit_on = &sample;
-  }
-  auto fit = FitPlane(*fit_on, opt.ransac, rng);
-  if (!fit) return NotFound(fmt::format("no plane within {}° of the axis among {} points", opt.ransac.max_tilt_deg, pts.size()));
-  *out = SegmentResult{};
-  out->plane = fit->plane;
-  for (const auto& p : pts) out->plane_inliers += std::fabs(fit->plane.Distance(p)) <= opt.ransac.threshold_m;
+  DEIXIS_RETURN_IF_ERROR(FitPlaneOf(pts, opt, rng, out));
   const auto t1 = Clock::now();
   // Above the plane (and near the target), in the input's indices.
   Points above;
@@ -100,12 +98,12 @@ Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, 
   const float r2 = opt.radius_m * opt.radius_m;
   for (int i = 0; i < static_cast<int>(pts.size()); ++i) {
     if (opt.target && (pts[i] - *opt.target).squaredNorm() > r2) continue;
-    if (fit->plane.Distance(pts[i]) <= opt.min_height_m) continue;
+    if (out->plane.Distance(pts[i]) <= opt.min_height_m) continue;
     above.push_back(pts[i]);
     index.push_back(i);
   }
   for (auto& c : EuclideanClusters(above, opt.tolerance_m, opt.min_points, opt.max_points)) {
-    out->stats.push_back(Describe(above, c, fit->plane));
+    out->stats.push_back(Describe(above, c, out->plane));
     for (int& i : c) i = index[i];
     out->clusters.push_back(std::move(c));
   }
