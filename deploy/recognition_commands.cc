@@ -59,8 +59,11 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
     wave["normalize"] = p.wave.normalize;
   }
   if (p.wave.method != "dtw")
-    wave["swings"] = {{"amplitude_cm", p.wave.swings.amplitude_deg}, {"min_swings", p.wave.swings.min_swings},
-                      {"max_swing_frames", p.wave.swings.max_swing_frames}, {"dominance", p.wave.swings.dominance}};
+    wave["swings"] = {{"amplitude_m", p.wave.swings.amplitude_m}, {"min_swings", p.wave.swings.min_swings},
+                      {"max_swing_frames", p.wave.swings.max_swing_frames},
+                      {"min_height_m", p.wave.swings.min_height_m}, {"dominance", p.wave.swings.dominance},
+                      {"arc_min_height_m", p.wave.swings.arc_min_height_m},
+                      {"forward_dominance", p.wave.swings.forward_dominance}};
   return {{"wave", wave},
           {"face", {{"method", p.face.method}, {"every_f", p.face.every_f}, {"threshold_deg", p.face.threshold_deg}}},
           {"nod", Head(p.face, p.nod)},
@@ -107,16 +110,38 @@ nlohmann::json ReportJson(const eval::EvalReport& r) {
 }
 
 void PrintReport(const eval::EvalReport& r, const char* title) {
-  std::printf("%s\n  %-9s %-22s %-22s\n", title, "gesture", "F1 at overlap 0.4", "Jaccard at 7 dnc");
-  for (int g = 0; g < kGestures; ++g) {
-    if (r.gestures[g].sequences.empty()) {
-      std::printf("  %-9s not labelled in these data\n", kNames[g]);
-      continue;
+  std::printf("%s\n  F1 at overlap 0.4 (Jaccard at 7 dnc), mean ± std over subjects; false alarms per minute "
+              "of other activity\n  %-10s %4s", title, "dataset", "subj");
+  for (int g = 0; g < kGestures; ++g) std::printf("  %-20s", kNames[g]);
+  std::printf("  %s\n", "false alarms");
+  for (const eval::DatasetSummary& d : eval::ByDataset(r)) {
+    std::printf("  %-10s %4d", d.dataset.c_str(), d.subjects);
+    for (int g = 0; g < kGestures; ++g) {
+      if (std::isnan(d.f1[g].mean))
+        std::printf("  %-20s", "-");
+      else
+        std::printf("  %-20s", fmt::format("{:.2f} ± {:.2f} ({:.2f})", d.f1[g].mean, d.f1[g].std, d.jaccard[g].mean).c_str());
     }
-    const auto f1 = eval::MeanStd(r.gestures[g].f1_at_04), jc = eval::MeanStd(r.gestures[g].jaccard_at_7);
-    std::printf("  %-9s %.3f ± %.3f          %.3f ± %.3f\n", kNames[g], f1.mean, f1.std, jc.mean, jc.std);
+    if (d.other_minutes > 0)
+      std::printf("  %.2f/min (%d wave, %d nod, %d negate in %.1f min)\n", d.FalseAlarmsPerMinute(), d.false_alarms[0],
+                  d.false_alarms[1], d.false_alarms[2], d.other_minutes);
+    else
+      std::printf("  -\n");
   }
-  std::printf("  (mean ± std over %zu subjects)\n", r.gestures[0].subjects.size());
+}
+
+nlohmann::json DatasetsJson(const eval::EvalReport& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const eval::DatasetSummary& d : eval::ByDataset(r)) {
+    nlohmann::json dj{{"subjects", d.subjects}};
+    for (int g = 0; g < kGestures; ++g)
+      dj["gestures"][kNames[g]] = {{"f1_at_0.4", {{"mean", Num(d.f1[g].mean)}, {"std", Num(d.f1[g].std)}}},
+                                   {"jaccard_at_7", {{"mean", Num(d.jaccard[g].mean)}, {"std", Num(d.jaccard[g].std)}}}};
+    dj["false_alarms"] = {{"minutes", d.other_minutes}, {"wave", d.false_alarms[0]}, {"nod", d.false_alarms[1]},
+                          {"negate", d.false_alarms[2]}, {"per_minute", Num(d.FalseAlarmsPerMinute())}};
+    j[d.dataset] = dj;
+  }
+  return j;
 }
 
 // One Fig. 8 panel: a line per gesture, mean over subjects with ±std bars.
@@ -251,7 +276,10 @@ int Train(const TrainArgs& a) {
                      {"chosen", ParamsJson(res.params)}, {"warnings", warnings}};
     j["folds"] = nlohmann::json::array();
     for (const auto& f : res.folds) j["folds"].push_back({{"left_out", f.left_out}, {"params", ParamsJson(f.params)}});
-    if (!res.folds.empty()) j["gestures"] = ReportJson(res.losocv);
+    if (!res.folds.empty()) {
+      j["gestures"] = ReportJson(res.losocv);
+      j["datasets"] = DatasetsJson(res.losocv);
+    }
     if (!WriteJson(a.json, j)) return 1;
   }
   return 0;
@@ -284,7 +312,8 @@ int Eval(const EvalArgs& a) {
   if (!a.plots.empty() && !WritePlots(a.plots, r, "eval")) return 1;
   if (!a.json.empty()) {
     nlohmann::json j{{"command", "eval"}, {"data", a.data}, {"params", a.params},
-                     {"gestures", ReportJson(r)}, {"events", events}, {"warnings", warnings}};
+                     {"gestures", ReportJson(r)}, {"datasets", DatasetsJson(r)}, {"events", events},
+                     {"warnings", warnings}};
     if (!WriteJson(a.json, j)) return 1;
   }
   return 0;

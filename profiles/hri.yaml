@@ -26,7 +26,7 @@ operators:
   features:
     type: skeleton_features
     params:
-      gestures: gestures/hupba.yaml    # trained by `deixis train --face-method swings` on HuPBA users 2-5
+      gestures: gestures/people.yaml   # trained by `deixis train --face-method swings --wave-method swings` over all four populations (README)
     inputs:
       # 30 Hz expected: three missing frames in a row (100 ms of silence) is a lost sensor.
       body: {topic: body, period_ms: 100, queue: 8, policy: keep_last}
@@ -38,7 +38,7 @@ operators:
   dtw:
     type: dtw_bank
     params:
-      gestures: gestures/hupba.yaml
+      gestures: gestures/people.yaml
     inputs:
       features: {topic: features, period_ms: 100, queue: 8, policy: keep_last}
     outputs: {gestures: gestures}
@@ -48,7 +48,7 @@ operators:
   pointing:
     type: pointing_estimator
     params:
-      gestures: gestures/hupba.yaml
+      gestures: gestures/people.yaml
       backward_m: 0.10     # m; users point beyond the object (paper 2.1.4)
       average_frames: 10   # frames; the arm joints averaged, as in the paper
     inputs:

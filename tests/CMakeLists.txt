@@ -12,6 +12,7 @@ deixis_test(NAME operators_test
   SRCS operators/features_test.cc operators/hr2i_reader_test.cc operators/streaming_dtw_test.cc
        operators/recognition_test.cc operators/segmentation_test.cc operators/dialogue_test.cc
        operators/robot_test.cc operators/sim_body_test.cc operators/sim_world_test.cc operators/organized_test.cc
+       operators/wave_swings_test.cc
   DEPS deixis_features deixis_ingest deixis_dtw deixis_eval deixis_pointing deixis_dialogue deixis_robot)
 
 deixis_test(NAME clouds_test

@@ -18,6 +18,7 @@ using gestures::GestureParams;
 
 PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave) {
   PreparedSequence p;
+  p.dataset = s.dataset;
   p.name = s.name;
   p.subject = s.subject;
   p.frames = static_cast<int>(s.recording.frames.size());
@@ -34,7 +35,9 @@ PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave) {
     float hp = 0, ht = 0;
     gestures::HeadAngles(f.skeleton, &hv, &hp, &ht);
     p.head.push_back({hv ? 1.0f : 0.0f, hp, ht});
+    p.body.push_back(features::ComputeBodyAxes(f.skeleton));
   }
+  for (const auto& o : s.other_activity) p.other_activity.push_back({o.begin, o.end});
   for (const auto& iv : s.labels) p.truth[static_cast<int>(iv.gesture)].push_back({iv.begin, iv.end});
   for (int g = 0; g < kGestures; ++g) p.unscored[g] = s.unscored[g];
   p.clip = s.clip;
@@ -87,6 +90,9 @@ std::vector<gestures::FrameInput> Frames(const PreparedSequence& s) {
     f[i].head_valid = s.head[i][0] > 0;
     f[i].head_pitch = s.head[i][1];
     f[i].head_tilt = s.head[i][2];
+    f[i].body_valid = s.body[i].valid;
+    f[i].up = s.body[i].up;
+    f[i].lateral = s.body[i].lateral;
   }
   return f;
 }
@@ -97,11 +103,11 @@ void RunBank(const std::vector<gestures::FrameInput>& frames, const GestureParam
   std::vector<gestures::Detection> det;
   for (const auto& f : frames) bank.Push(f, &det);
   bank.Flush(&det);
-  // Continuations extend the gesture they continue (same kind and arm).
-  std::map<std::pair<int, int>, size_t> open;  // (kind, arm) -> index of its last span
+  // Continuations extend the gesture they continue (same kind; a wave of either hand).
+  std::map<int, size_t> open;  // kind -> index of its last span
   for (const auto& d : det) {
     auto& spans = (*out)[static_cast<int>(d.kind)];
-    const auto key = std::pair{static_cast<int>(d.kind), static_cast<int>(d.arm)};
+    const int key = static_cast<int>(d.kind);
     auto it = open.find(key);
     if (d.continuation && it != open.end()) {
       spans[it->second].end = std::max<int>(spans[it->second].end, static_cast<int>(d.end));
@@ -171,7 +177,14 @@ Grid PaperGrid() {
   g.swing_min = {1, 2, 3};
   g.swing_max_frames = IntRange(10, 60, 5);
   g.swing_dominance = {1.0f, 1.5f, 2.0f, 3.0f};
-  g.hand_amplitude_cm = Range(5, 40, 2.5f);
+  // Two swings: announced by the second, as a wave must be to be answered in time.
+  g.wave_amplitude_m = Range(0.08f, 0.28f, 0.04f);
+  g.wave_min_swings = {2};
+  g.wave_max_swing_frames = {30, 45, 60, 75};
+  g.wave_min_height_m = Range(-0.2f, 0.0f, 0.1f);
+  g.wave_dominance = {0.5f, 1.0f, 1.5f};
+  g.wave_arc_min_height_m = {0.2f, 0.3f, 0.45f};
+  g.wave_forward_dominance = {0.0f, 0.5f, 1.0f};
   return g;
 }
 
@@ -206,17 +219,28 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
   else if (name == "swing_min") g->swing_min = ints();
   else if (name == "swing_max_frames") g->swing_max_frames = ints();
   else if (name == "swing_dominance") g->swing_dominance = values;
-  else if (name == "hand_amplitude_cm") g->hand_amplitude_cm = values;
+  else if (name == "wave_amplitude_m") g->wave_amplitude_m = values;
+  else if (name == "wave_min_swings") g->wave_min_swings = ints();
+  else if (name == "wave_max_swing_frames") g->wave_max_swing_frames = ints();
+  else if (name == "wave_min_height_m") g->wave_min_height_m = values;
+  else if (name == "wave_dominance") g->wave_dominance = values;
+  else if (name == "wave_arc_min_height_m") g->wave_arc_min_height_m = values;
+  else if (name == "wave_forward_dominance") g->wave_forward_dominance = values;
   else
-    return InvalidArgument(fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, F_p)", spec));
+    return InvalidArgument(fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, "
+                                       "F_p, swing_*, wave_*)",
+                                       spec));
   return OkStatus();
 }
 
 size_t GridSize(const Grid& g) {
   return g.mu_wave.size() * g.alpha.size() +
          g.mu_face.size() * g.threshold_deg.size() * g.every_f.size() +
-         (2 * g.swing_amplitude_deg.size() + g.hand_amplitude_cm.size()) * g.swing_min.size() *
-             g.swing_max_frames.size() * g.swing_dominance.size() +
+         2 * g.swing_amplitude_deg.size() * g.swing_min.size() * g.swing_max_frames.size() *
+             g.swing_dominance.size() +
+         g.wave_amplitude_m.size() * g.wave_min_swings.size() * g.wave_max_swing_frames.size() *
+             g.wave_min_height_m.size() * g.wave_dominance.size() * g.wave_arc_min_height_m.size() *
+             g.wave_forward_dominance.size() +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size();
 }
 
@@ -233,6 +257,56 @@ Summary MeanStd(const std::vector<double>& v) {
     s.std = std::sqrt(ss / (x.size() - 1));
   }
   return s;
+}
+
+std::array<int, 3> FalseAlarms(const PreparedSequence& s, const std::array<std::vector<Span>, kGestures>& detected) {
+  std::array<int, 3> n{};
+  for (int g = 0; g < 3; ++g)
+    for (const Span& d : detected[g]) {
+      const int mid = (d.begin + d.end) / 2;
+      for (const Span& o : s.other_activity)
+        if (mid >= o.begin && mid <= o.end) {
+          ++n[g];
+          break;
+        }
+    }
+  return n;
+}
+
+std::vector<DatasetSummary> ByDataset(const EvalReport& r) {
+  auto dataset_of = [](const std::string& subject) {
+    const size_t slash = subject.find('/');
+    return slash == std::string::npos ? std::string("?") : subject.substr(0, slash);
+  };
+  std::vector<std::string> names;
+  for (const auto& sub : r.gestures[0].subjects)
+    if (std::find(names.begin(), names.end(), dataset_of(sub)) == names.end()) names.push_back(dataset_of(sub));
+  names.push_back("all");
+  std::vector<DatasetSummary> out;
+  for (const auto& name : names) {
+    DatasetSummary d;
+    d.dataset = name;
+    const bool all = name == "all";
+    for (int g = 0; g < kGestures; ++g) {
+      const GestureScores& gs = r.gestures[g];
+      std::vector<double> f1, jc;
+      for (size_t k = 0; k < gs.subjects.size(); ++k)
+        if (all || dataset_of(gs.subjects[k]) == name) {
+          f1.push_back(gs.f1_at_04[k]);
+          jc.push_back(gs.jaccard_at_7[k]);
+        }
+      if (g == 0) d.subjects = static_cast<int>(f1.size());
+      d.f1[g] = MeanStd(f1);
+      d.jaccard[g] = MeanStd(jc);
+    }
+    for (const FalseAlarmRow& row : r.false_alarms)
+      if (all || row.dataset == name) {
+        d.other_minutes += row.minutes;
+        for (int g = 0; g < 3; ++g) d.false_alarms[g] += row.count[g];
+      }
+    out.push_back(d);
+  }
+  return out;
 }
 
 EvalReport Score(const std::vector<PreparedSequence>& seqs,
@@ -259,6 +333,11 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
   }
   for (const auto& s : seqs) {
     const auto det = Detect(s, params(s.subject));
+    if (!s.other_activity.empty()) {
+      FalseAlarmRow row{s.dataset, s.subject, s.name, 0, FalseAlarms(s, det)};
+      for (const Span& o : s.other_activity) row.minutes += (o.end - o.begin + 1) / 30.0 / 60.0;
+      r.false_alarms.push_back(row);
+    }
     for (int g = 0; g < kGestures; ++g) {
       if (s.unscored[g]) continue;
       ++scored[g][s.subject];
@@ -343,21 +422,34 @@ std::vector<gestures::SwingParams> SwingGrid(const std::vector<float>& amplitude
   return out;
 }
 
-// The configuration with the best pooled F1 at overlap 0.4 (mean over its gestures), then the
-// best mean Jaccard, over the sequences not of `left_out`; the first in grid order on a tie.
+// The configuration with the best F1 at overlap 0.4 over the sequences not of `left_out`, then the
+// best mean Jaccard; the first in grid order on a tie. The F1 is pooled within each dataset and
+// averaged over the datasets (and over its gestures): each population counts the same, however
+// many clips it has (MSR Action3D has 30 times as many sequences as UTKinect).
 size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
               const std::string& left_out, int group_first, int gestures) {
+  std::vector<std::string> datasets;
+  std::vector<int> ds_of(seqs.size());
+  for (size_t s = 0; s < seqs.size(); ++s) {
+    auto it = std::find(datasets.begin(), datasets.end(), seqs[s].dataset);
+    if (it == datasets.end()) it = datasets.insert(datasets.end(), seqs[s].dataset);
+    ds_of[s] = static_cast<int>(it - datasets.begin());
+  }
   size_t best = 0;
   double best_f1 = -1, best_j = -1;
+  std::vector<std::array<Counts, 2>> pooled(datasets.size());
+  std::vector<std::array<bool, 2>> any(datasets.size());
   for (size_t c = 0; c < t.size(); ++c) {
-    Counts pooled[2];
+    std::fill(pooled.begin(), pooled.end(), std::array<Counts, 2>{});
+    std::fill(any.begin(), any.end(), std::array<bool, 2>{});
     double jsum = 0;
     int jn = 0;
     for (size_t s = 0; s < seqs.size(); ++s) {
       if (seqs[s].subject == left_out) continue;
       for (int g = 0; g < gestures; ++g) {
         if (seqs[s].unscored[group_first + g]) continue;
-        pooled[g] += t[c][s].c[g];
+        pooled[ds_of[s]][g] += t[c][s].c[g];
+        any[ds_of[s]][g] = true;
         if (!std::isnan(t[c][s].j[g])) {
           jsum += t[c][s].j[g];
           ++jn;
@@ -365,7 +457,14 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
       }
     }
     double f1 = 0;
-    for (int g = 0; g < gestures; ++g) f1 += pooled[g].F1() / gestures;
+    int terms = 0;
+    for (size_t d = 0; d < datasets.size(); ++d)
+      for (int g = 0; g < gestures; ++g)
+        if (any[d][g]) {
+          f1 += pooled[d][g].F1();
+          ++terms;
+        }
+    f1 = terms ? f1 / terms : 0;
     const double j = jn ? jsum / jn : 0;
     if (f1 > best_f1 + 1e-12 || (std::fabs(f1 - best_f1) <= 1e-12 && j > best_j + 1e-12)) {
       best = c;
@@ -413,10 +512,16 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   // its own, then either counts ("both"): tuning the swings given the DTW's choice picked swings
   // that add nothing on HuPBA (the DTW already finds its bent-elbow waves) and so never fire on the
   // straight-arm waves of other people.
-  std::vector<gestures::SwingParams> hand;
+  std::vector<gestures::WaveSwingParams> hand;
   std::vector<std::vector<Cell>> hand_t;
   if (opt.wave_method != "dtw") {
-    hand = SwingGrid(g.hand_amplitude_cm, g);
+    for (float a : g.wave_amplitude_m)
+      for (int n : g.wave_min_swings)
+        for (int mf : g.wave_max_swing_frames)
+          for (float h : g.wave_min_height_m)
+            for (float dom : g.wave_dominance)
+              for (float mh : g.wave_arc_min_height_m)
+                for (float fd : g.wave_forward_dominance) hand.push_back({a, n, mf, h, dom, mh, fd});
     say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(), seqs.size()));
     hand_t = Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {
       GestureParams p = base;

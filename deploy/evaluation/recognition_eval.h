@@ -12,6 +12,7 @@
 #include "operators/common/gesture_params.h"
 #include "operators/depth_ingest/datasets.h"
 #include "operators/dtw_bank/gesture_bank.h"
+#include "operators/skeleton_features/features.h"
 
 namespace deixis::eval {
 
@@ -19,11 +20,13 @@ inline constexpr int kGestures = 4;  // wave, nod, negate, point_at (ingest::Ges
 
 // A sequence with its per-frame features computed once.
 struct PreparedSequence {
-  std::string name, subject;
+  std::string dataset, name, subject;
   int frames = 0;
   std::vector<gestures::ArmInput> left, right;
   std::vector<kinect::FaceAngles> face;
   std::vector<std::array<float, 3>> head;  // valid (0/1), pitch, tilt of the head joint
+  std::vector<features::BodyAxes> body;
+  std::vector<Span> other_activity;        // ingest::Sequence::other_activity
   std::array<std::vector<Span>, kGestures> truth;
   std::array<bool, kGestures> unscored{};  // labels known to be broken or absent: not scored
   bool clip = false;                       // a segmented clip: scored per clip
@@ -57,8 +60,12 @@ struct Grid {
   std::vector<float> min_hand_hip_m, min_elbow_rad;
   std::vector<int> point_frames;
   // face method "swings" (nod and negate chosen separately)
-  std::vector<float> swing_amplitude_deg, swing_dominance, hand_amplitude_cm;
+  std::vector<float> swing_amplitude_deg, swing_dominance;
   std::vector<int> swing_min, swing_max_frames;
+  // wave method "swings" (wave_swings.h)
+  std::vector<float> wave_amplitude_m, wave_min_height_m, wave_dominance, wave_arc_min_height_m,
+      wave_forward_dominance;
+  std::vector<int> wave_min_swings, wave_max_swing_frames;
 };
 // The ranges of paper 3.1.1 (T_d: its "step 0.5" is read as 0.05; F_p, not given, 5..30 step 5),
 // with the two μ ranges extended downwards (see the .cc), plus the ranges of the head-swing method.
@@ -82,9 +89,35 @@ struct Summary {
 };
 Summary MeanStd(const std::vector<double>& v);  // NaNs left out; sample std
 
+// False alarms: detections of wave, nod or negate whose middle frame lies in a stretch of other
+// activity (PreparedSequence::other_activity), per sequence.
+struct FalseAlarmRow {
+  std::string dataset, subject, sequence;
+  double minutes = 0;               // of other activity (frames at 30 Hz)
+  std::array<int, 3> count{};       // wave, nod, negate
+};
+
 struct EvalReport {
   std::array<GestureScores, kGestures> gestures;
+  std::vector<FalseAlarmRow> false_alarms;
 };
+
+// One dataset's share of a report: per gesture, mean ± std over its subjects, and its false alarms.
+struct DatasetSummary {
+  std::string dataset;
+  int subjects = 0;
+  std::array<Summary, kGestures> f1, jaccard;  // NaN mean: not labelled there
+  double other_minutes = 0;
+  std::array<int, 3> false_alarms{};
+  double FalseAlarmsPerMinute() const {
+    return other_minutes > 0 ? (false_alarms[0] + false_alarms[1] + false_alarms[2]) / other_minutes : std::nan("");
+  }
+};
+// The datasets in the order their subjects first appear (a subject's dataset is its prefix before
+// '/'), then "all" over every subject.
+std::vector<DatasetSummary> ByDataset(const EvalReport& r);
+// The false alarms of `s` (wave, nod, negate) among `detected`.
+std::array<int, 3> FalseAlarms(const PreparedSequence& s, const std::array<std::vector<Span>, kGestures>& detected);
 
 // Scores fixed parameters on `seqs` (each sequence scored with `params[subject]` when given per
 // subject, as in LOSOCV, else with `params[""]`).

@@ -1,5 +1,7 @@
 #include "operators/common/gesture_params.h"
 
+#include <cmath>
+
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
@@ -117,10 +119,24 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     if (p.wave.method != "dtw" && p.wave.method != "swings" && p.wave.method != "both")
       return InvalidArgument(fmt::format("{}: wave method '{}': use dtw, swings or both", path, p.wave.method));
     if (auto sw = w["swings"]) {
-      p.wave.swings.amplitude_deg = sw["amplitude_cm"].as<float>();
-      p.wave.swings.min_swings = sw["min_swings"].as<int>();
-      p.wave.swings.max_swing_frames = sw["max_swing_frames"].as<int>();
-      p.wave.swings.dominance = sw["dominance"].as<float>();
+      if (sw["amplitude_cm"])
+        return InvalidArgument(fmt::format("{}: wave.swings has `amplitude_cm`, the parameters of the first hand-swing "
+                                           "recogniser; the wave recogniser changed (wave_swings.h): retrain with "
+                                           "deixis train",
+                                           path));
+      WaveSwingParams& ws = p.wave.swings;
+      ws.amplitude_m = sw["amplitude_m"].as<float>();
+      ws.min_swings = sw["min_swings"].as<int>();
+      ws.max_swing_frames = sw["max_swing_frames"].as<int>();
+      ws.min_height_m = sw["min_height_m"].as<float>();
+      ws.dominance = sw["dominance"].as<float>();
+      ws.arc_min_height_m = sw["arc_min_height_m"].as<float>();
+      ws.forward_dominance = sw["forward_dominance"].as<float>();
+      if (!(ws.amplitude_m > 0) || ws.min_swings < 1 || ws.max_swing_frames < 2 || !std::isfinite(ws.min_height_m) ||
+          !(ws.dominance >= 0) || !(ws.forward_dominance >= 0) || !std::isfinite(ws.arc_min_height_m))
+        return InvalidArgument(fmt::format("{}: wave.swings: amplitude_m > 0, min_swings >= 1, max_swing_frames >= 2, "
+                                           "dominance and forward_dominance >= 0",
+                                           path));
     }
     if (w["source"]) {
       p.wave.source = ReadSource(w["source"], path);
@@ -188,10 +204,13 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::Key << "normalize" << YAML::Value << p.wave.normalize;
   e << YAML::Key << "method" << YAML::Value << p.wave.method;
   e << YAML::Key << "swings" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  e << YAML::Key << "amplitude_cm" << YAML::Value << p.wave.swings.amplitude_deg;
+  e << YAML::Key << "amplitude_m" << YAML::Value << p.wave.swings.amplitude_m;
   e << YAML::Key << "min_swings" << YAML::Value << p.wave.swings.min_swings;
   e << YAML::Key << "max_swing_frames" << YAML::Value << p.wave.swings.max_swing_frames;
-  e << YAML::Key << "dominance" << YAML::Value << p.wave.swings.dominance << YAML::EndMap;
+  e << YAML::Key << "min_height_m" << YAML::Value << p.wave.swings.min_height_m;
+  e << YAML::Key << "dominance" << YAML::Value << p.wave.swings.dominance;
+  e << YAML::Key << "arc_min_height_m" << YAML::Value << p.wave.swings.arc_min_height_m;
+  e << YAML::Key << "forward_dominance" << YAML::Value << p.wave.swings.forward_dominance << YAML::EndMap;
   if (!p.wave.source.empty()) WriteSource(e, p.wave.source, path); else WriteModel(e, p.wave.model, 2);
   e << YAML::EndMap;
   e << YAML::Key << "face" << YAML::Value << YAML::Flow << YAML::BeginMap;

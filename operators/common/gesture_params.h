@@ -10,6 +10,7 @@
 #include "operators/common/kinect.h"
 #include "operators/dtw_bank/head_swings.h"
 #include "operators/dtw_bank/streaming_dtw.h"
+#include "operators/dtw_bank/wave_swings.h"
 
 namespace deixis::gestures {
 
@@ -23,10 +24,10 @@ struct ModelSource {
 };
 
 struct WaveParams {
-  // "dtw": the paper's features and DTW against a template; "swings": the hand swinging sideways
-  // while raised (gesture_bank.cc), our model-free alternative; "both": either of them.
+  // "dtw": the paper's features and DTW against a template; "swings": the raised hand swinging
+  // sideways (wave_swings.h), our model-free recogniser; "both": either of them.
   std::string method = "dtw";
-  SwingParams swings{10.0f, 2, 20, 1.5f};  // for "swings": amplitude in cm
+  WaveSwingParams swings;  // for "swings" and "both"
   // δw divided by the arm length (paper 2.1.1 suggests it, its tests did not use it); the model
   // and the stream must agree, so it lives here.
   bool normalize = false;

@@ -99,7 +99,13 @@ namespace {
 namespace fs = std::filesystem;
 
 // actionLabel.txt: blocks of `sSS_eEE` then `<action>: <start> <end>` lines (frame numbers).
-Status ReadUtLabels(const std::string& path, std::map<std::string, std::pair<int, int>>* waves) {
+// `NaN NaN` (an action that was not performed: s10_e01's carry) is skipped; anything else that is
+// not two frame numbers is an error.
+struct UtAction {
+  std::string action;
+  int begin, end;
+};
+Status ReadUtLabels(const std::string& path, std::map<std::string, std::vector<UtAction>>* blocks) {
   std::ifstream in(path);
   if (!in) return NotFound(fmt::format("{}: cannot open", path));
   std::string line, block;
@@ -113,14 +119,14 @@ Status ReadUtLabels(const std::string& path, std::map<std::string, std::pair<int
       block = first;
       continue;
     }
-    if (first != "waveHands:") continue;
     std::string a, b;
     ss >> a >> b;
+    if (a == "NaN" && b == "NaN") continue;
     int s0, s1;
     if (!ToInt(a, &s0) || !ToInt(b, &s1))
-      return DataLoss(fmt::format("{}:{}: waveHands interval `{} {}` is not two frame numbers", path, n, a, b));
+      return DataLoss(fmt::format("{}:{}: {} interval `{} {}` is not two frame numbers", path, n, first, a, b));
     if (block.empty()) return DataLoss(fmt::format("{}:{}: a label before any `sSS_eEE` line", path, n));
-    (*waves)[block] = {s0, s1};
+    (*blocks)[block].push_back({first.substr(0, first.size() - 1), s0, s1});
   }
   return OkStatus();
 }
@@ -141,19 +147,30 @@ std::vector<std::pair<fs::path, std::vector<std::string>>> Matching(const std::s
 }
 
 Status LoadUtKinect(const std::string& dir, Dataset* out) {
-  std::map<std::string, std::pair<int, int>> waves;
-  DEIXIS_RETURN_IF_ERROR(ReadUtLabels(dir + "/actionLabel.txt", &waves));
+  std::map<std::string, std::vector<UtAction>> blocks;
+  DEIXIS_RETURN_IF_ERROR(ReadUtLabels(dir + "/actionLabel.txt", &blocks));
   for (const auto& [f, m] : Matching(dir, std::regex("joints_(s[0-9]+)_(e[0-9]+)\\.txt"))) {
     Sequence s;
+    s.dataset = "utkinect";
     s.name = m[1] + "_" + m[2];
-    s.subject = m[1];
+    s.subject = "utkinect/" + m[1];
     int first = 0;
     DEIXIS_RETURN_IF_ERROR(ReadUtKinectJoints(f.string(), &s.recording, &first));
-    auto it = waves.find(s.name);
-    if (it == waves.end()) return NotFound(fmt::format("{}/actionLabel.txt: no labels for {}", dir, s.name));
+    auto it = blocks.find(s.name);
+    if (it == blocks.end()) return NotFound(fmt::format("{}/actionLabel.txt: no labels for {}", dir, s.name));
     const int n = static_cast<int>(s.recording.frames.size());
-    const int b = std::clamp(it->second.first - first, 0, n - 1), e = std::clamp(it->second.second - first, 0, n - 1);
-    s.labels.push_back({Gesture::kWave, b, e});
+    bool wave = false;
+    for (const UtAction& a : it->second) {
+      // The recording's frame k is the dataset's frame number first + k (ReadUtKinectJoints).
+      const int b = std::clamp(a.begin - first, 0, n - 1), e = std::clamp(a.end - first, 0, n - 1);
+      if (a.action == "waveHands") {
+        s.labels.push_back({Gesture::kWave, b, e});
+        wave = true;
+      } else {
+        s.other_activity.push_back({b, e});
+      }
+    }
+    if (!wave) return NotFound(fmt::format("{}/actionLabel.txt: no waveHands interval for {}", dir, s.name));
     s.unscored = {false, true, true, true};
     out->sequences.push_back(std::move(s));
   }
@@ -171,8 +188,9 @@ Status LoadTestSequences(const std::string& dir, Dataset* out) {
   std::sort(files.begin(), files.end());
   for (const auto& [num, f] : files) {
     Sequence s;
+    s.dataset = "hr2i_test";
     s.name = f.stem().string();
-    s.subject = s.name;  // unknown users
+    s.subject = "hr2i_test/" + s.name;  // unknown users
     DEIXIS_RETURN_IF_ERROR(ReadHr2iRecording(f.string(), &s.recording));
     const std::string gt = (fs::path(dir) / fmt::format("gt_testseq{}.csv", num)).string();
     std::ifstream in(gt);
@@ -213,13 +231,17 @@ Status LoadTestSequences(const std::string& dir, Dataset* out) {
 Status LoadMsr(const std::string& dir, Dataset* out) {
   for (const auto& [f, m] : Matching(dir, std::regex("a([0-9]+)_(s[0-9]+)_(e[0-9]+)_skeleton3D\\.txt"))) {
     Sequence s;
+    s.dataset = "msr";
     s.name = f.stem().string();
-    s.subject = m[2];
+    s.subject = "msr/" + m[2];
     s.clip = true;
     DEIXIS_RETURN_IF_ERROR(ReadMsrAction3D(f.string(), &s.recording));
     const int action = std::stoi(m[1]);
+    const int last = static_cast<int>(s.recording.frames.size()) - 1;
     if (action == 1 || action == 2 || action == 11)
-      s.labels.push_back({Gesture::kWave, 0, static_cast<int>(s.recording.frames.size()) - 1});
+      s.labels.push_back({Gesture::kWave, 0, last});
+    else
+      s.other_activity.push_back({0, last});
     s.unscored = {false, true, true, true};
     out->sequences.push_back(std::move(s));
   }
@@ -255,11 +277,25 @@ Status LoadDataset(const std::string& dir, Dataset* out) {
     if (!fs::exists(gt, ec)) return NotFound(fmt::format("{}: no ground truth for {}", gt.string(), s.name));
     DEIXIS_RETURN_IF_ERROR(ReadHr2iGroundTruth(gt.string(), &s.subject, &s.labels, &out->warnings, &s.unscored));
     if (s.subject.empty()) s.subject = s.name;
+    s.subject = "hupba/" + s.subject;
+    s.dataset = "hupba";
     const int frames = static_cast<int>(s.recording.frames.size());
     for (const Interval& iv : s.labels)
       if (iv.end >= frames)
         return DataLoss(fmt::format("{}: a {} label ends at frame {} but the sequence has {} frames",
                                     gt.string(), GestureName(iv.gesture), iv.end + 1, frames));
+    // The unlabelled stretches: the user is in view doing something other than the four gestures
+    // (standing, walking in, talking). A second either side of every label is left out, since the
+    // labels' boundaries are not that exact.
+    std::vector<Interval> sorted = s.labels;
+    std::sort(sorted.begin(), sorted.end(), [](const Interval& a, const Interval& b) { return a.begin < b.begin; });
+    int from = 0;
+    constexpr int kMargin = 30;
+    for (const Interval& iv : sorted) {
+      if (iv.begin - kMargin - 1 >= from + kMargin) s.other_activity.push_back({from, iv.begin - kMargin - 1});
+      from = std::max(from, iv.end + kMargin + 1);
+    }
+    if (frames - 1 >= from) s.other_activity.push_back({from, frames - 1});
     out->sequences.push_back(std::move(s));
   }
   return OkStatus();

@@ -5,7 +5,8 @@
 //                (UserId, GestureType, FirstFrame, LastFrame; 1-based frames; 0 WAVE, 1 NOD,
 //                2 NEGATE, 3 POINT_AT, -1 other)
 //   utkinect     joints_sSS_eEE.txt and actionLabel.txt: continuous streams, `waveHands` is the
-//                wave; only waves are scored (the other gestures do not occur)
+//                wave; only waves are scored (the other gestures do not occur); the other nine
+//                actions are `other_activity`
 //   hr2i_extras/TestSequence  TestSequenceN.csv and gt_testseqN.csv (GestureType, FirstFrame,
 //                LastFrame; 1-based; 0 WAVE, 1 POINT_AT); the users are not known, so each sequence is
 //                its own subject; wave labels there mark each oscillation, so labels of one gesture
@@ -34,11 +35,21 @@ struct Interval {
   int begin, end;
 };
 
+// A stretch of frames, 0-based, inclusive.
+struct FrameSpan {
+  int begin, end;
+};
+
 struct Sequence {
+  std::string dataset;     // hupba, hr2i_test, utkinect or msr
   std::string name;        // e.g. HuPBA_seqs10
-  std::string subject;     // who performed it (LOSOCV folds)
+  std::string subject;     // who performed it (LOSOCV folds), prefixed with the dataset: hupba/2
   Recording recording;
   std::vector<Interval> labels;  // the four gestures; "other" (-1) segments are not kept
+  // Where the person does something that is none of the gestures (false alarms are counted there):
+  // UTKinect's nine other actions, MSR Action3D's clips of the 17 other actions, HuPBA's
+  // unlabelled stretches at least a second from any label. Not known for hr2i_test.
+  std::vector<FrameSpan> other_activity;
   // Gestures whose labels in this sequence are known to be broken, or that the dataset does not
   // label at all: left out of its scores.
   std::array<bool, kGestureCount> unscored{};

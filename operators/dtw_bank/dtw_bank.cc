@@ -52,6 +52,11 @@ Status DtwBankOp::Process(graph::Context& ctx) {
     in.head_pitch = h->skeleton_pitch();
     in.head_tilt = h->skeleton_tilt();
   }
+  if (const msg::BodyAxes* b = f->body(); b != nullptr && b->valid()) {
+    in.body_valid = true;
+    in.up = {b->up().x(), b->up().y(), b->up().z()};
+    in.lateral = {b->lateral().x(), b->lateral().y(), b->lateral().z()};
+  }
   out_.clear();
   bank_->Push(in, &out_);
   for (const gestures::Detection& d : out_) {
@@ -62,7 +67,8 @@ Status DtwBankOp::Process(graph::Context& ctx) {
     ctx.Emit(kGestures, msg::CreateGestureEvent(fbb, hdr, static_cast<msg::GestureKind>(d.kind),
                                                 static_cast<msg::Arm>(d.arm),
                                                 static_cast<uint32_t>(d.begin),
-                                                static_cast<uint32_t>(d.end), begin_ns, end_ns, d.cost));
+                                                static_cast<uint32_t>(d.end), begin_ns, end_ns, d.cost,
+                                                d.confidence));
   }
   return OkStatus();
 }

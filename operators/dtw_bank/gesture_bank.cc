@@ -1,5 +1,6 @@
 #include "operators/dtw_bank/gesture_bank.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace deixis::gestures {
@@ -42,7 +43,12 @@ DtwBank::DtwBank(const GestureParams& p, unsigned kinds)
       left_swings_(p.wave.swings),
       right_swings_(p.wave.swings),
       kinds_(kinds),
-      merge_gap_(p.merge_gap_frames) {
+      merge_gap_(p.merge_gap_frames),
+      nod_swings_max_(p.nod.swings.max_swing_frames),
+      // A pause of up to a swing's length between the swings of a waving does not end it (UTKinect's
+      // subjects rest their arms at the sides or over the head between waves).
+      wave_merge_gap_(p.wave.method != "dtw" ? std::max<int64_t>(p.merge_gap_frames, p.wave.swings.max_swing_frames)
+                                             : p.merge_gap_frames) {
   for (auto& k : last_end_)
     for (auto& a : k) a = -1000000;
   const int64_t gap = p.max_gap_frames, face_gap = p.max_gap_frames + p.face.every_f;
@@ -53,14 +59,17 @@ DtwBank::DtwBank(const GestureParams& p, unsigned kinds)
 }
 
 void DtwBank::Emit(Detection d, std::vector<Detection>* out) {
-  int64_t& last = last_end_[static_cast<int>(d.kind)][static_cast<int>(d.arm)];
-  if (d.begin - last <= merge_gap_) d.continuation = true;
+  // Waves of the two hands are one gesture; nod and negate have no arm.
+  int64_t& last = last_end_[static_cast<int>(d.kind)][0];
+  if (d.begin - last <= (d.kind == Kind::kWave ? wave_merge_gap_ : merge_gap_)) d.continuation = true;
   last = std::max(last, d.end);
   out->push_back(d);
 }
 
 void DtwBank::Report(Recogniser& r, const dtw::Match& m, int64_t at, std::vector<Detection>* out) {
-  Emit({r.kind, r.arm, m.begin, m.end, m.cost, at, false}, out);
+  const float mu = r.dtw.threshold();
+  const float conf = mu > 0 ? std::clamp(1.0f - m.cost / mu, 0.0f, 1.0f) : 0.0f;
+  Emit({r.kind, r.arm, m.begin, m.end, m.cost, at, false, conf}, out);
 }
 
 void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vector<Detection>* out) {
@@ -81,15 +90,21 @@ void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vec
 void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
   const bool wave = kinds_ & (1u << static_cast<int>(Kind::kWave));
   if (wave && wave_swings_) {
-    HandSwing(left_swings_, Side::kLeft, f.left, f.index, out);
-    HandSwing(right_swings_, Side::kRight, f.right, f.index, out);
+    HandSwing(left_swings_, Side::kLeft, f, out);
+    HandSwing(right_swings_, Side::kRight, f, out);
   }
   if (wave && wave_dtw_ && f.left.valid) Feed(rec_[0], f.index, {f.left.neck_hand, f.left.elbow_angle, 0}, out);
   if (wave && wave_dtw_ && f.right.valid) Feed(rec_[1], f.index, {f.right.neck_hand, f.right.elbow_angle, 0}, out);
   if (swings_) {
     if (kinds_ & (1u << static_cast<int>(Kind::kNod))) {
+      // The head joint's pitch counts while the face has been seen within the last swing: a person
+      // answering the robot faces it (the face tracker loses the face only at the bottom of a nod),
+      // and a skeleton's head joint alone swings by as much with every step, bend or kick (MSR
+      // Action3D: 139 false nods in 16 minutes of other activity without this).
+      if (f.face.tracked) last_face_ = f.index;
+      const bool facing = last_face_ >= 0 && f.index - last_face_ <= nod_swings_max_;
       scratch_.clear();
-      nod_swings_.Push(f.index, f.head_valid, f.head_pitch, f.head_tilt, &scratch_);
+      nod_swings_.Push(f.index, f.head_valid && facing, f.head_pitch, f.head_tilt, &scratch_);
       Swings(nod_swings_, Kind::kNod, scratch_, out);
     }
     if (kinds_ & (1u << static_cast<int>(Kind::kNegate))) {
@@ -108,27 +123,40 @@ void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
 void DtwBank::Swings(HeadSwings&, Kind kind, const std::vector<HeadSwings::Event>& ev,
                      std::vector<Detection>* out) {
   for (const auto& e : ev)
-    Emit({kind, Side::kNone, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded}, out);
+    Emit({kind, Side::kNone, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded, e.confidence},
+         out);
 }
 
-// A wave as the hand swinging sideways about the shoulder (cm) more than up and down, while the
-// hand is raised (no lower than 5 cm under the elbow). Model-free, so that bent-elbow waves
-// (HuPBA) and straight-arm waves (UTKinect, MSR Action3D) are the same gesture.
-void DtwBank::HandSwing(HeadSwings& h, Side side, const ArmInput& a, int64_t index, std::vector<Detection>* out) {
-  const bool raised = a.valid && a.hand.y() > a.elbow.y() - 0.05f;
-  scratch_.clear();
-  h.Push(index, raised, 100.0f * (a.hand.x() - a.shoulder.x()), 100.0f * (a.hand.y() - a.shoulder.y()), &scratch_);
-  for (const auto& e : scratch_)
-    Emit({Kind::kWave, side, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded}, out);
+void DtwBank::WaveEvents(Side side, std::vector<Detection>* out) {
+  for (const auto& e : wave_scratch_)
+    Emit({Kind::kWave, side, e.begin, e.end, 0.0f, e.end, e.type == WaveSwings::Event::Type::kEnded, e.confidence},
+         out);
+}
+
+void DtwBank::HandSwing(WaveSwings& w, Side side, const FrameInput& f, std::vector<Detection>* out) {
+  const ArmInput& a = side == Side::kLeft ? f.left : f.right;
+  const ArmInput& other = side == Side::kLeft ? f.right : f.left;
+  WaveSwings::Sample s;
+  s.valid = a.valid;
+  s.hand = a.hand;
+  s.shoulder = a.shoulder;
+  s.other_valid = other.valid;
+  s.other_hand = other.hand;
+  if (f.body_valid) {
+    s.up = f.up;
+    s.lateral = f.lateral;
+  }
+  wave_scratch_.clear();
+  w.Push(f.index, s, &wave_scratch_);
+  WaveEvents(side, out);
 }
 
 void DtwBank::Flush(std::vector<Detection>* out) {
   if (wave_swings_)
-    for (auto [h, side] : {std::pair{&left_swings_, Side::kLeft}, std::pair{&right_swings_, Side::kRight}}) {
-      scratch_.clear();
-      h->Flush(&scratch_);
-      for (const auto& e : scratch_)
-        Emit({Kind::kWave, side, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded}, out);
+    for (auto [w, side] : {std::pair{&left_swings_, Side::kLeft}, std::pair{&right_swings_, Side::kRight}}) {
+      wave_scratch_.clear();
+      w->Flush(&wave_scratch_);
+      WaveEvents(side, out);
     }
   for (auto& r : rec_)
     if (auto m = r.dtw.Flush()) Report(r, *m, r.last, out);

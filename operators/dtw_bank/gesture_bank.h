@@ -12,6 +12,7 @@
 #include "operators/common/gesture_params.h"
 #include "operators/common/kinect.h"
 #include "operators/dtw_bank/streaming_dtw.h"
+#include "operators/dtw_bank/wave_swings.h"
 
 namespace deixis::gestures {
 
@@ -34,6 +35,9 @@ struct FrameInput {
   // The head joint about the neck, from the skeleton (degrees): forward pitch and sideways tilt.
   bool head_valid = false;
   float head_pitch = 0, head_tilt = 0;
+  // The person's axes (features::BodyAxes): up along the spine, lateral left to right shoulder.
+  bool body_valid = false;
+  Eigen::Vector3f up{0, 1, 0}, lateral{1, 0, 0};
 };
 
 // The head joint's pitch and tilt about the neck (degrees), for FrameInput.
@@ -43,15 +47,21 @@ struct Detection {
   Kind kind;
   Side arm;
   int64_t begin, end;     // frame indices, inclusive
-  float cost;             // DTW cost (0 for pointing)
+  float cost;             // DTW cost (0 for the swing recognisers and pointing)
   int64_t reported_at;    // frame index at which it was known
   // True when it begins within `merge_gap_frames` of the previous match of the same recogniser:
   // the same gesture going on (a wave is several oscillations, each matching the model). The
   // first match is the gesture; continuations only extend its end.
   bool continuation = false;
+  // How sure the recogniser is, in [0, 1] (0: just past its threshold): for DTW 1 − cost/μ, for
+  // the swing recognisers their own margin (wave_swings.h, head_swings.h). The dialogue may ask
+  // before acting on a low one.
+  float confidence = 1.0f;
 };
 
-// The DTW bank. Output order is fixed (wave left, wave right, nod, negate) whatever the timing.
+// The DTW bank, with the swing recognisers beside it. A wave of either hand (or both: a two-handed
+// wave is one gesture) that begins within merge_gap_frames of the last one is its continuation.
+// Output order is fixed (wave left, wave right, nod, negate) whatever the timing.
 // The paper runs one thread per gesture; here the four O(m) updates take about a microsecond per
 // frame together (bench/recognition_bench), far less than handing work to threads would cost, so
 // they run one after the other on the operator's thread.
@@ -78,12 +88,18 @@ class DtwBank {
   int64_t last_end_[4][3];
   void Swings(HeadSwings& h, Kind kind, const std::vector<HeadSwings::Event>& ev, std::vector<Detection>* out);
   std::vector<Recogniser> rec_;
-  void HandSwing(HeadSwings& h, Side side, const ArmInput& a, int64_t index, std::vector<Detection>* out);
+  void HandSwing(WaveSwings& w, Side side, const FrameInput& f, std::vector<Detection>* out);
+  void WaveEvents(Side side, std::vector<Detection>* out);
   bool swings_ = false, wave_swings_ = false, wave_dtw_ = true;
-  HeadSwings nod_swings_, negate_swings_, left_swings_, right_swings_;
+  HeadSwings nod_swings_, negate_swings_;
+  WaveSwings left_swings_, right_swings_;
   std::vector<HeadSwings::Event> scratch_;
+  std::vector<WaveSwings::Event> wave_scratch_;
   unsigned kinds_;
   int64_t merge_gap_;
+  int64_t nod_swings_max_;
+  int64_t wave_merge_gap_;
+  int64_t last_face_ = -1;
 };
 
 // Eq. 8: pointing is recognised when for F_p consecutive frames δp > T_d, θp > T_ea and the hand

@@ -5,8 +5,18 @@
 
 namespace deixis::gestures {
 
+float HeadSwings::Confidence() const {
+  if (turns_.empty()) return 0;
+  float lo = turns_.front().value, hi = lo;
+  for (const Turn& t : turns_) {
+    lo = std::min(lo, t.value);
+    hi = std::max(hi, t.value);
+  }
+  return hi > lo ? std::clamp(1.0f - p_.amplitude_deg / (hi - lo), 0.0f, 1.0f) : 0.0f;
+}
+
 void HeadSwings::EndGesture(std::vector<Event>* out) {
-  if (recognized_) out->push_back({Event::Type::kEnded, turns_.front().index, turns_.back().index});
+  if (recognized_) out->push_back({Event::Type::kEnded, turns_.front().index, turns_.back().index, Confidence()});
   recognized_ = false;
   turns_.clear();
 }
@@ -75,7 +85,7 @@ void HeadSwings::Push(int64_t index, bool valid, float v, float other, std::vect
     }
     if (other_max_ - other_min_ <= (hi - lo) / p_.dominance) {
       recognized_ = true;
-      out->push_back({Event::Type::kRecognized, turns_.front().index, index});
+      out->push_back({Event::Type::kRecognized, turns_.front().index, index, Confidence()});
     }
   }
 }

@@ -40,6 +40,8 @@ class HeadSwings {
   struct Event {
     enum class Type { kRecognized, kEnded } type;
     int64_t begin, end;
+    // 1 − amplitude_deg / (the range of the turning points so far): 0 just past the threshold.
+    float confidence = 0;
   };
   explicit HeadSwings(const SwingParams& p) : p_(p) {}
   // `value`: the angle that swings (degrees); `other`: the one that must stay calmer.
@@ -52,6 +54,7 @@ class HeadSwings {
     float value;
   };
   void EndGesture(std::vector<Event>* out);
+  float Confidence() const;
   SwingParams p_;
   int64_t last_index_ = -1;
   bool have_extreme_ = false;

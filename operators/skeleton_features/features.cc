@@ -17,6 +17,23 @@ float JointAngle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen
   return static_cast<float>(std::acos(std::clamp(u.dot(v) / (nu * nv), -1.0, 1.0)));
 }
 
+BodyAxes ComputeBodyAxes(const kinect::Skeleton& s, kinect::Tracking min_tracking) {
+  BodyAxes b;
+  for (int j : {static_cast<int>(Joint::kShoulderLeft), static_cast<int>(Joint::kShoulderRight)})
+    if (!s.Usable(j, min_tracking)) return b;
+  // Up is the sensor's vertical, not the spine: the spine joints of a Kinect v1-era skeleton jump
+  // when the hands pass in front of the torso (MSR Action3D's claps tilt neck − spine base by
+  // 30° and more), and "raised" means above the shoulder against gravity anyway.
+  const Eigen::Vector3f up(0, 1, 0);
+  Eigen::Vector3f across = s.joint[Joint::kShoulderRight] - s.joint[Joint::kShoulderLeft];
+  across -= across.dot(up) * up;
+  if (!(across.norm() > 0.05f)) return b;
+  b.up = up;
+  b.lateral = across.normalized();
+  b.valid = true;
+  return b;
+}
+
 ArmFeatures ComputeArm(const kinect::Skeleton& s, Side side, const ArmFeatureOptions& opt) {
   const bool left = side == Side::kLeft;
   const int shoulder = left ? Joint::kShoulderLeft : Joint::kShoulderRight;

@@ -28,6 +28,18 @@ struct ArmFeatures {
   Eigen::Vector3f shoulder{0, 0, 0};
 };
 
+// The person's own axes, for features that must not depend on which way the person faces: `up`
+// the sensor's vertical (its frame is y-up; see the .cc for why not the spine), `lateral` from the
+// left shoulder to the right one, made horizontal. The third axis, forward (out of the chest), is
+// up × lateral. Invalid when a shoulder is missing or the shoulders are less than 5 cm apart
+// horizontally.
+struct BodyAxes {
+  bool valid = false;
+  Eigen::Vector3f up{0, 1, 0}, lateral{1, 0, 0};
+};
+BodyAxes ComputeBodyAxes(const kinect::Skeleton& s,
+                         kinect::Tracking min_tracking = kinect::Tracking::kInferred);
+
 // The angle at `b` between b→a and b→c, radians; NaN when a leg has zero length.
 float JointAngle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c);
 

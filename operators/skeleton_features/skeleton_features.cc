@@ -72,6 +72,10 @@ Status SkeletonFeatures::Process(graph::Context& ctx) {
   const msg::HeadAngles head(angles.tracked, angles.pitch, angles.yaw, angles.roll, head_valid,
                              head_pitch, head_tilt);
   b.add_head(&head);
+  const features::BodyAxes ax = features::ComputeBodyAxes(s, arm_opt_.min_tracking);
+  const msg::BodyAxes axes(ax.valid, msg::Vec3(ax.up.x(), ax.up.y(), ax.up.z()),
+                           msg::Vec3(ax.lateral.x(), ax.lateral.y(), ax.lateral.z()));
+  b.add_body(&axes);
   ctx.Emit(kFeatures, b.Finish());
   return OkStatus();
 }

@@ -6,8 +6,8 @@ wave:
   mu: 3.75
   alpha: 0.550000012
   normalize: false
-  method: both
-  swings: {amplitude_cm: 15, min_swings: 3, max_swing_frames: 45, dominance: 1.5}
+  method: swings
+  swings: {amplitude_m: 0.119999997, min_swings: 2, max_swing_frames: 45, min_height_m: 0, dominance: 0.5, arc_min_height_m: 0.300000012, forward_dominance: 1}
   source: {path: ../../../shared/data/hr2i_extras/HelloModel/HelloModel.csv, begin: 0, end: 0}
 face: {method: swings, every_f: 4, threshold_deg: 10}
 nod:

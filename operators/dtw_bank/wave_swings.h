@@ -1,0 +1,102 @@
+// A wave as what it is: a raised hand swinging sideways, again and again (our recogniser; the
+// paper's DTW against one person's template stays selectable, WaveParams::method).
+//
+// Why: the paper's wave features (δw = |neck − hand|, θw = the elbow angle) describe one way of
+// waving, the bent-elbow wave of its template. A straight-arm wave keeps θw near π and swings δw
+// little; a wave above the head or with both hands matches none of the template's frames. People
+// who never trained the robot wave in all these ways (UTKinect's subjects wave both arms over the
+// head, MSR Action3D has high, horizontal and two-handed waves). What every wave shares is the
+// hand going left and right, several times, while raised.
+//
+// How, per hand and per frame, in the person's own axes (features::BodyAxes: up along the spine,
+// lateral across the shoulders, forward out of the chest), so that a person facing the sensor at an
+// angle waves the same: the hand about its shoulder gives x (lateral), h (up) and z (forward).
+//  - Turning points of x with hysteresis: an extreme becomes a turning point when x comes back from
+//    it by `amplitude_m`.
+//  - A swing (one turning point to the next) counts when it lasts at most `max_swing_frames` and
+//    goes sideways more than forward: |Δx| ≥ `forward_dominance` · the range of z over it (a throw,
+//    a punch or a push goes forward; a straight arm waving over the head swings forward and back
+//    too, as far as half its sideways travel in MSR Action3D's high waves, so this is a loose test),
+//    and in one of two ways:
+//     - an arc: the hand rises to `arc_min_height_m` above its shoulder during the swing. People
+//       wave with the whole arm in big arcs, from the hip to over the head and back (UTKinect's
+//       subjects with both arms, MSR Action3D's two-hand wave, one of the HuPBA test sequences
+//       with one): up and down as much as sideways, and low for part of each swing.
+//     - held up: the hand stays at least `min_height_m` above its shoulder all through the swing
+//       and goes sideways more than up and down (|Δx| ≥ `dominance` · the range of h): the
+//       bent-elbow wave and the horizontal arm wave. Drawing in the air and a golf or tennis
+//       swing go up and down too.
+//    When the other hand mirrors the swing (moves the other way sideways, at least half as far),
+//    only an arc counts: two arms swinging in and out together are a two-handed wave when the
+//    hands go up over the head and a clap when they stay in front of the chest or the shoulders.
+//  - `min_swings` counting swings in a row are a wave, announced at once: at the end of the
+//    second swing by default, the first moment a back-and-forth is certain. A swing that does not
+//    count, a pause longer than `max_swing_frames` or lost tracking ends it. The wave reported
+//    runs from when the hand was raised before its first turning point to when it came down
+//    after the last (each at most `max_swing_frames` away), as the datasets label a waving.
+//  - Confidence: 1 − amplitude_m / (the mean sideways travel of its swings): 0 for a wave that
+//    just reaches the threshold, 0.5 for swings twice as wide, towards 1 for wide ones.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace deixis::gestures {
+
+struct WaveSwingParams {
+  float amplitude_m = 0.10f;
+  int min_swings = 2;
+  int max_swing_frames = 30;   // at the 30 Hz the readers and the sensor give
+  float min_height_m = -0.10f;
+  float dominance = 1.0f;
+  float arc_min_height_m = 0.30f;
+  float forward_dominance = 0.5f;
+};
+
+class WaveSwings {
+ public:
+  struct Sample {
+    bool valid = false;           // the arm and its shoulder tracked
+    Eigen::Vector3f hand{0, 0, 0}, shoulder{0, 0, 0};
+    bool other_valid = false;     // the other hand, for the mirror test
+    Eigen::Vector3f other_hand{0, 0, 0};
+    Eigen::Vector3f up{0, 1, 0}, lateral{1, 0, 0};  // the body's axes (the sensor's when unknown)
+  };
+  struct Event {
+    enum class Type { kRecognized, kEnded } type;
+    int64_t begin, end;
+    float confidence;
+  };
+  explicit WaveSwings(const WaveSwingParams& p) : p_(p) {}
+  void Push(int64_t index, const Sample& s, std::vector<Event>* out);
+  void Flush(std::vector<Event>* out);
+
+ private:
+  struct Point {
+    int64_t index;
+    float x, h, z;
+    float ox;          // the other hand's x (NaN when not tracked)
+  };
+  void EndRun(std::vector<Event>* out);
+  bool SwingCounts(size_t from, size_t to, float* travel) const;
+  WaveSwingParams p_;
+  int64_t last_index_ = -1;
+  int direction_ = 0;              // +1 x rising, -1 falling, 0 before the first turning point
+  std::vector<Point> buf_;         // frames since the last turning point (it is buf_[0] once known)
+  size_t extreme_ = 0;             // index into buf_ of the running extreme
+  size_t lo_ = 0, hi_ = 0;         // before the first turning point: the recent extremes
+  // The current run of counting swings.
+  int swings_ = 0;
+  float travel_sum_ = 0;
+  int64_t run_begin_ = 0, last_turn_ = 0;
+  int64_t raised_since_ = -1;      // first frame of the current stretch with the hand raised
+  int64_t raised_until_ = -1;      // last frame with the hand raised
+  bool recognized_ = false;
+  int64_t begin_ = 0;              // of the wave recognised
+  float confidence_ = 0;
+};
+
+}  // namespace deixis::gestures

@@ -1,0 +1,271 @@
+// The wave recogniser of wave_swings.h: every style of wave is one, claps, punches and throws are
+// not; on synthetic hands first (each rule on its own), then on the real recordings of each dataset.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include <Eigen/Geometry>
+
+#include "deploy/evaluation/recognition_eval.h"
+#include "operators/depth_ingest/datasets.h"
+#include "operators/dtw_bank/wave_swings.h"
+#include "tests/operators/data_dir.h"
+
+namespace deixis {
+namespace {
+
+using gestures::WaveSwingParams;
+using gestures::WaveSwings;
+
+constexpr float kPi = static_cast<float>(M_PI);
+
+// A person at the origin facing the sensor (forward −z), turned by `yaw` about the vertical.
+struct Body {
+  float yaw = 0;
+  Eigen::Vector3f World(const Eigen::Vector3f& p) const {
+    return Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitY()) * p + Eigen::Vector3f(0, 0, 2.5f);
+  }
+};
+
+// Hand positions about the right shoulder (x lateral to the person's right, y up, z towards the
+// sensor) for frame i; the left hand's likewise about the left shoulder, or at rest.
+using HandPath = std::function<Eigen::Vector3f(int)>;
+
+std::vector<WaveSwings::Event> Waves(const WaveSwingParams& p, const HandPath& right, const HandPath& left,
+                                   int frames, Body body = {}) {
+  const Eigen::Vector3f sr(0.18f, 0.45f, 0), sl(-0.18f, 0.45f, 0);
+  WaveSwings rec(p), rec_left(p);
+  std::vector<WaveSwings::Event> ev;
+  for (int i = 0; i < frames; ++i) {
+    WaveSwings::Sample s;
+    s.valid = s.other_valid = true;
+    // The sensor's frame: the person's right is +x for a person facing it (x to the sensor's left).
+    s.shoulder = body.World(sr);
+    s.hand = body.World(sr + right(i));
+    s.other_hand = body.World(sl + left(i));
+    s.lateral = (body.World(sr) - body.World(sl)).normalized();
+    rec.Push(i, s, &ev);
+    WaveSwings::Sample o = s;
+    std::swap(o.hand, o.other_hand);
+    o.shoulder = body.World(sl);
+    rec_left.Push(i, o, &ev);
+  }
+  rec.Flush(&ev);
+  rec_left.Flush(&ev);
+  return ev;
+}
+
+bool Recognised(const std::vector<WaveSwings::Event>& ev) {
+  for (const auto& e : ev)
+    if (e.type == WaveSwings::Event::Type::kRecognized) return true;
+  return false;
+}
+
+HandPath Rest() {
+  return [](int) { return Eigen::Vector3f(0, -0.6f, 0); };
+}
+// A bent-elbow wave: the forearm upright, swinging ±amp about the elbow at shoulder height.
+HandPath BentElbow(float amp, float period, int from, int to) {
+  return [=](int i) {
+    if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
+    return Eigen::Vector3f(0.15f + amp * std::sin(2 * kPi * (i - from) / period), 0.25f, -0.1f);
+  };
+}
+// A straight arm over the head, swinging about the shoulder.
+HandPath StraightArm(float period, int from, int to) {
+  return [=](int i) {
+    if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
+    const float a = 0.5f * std::sin(2 * kPi * (i - from) / period);  // ±0.5 rad from upright
+    return Eigen::Vector3f(0.65f * std::sin(a), 0.65f * std::cos(a), 0);
+  };
+}
+// Both arms from the hips up over the head and down again in the frontal plane (UTKinect, MSR
+// a11): `side` +1 right, −1 left (mirrored).
+HandPath Arc(float side, float period, int from, int to) {
+  return [=](int i) {
+    if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
+    const float a = 0.5f * kPi * (1 - std::cos(2 * kPi * (i - from) / period));  // 0 down .. π up
+    return Eigen::Vector3f(side * 0.6f * std::sin(a), -0.6f * std::cos(a), -0.05f);
+  };
+}
+// Clapping in front of the chest: each hand from 35 cm out to the middle and back.
+HandPath Clap(float side, float period, int from, int to) {
+  return [=](int i) {
+    if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
+    const float out = 0.5f * (1 + std::cos(2 * kPi * (i - from) / period));
+    return Eigen::Vector3f(side * (0.35f * out - 0.17f), -0.25f, -0.35f);
+  };
+}
+// Punching forward at shoulder height, a few times (the hand drifts a little sideways).
+HandPath Punch(float period, int from, int to) {
+  return [=](int i) {
+    if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
+    const float out = 0.5f * (1 - std::cos(2 * kPi * (i - from) / period));
+    return Eigen::Vector3f(-0.12f * out, -0.05f, -0.15f - 0.5f * out);
+  };
+}
+
+WaveSwingParams Params() {
+  WaveSwingParams p;
+  p.amplitude_m = 0.12f;
+  p.min_swings = 2;
+  p.max_swing_frames = 45;
+  p.min_height_m = -0.1f;
+  p.dominance = 1.0f;
+  p.arc_min_height_m = 0.3f;
+  return p;
+}
+
+TEST(WaveSwings, EveryStyleOfWaveIsAWave) {
+  EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 30, 30, 150), Rest(), 200))) << "bent elbow";
+  EXPECT_TRUE(Recognised(Waves(Params(), StraightArm(36, 30, 150), Rest(), 200))) << "straight arm";
+  EXPECT_TRUE(Recognised(Waves(Params(), Rest(), StraightArm(36, 30, 150), 200))) << "left hand";
+  EXPECT_TRUE(Recognised(Waves(Params(), Arc(1, 60, 30, 210), Arc(-1, 60, 30, 210), 260))) << "two-handed arcs";
+  EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 80, 30, 300), Rest(), 350))) << "slow (2.7 s a wave)";
+  EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 16, 30, 120), Rest(), 160))) << "fast (0.5 s a wave)";
+}
+
+TEST(WaveSwings, AWaveAtAnAngleToTheSensorIsStillAWave) {
+  for (float deg : {-60.0f, -30.0f, 30.0f, 60.0f}) {
+    Body b;
+    b.yaw = deg * kPi / 180;
+    EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 30, 30, 150), Rest(), 200, b))) << deg << "°";
+  }
+}
+
+TEST(WaveSwings, ClapsPunchesAndALoweredHandAreNot) {
+  EXPECT_FALSE(Recognised(Waves(Params(), Clap(1, 20, 30, 150), Clap(-1, 20, 30, 150), 200))) << "clap";
+  EXPECT_FALSE(Recognised(Waves(Params(), Punch(24, 30, 150), Rest(), 200))) << "punch";
+  // A hand swinging sideways at the hip (a tennis swing's height): not raised.
+  auto low = [](int i) {
+    return Eigen::Vector3f(0.15f + 0.3f * std::sin(2 * kPi * i / 30.0f), -0.55f, -0.1f);
+  };
+  EXPECT_FALSE(Recognised(Waves(Params(), low, Rest(), 200))) << "at the hip";
+  // Swings smaller than the amplitude.
+  EXPECT_FALSE(Recognised(Waves(Params(), BentElbow(0.04f, 30, 30, 150), Rest(), 200))) << "tiny";
+}
+
+TEST(WaveSwings, AnnouncedWithinTwoSwingsAndReportsTheWholeWaving) {
+  const auto ev = Waves(Params(), BentElbow(0.15f, 30, 30, 150), Rest(), 200);
+  ASSERT_EQ(ev.size(), 2u);
+  ASSERT_EQ(ev[0].type, WaveSwings::Event::Type::kRecognized);
+  // The hand is up at 30 and first turns at the top of its swing (a quarter period later); two
+  // swings are one period more, and a turning point is known once the hand has come back by the
+  // amplitude (a little under a quarter period): by 30 + 8 + 30 + 10 frames.
+  EXPECT_LE(ev[0].end, 30 + 8 + 30 + 10);
+  ASSERT_EQ(ev[1].type, WaveSwings::Event::Type::kEnded);
+  EXPECT_LE(ev[1].begin, 32);   // from the raise of the hand
+  EXPECT_GE(ev[1].end, 140);    // to its last swing
+  EXPECT_GT(ev[1].confidence, 0.3f);  // swings of 30 cm against a 12 cm amplitude
+  EXPECT_LE(ev[1].confidence, 1.0f);
+}
+
+TEST(WaveSwings, LostTrackingAndNaNsEndAWaveWithoutCrashing) {
+  WaveSwings rec(Params());
+  std::vector<WaveSwings::Event> ev;
+  const HandPath wave = BentElbow(0.15f, 30, 0, 1000);
+  for (int i = 0; i < 300; ++i) {
+    WaveSwings::Sample s;
+    s.valid = !(i >= 120 && i < 160);  // 40 frames lost
+    s.shoulder = {0.18f, 0.45f, 2.5f};
+    s.hand = s.shoulder + wave(i);
+    if (i == 200) s.hand.x() = std::nanf("");
+    rec.Push(i, s, &ev);
+  }
+  rec.Flush(&ev);
+  int recognised = 0;
+  for (const auto& e : ev) recognised += e.type == WaveSwings::Event::Type::kRecognized;
+  EXPECT_EQ(recognised, 2);  // the loss split it into two waves
+}
+
+// ---- on the recordings, with the shipped parameters ----
+
+struct Hits {
+  int hit = 0, total = 0;
+};
+
+// For each sequence of `dir` that `want` selects, whether a wave was detected (in the labelled
+// wave or, for `negatives`, in the whole clip or stretch).
+Hits WavesIn(const std::string& dir, const std::function<bool(const ingest::Sequence&)>& want) {
+  gestures::GestureParams p;
+  EXPECT_TRUE(gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p).ok());
+  ingest::Dataset ds;
+  EXPECT_TRUE(ingest::LoadDataset(dir, &ds).ok());
+  Hits h;
+  for (const auto& s : ds.sequences) {
+    if (!want(s)) continue;
+    const eval::PreparedSequence ps = eval::Prepare(s);
+    const auto det = eval::Detect(ps, p);
+    ++h.total;
+    h.hit += !det[0].empty();
+  }
+  return h;
+}
+
+bool Action(const ingest::Sequence& s, const char* a) { return s.name.rfind(a, 0) == 0; }
+
+TEST(WaveSwingsOnRecordings, MsrActionWavesOfEveryStyleAndNotClapsOrThrows) {
+  DEIXIS_REQUIRE_DATA(dir, "msr_action3d");
+  DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
+  const Hits high = WavesIn(dir, [](const auto& s) { return Action(s, "a01_"); });
+  const Hits horizontal = WavesIn(dir, [](const auto& s) { return Action(s, "a02_"); });
+  const Hits two = WavesIn(dir, [](const auto& s) { return Action(s, "a11_"); });
+  const Hits clap = WavesIn(dir, [](const auto& s) { return Action(s, "a10_"); });
+  const Hits throws = WavesIn(dir, [](const auto& s) { return Action(s, "a06_") || Action(s, "a20_"); });
+  ASSERT_EQ(high.total, 21);
+  ASSERT_EQ(two.total, 21);
+  // The shipped parameters reach 17 / 5 / 21 of 21 and fire on 0 claps and 2 throws (README);
+  // the floors leave a margin of about one clip so that a regression shows. The horizontal arm
+  // wave (an outstretched arm sweeping at or below shoulder height) is the style found least.
+  EXPECT_GE(high.hit, 15) << "high arm wave (straight arm)";
+  EXPECT_GE(horizontal.hit, 4) << "horizontal arm wave";
+  EXPECT_GE(two.hit, 19) << "two hand wave";
+  EXPECT_LE(clap.hit, 2) << "hand clap, of " << clap.total;
+  EXPECT_LE(throws.hit, 4) << "high throw, pick up & throw, of " << throws.total;
+}
+
+TEST(WaveSwingsOnRecordings, UtKinectTwoHandedWavesAndNotItsClapsOrThrows) {
+  DEIXIS_REQUIRE_DATA(dir, "utkinect_action3d");
+  DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
+  gestures::GestureParams p;
+  ASSERT_TRUE(gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p).ok());
+  ingest::Dataset ds;
+  ASSERT_TRUE(ingest::LoadDataset(dir, &ds).ok());
+  ASSERT_EQ(ds.sequences.size(), 14u);
+  int found = 0, false_alarms = 0, other = 0;
+  for (const auto& s : ds.sequences) {
+    ASSERT_EQ(s.labels.size(), 1u);
+    ASSERT_EQ(s.other_activity.size() + (s.name == "s10_e02" ? 1u : 0u), 9u) << s.name;  // s10_e02: carry NaN
+    const eval::PreparedSequence ps = eval::Prepare(s);
+    const auto det = eval::Detect(ps, p);
+    found += eval::CountsFor(ps, 0, det[0], 0.4).tp;
+    const auto fa = eval::FalseAlarms(ps, det);
+    false_alarms += fa[0];
+    other += static_cast<int>(s.other_activity.size());
+  }
+  // The shipped parameters find 14 of 14 (at overlap 0.4) and fire during none of the others.
+  EXPECT_GE(found, 12) << "of 14 waveHands";
+  EXPECT_LE(false_alarms, 2) << "waves among " << other << " other actions";
+}
+
+TEST(WaveSwingsOnRecordings, HupbaBentElbowWaves) {
+  DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
+  DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
+  gestures::GestureParams p;
+  ASSERT_TRUE(gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p).ok());
+  p.wave.method = "swings";  // the swing recogniser alone, whatever the profile combines it with
+  ingest::Dataset ds;
+  ASSERT_TRUE(ingest::LoadDataset(dir, &ds).ok());
+  int tp = 0, labelled = 0;
+  for (const auto& s : ds.sequences) {
+    const eval::PreparedSequence ps = eval::Prepare(s);
+    tp += eval::CountsFor(ps, 0, eval::Detect(ps, p)[0], 0.4).tp;
+    labelled += static_cast<int>(ps.truth[0].size());
+  }
+  ASSERT_EQ(labelled, 20);
+  EXPECT_GE(tp, 18);  // 20 of 20 with the shipped parameters
+}
+
+}  // namespace
+}  // namespace deixis
