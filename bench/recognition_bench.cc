@@ -4,6 +4,11 @@
 //                      streaming (O(m) per frame per gesture)
 //   BM_WindowedDtw/m   the same four gestures the way the paper's description implies: each new
 //                      frame re-aligns the model against the last n = 2m frames (O(m·n) per frame)
+//   BM_EveryRecogniser/m  everything at once, as a profile could ask: the DTW wave with both arms
+//                      and the wave swings (method "both"), nod and negate by head swings, on a
+//                      stream where a hand waves and the head nods (turning points every few frames)
+//   BM_ShippedBank     the recognisers profiles/gestures/people.yaml runs: wave swings with both
+//                      hands, nod and negate by head swings, on the same stream
 // The counter `core_share_at_30Hz` is the fraction of one core a 30 Hz stream costs.
 #include <benchmark/benchmark.h>
 
@@ -102,6 +107,65 @@ void BM_DtwBank(benchmark::State& state) {
                                                             benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_DtwBank)->Arg(20)->Arg(40)->Arg(60);
+
+// A person waving with the right hand (a 1 Hz bent-elbow wave) and nodding, with noise.
+std::vector<gestures::FrameInput> WavingStream(size_t n) {
+  std::vector<gestures::FrameInput> s = Stream(n);
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise(0, 0.01f);
+  for (size_t i = 0; i < n; ++i) {
+    auto& f = s[i];
+    const float ph = 2.0f * static_cast<float>(M_PI) * static_cast<float>(i) / 30.0f;
+    f.right.shoulder = {0.18f, 0.45f, 2.5f};
+    f.right.elbow = {0.3f, 0.3f, 2.4f};
+    f.right.hand = {0.3f + 0.15f * std::sin(ph) + noise(rng), 0.7f + noise(rng), 2.4f + noise(rng)};
+    f.left.shoulder = {-0.18f, 0.45f, 2.5f};
+    f.left.elbow = {-0.2f, 0.2f, 2.5f};
+    f.left.hand = {-0.2f + noise(rng), -0.1f + noise(rng), 2.5f};
+    f.face = {true, 8.0f * std::sin(0.7f * ph), 2.0f * noise(rng), noise(rng)};
+    f.head_valid = true;
+    f.head_pitch = 6.0f * std::sin(0.7f * ph) + 50 * noise(rng);
+    f.head_tilt = 50 * noise(rng);
+    f.body_valid = true;
+  }
+  return s;
+}
+
+void RunBank(benchmark::State& state, const gestures::GestureParams& p) {
+  gestures::DtwBank bank(p);
+  const auto stream = WavingStream(4096);
+  std::vector<gestures::Detection> out;
+  size_t i = 0, detections = 0;
+  int64_t index = 0;
+  for (auto _ : state) {
+    gestures::FrameInput f = stream[i];
+    f.index = index++;
+    out.clear();
+    bank.Push(f, &out);
+    detections += out.size();
+    benchmark::DoNotOptimize(out.data());
+    i = (i + 1) % stream.size();
+  }
+  state.counters["detections"] = static_cast<double>(detections);  // > 0: the detectors did fire
+  state.counters["core_share_at_30Hz"] = benchmark::Counter(state.iterations() / 30.0,
+                                                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_EveryRecogniser(benchmark::State& state) {
+  gestures::GestureParams p = Params(static_cast<int>(state.range(0)));
+  p.wave.method = "both";
+  p.face.method = "swings";
+  RunBank(state, p);
+}
+BENCHMARK(BM_EveryRecogniser)->Arg(36);
+
+void BM_ShippedBank(benchmark::State& state) {
+  gestures::GestureParams p = Params(36);
+  p.wave.method = "swings";
+  p.face.method = "swings";
+  RunBank(state, p);
+}
+BENCHMARK(BM_ShippedBank);
 
 // Full DTW of the model against a window (no subsequence freedom inside the window but its start).
 float WindowDtw(const std::vector<dtw::Feature>& r, const std::deque<dtw::Feature>& w, const dtw::Distance& d,

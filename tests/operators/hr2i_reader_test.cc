@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include <filesystem>
 #include <fstream>
 
@@ -145,6 +148,83 @@ TEST(KinectV1Readers, MsrClipsAreLabelledByTheirActionNumber) {
     waves += !s.labels.empty();
   }
   EXPECT_EQ(waves, 63);  // 21 each of a01, a02, a11 (PROVENANCE)
+}
+
+// A known frame of each Kinect v1 layout: every joint lands on its Kinect v2 joint, and each row
+// at its time on the 30 Hz stream (UTKinect: its frame number less the first one; MSR Action3D:
+// twice its index at 15 fps), the frames between rows interpolated. The expected values are read
+// from the file here, independently of the reader.
+std::vector<std::vector<double>> Numbers(const std::string& path, size_t max_lines) {
+  std::vector<std::vector<double>> rows;
+  std::ifstream in(path);
+  std::string line;
+  while (rows.size() < max_lines && std::getline(in, line)) {
+    std::istringstream ss(line);
+    std::vector<double> v;
+    double x;
+    while (ss >> x) v.push_back(x);
+    if (!v.empty()) rows.push_back(v);
+  }
+  return rows;
+}
+
+TEST(KinectV1Readers, UtKinectJointsAndFrameTimesOfAKnownRow) {
+  DEIXIS_REQUIRE_DATA(dir, "utkinect_action3d");
+  // A repeated frame number (3.4 % of rows, PROVENANCE; the file's first two) keeps its last row.
+  std::vector<std::vector<double>> rows;
+  for (auto& r : Numbers(dir + "/joints_s04_e01.txt", 20)) {
+    ASSERT_EQ(r.size(), 61u);
+    if (!rows.empty() && rows.back()[0] == r[0]) rows.back() = r; else rows.push_back(r);
+  }
+  ASSERT_GE(rows.size(), 2u);
+  Recording rec;
+  int first = 0;
+  ASSERT_TRUE(ReadUtKinectJoints(dir + "/joints_s04_e01.txt", &rec, &first).ok());
+  ASSERT_EQ(first, static_cast<int>(rows[0][0]));
+  // Kinect v1 SDK order (PROVENANCE) -> the v2 joints the features use.
+  const int v2[20] = {kinect::kSpineBase, kinect::kSpineMid, kinect::kNeck, kinect::kHead,
+                      kinect::kShoulderLeft, kinect::kElbowLeft, kinect::kWristLeft, kinect::kHandLeft,
+                      kinect::kShoulderRight, kinect::kElbowRight, kinect::kWristRight, kinect::kHandRight,
+                      kinect::kHipLeft, kinect::kKneeLeft, kinect::kAnkleLeft, kinect::kFootLeft,
+                      kinect::kHipRight, kinect::kKneeRight, kinect::kAnkleRight, kinect::kFootRight};
+  const int step = static_cast<int>(rows[1][0] - rows[0][0]);
+  ASSERT_GT(step, 1);  // frame numbers step by 2-6: the rows are 7-15 Hz on the 30 Hz index
+  for (int r = 0; r < 2; ++r) {
+    const int at = static_cast<int>(rows[r][0]) - first;
+    ASSERT_LT(at, static_cast<int>(rec.frames.size()));
+    for (int k = 0; k < 20; ++k)
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(rec.frames[at].skeleton.joint[v2[k]][c], rows[r][1 + 3 * k + c], 1e-5) << "row " << r << " joint " << k;
+  }
+  // Halfway between the two rows: the mean of the two.
+  if (step % 2 == 0) {
+    const float mid = 0.5f * static_cast<float>(rows[0][1 + 3 * 11 + 1] + rows[1][1 + 3 * 11 + 1]);
+    EXPECT_NEAR(rec.frames[step / 2].skeleton.joint[kinect::kHandRight].y(), mid, 1e-5);
+  }
+}
+
+TEST(KinectV1Readers, MsrJointsAndFrameTimesOfAKnownFrame) {
+  DEIXIS_REQUIRE_DATA(dir, "msr_action3d");
+  const std::string path = dir + "/a01_s02_e01_skeleton3D.txt";
+  const auto rows = Numbers(path, 40);  // two frames of 20 joints
+  ASSERT_EQ(rows.size(), 40u);
+  Recording rec;
+  ASSERT_TRUE(ReadMsrAction3D(path, &rec).ok());
+  // MSR order (PROVENANCE) -> v2.
+  const int v2[20] = {kinect::kShoulderLeft, kinect::kShoulderRight, kinect::kNeck, kinect::kSpineMid,
+                      kinect::kHipLeft, kinect::kHipRight, kinect::kSpineBase, kinect::kElbowLeft,
+                      kinect::kElbowRight, kinect::kWristLeft, kinect::kWristRight, kinect::kHandLeft,
+                      kinect::kHandRight, kinect::kKneeLeft, kinect::kKneeRight, kinect::kAnkleLeft,
+                      kinect::kAnkleRight, kinect::kFootLeft, kinect::kFootRight, kinect::kHead};
+  for (int f = 0; f < 2; ++f)
+    for (int k = 0; k < 20; ++k)
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(rec.frames[2 * f].skeleton.joint[v2[k]][c], rows[20 * f + k][c], 1e-5) << "frame " << f << " joint " << k;
+  // 15 fps: frame 1 of the clip is 1/15 s in, index 2 at 30 Hz; index 1 is halfway.
+  EXPECT_NEAR(rec.frames[1].skeleton.joint[kinect::kHead].x(), 0.5 * (rows[19][0] + rows[39][0]), 1e-5);
+  // The clip's length: twice its frames less one.
+  const size_t lines = Numbers(path, 1u << 20).size();
+  EXPECT_EQ(rec.frames.size(), 2 * (lines / 20) - 1);
 }
 
 TEST(KinectV1Readers, AClipThatIsNotWholeFramesIsAClearError) {

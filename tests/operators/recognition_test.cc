@@ -3,6 +3,8 @@
 // the real HuPBA recordings.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -305,6 +307,51 @@ TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
   ASSERT_TRUE(eval::Train(seqs, models, opt, &again).ok());
   EXPECT_EQ(again.params.wave.mu, res.params.wave.mu);
   EXPECT_EQ(again.params.nod.swings.amplitude_deg, res.params.nod.swings.amplitude_deg);
+}
+
+// Leave-one-subject-out must not let a subject's data choose the parameters it is scored with:
+// each fold's choice is exactly what training on the other subjects alone chooses. Not vacuous: at
+// least one fold's choice differs from the choice on every subject (so a fold that peeked at the
+// left-out subject would be seen).
+TEST(Losocv, AFoldNeverSeesTheSubjectItScores) {
+  DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
+  DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
+  ingest::Dataset ds;
+  ASSERT_TRUE(ingest::LoadDataset(dir, &ds).ok());
+  std::vector<eval::PreparedSequence> seqs;
+  for (const auto& s : ds.sequences) seqs.push_back(eval::Prepare(s));
+  eval::ModelSources models;
+  ASSERT_TRUE(eval::LoadModelSources(extras, &models).ok());
+  eval::TrainOptions opt;
+  opt.face_method = "swings";
+  opt.wave_method = "swings";
+  // A small grid, so that the test is quick; its ranges still let the folds disagree.
+  for (const char* g : {"mu_face=7", "F=4", "D=10", "mu_wave=3", "alpha=0.5", "T_ea=2.3", "F_p=15",
+                        "swing_dominance=1.5:3:1.5", "swing_max_frames=35:55:10", "wave_max_swing_frames=45",
+                        "wave_dominance=1", "wave_forward_dominance=0.5", "wave_arc_min_height_m=0.3"})
+    ASSERT_TRUE(eval::OverrideGrid(g, &opt.grid).ok()) << g;
+  eval::TrainResult all;
+  ASSERT_TRUE(eval::Train(seqs, models, opt, &all).ok());
+  ASSERT_EQ(all.folds.size(), 4u);
+  auto key = [](const gestures::GestureParams& p) {
+    return std::tuple(p.nod.swings.amplitude_deg, p.nod.swings.max_swing_frames, p.nod.swings.dominance,
+                      p.negate.swings.amplitude_deg, p.negate.swings.max_swing_frames, p.wave.swings.amplitude_m,
+                      p.wave.swings.min_height_m, p.point.min_hand_hip_m);
+  };
+  int differs = 0;
+  eval::TrainOptions alone = opt;
+  alone.cross_validate = false;
+  for (const auto& fold : all.folds) {
+    std::vector<eval::PreparedSequence> others;
+    for (const auto& s : seqs)
+      if (s.subject != fold.left_out) others.push_back(s);
+    ASSERT_LT(others.size(), seqs.size()) << fold.left_out;
+    eval::TrainResult without;
+    ASSERT_TRUE(eval::Train(others, models, alone, &without).ok());
+    EXPECT_EQ(key(fold.params), key(without.params)) << "fold without " << fold.left_out;
+    differs += key(fold.params) != key(all.params);
+  }
+  EXPECT_GT(differs, 0) << "every fold chose what all subjects choose: the check above compared nothing";
 }
 
 }  // namespace
