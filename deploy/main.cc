@@ -486,6 +486,8 @@ int main(int argc, char** argv) {
   auto* stats = app.add_subcommand("gesture-stats", "how people perform the gestures in labelled recordings");
   stats->add_option("--data", stats_args.data, "dataset folders")->required()->expected(1, -1);
   stats->add_option("--json", stats_args.json, "write the figures as JSON");
+  stats->add_option("--population", stats_args.population,
+                    "write the simulated users' population (figures and wave styles) to this file");
 
   deixis::cli::ModelArgs model_args;
   auto* model = app.add_subcommand("model", "build a gesture's reference model from a labelled example");
@@ -507,6 +509,11 @@ int main(int argc, char** argv) {
   simulate->add_option("--voice-share", sim_opt.voice_share, "share of users answering by voice (default 0.25)")->check(CLI::Range(0.0, 1.0));
   simulate->add_option("--threads", sim_opt.threads, "users run in parallel (default: the cores)");
   simulate->add_option("--json", sim_opt.json, "write the figures as JSON");
+  sim_opt.population = std::filesystem::exists("profiles/scenarios/population.yaml") ? "profiles/scenarios/population.yaml"
+                                                                            : DEIXIS_SOURCE_DIR "/profiles/scenarios/population.yaml";
+  simulate->add_option("--population", sim_opt.population,
+                       "who the users are: figures and wave styles from deixis gesture-stats --population "
+                       "(default profiles/scenarios/population.yaml)");
   std::string rec_profile, rec_out, rec_topics, rec_report;
   bool rec_fast = false, rec_visualize = false;
   double rec_duration = -1;

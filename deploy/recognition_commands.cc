@@ -342,6 +342,17 @@ int GestureStats(const StatsArgs& a) {
     }
   }
   if (!a.json.empty() && !WriteJson(a.json, j)) return 1;
+  if (!a.population.empty()) {
+    std::vector<std::string> names;
+    for (const auto& d : a.data) names.push_back(fs::path(d).filename().string());
+    const sim::Population pop =
+        eval::PopulationFrom(st, fmt::format("deixis gesture-stats over {} ({} sequences)", fmt::join(names, ", "), seqs.size()));
+    if (Status w = sim::WritePopulation(a.population, pop); !w.ok()) {
+      std::fprintf(stderr, "deixis: %s\n", w.message().c_str());
+      return 1;
+    }
+    std::printf("population: %s\n", a.population.c_str());
+  }
   return 0;
 }
 

@@ -27,6 +27,7 @@ int Eval(const EvalArgs& a);
 struct StatsArgs {
   std::vector<std::string> data;
   std::string json;
+  std::string population;  // write the simulator's population here
 };
 int GestureStats(const StatsArgs& a);
 

@@ -103,13 +103,13 @@ namespace {
 // robot 1.5-2 m to one side of them, pointing mostly with the arm on the objects' side (people do
 // not point at what is behind them; the HuPBA users point to their side and front, with the hand
 // 0.57 ± 0.19 m from the hip, which a point at the floor just beside the feet does not reach).
-std::string DrawScenario(uint64_t seed, int user, double voice_share) {
+std::string DrawScenario(uint64_t seed, int user, double voice_share, const sim::Population& pop) {
   std::mt19937_64 rng(seed * 1000003ull + static_cast<uint64_t>(user));
   auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
   auto normal = [&](double m, double s, double lo, double hi) {
     return std::clamp(std::normal_distribution<double>(m, s)(rng), lo, hi);
   };
-  const sim::Defaults style = sim::DrawStyle(rng);
+  const sim::Defaults style = sim::DrawStyle(rng, pop);
   const double height = normal(1.70, 0.09, 1.45, 1.95);   // adults' stature, both sexes
   const double side = uni(0, 1) < 0.5 ? -1 : 1;
   const double px = side * uni(1.1, 1.5), pz = uni(2.0, 2.6);
@@ -144,11 +144,11 @@ std::string DrawScenario(uint64_t seed, int user, double voice_share) {
       "  aim_deg: {{elevation: {:.3f}, azimuth: {:.3f}, overshoot_m: {:.3f}}}\n"
       "  style: {{wave_s: {:.3f}, wave_hz: {:.3f}, wave_swing_rad: {:.3f}, nod_s: {:.3f}, nod_hz: {:.3f}, "
       "nod_face_deg: {:.3f}, shake_s: {:.3f}, shake_hz: {:.3f}, shake_face_deg: {:.3f}, point_hold_s: {:.3f}, "
-      "point_elbow_rad: {:.3f}}}\n",
+      "point_elbow_rad: {:.3f}, wave_style: {}}}\n",
       voice ? "voice" : "gesture", normal(0.8, 0.3, 0.3, 2.0), static_cast<int>(uni(20, 80)),
       static_cast<int>(uni(130, 190)), normal(0, 2.0, -6, 6), normal(0, 2.0, -6, 6), normal(0.10, 0.08, -0.1, 0.35), style.wave_s, style.wave_hz,
       style.wave_swing_rad, style.nod_s, style.nod_hz, style.nod_face_deg, style.shake_s, style.shake_hz,
-      style.shake_face_deg, style.point_hold_s, style.point_elbow_rad);
+      style.shake_face_deg, style.point_hold_s, style.point_elbow_rad, sim::WaveStyleName(style.wave_style));
   y += fmt::format(
       "screenplay:\n  - {{at_s: {:.3f}, do: wave, arm: {}}}\n  - {{at_s: {:.3f}, do: point, object: {}, arm: {}}}\n"
       "  - {{after_done_s: {:.3f}, do: nod}}\n  - {{after_done_s: {:.3f}, do: shake}}\n",
@@ -197,6 +197,11 @@ int Simulate(const SimulateOptions& o) {
     std::fprintf(stderr, "deixis simulate: cannot make %s: %s\n", out.c_str(), ec.message().c_str());
     return 1;
   }
+  sim::Population pop;
+  if (Status st = sim::ReadPopulation(o.population, &pop); !st.ok()) {
+    std::fprintf(stderr, "deixis simulate: %s\n", st.message().c_str());
+    return 1;
+  }
   std::vector<eval::EpisodeScore> scores(o.users);
   std::vector<std::string> errors(o.users);
   std::vector<int> voiced(o.users, 0);
@@ -207,7 +212,7 @@ int Simulate(const SimulateOptions& o) {
     for (int i; (i = next.fetch_add(1)) < o.users;) {
       const fs::path dir = out / fmt::format("user_{:03d}", i);
       fs::create_directories(dir);
-      const std::string scenario = DrawScenario(o.seed, i, o.voice_share);
+      const std::string scenario = DrawScenario(o.seed, i, o.voice_share, pop);
       voiced[i] = scenario.find("answers: voice") != std::string::npos;
       std::ofstream(dir / "scenario.yaml") << scenario;
       std::ofstream(dir / "profile.yaml")

@@ -23,6 +23,7 @@ struct SimulateOptions {
   std::string json;
   double voice_share = 0.25;  // users who answer by voice rather than a nod or shake
   int threads = 0;            // 0: the machine's cores
+  std::string population;     // who the users are (default: profiles/scenarios/population.yaml)
 };
 
 int Simulate(const SimulateOptions& o);

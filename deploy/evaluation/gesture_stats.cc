@@ -50,7 +50,7 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
       };
       const double seconds = (iv.end - iv.begin + 1) / kFps;
       add("duration_s", seconds);
-      std::vector<double> lx[2], ly[2], elbow[2], hip[2], elev[2], pitch, yaw, fpitch;
+      std::vector<double> lx[2], ly[2], elbow[2], hip[2], elev[2], reach[2], pitch, yaw, fpitch;
       int faces = 0;
       for (int i = iv.begin; i <= iv.end; ++i) {
         const auto& sk = s.recording.frames[i].skeleton;
@@ -61,6 +61,7 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
           ly[side].push_back(a.hand.y() - sk.joint[kinect::kHead].y());
           elbow[side].push_back(a.elbow_angle);
           hip[side].push_back(a.hip_hand);
+          reach[side].push_back((a.hand - a.shoulder).norm());
           const Eigen::Vector3f d = (a.hand - a.elbow).normalized();
           elev[side].push_back(std::asin(std::clamp(-d.y(), -1.0f, 1.0f)) * kDeg);  // below horizontal
         }
@@ -79,13 +80,29 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
       // The arm that moves (or is raised) most is the gesturing one.
       const int arm = PeakToPeak(lx[1]) + PeakToPeak(ly[1]) >= PeakToPeak(lx[0]) + PeakToPeak(ly[0]) ? 1 : 0;
       switch (iv.gesture) {
-        case ingest::Gesture::kWave:
+        case ingest::Gesture::kWave: {
           add("hand_lateral_p2p_m", PeakToPeak(lx[arm]));
           add("frequency_hz", Frequency(lx[arm], seconds));
           add("hand_above_head_m", Mean(ly[arm]));
           add("elbow_angle_rad", Mean(elbow[arm]));
           add("elbow_angle_p2p_rad", PeakToPeak(elbow[arm]));
+          // The wave's style. Straight arm: the elbow open beyond 2.5 rad (143°) on average
+          // (HuPBA's bent-elbow waves average 1.6-2.2, MSR's high arm waves 2.7-3.0). Two hands:
+          // the other hand sweeps sideways at least half as far.
+          // The three are disjoint: a two-handed wave is not also counted as a straight-arm one.
+          const bool straight = Mean(elbow[arm]) >= 2.5;
+          const bool two = PeakToPeak(lx[1 - arm]) >= 0.5 * PeakToPeak(lx[arm]);
+          add("two_handed_share", two ? 1.0 : 0.0);
+          add("straight_arm_share", straight && !two ? 1.0 : 0.0);
+          if (straight) {
+            // The arm's sweep about the shoulder: the hand's sideways travel over its reach.
+            const double r = Mean(reach[arm]);
+            if (r > 0.1) add("straight_swing_p2p_rad", 2 * std::asin(std::min(1.0, PeakToPeak(lx[arm]) / 2 / r)));
+          } else {
+            add("bent_swing_p2p_rad", PeakToPeak(elbow[arm]));
+          }
           break;
+        }
         case ingest::Gesture::kNod:
           add("head_pitch_p2p_deg", PeakToPeak(pitch));
           add("face_pitch_p2p_deg", PeakToPeak(fpitch));
@@ -126,6 +143,33 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
       out.by_gesture[g][name] = sp;
     }
   return out;
+}
+
+sim::Population PopulationFrom(const GestureStats& st, const std::string& provenance) {
+  sim::Population p;
+  p.provenance = provenance;
+  auto get = [&](const char* g, const char* f) {
+    const auto gi = st.by_gesture.find(g);
+    if (gi == st.by_gesture.end()) return sim::Population::Spread{std::nan(""), std::nan("")};
+    const auto fi = gi->second.find(f);
+    if (fi == gi->second.end()) return sim::Population::Spread{std::nan(""), std::nan("")};
+    return sim::Population::Spread{fi->second.mean, fi->second.std};
+  };
+  p.wave_s = get("wave", "duration_s");
+  p.wave_hz = get("wave", "frequency_hz");
+  p.bent_swing_rad = get("wave", "bent_swing_p2p_rad");
+  p.straight_swing_rad = get("wave", "straight_swing_p2p_rad");
+  p.straight_arm_share = get("wave", "straight_arm_share").mean;
+  p.two_handed_share = get("wave", "two_handed_share").mean;
+  p.nod_s = get("nod", "duration_s");
+  p.nod_hz = get("nod", "frequency_hz");
+  p.nod_face_deg = get("nod", "face_pitch_p2p_deg");
+  p.shake_s = get("negate", "duration_s");
+  p.shake_hz = get("negate", "frequency_hz");
+  p.shake_face_deg = get("negate", "face_yaw_p2p_deg");
+  p.point_hold_s = get("point_at", "duration_s");
+  p.point_elbow_rad = get("point_at", "elbow_angle_rad");
+  return p;
 }
 
 }  // namespace deixis::eval

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "operators/depth_ingest/datasets.h"
+#include "operators/depth_ingest/sim_body.h"
 
 namespace deixis::eval {
 
@@ -22,5 +23,8 @@ struct GestureStats {
 };
 
 GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs);
+
+// The simulator's population from these figures (NaN where the data do not measure one).
+sim::Population PopulationFrom(const GestureStats& st, const std::string& provenance);
 
 }  // namespace deixis::eval

@@ -168,6 +168,7 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     p.point.min_elbow_rad = pt["min_elbow_rad"].as<float>();
     p.point.frames = pt["frames"].as<int>();
     p.point.max_hand_step_m = pt["max_hand_step_m"].as<float>();
+    if (pt["max_rise_deg"]) p.point.max_rise_deg = pt["max_rise_deg"].as<float>();
     if (root["max_gap_frames"]) p.max_gap_frames = root["max_gap_frames"].as<int>();
     if (root["merge_gap_frames"]) p.merge_gap_frames = root["merge_gap_frames"].as<int>();
     if (root["provenance"]) p.provenance = root["provenance"].as<std::string>();
@@ -232,6 +233,7 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::Key << "min_hand_hip_m" << YAML::Value << p.point.min_hand_hip_m;
   e << YAML::Key << "min_elbow_rad" << YAML::Value << p.point.min_elbow_rad;
   e << YAML::Key << "frames" << YAML::Value << p.point.frames;
+  e << YAML::Key << "max_rise_deg" << YAML::Value << p.point.max_rise_deg;
   e << YAML::Key << "max_hand_step_m" << YAML::Value << p.point.max_hand_step_m << YAML::EndMap;
   e << YAML::EndMap;
   std::ofstream f(path);

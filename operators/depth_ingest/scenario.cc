@@ -87,6 +87,16 @@ Status ReadScenario(const std::string& path, Scenario* out) {
       if (auto st = u["style"]) {
         for (const auto& kv : st) {
           const std::string k = kv.first.as<std::string>();
+          if (k == "wave_style") {
+            const std::string w = kv.second.as<std::string>();
+            if (w == "bent_elbow") s.style.wave_style = WaveStyle::kBentElbow;
+            else if (w == "straight_arm") s.style.wave_style = WaveStyle::kStraightArm;
+            else if (w == "two_handed") s.style.wave_style = WaveStyle::kTwoHanded;
+            else
+              return InvalidArgument(fmt::format("{}:{}: wave_style '{}': bent_elbow, straight_arm or two_handed", path,
+                                                 line(kv.second), w));
+            continue;
+          }
           const double v = kv.second.as<double>();
           double* f = k == "wave_s" ? &s.style.wave_s : k == "wave_hz" ? &s.style.wave_hz
                     : k == "wave_swing_rad" ? &s.style.wave_swing_rad : k == "nod_s" ? &s.style.nod_s

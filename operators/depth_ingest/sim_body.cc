@@ -2,8 +2,13 @@
 
 #include <Eigen/Geometry>
 
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 namespace deixis::sim {
 
@@ -14,23 +19,96 @@ constexpr double kPi = M_PI;
 float Smooth(double x) { return static_cast<float>(x <= 0 ? 0 : x >= 1 ? 1 : 0.5 - 0.5 * std::cos(kPi * x)); }
 }  // namespace
 
-Defaults DrawStyle(std::mt19937_64& rng) {
-  auto draw = [&](double mean, double sd, double lo, double hi) {
-    return std::clamp(std::normal_distribution<double>(mean, sd)(rng), lo, hi);
+const char* WaveStyleName(WaveStyle w) {
+  switch (w) {
+    case WaveStyle::kBentElbow: return "bent_elbow";
+    case WaveStyle::kStraightArm: return "straight_arm";
+    case WaveStyle::kTwoHanded: return "two_handed";
+  }
+  return "?";
+}
+
+// The clip limits are what people can do, not measurements: a draw outside them is put back in.
+Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
+  auto draw = [&](const Population::Spread& sp, double lo, double hi) {
+    return std::clamp(std::normal_distribution<double>(sp.mean, sp.sd)(rng), lo, hi);
   };
   Defaults d;
-  d.wave_s = draw(2.225, 0.420, 1.2, 4.0);
-  d.wave_hz = draw(0.993, 0.303, 0.5, 2.0);
-  d.wave_swing_rad = draw(1.398, 0.099, 0.9, 1.9) / 2;
-  d.nod_s = draw(3.088, 0.727, 1.5, 5.0);
-  d.nod_hz = draw(0.731, 0.200, 0.4, 1.5);
-  d.nod_face_deg = draw(35.302, 10.325, 12.0, 60.0) / 2;
-  d.shake_s = draw(3.017, 0.348, 1.5, 5.0);
-  d.shake_hz = draw(1.079, 0.192, 0.6, 1.8);
-  d.shake_face_deg = draw(74.758, 7.597, 40.0, 100.0) / 2;
-  d.point_hold_s = draw(1.626, 0.477, 0.7, 3.0);
-  d.point_elbow_rad = static_cast<float>(draw(2.861, 0.130, 2.4, 3.1));
+  d.wave_s = draw(pop.wave_s, 1.2, 4.0);
+  d.wave_hz = draw(pop.wave_hz, 0.5, 2.0);
+  const double u = std::uniform_real_distribution<double>(0, 1)(rng);
+  d.wave_style = u < pop.two_handed_share                               ? WaveStyle::kTwoHanded
+                 : u < pop.two_handed_share + pop.straight_arm_share ? WaveStyle::kStraightArm
+                                                                      : WaveStyle::kBentElbow;
+  d.wave_swing_rad = d.wave_style == WaveStyle::kBentElbow ? draw(pop.bent_swing_rad, 0.5, 2.2) / 2
+                                                           : draw(pop.straight_swing_rad, 0.3, 2.4) / 2;
+  d.nod_s = draw(pop.nod_s, 1.5, 5.0);
+  d.nod_hz = draw(pop.nod_hz, 0.4, 1.5);
+  d.nod_face_deg = draw(pop.nod_face_deg, 12.0, 60.0) / 2;
+  d.shake_s = draw(pop.shake_s, 1.5, 5.0);
+  d.shake_hz = draw(pop.shake_hz, 0.6, 1.8);
+  d.shake_face_deg = draw(pop.shake_face_deg, 40.0, 100.0) / 2;
+  d.point_hold_s = draw(pop.point_hold_s, 0.7, 3.0);
+  d.point_elbow_rad = static_cast<float>(draw(pop.point_elbow_rad, 2.4, 3.1));
   return d;
+}
+
+namespace {
+const char* const kSpreads[] = {"wave_s", "wave_hz", "bent_swing_rad", "straight_swing_rad", "nod_s",
+                                "nod_hz", "nod_face_deg", "shake_s", "shake_hz", "shake_face_deg",
+                                "point_hold_s", "point_elbow_rad"};
+Population::Spread* SpreadOf(Population& p, const std::string& k) {
+  Population::Spread* all[] = {&p.wave_s, &p.wave_hz, &p.bent_swing_rad, &p.straight_swing_rad, &p.nod_s,
+                               &p.nod_hz, &p.nod_face_deg, &p.shake_s, &p.shake_hz, &p.shake_face_deg,
+                               &p.point_hold_s, &p.point_elbow_rad};
+  for (size_t i = 0; i < std::size(kSpreads); ++i)
+    if (k == kSpreads[i]) return all[i];
+  return nullptr;
+}
+}  // namespace
+
+Status ReadPopulation(const std::string& path, Population* out) {
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    if (!root.IsMap()) return DataLoss(fmt::format("{}: not a population file (a map of figures)", path));
+    Population p;
+    for (const char* k : kSpreads) {
+      const YAML::Node n = root[k];
+      if (!n || !n.IsMap() || !n["mean"] || !n["sd"])
+        return DataLoss(fmt::format("{}: `{}: {{mean, sd}}` missing", path, k));
+      Population::Spread* sp = SpreadOf(p, k);
+      sp->mean = n["mean"].as<double>();
+      sp->sd = n["sd"].as<double>();
+      if (!std::isfinite(sp->mean) || !(sp->sd >= 0))
+        return DataLoss(fmt::format("{}: `{}` needs a finite mean and sd >= 0", path, k));
+    }
+    p.straight_arm_share = root["straight_arm_share"].as<double>();
+    p.two_handed_share = root["two_handed_share"].as<double>();
+    if (!(p.straight_arm_share >= 0 && p.two_handed_share >= 0 && p.straight_arm_share + p.two_handed_share <= 1))
+      return DataLoss(fmt::format("{}: the wave style shares must be in [0, 1] and add up to at most 1", path));
+    if (root["provenance"]) p.provenance = root["provenance"].as<std::string>();
+    *out = p;
+    return OkStatus();
+  } catch (const YAML::BadFile&) {
+    return NotFound(fmt::format("{}: cannot open the population file", path));
+  } catch (const YAML::Exception& e) {
+    return DataLoss(fmt::format("{}:{}: {}", path, e.mark.line + 1, e.msg));
+  }
+}
+
+Status WritePopulation(const std::string& path, const Population& p) {
+  std::ofstream f(path);
+  f << "# The simulated users' population, written by `deixis gesture-stats --population`; a test\n"
+       "# re-derives it from the recordings. Each figure: mean and sd across subjects.\n";
+  f << "provenance: \"" << p.provenance << "\"\n";
+  Population q = p;
+  for (const char* k : kSpreads) {
+    const Population::Spread* sp = SpreadOf(q, k);
+    f << fmt::format("{}: {{mean: {:.4f}, sd: {:.4f}}}\n", k, sp->mean, sp->sd);
+  }
+  f << fmt::format("straight_arm_share: {:.4f}\ntwo_handed_share: {:.4f}\n", p.straight_arm_share, p.two_handed_share);
+  if (!f) return Internal(fmt::format("{}: cannot write", path));
+  return OkStatus();
 }
 
 BodySim::BodySim(const Person& p, std::vector<Gesture> screenplay, uint64_t seed, const Defaults& d)
@@ -127,12 +205,26 @@ ingest::BodySample BodySim::At(double t) {
         const float w = std::min(Smooth(x / 0.4), Smooth((dur - x) / 0.4));
         const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.wave_hz;
         const double amp = g.amplitude > 0 ? g.amplitude : d_.wave_swing_rad;
-        // Upper arm out to the side and a little forward; the forearm up, swinging sideways.
-        const Eigen::Vector3f u = Eigen::Vector3f(out, 0.05f, -0.25f).normalized();
-        const float phi = static_cast<float>(0.1 * out + amp * std::sin(2 * kPi * hz * x));
-        const Eigen::Vector3f f = Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.15f).normalized();
-        upper_dir[s] = ((1 - w) * upper_dir[s] + w * u).normalized();
-        fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
+        const double swing = amp * std::sin(2 * kPi * hz * x);
+        if (d_.wave_style == WaveStyle::kBentElbow) {
+          // Upper arm out to the side and a little forward; the forearm up, swinging sideways.
+          const Eigen::Vector3f u = Eigen::Vector3f(out, 0.05f, -0.25f).normalized();
+          const float phi = static_cast<float>(0.1 * out + swing);
+          const Eigen::Vector3f f = Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.15f).normalized();
+          upper_dir[s] = ((1 - w) * upper_dir[s] + w * u).normalized();
+          fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
+          break;
+        }
+        // A straight arm about the shoulder, from a little out of upright; with both arms, the
+        // other one mirrors it (in and out together).
+        for (int a : {s, 1 - s}) {
+          if (a != s && d_.wave_style != WaveStyle::kTwoHanded) continue;
+          const float o = a == 1 ? 1.0f : -1.0f;
+          const float phi = static_cast<float>(o * (0.15 + amp + swing));  // 0: straight up
+          const Eigen::Vector3f dir = Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.1f).normalized();
+          upper_dir[a] = ((1 - w) * upper_dir[a] + w * dir).normalized();
+          fore_dir[a] = ((1 - w) * fore_dir[a] + w * dir).normalized();
+        }
         break;
       }
       case Action::kPoint: {

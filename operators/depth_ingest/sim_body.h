@@ -12,10 +12,12 @@
 #include <array>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "graph/status.h"
 #include "operators/depth_ingest/hr2i_reader.h"
 
 namespace deixis::sim {
@@ -49,14 +51,18 @@ struct Person {
   float overshoot_m = 0.10f;
 };
 
-// How one person performs the gestures (their "style"). The defaults are the measured means over
-// HuPBA users 2-5 (`deixis gesture-stats --data ../shared/data/hr2i_hupba`, mean ± std across
-// subjects): wave 2.2 ± 0.4 s at 0.99 ± 0.30 Hz, elbow swinging 1.40 ± 0.10 rad peak to peak;
-// nod 3.1 ± 0.7 s at 0.73 ± 0.20 Hz with 15 ± 7° of the head joint and 35 ± 10° of the face;
-// head shake 3.0 ± 0.35 s at 1.08 ± 0.19 Hz with 75 ± 8° of yaw; point held 1.6 ± 0.5 s with the
-// elbow at 2.86 ± 0.13 rad. DrawStyle() draws a person from those spreads.
+// How one person waves: the bent-elbow wave of the HuPBA users (the forearm upright, swinging
+// about the elbow), a straight arm swinging over the head about the shoulder (MSR Action3D's high
+// arm wave), or both straight arms swinging in and out together over the head (UTKinect's
+// waveHands, MSR's two hand wave).
+enum class WaveStyle { kBentElbow = 0, kStraightArm = 1, kTwoHanded = 2 };
+const char* WaveStyleName(WaveStyle w);
+
+// How one person performs the gestures (their "style"). The defaults are only placeholders for a
+// scenario that gives no style; simulated users are drawn from a Population.
 struct Defaults {
   double wave_s = 2.2, wave_hz = 1.0, wave_swing_rad = 0.7;
+  WaveStyle wave_style = WaveStyle::kBentElbow;
   double nod_s = 3.1, nod_hz = 0.73, nod_face_deg = 17.5;
   double shake_s = 3.0, shake_hz = 1.08, shake_face_deg = 37.5;
   double point_hold_s = 1.6, point_raise_s = 0.5;
@@ -66,9 +72,26 @@ struct Defaults {
   double repeat_spread = 0.10;
 };
 
-// A person drawn from the population the recordings measure (the spreads above, clipped to what
-// people can do); the same rng state gives the same person.
-Defaults DrawStyle(std::mt19937_64& rng);
+// The population the simulated users are drawn from: each figure's mean and std across people,
+// as `deixis gesture-stats --population FILE` measures them on the recordings (the committed
+// profiles/scenarios/population.yaml, which a test re-derives), and the share of each wave style.
+struct Population {
+  struct Spread {
+    double mean = 0, sd = 0;
+  };
+  // Peak-to-peak swings: of the elbow angle for bent-elbow waves, of the arm about the shoulder
+  // for straight-arm ones (radians).
+  Spread wave_s, wave_hz, bent_swing_rad, straight_swing_rad;
+  double straight_arm_share = 0, two_handed_share = 0;  // of people's waves
+  Spread nod_s, nod_hz, nod_face_deg, shake_s, shake_hz, shake_face_deg, point_hold_s, point_elbow_rad;
+  std::string provenance;
+};
+Status ReadPopulation(const std::string& path, Population* out);
+Status WritePopulation(const std::string& path, const Population& p);
+
+// A person drawn from `pop` (clipped to what people can do); the same rng state gives the same
+// person.
+Defaults DrawStyle(std::mt19937_64& rng, const Population& pop);
 
 class BodySim {
  public:

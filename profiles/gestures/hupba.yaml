@@ -18,4 +18,4 @@ negate:
   mu: 7
   swings: {amplitude_deg: 20, min_swings: 2, max_swing_frames: 45, dominance: 1.5}
   source: {path: ../../../shared/data/hr2i_extras/NoFacialModel/NoFacialModel.csv, begin: 0, end: 0}
-point: {min_hand_hip_m: 0.400000006, min_elbow_rad: 2.1500001, frames: 25, max_hand_step_m: 0.0399999991}
+point: {min_hand_hip_m: 0.400000006, min_elbow_rad: 2.1500001, frames: 25, max_rise_deg: 20, max_hand_step_m: 0.0399999991}

@@ -113,6 +113,7 @@ gestures::FrameInput Pointing(int64_t i, bool pose, float hand_x = 0.4f) {
   f.right.hip_hand = pose ? 0.5f : 0.1f;
   f.right.elbow_angle = pose ? 3.0f : 1.5f;
   f.right.hand = {hand_x, 0.8f, 2.0f};
+  f.right.elbow = {hand_x - 0.25f, 0.9f, 2.0f};  // the forearm aims down a little
   f.left.valid = true;  // left arm resting
   f.left.hip_hand = 0.1f;
   f.left.elbow_angle = 3.0f;
@@ -134,6 +135,24 @@ TEST(PointDetector, RecognisesAHoldAfterFpFramesAndReportsItsWholeExtent) {
   EXPECT_EQ(ev[0].end, 14);  // after F_p = 10 frames
   EXPECT_EQ(ev[1].type, gestures::PointDetector::Event::Type::kEnded);
   EXPECT_EQ(ev[1].end, 39);
+}
+
+// An arm held up (a straight-arm wave's top, a stretch) is straight and far from the hip, and may
+// be still for F_p frames: not a point at the floor.
+TEST(PointDetector, AnArmRaisedAboveTheHorizontalIsNotPointing) {
+  gestures::PointParams p;
+  p.frames = 10;
+  for (float rise_deg : {30.0f, 60.0f, 90.0f}) {
+    gestures::PointDetector d(p);
+    std::vector<gestures::PointDetector::Event> ev;
+    for (int i = 0; i < 40; ++i) {
+      gestures::FrameInput f = Pointing(i, true);
+      const float r = rise_deg * static_cast<float>(M_PI) / 180;
+      f.right.elbow = f.right.hand - 0.25f * Eigen::Vector3f(std::cos(r), std::sin(r), 0);
+      d.Push(f, &ev);
+    }
+    EXPECT_TRUE(ev.empty()) << rise_deg << "°";
+  }
 }
 
 TEST(PointDetector, AMovingHandIsNotPointing) {
@@ -380,6 +399,42 @@ TEST(GestureStats, HupbaFiguresAreThoseOfPeople) {
   EXPECT_GT(st.by_gesture.at("negate").at("face_yaw_p2p_deg").mean, 20);
   EXPECT_GT(st.by_gesture.at("point_at").at("elbow_angle_rad").mean, 2.5);  // an outstretched arm
   EXPECT_EQ(st.by_gesture.at("point_at").at("duration_s").instances, 20);  // 21 less seq 28's broken row
+}
+
+// The simulator's population (profiles/scenarios/population.yaml) is what gesture-stats measures on the
+// four populations today: re-derived here, figure by figure, from the recordings.
+TEST(GestureStats, TheCommittedPopulationIsTheRecordingsOwn) {
+  DEIXIS_REQUIRE_DATA(hupba, "hr2i_hupba");
+  DEIXIS_REQUIRE_DATA(utk, "utkinect_action3d");
+  DEIXIS_REQUIRE_DATA(msr, "msr_action3d");
+  DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
+  std::vector<ingest::Sequence> seqs;
+  for (const std::string& d : {hupba, utk, msr, extras + "/TestSequence"}) {
+    ingest::Dataset ds;
+    ASSERT_TRUE(ingest::LoadDataset(d, &ds).ok()) << d;
+    for (auto& s : ds.sequences) seqs.push_back(std::move(s));
+  }
+  const sim::Population now = eval::PopulationFrom(eval::MeasureGestures(seqs), "");
+  sim::Population committed;
+  const Status st = sim::ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &committed);
+  ASSERT_TRUE(st.ok()) << st.message();
+  const std::pair<const sim::Population::Spread*, const sim::Population::Spread*> pairs[] = {
+      {&now.wave_s, &committed.wave_s},           {&now.wave_hz, &committed.wave_hz},
+      {&now.bent_swing_rad, &committed.bent_swing_rad}, {&now.straight_swing_rad, &committed.straight_swing_rad},
+      {&now.nod_s, &committed.nod_s},             {&now.nod_hz, &committed.nod_hz},
+      {&now.nod_face_deg, &committed.nod_face_deg}, {&now.shake_s, &committed.shake_s},
+      {&now.shake_hz, &committed.shake_hz},       {&now.shake_face_deg, &committed.shake_face_deg},
+      {&now.point_hold_s, &committed.point_hold_s}, {&now.point_elbow_rad, &committed.point_elbow_rad}};
+  int k = 0;
+  for (const auto& [a, b] : pairs) {
+    ASSERT_TRUE(std::isfinite(a->mean)) << "figure " << k;
+    EXPECT_NEAR(a->mean, b->mean, 1e-4) << "figure " << k << ": regenerate with deixis gesture-stats --population";
+    EXPECT_NEAR(a->sd, b->sd, 1e-4) << "figure " << k;
+    ++k;
+  }
+  EXPECT_NEAR(now.straight_arm_share, committed.straight_arm_share, 1e-4);
+  EXPECT_NEAR(now.two_handed_share, committed.two_handed_share, 1e-4);
+  EXPECT_GT(committed.straight_arm_share + committed.two_handed_share, 0.2);
 }
 
 }  // namespace

@@ -41,6 +41,10 @@ Found Recognise(BodySim& body, double seconds, const gestures::GestureParams& p)
     in.yaw = fs.yaw;
     in.face = b.face;
     gestures::HeadAngles(b.skeleton, &in.head_valid, &in.head_pitch, &in.head_tilt);
+    const features::BodyAxes ax = features::ComputeBodyAxes(b.skeleton);
+    in.body_valid = ax.valid;
+    in.up = ax.up;
+    in.lateral = ax.lateral;
     if (in.right.valid) right.Push(in.right.elbow, in.right.hand);
     bank.Push(in, &f.dynamic);
     const size_t before = f.points.size();
@@ -55,7 +59,7 @@ Found Recognise(BodySim& body, double seconds, const gestures::GestureParams& p)
 
 gestures::GestureParams Shipped() {
   gestures::GestureParams p;
-  Status st = gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/hupba.yaml", &p);
+  Status st = gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p);
   EXPECT_TRUE(st.ok()) << st.message();
   return p;
 }
@@ -88,6 +92,26 @@ TEST(SimBody, ItsGesturesAreRecognisedWithTheParametersTrainedOnRealPeople) {
   // little: within 0.35 m.
   const Eigen::Vector3f d = f.targets[0] - object;
   EXPECT_LT(std::hypot(d.x(), d.z()), 0.35f) << f.targets[0].transpose();
+}
+
+// Every wave style the population has (population.yaml) is a wave to the shipped recognisers.
+TEST(SimBody, StraightArmAndTwoHandedWavesAreWaves) {
+  DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");
+  const gestures::GestureParams p = Shipped();
+  for (WaveStyle style : {WaveStyle::kBentElbow, WaveStyle::kStraightArm, WaveStyle::kTwoHanded}) {
+    Defaults d;
+    d.wave_style = style;
+    d.wave_s = 3.0;
+    d.wave_hz = 0.8;
+    d.wave_swing_rad = style == WaveStyle::kBentElbow ? 0.7 : 0.73;  // half the measured mean p2p swings
+    Person person;
+    person.feet = {-1.3f, -0.7f, 2.3f};
+    BodySim body(person, {{Action::kWave, 1.0}}, 42, d);
+    const Found f = Recognise(body, 6.0, p);
+    int waves = 0;
+    for (const auto& det : f.dynamic) waves += det.kind == gestures::Kind::kWave && !det.continuation;
+    EXPECT_EQ(waves, 1) << WaveStyleName(style);
+  }
 }
 
 TEST(SimBody, TheSameSeedGivesTheSameFrames) {

@@ -126,19 +126,27 @@ TEST(Scenario, AMalformedFileNamesItsLine) {
 }
 
 TEST(Population, PeopleDifferAsTheRecordingsSayAndTheSameSeedGivesTheSamePeople) {
+  Population pop;
+  ASSERT_TRUE(ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop).ok());
   std::mt19937_64 a(5), b(5);
   double sum = 0, sum2 = 0;
-  constexpr int kN = 2000;
+  int styles[3] = {0, 0, 0};
+  constexpr int kN = 4000;
   for (int i = 0; i < kN; ++i) {
-    const Defaults x = DrawStyle(a), y = DrawStyle(b);
+    const Defaults x = DrawStyle(a, pop), y = DrawStyle(b, pop);
     EXPECT_EQ(x.wave_hz, y.wave_hz);
-    EXPECT_GE(x.nod_face_deg, 6.0);
+    EXPECT_EQ(x.wave_style, y.wave_style);
     sum += x.wave_hz;
     sum2 += x.wave_hz * x.wave_hz;
+    ++styles[static_cast<int>(x.wave_style)];
   }
+  // The draws follow the file (clipped to 0.5-2 Hz, which moves the mean a little).
   const double mean = sum / kN, sd = std::sqrt(sum2 / kN - mean * mean);
-  EXPECT_NEAR(mean, 0.99, 0.03);  // HuPBA: 0.993 ± 0.303 Hz across subjects (clipped to 0.5-2)
-  EXPECT_NEAR(sd, 0.28, 0.04);
+  EXPECT_NEAR(mean, pop.wave_hz.mean, 0.05);
+  EXPECT_NEAR(sd, pop.wave_hz.sd, 0.06);
+  EXPECT_NEAR(styles[2] / double(kN), pop.two_handed_share, 0.03);
+  EXPECT_NEAR(styles[1] / double(kN), pop.straight_arm_share, 0.03);
+  EXPECT_GT(styles[1] + styles[2], kN / 10) << "the population has straight-arm and two-handed wavers";
 }
 
 }  // namespace
