@@ -82,6 +82,8 @@ Status ReadPopulation(const std::string& path, Population* out) {
       if (!std::isfinite(sp->mean) || !(sp->sd >= 0))
         return DataLoss(fmt::format("{}: `{}` needs a finite mean and sd >= 0", path, k));
     }
+    for (const char* k : {"straight_arm_share", "two_handed_share"})
+      if (!root[k] || !root[k].IsScalar()) return DataLoss(fmt::format("{}: `{}: SHARE` missing", path, k));
     p.straight_arm_share = root["straight_arm_share"].as<double>();
     p.two_handed_share = root["two_handed_share"].as<double>();
     if (!(p.straight_arm_share >= 0 && p.two_handed_share >= 0 && p.straight_arm_share + p.two_handed_share <= 1))

@@ -125,6 +125,25 @@ TEST(Scenario, AMalformedFileNamesItsLine) {
   EXPECT_NE(st.message().find("must be positive"), std::string::npos) << st.message();
 }
 
+TEST(Population, ABrokenPopulationFileIsAClearError) {
+  Population pop;
+  Status st = ReadPopulation(Write("p0.yaml", "wave_s: {mean: 3, sd: 1}\n"), &pop);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("`wave_hz: {mean, sd}` missing"), std::string::npos) << st.message();
+  std::string all;
+  for (const char* k : {"wave_s", "wave_hz", "bent_swing_rad", "straight_swing_rad", "nod_s", "nod_hz", "nod_face_deg",
+                        "shake_s", "shake_hz", "shake_face_deg", "point_hold_s", "point_elbow_rad"})
+    all += std::string(k) + ": {mean: 1, sd: 0.1}\n";
+  st = ReadPopulation(Write("p1.yaml", all), &pop);
+  EXPECT_NE(st.message().find("`straight_arm_share: SHARE` missing"), std::string::npos) << st.message();
+  st = ReadPopulation(Write("p2.yaml", all + "straight_arm_share: 0.7\ntwo_handed_share: 0.6\n"), &pop);
+  EXPECT_NE(st.message().find("add up to at most 1"), std::string::npos) << st.message();
+  st = ReadPopulation(Write("p3.yaml", "[1, 2"), &pop);
+  EXPECT_FALSE(st.ok());
+  EXPECT_TRUE(ReadPopulation(Write("p4.yaml", all + "straight_arm_share: 0.2\ntwo_handed_share: 0.3\n"), &pop).ok());
+  EXPECT_EQ(pop.two_handed_share, 0.3);
+}
+
 TEST(Population, PeopleDifferAsTheRecordingsSayAndTheSameSeedGivesTheSamePeople) {
   Population pop;
   ASSERT_TRUE(ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop).ok());
