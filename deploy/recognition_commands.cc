@@ -128,6 +128,13 @@ void PrintReport(const eval::EvalReport& r, const char* title) {
     else
       std::printf("  -\n");
   }
+  std::printf("  announced after the labelled start, median s (gestures found in streams)\n");
+  for (const eval::DatasetSummary& d : eval::ByDataset(r)) {
+    std::printf("  %-10s     ", d.dataset.c_str());
+    for (int g = 0; g < kGestures; ++g)
+      std::printf("  %-20s", d.announced_n[g] ? fmt::format("{:.2f} s ({})", d.announced_median_s[g], d.announced_n[g]).c_str() : "-");
+    std::printf("\n");
+  }
 }
 
 nlohmann::json DatasetsJson(const eval::EvalReport& r) {
@@ -136,7 +143,8 @@ nlohmann::json DatasetsJson(const eval::EvalReport& r) {
     nlohmann::json dj{{"subjects", d.subjects}};
     for (int g = 0; g < kGestures; ++g)
       dj["gestures"][kNames[g]] = {{"f1_at_0.4", {{"mean", Num(d.f1[g].mean)}, {"std", Num(d.f1[g].std)}}},
-                                   {"jaccard_at_7", {{"mean", Num(d.jaccard[g].mean)}, {"std", Num(d.jaccard[g].std)}}}};
+                                   {"jaccard_at_7", {{"mean", Num(d.jaccard[g].mean)}, {"std", Num(d.jaccard[g].std)}}},
+                                   {"announced_s", {{"median", Num(d.announced_median_s[g])}, {"n", d.announced_n[g]}}}};
     dj["false_alarms"] = {{"minutes", d.other_minutes}, {"wave", d.false_alarms[0]}, {"nod", d.false_alarms[1]},
                           {"negate", d.false_alarms[2]}, {"per_minute", Num(d.FalseAlarmsPerMinute())}};
     j[d.dataset] = dj;

@@ -98,7 +98,7 @@ std::vector<gestures::FrameInput> Frames(const PreparedSequence& s) {
 }
 
 void RunBank(const std::vector<gestures::FrameInput>& frames, const GestureParams& p, unsigned kinds,
-             std::array<std::vector<Span>, kGestures>* out) {
+             std::array<std::vector<Span>, kGestures>* out, std::array<std::vector<int>, kGestures>* announced = nullptr) {
   gestures::DtwBank bank(p, kinds);
   std::vector<gestures::Detection> det;
   for (const auto& f : frames) bank.Push(f, &det);
@@ -115,32 +115,56 @@ void RunBank(const std::vector<gestures::FrameInput>& frames, const GestureParam
     }
     open[key] = spans.size();
     spans.push_back({static_cast<int>(d.begin), static_cast<int>(d.end)});
+    if (announced != nullptr) (*announced)[key].push_back(static_cast<int>(d.reported_at));
   }
 }
 
 void RunPoint(const std::vector<gestures::FrameInput>& frames, const GestureParams& p,
-              std::array<std::vector<Span>, kGestures>* out) {
+              std::array<std::vector<Span>, kGestures>* out, std::array<std::vector<int>, kGestures>* announced = nullptr) {
   gestures::PointDetector pd(p.point);
   std::vector<gestures::PointDetector::Event> ev;
   for (const auto& f : frames) pd.Push(f, &ev);
   pd.Flush(frames.empty() ? 0 : frames.back().index, &ev);
-  for (const auto& e : ev)
-    if (e.type == gestures::PointDetector::Event::Type::kEnded)
-      (*out)[3].push_back({static_cast<int>(e.begin), static_cast<int>(e.end)});
+  std::map<std::pair<int, int64_t>, int64_t> recognised_at;  // (arm, begin) -> frame
+  for (const auto& e : ev) {
+    if (e.type == gestures::PointDetector::Event::Type::kRecognized) {
+      recognised_at[{static_cast<int>(e.arm), e.begin}] = e.end;
+      continue;
+    }
+    (*out)[3].push_back({static_cast<int>(e.begin), static_cast<int>(e.end)});
+    if (announced != nullptr) {
+      auto it = recognised_at.find({static_cast<int>(e.arm), e.begin});
+      (*announced)[3].push_back(static_cast<int>(it != recognised_at.end() ? it->second : e.end));
+    }
+  }
 }
 
 constexpr unsigned kWaveBit = 1u, kHeadBits = 2u | 4u;
 
 }  // namespace
 
-std::array<std::vector<Span>, kGestures> Detect(const PreparedSequence& s, const GestureParams& p) {
+std::array<std::vector<Span>, kGestures> Detect(const PreparedSequence& s, const GestureParams& p,
+                                                std::array<std::vector<int>, kGestures>* announced) {
   std::array<std::vector<Span>, kGestures> out;
+  std::array<std::vector<int>, kGestures> at;
   std::vector<gestures::FrameInput> frames = Frames(s);
   FaceSamples(s.face, p.face, &frames);
-  RunBank(frames, p, kWaveBit | kHeadBits, &out);
-  RunPoint(frames, p, &out);
-  for (auto& v : out)
-    std::sort(v.begin(), v.end(), [](const Span& a, const Span& b) { return a.begin < b.begin; });
+  RunBank(frames, p, kWaveBit | kHeadBits, &out, &at);
+  RunPoint(frames, p, &out, &at);
+  for (int g = 0; g < kGestures; ++g) {
+    std::vector<size_t> order(out[g].size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return out[g][a].begin < out[g][b].begin; });
+    std::vector<Span> spans;
+    std::vector<int> when;
+    for (size_t k : order) {
+      spans.push_back(out[g][k]);
+      when.push_back(at[g][k]);
+    }
+    out[g] = std::move(spans);
+    at[g] = std::move(when);
+  }
+  if (announced != nullptr) *announced = std::move(at);
   return out;
 }
 
@@ -299,6 +323,15 @@ std::vector<DatasetSummary> ByDataset(const EvalReport& r) {
       d.f1[g] = MeanStd(f1);
       d.jaccard[g] = MeanStd(jc);
     }
+    std::array<std::vector<double>, kGestures> delays;
+    for (const Announcement& a : r.announced)
+      if (all || a.dataset == name) delays[a.gesture].push_back(a.after_start_s);
+    for (int g = 0; g < kGestures; ++g) {
+      d.announced_n[g] = static_cast<int>(delays[g].size());
+      if (delays[g].empty()) continue;
+      std::sort(delays[g].begin(), delays[g].end());
+      d.announced_median_s[g] = delays[g][delays[g].size() / 2];
+    }
     for (const FalseAlarmRow& row : r.false_alarms)
       if (all || row.dataset == name) {
         d.other_minutes += row.minutes;
@@ -332,7 +365,23 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
     }
   }
   for (const auto& s : seqs) {
-    const auto det = Detect(s, params(s.subject));
+    std::array<std::vector<int>, kGestures> announced;
+    const auto det = Detect(s, params(s.subject), &announced);
+    // How soon each labelled gesture found was announced: from its labelled start to the frame the
+    // recogniser knew it (the detection overlapping it most, at overlap 0.4 at least).
+    for (int g = 0; g < kGestures && !s.clip; ++g) {
+      if (s.unscored[g]) continue;
+      for (const Span& t : s.truth[g]) {
+        double best = 0.4;
+        int when = -1;
+        for (size_t k = 0; k < det[g].size(); ++k)
+          if (const double o = Overlap(t, det[g][k]); o >= best) {
+            best = o;
+            when = announced[g][k];
+          }
+        if (when >= 0) r.announced.push_back({s.dataset, g, (when - t.begin) / 30.0, (t.end - t.begin + 1) / 30.0});
+      }
+    }
     if (!s.other_activity.empty()) {
       FalseAlarmRow row{s.dataset, s.subject, s.name, 0, FalseAlarms(s, det)};
       for (const Span& o : s.other_activity) row.minutes += (o.end - o.begin + 1) / 30.0 / 60.0;

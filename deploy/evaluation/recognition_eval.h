@@ -51,8 +51,9 @@ void FaceSamples(const std::vector<kinect::FaceAngles>& faces, const gestures::F
                  std::vector<gestures::FrameInput>* frames);
 
 // Detections per gesture over one sequence with `p` (point_at: each whole hold).
-std::array<std::vector<Span>, kGestures> Detect(const PreparedSequence& s,
-                                                const gestures::GestureParams& p);
+// `announced` (optional): per detection, the frame at which it was first reported.
+std::array<std::vector<Span>, kGestures> Detect(const PreparedSequence& s, const gestures::GestureParams& p,
+                                                std::array<std::vector<int>, kGestures>* announced = nullptr);
 
 struct Grid {
   std::vector<float> mu_wave, alpha, mu_face, threshold_deg;
@@ -97,9 +98,19 @@ struct FalseAlarmRow {
   std::array<int, 3> count{};       // wave, nod, negate
 };
 
+// A labelled gesture found in a stream: how long after its labelled start it was announced (the
+// recogniser's first event: eq. 5 for DTW, the second swing, the F_p-th still frame), and its
+// labelled length.
+struct Announcement {
+  std::string dataset;
+  int gesture;
+  double after_start_s, duration_s;
+};
+
 struct EvalReport {
   std::array<GestureScores, kGestures> gestures;
   std::vector<FalseAlarmRow> false_alarms;
+  std::vector<Announcement> announced;
 };
 
 // One dataset's share of a report: per gesture, mean ± std over its subjects, and its false alarms.
@@ -109,6 +120,8 @@ struct DatasetSummary {
   std::array<Summary, kGestures> f1, jaccard;  // NaN mean: not labelled there
   double other_minutes = 0;
   std::array<int, 3> false_alarms{};
+  std::array<double, kGestures> announced_median_s{std::nan(""), std::nan(""), std::nan(""), std::nan("")};
+  std::array<int, kGestures> announced_n{};
   double FalseAlarmsPerMinute() const {
     return other_minutes > 0 ? (false_alarms[0] + false_alarms[1] + false_alarms[2]) / other_minutes : std::nan("");
   }

@@ -265,6 +265,18 @@ TEST(WaveSwingsOnRecordings, HupbaBentElbowWaves) {
   }
   ASSERT_EQ(labelled, 20);
   EXPECT_GE(tp, 18);  // 20 of 20 with the shipped parameters
+  // Announced within two swings or so: HuPBA waves at about 1 Hz; the median is 1.17 s after
+  // the labelled start with the shipped parameters.
+  const eval::EvalReport r = eval::Score(std::vector<eval::PreparedSequence>(), [&](const std::string&) -> const gestures::GestureParams& { return p; });
+  EXPECT_TRUE(r.announced.empty());  // nothing scored, nothing announced
+  std::vector<eval::PreparedSequence> seqs;
+  for (const auto& s : ds.sequences) seqs.push_back(eval::Prepare(s));
+  const eval::EvalReport all = eval::Score(seqs, [&](const std::string&) -> const gestures::GestureParams& { return p; });
+  const auto by = eval::ByDataset(all);
+  ASSERT_FALSE(by.empty());
+  EXPECT_GE(by[0].announced_n[0], 18);
+  EXPECT_GT(by[0].announced_median_s[0], 0.3);  // not before a swing could have happened
+  EXPECT_LT(by[0].announced_median_s[0], 1.6);
 }
 
 }  // namespace
