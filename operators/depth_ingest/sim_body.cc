@@ -99,6 +99,15 @@ Status ReadPopulation(const std::string& path, Population* out) {
 }
 
 Status WritePopulation(const std::string& path, const Population& p) {
+  Population check = p;
+  for (const char* k : kSpreads)
+    if (!std::isfinite(SpreadOf(check, k)->mean) || !std::isfinite(SpreadOf(check, k)->sd))
+      return InvalidArgument(fmt::format("{}: the data measure no `{}` (give recordings with every gesture and "
+                                         "wave style: hr2i_hupba for the head and the point, utkinect_action3d or "
+                                         "msr_action3d for straight-arm waves)",
+                                         path, k));
+  if (!std::isfinite(p.straight_arm_share) || !std::isfinite(p.two_handed_share))
+    return InvalidArgument(fmt::format("{}: the data measure no wave styles", path));
   std::ofstream f(path);
   f << "# The simulated users' population, written by `deixis gesture-stats --population`; a test\n"
        "# re-derives it from the recordings. Each figure: mean and sd across subjects.\n";

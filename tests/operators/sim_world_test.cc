@@ -142,6 +142,17 @@ TEST(Population, ABrokenPopulationFileIsAClearError) {
   EXPECT_FALSE(st.ok());
   EXPECT_TRUE(ReadPopulation(Write("p4.yaml", all + "straight_arm_share: 0.2\ntwo_handed_share: 0.3\n"), &pop).ok());
   EXPECT_EQ(pop.two_handed_share, 0.3);
+  // A population the data do not fully measure is not written.
+  Population partial = pop;
+  partial.straight_swing_rad.mean = std::nan("");
+  st = WritePopulation(Write("p5.yaml", ""), partial);
+  EXPECT_NE(st.message().find("measure no `straight_swing_rad`"), std::string::npos) << st.message();
+  const std::string path = Write("p6.yaml", "");
+  ASSERT_TRUE(WritePopulation(path, pop).ok());
+  Population back;
+  ASSERT_TRUE(ReadPopulation(path, &back).ok());
+  EXPECT_EQ(back.two_handed_share, pop.two_handed_share);
+  EXPECT_EQ(back.nod_hz.mean, pop.nod_hz.mean);
 }
 
 TEST(Population, PeopleDifferAsTheRecordingsSayAndTheSameSeedGivesTheSamePeople) {
