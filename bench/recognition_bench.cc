@@ -88,24 +88,10 @@ void BM_Features(benchmark::State& state) {
 }
 BENCHMARK(BM_Features);
 
-void BM_DtwBank(benchmark::State& state) {
-  const int m = static_cast<int>(state.range(0));
-  gestures::DtwBank bank(Params(m));
-  const auto stream = Stream(4096);
-  std::vector<gestures::Detection> out;
-  size_t i = 0;
-  int64_t index = 0;
-  for (auto _ : state) {
-    gestures::FrameInput f = stream[i];
-    f.index = index++;
-    out.clear();
-    bank.Push(f, &out);
-    benchmark::DoNotOptimize(out.data());
-    i = (i + 1) % stream.size();
-  }
-  state.counters["core_share_at_30Hz"] = benchmark::Counter(state.iterations() / 30.0,
-                                                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
+void RunBank(benchmark::State& state, const gestures::GestureParams& p,
+             const std::vector<gestures::FrameInput>& stream);
+
+void BM_DtwBank(benchmark::State& state) { RunBank(state, Params(static_cast<int>(state.range(0))), Stream(4096)); }
 BENCHMARK(BM_DtwBank)->Arg(20)->Arg(40)->Arg(60);
 
 // A person waving with the right hand (a 1 Hz bent-elbow wave) and nodding, with noise.
@@ -131,9 +117,9 @@ std::vector<gestures::FrameInput> WavingStream(size_t n) {
   return s;
 }
 
-void RunBank(benchmark::State& state, const gestures::GestureParams& p) {
+void RunBank(benchmark::State& state, const gestures::GestureParams& p,
+             const std::vector<gestures::FrameInput>& stream) {
   gestures::DtwBank bank(p);
-  const auto stream = WavingStream(4096);
   std::vector<gestures::Detection> out;
   size_t i = 0, detections = 0;
   int64_t index = 0;
@@ -146,7 +132,7 @@ void RunBank(benchmark::State& state, const gestures::GestureParams& p) {
     benchmark::DoNotOptimize(out.data());
     i = (i + 1) % stream.size();
   }
-  state.counters["detections"] = static_cast<double>(detections);  // > 0: the detectors did fire
+  state.counters["detections"] = static_cast<double>(detections);  // > 0: the recognisers did fire
   state.counters["core_share_at_30Hz"] = benchmark::Counter(state.iterations() / 30.0,
                                                             benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
@@ -155,7 +141,7 @@ void BM_EveryRecogniser(benchmark::State& state) {
   gestures::GestureParams p = Params(static_cast<int>(state.range(0)));
   p.wave.method = "both";
   p.face.method = "swings";
-  RunBank(state, p);
+  RunBank(state, p, WavingStream(4096));
 }
 BENCHMARK(BM_EveryRecogniser)->Arg(36);
 
@@ -163,7 +149,7 @@ void BM_ShippedBank(benchmark::State& state) {
   gestures::GestureParams p = Params(36);
   p.wave.method = "swings";
   p.face.method = "swings";
-  RunBank(state, p);
+  RunBank(state, p, WavingStream(4096));
 }
 BENCHMARK(BM_ShippedBank);
 

@@ -23,6 +23,7 @@ deixis_test(NAME speech_test SRCS operators/speech_test.cc DEPS deixis_speech)
 
 add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_test PROPERTIES SKIP_RETURN_CODE 77)
 
 add_test(NAME replay_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay/replay_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})

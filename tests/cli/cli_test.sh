@@ -4,7 +4,7 @@
 set -u
 deixis="$1"; src="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fail=0
+fail=0; skipped=0
 check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
 
 for p in "$src"/profiles/*.yaml; do
@@ -59,7 +59,7 @@ if [ -d "$src/../shared/data/hr2i_hupba" ]; then
   check "SIGINT stops the live run with exit 0" '[ $rc -eq 0 ]'
   check "and the report is written" 'grep -q "\"stop_reason\": \"stop requested\"" "$tmp/s.json"'
 else
-  echo "skip run checks: ../shared/data/hr2i_hupba is not here"
+  echo "skip run checks: ../shared/data/hr2i_hupba is not here"; skipped=1
 fi
 
 if command -v espeak-ng >/dev/null; then
@@ -84,6 +84,10 @@ if [ -d "$src/../shared/data/mosd_tabletop" ]; then
   "$deixis" segment /nonexistent.pcd 2>"$tmp/segerr"; rc=$?
   check "segment of a missing file exits 1 with a message" '[ $rc -eq 1 ] && grep -q "nonexistent.pcd" "$tmp/segerr"'
 else
-  echo "skip segment checks: ../shared/data/mosd_tabletop is not here"
+  echo "skip segment checks: ../shared/data/mosd_tabletop is not here"; skipped=1
 fi
-exit $fail
+# A check that could not run makes the whole test report itself skipped (ctest SKIP_RETURN_CODE),
+# never passed; a failure of a check that did run still fails it.
+[ $fail -ne 0 ] && exit 1
+[ $skipped -ne 0 ] && exit 77
+exit 0

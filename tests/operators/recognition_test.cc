@@ -299,18 +299,24 @@ TEST(GestureParams, TheShippedParametersLoadWithTheirModels) {
   EXPECT_FALSE(p.nod.model.empty());
 }
 
+// The HuPBA development sequences, prepared, and the authors' reference models.
+void PrepareHupba(const std::string& dir, const std::string& extras, std::vector<eval::PreparedSequence>* seqs,
+                  eval::ModelSources* models) {
+  ingest::Dataset ds;
+  ASSERT_TRUE(ingest::LoadDataset(dir, &ds).ok());
+  for (const auto& s : ds.sequences) seqs->push_back(eval::Prepare(s));
+  ASSERT_TRUE(eval::LoadModelSources(extras, models).ok());
+}
+
 // Leave-one-subject-out over the HuPBA users, as in paper 3.1.1: the figures must not fall below
 // what this implementation reached when it was written (wave 0.94, nod 0.58, negate 0.70,
 // point 0.91 with the head-swing method), less a small margin; the paper had 0.84, 0.60, 0.61, 0.82.
 TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
-  ingest::Dataset ds;
-  ASSERT_TRUE(ingest::LoadDataset(dir, &ds).ok());
   std::vector<eval::PreparedSequence> seqs;
-  for (const auto& s : ds.sequences) seqs.push_back(eval::Prepare(s));
   eval::ModelSources models;
-  ASSERT_TRUE(eval::LoadModelSources(extras, &models).ok());
+  ASSERT_NO_FATAL_FAILURE(PrepareHupba(dir, extras, &seqs, &models));
   eval::TrainOptions opt;
   opt.face_method = "swings";
   eval::TrainResult res;
@@ -335,12 +341,9 @@ TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
 TEST(Losocv, AFoldNeverSeesTheSubjectItScores) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
-  ingest::Dataset ds;
-  ASSERT_TRUE(ingest::LoadDataset(dir, &ds).ok());
   std::vector<eval::PreparedSequence> seqs;
-  for (const auto& s : ds.sequences) seqs.push_back(eval::Prepare(s));
   eval::ModelSources models;
-  ASSERT_TRUE(eval::LoadModelSources(extras, &models).ok());
+  ASSERT_NO_FATAL_FAILURE(PrepareHupba(dir, extras, &seqs, &models));
   eval::TrainOptions opt;
   opt.face_method = "swings";
   opt.wave_method = "swings";

@@ -7,7 +7,7 @@
 set -u
 deixis="$1"; src="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-fail=0
+fail=0; skipped=0
 check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
 here="$src/tests/replay"
 data="$src/../shared/data"
@@ -49,6 +49,10 @@ if [ -f "$data/hr2i_hupba/HuPBA_seqs10.csv" ]; then
   "$deixis" inspect "$tmp/hupba.mcap" --events >"$tmp/events.txt"
   check "its gesture events are the expected ones" 'diff "$here/hupba_seq10_events.txt" "$tmp/events.txt"'
 else
-  echo "skip HuPBA checks: ../shared/data/hr2i_hupba is not here"
+  echo "skip HuPBA checks: ../shared/data/hr2i_hupba is not here"; skipped=1
 fi
-exit $fail
+# A check that could not run makes the whole test report itself skipped (ctest SKIP_RETURN_CODE),
+# never passed; a failure of a check that did run still fails it.
+[ $fail -ne 0 ] && exit 1
+[ $skipped -ne 0 ] && exit 77
+exit 0
