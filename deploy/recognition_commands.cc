@@ -66,7 +66,12 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
                       {"forward_dominance", p.wave.swings.forward_dominance}};
   return {{"wave", wave},
           {"face", {{"method", p.face.method}, {"every_f", p.face.every_f}, {"threshold_deg", p.face.threshold_deg}}},
-          {"nod", Head(p.face, p.nod)},
+          {"nod", p.face.method == "swings" ? [&] {
+             nlohmann::json j = Head(p.face, p.nod);
+             j["signal"] = p.nod.signal;
+             return j;
+           }()
+                                            : Head(p.face, p.nod)},
           {"negate", Head(p.face, p.negate)},
           {"point", {{"min_hand_hip_m", p.point.min_hand_hip_m},
                      {"min_elbow_rad", p.point.min_elbow_rad},

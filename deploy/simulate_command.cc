@@ -269,6 +269,7 @@ int Simulate(const SimulateOptions& o) {
   std::map<std::string, Row> rows;
   Stat detection_ms, pointing_error;
   int attempts = 0, successes = 0, false_gestures = 0, utter = 0, utter_ok = 0;
+  std::map<std::string, int> false_by_kind;
   Stat voice_response;
   std::map<std::string, int> failures;
   for (const auto& c : eval::FailureCauses()) failures[c] = 0;
@@ -282,6 +283,7 @@ int Simulate(const SimulateOptions& o) {
       if (g.response_s) r.response.v.push_back(*g.response_s);
     }
     false_gestures += s.false_gestures;
+    for (const auto& [k, n] : s.false_by_kind) false_by_kind[k] += n;
     utter += s.utterances;
     utter_ok += s.utterances_understood;
     for (double x : s.voice_response_s) voice_response.v.push_back(x);
@@ -313,7 +315,10 @@ int Simulate(const SimulateOptions& o) {
               detection_ms.Std(), detection_ms.P95(), attempts ? 100.0 * successes / attempts : NAN, successes, attempts);
   std::printf("  pointed location to the object meant: %.3f ± %.3f m (p95 %.3f, n %zu)\n", pointing_error.Mean(),
               pointing_error.Std(), pointing_error.P95(), pointing_error.v.size());
-  std::printf("  gestures recognised that nobody made: %d\n\n", false_gestures);
+  std::string by_kind;
+  for (const auto& [k, n] : false_by_kind) by_kind += fmt::format("{}{} {}", by_kind.empty() ? "" : ", ", k, n);
+  std::printf("  gestures recognised that nobody made: %d%s\n\n", false_gestures,
+              by_kind.empty() ? "" : (" (" + by_kind + ")").c_str());
   std::printf("Table 3 (simulated)  failures by cause       paper\n");
   const std::map<std::string, std::string> paper3 = {{"point_not_recognised", "(in Table 2)"},
                                                      {"wrong_pointing_location", "3.33%"},
@@ -345,6 +350,7 @@ int Simulate(const SimulateOptions& o) {
                              {"time_ms", detection_ms.Json()}};
     j["pointing_error_m"] = pointing_error.Json();
     j["false_gestures"] = false_gestures;
+    j["false_gestures_by_kind"] = false_by_kind;
     j["failures"] = failures;
     std::ofstream f(o.json);
     f << j.dump(2) << "\n";

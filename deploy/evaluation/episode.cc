@@ -70,7 +70,11 @@ EpisodeScore ScoreEpisode(const Episode& e, float radius_m) {
     }
     sc.gestures.push_back(o);
   }
-  for (size_t i = 0; i < e.recognised.size(); ++i) sc.false_gestures += !used[i];
+  for (size_t i = 0; i < e.recognised.size(); ++i)
+    if (!used[i]) {
+      ++sc.false_gestures;
+      ++sc.false_by_kind[GKindName(e.recognised[i].kind)];
+    }
   // Voiced answers: the spoken Answer that followed each utterance.
   for (const auto& u : e.utterances) {
     ++sc.utterances;

@@ -104,6 +104,7 @@ struct EpisodeScore {
   int utterances = 0, utterances_understood = 0;  // voiced answers, and those recognised right
   std::vector<double> voice_response_s;
   int false_gestures = 0;                 // recognised with nothing of that kind performed
+  std::map<std::string, int> false_by_kind;  // the same by GKindName
   bool attempted = false;                 // a point was performed
   bool success = false;
   std::string failure;                    // empty on success

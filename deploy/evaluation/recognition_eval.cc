@@ -8,6 +8,7 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "operators/skeleton_features/features.h"
@@ -197,10 +198,16 @@ Grid PaperGrid() {
   g.min_hand_hip_m = Range(0.1f, 0.45f, 0.05f);
   g.min_elbow_rad = Range(2.0f, 2.55f, 0.05f);
   g.point_frames = IntRange(5, 30, 5);
-  g.swing_amplitude_deg = Range(1, 20, 1);
-  g.swing_min = {1, 2, 3};
+  // Up to 30 degrees: head shakes swing the face yaw by 40-60 (HuPBA), and 20 was chosen at the
+  // edge of a 1-20 range.
+  g.swing_amplitude_deg = Range(2, 30, 2);
+  // At most two swings: the answer is announced by the second swing (a third would add ~0.6 s).
+  g.swing_min = {1, 2};
   g.swing_max_frames = IntRange(10, 60, 5);
   g.swing_dominance = {1.0f, 1.5f, 2.0f, 3.0f};
+  // The face's pitch ("face", "either") was tried (`--grid nod_signal=head,face,either`) and chosen
+  // in no fold: the face tracker's pitch also swings 15-20 degrees in every head shake.
+  g.nod_signal = {"head"};
   // Two swings: announced by the second, as a wave must be to be answered in time.
   g.wave_amplitude_m = Range(0.08f, 0.28f, 0.04f);
   g.wave_min_swings = {2};
@@ -216,6 +223,17 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
   const size_t eq = spec.find('=');
   if (eq == std::string::npos) return InvalidArgument(fmt::format("grid override '{}': use NAME=FROM:TO:STEP or NAME=VALUE", spec));
   const std::string name = spec.substr(0, eq), val = spec.substr(eq + 1);
+  if (name == "nod_signal") {
+    g->nod_signal.clear();
+    std::stringstream in(val);
+    for (std::string v; std::getline(in, v, ',');) {
+      if (v != "head" && v != "face" && v != "either")
+        return InvalidArgument(fmt::format("grid override '{}': nod_signal is a list of head, face, either", spec));
+      g->nod_signal.push_back(v);
+    }
+    if (g->nod_signal.empty()) return InvalidArgument(fmt::format("grid override '{}': no signal", spec));
+    return OkStatus();
+  }
   float from, to, step;
   std::vector<float> values;
   if (std::sscanf(val.c_str(), "%f:%f:%f", &from, &to, &step) == 3) {
@@ -260,7 +278,7 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
 size_t GridSize(const Grid& g) {
   return g.mu_wave.size() * g.alpha.size() +
          g.mu_face.size() * g.threshold_deg.size() * g.every_f.size() +
-         2 * g.swing_amplitude_deg.size() * g.swing_min.size() * g.swing_max_frames.size() *
+         (1 + g.nod_signal.size()) * g.swing_amplitude_deg.size() * g.swing_min.size() * g.swing_max_frames.size() *
              g.swing_dominance.size() +
          g.wave_amplitude_m.size() * g.wave_min_swings.size() * g.wave_max_swing_frames.size() *
              g.wave_min_height_m.size() * g.wave_dominance.size() * g.wave_arc_min_height_m.size() *
@@ -616,22 +634,28 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
                     !p.nod.model.empty() && !p.negate.model.empty());
   });
 
-  // Head swings (our method): each gesture on its own.
+  // Head swings (our method): each gesture on its own; the nod over each of its signals too.
   std::vector<gestures::SwingParams> swings;
+  std::vector<std::string> nod_signals;
   std::vector<std::vector<Cell>> nod_t, negate_t;
   if (opt.face_method == "swings") {
     swings = SwingGrid(g.swing_amplitude_deg, g);
-    say(fmt::format("head swings: {} configurations x {} sequences, for nod and for negate", swings.size(), seqs.size()));
-    for (int k = 0; k < 2; ++k) {
-      const int gi = 1 + k;
-      auto t = Table(swings.size(), seqs, [&](size_t c, const PreparedSequence& s) {
-        GestureParams p = base;
-        p.face.method = "swings";
-        p.nod.swings = p.negate.swings = swings[c];
-        return Evaluate(frames[seq_index(s)], s, p, {gi});
-      });
-      (k == 0 ? nod_t : negate_t) = std::move(t);
-    }
+    nod_signals = g.nod_signal;
+    say(fmt::format("head swings: {} configurations x {} sequences for negate, x {} signals for nod", swings.size(),
+                    seqs.size(), nod_signals.size()));
+    nod_t = Table(swings.size() * nod_signals.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+      GestureParams p = base;
+      p.face.method = "swings";
+      p.nod.swings = swings[c % swings.size()];
+      p.nod.signal = nod_signals[c / swings.size()];
+      return Evaluate(frames[seq_index(s)], s, p, {1});
+    });
+    negate_t = Table(swings.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+      GestureParams p = base;
+      p.face.method = "swings";
+      p.negate.swings = swings[c];
+      return Evaluate(frames[seq_index(s)], s, p, {2});
+    });
   }
 
   // Pointing: T_d × T_ea × F_p.
@@ -669,7 +693,9 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     p.negate.model = face_models.at({f.f, f.d}).second;
     if (opt.face_method == "swings") {
       p.face.method = "swings";
-      p.nod.swings = swings[Choose(nod_t, seqs, left_out, 1, 1)];
+      const size_t nc = Choose(nod_t, seqs, left_out, 1, 1);
+      p.nod.swings = swings[nc % swings.size()];
+      p.nod.signal = nod_signals[nc / swings.size()];
       p.negate.swings = swings[Choose(negate_t, seqs, left_out, 2, 1)];
     }
     const PointCfg& pc = point[Choose(point_t, seqs, left_out, 3, 1)];
@@ -690,7 +716,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     for (const auto& f : out->folds) by_subject[f.left_out] = &f.params;
     out->losocv = Score(seqs, [&](const std::string& s) -> const GestureParams& { return *by_subject.at(s); });
   }
-  out->configurations = wave.size() + hand.size() + face.size() + 2 * swings.size() + point.size();
+  out->configurations = wave.size() + hand.size() + face.size() + swings.size() * (1 + nod_signals.size()) + point.size();
   out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return OkStatus();
 }

@@ -62,6 +62,7 @@ struct Grid {
   std::vector<int> point_frames;
   // face method "swings" (nod and negate chosen separately)
   std::vector<float> swing_amplitude_deg, swing_dominance;
+  std::vector<std::string> nod_signal;  // HeadParams::signal values tried for the nod
   std::vector<int> swing_min, swing_max_frames;
   // wave method "swings" (wave_swings.h)
   std::vector<float> wave_amplitude_m, wave_min_height_m, wave_dominance, wave_arc_min_height_m,

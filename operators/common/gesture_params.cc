@@ -162,6 +162,13 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
         head->swings.max_swing_frames = sw["max_swing_frames"].as<int>();
         head->swings.dominance = sw["dominance"].as<float>();
       }
+      if (root[name]["signal"]) {
+        if (head == &p.negate)
+          return InvalidArgument(fmt::format("{}: negate.signal: a shake is always the face yaw; remove it", path));
+        head->signal = root[name]["signal"].as<std::string>();
+        if (head->signal != "head" && head->signal != "face" && head->signal != "either")
+          return InvalidArgument(fmt::format("{}: nod.signal '{}': use head, face or either", path, head->signal));
+      }
     }
     auto pt = root["point"];
     p.point.min_hand_hip_m = pt["min_hand_hip_m"].as<float>();
@@ -226,6 +233,7 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
     e << YAML::Key << "min_swings" << YAML::Value << head->swings.min_swings;
     e << YAML::Key << "max_swing_frames" << YAML::Value << head->swings.max_swing_frames;
     e << YAML::Key << "dominance" << YAML::Value << head->swings.dominance << YAML::EndMap;
+    if (head == &p.nod) e << YAML::Key << "signal" << YAML::Value << head->signal;
     if (!head->source.empty()) WriteSource(e, head->source, path); else WriteModel(e, head->model, 3);
     e << YAML::EndMap;
   }

@@ -50,6 +50,11 @@ struct HeadParams {
   ModelSource source;     // a recording with its face file
   std::vector<dtw::Feature> model;  // R_g: (f_pitch, f_roll, f_yaw) per sample, for F and D above
   SwingParams swings;     // for method "swings"
+  // Nods only (method "swings"): which head signal swings. "head": the skeleton's head joint about
+  // the neck; "face": the face tracker's pitch, its losses at the nod's lowest point skipped over;
+  // "either": both detectors run and the first to recognise the nod gives it. Shakes always use the
+  // face yaw.
+  std::string signal = "head";
 };
 
 struct PointParams {

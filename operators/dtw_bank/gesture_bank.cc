@@ -39,7 +39,10 @@ DtwBank::DtwBank(const GestureParams& p, unsigned kinds)
       wave_swings_(p.wave.method != "dtw"),
       wave_dtw_(p.wave.method != "swings"),
       nod_swings_(p.nod.swings),
+      nod_face_swings_(p.nod.swings),
       negate_swings_(p.negate.swings),
+      nod_head_(p.nod.signal != "face"),
+      nod_face_(p.nod.signal != "head"),
       left_swings_(p.wave.swings),
       right_swings_(p.wave.swings),
       kinds_(kinds),
@@ -103,9 +106,19 @@ void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
       // Action3D: 139 false nods in 16 minutes of other activity without this).
       if (f.face.tracked) last_face_ = f.index;
       const bool facing = last_face_ >= 0 && f.index - last_face_ <= nod_swings_max_;
-      scratch_.clear();
-      nod_swings_.Push(f.index, f.head_valid && facing, f.head_pitch, f.head_tilt, &scratch_);
-      Swings(nod_swings_, Kind::kNod, scratch_, out);
+      if (nod_head_) {
+        scratch_.clear();
+        nod_swings_.Push(f.index, f.head_valid && facing, f.head_pitch, f.head_tilt, &scratch_);
+        Swings(nod_swings_, Kind::kNod, scratch_, out);
+      }
+      // The face's own pitch swings 30-60 degrees in a nod where the head joint moves 6-30 (HuPBA);
+      // the face is lost at the lowest point, and those frames are skipped: the turning point is
+      // the last pitch seen before the loss (a loss longer than a swing ends the nod).
+      if (nod_face_) {
+        scratch_.clear();
+        nod_face_swings_.Push(f.index, f.face.tracked, f.face.pitch, f.face.yaw, &scratch_);
+        Swings(nod_face_swings_, Kind::kNod, scratch_, out);
+      }
     }
     if (kinds_ & (1u << static_cast<int>(Kind::kNegate))) {
       scratch_.clear();
@@ -164,6 +177,9 @@ void DtwBank::Flush(std::vector<Detection>* out) {
     scratch_.clear();
     nod_swings_.Flush(&scratch_);
     Swings(nod_swings_, Kind::kNod, scratch_, out);
+    scratch_.clear();
+    nod_face_swings_.Flush(&scratch_);
+    Swings(nod_face_swings_, Kind::kNod, scratch_, out);
     scratch_.clear();
     negate_swings_.Flush(&scratch_);
     Swings(negate_swings_, Kind::kNegate, scratch_, out);

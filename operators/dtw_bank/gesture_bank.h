@@ -91,7 +91,8 @@ class DtwBank {
   void HandSwing(WaveSwings& w, Side side, const FrameInput& f, std::vector<Detection>* out);
   void WaveEvents(Side side, std::vector<Detection>* out);
   bool swings_ = false, wave_swings_ = false, wave_dtw_ = true;
-  HeadSwings nod_swings_, negate_swings_;
+  HeadSwings nod_swings_, nod_face_swings_, negate_swings_;
+  bool nod_head_ = true, nod_face_ = false;  // the nod's signals (HeadParams::signal)
   WaveSwings left_swings_, right_swings_;
   std::vector<HeadSwings::Event> scratch_;
   std::vector<WaveSwings::Event> wave_scratch_;

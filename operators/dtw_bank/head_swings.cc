@@ -42,10 +42,6 @@ void HeadSwings::Push(int64_t index, bool valid, float v, float other, std::vect
   if (!turns_.empty() && index - turns_.back().index > p_.max_swing_frames) {
     EndGesture(out);
   }
-  if (!turns_.empty()) {
-    other_min_ = std::min(other_min_, other);
-    other_max_ = std::max(other_max_, other);
-  }
   if (direction_ == 0) {
     // Waiting for the first move of the amplitude away from the lowest or highest recent angle,
     // which becomes the first turning point. Stale extremes follow slow drift.
@@ -60,33 +56,33 @@ void HeadSwings::Push(int64_t index, bool valid, float v, float other, std::vect
     }
     return;
   }
+  other_min_ = std::min(other_min_, other);
+  other_max_ = std::max(other_max_, other);
   const bool extends = direction_ > 0 ? v >= extreme_.value : v <= extreme_.value;
   if (extends) {
     extreme_ = {index, v};
     return;
   }
   if (std::fabs(v - extreme_.value) < p_.amplitude_deg) return;
-  // Came back by the amplitude: the extreme was a turning point.
-  if (turns_.empty() || extreme_.index - turns_.back().index > p_.max_swing_frames) {
+  // Came back by the amplitude: the extreme was a turning point. The swing that ends there belongs
+  // to the gesture when the other axis moved less than its size divided by `dominance` during it;
+  // otherwise (a head shake also moves the face tracker's pitch, a glance aside moves both) the run
+  // so far is over and a new one may start at this turning point.
+  const float swing = turns_.empty() ? 0.0f : std::fabs(extreme_.value - turns_.back().value);
+  if (turns_.empty() || extreme_.index - turns_.back().index > p_.max_swing_frames ||
+      other_max_ - other_min_ > swing / p_.dominance) {
     EndGesture(out);
     turns_ = {extreme_};
-    other_min_ = other_max_ = other;
   } else {
     turns_.push_back(extreme_);
   }
+  other_min_ = other_max_ = other;
   direction_ = -direction_;
   extreme_ = {index, v};
   const int swings = static_cast<int>(turns_.size()) - 1;
   if (!recognized_ && swings >= p_.min_swings) {
-    float lo = turns_.front().value, hi = lo;
-    for (const Turn& t : turns_) {
-      lo = std::min(lo, t.value);
-      hi = std::max(hi, t.value);
-    }
-    if (other_max_ - other_min_ <= (hi - lo) / p_.dominance) {
-      recognized_ = true;
-      out->push_back({Event::Type::kRecognized, turns_.front().index, index, Confidence()});
-    }
+    recognized_ = true;
+    out->push_back({Event::Type::kRecognized, turns_.front().index, index, Confidence()});
   }
 }
 

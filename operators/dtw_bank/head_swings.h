@@ -10,8 +10,10 @@
 // How: per axis, a turning-point detector with hysteresis: a turning point is recorded when the
 // angle comes back by at least `amplitude_deg` from its extreme since the previous turning point.
 // A nod is at least `min_swings` consecutive swings of pitch (turning point to turning point), each
-// within `max_swing_frames`, during which the yaw's range stays below the pitch's range divided by
-// `dominance` (and the converse for a shake). Frames without the signal are skipped; a loss longer
+// within `max_swing_frames`, and during each of which the yaw's range stays below that swing's size
+// divided by `dominance` (and the converse for a shake). The test is per swing, not over the whole
+// run: a shake moves the face tracker's pitch by 15-20 degrees too, and a run of nods next to a
+// shake must not absorb it. Frames without the signal are skipped; a loss longer
 // than `max_swing_frames` ends any gesture in progress.
 //
 // The signals (gesture_bank.cc): for a shake, the face yaw against the face pitch. For a nod, the
@@ -62,7 +64,7 @@ class HeadSwings {
   Turn extreme_{0, 0};          // running extreme since the last turning point
   Turn lo_{0, 0}, hi_{0, 0};    // before the first swing: the recent lowest and highest
   std::vector<Turn> turns_;     // turning points of the current run of swings
-  float other_min_ = 0, other_max_ = 0;  // the other axis over the current run
+  float other_min_ = 0, other_max_ = 0;  // the other axis since the last turning point
   bool recognized_ = false;
 };
 

@@ -13,6 +13,7 @@ face: {method: paper, every_f: 4, threshold_deg: 10}
 nod:
   mu: 7
   swings: {amplitude_deg: 6, min_swings: 2, max_swing_frames: 20, dominance: 1.5}
+  signal: head
   source: {path: ../../../shared/data/hr2i_extras/YesFacialModel/YesFacialModel.csv, begin: 0, end: 0}
 negate:
   mu: 7

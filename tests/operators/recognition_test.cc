@@ -219,6 +219,60 @@ TEST(HeadSwings, IgnoresSmallSwingsAndSwingsOfTheOtherAxis) {
   EXPECT_TRUE(Swing(10, 12, 24, 48, p).empty());  // the other axis moves as much: not dominant
 }
 
+// The other axis is judged swing by swing, not over the whole run: two nods (pitch ±10°, yaw
+// still) followed at once by a shake whose yaw swings ±25° while the face tracker's pitch also
+// swings ±10° (HuPBA: a shake moves the tracked pitch by 15-20°). The nods are one gesture that
+// ends where the shake begins; judged over the whole run, the shake's yaw would have made the
+// pitch not dominant and the nods would have been lost (or, recognised early, absorbed the shake).
+TEST(HeadSwings, EachSwingMustBeDominantSoANodNextToAShakeEndsThere) {
+  gestures::SwingParams p{6.0f, 2, 20, 2.0f};
+  gestures::HeadSwings h(p);
+  std::vector<gestures::HeadSwings::Event> ev;
+  int i = 0;
+  for (; i < 30; ++i) h.Push(i, true, 0, 0, &ev);
+  for (; i < 30 + 48; ++i) h.Push(i, true, 10 * std::sin(2 * M_PI * (i - 30) / 24), 0, &ev);
+  for (; i < 30 + 48 + 72; ++i) {
+    const double ph = 2 * M_PI * (i - 78) / 24;
+    h.Push(i, true, 10 * std::sin(ph), 25 * std::sin(ph + 0.5), &ev);
+  }
+  for (; i < 250; ++i) h.Push(i, true, 0, 0, &ev);
+  h.Flush(&ev);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].type, gestures::HeadSwings::Event::Type::kRecognized);
+  EXPECT_EQ(ev[1].type, gestures::HeadSwings::Event::Type::kEnded);
+  EXPECT_LE(ev[1].end, 84);  // the last nod's turning point, not inside the shake
+}
+
+// nod.signal face: the face pitch swings and the face is lost at each lowest point for 8 frames;
+// the losses are skipped over and the nod is recognised. With signal head and no head joint, none.
+TEST(DtwBank, ANodFromTheFacePitchOverTheLossesAtItsLowestPoints) {
+  auto run = [](const std::string& signal) {
+    gestures::GestureParams p;
+    p.face.method = "swings";
+    p.nod.swings = {10.0f, 2, 40, 1.5f};
+    p.nod.signal = signal;
+    gestures::DtwBank bank(p, 1u << 1);
+    std::vector<gestures::Detection> out;
+    for (int i = 0; i < 200; ++i) {
+      gestures::FrameInput f;
+      f.index = i;
+      const float pitch = i < 30 ? 0.0f : 20.0f * static_cast<float>(std::sin(2 * M_PI * (i - 30) / 30));
+      f.face.tracked = pitch < 15.0f;  // lost when bowed furthest
+      f.face.pitch = f.face.tracked ? pitch : 0.0f;
+      f.face.yaw = 0;
+      bank.Push(f, &out);
+    }
+    bank.Flush(&out);
+    return out;
+  };
+  const auto face = run("face");
+  ASSERT_FALSE(face.empty());
+  EXPECT_EQ(face[0].kind, gestures::Kind::kNod);
+  EXPECT_FALSE(face[0].continuation);
+  EXPECT_TRUE(run("head").empty());
+  EXPECT_FALSE(run("either").empty());
+}
+
 // ---- the bank ----
 
 gestures::GestureParams BankParams() {
@@ -266,6 +320,7 @@ TEST(GestureParams, RoundTripsThroughItsFile) {
   gestures::GestureParams p = BankParams();
   p.face.method = "swings";
   p.nod.swings = {7, 3, 33, 2.5f};
+  p.nod.signal = "either";
   p.point.frames = 17;
   const std::string path = Temp("params.yaml", "");
   ASSERT_TRUE(gestures::WriteGestureParams(path, p).ok());
@@ -275,6 +330,7 @@ TEST(GestureParams, RoundTripsThroughItsFile) {
   EXPECT_EQ(q.face.method, "swings");
   EXPECT_EQ(q.nod.swings.min_swings, 3);
   EXPECT_EQ(q.nod.swings.max_swing_frames, 33);
+  EXPECT_EQ(q.nod.signal, "either");
   EXPECT_EQ(q.point.frames, 17);
   ASSERT_EQ(q.wave.model.size(), 3u);
   EXPECT_FLOAT_EQ(q.wave.model[1][1], 2.0f);
@@ -285,6 +341,21 @@ TEST(GestureParams, ABrokenFileIsAClearError) {
   Status st = gestures::ReadGestureParams(Temp("bad.yaml", "wave: {mu: 3, alpha: 0.5, model: [[1, 2, 3]]}\n"), &q);
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("a model frame has 2 values"), std::string::npos) << st.message();
+}
+
+TEST(GestureParams, AnUnknownNodSignalIsAClearError) {
+  gestures::GestureParams p = BankParams();
+  const std::string path = Temp("signal.yaml", "");
+  ASSERT_TRUE(gestures::WriteGestureParams(path, p).ok());
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("signal: head");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, 12, "signal: chin");
+  gestures::GestureParams q;
+  Status st = gestures::ReadGestureParams(Temp("signal.yaml", text), &q);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("nod.signal 'chin': use head, face or either"), std::string::npos) << st.message();
 }
 
 // ---- on the real recordings ----
