@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -437,7 +439,18 @@ int Listen(const std::vector<std::string>& wavs, const std::string& model, const
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// A run's length: finite, positive, at most 1e7 s (CLI::Range lets NaN through).
+const CLI::Validator kDuration(
+    [](const std::string& v) -> std::string {
+      char* end = nullptr;
+      const double d = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !std::isfinite(d) || d <= 0 || d > 1e7)
+        return "a number of seconds in (0, 1e7], got '" + v + "'";
+      return "";
+    },
+    "SECONDS");
+
+int Main(int argc, char** argv) {
   CLI::App app{"deixis: real-time gesture-based human-robot interaction"};
   app.require_subcommand(1);
 
@@ -456,7 +469,7 @@ int main(int argc, char** argv) {
   run->add_option("--process", process, "run only the operators placed in this process");
   run->add_flag("--fast", fast, "virtual clock, single thread: as fast as the machine allows");
   run->add_option("--report", report, "write the run report as JSON");
-  run->add_option("--duration", duration, "stop after this many seconds of (clock) time");
+  run->add_option("--duration", duration, "stop after this many seconds of (clock) time")->check(kDuration);
   run->add_flag("--quiet", quiet, "do not print health events");
 
   deixis::cli::TrainArgs train_args;
@@ -522,7 +535,7 @@ int main(int argc, char** argv) {
   record->add_option("--out", rec_out, "the capture (.mcap)")->required();
   record->add_option("--topics", rec_topics, "comma-separated topics (default: all)");
   record->add_flag("--fast", rec_fast, "virtual clock, single thread");
-  record->add_option("--duration", rec_duration, "stop after this many seconds of (clock) time");
+  record->add_option("--duration", rec_duration, "stop after this many seconds of (clock) time")->check(kDuration);
   record->add_option("--report", rec_report, "write the run report as JSON");
   record->add_flag("--visualize", rec_visualize, "add Foxglove channels: skeleton, floor, pointing ray, objects, depth cloud");
   std::string rp_capture, rp_profile, rp_json;
@@ -544,7 +557,7 @@ int main(int argc, char** argv) {
   auto* profilec = app.add_subcommand("profile", "a latency profiling run: percentiles, Chrome trace, HTML report");
   profilec->add_option("PROFILE", prof.profile, "profile YAML")->required();
   profilec->add_option("--out", prof.out_dir, "folder for profile.json, trace.json and report.html")->required();
-  profilec->add_option("--duration", prof.duration_s, "stop after this many seconds");
+  profilec->add_option("--duration", prof.duration_s, "stop after this many seconds")->check(kDuration);
   profilec->add_option("--process", prof.process, "profile only the operators placed in this process");
   std::string in_capture, in_json, in_topic;
   bool in_events = false;
@@ -612,4 +625,19 @@ int main(int argc, char** argv) {
   if (*simulate) return deixis::cli::Simulate(sim_opt);
   if (*listen) return Listen(listen_wavs, listen_model, listen_json);
   return 2;
+}
+
+// Whatever escapes a command (a bug, or input that a reader did not check) ends the program with
+// what it was and exit code 1, never an abort.
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "deixis: out of memory (an input declaring a size far larger than it holds?)\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "deixis: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "deixis: unexpected error\n");
+  }
+  return 1;
 }

@@ -116,6 +116,7 @@ Writer::~Writer() {
 
 Status Writer::Put(const std::vector<uint8_t>& bytes) {
   if (!error_.ok()) return error_;
+  if (f_ == nullptr) return error_ = DataLoss(fmt::format("{}: the capture is not open", path_));
   if (std::fwrite(bytes.data(), 1, bytes.size(), f_) != bytes.size())
     error_ = DataLoss(fmt::format("{}: write failed at offset {}: {}", path_, offset_, std::strerror(errno)));
   offset_ += bytes.size();
@@ -204,6 +205,7 @@ Status Writer::FlushChunk() {
 Status Writer::Close() {
   if (closed_) return error_;
   closed_ = true;
+  if (f_ == nullptr) return error_;  // the open failed: nothing to finish
   (void)FlushChunk();
   Out de;
   de.u32(0);  // no CRC of the data section (chunks carry their own)

@@ -85,15 +85,42 @@ class Loader {
   void Error(const Loc& loc, std::string msg) { errors_->push_back({loc, std::move(msg)}); }
   bool ok() const { return errors_->empty(); }
 
+  // The keys of a mapping, in order, each with the line it is on; a key that is not a plain name
+  // (`? [x, y]`) or that comes twice is reported (FILE:LINE) and left out.
+  struct Entry {
+    std::string key;
+    Src value;
+    Loc loc;
+  };
+  std::vector<Entry> Entries(const Src& map, std::string_view what) {
+    std::vector<Entry> out;
+    if (!map.node.IsMap()) return out;
+    std::map<std::string, int> seen;
+    for (auto it = map.node.begin(); it != map.node.end(); ++it) {
+      const Loc loc{map.file, it->first.Mark().line + 1};
+      if (!it->first.IsScalar()) {
+        Error(loc, fmt::format("a key in {} must be a plain name, got '{}'", what, Dump(it->first)));
+        continue;
+      }
+      std::string key = it->first.Scalar();
+      if (auto [at, fresh] = seen.emplace(key, loc.line); !fresh) {
+        Error(loc, fmt::format("'{}' is given twice in {} (first on line {})", key, what, at->second));
+        continue;
+      }
+      out.push_back({std::move(key), {it->second, map.file}, loc});
+    }
+    return out;
+  }
+
   // Checks that `map` has only keys from `allowed`; reports the others.
   void CheckKeys(const Src& map, std::initializer_list<std::string_view> allowed,
                  std::string_view what) {
-    for (auto it = map.node.begin(); it != map.node.end(); ++it) {
-      std::string key = it->first.as<std::string>();
+    for (const Entry& e : Entries(map, what)) {
+      const std::string& key = e.key;
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string list;
         for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        Error({map.file, it->first.Mark().line + 1},
+        Error(e.loc,
               fmt::format("unknown key '{}' in {} (allowed: {})", key, what, list));
       }
     }
@@ -102,12 +129,12 @@ class Loader {
   // `transport: qos:`, per topic; every key is checked, the topic must exist.
   void ParseQos(const Src& qos, GraphSpec* g) {
     if (!IsMap(qos, "`transport: qos`")) return;
-    for (auto it = qos.node.begin(); it != qos.node.end(); ++it) {
-      const std::string topic = it->first.as<std::string>();
-      const Src q{it->second, qos.file};
+    for (const Entry& e : Entries(qos, "`transport: qos`")) {
+      const std::string& topic = e.key;
+      const Src& q = e.value;
       const int t = g->TopicIndex(topic);
       if (t < 0) {
-        Error({qos.file, it->first.Mark().line + 1}, fmt::format("`transport: qos` names topic '{}', which no operator makes", topic));
+        Error(e.loc, fmt::format("`transport: qos` names topic '{}', which no operator makes", topic));
         continue;
       }
       if (!IsMap(q, fmt::format("`transport: qos: {}`", topic))) continue;
@@ -152,6 +179,11 @@ class Loader {
       return false;
     }
     YAML::Node root;
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) {
+      Error({path, 0}, "is a folder, not a profile file");
+      return false;
+    }
     try {
       root = YAML::LoadFile(path);
     } catch (const YAML::BadFile&) {
@@ -159,6 +191,9 @@ class Loader {
       return false;
     } catch (const YAML::ParserException& e) {
       Error({path, e.mark.line + 1}, fmt::format("YAML syntax error: {}", e.msg));
+      return false;
+    } catch (const std::exception& e) {
+      Error({path, 0}, fmt::format("cannot read the profile file: {}", e.what()));
       return false;
     }
     Src top{root, path};
@@ -200,13 +235,11 @@ class Loader {
     }
     if (auto h = Child(top, "hosts")) {
       if (IsMap(*h, "`hosts`"))
-        for (auto it = h->node.begin(); it != h->node.end(); ++it)
-          raw->hosts[it->first.as<std::string>()] = {it->second, path};
+        for (const Entry& e : Entries(*h, "`hosts`")) raw->hosts[e.key] = e.value;
     }
     if (auto p = Child(top, "processes")) {
       if (IsMap(*p, "`processes`"))
-        for (auto it = p->node.begin(); it != p->node.end(); ++it)
-          raw->processes[it->first.as<std::string>()] = {it->second, path};
+        for (const Entry& e : Entries(*p, "`processes`")) raw->processes[e.key] = e.value;
     }
     if (auto pl = Child(top, "placement")) {
       if (IsMap(*pl, "`placement`")) {
@@ -221,10 +254,10 @@ class Loader {
   }
 
   void ReadOperators(const Src& ops, bool deployment, RawProfile* raw) {
-    for (auto it = ops.node.begin(); it != ops.node.end(); ++it) {
-      std::string name = it->first.as<std::string>();
-      Src body{it->second, ops.file};
-      Loc key_loc{ops.file, it->first.Mark().line + 1};
+    for (const Entry& e : Entries(ops, "`operators`")) {
+      const std::string& name = e.key;
+      const Src& body = e.value;
+      const Loc& key_loc = e.loc;
       auto existing = raw->operators.find(name);
       if (deployment && existing == raw->operators.end()) {
         Error(key_loc, fmt::format("operator '{}' is not in the base profile: a deployment profile "
@@ -251,16 +284,14 @@ class Loader {
       if (auto v = Child(body, "budget_ms")) op.budget_ms = v;
       if (auto params = Child(body, "params")) {
         if (IsMap(*params, fmt::format("params of '{}'", name)))
-          for (auto p = params->node.begin(); p != params->node.end(); ++p) {
-            std::string key = p->first.as<std::string>();
-            op.params[key] = {p->second, ops.file};
-            op.param_key_locs[key] = {ops.file, p->first.Mark().line + 1};
+          for (const Entry& p : Entries(*params, fmt::format("params of '{}'", name))) {
+            op.params[p.key] = p.value;
+            op.param_key_locs[p.key] = p.loc;
           }
       }
       if (auto outs = Child(body, "outputs")) {
         if (IsMap(*outs, fmt::format("outputs of '{}'", name)))
-          for (auto o = outs->node.begin(); o != outs->node.end(); ++o)
-            op.outputs[o->first.as<std::string>()] = {o->second, ops.file};
+          for (const Entry& o : Entries(*outs, fmt::format("outputs of '{}'", name))) op.outputs[o.key] = o.value;
       }
       if (auto ins = Child(body, "inputs")) {
         if (IsMap(*ins, fmt::format("inputs of '{}'", name))) ReadInputs(*ins, deployment, &op);
@@ -269,10 +300,10 @@ class Loader {
   }
 
   void ReadInputs(const Src& ins, bool deployment, RawOperator* op) {
-    for (auto it = ins.node.begin(); it != ins.node.end(); ++it) {
-      std::string port = it->first.as<std::string>();
-      Src v{it->second, ins.file};
-      Loc loc{ins.file, it->first.Mark().line + 1};
+    for (const Entry& e : Entries(ins, fmt::format("inputs of '{}'", op->name))) {
+      const std::string& port = e.key;
+      const Src& v = e.value;
+      const Loc& loc = e.loc;
       RawInput* in = nullptr;
       for (auto& existing : op->inputs)
         if (existing.port == port) in = &existing;
@@ -335,11 +366,15 @@ class Loader {
     return e.c_str();
   }
 
-  int64_t Millis(const Src& s, std::string_view what) {
+  // A duration in milliseconds, bounded: at least `min_ms` (a period of a microsecond passes a
+  // positivity test and then burns a core on misses) and at most a day (1e13 would silently
+  // disable a deadline, 1e300 overflows nanoseconds).
+  int64_t Millis(const Src& s, std::string_view what, double min_ms = 0.001) {
+    constexpr double kMaxMs = 86'400'000.0;
     double ms = Scalar<double>(s, what, "a number of milliseconds", 0.0);
-    if (!(ms > 0) || !std::isfinite(ms)) {
-      Error(s.loc(), fmt::format("{} must be a positive number of milliseconds, got '{}'", what,
-                                 Dump(s.node)));
+    if (!std::isfinite(ms) || ms < min_ms || ms > kMaxMs) {
+      Error(s.loc(), fmt::format("{} must be a number of milliseconds in [{}, {}] (a day), got '{}'", what, min_ms,
+                                 kMaxMs, Dump(s.node)));
       return 0;
     }
     return static_cast<int64_t>(std::llround(ms * 1e6));
@@ -525,7 +560,7 @@ class Loader {
           }
         }
         if (ri->period_ms)
-          in.period_ns = Millis(*ri->period_ms, fmt::format("period_ms of '{}.{}'", name, port.name));
+          in.period_ns = Millis(*ri->period_ms, fmt::format("period_ms of '{}.{}'", name, port.name), 0.1);
         if (ri->back_edge) in.back_edge = Scalar<bool>(*ri->back_edge, "back_edge", "true or false", false);
         if (in.back_edge && in.policy == QueuePolicy::kBlock)
           Error(ri->loc, fmt::format("input '{}.{}' is a back edge with policy block, which can "
@@ -610,9 +645,14 @@ class Loader {
           g->executor.trace = Scalar<bool>({ex.node["trace"], ex.file}, "trace", "true or false", true);
         if (ex.node["seed"])
           g->executor.seed = Scalar<uint64_t>({ex.node["seed"], ex.file}, "seed", "an integer", 1);
-        if (ex.node["duration_s"])
-          g->executor.duration_s =
-              Scalar<double>({ex.node["duration_s"], ex.file}, "duration_s", "a number", 0);
+        if (ex.node["duration_s"]) {
+          const Src d{ex.node["duration_s"], ex.file};
+          g->executor.duration_s = Scalar<double>(d, "duration_s", "a number", 0);
+          if (!std::isfinite(g->executor.duration_s) || g->executor.duration_s < 0 || g->executor.duration_s > 1e7) {
+            Error(d.loc(), fmt::format("duration_s must be a number of seconds in [0, 1e7], got '{}'", Dump(d.node)));
+            g->executor.duration_s = 0;
+          }
+        }
       }
     }
     g->transport.system = g->name;

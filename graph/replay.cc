@@ -1,5 +1,7 @@
 #include "graph/replay.h"
 
+#include <charconv>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -71,7 +73,12 @@ Status Replay(const std::string& capture, const GraphSpec& spec, const Registry&
   result->capture_clock = "virtual";
   for (const auto& c : reader->channels()) {
     if (auto it = c.metadata.find("clock"); it != c.metadata.end()) result->capture_clock = it->second;
-    if (auto it = c.metadata.find("start_ns"); it != c.metadata.end()) start_ns = std::stoll(it->second);
+    if (auto it = c.metadata.find("start_ns"); it != c.metadata.end()) {
+      const std::string& v = it->second;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), start_ns);
+      if (ec != std::errc() || end != v.data() + v.size() || start_ns < 0)
+        return DataLoss(fmt::format("{}: channel '{}' has start_ns '{}', not a time in nanoseconds", capture, c.topic, v));
+    }
   }
   result->tolerance_ns = options.time_tolerance_ns >= 0 ? options.time_tolerance_ns
                          : result->capture_clock == "virtual" ? 0 : 5'000'000;

@@ -19,6 +19,21 @@ check "and prints FILE:LINE: message" 'grep -q "type_mismatch.yaml:9: message-ty
 "$deixis" run 2>/dev/null; rc=$?
 check "usage error exits 2" '[ $rc -eq 2 ]'
 
+# Hostile input (issue #14): each a clear error and exit 1 or 2, never an abort, a crash or a hang.
+for d in nan -5 inf 0; do
+  timeout 20 "$deixis" run "$src/profiles/sim.yaml" --duration "$d" 2>"$tmp/err" >/dev/null; rc=$?
+  check "run --duration $d is refused (exit 2)" '[ $rc -eq 2 ] && grep -q "a number of seconds in (0, 1e7]" "$tmp/err"'
+done
+timeout 20 "$deixis" check "$tmp" 2>"$tmp/err"; rc=$?
+check "check of a folder exits 1 and says so" '[ $rc -eq 1 ] && grep -q "is a folder, not a profile file" "$tmp/err"'
+timeout 20 "$deixis" segment "$tmp" 2>"$tmp/err"; rc=$?
+check "segment of a folder exits 1 at once" '[ $rc -eq 1 ] && grep -q "is a folder, not a PCD file" "$tmp/err"'
+: >"$tmp/empty.pcd"
+timeout 20 "$deixis" segment "$tmp/empty.pcd" 2>"$tmp/err"; rc=$?
+check "segment of an empty file exits 1" '[ $rc -eq 1 ] && grep -q "not a valid PCD file" "$tmp/err"'
+timeout 60 "$deixis" record "$src/profiles/sim.yaml" --fast --duration 1 --out "$tmp/no/such/folder/c.mcap" 2>"$tmp/err" >/dev/null; rc=$?
+check "record into a folder that does not exist exits 1" '[ $rc -eq 1 ] && grep -q "cannot create the capture" "$tmp/err"'
+
 "$deixis" describe --json "$tmp/d.json" >"$tmp/d.txt"; rc=$?
 check "describe exits 0" '[ $rc -eq 0 ]'
 check "describe lists skeleton_features" 'grep -q "^skeleton_features" "$tmp/d.txt"'

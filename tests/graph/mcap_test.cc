@@ -58,6 +58,17 @@ TEST(Mcap, WhatIsWrittenIsReadBackInTimeOrderWithItsChannelsAndSchemas) {
   EXPECT_EQ(range.front().sequence, 100u);
 }
 
+// A capture that cannot be created is an error at Open, and nothing is written on destruction
+// (the destructor wrote to the null file handle: SIGSEGV).
+TEST(Mcap, ACaptureThatCannotBeCreatedIsAnErrorAndNoCrash) {
+  for (const std::string path : {std::string("/nonexistent-folder/c.mcap"), std::filesystem::temp_directory_path().string()}) {
+    std::unique_ptr<Writer> w;
+    Status st = Writer::Open(path, "deixis-test", &w);
+    EXPECT_FALSE(st.ok()) << path;
+    EXPECT_NE(st.message().find("cannot create the capture"), std::string::npos) << st.message();
+  }
+}
+
 TEST(Mcap, ACaptureCutOffMidWriteIsReadUpToItsLastWholeChunk) {
   const std::string path = WriteSample("cut.mcap");
   const auto size = std::filesystem::file_size(path);

@@ -8,11 +8,34 @@
 #include <fstream>
 #include <iterator>
 
+#include "graph/mcap.h"
+#include "graph/replay.h"
 #include "tests/graph/test_util.h"
 #include "tests/operators/data_dir.h"
 
 namespace deixis::testing {
 namespace {
+
+// A capture whose channel metadata has a start_ns that is not a number aborted replay in stoll.
+TEST(Replay, ACaptureWithANonNumericStartIsAClearError) {
+  const std::string path = WriteTemp("bad_start.mcap", "");
+  {
+    std::unique_ptr<mcap::Writer> w;
+    ASSERT_TRUE(mcap::Writer::Open(path, "sim", &w).ok());
+    const uint16_t s = w->AddSchema("deixis.msg.BodyFrame", "flatbuffer", {1, 2, 3});
+    w->AddChannel(s, "body", "flatbuffer", {{"type", "BodyFrame"}, {"start_ns", "12abc"}});
+    ASSERT_TRUE(w->Close().ok());
+  }
+  graph::GraphSpec spec;
+  std::vector<graph::ProfileError> errors;
+  ASSERT_TRUE(graph::LoadProfile(std::string(DEIXIS_SOURCE_DIR) + "/profiles/sim.yaml", graph::Registry::Global(),
+                                 &spec, &errors));
+  graph::ReplayResult result;
+  Status st = graph::Replay(path, spec, graph::Registry::Global(), {}, &result);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("channel 'body' has start_ns '12abc', not a time in nanoseconds"), std::string::npos)
+      << st.message();
+}
 
 TEST(Pipeline, RecordingProfileAnnouncesTheGesturesOfHupbaSequence10InOrder) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");

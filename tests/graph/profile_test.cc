@@ -157,5 +157,13 @@ TEST(Profiles, MissingFileIsAClearError) {
   EXPECT_EQ(errors[0].ToString(), "/nonexistent/profile.yaml:0: cannot open the profile file");
 }
 
+// A folder given as a profile was an uncaught std::ios_failure (abort).
+TEST(Profiles, AFolderIsNotAProfile) {
+  const std::string dir = (kSource / "tests/fixtures/profiles/broken/extends_folder.d").string();
+  std::vector<graph::ProfileError> errors = LoadErrors(dir);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].ToString(), dir + ":0: is a folder, not a profile file");
+}
+
 }  // namespace
 }  // namespace deixis::testing

@@ -14,6 +14,62 @@
 namespace deixis {
 namespace {
 
+// ---- hostile files: each is a clear error, never a crash or a gigabyte allocation ----
+
+std::string TempFile(const std::string& name, const std::string& bytes) {
+  const auto dir = std::filesystem::temp_directory_path() / "deixis-tests";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / (std::to_string(::getpid()) + "-" + name);
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path.string();
+}
+
+std::string LoadError(const std::string& path) {
+  ingest::Cloud c;
+  Status st = ingest::LoadPcd(path, &c);
+  return st.ok() ? "" : st.message();
+}
+
+const char* kHeader =
+    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\n";
+
+// PCL's reader crashed (SIGSEGV) on these, or allocated what the header declared.
+TEST(HostileClouds, EmptyRandomFolderAndLyingHeadersAreClearErrors) {
+  EXPECT_NE(LoadError(TempFile("empty.pcd", "")).find("no DATA line"), std::string::npos);
+  std::string noise(3000, '\0');
+  for (size_t i = 0; i < noise.size(); ++i) noise[i] = static_cast<char>((i * 2654435761u) >> 13);
+  EXPECT_NE(LoadError(TempFile("noise.pcd", noise)).find("not a valid PCD file"), std::string::npos);
+  EXPECT_NE(LoadError(std::filesystem::temp_directory_path().string()).find("is a folder"), std::string::npos);
+  auto with = [](std::string h, const std::string& from, const std::string& to) {
+    h.replace(h.find(from), from.size(), to);
+    return h;
+  };
+  const std::string two_points(24, '\0');
+  EXPECT_TRUE(LoadError(TempFile("ok.pcd", std::string(kHeader) + "DATA binary\n" + two_points)).empty());
+  EXPECT_NE(LoadError(TempFile("w.pcd", with(kHeader, "WIDTH 2", "WIDTH 2147483647") + "DATA binary\n" + two_points))
+                .find("WIDTH x HEIGHT"),
+            std::string::npos);
+  EXPECT_NE(LoadError(TempFile("neg.pcd", with(kHeader, "WIDTH 2", "WIDTH -5") + "DATA binary\n" + two_points))
+                .find("WIDTH is not one non-negative integer"),
+            std::string::npos);
+  EXPECT_NE(LoadError(TempFile("count.pcd", with(kHeader, "COUNT 1 1 1", "COUNT 1000000000 1 1") + "DATA binary\n" +
+                                                two_points))
+                .find("SIZE or COUNT"),
+            std::string::npos);
+  EXPECT_NE(LoadError(TempFile("short.pcd", std::string(kHeader) + "DATA binary\n" + two_points.substr(0, 10)))
+                .find("24 bytes of points declared, 10 in the file"),
+            std::string::npos);
+  const std::string zero_sizes(8, '\0');
+  EXPECT_NE(LoadError(TempFile("zero.pcd", std::string(kHeader) + "DATA binary_compressed\n" + zero_sizes + "abcd"))
+                .find("compressed size 0"),
+            std::string::npos);
+  std::string huge = std::string("\x04\0\0\0", 4) + std::string("\xff\xff\xff\xff", 4) + "abcd";
+  EXPECT_NE(LoadError(TempFile("huge.pcd", std::string(kHeader) + "DATA binary_compressed\n" + huge))
+                .find("uncompressed size 4294967295"),
+            std::string::npos);
+}
+
 seg::SegmentOptions Options() {
   seg::SegmentOptions o;
   o.ransac.max_tilt_deg = 90;    // the dominant plane: these cameras look down at the table
