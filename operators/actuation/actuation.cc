@@ -27,6 +27,9 @@ Actuation::Actuation(const graph::Params& p) : speech_out_(p.GetString("speech_o
   l.max_goal_distance_m = static_cast<float>(p.GetDouble("max_goal_distance_m"));
   l.max_base_speed_m_s = static_cast<float>(p.GetDouble("max_base_speed_m_s"));
   backend_ = std::make_unique<robot::SimRobot>(l);
+  robot::GuardLimits g;
+  g.workspace_m = l.max_goal_distance_m;
+  guard_ = robot::CommandGuard(g);
 }
 
 void Actuation::Publish(graph::Context& ctx) {
@@ -50,11 +53,22 @@ Status Actuation::Process(graph::Context& ctx) {
   const msg::RobotCommand* c = ctx.Get(kCommands);
   if (c == nullptr) return OkStatus();
   const int action = static_cast<int>(c->action());
-  if (action > static_cast<int>(dialogue::Command::Kind::kShowObject))
-    return InvalidArgument("robot command with an action the simulated robot does not know");
+  backend_->Advance(ctx.NowNs(), &out_);
+  // Checked where it enters (command_guard.h): refused with a health event, never executed.
+  auto refuse = [&](dialogue::Command::Kind kind, const std::string& why) {
+    out_.push_back({robot::Status::State::kRefused, c->id(), kind, 0, why, ctx.NowNs()});
+    ctx.Report(msg::Severity::Warning, fmt::format("robot command {} refused: {}", c->id(), why));
+    Publish(ctx);
+    return OkStatus();
+  };
+  if (action < 0 || action > static_cast<int>(dialogue::Command::Kind::kShowObject))
+    return refuse(dialogue::Command::Kind::kSay, fmt::format("unknown action {}", action));
   dialogue::Command cmd{static_cast<dialogue::Command::Kind>(action), c->text() ? c->text()->str() : "",
                         c->goal() ? Eigen::Vector3f(c->goal()->x(), c->goal()->y(), c->goal()->z()) : Eigen::Vector3f::Zero()};
-  backend_->Advance(ctx.NowNs(), &out_);
+  const bool needs_goal = cmd.kind == dialogue::Command::Kind::kDriveTo || cmd.kind == dialogue::Command::Kind::kWalkTo ||
+                          cmd.kind == dialogue::Command::Kind::kShowObject;
+  if (needs_goal && c->goal() == nullptr) return refuse(cmd.kind, "no goal");
+  if (std::string why; !guard_.Allow(cmd, backend_->Position(), ctx.NowNs(), &why)) return refuse(cmd.kind, why);
   backend_->Submit(c->id(), cmd, ctx.NowNs(), &out_);
   Reap(ctx, false);
   if (cmd.kind == dialogue::Command::Kind::kSay && (speech_out_ == "device" || (speech_out_ == "wav" && !speech_dir_.empty()))) {

@@ -7,7 +7,10 @@
 // Parameters
 //   backend              string  sim (the simulated Wifibot + NAO); a real robot backend implements
 //                                robot::Backend
-//   max_goal_distance_m  double  goals further than this are refused whatever the command says
+//   max_goal_distance_m  double  goals further than this from the robot (all three axes) are refused
+//                                whatever the command says; every command is checked first
+//                                (command_guard.h: finite goals, the workspace, Say length and rate)
+//                                and a refused one is a RobotStatus Refused and a health event
 //   max_base_speed_m_s   double  the base never drives faster
 //   speech_out           string  where the robot's Says are spoken by espeak-ng: `device` (the sound
 //                                card), `wav` (files in speech_dir), `auto` (the sound card when the
@@ -19,6 +22,7 @@
 #include <memory>
 
 #include "graph/operator.h"
+#include "operators/actuation/command_guard.h"
 #include "operators/actuation/sim_robot.h"
 
 namespace deixis::ops {
@@ -40,6 +44,7 @@ class Actuation final : public graph::Operator {
   std::string speech_out_, speech_dir_;
   std::vector<int> speaking_;  // espeak-ng processes not yet collected
   std::unique_ptr<robot::Backend> backend_;
+  robot::CommandGuard guard_{robot::GuardLimits{}};
   std::vector<robot::Status> out_;
   int64_t scheduled_ = -1;
 };

@@ -47,6 +47,8 @@ class Backend {
   virtual void Advance(int64_t now_ns, std::vector<Status>* out) = 0;
   // When something will next happen (-1: nothing pending).
   virtual int64_t NextEventNs() const = 0;
+  // Where the robot (its base) is now, in the frame of the goals.
+  virtual Eigen::Vector3f Position() const = 0;
 };
 
 class SimRobot final : public Backend {
@@ -55,6 +57,7 @@ class SimRobot final : public Backend {
   void Submit(uint32_t id, const dialogue::Command& c, int64_t now_ns, std::vector<Status>* out) override;
   void Advance(int64_t now_ns, std::vector<Status>* out) override;
   int64_t NextEventNs() const override;
+  Eigen::Vector3f Position() const override { return base_; }
 
   const Eigen::Vector3f& base() const { return base_; }  // base position, camera frame of its start
   bool humanoid_on_base() const { return on_base_; }

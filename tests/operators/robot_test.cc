@@ -4,10 +4,72 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "operators/actuation/command_guard.h"
+
 namespace deixis::robot {
 namespace {
 
 using Kind = dialogue::Command::Kind;
+
+// The hostile commands: NaN and infinite goals, y = 1e30, chained goals that each stay
+// near the previous one, forty Says in a row.
+TEST(CommandGuard, RefusesWhatNoStrangerMayMakeTheRobotDo) {
+  CommandGuard g(GuardLimits{});
+  std::string why;
+  const Eigen::Vector3f at(0, 0, 0);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(g.Allow({Kind::kShowObject, "", {nan, 0, 1}}, at, 0, &why));
+  EXPECT_EQ(why, "goal is not a finite position");
+  EXPECT_FALSE(g.Allow({Kind::kWalkTo, "", {0, 0, inf}}, at, 0, &why));
+  EXPECT_FALSE(g.Allow({Kind::kDriveTo, "", {0, 1e30f, 1}}, at, 0, &why));
+  EXPECT_NE(why.find("outside its 6.0 m workspace"), std::string::npos) << why;
+  EXPECT_TRUE(g.Allow({Kind::kDriveTo, "", {0, -0.7f, 2.4f}}, at, 0, &why));
+  // Chained goals 5.9 m apart: measured from the robot, the second is 11.8 m away.
+  EXPECT_TRUE(g.Allow({Kind::kDriveTo, "", {0, 0, 5.9f}}, at, 0, &why));
+  EXPECT_FALSE(g.Allow({Kind::kDriveTo, "", {0, 0, 11.8f}}, at, 0, &why));
+  EXPECT_FALSE(g.Allow({Kind::kSay, std::string(301, 'a'), {}}, at, 0, &why));
+  int spoken = 0;
+  for (int i = 0; i < 40; ++i) spoken += g.Allow({Kind::kSay, "hello", {}}, at, i * 10'000'000ll, &why);
+  EXPECT_EQ(spoken, 6);  // the burst, in 0.4 s
+  EXPECT_TRUE(g.Allow({Kind::kSay, "hello", {}}, at, 3'000'000'000ll, &why));  // refilled
+}
+
+// Property: whatever the command, an accepted goal is finite and within the workspace of the
+// robot's position, and nothing crashes.
+TEST(CommandGuard, RandomCommandsNeverPassWithABadGoal) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> kind(0, 5), pick(0, 5);
+  std::uniform_real_distribution<float> u(-20, 20);
+  const float special[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity(), 1e30f, -1e30f, 0.0f};
+  CommandGuard g(GuardLimits{});
+  SimRobot robot(Limits{});
+  std::vector<Status> out;
+  int accepted_goals = 0;
+  for (int i = 0; i < 20000; ++i) {
+    dialogue::Command c{static_cast<Kind>(kind(rng)), std::string(pick(rng) * 80, 'x'), {}};
+    for (int k = 0; k < 3; ++k) c.goal[k] = pick(rng) == 0 ? special[pick(rng)] : u(rng);
+    const int64_t now = i * 50'000'000ll;
+    robot.Advance(now, &out);
+    std::string why;
+    if (!g.Allow(c, robot.Position(), now, &why)) {
+      EXPECT_FALSE(why.empty());
+      continue;
+    }
+    if (c.kind == Kind::kDriveTo || c.kind == Kind::kWalkTo || c.kind == Kind::kShowObject) {
+      ASSERT_TRUE(c.goal.allFinite());
+      ASSERT_LE((c.goal - robot.Position()).norm(), 6.0f);
+      ++accepted_goals;
+    }
+    robot.Submit(static_cast<uint32_t>(i), c, now, &out);
+    ASSERT_TRUE(robot.Position().allFinite());
+  }
+  EXPECT_GT(accepted_goals, 100);  // the property was exercised
+}
 
 TEST(SimRobot, SpeaksWhileItMovesAndRunsEachChannelInOrder) {
   SimRobot r({});
