@@ -61,7 +61,7 @@ TEST(Mcap, WhatIsWrittenIsReadBackInTimeOrderWithItsChannelsAndSchemas) {
 // A capture that cannot be created is an error at Open, and nothing is written on destruction
 // (the destructor wrote to the null file handle: SIGSEGV).
 TEST(Mcap, ACaptureThatCannotBeCreatedIsAnErrorAndNoCrash) {
-  for (const std::string path : {std::string("/nonexistent-folder/c.mcap"), std::filesystem::temp_directory_path().string()}) {
+  for (const std::string& path : {std::string("/nonexistent-folder/c.mcap"), std::filesystem::temp_directory_path().string()}) {
     std::unique_ptr<Writer> w;
     Status st = Writer::Open(path, "deixis-test", &w);
     EXPECT_FALSE(st.ok()) << path;
