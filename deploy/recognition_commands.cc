@@ -44,10 +44,13 @@ bool LoadData(const std::vector<std::string>& dirs, bool normalize_wave,
   return true;
 }
 
-nlohmann::json Head(const gestures::FaceParams& f, const gestures::HeadParams& h) {
-  if (f.method == "swings")
-    return {{"amplitude_deg", h.swings.amplitude_deg}, {"min_swings", h.swings.min_swings},
-            {"max_swing_frames", h.swings.max_swing_frames}, {"dominance", h.swings.dominance}};
+nlohmann::json Head(const gestures::FaceParams& f, const gestures::HeadParams& h, bool nod = false) {
+  if (f.method == "swings") {
+    nlohmann::json j = {{"amplitude_deg", h.swings.amplitude_deg}, {"min_swings", h.swings.min_swings},
+                        {"max_swing_frames", h.swings.max_swing_frames}, {"dominance", h.swings.dominance}};
+    if (nod) j["signal"] = h.signal;
+    return j;
+  }
   return {{"mu", h.mu}};
 }
 
@@ -66,12 +69,7 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
                       {"forward_dominance", p.wave.swings.forward_dominance}};
   return {{"wave", wave},
           {"face", {{"method", p.face.method}, {"every_f", p.face.every_f}, {"threshold_deg", p.face.threshold_deg}}},
-          {"nod", p.face.method == "swings" ? [&] {
-             nlohmann::json j = Head(p.face, p.nod);
-             j["signal"] = p.nod.signal;
-             return j;
-           }()
-                                            : Head(p.face, p.nod)},
+          {"nod", Head(p.face, p.nod, /*nod=*/true)},
           {"negate", Head(p.face, p.negate)},
           {"point", {{"min_hand_hip_m", p.point.min_hand_hip_m},
                      {"min_elbow_rad", p.point.min_elbow_rad},
