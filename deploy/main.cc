@@ -484,6 +484,9 @@ int Main(int argc, char** argv) {
       ->check(CLI::IsMember({"paper", "swings"}));
   train->add_option("--wave-method", train_args.wave_method, "dtw (the paper), swings (hand oscillation) or both")
       ->check(CLI::IsMember({"dtw", "swings", "both"}));
+  train->add_option("--select", train_args.select,
+                    "best (the paper: the best configuration) or plateau (the best mean over it and its grid neighbours)")
+      ->check(CLI::IsMember({"best", "plateau"}));
   train->add_flag("--normalize-wave", train_args.normalize_wave, "divide δw by the arm length");
   train->add_option("--json", train_args.json, "write the figures as JSON");
   train->add_option("--plots", train_args.plots, "write the two Fig. 8 plots (SVG) into this folder");

@@ -66,7 +66,10 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
                       {"max_swing_frames", p.wave.swings.max_swing_frames},
                       {"min_height_m", p.wave.swings.min_height_m}, {"dominance", p.wave.swings.dominance},
                       {"arc_min_height_m", p.wave.swings.arc_min_height_m},
-                      {"forward_dominance", p.wave.swings.forward_dominance}};
+                      {"forward_dominance", p.wave.swings.forward_dominance},
+                      {"arc_dominance", p.wave.swings.arc_dominance},
+                      {"sweep_min_height_m", p.wave.swings.sweep_min_height_m},
+                      {"sweep_dominance", p.wave.swings.sweep_dominance}};
   return {{"wave", wave},
           {"face", {{"method", p.face.method}, {"every_f", p.face.every_f}, {"threshold_deg", p.face.threshold_deg}}},
           {"nod", Head(p.face, p.nod, /*nod=*/true)},
@@ -256,6 +259,7 @@ int Train(const TrainArgs& a) {
   opt.face_method = a.face_method;
   opt.normalize_wave = a.normalize_wave;
   opt.wave_method = a.wave_method;
+  opt.select = a.select;
   opt.progress = [](const std::string& s) {
     std::printf("  %s\n", s.c_str());
     std::fflush(stdout);
@@ -284,7 +288,7 @@ int Train(const TrainArgs& a) {
   if (!a.json.empty()) {
     nlohmann::json j{{"command", "train"}, {"data", a.data}, {"models", models_dir}, {"params", a.out},
                      {"seconds", res.seconds}, {"configurations", res.configurations},
-                     {"chosen", ParamsJson(res.params)}, {"warnings", warnings}};
+                     {"chosen", ParamsJson(res.params)}, {"select", a.select}, {"warnings", warnings}};
     j["folds"] = nlohmann::json::array();
     for (const auto& f : res.folds) j["folds"].push_back({{"left_out", f.left_out}, {"params", ParamsJson(f.params)}});
     if (!res.folds.empty()) {

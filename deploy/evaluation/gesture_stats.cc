@@ -50,7 +50,7 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
       };
       const double seconds = (iv.end - iv.begin + 1) / kFps;
       add("duration_s", seconds);
-      std::vector<double> lx[2], ly[2], elbow[2], hip[2], elev[2], reach[2], pitch, yaw, fpitch;
+      std::vector<double> lx[2], ly[2], elbow[2], hip[2], elev[2], reach[2], arm_angle[2], pitch, yaw, fpitch;
       int faces = 0;
       for (int i = iv.begin; i <= iv.end; ++i) {
         const auto& sk = s.recording.frames[i].skeleton;
@@ -62,6 +62,12 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
           elbow[side].push_back(a.elbow_angle);
           hip[side].push_back(a.hip_hand);
           reach[side].push_back((a.hand - a.shoulder).norm());
+          // The arm's angle from upright in the frontal plane, outwards positive (the person's right
+          // is +x in every reader's frame): negative when the hand crosses over the head. Only
+          // while the hand is above its shoulder: MSR Action3D labels the whole clip, the hand at
+          // rest by the hip included.
+          const float out = side ? a.hand.x() - a.shoulder.x() : a.shoulder.x() - a.hand.x();
+          if (a.hand.y() > a.shoulder.y()) arm_angle[side].push_back(std::atan2(out, a.hand.y() - a.shoulder.y()));
           const Eigen::Vector3f d = (a.hand - a.elbow).normalized();
           elev[side].push_back(std::asin(std::clamp(-d.y(), -1.0f, 1.0f)) * kDeg);  // below horizontal
         }
@@ -94,6 +100,12 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
           const bool two = PeakToPeak(lx[1 - arm]) >= 0.5 * PeakToPeak(lx[arm]);
           add("two_handed_share", two ? 1.0 : 0.0);
           add("straight_arm_share", straight && !two ? 1.0 : 0.0);
+          if (straight || two) {
+            // Where the sweep of an arm swinging about its shoulder is centred (the middle of its
+            // range of angles from upright): the simulator's straight-arm and two-handed waves.
+            const auto [lo, hi] = std::minmax_element(arm_angle[arm].begin(), arm_angle[arm].end());
+            if (lo != arm_angle[arm].end()) add("arm_centre_rad", 0.5 * (*lo + *hi));
+          }
           if (straight) {
             // The arm's sweep about the shoulder: the hand's sideways travel over its reach.
             const double r = Mean(reach[arm]);
@@ -159,6 +171,7 @@ sim::Population PopulationFrom(const GestureStats& st, const std::string& proven
   p.wave_hz = get("wave", "frequency_hz");
   p.bent_swing_rad = get("wave", "bent_swing_p2p_rad");
   p.straight_swing_rad = get("wave", "straight_swing_p2p_rad");
+  p.straight_centre_rad = get("wave", "arm_centre_rad");
   p.straight_arm_share = get("wave", "straight_arm_share").mean;
   p.two_handed_share = get("wave", "two_handed_share").mean;
   p.nod_s = get("nod", "duration_s");

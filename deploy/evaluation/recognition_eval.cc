@@ -209,13 +209,23 @@ Grid PaperGrid() {
   // in no fold: the face tracker's pitch also swings 15-20 degrees in every head shake.
   g.nod_signal = {"head"};
   // Two swings: announced by the second, as a wave must be to be answered in time.
+  // Amplitudes at most 0.28 m, although the search chooses the top of the range: a turning point
+  // is known only once the hand has come back by the amplitude, and at 0.32 HuPBA's waves were
+  // announced 2.0 s after they began (1.2 s at 0.28) and the simulated population's straight-arm
+  // and two-handed waves were missed; the F1 the search maximises sees neither. Swings up to 90
+  // frames: UTKinect's subjects cross both arms over the head in half-swings of 1.5-2.7 s. Ranges
+  // that no fold chose were narrowed to keep the grid's size (arc height 0.2 and 0.45, dominance
+  // 1.5, forward dominance 0, swings of 30 frames).
   g.wave_amplitude_m = Range(0.08f, 0.28f, 0.04f);
   g.wave_min_swings = {2};
-  g.wave_max_swing_frames = {30, 45, 60, 75};
+  g.wave_max_swing_frames = {45, 60, 75, 90};
   g.wave_min_height_m = Range(-0.2f, 0.0f, 0.1f);
-  g.wave_dominance = {0.5f, 1.0f, 1.5f};
-  g.wave_arc_min_height_m = {0.2f, 0.3f, 0.45f};
-  g.wave_forward_dominance = {0.0f, 0.5f, 1.0f};
+  g.wave_dominance = {0.5f, 1.0f};
+  g.wave_arc_min_height_m = {0.3f};
+  g.wave_forward_dominance = {0.5f, 1.0f};
+  g.wave_arc_dominance = {0.0f, 1.0f, 1.2f};
+  g.wave_sweep_dominance = {0.0f, 3.0f};  // 0: no sweeps (then the height is not varied)
+  g.wave_sweep_min_height_m = {-0.35f, -0.45f};
   return g;
 }
 
@@ -268,6 +278,9 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
   else if (name == "wave_dominance") g->wave_dominance = values;
   else if (name == "wave_arc_min_height_m") g->wave_arc_min_height_m = values;
   else if (name == "wave_forward_dominance") g->wave_forward_dominance = values;
+  else if (name == "wave_arc_dominance") g->wave_arc_dominance = values;
+  else if (name == "wave_sweep_dominance") g->wave_sweep_dominance = values;
+  else if (name == "wave_sweep_min_height_m") g->wave_sweep_min_height_m = values;
   else
     return InvalidArgument(fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, "
                                        "F_p, swing_*, wave_*)",
@@ -276,13 +289,21 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
 }
 
 size_t GridSize(const Grid& g) {
+  // Sweeps off (0) need no height; each other sweep dominance goes with every height.
+  size_t sweeps = 0;
+  bool off = false;
+  for (float sd : g.wave_sweep_dominance) {
+    if (sd > 0) sweeps += g.wave_sweep_min_height_m.size();
+    else off = true;
+  }
+  sweeps += off ? 1 : 0;
   return g.mu_wave.size() * g.alpha.size() +
          g.mu_face.size() * g.threshold_deg.size() * g.every_f.size() +
          (1 + g.nod_signal.size()) * g.swing_amplitude_deg.size() * g.swing_min.size() * g.swing_max_frames.size() *
              g.swing_dominance.size() +
          g.wave_amplitude_m.size() * g.wave_min_swings.size() * g.wave_max_swing_frames.size() *
              g.wave_min_height_m.size() * g.wave_dominance.size() * g.wave_arc_min_height_m.size() *
-             g.wave_forward_dominance.size() +
+             g.wave_forward_dominance.size() * g.wave_arc_dominance.size() * sweeps +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size();
 }
 
@@ -493,8 +514,17 @@ std::vector<gestures::SwingParams> SwingGrid(const std::vector<float>& amplitude
 // best mean Jaccard; the first in grid order on a tie. The F1 is pooled within each dataset and
 // averaged over the datasets (and over its gestures): each population counts the same, however
 // many clips it has (MSR Action3D has 30 times as many sequences as UTKinect).
+//
+// `dims` (the grid's ranges, outermost first, as the configurations were enumerated; empty for the
+// paper's choice, TrainOptions::select "best"): the F1 that decides is the mean over the
+// configuration and its neighbours in the grid (one step along one range), "plateau". With three
+// HuPBA subjects in a fold several configurations nearly tie, and the one picked was often an
+// isolated peak that failed on the subject left out (negate: 0.29 for HuPBA user 2); one whose
+// neighbours also do well depends less on the people it was tuned on. It is not the default: on
+// the four populations it raised negate (0.72 -> 0.89) and lost nods (0.94 -> 0.69: the subtle
+// nodder's 2 degrees are the edge of the range, and their neighbours at 4 miss them).
 size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
-              const std::string& left_out, int group_first, int gestures) {
+              const std::string& left_out, int group_first, int gestures, const std::vector<size_t>& dims = {}) {
   std::vector<std::string> datasets;
   std::vector<int> ds_of(seqs.size());
   for (size_t s = 0; s < seqs.size(); ++s) {
@@ -502,8 +532,7 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
     if (it == datasets.end()) it = datasets.insert(datasets.end(), seqs[s].dataset);
     ds_of[s] = static_cast<int>(it - datasets.begin());
   }
-  size_t best = 0;
-  double best_f1 = -1, best_j = -1;
+  std::vector<double> f1s(t.size()), js(t.size());
   std::vector<std::array<Counts, 2>> pooled(datasets.size());
   std::vector<std::array<bool, 2>> any(datasets.size());
   for (size_t c = 0; c < t.size(); ++c) {
@@ -531,13 +560,32 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
           f1 += pooled[d][g].F1();
           ++terms;
         }
-    f1 = terms ? f1 / terms : 0;
-    const double j = jn ? jsum / jn : 0;
-    if (f1 > best_f1 + 1e-12 || (std::fabs(f1 - best_f1) <= 1e-12 && j > best_j + 1e-12)) {
-      best = c;
-      best_f1 = f1;
-      best_j = j;
+    f1s[c] = terms ? f1 / terms : 0;
+    js[c] = jn ? jsum / jn : 0;
+  }
+  std::vector<double> decide = f1s;
+  size_t total = 1;
+  for (size_t d : dims) total *= d;
+  if (!dims.empty() && total == t.size()) {
+    for (size_t c = 0; c < t.size(); ++c) {
+      double sum = f1s[c];
+      int n = 1;
+      size_t stride = 1;
+      for (size_t k = dims.size(); k-- > 0;) {  // the innermost range has stride 1
+        const size_t digit = (c / stride) % dims[k];
+        if (digit > 0) sum += f1s[c - stride], ++n;
+        if (digit + 1 < dims[k]) sum += f1s[c + stride], ++n;
+        stride *= dims[k];
+      }
+      decide[c] = sum / n;
     }
+  }
+  size_t best = 0;
+  for (size_t c = 1; c < t.size(); ++c) {
+    const double d = decide[c] - decide[best];
+    if (d > 1e-12 || (std::fabs(d) <= 1e-12 && (f1s[c] > f1s[best] + 1e-12 ||
+                                                (std::fabs(f1s[c] - f1s[best]) <= 1e-12 && js[c] > js[best] + 1e-12))))
+      best = c;
   }
   return best;
 }
@@ -546,6 +594,8 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
 
 Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& models,
              const TrainOptions& opt, TrainResult* out) {
+  if (opt.select != "best" && opt.select != "plateau")
+    return InvalidArgument(fmt::format("selection '{}': use best or plateau", opt.select));
   const auto t0 = std::chrono::steady_clock::now();
   const Grid& g = opt.grid;
   auto say = [&](const std::string& s) {
@@ -581,6 +631,15 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   // straight-arm waves of other people.
   std::vector<gestures::WaveSwingParams> hand;
   std::vector<std::vector<Cell>> hand_t;
+  std::vector<std::pair<float, float>> sweeps;  // (dominance, height); off (0) once, with no height
+  for (float sd : g.wave_sweep_dominance)
+    for (size_t k = 0; k < g.wave_sweep_min_height_m.size() && (sd > 0 || k == 0); ++k)
+      sweeps.push_back({sd, g.wave_sweep_min_height_m[k]});
+  const std::vector<size_t> hand_dims{g.wave_amplitude_m.size(),      g.wave_min_swings.size(),
+                                      g.wave_max_swing_frames.size(), g.wave_min_height_m.size(),
+                                      g.wave_dominance.size(),        g.wave_arc_min_height_m.size(),
+                                      g.wave_forward_dominance.size(), g.wave_arc_dominance.size(),
+                                      sweeps.size()};
   if (opt.wave_method != "dtw") {
     for (float a : g.wave_amplitude_m)
       for (int n : g.wave_min_swings)
@@ -588,7 +647,9 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
           for (float h : g.wave_min_height_m)
             for (float dom : g.wave_dominance)
               for (float mh : g.wave_arc_min_height_m)
-                for (float fd : g.wave_forward_dominance) hand.push_back({a, n, mf, h, dom, mh, fd});
+                for (float fd : g.wave_forward_dominance)
+                  for (float ad : g.wave_arc_dominance)
+                    for (auto [sd, sh] : sweeps) hand.push_back({a, n, mf, h, dom, mh, fd, ad, sh, sd});
     say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(), seqs.size()));
     hand_t = Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {
       GestureParams p = base;
@@ -673,19 +734,25 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     return Evaluate(frames[seq_index(s)], s, p, {3});
   });
 
+  const std::vector<size_t> swing_dims{g.swing_amplitude_deg.size(), g.swing_min.size(), g.swing_max_frames.size(),
+                                       g.swing_dominance.size()};
+  std::vector<size_t> nod_dims{nod_signals.size()};
+  nod_dims.insert(nod_dims.end(), swing_dims.begin(), swing_dims.end());
+  const bool plateau = opt.select == "plateau";
+  auto dims = [&](std::vector<size_t> d) { return plateau ? d : std::vector<size_t>{}; };
   auto params_for = [&](const std::string& left_out) {
     GestureParams p = base;
-    const WaveCfg& w = wave[Choose(wave_t, seqs, left_out, 0, 1)];
+    const WaveCfg& w = wave[Choose(wave_t, seqs, left_out, 0, 1, dims({g.mu_wave.size(), g.alpha.size()}))];
     p.wave.mu = w.mu;
     p.wave.alpha = w.alpha;
     if (opt.wave_method == "swings") {
       p.wave.method = "swings";
-      p.wave.swings = hand[Choose(hand_t, seqs, left_out, 0, 1)];
+      p.wave.swings = hand[Choose(hand_t, seqs, left_out, 0, 1, dims(hand_dims))];
     } else if (opt.wave_method == "both") {
       p.wave.method = "both";
-      p.wave.swings = hand[Choose(hand_t, seqs, left_out, 0, 1)];
+      p.wave.swings = hand[Choose(hand_t, seqs, left_out, 0, 1, dims(hand_dims))];
     }
-    const FaceCfg& f = face[Choose(face_t, seqs, left_out, 1, 2)];
+    const FaceCfg& f = face[Choose(face_t, seqs, left_out, 1, 2, dims({g.every_f.size(), g.threshold_deg.size(), g.mu_face.size()}))];
     p.face.every_f = f.f;
     p.face.threshold_deg = f.d;
     p.nod.mu = p.negate.mu = f.mu;
@@ -693,12 +760,12 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     p.negate.model = face_models.at({f.f, f.d}).second;
     if (opt.face_method == "swings") {
       p.face.method = "swings";
-      const size_t nc = Choose(nod_t, seqs, left_out, 1, 1);
+      const size_t nc = Choose(nod_t, seqs, left_out, 1, 1, dims(nod_dims));
       p.nod.swings = swings[nc % swings.size()];
       p.nod.signal = nod_signals[nc / swings.size()];
-      p.negate.swings = swings[Choose(negate_t, seqs, left_out, 2, 1)];
+      p.negate.swings = swings[Choose(negate_t, seqs, left_out, 2, 1, dims(swing_dims))];
     }
-    const PointCfg& pc = point[Choose(point_t, seqs, left_out, 3, 1)];
+    const PointCfg& pc = point[Choose(point_t, seqs, left_out, 3, 1, dims({g.min_hand_hip_m.size(), g.min_elbow_rad.size(), g.point_frames.size()}))];
     p.point.min_hand_hip_m = pc.td;
     p.point.min_elbow_rad = pc.tea;
     p.point.frames = pc.fp;

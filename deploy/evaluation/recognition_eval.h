@@ -66,7 +66,7 @@ struct Grid {
   std::vector<int> swing_min, swing_max_frames;
   // wave method "swings" (wave_swings.h)
   std::vector<float> wave_amplitude_m, wave_min_height_m, wave_dominance, wave_arc_min_height_m,
-      wave_forward_dominance;
+      wave_forward_dominance, wave_arc_dominance, wave_sweep_min_height_m, wave_sweep_dominance;
   std::vector<int> wave_min_swings, wave_max_swing_frames;
 };
 // The ranges of paper 3.1.1 (T_d: its "step 0.5" is read as 0.05; F_p, not given, 5..30 step 5),
@@ -144,6 +144,9 @@ struct TrainOptions {
   bool normalize_wave = false;        // the sequences must have been prepared the same way
   std::string wave_method = "dtw";    // or "swings"
   bool cross_validate = true;
+  // How a fold picks its configuration: "best" (the paper) or "plateau" (the best mean F1 over the
+  // configuration and its neighbours in the grid; see Choose in the .cc).
+  std::string select = "best";
   std::function<void(const std::string&)> progress;  // one line at a time
 };
 

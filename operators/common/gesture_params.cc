@@ -132,10 +132,17 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
       ws.dominance = sw["dominance"].as<float>();
       ws.arc_min_height_m = sw["arc_min_height_m"].as<float>();
       ws.forward_dominance = sw["forward_dominance"].as<float>();
+      // Added later: a profile written before them has arcs without a dominance test and no sweeps.
+      if (sw["arc_dominance"]) ws.arc_dominance = sw["arc_dominance"].as<float>();
+      if (sw["sweep_min_height_m"]) ws.sweep_min_height_m = sw["sweep_min_height_m"].as<float>();
+      if (sw["sweep_dominance"]) ws.sweep_dominance = sw["sweep_dominance"].as<float>();
       if (!(ws.amplitude_m > 0) || ws.min_swings < 1 || ws.max_swing_frames < 2 || !std::isfinite(ws.min_height_m) ||
-          !(ws.dominance >= 0) || !(ws.forward_dominance >= 0) || !std::isfinite(ws.arc_min_height_m))
+          !(ws.dominance >= 0) || !(ws.forward_dominance >= 0) || !std::isfinite(ws.arc_min_height_m) ||
+          !(ws.arc_dominance >= 0) || !(ws.sweep_dominance >= 0) || !std::isfinite(ws.arc_dominance) ||
+          !std::isfinite(ws.sweep_dominance) || !std::isfinite(ws.sweep_min_height_m))
         return InvalidArgument(fmt::format("{}: wave.swings: amplitude_m > 0, min_swings >= 1, max_swing_frames >= 2, "
-                                           "dominance and forward_dominance >= 0",
+                                           "dominance, forward_dominance, arc_dominance and sweep_dominance >= 0, "
+                                           "heights finite",
                                            path));
     }
     if (w["source"]) {
@@ -218,7 +225,10 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::Key << "min_height_m" << YAML::Value << p.wave.swings.min_height_m;
   e << YAML::Key << "dominance" << YAML::Value << p.wave.swings.dominance;
   e << YAML::Key << "arc_min_height_m" << YAML::Value << p.wave.swings.arc_min_height_m;
-  e << YAML::Key << "forward_dominance" << YAML::Value << p.wave.swings.forward_dominance << YAML::EndMap;
+  e << YAML::Key << "forward_dominance" << YAML::Value << p.wave.swings.forward_dominance;
+  e << YAML::Key << "arc_dominance" << YAML::Value << p.wave.swings.arc_dominance;
+  e << YAML::Key << "sweep_min_height_m" << YAML::Value << p.wave.swings.sweep_min_height_m;
+  e << YAML::Key << "sweep_dominance" << YAML::Value << p.wave.swings.sweep_dominance << YAML::EndMap;
   if (!p.wave.source.empty()) WriteSource(e, p.wave.source, path); else WriteModel(e, p.wave.model, 2);
   e << YAML::EndMap;
   e << YAML::Key << "face" << YAML::Value << YAML::Flow << YAML::BeginMap;

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace deixis::sim {
 
@@ -99,7 +100,8 @@ Status ReadScenario(const std::string& path, Scenario* out) {
           }
           const double v = kv.second.as<double>();
           double* f = k == "wave_s" ? &s.style.wave_s : k == "wave_hz" ? &s.style.wave_hz
-                    : k == "wave_swing_rad" ? &s.style.wave_swing_rad : k == "nod_s" ? &s.style.nod_s
+                    : k == "wave_swing_rad" ? &s.style.wave_swing_rad
+                    : k == "wave_centre_rad" ? &s.style.wave_centre_rad : k == "nod_s" ? &s.style.nod_s
                     : k == "nod_hz" ? &s.style.nod_hz : k == "nod_face_deg" ? &s.style.nod_face_deg
                     : k == "shake_s" ? &s.style.shake_s : k == "shake_hz" ? &s.style.shake_hz
                     : k == "shake_face_deg" ? &s.style.shake_face_deg : k == "point_hold_s" ? &s.style.point_hold_s
@@ -111,7 +113,10 @@ Status ReadScenario(const std::string& path, Scenario* out) {
           } else {
             *f = v;
           }
-          if (!(v > 0)) return InvalidArgument(fmt::format("{}:{}: style figure '{}' must be positive", path, line(kv.first), k));
+          // The centre of an arm's swing is an angle from upright, negative over the head.
+          if (k == "wave_centre_rad" ? !(std::fabs(v) <= 1.6) : !(v > 0))
+            return InvalidArgument(fmt::format("{}:{}: style figure '{}' must be {}", path, line(kv.first), k,
+                                               k == "wave_centre_rad" ? "within ±1.6 rad" : "positive"));
         }
       }
     }

@@ -34,14 +34,18 @@ Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
     return std::clamp(std::normal_distribution<double>(sp.mean, sp.sd)(rng), lo, hi);
   };
   Defaults d;
-  d.wave_s = draw(pop.wave_s, 1.2, 4.0);
   d.wave_hz = draw(pop.wave_hz, 0.5, 2.0);
+  // A wave is at least one back-and-forth of the hand, beside the 0.4 s raise and lowering: the
+  // duration and the frequency are drawn apart (their spreads across people are measured apart), and
+  // a 1.2 s wave at 0.5 Hz, half a swing, is not one anybody makes.
+  d.wave_s = draw(pop.wave_s, std::max(1.2, 0.8 + 1.0 / d.wave_hz), 4.0);
   const double u = std::uniform_real_distribution<double>(0, 1)(rng);
   d.wave_style = u < pop.two_handed_share                               ? WaveStyle::kTwoHanded
                  : u < pop.two_handed_share + pop.straight_arm_share ? WaveStyle::kStraightArm
                                                                       : WaveStyle::kBentElbow;
   d.wave_swing_rad = d.wave_style == WaveStyle::kBentElbow ? draw(pop.bent_swing_rad, 0.5, 2.2) / 2
                                                            : draw(pop.straight_swing_rad, 0.3, 2.4) / 2;
+  d.wave_centre_rad = draw(pop.straight_centre_rad, -0.3, 1.4);
   d.nod_s = draw(pop.nod_s, 1.5, 5.0);
   d.nod_hz = draw(pop.nod_hz, 0.4, 1.5);
   d.nod_face_deg = draw(pop.nod_face_deg, 12.0, 60.0) / 2;
@@ -54,11 +58,12 @@ Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
 }
 
 namespace {
-const char* const kSpreads[] = {"wave_s", "wave_hz", "bent_swing_rad", "straight_swing_rad", "nod_s",
-                                "nod_hz", "nod_face_deg", "shake_s", "shake_hz", "shake_face_deg",
+const char* const kSpreads[] = {"wave_s", "wave_hz", "bent_swing_rad", "straight_swing_rad", "straight_centre_rad",
+                                "nod_s", "nod_hz", "nod_face_deg", "shake_s", "shake_hz", "shake_face_deg",
                                 "point_hold_s", "point_elbow_rad"};
 Population::Spread* SpreadOf(Population& p, const std::string& k) {
-  Population::Spread* all[] = {&p.wave_s, &p.wave_hz, &p.bent_swing_rad, &p.straight_swing_rad, &p.nod_s,
+  Population::Spread* all[] = {&p.wave_s, &p.wave_hz, &p.bent_swing_rad, &p.straight_swing_rad,
+                               &p.straight_centre_rad, &p.nod_s,
                                &p.nod_hz, &p.nod_face_deg, &p.shake_s, &p.shake_hz, &p.shake_face_deg,
                                &p.point_hold_s, &p.point_elbow_rad};
   for (size_t i = 0; i < std::size(kSpreads); ++i)
@@ -226,12 +231,13 @@ ingest::BodySample BodySim::At(double t) {
           fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
           break;
         }
-        // A straight arm about the shoulder, from a little out of upright; with both arms, the
-        // other one mirrors it (in and out together).
+        // A straight arm about the shoulder, swinging about its centre (Population::
+        // straight_centre_rad: people swing the raised arm over the head more than out to the
+        // side); with both arms, the other one mirrors it (in and out together).
         for (int a : {s, 1 - s}) {
           if (a != s && d_.wave_style != WaveStyle::kTwoHanded) continue;
           const float o = a == 1 ? 1.0f : -1.0f;
-          const float phi = static_cast<float>(o * (0.15 + amp + swing));  // 0: straight up
+          const float phi = static_cast<float>(o * (d_.wave_centre_rad + swing));  // 0: straight up
           const Eigen::Vector3f dir = Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.1f).normalized();
           upper_dir[a] = ((1 - w) * upper_dir[a] + w * dir).normalized();
           fore_dir[a] = ((1 - w) * fore_dir[a] + w * dir).normalized();

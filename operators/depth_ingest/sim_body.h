@@ -62,6 +62,7 @@ const char* WaveStyleName(WaveStyle w);
 // scenario that gives no style; simulated users are drawn from a Population.
 struct Defaults {
   double wave_s = 2.2, wave_hz = 1.0, wave_swing_rad = 0.7;
+  double wave_centre_rad = 0.88;  // straight arm and two hands: the swing's centre from upright
   WaveStyle wave_style = WaveStyle::kBentElbow;
   double nod_s = 3.1, nod_hz = 0.73, nod_face_deg = 17.5;
   double shake_s = 3.0, shake_hz = 1.08, shake_face_deg = 37.5;
@@ -82,6 +83,9 @@ struct Population {
   // Peak-to-peak swings: of the elbow angle for bent-elbow waves, of the arm about the shoulder
   // for straight-arm ones (radians).
   Spread wave_s, wave_hz, bent_swing_rad, straight_swing_rad;
+  // Where straight-arm and two-handed swings are centred: the arm's angle from upright in the
+  // frontal plane, outwards positive (radians).
+  Spread straight_centre_rad;
   double straight_arm_share = 0, two_handed_share = 0;  // of people's waves
   Spread nod_s, nod_hz, nod_face_deg, shake_s, shake_hz, shake_face_deg, point_hold_s, point_elbow_rad;
   std::string provenance;

@@ -39,9 +39,11 @@ bool WaveSwings::SwingCounts(size_t from, size_t to, float* travel) const {
   const float dx = b.x - a.x, dox = b.ox - a.ox;  // NaN when the other hand was not tracked
   const bool mirrored = std::isfinite(dox) && dx * dox < 0 && std::fabs(dox) >= 0.5f * std::fabs(dx);
   if (*travel < p_.forward_dominance * (zmax - zmin)) return false;
-  if (hmax >= p_.arc_min_height_m) return true;  // an arc
-  if (mirrored) return false;                    // a clap
-  return hmin >= p_.min_height_m && *travel >= p_.dominance * (hmax - hmin);  // held up
+  const float rise = hmax - hmin;
+  if (hmax >= p_.arc_min_height_m) return *travel >= p_.arc_dominance * rise;  // an arc, not a stroke
+  if (mirrored) return false;                                                 // a clap
+  if (hmin >= p_.min_height_m && *travel >= p_.dominance * rise) return true;   // held up
+  return p_.sweep_dominance > 0 && hmin >= p_.sweep_min_height_m && *travel >= p_.sweep_dominance * rise;  // a sweep
 }
 
 void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {

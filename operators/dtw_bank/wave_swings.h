@@ -26,6 +26,15 @@
 //       and goes sideways more than up and down (|Δx| ≥ `dominance` · the range of h): the
 //       bent-elbow wave and the horizontal arm wave. Drawing in the air and a golf or tennis
 //       swing go up and down too.
+//       An arc must also go sideways at least `arc_dominance` times as far as up and down: a
+//       whole-arm wave swings 1-6 times as far sideways as it rises and falls (median 1.7-3.2 in
+//       MSR Action3D's high and two-hand waves and UTKinect's waves), the strokes of a drawn X,
+//       a hand catch or a golf swing that pass over the shoulder 0.5-1.0 times.
+//     - a sweep: the hand stays at least `sweep_min_height_m` (below the shoulder, at the chest)
+//       and moves almost only sideways, |Δx| ≥ `sweep_dominance` · the range of h: the
+//       horizontal arm wave across the chest (MSR Action3D's a02: 0.6-1.0 m sideways and 0.03-0.2
+//       m up and down, 20-40 cm below the shoulder), and people who wave with the forearm level.
+//       Off when `sweep_dominance` is 0.
 //    When the other hand mirrors the swing (moves the other way sideways, at least half as far),
 //    only an arc counts: two arms swinging in and out together are a two-handed wave when the
 //    hands go up over the head and a clap when they stay in front of the chest or the shoulders.
@@ -54,6 +63,9 @@ struct WaveSwingParams {
   float dominance = 1.0f;
   float arc_min_height_m = 0.30f;
   float forward_dominance = 0.5f;
+  float arc_dominance = 0.0f;        // 0: any arc counts (the recogniser before it existed)
+  float sweep_min_height_m = -0.35f;
+  float sweep_dominance = 0.0f;      // 0: no sweeps
 };
 
 class WaveSwings {

@@ -5,6 +5,7 @@ wave_s: {mean: 3.8873, sd: 2.6545}
 wave_hz: {mean: 0.7928, sd: 0.3000}
 bent_swing_rad: {mean: 1.3944, sd: 0.3758}
 straight_swing_rad: {mean: 1.4651, sd: 0.3991}
+straight_centre_rad: {mean: 0.3251, sd: 0.2039}
 nod_s: {mean: 3.0883, sd: 0.7269}
 nod_hz: {mean: 0.7306, sd: 0.2004}
 nod_face_deg: {mean: 35.3020, sd: 10.3251}

@@ -409,6 +409,15 @@ TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
 // each fold's choice is exactly what training on the other subjects alone chooses. Not vacuous: at
 // least one fold's choice differs from the choice on every subject (so a fold that peeked at the
 // left-out subject would be seen).
+TEST(Losocv, AnUnknownWayOfChoosingIsAnError) {
+  eval::TrainOptions opt;
+  opt.select = "median";
+  eval::TrainResult r;
+  const Status st = eval::Train({}, {}, opt, &r);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("use best or plateau"), std::string::npos) << st.message();
+}
+
 TEST(Losocv, AFoldNeverSeesTheSubjectItScores) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
@@ -495,6 +504,7 @@ TEST(GestureStats, TheCommittedPopulationIsTheRecordingsOwn) {
   const std::pair<const sim::Population::Spread*, const sim::Population::Spread*> pairs[] = {
       {&now.wave_s, &committed.wave_s},           {&now.wave_hz, &committed.wave_hz},
       {&now.bent_swing_rad, &committed.bent_swing_rad}, {&now.straight_swing_rad, &committed.straight_swing_rad},
+      {&now.straight_centre_rad, &committed.straight_centre_rad},
       {&now.nod_s, &committed.nod_s},             {&now.nod_hz, &committed.nod_hz},
       {&now.nod_face_deg, &committed.nod_face_deg}, {&now.shake_s, &committed.shake_s},
       {&now.shake_hz, &committed.shake_hz},       {&now.shake_face_deg, &committed.shake_face_deg},

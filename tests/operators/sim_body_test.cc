@@ -98,12 +98,17 @@ TEST(SimBody, ItsGesturesAreRecognisedWithTheParametersTrainedOnRealPeople) {
 TEST(SimBody, StraightArmAndTwoHandedWavesAreWaves) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");
   const gestures::GestureParams p = Shipped();
+  Population pop;
+  ASSERT_TRUE(ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop).ok());
   for (WaveStyle style : {WaveStyle::kBentElbow, WaveStyle::kStraightArm, WaveStyle::kTwoHanded}) {
     Defaults d;
     d.wave_style = style;
     d.wave_s = 3.0;
     d.wave_hz = 0.8;
-    d.wave_swing_rad = style == WaveStyle::kBentElbow ? 0.7 : 0.73;  // half the measured mean p2p swings
+    // The population's mean person: half the measured mean peak-to-peak swings, about the measured
+    // centre.
+    d.wave_swing_rad = (style == WaveStyle::kBentElbow ? pop.bent_swing_rad.mean : pop.straight_swing_rad.mean) / 2;
+    d.wave_centre_rad = pop.straight_centre_rad.mean;
     Person person;
     person.feet = {-1.3f, -0.7f, 2.3f};
     BodySim body(person, {{Action::kWave, 1.0}}, 42, d);

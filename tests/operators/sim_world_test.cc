@@ -131,7 +131,8 @@ TEST(Population, ABrokenPopulationFileIsAClearError) {
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("`wave_hz: {mean, sd}` missing"), std::string::npos) << st.message();
   std::string all;
-  for (const char* k : {"wave_s", "wave_hz", "bent_swing_rad", "straight_swing_rad", "nod_s", "nod_hz", "nod_face_deg",
+  for (const char* k : {"wave_s", "wave_hz", "bent_swing_rad", "straight_swing_rad", "straight_centre_rad", "nod_s",
+                        "nod_hz", "nod_face_deg",
                         "shake_s", "shake_hz", "shake_face_deg", "point_hold_s", "point_elbow_rad"})
     all += std::string(k) + ": {mean: 1, sd: 0.1}\n";
   st = ReadPopulation(Write("p1.yaml", all), &pop);

@@ -106,6 +106,29 @@ HandPath Punch(float period, int from, int to) {
   };
 }
 
+// Drawing an X in the air over the shoulder: from the upper left down to the lower right, up to
+// the upper right, down to the lower left, and again; the hand goes up and down more than sideways.
+HandPath DrawX(int stroke, int from, int to) {
+  return [=](int i) {
+    if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
+    const int k = (i - from) % (3 * stroke);
+    const float t = static_cast<float>(k % stroke) / stroke;
+    Eigen::Vector3f tl(-0.2f, 0.45f, -0.3f), br(0.2f, -0.35f, -0.3f), tr(0.2f, 0.45f, -0.3f), bl(-0.2f, -0.35f, -0.3f);
+    if (k < stroke) return Eigen::Vector3f(tl + t * (br - tl));
+    if (k < 2 * stroke) return Eigen::Vector3f(br + t * (tr - br));
+    return Eigen::Vector3f(tr + t * (bl - tr));
+  };
+}
+// The horizontal arm wave (MSR Action3D a02): the outstretched arm sweeps across the chest, 25 cm
+// below the shoulder, 70 cm from side to side, barely going up or down.
+HandPath Sweep(float period, int from, int to) {
+  return [=](int i) {
+    if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
+    const float c = std::sin(2 * kPi * (i - from) / period);
+    return Eigen::Vector3f(0.35f * c, -0.25f + 0.04f * c * c, -0.45f);
+  };
+}
+
 WaveSwingParams Params() {
   WaveSwingParams p;
   p.amplitude_m = 0.12f;
@@ -144,6 +167,32 @@ TEST(WaveSwings, ClapsPunchesAndALoweredHandAreNot) {
   EXPECT_FALSE(Recognised(Waves(Params(), low, Rest(), 200))) << "at the hip";
   // Swings smaller than the amplitude.
   EXPECT_FALSE(Recognised(Waves(Params(), BentElbow(0.04f, 30, 30, 150), Rest(), 200))) << "tiny";
+}
+
+TEST(WaveSwings, AnArcMustGoSidewaysMoreThanUpAndDown) {
+  WaveSwingParams p = Params();
+  p.amplitude_m = 0.2f;
+  p.max_swing_frames = 60;
+  // Without the arc's dominance test the strokes of an X over the shoulder are arcs.
+  EXPECT_TRUE(Recognised(Waves(p, DrawX(15, 30, 210), Rest(), 260))) << "arcs without a dominance test";
+  p.arc_dominance = 1.0f;
+  EXPECT_FALSE(Recognised(Waves(p, DrawX(15, 30, 210), Rest(), 260))) << "drawing an X";
+  EXPECT_TRUE(Recognised(Waves(p, StraightArm(36, 30, 150), Rest(), 200))) << "straight arm";
+  EXPECT_TRUE(Recognised(Waves(p, Arc(1, 60, 30, 210), Arc(-1, 60, 30, 210), 260))) << "two-handed arcs";
+}
+
+TEST(WaveSwings, ASweepAcrossTheChestCountsOnlyWhenSweepsAreOn) {
+  WaveSwingParams p = Params();
+  p.min_height_m = 0.0f;
+  p.amplitude_m = 0.2f;
+  EXPECT_FALSE(Recognised(Waves(p, Sweep(30, 30, 150), Rest(), 200))) << "below the shoulder, sweeps off";
+  p.sweep_dominance = 3.0f;
+  p.sweep_min_height_m = -0.35f;
+  EXPECT_TRUE(Recognised(Waves(p, Sweep(30, 30, 150), Rest(), 200))) << "the horizontal arm wave";
+  // Still not at the hip, nor two hands clapping at the chest.
+  auto low = [](int i) { return Eigen::Vector3f(0.3f * std::sin(2 * kPi * i / 30.0f), -0.55f, -0.1f); };
+  EXPECT_FALSE(Recognised(Waves(p, low, Rest(), 200))) << "at the hip";
+  EXPECT_FALSE(Recognised(Waves(p, Clap(1, 20, 30, 150), Clap(-1, 20, 30, 150), 200))) << "clap";
 }
 
 TEST(WaveSwings, AnnouncedWithinTwoSwingsAndReportsTheWholeWaving) {
