@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -136,6 +137,17 @@ Status Replay(const std::string& capture, const GraphSpec& spec, const Registry&
   // What the graph produces now, on every captured topic that is not an input (the runtime's own
   // health topics carry wall-clock budgets: not compared).
   std::map<std::string, std::vector<MessagePtr>> produced;
+  for (const auto& t : spec.topics)
+    if (!source_topics.count(t.name) && t.producer >= 0 && reader->FindChannel(t.name) == nullptr)
+      result->missing_topics.push_back(t.name);
+  // A replay that compares nothing, or not a topic the graph produces, proves nothing: it is an
+  // error that names what the capture lacks (a capture made with `record: {topics: ...}`, or by
+  // another profile), never "identical".
+  if (!result->missing_topics.empty() && !options.update)
+    return FailedPrecondition(fmt::format(
+        "{}: no channel for {} of the topics this profile produces ({}): nothing could be compared there; record "
+        "them (all topics: no `record: topics`), or replay with the profile the capture was made with",
+        capture, result->missing_topics.size(), fmt::join(result->missing_topics, ", ")));
   for (const auto& t : spec.topics) {
     if (source_topics.count(t.name) || t.producer < 0 || reader->FindChannel(t.name) == nullptr) continue;
     DEIXIS_RETURN_IF_ERROR(exec->Tap(t.name, [&produced, name = t.name](const MessagePtr& m) { produced[name].push_back(m); }));
@@ -192,6 +204,11 @@ Status Replay(const std::string& capture, const GraphSpec& spec, const Registry&
                ReplayDifference{t.name, n < want.size() ? want[n]->sequence : 0, n,
                                 {"message count", std::to_string(want.size()), std::to_string(got.size())}});
   }
+  if (result->compared == 0 && !result->first && !options.update)
+    return FailedPrecondition(fmt::format("{}: no output message was compared (the graph produced nothing that the "
+                                          "capture holds, and the capture nothing it produced): this replay proves "
+                                          "nothing",
+                                          capture));
   return OkStatus();
 }
 

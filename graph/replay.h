@@ -33,6 +33,9 @@ struct ReplayResult {
   size_t compared = 0;                  // output messages compared
   std::map<std::string, size_t> per_topic;  // compared, by topic
   std::vector<std::string> input_topics;
+  // Topics the profile produces that the capture has no channel for (then the replay is an error,
+  // unless it updates the capture).
+  std::vector<std::string> missing_topics;
   std::optional<ReplayDifference> first;
   double wall_s = 0, capture_s = 0;     // replay time and the capture's span
   int64_t tolerance_ns = 0;

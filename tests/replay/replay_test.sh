@@ -28,6 +28,16 @@ check "a changed parameter fails the replay" '[ $rc -eq 1 ]'
 check "naming the first difference: topic, seq, field, both values" \
   'grep -q "DIFFERENT: topic pointing.target, message seq 0 (#0), field target.x: capture .*, replay " "$tmp/c.txt"'
 
+# A capture of the sources alone has none of the graph's outputs: replaying it compares nothing,
+# which must fail and name the topics it lacks (it printed "0 outputs compared ... identical").
+printf 'extends: %s\nname: only_sources\nrecord: {topics: [body, depth, audio, sim.truth], out: %s}\n' \
+  "$here/sim_short.yaml" "$tmp/sources.mcap" >"$tmp/only_sources.yaml"
+"$deixis" run "$tmp/only_sources.yaml" --fast >/dev/null 2>&1
+"$deixis" replay "$tmp/sources.mcap" "$here/sim_short.yaml" >"$tmp/s.txt" 2>&1; rc=$?
+tail -1 "$tmp/s.txt"
+check "a capture without the graph's outputs fails the replay, naming what it lacks" \
+  '[ $rc -eq 1 ] && grep -q "no channel for 11 of the topics this profile produces (.*robot.commands" "$tmp/s.txt" && ! grep -q "^identical" "$tmp/s.txt"'
+
 cp "$here/sim_short.mcap" "$tmp/a.mcap"; cp "$here/sim_short.mcap" "$tmp/b.mcap"
 "$deixis" replay "$tmp/a.mcap" "$here/sim_short.yaml" --update >/dev/null
 "$deixis" replay "$tmp/b.mcap" "$here/sim_short.yaml" --update >/dev/null
