@@ -38,8 +38,15 @@ void HeadSwings::Push(int64_t index, bool valid, float v, float other, std::vect
     direction_ = 0;
     return;
   }
-  // A run of swings that has gone quiet for too long is over.
-  if (!turns_.empty() && index - turns_.back().index > p_.max_swing_frames) {
+  // A run of swings is over when the swing in progress can no longer count (its extreme is already
+  // further than max_swing_frames from the last turning point) or nothing has turned for twice
+  // that (the head held still). Not when the current frame is max_swing_frames past the last turn:
+  // a turning point is only known once the head has come back by the amplitude, some frames after
+  // it, and a shake of 20-frame half-swings was ended in the middle by that (HuPBA user 2 with the
+  // 30-frame limit the folds without them chose).
+  if (!turns_.empty() && direction_ != 0 &&
+      (extreme_.index - turns_.back().index > p_.max_swing_frames ||
+       index - turns_.back().index > 2 * p_.max_swing_frames)) {
     EndGesture(out);
   }
   if (direction_ == 0) {

@@ -224,6 +224,31 @@ TEST(HeadSwings, IgnoresSmallSwingsAndSwingsOfTheOtherAxis) {
 // swings ±10° (HuPBA: a shake moves the tracked pitch by 15-20°). The nods are one gesture that
 // ends where the shake begins; judged over the whole run, the shake's yaw would have made the
 // pitch not dominant and the nods would have been lost (or, recognised early, absorbed the shake).
+// A shake whose turning points are only known well after them: the face swings ±40° in 20
+// frames from turn to turn, lingering near each extreme for 12 frames (HuPBA user 2: 39-40° for
+// ten frames before turning back), so each turn is confirmed ~15 frames after it, 35 frames after
+// the turn before, with a 30-frame limit on a swing. The swings themselves are 20 frames: a shake.
+// (It was ended swing after swing: the limit was measured to the frame that confirmed the turn.)
+TEST(HeadSwings, ATurnKnownLateStillContinuesTheShake) {
+  gestures::SwingParams p{30.0f, 2, 30, 1.5f};
+  gestures::HeadSwings h(p);
+  std::vector<gestures::HeadSwings::Event> ev;
+  int i = 0;
+  for (; i < 20; ++i) h.Push(i, true, -40, 0, &ev);
+  for (int half = 0; half < 5; ++half) {
+    const float s = half % 2 == 0 ? 1.0f : -1.0f;  // towards +40, then -40, ...
+    for (int k = 1; k <= 8; ++k, ++i) h.Push(i, true, s * (-40 + 80 * k / 8.0f), 0, &ev);   // the swing
+    for (int k = 1; k <= 12; ++k, ++i) h.Push(i, true, s * (40 - 4 * k / 12.0f), 0, &ev);  // lingering
+  }
+  for (int k = 0; k < 60; ++k, ++i) h.Push(i, true, 0, 0, &ev);
+  h.Flush(&ev);
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev[0].type, gestures::HeadSwings::Event::Type::kRecognized);
+  int recognised = 0;
+  for (const auto& e : ev) recognised += e.type == gestures::HeadSwings::Event::Type::kRecognized;
+  EXPECT_EQ(recognised, 1);  // one shake, not pieces of it
+}
+
 TEST(HeadSwings, EachSwingMustBeDominantSoANodNextToAShakeEndsThere) {
   gestures::SwingParams p{6.0f, 2, 20, 2.0f};
   gestures::HeadSwings h(p);
