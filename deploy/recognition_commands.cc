@@ -47,7 +47,8 @@ bool LoadData(const std::vector<std::string>& dirs, bool normalize_wave,
 nlohmann::json Head(const gestures::FaceParams& f, const gestures::HeadParams& h, bool nod = false) {
   if (f.method == "swings") {
     nlohmann::json j = {{"amplitude_deg", h.swings.amplitude_deg}, {"min_swings", h.swings.min_swings},
-                        {"max_swing_frames", h.swings.max_swing_frames}, {"dominance", h.swings.dominance}};
+                        {"max_swing_frames", h.swings.max_swing_frames}, {"dominance", h.swings.dominance},
+                        {"median", h.swings.median}};
     if (nod) j["signal"] = h.signal;
     return j;
   }

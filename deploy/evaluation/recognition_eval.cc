@@ -205,6 +205,11 @@ Grid PaperGrid() {
   g.swing_min = {1, 2};
   g.swing_max_frames = IntRange(10, 60, 5);
   g.swing_dominance = {1.0f, 1.5f, 2.0f, 3.0f};
+  // The angles as given, or each the median of three: for the face tracker's yaw and pitch (the
+  // shake), whose single-frame jumps end shakes and make false ones. Not for the nod's head joint:
+  // tried there, a fold chose it and lost HuPBA user 3's 2-degree nods (nod 0.95 -> 0.86).
+  g.swing_median = {1, 3};
+  g.nod_swing_median = {1};
   // The face's pitch ("face", "either") was tried (`--grid nod_signal=head,face,either`) and chosen
   // in no fold: the face tracker's pitch also swings 15-20 degrees in every head shake.
   g.nod_signal = {"head"};
@@ -271,6 +276,8 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
   else if (name == "swing_min") g->swing_min = ints();
   else if (name == "swing_max_frames") g->swing_max_frames = ints();
   else if (name == "swing_dominance") g->swing_dominance = values;
+  else if (name == "swing_median") g->swing_median = ints();
+  else if (name == "nod_swing_median") g->nod_swing_median = ints();
   else if (name == "wave_amplitude_m") g->wave_amplitude_m = values;
   else if (name == "wave_min_swings") g->wave_min_swings = ints();
   else if (name == "wave_max_swing_frames") g->wave_max_swing_frames = ints();
@@ -299,8 +306,8 @@ size_t GridSize(const Grid& g) {
   sweeps += off ? 1 : 0;
   return g.mu_wave.size() * g.alpha.size() +
          g.mu_face.size() * g.threshold_deg.size() * g.every_f.size() +
-         (1 + g.nod_signal.size()) * g.swing_amplitude_deg.size() * g.swing_min.size() * g.swing_max_frames.size() *
-             g.swing_dominance.size() +
+         g.swing_amplitude_deg.size() * g.swing_min.size() * g.swing_max_frames.size() * g.swing_dominance.size() *
+             (g.swing_median.size() + g.nod_signal.size() * g.nod_swing_median.size()) +
          g.wave_amplitude_m.size() * g.wave_min_swings.size() * g.wave_max_swing_frames.size() *
              g.wave_min_height_m.size() * g.wave_dominance.size() * g.wave_arc_min_height_m.size() *
              g.wave_forward_dominance.size() * g.wave_arc_dominance.size() * sweeps +
@@ -501,12 +508,14 @@ Cell Evaluate(const std::vector<gestures::FrameInput>& frames, const PreparedSeq
 }
 
 // Every combination of the swing detector's ranges, for the given amplitudes.
-std::vector<gestures::SwingParams> SwingGrid(const std::vector<float>& amplitudes, const Grid& g) {
+std::vector<gestures::SwingParams> SwingGrid(const std::vector<float>& amplitudes, const Grid& g,
+                                             const std::vector<int>& medians) {
   std::vector<gestures::SwingParams> out;
   for (float a : amplitudes)
     for (int n : g.swing_min)
       for (int mf : g.swing_max_frames)
-        for (float dom : g.swing_dominance) out.push_back({a, n, mf, dom});
+        for (float dom : g.swing_dominance)
+          for (int med : medians) out.push_back({a, n, mf, dom, med});
   return out;
 }
 
@@ -696,19 +705,20 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   });
 
   // Head swings (our method): each gesture on its own; the nod over each of its signals too.
-  std::vector<gestures::SwingParams> swings;
+  std::vector<gestures::SwingParams> swings, nod_swings;
   std::vector<std::string> nod_signals;
   std::vector<std::vector<Cell>> nod_t, negate_t;
   if (opt.face_method == "swings") {
-    swings = SwingGrid(g.swing_amplitude_deg, g);
+    swings = SwingGrid(g.swing_amplitude_deg, g, g.swing_median);
+    nod_swings = SwingGrid(g.swing_amplitude_deg, g, g.nod_swing_median);
     nod_signals = g.nod_signal;
     say(fmt::format("head swings: {} configurations x {} sequences for negate, x {} signals for nod", swings.size(),
                     seqs.size(), nod_signals.size()));
-    nod_t = Table(swings.size() * nod_signals.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+    nod_t = Table(nod_swings.size() * nod_signals.size(), seqs, [&](size_t c, const PreparedSequence& s) {
       GestureParams p = base;
       p.face.method = "swings";
-      p.nod.swings = swings[c % swings.size()];
-      p.nod.signal = nod_signals[c / swings.size()];
+      p.nod.swings = nod_swings[c % nod_swings.size()];
+      p.nod.signal = nod_signals[c / nod_swings.size()];
       return Evaluate(frames[seq_index(s)], s, p, {1});
     });
     negate_t = Table(swings.size(), seqs, [&](size_t c, const PreparedSequence& s) {
@@ -735,9 +745,9 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   });
 
   const std::vector<size_t> swing_dims{g.swing_amplitude_deg.size(), g.swing_min.size(), g.swing_max_frames.size(),
-                                       g.swing_dominance.size()};
-  std::vector<size_t> nod_dims{nod_signals.size()};
-  nod_dims.insert(nod_dims.end(), swing_dims.begin(), swing_dims.end());
+                                       g.swing_dominance.size(), g.swing_median.size()};
+  const std::vector<size_t> nod_dims{nod_signals.size(),        g.swing_amplitude_deg.size(), g.swing_min.size(),
+                                     g.swing_max_frames.size(), g.swing_dominance.size(),     g.nod_swing_median.size()};
   const bool plateau = opt.select == "plateau";
   auto dims = [&](std::vector<size_t> d) { return plateau ? d : std::vector<size_t>{}; };
   auto params_for = [&](const std::string& left_out) {
@@ -761,8 +771,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     if (opt.face_method == "swings") {
       p.face.method = "swings";
       const size_t nc = Choose(nod_t, seqs, left_out, 1, 1, dims(nod_dims));
-      p.nod.swings = swings[nc % swings.size()];
-      p.nod.signal = nod_signals[nc / swings.size()];
+      p.nod.swings = nod_swings[nc % nod_swings.size()];
+      p.nod.signal = nod_signals[nc / nod_swings.size()];
       p.negate.swings = swings[Choose(negate_t, seqs, left_out, 2, 1, dims(swing_dims))];
     }
     const PointCfg& pc = point[Choose(point_t, seqs, left_out, 3, 1, dims({g.min_hand_hip_m.size(), g.min_elbow_rad.size(), g.point_frames.size()}))];
@@ -783,7 +793,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     for (const auto& f : out->folds) by_subject[f.left_out] = &f.params;
     out->losocv = Score(seqs, [&](const std::string& s) -> const GestureParams& { return *by_subject.at(s); });
   }
-  out->configurations = wave.size() + hand.size() + face.size() + swings.size() * (1 + nod_signals.size()) + point.size();
+  out->configurations = wave.size() + hand.size() + face.size() + swings.size() + nod_swings.size() * nod_signals.size() + point.size();
   out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return OkStatus();
 }

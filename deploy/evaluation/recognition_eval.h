@@ -63,7 +63,7 @@ struct Grid {
   // face method "swings" (nod and negate chosen separately)
   std::vector<float> swing_amplitude_deg, swing_dominance;
   std::vector<std::string> nod_signal;  // HeadParams::signal values tried for the nod
-  std::vector<int> swing_min, swing_max_frames;
+  std::vector<int> swing_min, swing_max_frames, swing_median, nod_swing_median;
   // wave method "swings" (wave_swings.h)
   std::vector<float> wave_amplitude_m, wave_min_height_m, wave_dominance, wave_arc_min_height_m,
       wave_forward_dominance, wave_arc_dominance, wave_sweep_min_height_m, wave_sweep_dominance;

@@ -168,6 +168,9 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
         head->swings.min_swings = sw["min_swings"].as<int>();
         head->swings.max_swing_frames = sw["max_swing_frames"].as<int>();
         head->swings.dominance = sw["dominance"].as<float>();
+        if (sw["median"]) head->swings.median = sw["median"].as<int>();
+        if (head->swings.median != 1 && head->swings.median != 3)
+          return InvalidArgument(fmt::format("{}: {}.swings.median {}: 1 (off) or 3", path, name, head->swings.median));
       }
       if (root[name]["signal"]) {
         if (head == &p.negate)
@@ -242,7 +245,8 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
     e << YAML::Key << "amplitude_deg" << YAML::Value << head->swings.amplitude_deg;
     e << YAML::Key << "min_swings" << YAML::Value << head->swings.min_swings;
     e << YAML::Key << "max_swing_frames" << YAML::Value << head->swings.max_swing_frames;
-    e << YAML::Key << "dominance" << YAML::Value << head->swings.dominance << YAML::EndMap;
+    e << YAML::Key << "dominance" << YAML::Value << head->swings.dominance;
+    e << YAML::Key << "median" << YAML::Value << head->swings.median << YAML::EndMap;
     if (head == &p.nod) e << YAML::Key << "signal" << YAML::Value << head->signal;
     if (!head->source.empty()) WriteSource(e, head->source, path); else WriteModel(e, head->model, 3);
     e << YAML::EndMap;

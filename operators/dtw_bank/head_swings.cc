@@ -21,16 +21,46 @@ void HeadSwings::EndGesture(std::vector<Event>* out) {
   turns_.clear();
 }
 
-void HeadSwings::Flush(std::vector<Event>* out) {
+void HeadSwings::Reset(std::vector<Event>* out) {
   EndGesture(out);
   have_extreme_ = false;
   direction_ = 0;
 }
 
+void HeadSwings::Flush(std::vector<Event>* out) {
+  if (!pending_.empty()) Process(pending_.back().index, pending_.back().v, pending_.back().other, out);
+  pending_.clear();
+  Reset(out);
+}
+
+namespace {
+float Median3(float a, float b, float c) { return std::max(std::min(a, b), std::min(std::max(a, b), c)); }
+}  // namespace
 
 void HeadSwings::Push(int64_t index, bool valid, float v, float other, std::vector<Event>* out) {
   if (!valid || !std::isfinite(v) || !std::isfinite(other)) return;
-  if (last_index_ >= 0 && index - last_index_ > p_.max_swing_frames) Flush(out);
+  if (p_.median != 3) return Process(index, v, other, out);
+  // The newest sample waits for the next one; across a loss longer than a swing it is taken as it
+  // is (its neighbour is another gesture's).
+  if (!pending_.empty() && index - pending_.back().index > p_.max_swing_frames) {
+    Process(pending_.back().index, pending_.back().v, pending_.back().other, out);
+    pending_.clear();
+  }
+  if (!pending_.empty()) {
+    const Sample& mid = pending_.back();
+    const Sample& before = pending_.size() == 2 ? pending_.front() : mid;
+    const size_t from = out->size();
+    Process(mid.index, Median3(before.v, mid.v, v), Median3(before.other, mid.other, other), out);
+    // Known now, a frame after the sample that completed it: that is when it is announced.
+    for (size_t k = from; k < out->size(); ++k)
+      if ((*out)[k].type == Event::Type::kRecognized) (*out)[k].end = index;
+  }
+  if (pending_.size() == 2) pending_.erase(pending_.begin());
+  pending_.push_back({index, v, other});
+}
+
+void HeadSwings::Process(int64_t index, float v, float other, std::vector<Event>* out) {
+  if (last_index_ >= 0 && index - last_index_ > p_.max_swing_frames) Reset(out);
   last_index_ = index;
   if (!have_extreme_) {
     lo_ = hi_ = extreme_ = {index, v};

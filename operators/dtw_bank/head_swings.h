@@ -35,6 +35,11 @@ struct SwingParams {
   int min_swings = 2;
   int max_swing_frames = 20;
   float dominance = 1.5f;
+  // 3: each angle is the median of itself and the samples before and after it (one frame later);
+  // 1: as given. The face tracker's angles jump for single frames (HuPBA user 4's yaw flips from
+  // -39 to +40 and back between three frames at the side of a shake, its pitch by 30-70°), which
+  // end shakes and make false ones.
+  int median = 1;
 };
 
 class HeadSwings {
@@ -56,7 +61,14 @@ class HeadSwings {
     float value;
   };
   void EndGesture(std::vector<Event>* out);
+  void Reset(std::vector<Event>* out);
+  void Process(int64_t index, float v, float other, std::vector<Event>* out);
   float Confidence() const;
+  struct Sample {
+    int64_t index;
+    float v, other;
+  };
+  std::vector<Sample> pending_;  // median 3: the last two samples, the newer not yet processed
   SwingParams p_;
   int64_t last_index_ = -1;
   bool have_extreme_ = false;

@@ -12,11 +12,11 @@ wave:
 face: {method: paper, every_f: 4, threshold_deg: 10}
 nod:
   mu: 7
-  swings: {amplitude_deg: 6, min_swings: 2, max_swing_frames: 20, dominance: 1.5}
+  swings: {amplitude_deg: 6, min_swings: 2, max_swing_frames: 20, dominance: 1.5, median: 1}
   signal: head
   source: {path: ../../../shared/data/hr2i_extras/YesFacialModel/YesFacialModel.csv, begin: 0, end: 0}
 negate:
   mu: 7
-  swings: {amplitude_deg: 6, min_swings: 2, max_swing_frames: 20, dominance: 1.5}
+  swings: {amplitude_deg: 6, min_swings: 2, max_swing_frames: 20, dominance: 1.5, median: 1}
   source: {path: ../../../shared/data/hr2i_extras/NoFacialModel/NoFacialModel.csv, begin: 0, end: 0}
 point: {min_hand_hip_m: 0.400000006, min_elbow_rad: 2.1500001, frames: 25, max_rise_deg: 20, max_hand_step_m: 0.0399999991}

@@ -249,6 +249,32 @@ TEST(HeadSwings, ATurnKnownLateStillContinuesTheShake) {
   EXPECT_EQ(recognised, 1);  // one shake, not pieces of it
 }
 
+// The face tracker's pitch jumps for single frames during a shake (HuPBA user 4: 30-70°): each
+// jump made the swing around it not dominant and cut the shake into pieces too short to count.
+// With median 3 a jump of one frame is gone; a real tilt of several frames is not.
+TEST(HeadSwings, AOneFrameJumpOfTheOtherAxisIsNotAMovementWithMedian3) {
+  auto shakes = [](int median, int glitch_frames) {
+    gestures::SwingParams p{20.0f, 2, 30, 2.0f, median};
+    gestures::HeadSwings h(p);
+    std::vector<gestures::HeadSwings::Event> ev;
+    for (int i = 0; i < 200; ++i) {
+      const float yaw = i >= 20 && i < 140 ? 35.0f * static_cast<float>(std::sin(2 * M_PI * (i - 20) / 24)) : 0.0f;
+      float pitch = 0;
+      if (i >= 20 && i < 140 && (i - 20) % 12 == 0 && glitch_frames > 0) pitch = 60;  // in every swing
+      if (glitch_frames > 1 && i >= 20 && i < 140 && (i - 20) % 12 < glitch_frames) pitch = 60;
+      h.Push(i, true, yaw, pitch, &ev);
+    }
+    h.Flush(&ev);
+    int recognised = 0;
+    for (const auto& e : ev) recognised += e.type == gestures::HeadSwings::Event::Type::kRecognized;
+    return recognised;
+  };
+  EXPECT_EQ(shakes(1, 0), 1) << "the shake";
+  EXPECT_EQ(shakes(1, 1), 0) << "without the median, a one-frame jump in every swing: no swing counts";
+  EXPECT_EQ(shakes(3, 1), 1) << "with it the shake is one";
+  EXPECT_EQ(shakes(3, 3), 0) << "a tilt of three frames is still a movement of the other axis";
+}
+
 TEST(HeadSwings, EachSwingMustBeDominantSoANodNextToAShakeEndsThere) {
   gestures::SwingParams p{6.0f, 2, 20, 2.0f};
   gestures::HeadSwings h(p);
