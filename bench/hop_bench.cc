@@ -31,7 +31,11 @@ int64_t SteadyNs() {
 
 graph::Histogram* g_hist = nullptr;
 double g_period_ms = 0.5;
-const uint8_t* g_last_data = nullptr;
+// Zero copy, checked rather than inferred from flat latencies: for every frame, the last byte of
+// the source's builder before Emit (a flatbuffers builder writes from the end of its buffer) and
+// the last byte of the buffer the sink was handed. They are the same address when nothing copied.
+std::mutex g_mu;
+std::vector<const uint8_t*> g_built, g_handed;
 
 class HopSource final : public graph::Operator {
  public:
@@ -59,8 +63,13 @@ class HopSource final : public graph::Operator {
     auto vec = fbb.CreateUninitializedVector(static_cast<size_t>(bytes_ / 2), 2, &data);
     std::memset(data, static_cast<int>(n_), static_cast<size_t>(bytes_ / 2) * 2);
     auto hdr = ctx.MakeHeader(kOut, SteadyNs());  // the publish instant
-    ctx.Emit(kOut, msg::CreateDepthFrame(fbb, hdr, static_cast<uint32_t>(n_), 0, 0, nullptr,
-                                         flatbuffers::Offset<flatbuffers::Vector<uint16_t>>(vec)));
+    const auto frame = msg::CreateDepthFrame(fbb, hdr, static_cast<uint32_t>(n_), 0, 0, nullptr,
+                                             flatbuffers::Offset<flatbuffers::Vector<uint16_t>>(vec));
+    {
+      std::lock_guard<std::mutex> lk(g_mu);
+      g_built[static_cast<size_t>(n_)] = fbb.GetCurrentBufferPointer() + fbb.GetSize() - 1;
+    }
+    ctx.Emit(kOut, frame);
     ++n_;
     ctx.ScheduleAt(t0_ + n_ * period_ns_);
     return OkStatus();
@@ -82,7 +91,8 @@ class HopSink final : public graph::Operator {
     const int64_t now = SteadyNs();
     const msg::DepthFrame* f = ctx.Get(kIn);
     if (f->frame_index() >= 10) g_hist->Add(now - f->header()->stamp_ns());  // skip warm-up
-    g_last_data = ctx.input()->data();
+    std::lock_guard<std::mutex> lk(g_mu);
+    if (f->frame_index() < g_handed.size()) g_handed[f->frame_index()] = ctx.input()->data() + ctx.input()->size() - 1;
     return OkStatus();
   }
 };
@@ -92,6 +102,7 @@ struct Row {
   std::string mode;
   int64_t bytes;
   int64_t p50, p99, max;
+  int zero_copy_frames = -1, frames = 0;  // handed the builder's own buffer; -1: not a hop
 };
 
 Row Measure(const std::string& mode, int64_t bytes, int frames) {
@@ -119,9 +130,13 @@ executor: {{mode: {}, trace: true}}
   if (!graph::Executor::Create(spec, graph::Registry::Global(), opt, &exec).ok()) std::exit(1);
   graph::Histogram h;
   g_hist = &h;
+  g_built.assign(static_cast<size_t>(frames), nullptr);
+  g_handed.assign(static_cast<size_t>(frames), nullptr);
   if (!exec->Run().ok()) std::exit(1);
   std::remove(path.c_str());
-  return {mode, bytes, h.Quantile(0.5), h.Quantile(0.99), h.max()};
+  int same = 0;
+  for (int i = 0; i < frames; ++i) same += g_built[i] != nullptr && g_built[i] == g_handed[i];
+  return {mode, bytes, h.Quantile(0.5), h.Quantile(0.99), h.max(), same, frames};
 }
 
 // What a copying transport would add: one memcpy of the payload (same sizes, same machine).
@@ -161,13 +176,18 @@ int main(int argc, char** argv) {
 
   fmt::print("in-process hop, publish -> subscriber callback ({} frames at 2 kHz, steady clock)\n",
              frames);
-  fmt::print("{:<20} {:>10} {:>10} {:>10} {:>10}\n", "mode", "payload", "p50 us", "p99 us", "max us");
+  fmt::print("{:<20} {:>10} {:>10} {:>10} {:>10}  {}\n", "mode", "payload", "p50 us", "p99 us", "max us",
+             "zero copy (frames handed the builder's own buffer)");
   nlohmann::json j = nlohmann::json::array();
+  bool copied = false;
   for (const Row& r : rows) {
-    fmt::print("{:<20} {:>10} {:>10.2f} {:>10.2f} {:>10.2f}\n", r.mode, r.bytes, r.p50 / 1e3,
-               r.p99 / 1e3, r.max / 1e3);
-    j.push_back({{"mode", r.mode}, {"payload_bytes", r.bytes}, {"p50_us", r.p50 / 1e3},
-                 {"p99_us", r.p99 / 1e3}, {"max_us", r.max / 1e3}});
+    fmt::print("{:<20} {:>10} {:>10.2f} {:>10.2f} {:>10.2f}  {}\n", r.mode, r.bytes, r.p50 / 1e3, r.p99 / 1e3,
+               r.max / 1e3, r.zero_copy_frames < 0 ? std::string("-") : fmt::format("{} / {}", r.zero_copy_frames, r.frames));
+    nlohmann::json row{{"mode", r.mode}, {"payload_bytes", r.bytes}, {"p50_us", r.p50 / 1e3},
+                       {"p99_us", r.p99 / 1e3}, {"max_us", r.max / 1e3}};
+    if (r.zero_copy_frames >= 0) row["zero_copy_frames"] = r.zero_copy_frames, row["frames"] = r.frames;
+    copied = copied || (r.zero_copy_frames >= 0 && r.zero_copy_frames != r.frames);
+    j.push_back(row);
   }
   for (const char* mode : {"single", "threaded"}) {
     const Row *small = nullptr, *large = nullptr;
@@ -180,5 +200,9 @@ int main(int argc, char** argv) {
                static_cast<double>(large->p50) / static_cast<double>(small->p50));
   }
   if (!json_path.empty()) std::ofstream(json_path) << j.dump(2) << "\n";
+  if (copied) {
+    fmt::print(stderr, "hop_bench: a subscriber was handed a copy, not the publisher's buffer\n");
+    return 1;
+  }
   return 0;
 }

@@ -122,7 +122,12 @@ bool Measure(const char* self, uint32_t domain, bool shm, bool inline_delivery, 
   std::unique_ptr<dds::Participant> p;
   std::unique_ptr<dds::Writer> w;
   if (!dds::Participant::Create(o, &p, nullptr).ok() || !p->CreateWriter("bench", size, &w).ok()) return false;
-  *zero_copy = w->zero_copy();
+  // Zero copy only when both ends say so: the writer loans shared-memory chunks and the reader
+  // (another process) reads them in place ("ready 1"); flat latency alone proves neither.
+  const std::string ready = Slurp(out);
+  const size_t at = ready.find("ready ");
+  const bool reader_zero_copy = at != std::string::npos && at + 6 < ready.size() && ready[at + 6] == '1';
+  *zero_copy = w->zero_copy() && reader_zero_copy;
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
   auto send = [&](int i) {
     uint8_t* d = nullptr;

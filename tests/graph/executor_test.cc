@@ -42,7 +42,10 @@ TEST_P(ExecutorModes, DeliversEveryMessageOfATopicInOrder) {
   EXPECT_EQ(r.stop_reason, "sources ended");
 }
 
-// Zero copy: every subscriber is handed the very buffer the publisher built, by address.
+// Zero copy: every subscriber is handed the very buffer the publisher built, by address: the
+// bytes each sink got end at the last byte of the source's own builder before Emit (a flatbuffers
+// builder writes from the end of its buffer), and the tap sees the same. Comparing the tap with the
+// subscribers alone would pass with a copy made at Emit and handed to all of them.
 TEST_P(ExecutorModes, HandsEverySubscriberTheBytesThePublisherWrote) {
   const std::string yaml = R"(
 operators:
@@ -59,11 +62,15 @@ operators:
                      published.push_back(m->data());
                    }).ok());
   run.Run();
-  auto a = run.SeenBy("a"), b = run.SeenBy("b");
+  auto built = run.SeenBy("src"), a = run.SeenBy("a"), b = run.SeenBy("b");
   ASSERT_EQ(published.size(), 20u);
+  ASSERT_EQ(built.size(), 20u);
   ASSERT_EQ(a.size(), 20u);
   ASSERT_EQ(b.size(), 20u);
   for (size_t i = 0; i < published.size(); ++i) {
+    ASSERT_NE(built[i].last, nullptr);
+    EXPECT_EQ(a[i].last, built[i].last) << "frame " << i << ": sink a got a copy, not the builder's buffer";
+    EXPECT_EQ(b[i].last, built[i].last) << "frame " << i << ": sink b got a copy, not the builder's buffer";
     EXPECT_EQ(a[i].data, published[i]) << "frame " << i;
     EXPECT_EQ(b[i].data, published[i]) << "frame " << i;
   }
