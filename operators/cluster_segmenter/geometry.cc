@@ -59,8 +59,17 @@ std::optional<PlaneFit> FitPlane(const Points& pts, const RansacOptions& opt, st
   const float cos_tilt = std::cos(opt.max_tilt_deg * static_cast<float>(M_PI) / 180.0f);
   const Eigen::Vector3f axis = opt.axis.normalized();
   std::uniform_int_distribution<int> pick(0, n - 1);
-  // Score on a subsample when the cloud is large: the inlier ratio is what matters.
-  const int step = std::max(1, n / 20000);
+  // Score on a subsample when the cloud is large: the inlier ratio is what matters. Drawn at random
+  // (from the caller's seeded generator): every (n / 20000)-th point of a regular cloud can fall on
+  // one structure only (a cloud whose every 10th point was a table top gave the table, 10% of the
+  // points, instead of the 90% floor).
+  constexpr int kScored = 20000;
+  std::vector<int> scored;
+  if (n > kScored) {
+    scored.resize(kScored);
+    for (int& i : scored) i = pick(rng);
+  }
+  const int m = scored.empty() ? n : kScored;
   int best_count = -1, iterations = 0;
   Plane best;
   int needed = opt.max_iterations;
@@ -70,11 +79,14 @@ std::optional<PlaneFit> FitPlane(const Points& pts, const RansacOptions& opt, st
     if (!pl) continue;
     if (std::fabs(pl->n.dot(axis)) < cos_tilt) continue;
     int count = 0;
-    for (int i = 0; i < n; i += step) count += std::fabs(pl->Distance(pts[i])) <= opt.threshold_m;
+    if (scored.empty())
+      for (int i = 0; i < n; ++i) count += std::fabs(pl->Distance(pts[i])) <= opt.threshold_m;
+    else
+      for (int i : scored) count += std::fabs(pl->Distance(pts[i])) <= opt.threshold_m;
     if (count > best_count) {
       best_count = count;
       best = *pl;
-      const double w = static_cast<double>(count) / ((n + step - 1) / step);
+      const double w = static_cast<double>(count) / m;
       const double p_good = std::max(1e-12, w * w * w);
       if (p_good >= 1.0) {
         needed = it + 1;

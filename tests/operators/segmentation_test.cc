@@ -58,6 +58,22 @@ TEST(Floor, RansacFindsTheFloorUnderTheSensor) {
   EXPECT_LT(fit->iterations, 100);         // adaptive stopping: the floor is most of the image
 }
 
+// A regular cloud whose every 10th point lies on a table top 0.4 m above the floor (10% of the
+// points; the rest is the floor): the floor is the plane. Scored on every (n / 20000)-th point, as
+// before, the scoring saw only the table and returned it.
+TEST(Floor, ARegularCloudDoesNotAliasTheScoring) {
+  seg::Points pts;
+  for (int i = 0; i < 200000; ++i) {
+    const float x = -2.0f + 4.0f * static_cast<float>(i % 500) / 500, z = 1.0f + 3.0f * static_cast<float>(i / 500) / 400;
+    pts.push_back({x, i % 10 == 0 ? -0.3f : -0.7f, z});
+  }
+  std::mt19937 rng(1);
+  auto fit = seg::FitPlane(pts, {}, rng);
+  ASSERT_TRUE(fit);
+  EXPECT_NEAR(fit->plane.d, 0.7f, 0.01) << "the floor (y = -0.7), not the table (y = -0.3)";
+  EXPECT_EQ(fit->inliers, 180000);
+}
+
 // A sensor tilted by 30° sees no floor within 15° of its y axis: no plane, so the caller falls
 // back to the three floor points.
 TEST(Floor, ATiltedSensorFindsNoFloorAndThreePointsGiveIt) {
