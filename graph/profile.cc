@@ -78,11 +78,41 @@ struct RawProfile {
   std::optional<Src> transport;
 };
 
+// Levenshtein distance, for "did you mean" lists (names are short).
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
 class Loader {
  public:
   Loader(const Registry& reg, std::vector<ProfileError>* errors) : reg_(reg), errors_(errors) {}
 
-  void Error(const Loc& loc, std::string msg) { errors_->push_back({loc, std::move(msg)}); }
+  // At most kMaxErrors are kept, then one line that counts the rest: a profile of thousands of
+  // broken operators must not print gigabytes (each missing-topic error used to list every topic).
+  static constexpr size_t kMaxErrors = 100;
+  void Error(const Loc& loc, std::string msg) {
+    if (errors_->size() < kMaxErrors) {
+      errors_->push_back({loc, std::move(msg)});
+      return;
+    }
+    ++suppressed_;
+    std::string note = fmt::format("{} more error{} not shown (the first {} are above)", suppressed_,
+                                   suppressed_ == 1 ? "" : "s", kMaxErrors);
+    if (errors_->size() == kMaxErrors) errors_->push_back({loc, std::move(note)});
+    else errors_->back().message = std::move(note);
+  }
+  bool ErrorsFull() const { return errors_->size() >= kMaxErrors; }
   bool ok() const { return errors_->empty(); }
 
   // The keys of a mapping, in order, each with the line it is on; a key that is not a plain name
@@ -743,11 +773,20 @@ class Loader {
         const InputSpec& in = op.inputs[k];
         auto it = topics.find(in.topic);
         if (it == topics.end()) {
-          std::vector<std::string> names;
-          for (const auto& [n, t] : topics) names.push_back(n);
+          if (ErrorsFull()) {  // counted, not formatted
+            Error(in.loc, "");
+            continue;
+          }
+          // The closest names first (a typo), at most eight of them.
+          std::vector<std::pair<size_t, std::string>> names;
+          for (const auto& [n, t] : topics) names.push_back({EditDistance(n, in.topic), n});
+          std::sort(names.begin(), names.end());
+          std::string listed;
+          for (size_t j = 0; j < names.size() && j < 8; ++j) listed += (j ? ", " : "") + names[j].second;
+          if (names.size() > 8) listed += fmt::format(", and {} more", names.size() - 8);
           Error(in.loc, fmt::format("input '{}.{}' reads topic '{}', which no operator produces "
                                     "(topics: {})",
-                                    op.name, in.port, in.topic, fmt::join(names, ", ")));
+                                    op.name, in.port, in.topic, listed));
           continue;
         }
         if (it->second.producer < 0 && in.policy == QueuePolicy::kBlock) {
@@ -839,6 +878,7 @@ class Loader {
  private:
   const Registry& reg_;
   std::vector<ProfileError>* errors_;
+  size_t suppressed_ = 0;
 };
 
 }  // namespace

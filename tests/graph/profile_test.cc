@@ -151,6 +151,27 @@ operators:
   EXPECT_EQ(errors.size(), 3u);
 }
 
+// Thousands of broken operators print a bounded report: each missing-topic error listed every topic
+// (8,000 operators: 1.28 GB of errors); now the closest names, at most eight, and at most 100
+// errors, then one line that counts the rest.
+TEST(Profiles, ErrorsOfAHugeBrokenProfileAreCappedAndSummarised) {
+  std::string yaml = "operators:\n  src: {type: test_source, outputs: {out: frames}}\n";
+  for (int i = 0; i < 8000; ++i) {
+    yaml += fmt::format("  s{}: {{type: test_sink, inputs: {{in: {{topic: framez, policy: block}}}}}}\n", i);
+    yaml += fmt::format("  t{}: {{type: test_source, outputs: {{out: topic{}}}}}\n", i, i);
+  }
+  std::vector<graph::ProfileError> errors = LoadErrors(WriteTemp("huge.yaml", yaml));
+  ASSERT_EQ(errors.size(), 101u);
+  size_t bytes = 0;
+  for (const auto& e : errors) bytes += e.ToString().size();
+  EXPECT_LT(bytes, 100'000u);
+  EXPECT_NE(errors[0].message.find("reads topic 'framez', which no operator produces (topics: frames, "),
+            std::string::npos)
+      << errors[0].message;  // the closest name first
+  EXPECT_NE(errors[0].message.find("and 799"), std::string::npos) << errors[0].message;  // and the health topics
+  EXPECT_EQ(errors.back().message, "7900 more errors not shown (the first 100 are above)");
+}
+
 TEST(Profiles, MissingFileIsAClearError) {
   std::vector<graph::ProfileError> errors = LoadErrors("/nonexistent/profile.yaml");
   ASSERT_EQ(errors.size(), 1u);
