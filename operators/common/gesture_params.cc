@@ -191,6 +191,27 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     if (root["provenance"]) p.provenance = root["provenance"].as<std::string>();
     if (p.face.every_f < 1 || p.point.frames < 1 || !(p.wave.alpha >= 0 && p.wave.alpha <= 1))
       return InvalidArgument(fmt::format("{}: every_f and frames must be >= 1, alpha in [0, 1]", path));
+    // Thresholds are numbers a detector can compare with: NaN passes no comparison and, in a
+    // threshold, silently turns a test off (or on).
+    auto finite = [](std::initializer_list<float> v) {
+      for (float x : v)
+        if (!std::isfinite(x)) return false;
+      return true;
+    };
+    if (!finite({p.wave.mu, p.face.threshold_deg, p.nod.mu, p.negate.mu, p.point.min_hand_hip_m, p.point.min_elbow_rad,
+                 p.point.max_hand_step_m}) ||
+        !(p.wave.mu >= 0) || !(p.point.max_hand_step_m > 0))
+      return InvalidArgument(fmt::format("{}: mu, threshold_deg, min_hand_hip_m, min_elbow_rad and max_hand_step_m must "
+                                         "be finite (mu >= 0, max_hand_step_m > 0)",
+                                         path));
+    for (const HeadParams* head : {&p.nod, &p.negate}) {
+      const SwingParams& sw = head->swings;
+      if (!(sw.amplitude_deg > 0 && sw.amplitude_deg < 360) || sw.min_swings < 1 || sw.max_swing_frames < 2 ||
+          !(sw.dominance > 0 && std::isfinite(sw.dominance)))
+        return InvalidArgument(fmt::format("{}: {}.swings: amplitude_deg in (0, 360), min_swings >= 1, "
+                                           "max_swing_frames >= 2, dominance > 0 and finite",
+                                           path, head == &p.nod ? "nod" : "negate"));
+    }
     if (!p.wave.source.empty()) DEIXIS_RETURN_IF_ERROR(BuildWaveModel(p.wave.source, p.wave.normalize, &p.wave.model));
     for (HeadParams* head : {&p.nod, &p.negate}) {
       if (head->source.empty()) continue;

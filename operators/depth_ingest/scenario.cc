@@ -47,22 +47,38 @@ double Scenario::LastScriptedEnd() const {
   return end;
 }
 
+namespace {
+struct BadNumber {
+  int line;
+  std::string message;
+};
+}  // namespace
+
 Status ReadScenario(const std::string& path, Scenario* out) {
   try {
     YAML::Node r = YAML::LoadFile(path);
     Scenario s;
     auto line = [&](const YAML::Node& n) { return n.Mark().line + 1; };
-    if (r["sensor_height_m"]) s.sensor_height_m = r["sensor_height_m"].as<float>();
-    if (r["duration_s"]) s.duration_s = r["duration_s"].as<double>();
+    // Every number within what a room, a person and a session can be: NaN, infinities and absurd
+    // values are FILE:LINE errors, not a simulated person at 1e30 m.
+    auto num = [&](const YAML::Node& n, double lo, double hi, const char* what) {
+      const double v = n.as<double>();
+      if (!(v >= lo && v <= hi)) throw BadNumber{line(n), fmt::format("{} {} is not in [{}, {}]", what, n.Scalar(), lo, hi)};
+      return v;
+    };
+    if (r["sensor_height_m"]) s.sensor_height_m = static_cast<float>(num(r["sensor_height_m"], 0.1, 3, "sensor_height_m"));
+    if (r["duration_s"]) s.duration_s = num(r["duration_s"], 0.1, 1e5, "duration_s");
     if (r["seed"]) s.seed = r["seed"].as<uint64_t>();
     if (auto p = r["person"]) {
-      if (p["height_m"]) s.person.height_m = p["height_m"].as<float>();
-      s.person.feet = {p["x"] ? p["x"].as<float>() : 0.0f, -s.sensor_height_m, p["z"] ? p["z"].as<float>() : 2.3f};
+      if (p["height_m"]) s.person.height_m = static_cast<float>(num(p["height_m"], 0.5, 2.5, "person height_m"));
+      s.person.feet = {p["x"] ? static_cast<float>(num(p["x"], -50, 50, "person x")) : 0.0f, -s.sensor_height_m,
+                       p["z"] ? static_cast<float>(num(p["z"], 0.3, 50, "person z")) : 2.3f};
     } else {
       s.person.feet = {0, -s.sensor_height_m, 2.3f};
     }
     for (const auto& o : r["objects"]) {
-      SceneObject obj{o["kind"].as<std::string>(), o["x"].as<float>(), o["z"].as<float>()};
+      SceneObject obj{o["kind"].as<std::string>(), static_cast<float>(num(o["x"], -50, 50, "object x")),
+                      static_cast<float>(num(o["z"], 0.3, 50, "object z"))};
       if (obj.kind != "bottle" && obj.kind != "box" && obj.kind != "can")
         return InvalidArgument(fmt::format("{}:{}: object kind '{}': use bottle, box or can", path, line(o), obj.kind));
       s.objects.push_back(obj);
@@ -75,15 +91,15 @@ Status ReadScenario(const std::string& path, Scenario* out) {
         else if (v == "none") s.user.answers = AnswerBy::kNone;
         else return InvalidArgument(fmt::format("{}:{}: `answers: {}`: use gesture, voice or none", path, line(a), v));
       }
-      if (u["reaction_s"]) s.user.reaction_s = u["reaction_s"].as<double>();
+      if (u["reaction_s"]) s.user.reaction_s = num(u["reaction_s"], 0, 60, "reaction_s");
       if (auto v = u["voice"]) {
-        if (v["pitch"]) s.voice_pitch = v["pitch"].as<int>();
-        if (v["wpm"]) s.voice_wpm = v["wpm"].as<int>();
+        if (v["pitch"]) s.voice_pitch = static_cast<int>(num(v["pitch"], 0, 99, "voice pitch"));
+        if (v["wpm"]) s.voice_wpm = static_cast<int>(num(v["wpm"], 80, 450, "voice wpm"));
       }
       if (auto a = u["aim_deg"]) {
-        if (a["elevation"]) s.person.aim_elevation_deg = a["elevation"].as<float>();
-        if (a["azimuth"]) s.person.aim_azimuth_deg = a["azimuth"].as<float>();
-        if (a["overshoot_m"]) s.person.overshoot_m = a["overshoot_m"].as<float>();
+        if (a["elevation"]) s.person.aim_elevation_deg = static_cast<float>(num(a["elevation"], -90, 90, "aim elevation"));
+        if (a["azimuth"]) s.person.aim_azimuth_deg = static_cast<float>(num(a["azimuth"], -90, 90, "aim azimuth"));
+        if (a["overshoot_m"]) s.person.overshoot_m = static_cast<float>(num(a["overshoot_m"], -2, 2, "aim overshoot_m"));
       }
       if (auto st = u["style"]) {
         for (const auto& kv : st) {
@@ -114,7 +130,7 @@ Status ReadScenario(const std::string& path, Scenario* out) {
             *f = v;
           }
           // The centre of an arm's swing is an angle from upright, negative over the head.
-          if (k == "wave_centre_rad" ? !(std::fabs(v) <= 1.6) : !(v > 0))
+          if (k == "wave_centre_rad" ? !(std::fabs(v) <= 1.6) : !(v > 0 && v <= 1000))
             return InvalidArgument(fmt::format("{}:{}: style figure '{}' must be {}", path, line(kv.first), k,
                                                k == "wave_centre_rad" ? "within ±1.6 rad" : "positive"));
         }
@@ -131,8 +147,8 @@ Status ReadScenario(const std::string& path, Scenario* out) {
       const bool after = static_cast<bool>(g["after_done_s"]);
       if (after == static_cast<bool>(g["at_s"]))
         return InvalidArgument(fmt::format("{}:{}: give a step either `at_s` or `after_done_s`", path, line(g)));
-      x.start_s = after ? g["after_done_s"].as<double>() : g["at_s"].as<double>();
-      if (g["duration_s"]) x.duration_s = g["duration_s"].as<double>();
+      x.start_s = after ? num(g["after_done_s"], 0, 1e5, "after_done_s") : num(g["at_s"], 0, 1e5, "at_s");
+      if (g["duration_s"]) x.duration_s = num(g["duration_s"], 0.1, 600, "duration_s");
       if (g["arm"]) x.arm = g["arm"].as<std::string>() == "left" ? Side::kLeft : Side::kRight;
       if (x.action == Action::kPoint) {
         const int k = g["object"].as<int>();
@@ -145,6 +161,8 @@ Status ReadScenario(const std::string& path, Scenario* out) {
     }
     *out = std::move(s);
     return OkStatus();
+  } catch (const BadNumber& b) {
+    return InvalidArgument(fmt::format("{}:{}: {}", path, b.line, b.message));
   } catch (const YAML::BadFile&) {
     return NotFound(fmt::format("{}: cannot open the scenario", path));
   } catch (const YAML::Exception& e) {

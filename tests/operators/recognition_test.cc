@@ -409,6 +409,29 @@ TEST(GestureParams, AnUnknownNodSignalIsAClearError) {
   EXPECT_NE(st.message().find("nod.signal 'chin': use head, face or either"), std::string::npos) << st.message();
 }
 
+// NaN thresholds (and a median filter that does not exist) were taken as they were.
+TEST(GestureParams, NaNThresholdsAreClearErrors) {
+  gestures::GestureParams p = BankParams();
+  const std::string path = Temp("nan.yaml", "");
+  ASSERT_TRUE(gestures::WriteGestureParams(path, p).ok());
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::pair<std::string, std::string> edits[] = {
+      {"min_hand_hip_m: ", "must be finite"}, {"amplitude_deg: ", "swings: amplitude_deg in (0, 360)"},
+      {"dominance: ", "dominance > 0 and finite"}, {"median: ", "median"}};
+  for (const auto& [key, want] : edits) {
+    std::string t = text;
+    const size_t at = t.find(key, key == "dominance: " ? t.find("negate:") : 0);  // the shake's, not the wave's
+    ASSERT_NE(at, std::string::npos) << key;
+    const size_t end = t.find_first_of(",}\n", at);
+    t.replace(at + key.size(), end - at - key.size(), key == "median: " ? "2" : ".nan");
+    gestures::GestureParams q;
+    const Status st = gestures::ReadGestureParams(Temp("nan.yaml", t), &q);
+    EXPECT_FALSE(st.ok()) << key;
+    EXPECT_NE(st.message().find(want), std::string::npos) << key << ": " << st.message();
+  }
+}
+
 // ---- on the real recordings ----
 
 // The shipped parameters build their models from the authors' reference recordings.

@@ -125,6 +125,30 @@ TEST(Scenario, AMalformedFileNamesItsLine) {
   EXPECT_NE(st.message().find("must be positive"), std::string::npos) << st.message();
 }
 
+// NaN, infinities and absurd numbers were taken as they were (a person .nan m tall, an object at
+// 1e30 m): each is a FILE:LINE error now.
+TEST(Scenario, NumbersOutsideWhatARoomCanBeAreErrors) {
+  const std::string ok = "objects:\n  - {kind: box, x: 0, z: 3}\nscreenplay:\n  - {at_s: 1, do: wave}\n";
+  Scenario s;
+  ASSERT_TRUE(ReadScenario(Write("n0.yaml", "person: {height_m: 1.7, x: 0, z: 2}\n" + ok), &s).ok());
+  const std::pair<std::string, std::string> bad[] = {
+      {"person: {height_m: .nan}\n" + ok, ":1: person height_m .nan is not in"},
+      {"person: {x: .inf}\n" + ok, ":1: person x .inf is not in"},
+      {"sensor_height_m: -1\n" + ok, ":1: sensor_height_m -1 is not in"},
+      {"objects:\n  - {kind: box, x: 1e30, z: 3}\n", ":2: object x 1e30 is not in"},
+      {"user: {reaction_s: .nan}\n", ":1: reaction_s .nan is not in"},
+      {"user: {aim_deg: {elevation: 400}}\n", ":1: aim elevation 400 is not in"},
+      {"user: {style: {nod_s: .inf}}\n", "must be positive"},
+      {"objects:\n  - {kind: box, x: 0, z: 3}\nscreenplay:\n  - {at_s: .nan, do: wave}\n", ":4: at_s .nan is not in"},
+  };
+  int k = 0;
+  for (const auto& [text, want] : bad) {
+    const Status st = ReadScenario(Write("n" + std::to_string(++k) + ".yaml", text), &s);
+    EXPECT_FALSE(st.ok()) << text;
+    EXPECT_NE(st.message().find(want), std::string::npos) << st.message();
+  }
+}
+
 TEST(Population, ABrokenPopulationFileIsAClearError) {
   Population pop;
   Status st = ReadPopulation(Write("p0.yaml", "wave_s: {mean: 3, sd: 1}\n"), &pop);
