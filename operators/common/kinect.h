@@ -17,6 +17,9 @@ enum Joint : int {
   kSpineShoulder = 20, kHandTipLeft = 21, kThumbLeft = 22, kHandTipRight = 23, kThumbRight = 24,
 };
 inline constexpr int kJointCount = 25;
+// A joint further than this from the sensor in any axis is not a measurement (a depth sensor sees
+// a few metres): readers mark it not tracked.
+inline constexpr float kMaxJointM = 100.0f;
 
 enum class Tracking : uint8_t { kNotTracked = 0, kInferred = 1, kTracked = 2 };
 

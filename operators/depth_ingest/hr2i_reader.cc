@@ -104,6 +104,12 @@ Status ReadSkeleton(const std::string& path, Recording* out) {
       if (state < 0 || state > 2) return r.Error(fmt::format("Joint{} has tracking state {}", j, state));
       s.skeleton.joint[j] = {x, y, z};
       s.skeleton.tracking[j] = static_cast<kinect::Tracking>(state);
+      // NaN, infinite or absurd coordinates (from_chars reads "nan" and "inf") are a joint the
+      // sensor did not see, not a position: every consumer skips untracked joints.
+      if (!s.skeleton.joint[j].allFinite() || s.skeleton.joint[j].cwiseAbs().maxCoeff() > kinect::kMaxJointM) {
+        s.skeleton.joint[j].setConstant(std::numeric_limits<float>::quiet_NaN());
+        s.skeleton.tracking[j] = kinect::Tracking::kNotTracked;
+      }
     }
     out->frames.push_back(s);
   }

@@ -35,11 +35,13 @@ BodySample FromV1(const std::array<Eigen::Vector3f, 20>& j, const std::array<int
     s.skeleton.tracking[k] = kinect::Tracking::kNotTracked;
   }
   for (int k = 0; k < 20; ++k) {
+    // An absurd or non-finite coordinate is a joint not seen (as the v2 reader does).
+    if (!j[k].allFinite() || j[k].cwiseAbs().maxCoeff() > kinect::kMaxJointM) continue;
     s.skeleton.joint[map[k]] = j[k];
     s.skeleton.tracking[map[k]] = kinect::Tracking::kTracked;
   }
   s.skeleton.joint[Joint::kSpineShoulder] = s.skeleton.joint[Joint::kNeck];
-  s.skeleton.tracking[Joint::kSpineShoulder] = kinect::Tracking::kTracked;
+  s.skeleton.tracking[Joint::kSpineShoulder] = s.skeleton.tracking[Joint::kNeck];
   return s;
 }
 
@@ -70,6 +72,8 @@ Status ReadUtKinectJoints(const std::string& path, Recording* out, int* first_fr
         return DataLoss(fmt::format("{}:{}: expected a frame number and 60 coordinates", path, n));
       j[k] = {x, y, z};
     }
+    if (!(frame >= 0 && frame <= 1e8))
+      return DataLoss(fmt::format("{}:{}: frame number {} is not a frame number", path, n, frame));
     const int f = static_cast<int>(frame);
     if (!rows.empty() && f < rows.back().first)
       return DataLoss(fmt::format("{}:{}: frame number {} after {}", path, n, f, rows.back().first));

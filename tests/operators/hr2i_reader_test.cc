@@ -69,6 +69,42 @@ TEST(Hr2iReader, ATruncatedRowNamesFileAndLine) {
   EXPECT_NE(st.message().find("short.csv:3: 7 fields"), std::string::npos) << st.message();
 }
 
+// "nan", "inf" and 1e30 parse as numbers; a joint there is one the sensor did not see.
+TEST(Hr2iReader, NaNAndAbsurdJointsAreNotTracked) {
+  std::string row = "0, 0, 0, 0, 1, 42, ";
+  for (int j = 0; j < 25; ++j)
+    row += (j == 7 ? std::string("7 nan 1 2 2") : j == 8 ? std::string("8 1e30 1 2 2") : j == 9 ? std::string("9 1 inf 2 2")
+                                                                                           : JointField(j, 0.1f * j, 1.0f, 2.0f, 2)) + ", ";
+  for (int j = 0; j < 25; ++j) row += std::to_string(j) + " 1 0 0 0, ";
+  Recording rec;
+  Status st = ReadHr2iRecording(Write("nan.csv", kHeader + row + "\n"), &rec);
+  ASSERT_TRUE(st.ok()) << st.message();
+  ASSERT_EQ(rec.frames.size(), 1u);
+  for (int j : {7, 8, 9}) EXPECT_EQ(rec.frames[0].skeleton.tracking[j], kinect::Tracking::kNotTracked) << j;
+  EXPECT_EQ(rec.frames[0].skeleton.tracking[6], kinect::Tracking::kTracked);
+}
+
+TEST(KinectV1Readers, AbsurdJointsAreNotTrackedAndAbsurdFrameNumbersAreErrors) {
+  auto p = std::filesystem::temp_directory_path() / "a02_s01_e01_skeleton3D.txt";
+  {
+    std::ofstream f(p);
+    for (int fr = 0; fr < 2; ++fr)
+      for (int i = 0; i < 20; ++i) f << (i == 12 ? "1e30 0.2 2.0 1\n" : "0.1 0.2 2.0 1\n");  // joint 13: R-hand
+  }
+  Recording rec;
+  ASSERT_TRUE(ReadMsrAction3D(p.string(), &rec).ok());
+  ASSERT_FALSE(rec.frames.empty());
+  EXPECT_EQ(rec.frames[0].skeleton.tracking[kinect::kHandRight], kinect::Tracking::kNotTracked);
+  EXPECT_EQ(rec.frames[0].skeleton.tracking[kinect::kHandLeft], kinect::Tracking::kTracked);
+  std::string utk = "1e300";
+  for (int i = 0; i < 60; ++i) utk += " 0.5";
+  const std::string path = Write("joints_s01_e01.txt", "10" + utk.substr(5) + "\n" + utk + "\n");
+  int first = 0;
+  Status st = ReadUtKinectJoints(path, &rec, &first);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find(":2: frame number 1e+300 is not a frame number"), std::string::npos) << st.message();
+}
+
 TEST(Hr2iReader, FaceRowsMustAlignWithSkeletonRows) {
   std::string path = Write("seq.csv", kHeader + Row() + "\n" + Row() + "\n");
   Write("seq_faces.csv", "sep=, \nInInfraredSpace, Bounding Box\n"
