@@ -14,9 +14,20 @@ profile="$src/tests/transport/two_hosts.yaml"
 command -v ip >/dev/null && command -v unshare >/dev/null && command -v iox-roudi >/dev/null \
   || { echo "skip: needs ip (iproute2), unshare and iox-roudi"; exit 77; }
 n="d$$"
-out="$work/two_hosts_$$"  # outside /tmp: each namespace mounts its own
+out="$work/two_hosts_$$"
 mkdir -p "$out"
-cleanup() { ip netns del "a$n" 2>/dev/null; ip netns del "b$n" 2>/dev/null; wait 2>/dev/null; rm -rf "$out"; }
+# Each host mounts its own /tmp (RouDi's sockets) and /dev/shm. What this test needs from under
+# the machine's /tmp (a checkout or build there: the program, the sources, the work folder) is
+# bound back into the private /tmp, so the test passes wherever the checkout is.
+old="/run/deixis_two_hosts_$n"
+private_tmp="mkdir -p '$old' && mount --bind /tmp '$old' && mount -t tmpfs tmpfs /tmp && mount -t tmpfs tmpfs /dev/shm"
+for p in "$deixis" "$src" "$work"; do
+  case "$(readlink -f "$p")" in
+    /tmp/?*) top=$(readlink -f "$p" | cut -d/ -f3)
+             private_tmp="$private_tmp && mkdir -p '/tmp/$top' && mount --bind '$old/$top' '/tmp/$top'" ;;
+  esac
+done
+cleanup() { ip netns del "a$n" 2>/dev/null; ip netns del "b$n" 2>/dev/null; wait 2>/dev/null; rm -rf "$out"; rmdir "$old" 2>/dev/null; }
 trap cleanup EXIT
 if ! { ip netns add "a$n" && ip netns add "b$n" && ip link add "va$n" type veth peer name "vb$n" &&
        ip link set "va$n" netns "a$n" && ip link set "vb$n" netns "b$n" &&
@@ -32,7 +43,7 @@ check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
 "$deixis" deploy "$profile" --host robot-laptop --print | sed -n '/^# RouDi configuration/,/^# end/p' | grep -v "^#" >"$out/roudi.toml"
 # One host: private /tmp and /dev/shm, its RouDi, then one deixis process.
 host() {  # ns process duration
-  ip netns exec "$1" unshare -m sh -c "mount -t tmpfs tmpfs /tmp && mount -t tmpfs tmpfs /dev/shm || exit 1
+  ip netns exec "$1" unshare -m sh -c "$private_tmp || exit 1
     iox-roudi -c '$out/roudi.toml' -l error >/dev/null 2>&1 & rpid=\$!
     sleep 1
     '$deixis' run '$profile' --process $2 --duration $3 --report '$out/$2.json'; r=\$?
@@ -45,7 +56,7 @@ host "b$n" robot 75 >"$out/robot.txt" 2>&1 &
 rp=$!
 sleep 2
 # The kinect laptop under its supervisor (deploy starts that host's RouDi: none runs in its /tmp).
-ip netns exec "a$n" unshare -m sh -c "mount -t tmpfs tmpfs /tmp && mount -t tmpfs tmpfs /dev/shm || exit 1
+ip netns exec "a$n" unshare -m sh -c "$private_tmp || exit 1
   exec '$deixis' deploy '$profile' --host kinect-laptop" >"$out/deploy.txt" 2>"$out/kinect.txt" &
 dp=$!
 sleep 25                                  # the task is done by 16 s; then cut the link for 4 s
