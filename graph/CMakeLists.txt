@@ -2,6 +2,7 @@ add_library(deixis_graph STATIC
   capture.cc
   compare.cc
   executor.cc
+  file_lock.cc
   mcap.cc
   message_text.cc
   message.cc

@@ -67,6 +67,8 @@ Status DepthIngest::Open(graph::Context& ctx) {
 
 Status DepthIngest::OpenSim(graph::Context& ctx) {
   if (scenario_path_.empty()) return InvalidArgument("source `sim` needs `scenario`");
+  // One run at a time writes beside this ground truth (and the speech files in the same folder).
+  if (!truth_path_.empty()) DEIXIS_RETURN_IF_ERROR(graph::FileLock::Acquire(truth_path_ + ".lock", &out_lock_));
   DEIXIS_RETURN_IF_ERROR(sim::ReadScenario(scenario_path_, &scenario_));
   body_ = std::make_unique<sim::BodySim>(scenario_.person, scenario_.screenplay, scenario_.seed, scenario_.style);
   for (const auto& g : body_->gestures()) performed_.push_back({g});

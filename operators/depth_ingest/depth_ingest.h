@@ -39,6 +39,7 @@
 
 #include <memory>
 
+#include "graph/file_lock.h"
 #include "graph/operator.h"
 #include "operators/depth_ingest/hr2i_reader.h"
 #include "operators/depth_ingest/scenario.h"
@@ -89,6 +90,7 @@ class DepthIngest final : public graph::Operator {
   double Seconds(int64_t ns) const { return (ns - t0_) / 1e9; }
 
   std::string source_, path_, scenario_path_, truth_path_;
+  std::unique_ptr<graph::FileLock> out_lock_;  // held while this run writes its output folder
   bool render_person_;
   double rate_hz_, depth_rate_hz_;
   sim::Scenario scenario_;

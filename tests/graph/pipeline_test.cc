@@ -8,6 +8,11 @@
 #include <fstream>
 #include <iterator>
 
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "graph/file_lock.h"
 #include "graph/mcap.h"
 #include "graph/replay.h"
 #include "tests/graph/test_util.h"
@@ -35,6 +40,21 @@ TEST(Replay, ACaptureWithANonNumericStartIsAClearError) {
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("channel 'body' has start_ns '12abc', not a time in nanoseconds"), std::string::npos)
       << st.message();
+}
+
+// Two runs writing into one output folder: the second is refused at start, naming the first; once
+// the first is done the folder is free again. And a simulated run holds it (two `--fast` runs of
+// sim.yaml at once wrote the same ground truth and speech files).
+TEST(OutputLock, ASecondWriterOfTheSameFolderIsRefusedWhileTheFirstHoldsIt) {
+  const std::string path = WriteTemp("out_lock/ground_truth.json", "") + ".lock";
+  std::unique_ptr<graph::FileLock> first, second;
+  ASSERT_TRUE(graph::FileLock::Acquire(path, &first).ok());
+  const Status st = graph::FileLock::Acquire(path, &second);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find(fmt::format("another run (pid {}) is writing beside it", ::getpid())), std::string::npos)
+      << st.message();
+  first.reset();
+  EXPECT_TRUE(graph::FileLock::Acquire(path, &second).ok());
 }
 
 TEST(Pipeline, RecordingProfileAnnouncesTheGesturesOfHupbaSequence10InOrder) {
