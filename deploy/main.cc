@@ -380,17 +380,17 @@ int Inspect(const std::string& capture, const std::string& json, const std::stri
     const auto* c = channel_of.count(m.channel_id) ? channel_of[m.channel_id] : nullptr;
     const deixis::mcap::Schema* s = c ? r->FindSchema(c->schema_id) : nullptr;
     bool ok = false;
+    std::string why;
     if (s != nullptr && s->encoding == "flatbuffer" && !s->data.empty()) {
-      flatbuffers::Verifier sv(s->data.data(), s->data.size());
-      if (reflection::VerifySchemaBuffer(sv)) {
+      // A schema from the capture is checked before flatbuffers walks a message with it.
+      if (deixis::graph::SchemaIsSound(s->data.data(), s->data.size(), &why)) {
         const reflection::Schema* schema = reflection::GetSchema(s->data.data());
-        ok = schema->root_table() != nullptr &&
-             flatbuffers::Verify(*schema, *schema->root_table(), m.data.data(), m.data.size());
+        ok = flatbuffers::Verify(*schema, *schema->root_table(), m.data.data(), m.data.size());
       }
     }
     if (!ok && bad++ == 0)
-      std::fprintf(stderr, "deixis inspect: %s: message %u of channel %s does not verify against its schema\n", capture.c_str(),
-                   m.sequence, c ? c->topic.c_str() : "?");
+      std::fprintf(stderr, "deixis inspect: %s: message %u of channel %s does not verify against its schema%s%s\n",
+                   capture.c_str(), m.sequence, c ? c->topic.c_str() : "?", why.empty() ? "" : ": ", why.c_str());
   }
   const double span = r->messages().empty() ? 0 : (r->messages().back().log_time - r->messages().front().log_time) / 1e9;
   std::printf("%s: %zu messages on %zu channels in %llu chunks, %.3f s; %s%s%s\n", capture.c_str(), r->messages().size(),

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <flatbuffers/idl.h>
+#include <flatbuffers/reflection.h>
 
 #include <map>
 #include <memory>
@@ -32,6 +33,59 @@ Status MessageToJson(std::string_view type, const uint8_t* data, std::string* ou
   if (!flatbuffers::GenerateText(*it->second, data, out)) return Internal(fmt::format("cannot print a {} as text", type));
   while (!out->empty() && (out->back() == '\n' || out->back() == ' ')) out->pop_back();
   return OkStatus();
+}
+
+bool SchemaIsSound(const uint8_t* bfbs, size_t size, std::string* why) {
+  flatbuffers::Verifier v(bfbs, size);
+  if (!reflection::VerifySchemaBuffer(v)) {
+    *why = "the schema buffer does not verify";
+    return false;
+  }
+  const reflection::Schema* s = reflection::GetSchema(bfbs);
+  if (s->root_table() == nullptr || s->objects() == nullptr) {
+    *why = "the schema has no root table";
+    return false;
+  }
+  const int objects = static_cast<int>(s->objects()->size());
+  const int enums = s->enums() ? static_cast<int>(s->enums()->size()) : 0;
+  auto type_ok = [&](const reflection::Type* t, std::string* what) {
+    if (t == nullptr) return *what = "a type is missing", false;
+    const reflection::BaseType b = t->base_type();
+    const reflection::BaseType e = t->element();
+    const bool obj = b == reflection::Obj || ((b == reflection::Vector || b == reflection::Array) && e == reflection::Obj);
+    const bool uni = b == reflection::Union || b == reflection::UType ||
+                     ((b == reflection::Vector || b == reflection::Array) && (e == reflection::Union || e == reflection::UType));
+    if (obj && !(t->index() >= 0 && t->index() < objects))
+      return *what = fmt::format("table or struct index {} (the schema has {})", t->index(), objects), false;
+    if (uni && !(t->index() >= 0 && t->index() < enums))
+      return *what = fmt::format("union index {} (the schema has {} enums)", t->index(), enums), false;
+    if (!obj && !uni && t->index() >= enums)  // an enum-typed scalar, or -1
+      return *what = fmt::format("enum index {} (the schema has {})", t->index(), enums), false;
+    return true;
+  };
+  std::string what;
+  for (const reflection::Object* o : *s->objects()) {
+    if (o->fields() == nullptr) continue;
+    for (const reflection::Field* f : *o->fields())
+      if (!type_ok(f->type(), &what)) {
+        *why = fmt::format("field {}.{} has {}", o->name() ? o->name()->str() : "?", f->name() ? f->name()->str() : "?", what);
+        return false;
+      }
+  }
+  if (s->enums())
+    for (const reflection::Enum* e : *s->enums()) {
+      if (!type_ok(e->underlying_type(), &what)) {
+        *why = fmt::format("enum {} has {}", e->name() ? e->name()->str() : "?", what);
+        return false;
+      }
+      if (e->values())
+        for (const reflection::EnumVal* ev : *e->values())
+          if (ev->union_type() && !type_ok(ev->union_type(), &what)) {
+            *why = fmt::format("union {} has {}", e->name() ? e->name()->str() : "?", what);
+            return false;
+          }
+    }
+  return true;
 }
 
 }  // namespace deixis::graph

@@ -8,10 +8,40 @@
 #include <filesystem>
 #include <fstream>
 
+#include <flatbuffers/reflection.h>
+
+#include <cstring>
+
+#include "graph/message_text.h"
 #include "messages/schemas.h"
 
 namespace deixis::mcap {
 namespace {
+
+// A capture's schema whose field points past the schema's tables: flatbuffers' verifier passed
+// it and the reflection walk of `inspect` then tripped an assertion. It is refused, named.
+TEST(Schemas, AnOutOfRangeTypeIndexIsRefusedBeforeAnyWalk) {
+  const uint8_t* bfbs = nullptr;
+  size_t size = 0;
+  ASSERT_TRUE(msg::BinarySchema("BodyFrame", &bfbs, &size));
+  std::string why;
+  ASSERT_TRUE(graph::SchemaIsSound(bfbs, size, &why)) << why;
+  std::vector<uint8_t> bad(bfbs, bfbs + size);
+  const reflection::Schema* s = reflection::GetSchema(bfbs);
+  size_t at = 0;
+  for (const reflection::Object* o : *s->objects())
+    for (const reflection::Field* f : *o->fields())
+      if (at == 0 && f->type()->base_type() == reflection::Obj)
+        if (const uint8_t* p = reinterpret_cast<const flatbuffers::Table*>(f->type())->GetAddressOf(reflection::Type::VT_INDEX)) at = static_cast<size_t>(p - bfbs);
+  ASSERT_NE(at, 0u) << "a field of a table type";
+  const int32_t huge = 9999;
+  std::memcpy(bad.data() + at, &huge, sizeof huge);
+  flatbuffers::Verifier v(bad.data(), bad.size());
+  EXPECT_TRUE(reflection::VerifySchemaBuffer(v)) << "the buffer itself still verifies";
+  EXPECT_FALSE(graph::SchemaIsSound(bad.data(), bad.size(), &why));
+  EXPECT_NE(why.find("table or struct index 9999"), std::string::npos) << why;
+  EXPECT_FALSE(graph::SchemaIsSound(bad.data(), 16, &why));  // cut short
+}
 
 std::string TempPath(const std::string& name) {
   auto dir = std::filesystem::temp_directory_path() / "deixis-tests";
