@@ -483,6 +483,39 @@ Status Reader::Parse() {
       const uint32_t got = Crc32(bytes_.data() + summary_start, n - 8 - 4 - summary_start);
       if (got != crc) return DataLoss(fmt::format("{}: offset {}: summary CRC mismatch (the capture is corrupt)", path_, summary_start));
     }
+    // What the summary says against what was read: a damaged record in the data section (a
+    // message index of length 0 makes the following bytes read as records, one of which may end
+    // the data) would otherwise stop the reading early and report a complete capture.
+    if (summary_start > 0 && summary_start < n - 8 - 29) {
+      In sum(bytes_.data() + summary_start, n - 8 - 29 - summary_start, summary_start);
+      bool have_stats = false;
+      uint64_t stat_messages = 0, stat_chunks = 0, chunk_indexes = 0;
+      while (sum.ok && static_cast<size_t>(sum.end - sum.p) >= 9) {
+        const uint8_t op = sum.u8();
+        const uint64_t len = sum.u64();
+        if (!sum.need(len)) break;
+        In b(sum.p, len, sum.offset());
+        sum.p += len;
+        if (op == kStatistics) {
+          stat_messages = b.u64();
+          b.u16();
+          b.u32();
+          b.u32();
+          b.u32();
+          stat_chunks = b.u32();
+          have_stats = b.ok;
+        } else if (op == kChunkIndex) {
+          ++chunk_indexes;
+        }
+      }
+      if (have_stats && (stat_messages != messages_.size() || stat_chunks != chunk_count_))
+        return DataLoss(fmt::format("{}: the summary counts {} messages in {} chunks, the data section gave {} in {} "
+                                    "(a damaged record cut the reading short: the capture is corrupt)",
+                                    path_, stat_messages, stat_chunks, messages_.size(), chunk_count_));
+      if (chunk_indexes > 0 && chunk_indexes != chunk_count_)
+        return DataLoss(fmt::format("{}: the summary indexes {} chunks, the data section has {} (the capture is corrupt)",
+                                    path_, chunk_indexes, chunk_count_));
+    }
   } else if (note_.empty()) {
     note_ = fmt::format("no footer: read up to offset {}", top.offset());
   }

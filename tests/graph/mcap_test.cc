@@ -18,6 +18,38 @@
 namespace deixis::mcap {
 namespace {
 
+// A message index of length 0 early in the data section made the following bytes read as records;
+// one of them ended the data, and the capture was "complete" with 63 of its 1,020 messages (and
+// replayed "identical"). The summary's counts now catch it.
+TEST(Mcap, ADamagedRecordThatCutsTheReadingShortIsCaughtByTheSummary) {
+  std::ifstream in(std::string(DEIXIS_SOURCE_DIR) + "/tests/replay/sim_short.mcap", std::ios::binary);
+  std::vector<uint8_t> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(b.size(), 1000u);
+  size_t p = 8;
+  bool patched = false;
+  while (p + 9 <= b.size()) {
+    uint64_t len = 0;
+    std::memcpy(&len, b.data() + p + 1, 8);
+    if (b[p] == 0x07) {  // the first message index
+      const uint64_t zero = 0;
+      std::memcpy(b.data() + p + 1, &zero, 8);
+      patched = true;
+      break;
+    }
+    p += 9 + len;
+  }
+  ASSERT_TRUE(patched);
+  const std::string path = (std::filesystem::temp_directory_path() / "deixis-bad-index.mcap").string();
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  std::unique_ptr<Reader> r;
+  ASSERT_TRUE(Reader::Open(std::string(DEIXIS_SOURCE_DIR) + "/tests/replay/sim_short.mcap", &r).ok());
+  const Status st = Reader::Open(path, &r);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("the summary counts 1020 messages in 21 chunks, the data section gave 63 in 1"),
+            std::string::npos)
+      << st.message();
+}
+
 // A capture's schema whose field points past the schema's tables: flatbuffers' verifier passed
 // it and the reflection walk of `inspect` then tripped an assertion. It is refused, named.
 TEST(Schemas, AnOutOfRangeTypeIndexIsRefusedBeforeAnyWalk) {
