@@ -394,12 +394,16 @@ TEST(GestureParams, ABrokenFileIsAClearError) {
   EXPECT_NE(st.message().find("a model frame has 2 values"), std::string::npos) << st.message();
 }
 
-TEST(GestureParams, AnUnknownNodSignalIsAClearError) {
-  gestures::GestureParams p = BankParams();
-  const std::string path = Temp("signal.yaml", "");
-  ASSERT_TRUE(gestures::WriteGestureParams(path, p).ok());
+// The text of a parameter file written from BankParams(), for tests that break one value in it.
+std::string WrittenParamsText(const std::string& name) {
+  const std::string path = Temp(name, "");
+  EXPECT_TRUE(gestures::WriteGestureParams(path, BankParams()).ok());
   std::ifstream in(path);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(GestureParams, AnUnknownNodSignalIsAClearError) {
+  std::string text = WrittenParamsText("signal.yaml");
   const size_t at = text.find("signal: head");
   ASSERT_NE(at, std::string::npos) << text;
   text.replace(at, 12, "signal: chin");
@@ -411,11 +415,7 @@ TEST(GestureParams, AnUnknownNodSignalIsAClearError) {
 
 // NaN thresholds (and a median filter that does not exist) were taken as they were.
 TEST(GestureParams, NaNThresholdsAreClearErrors) {
-  gestures::GestureParams p = BankParams();
-  const std::string path = Temp("nan.yaml", "");
-  ASSERT_TRUE(gestures::WriteGestureParams(path, p).ok());
-  std::ifstream in(path);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = WrittenParamsText("nan.yaml");
   const std::pair<std::string, std::string> edits[] = {
       {"min_hand_hip_m: ", "must be finite"}, {"amplitude_deg: ", "swings: amplitude_deg in (0, 360)"},
       {"dominance: ", "dominance > 0 and finite"}, {"median: ", "median"}};
