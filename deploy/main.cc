@@ -28,6 +28,7 @@
 #include "graph/mcap.h"
 #include "graph/message.h"
 #include "graph/message_text.h"
+#include "graph/invocation_log.h"
 #include "graph/replay.h"
 #ifdef DEIXIS_HAVE_FOXGLOVE
 #include "graph/viz/visualize.h"
@@ -243,7 +244,7 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
   }
   if (!record_out.empty()) {
     if (auto st = deixis::graph::Recorder::Start(*exec, spec, opt.clock, opt.clock->is_virtual(), record_topics, record_out,
-                                                 &recorder, viz.get());
+                                                 &recorder, viz.get(), spec.record.invocations);
         !st.ok()) {
       std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
       return 1;
@@ -259,8 +260,9 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
       std::fprintf(stderr, "deixis: %s\n", rs.message().c_str());
       return 1;
     }
-    std::printf("captured %llu messages to %s\n", static_cast<unsigned long long>(recorder->messages()),
-                recorder->path().c_str());
+    std::printf("captured %llu messages to %s (invocation logs: %llu bytes)\n",
+                static_cast<unsigned long long>(recorder->messages()), recorder->path().c_str(),
+                static_cast<unsigned long long>(recorder->invocation_bytes()));
   }
   deixis::graph::RunReport r = exec->Report();
   if (has_truth && !episode.truth.empty()) {
@@ -284,34 +286,71 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
   return 0;
 }
 
-int ReplayCommand(const std::string& capture, const std::string& profile, bool update, double tolerance_ms,
+int ReplayCommand(const std::string& capture, const std::string& profile, bool system, bool update, double tolerance_ms,
                   const std::string& json) {
   deixis::graph::GraphSpec spec;
   if (!Load(profile, &spec)) return 1;
   deixis::graph::ReplayOptions o;
+  o.mode = system || update ? deixis::graph::ReplayMode::kSystem : deixis::graph::ReplayMode::kExact;
   o.update = update;
-  if (tolerance_ms >= 0) o.time_tolerance_ns = static_cast<int64_t>(tolerance_ms * 1e6);
+  if (tolerance_ms >= 0) {
+    if (o.mode == deixis::graph::ReplayMode::kExact) {
+      std::fprintf(stderr, "deixis replay: --tolerance-ms is for a system replay (--system): an exact replay has no time tolerance\n");
+      return 2;
+    }
+    o.time_tolerance_ns = static_cast<int64_t>(tolerance_ms * 1e6);
+  }
   deixis::graph::ReplayResult r;
   if (auto st = deixis::graph::Replay(capture, spec, Registry::Global(), o, &r); !st.ok()) {
     std::fprintf(stderr, "deixis replay: %s\n", st.message().c_str());
     return 1;
   }
   const double speed = r.wall_s > 0 ? r.capture_s / r.wall_s : 0;
-  std::printf("replay of %s (%s clock) through %s: %zu input messages on %zu topics, %zu outputs compared on %zu "
-              "topics; %.2f s of capture in %.3f s (%.0fx real time); masked: header.trace; time tolerance %.3f ms\n",
-              capture.c_str(), r.capture_clock.c_str(), profile.c_str(), r.inputs, r.input_topics.size(), r.compared,
-              r.per_topic.size(), r.capture_s, r.wall_s, speed, r.tolerance_ns / 1e6);
+  const std::string made = fmt::format("{} clock{}", r.capture_clock, r.capture_mode.empty() ? "" : ", " + r.capture_mode);
+  if (r.mode == "exact") {
+    std::printf("exact replay of %s (%s%s) through %s: %zu operators driven by their %zu recorded invocations (log %llu "
+                "bytes), reading %zu captured messages; %zu outputs compared on %zu topics; %.2f s of capture in %.3f s "
+                "(%.0fx real time; %.0fx after the %.3f s of opening the operators); byte for byte, masked: "
+                "header.trace; no time tolerance\n",
+                capture.c_str(), made.c_str(), r.process.empty() ? "" : (", process " + r.process).c_str(), profile.c_str(),
+                r.operators, r.invocations, static_cast<unsigned long long>(r.log_bytes), r.inputs, r.compared,
+                r.per_topic.size(), r.capture_s, r.wall_s, speed,
+                r.wall_s > r.open_s ? r.capture_s / (r.wall_s - r.open_s) : 0, r.open_s);
+  } else {
+    std::printf("system replay of %s (%s) through %s: %zu input messages on %zu topics, %zu outputs compared on %zu "
+                "topics; %.2f s of capture in %.3f s (%.0fx real time); masked: header.trace; %s\n",
+                capture.c_str(), made.c_str(), profile.c_str(), r.inputs, r.input_topics.size(), r.compared,
+                r.per_topic.size(), r.capture_s, r.wall_s, speed,
+                r.tolerance_ns < 0 ? fmt::format("times measured, not compared: {} messages shifted, by up to {:.3f} ms",
+                                                 r.time_shifted, r.max_time_shift_ns / 1e6)
+                                         .c_str()
+                                   : fmt::format("time tolerance {:.3f} ms", r.tolerance_ns / 1e6).c_str());
+  }
   for (const auto& [topic, n] : r.per_topic) std::printf("  %-22s %zu\n", topic.c_str(), n);
-  nlohmann::json j{{"capture", capture}, {"profile", profile}, {"inputs", r.inputs}, {"compared", r.compared},
-                   {"capture_s", r.capture_s}, {"wall_s", r.wall_s}, {"speed", speed}, {"tolerance_ms", r.tolerance_ns / 1e6},
-                   {"updated", update}, {"per_topic", r.per_topic}};
+  nlohmann::json j{{"capture", capture}, {"profile", profile}, {"mode", r.mode}, {"inputs", r.inputs},
+                   {"compared", r.compared}, {"capture_s", r.capture_s}, {"wall_s", r.wall_s}, {"speed", speed},
+                   {"tolerance_ms", r.tolerance_ns < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.tolerance_ns / 1e6)},
+                   {"updated", update}, {"per_topic", r.per_topic}, {"capture_clock", r.capture_clock}};
+  if (r.mode == "exact") {
+    j["operators"] = r.operators;
+    j["invocations"] = r.invocations;
+    j["log_bytes"] = r.log_bytes;
+    j["open_s"] = r.open_s;
+    j["process"] = r.process;
+  } else {
+    j["time_shifted"] = r.time_shifted;
+    j["max_time_shift_ms"] = r.max_time_shift_ns / 1e6;
+  }
   if (r.first && !update) {
     const auto& d = *r.first;
-    std::printf("DIFFERENT: topic %s, message seq %llu (#%zu), field %s: capture %s, replay %s\n", d.topic.c_str(),
+    std::printf("DIFFERENT: %stopic %s, message seq %llu (#%zu), field %s: capture %s, replay %s%s\n",
+                d.op.empty() ? "" : ("operator " + d.op + ", ").c_str(), d.topic.c_str(),
                 static_cast<unsigned long long>(d.seq), d.index, d.field.field.c_str(), d.field.expected.c_str(),
-                d.field.got.c_str());
+                d.field.got.c_str(), d.invocation.empty() ? "" : ("; made by invocation " + d.invocation).c_str());
     j["first_difference"] = {{"topic", d.topic}, {"seq", d.seq}, {"index", d.index}, {"field", d.field.field},
                              {"capture", d.field.expected}, {"replay", d.field.got}};
+    if (!d.op.empty()) j["first_difference"]["operator"] = d.op;
+    if (!d.invocation.empty()) j["first_difference"]["invocation"] = d.invocation;
   } else {
     std::printf(update ? "updated: the capture now holds this replay's outputs\n" : "identical\n");
     j["first_difference"] = nullptr;
@@ -381,7 +420,15 @@ int Inspect(const std::string& capture, const std::string& json, const std::stri
     const deixis::mcap::Schema* s = c ? r->FindSchema(c->schema_id) : nullptr;
     bool ok = false;
     std::string why;
-    if (s != nullptr && s->encoding == "flatbuffer" && !s->data.empty()) {
+    if (c != nullptr && c->message_encoding == deixis::graph::kInvocationEncoding) {
+      // An invocation log has no schema: it must decode, with the inputs its operator has.
+      size_t ports = 0;
+      if (auto it = c->metadata.find("inputs"); it != c->metadata.end()) ports = std::strtoul(it->second.c_str(), nullptr, 10);
+      std::vector<deixis::graph::Invocation> inv;
+      const deixis::Status st = deixis::graph::DecodeInvocations(m.data.data(), m.data.size(), ports, &inv);
+      ok = st.ok();
+      if (!ok) why = st.message();
+    } else if (s != nullptr && s->encoding == "flatbuffer" && !s->data.empty()) {
       // A schema from the capture is checked before flatbuffers walks a message with it.
       if (deixis::graph::SchemaIsSound(s->data.data(), s->data.size(), &why)) {
         const reflection::Schema* schema = reflection::GetSchema(s->data.data());
@@ -403,7 +450,8 @@ int Inspect(const std::string& capture, const std::string& json, const std::stri
   for (const auto& c : r->channels()) {
     const auto n = counts[c.id];
     const deixis::mcap::Schema* s = r->FindSchema(c.schema_id);
-    std::printf("  %-22s %-18s %7llu messages %11llu bytes\n", c.topic.c_str(), s ? s->name.c_str() : "?",
+    const bool log = c.message_encoding == deixis::graph::kInvocationEncoding;
+    std::printf("  %-22s %-18s %7llu messages %11llu bytes\n", c.topic.c_str(), log ? "invocation log" : s ? s->name.c_str() : "?",
                 static_cast<unsigned long long>(n.first), static_cast<unsigned long long>(n.second));
     j["channels"][c.topic] = {{"schema", s ? s->name : ""}, {"encoding", c.message_encoding}, {"messages", n.first}, {"bytes", n.second}};
   }
@@ -530,25 +578,31 @@ int Main(int argc, char** argv) {
   simulate->add_option("--population", sim_opt.population,
                        "who the users are: figures and wave styles from deixis gesture-stats --population "
                        "(default profiles/scenarios/population.yaml)");
-  std::string rec_profile, rec_out, rec_topics, rec_report;
+  std::string rec_profile, rec_out, rec_topics, rec_report, rec_process;
   bool rec_fast = false, rec_visualize = false;
   double rec_duration = -1;
   auto* record = app.add_subcommand("record", "run the graph and capture its messages to MCAP");
   record->add_option("PROFILE", rec_profile, "profile YAML")->required();
   record->add_option("--out", rec_out, "the capture (.mcap)")->required();
   record->add_option("--topics", rec_topics, "comma-separated topics (default: all)");
+  record->add_option("--process", rec_process, "run and capture only this process of a multi-process profile");
   record->add_flag("--fast", rec_fast, "virtual clock, single thread");
   record->add_option("--duration", rec_duration, "stop after this many seconds of (clock) time")->check(kDuration);
   record->add_option("--report", rec_report, "write the run report as JSON");
   record->add_flag("--visualize", rec_visualize, "add Foxglove channels: skeleton, floor, pointing ray, objects, depth cloud");
   std::string rp_capture, rp_profile, rp_json;
-  bool rp_update = false;
+  bool rp_update = false, rp_system = false;
   double rp_tolerance_ms = -1;
   auto* replay = app.add_subcommand("replay", "feed a capture's sources to the graph and compare every output");
   replay->add_option("CAPTURE", rp_capture, "the capture (.mcap)")->required();
   replay->add_option("PROFILE", rp_profile, "profile YAML")->required();
-  replay->add_flag("--update", rp_update, "rewrite the capture's outputs with this replay's");
-  replay->add_option("--tolerance-ms", rp_tolerance_ms, "times (*_ns fields) may differ by this much (default: 0 for a virtual-clock capture, 5 for a live one)");
+  replay->add_flag("--system", rp_system,
+                   "re-drive the capture's sources through the graph, scheduled afresh (default: exact, each operator "
+                   "driven by its recorded invocations)");
+  replay->add_flag("--update", rp_update, "rewrite the capture's outputs with a system replay's (implies --system)");
+  replay->add_option("--tolerance-ms", rp_tolerance_ms,
+                     "system replay: times (*_ns fields) may differ by this much (default: 0 for a virtual-clock "
+                     "capture; for a live one times are measured, not compared)");
   replay->add_option("--json", rp_json, "write the summary as JSON");
   std::string dep_profile, dep_host;
   bool dep_print = false;
@@ -613,9 +667,9 @@ int Main(int argc, char** argv) {
       if (b > a) topics.push_back(rec_topics.substr(a, b - a));
       a = b + 1;
     }
-    return Run(rec_profile, "", rec_fast, rec_report, rec_duration, true, rec_out, topics, rec_visualize);
+    return Run(rec_profile, rec_process, rec_fast, rec_report, rec_duration, true, rec_out, topics, rec_visualize);
   }
-  if (*replay) return ReplayCommand(rp_capture, rp_profile, rp_update, rp_tolerance_ms, rp_json);
+  if (*replay) return ReplayCommand(rp_capture, rp_profile, rp_system, rp_update, rp_tolerance_ms, rp_json);
   if (*profilec) return deixis::cli::Profile(prof);
   if (*deploy) return deixis::cli::Deploy(dep_profile, dep_host, dep_print, std::filesystem::canonical("/proc/self/exe").string());
   if (*inspect) return Inspect(in_capture, in_json, in_topic, in_events);

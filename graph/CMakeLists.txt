@@ -3,6 +3,7 @@ add_library(deixis_graph STATIC
   compare.cc
   executor.cc
   file_lock.cc
+  invocation_log.cc
   mcap.cc
   message_text.cc
   message.cc

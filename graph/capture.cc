@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "graph/invocation_log.h"
 #include "messages/messages.h"
 #include "messages/schemas.h"
 
@@ -11,7 +12,7 @@ namespace deixis::graph {
 
 Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock, bool virtual_clock,
                        const std::vector<std::string>& topics, const std::string& path, std::unique_ptr<Recorder>* out,
-                       Visualization* viz) {
+                       Visualization* viz, bool invocations) {
   auto r = std::unique_ptr<Recorder>(new Recorder());
   r->path_ = path;
   r->viz_ = viz;
@@ -46,6 +47,33 @@ Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock
   }
   for (const auto& name : topics)
     if (spec.TopicIndex(name) < 0) return InvalidArgument(fmt::format("no topic '{}' to record", name));
+  if (invocations) {
+    const RunReport before = exec.Report();
+    r->log_metadata_ = {{"process", before.process},
+                        {"mode", before.mode},
+                        {"seed", std::to_string(spec.executor.seed)},
+                        {"clock", virtual_clock ? "virtual" : "steady"},
+                        {"start_ns", std::to_string(clock->NowNs())},
+                        {"profile", spec.file}};
+    DEIXIS_RETURN_IF_ERROR(exec.LogInvocations([self, clock](const OperatorSpec& op, std::vector<uint8_t> batch) {
+      const int64_t now = clock->NowNs();
+      std::lock_guard<std::mutex> lk(self->mu_);
+      if (!self->error_.ok()) return;
+      auto it = self->log_channels_.find(op.name);
+      if (it == self->log_channels_.end()) {
+        auto md = self->log_metadata_;
+        md["operator"] = op.name;
+        md["type"] = op.type;
+        md["inputs"] = std::to_string(op.inputs.size());
+        const uint16_t ch = self->w_->AddChannel(0, std::string(kInvocationTopicPrefix) + op.name,
+                                                 std::string(kInvocationEncoding), md);
+        it = self->log_channels_.emplace(op.name, std::make_pair(ch, 0u)).first;
+      }
+      const uint64_t t = static_cast<uint64_t>(std::max<int64_t>(now, 0));
+      self->log_bytes_ += batch.size();
+      self->error_ = self->w_->Write(it->second.first, it->second.second++, t, t, batch.data(), batch.size());
+    }));
+  }
   *out = std::move(r);
   return OkStatus();
 }
@@ -73,6 +101,11 @@ void Recorder::WriteViz(std::string_view type, const MessagePtr& m, int64_t now)
 uint64_t Recorder::messages() const {
   std::lock_guard<std::mutex> lk(mu_);
   return w_->messages();
+}
+
+uint64_t Recorder::invocation_bytes() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return log_bytes_;
 }
 
 Status Recorder::Finish() {

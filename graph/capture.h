@@ -37,13 +37,16 @@ class Recorder {
   // Taps `topics` (empty: every topic of the process, the runtime's health topics too) of `exec`
   // before it runs. The log time of a message is `clock`'s time when it was published; its
   // publish time is its header's stamp.
-  // With `viz`, its channels are added too (it must outlive the recorder).
+  // With `viz`, its channels are added too (it must outlive the recorder). With `invocations`
+  // (the default), what each operator of the process saw, a channel `invocations/<operator>` each
+  // (graph/invocation_log.h): what exact replay needs.
   static Status Start(Executor& exec, const GraphSpec& spec, const Clock* clock, bool virtual_clock,
                       const std::vector<std::string>& topics, const std::string& path, std::unique_ptr<Recorder>* out,
-                      Visualization* viz = nullptr);
+                      Visualization* viz = nullptr, bool invocations = true);
   // Writes the summary; the capture is readable (up to its last chunk) even without it.
   Status Finish();
   uint64_t messages() const;
+  uint64_t invocation_bytes() const;  // of the invocation logs
   const std::string& path() const { return path_; }
 
  private:
@@ -55,6 +58,9 @@ class Recorder {
   Visualization* viz_ = nullptr;
   std::map<std::string, uint16_t> viz_channels_;
   std::map<std::string, uint32_t> viz_seq_;
+  std::map<std::string, std::pair<uint16_t, uint32_t>> log_channels_;  // operator -> channel, next batch
+  std::map<std::string, std::string> log_metadata_;
+  uint64_t log_bytes_ = 0;
   Status error_;
 };
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <flatbuffers/reflection.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace deixis::graph {
@@ -121,6 +122,10 @@ class Comparer {
 
   bool Differs(const reflection::Field& f, int64_t x, int64_t y) const {
     if (x == y) return false;
+    if (o_.measure_times && IsTimeField(f)) {
+      if (o_.max_time_shift_ns != nullptr) *o_.max_time_shift_ns = std::max<int64_t>(*o_.max_time_shift_ns, std::llabs(x - y));
+      return false;
+    }
     if (o_.time_tolerance_ns > 0 && IsTimeField(f)) return std::llabs(x - y) > o_.time_tolerance_ns;
     return true;
   }

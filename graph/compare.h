@@ -22,6 +22,9 @@ struct CompareOptions {
   // virtual clock; for one made live, the microseconds each operator took show up in the times
   // it stamped (the replay's virtual clock does not run while operators compute).
   int64_t time_tolerance_ns = 0;
+  // Or: times are not compared at all, only measured: the largest difference goes here (when set).
+  bool measure_times = false;
+  int64_t* max_time_shift_ns = nullptr;
 };
 
 // nullopt when equal. `bfbs` is the root type's binary schema; both buffers must be verified.

@@ -1,6 +1,7 @@
 #include "graph/executor.h"
 
 #include "graph/dds_transport.h"
+#include "graph/invocation_log.h"
 
 #include <fmt/format.h>
 
@@ -83,6 +84,7 @@ constexpr size_t kMaxTraceHops = 32;
 struct Delivery {
   MessagePtr msg;
   uint64_t arrival = 0;  // global arrival order, to keep order across a node's inputs
+  uint64_t index = 0;    // the message's position among its topic's messages in this process
 };
 
 // A bounded FIFO without steady-state allocation. Grows only for `block` queues in single mode.
@@ -129,6 +131,7 @@ struct InputState {
 struct TopicState {
   const TopicSpec* spec = nullptr;
   uint64_t next_seq = 0;
+  uint64_t delivered = 0;  // messages handed to this process's taps and subscribers (Delivery::index)
   std::atomic<uint64_t> count{0};
   std::vector<std::pair<NodeState*, int>> subs;
   std::vector<std::function<void(const MessagePtr&)>> taps;
@@ -165,6 +168,7 @@ struct NodeState {
   Histogram handling;
   uint64_t handled = 0, timer_calls = 0, errors = 0, budget_misses = 0;
   std::vector<msg::TraceHop> scratch;
+  std::unique_ptr<InvocationEncoder> log;  // what it saw, when a capture is made
 };
 
 class ExecutorImpl {
@@ -245,7 +249,9 @@ class ExecutorImpl {
         int t = spec_.TopicIndex(in.topic);
         const TopicSpec& ts = spec_.topics[t];
         if (ts.producer >= 0 && node_of[ts.producer] < 0) {
-          if (!threaded_)
+          if (opt_.isolated) {
+            // Driven by a capture: the topic's messages come from it, not from DDS.
+          } else if (!threaded_)
             return FailedPrecondition(fmt::format(
                 "input '{}.{}' reads topic '{}' from process '{}': a process fed by others needs the threaded "
                 "executor (`executor: {{mode: threaded}}`, not --fast)",
@@ -265,6 +271,10 @@ class ExecutorImpl {
         if (op.process != process_)
           for (const auto& in : op.inputs) remote |= in.topic == ts.name;
       if (remote) remote_out_.push_back(static_cast<int>(t));
+    }
+    if (opt_.isolated) {
+      remote_in_.clear();
+      remote_out_.clear();
     }
     if (!remote_in_.empty() || !remote_out_.empty()) DEIXIS_RETURN_IF_ERROR(StartTransport());
     e2e_ = std::vector<EndToEndState>(spec_.end_to_end.size());
@@ -379,7 +389,7 @@ class ExecutorImpl {
     // rebuilt from recordings) never makes a live source's first frames pile up and drop.
     for (size_t i = nodes_.size(); i-- > 0;) {
       NodeState& n = *nodes_[i];
-      Status st = n.op->Open(n.ctx);
+      Status st = CallOpen(&n, clock_->NowNs());
       if (!st.ok()) {
         // Close what was opened, in reverse, so that nothing is left half set up.
         for (size_t k = i + 1; k < nodes_.size(); ++k) (void)nodes_[k]->op->Close(nodes_[k]->ctx);
@@ -398,12 +408,125 @@ class ExecutorImpl {
     if (threaded_) RunThreaded(); else RunSingle();
     Status first = OkStatus();
     for (auto& n : nodes_) {
-      Status st = n->op->Close(n->ctx);
+      Status st = CallClose(n.get(), clock_->NowNs());
       if (!st.ok() && first.ok())
         first = Internal(fmt::format("operator '{}' failed to close: {}", n->spec->name, st.message()));
     }
+    FlushLogs();
     clock_end_ = clock_->NowNs();
     wall_end_ = SteadyNs();
+    return first;
+  }
+
+  // ---- what each operator saw ----
+
+  Status LogInvocations(std::function<void(const OperatorSpec&, std::vector<uint8_t>)> sink, size_t batch_bytes) {
+    log_sink_ = std::move(sink);
+    log_batch_ = std::max<size_t>(batch_bytes, 16);
+    for (auto& n : nodes_) n->log = std::make_unique<InvocationEncoder>(n->inputs.size());
+    return OkStatus();
+  }
+
+  // On the operator's own thread: its log is its own, and a full batch goes to the sink from there.
+  void Log(NodeState* n, const Invocation& inv) {
+    if (n->log == nullptr) return;
+    n->log->Add(inv);
+    if (n->log->bytes() >= log_batch_) log_sink_(*n->spec, n->log->Take());
+  }
+  void FlushLogs() {
+    for (auto& n : nodes_)
+      if (n->log != nullptr && n->log->entries() > 0) log_sink_(*n->spec, n->log->Take());
+  }
+
+  Status CallOpen(NodeState* n, int64_t now) {
+    n->ctx.now_ns_ = now;
+    Log(n, {InvocationKind::kOpen, -1, 0, now});
+    return n->op->Open(n->ctx);
+  }
+  Status CallClose(NodeState* n, int64_t now) {
+    n->ctx.now_ns_ = now;
+    Log(n, {InvocationKind::kClose, -1, 0, now});
+    return n->op->Close(n->ctx);
+  }
+
+  // ---- driven by a capture (exact replay) ----
+
+  Status Drive(const DriveSpec& d) {
+    if (!opt_.isolated) return FailedPrecondition("Executor::Drive needs an executor made with `isolated`");
+    wall_start_ = SteadyNs();
+    clock_start_ = clock_->NowNs();
+    std::vector<std::pair<NodeState*, const std::vector<Invocation>*>> driven;
+    for (auto& n : nodes_) {
+      if (IsSource(*n)) continue;  // its outputs are the capture's
+      auto it = d.logs.find(n->spec->name);
+      if (it == d.logs.end())
+        return FailedPrecondition(fmt::format("no invocation log for operator '{}'", n->spec->name));
+      const auto& log = it->second;
+      if (log.empty() || log.front().kind != InvocationKind::kOpen)
+        return DataLoss(fmt::format("the invocation log of operator '{}' does not begin with its Open", n->spec->name));
+      driven.push_back({n.get(), &log});
+    }
+    // Opened as a run opens them (consumers first), each at its recorded time.
+    for (size_t i = driven.size(); i-- > 0;) {
+      auto [n, log] = driven[i];
+      if (d.before) d.before(*n->spec, 0);
+      n->ctx.now_ns_ = log->front().now_ns;
+      Status st = n->op->Open(n->ctx);
+      if (!st.ok()) {
+        for (size_t k = i + 1; k < driven.size(); ++k) (void)driven[k].first->op->Close(driven[k].first->ctx);
+        return FailedPrecondition(fmt::format("operator '{}' failed to open: {}", n->spec->name, st.message()));
+      }
+    }
+    // Each operator on its own: its inputs are the captured messages, so the order among
+    // operators does not matter; within one, its recorded order is the order.
+    Status first = OkStatus();
+    for (auto [n, log] : driven) {
+      bool closed = false;
+      for (size_t e = 1; e < log->size() && first.ok(); ++e) {
+        const Invocation& inv = (*log)[e];
+        if (closed) {
+          first = DataLoss(fmt::format("the invocation log of operator '{}' goes on after its Close (entry {})",
+                                       n->spec->name, e));
+          break;
+        }
+        if (d.before) d.before(*n->spec, e);
+        switch (inv.kind) {
+          case InvocationKind::kInput: {
+            const int topic = n->inputs[inv.port]->topic;
+            MessagePtr m = d.message(topic, inv.index);
+            if (m == nullptr) {
+              first = NotFound(fmt::format(
+                  "operator '{}' invocation {} reads message #{} of topic '{}', which the capture does not hold (record "
+                  "every topic an operator reads: no `record: topics`)",
+                  n->spec->name, e, inv.index, spec_.topics[topic].name));
+              break;
+            }
+            Invoke(n, inv.port, std::move(m), inv.index, inv.now_ns);
+            break;
+          }
+          case InvocationKind::kTimer: InvokeTimer(n, inv.now_ns); break;
+          case InvocationKind::kClose: {
+            n->ctx.now_ns_ = inv.now_ns;
+            Status st = n->op->Close(n->ctx);
+            if (!st.ok()) first = Internal(fmt::format("operator '{}' failed to close: {}", n->spec->name, st.message()));
+            closed = true;
+            break;
+          }
+          case InvocationKind::kOpen:
+            first = DataLoss(fmt::format("the invocation log of operator '{}' opens it twice (entry {})", n->spec->name, e));
+            break;
+        }
+      }
+      // A capture cut short (a crash, a kill) has no Close: the operator is closed where its log ends.
+      if (!closed) {
+        n->ctx.now_ns_ = log->back().now_ns;
+        (void)n->op->Close(n->ctx);
+      }
+      if (!first.ok()) break;
+    }
+    clock_end_ = clock_->NowNs();
+    wall_end_ = SteadyNs();
+    stop_reason_ = first.ok() ? "invocation logs replayed" : "error: " + first.message();
     return first;
   }
 
@@ -420,7 +543,7 @@ class ExecutorImpl {
       if (NodeState* n = NextReady()) {
         int port = BestInput(n);
         Delivery d = n->inputs[port]->q.Pop();
-        Invoke(n, port, std::move(d.msg));
+        Invoke(n, port, std::move(d.msg), d.index, clock_->NowNs());
         continue;
       }
       int64_t t_timer = INT64_MAX;
@@ -443,7 +566,7 @@ class ExecutorImpl {
       for (auto& n : nodes_) {
         if (!n->timers.empty() && n->timers.top() <= now) {
           n->timers.pop();
-          InvokeTimer(n.get());
+          InvokeTimer(n.get(), clock_->NowNs());
           break;  // deliver what it produced before the next timer
         }
       }
@@ -525,7 +648,7 @@ class ExecutorImpl {
         Delivery d = n->inputs[port]->q.Pop();
         lk.unlock();
         n->space_cv.notify_all();
-        Invoke(n, port, std::move(d.msg));
+        Invoke(n, port, std::move(d.msg), d.index, clock_->NowNs());
         work_.fetch_sub(1, std::memory_order_acq_rel);
         lk.lock();
         continue;
@@ -535,7 +658,7 @@ class ExecutorImpl {
         if (t <= now) {
           n->timers.pop();
           lk.unlock();
-          InvokeTimer(n);
+          InvokeTimer(n, clock_->NowNs());
           work_.fetch_sub(1, std::memory_order_acq_rel);
           lk.lock();
           continue;
@@ -549,11 +672,14 @@ class ExecutorImpl {
 
   // ---- invoking operators ----
 
-  void Invoke(NodeState* n, int port, MessagePtr msg) {
+  // `now` is what the operator's context says throughout (live: the clock when it was woken).
+  void Invoke(NodeState* n, int port, MessagePtr msg, uint64_t index, int64_t now) {
     Context& ctx = n->ctx;
     ctx.input_index_ = port;
     ctx.input_ = std::move(msg);
-    ctx.received_ns_ = clock_->NowNs();
+    ctx.received_ns_ = now;
+    ctx.now_ns_ = now;
+    Log(n, {InvocationKind::kInput, port, index, now});
     const int64_t s0 = SteadyNs(), c0 = ctx.received_ns_;
     Status st = n->op->Process(ctx);
     ctx.ClearBuilders();
@@ -564,9 +690,11 @@ class ExecutorImpl {
     After(n, st, s1 - s0, c1 - c0);
   }
 
-  void InvokeTimer(NodeState* n) {
+  void InvokeTimer(NodeState* n, int64_t now) {
     Context& ctx = n->ctx;
-    ctx.received_ns_ = clock_->NowNs();
+    ctx.received_ns_ = now;
+    ctx.now_ns_ = now;
+    Log(n, {InvocationKind::kTimer, -1, 0, now});
     const int64_t s0 = SteadyNs(), c0 = ctx.received_ns_;
     Status st = n->op->OnTimer(ctx);
     ctx.ClearBuilders();
@@ -650,16 +778,18 @@ class ExecutorImpl {
   void Deliver(int topic, MessagePtr msg) {
     TopicState& t = topics_[topic];
     ++t.next_seq;
+    const uint64_t index = t.delivered++;  // one thread delivers a topic: its producer's, or its reader's
     t.count.fetch_add(1, std::memory_order_relaxed);
     for (auto& tap : t.taps) tap(msg);
+    if (opt_.isolated) return;  // driven by a capture: every input comes from it
     for (int e : t.e2e_from) OnEndToEndFrom(e2e_[e], *msg);
     for (int e : t.e2e_to) OnEndToEndTo(e2e_[e], *msg);
     const uint64_t arrival = arrival_.fetch_add(1, std::memory_order_relaxed);
     const int64_t now = clock_->NowNs();
-    for (auto& [node, port] : t.subs) Enqueue(node, port, msg, arrival, now);
+    for (auto& [node, port] : t.subs) Enqueue(node, port, msg, arrival, index, now);
   }
 
-  void Enqueue(NodeState* n, int port, const MessagePtr& msg, uint64_t arrival, int64_t now) {
+  void Enqueue(NodeState* n, int port, const MessagePtr& msg, uint64_t arrival, uint64_t index, int64_t now) {
     InputState& in = *n->inputs[port];
     in.last_arrival.store(now, std::memory_order_relaxed);
     if (!threaded_) {
@@ -667,7 +797,7 @@ class ExecutorImpl {
         in.q.Pop();
         ++in.drops;
       }
-      in.q.Push({msg, arrival});
+      in.q.Push({msg, arrival, index});
       return;
     }
     std::unique_lock<std::mutex> lk(n->mu);
@@ -682,7 +812,7 @@ class ExecutorImpl {
         if (stopping_.load(std::memory_order_acquire)) return;
       }
     }
-    in.q.Push({msg, arrival});
+    in.q.Push({msg, arrival, index});
     work_.fetch_add(1, std::memory_order_acq_rel);
     lk.unlock();
     n->cv.notify_one();
@@ -923,11 +1053,13 @@ class ExecutorImpl {
   uint64_t health_events_ = 0;
   int64_t wall_start_ = 0, wall_end_ = 0, clock_start_ = 0, clock_end_ = 0;
   std::string stop_reason_;
+  std::function<void(const OperatorSpec&, std::vector<uint8_t>)> log_sink_;
+  size_t log_batch_ = 4096;
 };
 
 // ---- Context ---------------------------------------------------------------------------------
 
-int64_t Context::NowNs() const { return exec_->clock_->NowNs(); }
+int64_t Context::NowNs() const { return now_ns_; }
 const std::string& Context::name() const { return node_->spec->name; }
 const Params& Context::params() const { return node_->spec->params; }
 
@@ -997,6 +1129,10 @@ Status Executor::Tap(std::string_view topic, std::function<void(const MessagePtr
   return impl_->Tap(topic, std::move(fn));
 }
 Status Executor::Run() { return impl_->Run(); }
+Status Executor::LogInvocations(std::function<void(const OperatorSpec&, std::vector<uint8_t>)> sink, size_t batch_bytes) {
+  return impl_->LogInvocations(std::move(sink), batch_bytes);
+}
+Status Executor::Drive(const DriveSpec& spec) { return impl_->Drive(spec); }
 void Executor::RequestStop() { impl_->RequestStop(); }
 RunReport Executor::Report() const { return impl_->Report(); }
 

@@ -24,12 +24,14 @@
 
 #include <atomic>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "graph/clock.h"
 #include "graph/histogram.h"
+#include "graph/invocation_log.h"
 #include "graph/profile.h"
 #include "graph/registry.h"
 
@@ -45,6 +47,20 @@ struct ExecutorOptions {
   // When set and it returns an operator for a spec, that instance runs instead of the registry's
   // (replay puts its captured sources in place of the real ones).
   std::function<std::unique_ptr<Operator>(const OperatorSpec&)> make_operator;
+  // Driven by a capture (exact replay, Executor::Drive): no transport, inputs from other processes
+  // allowed, and what an operator publishes goes to the taps only, never to its subscribers (each
+  // operator reads the captured messages instead).
+  bool isolated = false;
+};
+
+// What drives an isolated executor: each operator's recorded invocations (graph/invocation_log.h).
+struct DriveSpec {
+  std::map<std::string, std::vector<Invocation>> logs;  // by operator name
+  // Message `index` of topic `topic` (the spec's index) as the captured process received it;
+  // nullptr when the capture does not hold it.
+  std::function<MessagePtr(int topic, uint64_t index)> message;
+  // Called before each invocation: the operator and its entry in its log (0: Open).
+  std::function<void(const OperatorSpec&, size_t entry)> before;
 };
 
 struct TopicReport {
@@ -99,6 +115,14 @@ class Executor {
   // Opens the operators, runs until the sources end, the duration passes or Stop is called, then
   // closes them. Returns the first Open/Close failure, else OK.
   Status Run();
+  // Records what each operator of this process sees (graph/invocation_log.h): a batch of a
+  // operator's log goes to `sink` when it reaches `batch_bytes`, on that operator's thread, and the
+  // rest after the run. Before Run only.
+  Status LogInvocations(std::function<void(const OperatorSpec&, std::vector<uint8_t>)> sink, size_t batch_bytes = 4096);
+  // Instead of Run, for an executor made with `isolated`: opens, drives and closes every operator
+  // that is not a source with its own log, in its order and at its times; the sources are not
+  // run (their outputs are the capture's). Stops at the first log it cannot follow.
+  Status Drive(const DriveSpec& spec);
   // Safe from any thread and from a signal handler (stores an atomic only).
   void RequestStop();
 

@@ -154,7 +154,10 @@ struct NodeState;
 // What an operator sees of the runtime. Owned by the executor, one per operator instance.
 class Context {
  public:
-  // The time: steady when live, virtual in tests and replay. Never read the system clock.
+  // The time: steady when live, virtual in tests and replay. Never read the system clock. One
+  // value per invocation: the clock's time when the runtime woke the operator, the same for every
+  // call within Open, one Process, one OnTimer or Close (captures record it; exact replay gives it
+  // back).
   int64_t NowNs() const;
   const std::string& name() const;
   const Params& params() const;
@@ -226,6 +229,7 @@ class Context {
   int input_index_ = -1;
   MessagePtr input_;
   int64_t received_ns_ = 0;
+  int64_t now_ns_ = 0;
   // Per output (made on first use); an output whose messages are built in loaned shared memory
   // has its allocator (the executor's) in `allocators_`.
   std::vector<std::unique_ptr<flatbuffers::Allocator>> allocators_;  // outlive their builders

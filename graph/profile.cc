@@ -710,9 +710,11 @@ class Loader {
     if (raw.record) {
       const Src& rec = *raw.record;
       if (IsMap(rec, "`record`")) {
-        CheckKeys(rec, {"topics", "out", "visualize"}, "`record`");
+        CheckKeys(rec, {"topics", "out", "visualize", "invocations"}, "`record`");
         if (rec.node["visualize"])
           g->record.visualize = Scalar<bool>({rec.node["visualize"], rec.file}, "visualize", "true or false", false);
+        if (rec.node["invocations"])
+          g->record.invocations = Scalar<bool>({rec.node["invocations"], rec.file}, "invocations", "true or false", true);
         g->record.enabled = true;
         if (!rec.node["out"]) {
           Error(rec.loc(), "`record` needs `out:`, the capture file to write");

@@ -124,6 +124,7 @@ struct RecordSpec {
   std::vector<std::string> topics;
   std::string out;  // resolved against the profile's folder
   bool visualize = false;  // add Foxglove visualization channels
+  bool invocations = true;  // what each operator saw: exact replay needs it (graph/invocation_log.h)
 };
 
 struct TopicSpec {

@@ -4,7 +4,7 @@ target_include_directories(deixis_test_operators PUBLIC ${PROJECT_SOURCE_DIR})
 
 deixis_test(NAME graph_test
   SRCS graph/executor_test.cc graph/deadline_test.cc graph/profile_test.cc graph/histogram_test.cc
-       graph/message_test.cc graph/pipeline_test.cc graph/segmenter_test.cc graph/mcap_test.cc
+       graph/message_test.cc graph/pipeline_test.cc graph/invocation_log_test.cc graph/segmenter_test.cc graph/mcap_test.cc
        $<TARGET_OBJECTS:deixis_test_operators>
   DEPS deixis_graph deixis_operators deixis_segmentation Eigen3::Eigen)
 
@@ -24,6 +24,9 @@ deixis_test(NAME speech_test SRCS operators/speech_test.cc DEPS deixis_speech)
 add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_test PROPERTIES SKIP_RETURN_CODE 77)
+
+add_test(NAME replayable_operators_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/graph/replayable_operators_test.sh
+         ${PROJECT_SOURCE_DIR})
 
 add_test(NAME replay_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay/replay_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})

@@ -8,6 +8,12 @@
 
 namespace deixis::seg {
 
+namespace {
+// The stages' wall time, for `deixis segment` and the benchmarks (SegmentResult::plane_ms,
+// cluster_ms): never in a message, so what the operator emits stays a function of its inputs.
+std::chrono::steady_clock::time_point Tick() { return std::chrono::steady_clock::now(); }  // replay-safe: timing only
+}  // namespace
+
 const char* MethodName(Method m) { return m == Method::kOrganized ? "organized" : "euclidean"; }
 
 bool ParseMethod(const std::string& s, Method* m) {
@@ -69,10 +75,9 @@ Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptio
     return OkStatus();
   }
   if (height < 2) return InvalidArgument("the organized method needs an organized cloud (this one has one row)");
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
+  const auto t0 = Tick();
   DEIXIS_RETURN_IF_ERROR(FitPlaneOf(finite, opt, rng, out));
-  const auto t1 = Clock::now();
+  const auto t1 = Tick();
   OrganizedOptions o = opt.organized;
   o.min_height_m = opt.min_height_m;
   o.min_points = opt.min_points;
@@ -83,15 +88,14 @@ Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptio
   OrganizedClusters(grid.data(), width, height, out->plane, o, &scratch, &out->clusters);
   for (const auto& c : out->clusters) out->stats.push_back(Describe(grid, c, out->plane));
   out->plane_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  out->cluster_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+  out->cluster_ms = std::chrono::duration<double, std::milli>(Tick() - t1).count();
   return OkStatus();
 }
 
 Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, SegmentResult* out) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
+  const auto t0 = Tick();
   DEIXIS_RETURN_IF_ERROR(FitPlaneOf(pts, opt, rng, out));
-  const auto t1 = Clock::now();
+  const auto t1 = Tick();
   // Above the plane (and near the target), in the input's indices.
   Points above;
   std::vector<int> index;
@@ -107,7 +111,7 @@ Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, 
     for (int& i : c) i = index[i];
     out->clusters.push_back(std::move(c));
   }
-  const auto t2 = Clock::now();
+  const auto t2 = Tick();
   out->plane_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   out->cluster_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
   return OkStatus();

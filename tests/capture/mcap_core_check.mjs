@@ -73,9 +73,15 @@ for (const [topic, w] of Object.entries(want)) {
   const got = byTopic.get(topic);
   if (!got) { fail(`channel ${topic} missing`); continue; }
   const schema = indexed.schemasById.get(got.channel.schemaId);
-  if (got.channel.messageEncoding !== "flatbuffer") fail(`${topic}: message encoding ${got.channel.messageEncoding}`);
-  if (!schema || schema.encoding !== "flatbuffer" || schema.name !== w.schema) fail(`${topic}: schema ${schema?.name} / ${schema?.encoding}`);
-  if (schema && new TextDecoder().decode(schema.data.slice(4, 8)) !== "BFBS") fail(`${topic}: schema data is not a binary flatbuffers schema`);
+  if (got.channel.messageEncoding !== w.encoding) fail(`${topic}: message encoding ${got.channel.messageEncoding}, deixis ${w.encoding}`);
+  if (w.encoding === "deixis.invocations.v1") {
+    // An operator's invocation log: no schema (schema id 0, as MCAP has it for schemaless channels).
+    if (got.channel.schemaId !== 0) fail(`${topic}: an invocation log with schema id ${got.channel.schemaId}`);
+  } else {
+    if (got.channel.messageEncoding !== "flatbuffer") fail(`${topic}: message encoding ${got.channel.messageEncoding}`);
+    if (!schema || schema.encoding !== "flatbuffer" || schema.name !== w.schema) fail(`${topic}: schema ${schema?.name} / ${schema?.encoding}`);
+    if (schema && new TextDecoder().decode(schema.data.slice(4, 8)) !== "BFBS") fail(`${topic}: schema data is not a binary flatbuffers schema`);
+  }
   if (got.messages !== w.messages || got.bytes !== w.bytes) fail(`${topic}: deixis ${w.messages} messages / ${w.bytes} bytes, indexed ${got.messages} / ${got.bytes}`);
   const s = streamed.get(topic) ?? { messages: 0, bytes: 0 };
   if (s.messages !== w.messages || s.bytes !== w.bytes) fail(`${topic}: deixis ${w.messages} / ${w.bytes}, streamed ${s.messages} / ${s.bytes}`);

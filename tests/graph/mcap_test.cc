@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -43,11 +45,16 @@ TEST(Mcap, ADamagedRecordThatCutsTheReadingShortIsCaughtByTheSummary) {
   std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
   std::unique_ptr<Reader> r;
   ASSERT_TRUE(Reader::Open(std::string(DEIXIS_SOURCE_DIR) + "/tests/replay/sim_short.mcap", &r).ok());
+  const size_t messages = r->messages().size();
+  const uint64_t chunks = r->chunks();
   const Status st = Reader::Open(path, &r);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("the summary counts 1020 messages in 21 chunks, the data section gave 63 in 1"),
+  // The whole capture's counts, as the intact file gives them; the damaged one stops early.
+  EXPECT_NE(st.message().find(fmt::format("the summary counts {} messages in {} chunks, the data section gave ",
+                                          messages, chunks)),
             std::string::npos)
       << st.message();
+  EXPECT_NE(st.message().find("a damaged record cut the reading short"), std::string::npos) << st.message();
 }
 
 // A capture's schema whose field points past the schema's tables: flatbuffers' verifier passed

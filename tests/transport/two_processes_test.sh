@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Two processes on one host (ctest): the kinect side and the robot side of a short simulated user
 # test, over loopback UDP, then over shared memory with a RouDi of their own; the robot side must
-# make the same decisions and robot commands as the whole graph in one process, and the report
-# must say which path each crossing topic took.
+# make the same decisions and robot commands as the whole graph in one process, the report must
+# say which path each crossing topic took, and the robot side's capture must replay exactly.
 set -u
 deixis="$1"; src="$2"
 tmp=$(mktemp -d)
@@ -19,7 +19,9 @@ profile="$src/tests/transport/two_short.yaml"
 grep -E "robot: [A-Za-z]+|decision:" "$tmp/one.txt" | grep -v " done$" | sed -E 's/^ +[0-9.]+ s  //' >"$tmp/one.events"
 
 run_pair() {  # $1: tag
-  "$deixis" run "$profile" --process robot --duration 40 --report "$tmp/$1_robot.json" >"$tmp/$1_robot.txt" 2>&1 &
+  # The robot side is captured as it runs: its inputs from the kinect process are in the capture.
+  "$deixis" record "$profile" --process robot --duration 40 --out "$tmp/$1_robot.mcap" --report "$tmp/$1_robot.json" \
+    >"$tmp/$1_robot.txt" 2>&1 &
   local rp=$!
   sleep 1
   "$deixis" run "$profile" --process kinect --duration 30 --report "$tmp/$1_kinect.json" >"$tmp/$1_kinect.txt" 2>&1
@@ -32,6 +34,12 @@ check "over UDP the robot side makes the decisions and commands of one process" 
 check "the report says the crossing topics went over UDP" 'grep -q "\"transport\": \"dds udp\"" "$tmp/udp_kinect.json"'
 check "and that in-process topics stayed in process" 'grep -q "\"transport\": \"in process\"" "$tmp/udp_kinect.json"'
 check "without RouDi one warning says so" 'grep -q "RouDi is not running" "$tmp/udp_kinect.txt"'
+# One host of a deployment replays exactly in one process, with no DDS: each operator of the robot
+# side driven by what it saw, its inputs from the kinect process read from the capture.
+"$deixis" replay "$tmp/udp_robot.mcap" "$profile" >"$tmp/udp_replay.txt" 2>&1; rc=$?
+head -1 "$tmp/udp_replay.txt"; tail -1 "$tmp/udp_replay.txt"
+check "the robot side's capture replays exactly in one process" \
+  '[ $rc -eq 0 ] && grep -q "^exact replay of .*threaded, process robot" "$tmp/udp_replay.txt" && grep -q "robot.commands  *[1-9]" "$tmp/udp_replay.txt" && grep -q "^identical" "$tmp/udp_replay.txt"'
 
 # Two systems side by side (same domain, same host, other topic prefix): the robot of one hears
 # nothing of the other's kinect.
