@@ -11,6 +11,17 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # Never -march=native: Eigen's alignment would then differ from Debian's PCL build (double free).
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# The fuzz build (tests/fuzz, clang only): every library instrumented for libFuzzer's coverage and
+# under ASan + UBSan, any report fatal. `cmake -DDEIXIS_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++
+# -DCMAKE_C_COMPILER=clang` then `cmake --build B --target fuzz_all`; tests/fuzz/run.sh runs them.
+option(DEIXIS_FUZZ "build the libFuzzer targets (clang)" OFF)
+if(DEIXIS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DEIXIS_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DeixisHelpers)

@@ -13,6 +13,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libtiff-dev
   espeak-ng libespeak-ng-dev pocketsphinx libpocketsphinx-dev pocketsphinx-en-us
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev  # the fuzz targets (libFuzzer) and their sanitizers: tests/fuzz
 )
 
 # Node.js from Debian unless the machine has one already.

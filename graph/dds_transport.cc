@@ -195,11 +195,9 @@ class DdsReader final : public Reader {
         Received m;
         const EnvelopeView* env = InPlace(sd[i], &m.hold);
         // A malformed envelope (offset and size outside its data) is dropped, never read.
-        if (env != nullptr && env->size > 0 && static_cast<uint64_t>(env->offset) + env->size <= kSizeClasses[cls_]) {
-          m.data = env->data + env->offset;
-          m.size = env->size;
+        if (env != nullptr &&
+            EnvelopeMessage(reinterpret_cast<const uint8_t*>(env), kHeader + kSizeClasses[cls_], &m.data, &m.size))
           fn_(std::move(m));
-        }
       }
     }
   }
@@ -347,6 +345,17 @@ class DdsParticipant final : public Participant {
 std::mutex g_domains_mu;
 
 }  // namespace
+
+bool EnvelopeMessage(const uint8_t* envelope, size_t bytes, const uint8_t** data, size_t* size) {
+  if (bytes < kHeader) return false;
+  uint32_t offset = 0, n = 0;
+  std::memcpy(&offset, envelope, 4);
+  std::memcpy(&n, envelope + 4, 4);
+  if (n == 0 || static_cast<uint64_t>(offset) + n > bytes - kHeader) return false;
+  *data = envelope + kHeader + offset;
+  *size = n;
+  return true;
+}
 
 int SizeClassFor(size_t max_bytes) {
   for (int i = 0; i < 4; ++i)

@@ -28,6 +28,11 @@ inline constexpr size_t kSizeClasses[] = {4096, 65536, 524288, 2097152};
 inline bool SharedMemoryCanCarry(const TopicQos& q) { return !q.transient_local && q.depth <= 16; }
 int SizeClassFor(size_t max_bytes);  // index into kSizeClasses, or -1 when none is large enough
 
+// The message inside a received envelope, {uint32 offset; uint32 size; octet data[]} as it lies in
+// `bytes` bytes (the writer's host order: little endian on every host deixis runs on): false for a
+// malformed one (no message, or offset and size outside its data), which is dropped, never read.
+bool EnvelopeMessage(const uint8_t* envelope, size_t bytes, const uint8_t** data, size_t* size);
+
 // The largest message of a deixis message type that crosses processes (its topic's class).
 inline size_t MaxMessageBytes(std::string_view type) {
   if (type == "DepthFrame") return 524288;   // 512 x 424 x 2 bytes and the header

@@ -83,7 +83,8 @@ Status DecodeInvocations(const uint8_t* data, size_t size, size_t ports, std::ve
       DEIXIS_RETURN_IF_ERROR(varint(&v, "message index"));
       const int64_t d = UnZigZag(v);
       uint64_t& next = next_index[inv.port];
-      if (d < 0 && static_cast<uint64_t>(-d) > next)
+      // The magnitude of a negative step, INT64_MIN's too (whose negation is not an int64).
+      if (d < 0 && 0 - static_cast<uint64_t>(d) > next)
         return DataLoss(fmt::format("invocation log: the entry at byte {} reads message index {} on input {}, below 0",
                                     begin, static_cast<int64_t>(next) + d, inv.port));
       inv.index = next + static_cast<uint64_t>(d);

@@ -56,3 +56,7 @@ set_tests_properties(two_processes_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3
 add_test(NAME two_hosts_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transport/two_hosts_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(two_hosts_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+
+if(DEIXIS_FUZZ)
+  add_subdirectory(fuzz)
+endif()

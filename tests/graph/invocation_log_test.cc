@@ -87,6 +87,10 @@ TEST(InvocationLog, ALogThatDoesNotDecodeIsAnErrorSayingWhere) {
   const std::vector<uint8_t> below{3, 1, 0};
   st = graph::DecodeInvocations(below.data(), below.size(), 1, &out);
   EXPECT_NE(st.message().find("below 0"), std::string::npos) << st.message();
+  // The most negative step there is (INT64_MIN, whose negation overflowed: the fuzzer's find).
+  const std::vector<uint8_t> most{3, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0x01, 0};
+  st = graph::DecodeInvocations(most.data(), most.size(), 1, &out);
+  EXPECT_NE(st.message().find("below 0"), std::string::npos) << st.message();
   // A number longer than 64 bits.
   std::vector<uint8_t> longer(11, 0x80);
   longer.push_back(0);
