@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <mutex>
@@ -81,12 +82,14 @@ class DdsWriter final : public Writer {
     *capacity = kSizeClasses[cls_];
     return OkStatus();
   }
-  Status Publish(size_t size) override {
+  Status Publish(size_t size) override { return PublishAt(kSizeClasses[cls_] - std::min(size, kSizeClasses[cls_]), size); }
+  // The message lies at `offset` in the loaned envelope's data.
+  Status PublishAt(size_t offset, size_t size) {
     if (loaned_ == nullptr) return FailedPrecondition(fmt::format("topic {}: nothing loaned to publish", topic_));
     if (size > kSizeClasses[cls_])
       return InvalidArgument(fmt::format("topic {}: a {} byte message does not fit its {} byte envelope", topic_, size,
                                          kSizeClasses[cls_]));
-    loaned_->offset = static_cast<uint32_t>(kSizeClasses[cls_] - size);
+    loaned_->offset = static_cast<uint32_t>(offset);
     loaned_->size = static_cast<uint32_t>(size);
     EnvelopeView* s = loaned_;
     loaned_ = nullptr;
@@ -100,8 +103,11 @@ class DdsWriter final : public Writer {
     uint8_t* buf = nullptr;
     size_t cap = 0;
     DEIXIS_RETURN_IF_ERROR(Loan(&buf, &cap));
-    std::memcpy(buf + cap - size, data, size);
-    return Publish(size);
+    // At an 8-aligned offset (the reader refuses a misaligned one: flatbuffers reads its tables in
+    // place), as near the end as that allows.
+    const size_t offset = (cap - size) & ~size_t{7};
+    std::memcpy(buf + offset, data, size);
+    return PublishAt(offset, size);
   }
 
  private:
@@ -352,6 +358,10 @@ bool EnvelopeMessage(const uint8_t* envelope, size_t bytes, const uint8_t** data
   std::memcpy(&offset, envelope, 4);
   std::memcpy(&n, envelope + 4, 4);
   if (n == 0 || static_cast<uint64_t>(offset) + n > bytes - kHeader) return false;
+  // Flatbuffers reads its tables in place: a message must start 4-aligned (the data is 8-aligned;
+  // a builder's message ends at the data's end and is a multiple of its alignment long). The
+  // fuzzer's find: offset 1 made the verifier itself read misaligned.
+  if (offset % 4 != 0) return false;
   *data = envelope + kHeader + offset;
   *size = n;
   return true;

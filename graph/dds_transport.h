@@ -30,7 +30,8 @@ int SizeClassFor(size_t max_bytes);  // index into kSizeClasses, or -1 when none
 
 // The message inside a received envelope, {uint32 offset; uint32 size; octet data[]} as it lies in
 // `bytes` bytes (the writer's host order: little endian on every host deixis runs on): false for a
-// malformed one (no message, or offset and size outside its data), which is dropped, never read.
+// malformed one (no message, offset and size outside its data, or a message that does not start
+// 4-aligned), which is dropped, never read.
 bool EnvelopeMessage(const uint8_t* envelope, size_t bytes, const uint8_t** data, size_t* size);
 
 // The largest message of a deixis message type that crosses processes (its topic's class).

@@ -50,6 +50,16 @@ bool SchemaIsSound(const uint8_t* bfbs, size_t size, std::string* why) {
   const int enums = s->enums() ? static_cast<int>(s->enums()->size()) : 0;
   auto type_ok = [&](const reflection::Type* t, std::string* what) {
     if (t == nullptr) return *what = "a type is missing", false;
+    // The raw bytes first: a base type outside the enum's values may not even be loaded as a
+    // reflection::BaseType (flatbuffers' enum has no fixed underlying type), and every reflection
+    // walk (the verifier's too) switches on it.
+    const auto* raw = reinterpret_cast<const flatbuffers::Table*>(t);
+    const int rb = raw->GetField<int8_t>(reflection::Type::VT_BASE_TYPE, 0);
+    const int re = raw->GetField<int8_t>(reflection::Type::VT_ELEMENT, 0);
+    if (rb < reflection::None || rb > reflection::MaxBaseType || re < reflection::None || re > reflection::MaxBaseType)
+      return *what = fmt::format("base type {} / element {} (flatbuffers has 0 to {})", rb, re,
+                                 static_cast<int>(reflection::MaxBaseType)),
+             false;
     const reflection::BaseType b = t->base_type();
     const reflection::BaseType e = t->element();
     const bool obj = b == reflection::Obj || ((b == reflection::Vector || b == reflection::Array) && e == reflection::Obj);

@@ -94,6 +94,9 @@ Status ParseWav(const std::vector<char>& data, const std::string& what, Audio* o
       bits = u16(body + 14);
     } else if (std::memcmp(data.data() + o, "data", 4) == 0) {
       if (bits != 16 || channels < 1) return DataLoss(fmt::format("{}: {} bits, {} channels; 16-bit PCM needed", what, bits, channels));
+      // A rate no microphone has (0, negative as a signed int, or absurd) is no sound to resample.
+      if (out->rate < 1000 || out->rate > 384000)
+        return DataLoss(fmt::format("{}: a sample rate of {} Hz (1 to 384 kHz expected)", what, static_cast<uint32_t>(out->rate)));
       // espeak-ng writes a data size of 0x7fffffff when streaming: use what is there.
       const size_t n = std::min<size_t>(size, data.size() - body) / (2 * static_cast<size_t>(channels));
       out->samples.resize(n);
@@ -151,6 +154,7 @@ Status Synthesize(const std::string& text, int wpm, int pitch, Audio* out) {
 
 std::vector<int16_t> Resample(const std::vector<int16_t>& in, int from, int to) {
   if (from == to || in.empty()) return in;
+  if (from <= 0 || to <= 0) return {};  // no rate: no samples (ReadWav refuses such files)
   const size_t n = static_cast<size_t>(static_cast<double>(in.size()) * to / from);
   std::vector<int16_t> out(n);
   for (size_t i = 0; i < n; ++i) {

@@ -6,6 +6,8 @@
 #include "graph/dds_transport.h"
 
 #include <gtest/gtest.h>
+
+#include <cstring>
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -80,6 +82,34 @@ Status NetworkParticipant(uint32_t domain, std::unique_ptr<Participant>* p) {
   o.domain = domain;
   o.shared_memory = false;
   return Participant::Create(o, p, nullptr);
+}
+
+// What a reader accepts of a received envelope {offset, size, data}: the message within its data,
+// and starting 4-aligned (flatbuffers reads tables in place: offset 1, the fuzzer's find, made the
+// verifier itself read misaligned); anything else is dropped.
+TEST(Envelope, OnlyAMessageWithinItsDataAndAlignedIsRead) {
+  alignas(8) uint8_t env[8 + 64] = {};
+  auto set = [&](uint32_t offset, uint32_t size) {
+    std::memcpy(env, &offset, 4);
+    std::memcpy(env + 4, &size, 4);
+  };
+  const uint8_t* data = nullptr;
+  size_t size = 0;
+  set(16, 48);
+  ASSERT_TRUE(EnvelopeMessage(env, sizeof env, &data, &size));
+  EXPECT_EQ(data, env + 8 + 16);
+  EXPECT_EQ(size, 48u);
+  set(16, 49);  // one past the data
+  EXPECT_FALSE(EnvelopeMessage(env, sizeof env, &data, &size));
+  set(0xfffffff0u, 0x20);  // offset + size wraps 32 bits
+  EXPECT_FALSE(EnvelopeMessage(env, sizeof env, &data, &size));
+  set(0, 0);  // no message
+  EXPECT_FALSE(EnvelopeMessage(env, sizeof env, &data, &size));
+  for (uint32_t off : {1u, 2u, 3u, 5u}) {
+    set(off, 8);
+    EXPECT_FALSE(EnvelopeMessage(env, sizeof env, &data, &size)) << "offset " << off;
+  }
+  EXPECT_FALSE(EnvelopeMessage(env, 7, &data, &size));  // not even a header
 }
 
 TEST(Dds, TheNetworkPathCarriesTheBytesBetweenProcesses) {

@@ -82,6 +82,27 @@ TEST(Schemas, AnOutOfRangeTypeIndexIsRefusedBeforeAnyWalk) {
   EXPECT_FALSE(graph::SchemaIsSound(bad.data(), 16, &why));  // cut short
 }
 
+// A field whose base type is no flatbuffers type (43; the fuzzer's find): merely loading it as a
+// reflection::BaseType is undefined, and every walk switches on it. Refused, named.
+TEST(Schemas, ABaseTypeOutsideFlatbuffersTypesIsRefused) {
+  const uint8_t* bfbs = nullptr;
+  size_t size = 0;
+  ASSERT_TRUE(msg::BinarySchema("BodyFrame", &bfbs, &size));
+  std::vector<uint8_t> bad(bfbs, bfbs + size);
+  const reflection::Schema* s = reflection::GetSchema(bfbs);
+  size_t at = 0;
+  for (const reflection::Object* o : *s->objects())
+    for (const reflection::Field* f : *o->fields())
+      if (at == 0)
+        if (const uint8_t* p = reinterpret_cast<const flatbuffers::Table*>(f->type())->GetAddressOf(reflection::Type::VT_BASE_TYPE))
+          at = static_cast<size_t>(p - bfbs);
+  ASSERT_NE(at, 0u) << "a field with a stored base type";
+  bad[at] = 43;
+  std::string why;
+  EXPECT_FALSE(graph::SchemaIsSound(bad.data(), bad.size(), &why));
+  EXPECT_NE(why.find("base type 43"), std::string::npos) << why;
+}
+
 std::string TempPath(const std::string& name) {
   auto dir = std::filesystem::temp_directory_path() / "deixis-tests";
   std::filesystem::create_directories(dir);

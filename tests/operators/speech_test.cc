@@ -42,6 +42,30 @@ TEST(Speech, AFileThatIsNotAWavIsAClearError) {
   EXPECT_NE(st.message().find("not a RIFF/WAVE file"), std::string::npos);
 }
 
+// A WAV whose sample rate no sound has (0, or one that reads as negative): the fuzzer's find, a
+// resampling to -1.2 samples, is a clear error instead.
+TEST(Speech, AWavWithAnImpossibleRateIsAClearError) {
+  for (uint32_t rate : {0u, 0xfffffff0u, 10'000'000u}) {
+    std::string w = "RIFF";
+    auto u32 = [&](uint32_t v) { w.append(reinterpret_cast<const char*>(&v), 4); };
+    auto u16 = [&](uint16_t v) { w.append(reinterpret_cast<const char*>(&v), 2); };
+    u32(36 + 8);
+    w += "WAVEfmt ";
+    u32(16);
+    u16(1), u16(1), u32(rate), u32(rate * 2), u16(2), u16(16);
+    w += "data";
+    u32(8);
+    w.append(8, '\x01');
+    const auto p = std::filesystem::temp_directory_path() / "deixis-bad-rate.wav";
+    { std::ofstream(p, std::ios::binary) << w; }
+    Audio a;
+    Status st = ReadWav(p.string(), &a);
+    ASSERT_FALSE(st.ok()) << rate;
+    EXPECT_NE(st.message().find("sample rate of " + std::to_string(rate) + " Hz"), std::string::npos) << st.message();
+  }
+  EXPECT_TRUE(Resample(std::vector<int16_t>(10, 1), -5, 16000).empty());
+}
+
 TEST(Speech, ResamplingKeepsTheDuration) {
   std::vector<int16_t> in(22050, 100);
   EXPECT_EQ(Resample(in, 22050, 16000).size(), 16000u);
