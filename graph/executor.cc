@@ -522,7 +522,7 @@ class ExecutorImpl {
         n->ctx.now_ns_ = log->back().now_ns;
         (void)n->op->Close(n->ctx);
       }
-      if (!first.ok()) break;
+      // After a failure the rest are only closed (their loops do not start).
     }
     clock_end_ = clock_->NowNs();
     wall_end_ = SteadyNs();
