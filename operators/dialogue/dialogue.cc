@@ -1,5 +1,7 @@
 #include "operators/dialogue/dialogue.h"
 
+#include <fmt/format.h>
+
 #include "graph/registry.h"
 
 namespace deixis::ops {
@@ -72,6 +74,28 @@ void DialogueOp::Emit(graph::Context& ctx, const dialogue::Output& o, int64_t st
 
 Status DialogueOp::Process(graph::Context& ctx) {
   const int64_t now = ctx.NowNs();
+  // A restart of the sensor side, seen on any of its streams, before the message is acted on.
+  const int stream = ctx.Get(kGestures) ? 0 : ctx.Get(kTargets) ? 1 : ctx.Get(kObjects) ? 2 : -1;
+  if (stream >= 0 && ctx.input() != nullptr && ctx.input()->header() != nullptr) {
+    const uint64_t seq = ctx.input()->header()->seq();
+    // Within one run a topic's sequence numbers only grow (by one, or more after drops): one that
+    // does not is a new run's.
+    if (seen_[stream] && seq <= last_seq_[stream]) {
+      static constexpr const char* kNames[] = {"gestures", "targets", "objects"};
+      const dialogue::State was = d_.state();
+      dialogue::Output o = d_.OnSensorRestart();
+      ctx.Report(msg::Severity::Warning,
+                 fmt::format("{} began again (message {} after {}): the sensor side restarted; {}", kNames[stream], seq,
+                             last_seq_[stream],
+                             o.decision ? fmt::format("the {} under way is given up", was == dialogue::State::kAsking ? "question" : "search")
+                                        : std::string("nothing was under way")));
+      // Every stream of the sensor side starts again with it.
+      for (bool& s : seen_) s = false;
+      Emit(ctx, o, now);
+    }
+    seen_[stream] = true;
+    last_seq_[stream] = seq;
+  }
   if (const msg::GestureEvent* g = ctx.Get(kGestures)) {
     switch (g->gesture()) {
       case msg::GestureKind::Wave: Emit(ctx, d_.OnWave(), now); break;

@@ -29,7 +29,21 @@ const std::vector<Transition> kTransitions = {
     {State::kAsking, "timeout, second", State::kIdle, "apologise (GaveUp)"},
     {State::kDelivering, "done", State::kIdle, ""},
     {State::kIdle, "yes/no, not asked", State::kIdle, "acknowledge it"},
+    {State::kSearching, "sensor restarted", State::kIdle, "say it lost sight of the user (GaveUp)"},
+    {State::kAsking, "sensor restarted", State::kIdle, "say it lost sight of the user (GaveUp)"},
 };
+
+Output Dialogue::OnSensorRestart() {
+  if (state_ != State::kSearching && state_ != State::kAsking) return {};
+  Output o;
+  o.decision = Decision{Decision::Outcome::kGaveUp};
+  o.commands.push_back({Command::Kind::kSay, "Sorry, I lost sight of you. Please show me again.", {}});
+  state_ = State::kIdle;
+  asking_.reset();
+  cand_.clear();
+  alive_.clear();
+  return o;
+}
 
 Output Dialogue::OnWave() {
   Output o;

@@ -16,6 +16,11 @@
 //   asking     --timeout, second time-->  idle        apologise                     (Decision GaveUp)
 //   delivering --done-->                  idle
 //   idle       --yes/no, not asked-->     idle        acknowledge ("Yes, understood.")
+//   searching  --sensor restarted-->      idle        "I lost sight of you"         (Decision GaveUp)
+//   asking     --sensor restarted-->      idle        "I lost sight of you"         (Decision GaveUp)
+// A restarted sensor process (its streams begin again: the person, the scene, even the room may be
+// others) ends a search or a question: a yes or no from the new stream must not answer the old
+// question. A delivery under way goes on: the object was chosen and the robot knows where it is.
 // A question is "is it the biggest one?" when the largest hull area exceeds every other by
 // `biggest_ratio`, otherwise about the position as the user sees it ("is it the one on your
 // right?": the user faces the sensor, so their right is the sensor's +x).
@@ -97,6 +102,7 @@ class Dialogue {
   void OnQuestionSpoken(int64_t now_ns);
   Output OnTime(int64_t now_ns);          // handles the answer timeout
   Output OnDelivered();                   // the robot has shown the object
+  Output OnSensorRestart();               // the sensor side's streams began again
   int64_t deadline_ns() const {
     if (state_ == State::kSearching) return searched_at_ + p_.search_timeout_ns;
     if (state_ != State::kAsking) return -1;

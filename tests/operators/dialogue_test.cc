@@ -147,6 +147,43 @@ TEST(Dialogue, ASearchThatNeverReturnsCandidatesEndsWithNoObject) {
   EXPECT_FALSE(d.OnPoint(kTarget, kRobot, 2000).commands.empty());  // a new point is heard again
 }
 
+// A restarted sensor side ends a question or a search (a yes from the new stream must not answer
+// the old question); a delivery under way, and an idle robot, are left as they are.
+TEST(Dialogue, ASensorRestartGivesUpTheQuestionOrSearchUnderWayAndNothingElse) {
+  Dialogue d = Searching();
+  const std::vector<Candidate> c{C(-0.3f, 0.02f), C(0.3f, 0.021f)};
+  d.OnCandidates(c, 0);
+  ASSERT_EQ(d.state(), State::kAsking);
+  Output o = d.OnSensorRestart();
+  EXPECT_EQ(d.state(), State::kIdle);
+  ASSERT_TRUE(o.decision);
+  EXPECT_EQ(o.decision->outcome, Decision::Outcome::kGaveUp);
+  ASSERT_EQ(o.commands.size(), 1u);
+  EXPECT_EQ(o.commands[0].kind, Command::Kind::kSay);
+  EXPECT_NE(o.commands[0].text.find("lost sight"), std::string::npos);
+  // The new stream's nod is no answer to the old question: only acknowledged.
+  Output yes = d.OnAnswer(true, 1);
+  EXPECT_FALSE(yes.decision);
+  EXPECT_EQ(d.state(), State::kIdle);
+
+  Dialogue s = Searching();
+  o = s.OnSensorRestart();
+  EXPECT_EQ(s.state(), State::kIdle);
+  EXPECT_TRUE(o.decision);
+
+  Dialogue idle({});
+  EXPECT_FALSE(idle.OnSensorRestart().decision);
+  EXPECT_TRUE(idle.OnSensorRestart().commands.empty());
+
+  Dialogue delivering = Searching();
+  delivering.OnCandidates({C(0, 0.02f)}, 0);
+  ASSERT_EQ(delivering.state(), State::kDelivering);
+  o = delivering.OnSensorRestart();
+  EXPECT_EQ(delivering.state(), State::kDelivering);
+  EXPECT_FALSE(o.decision);
+  EXPECT_TRUE(o.commands.empty());
+}
+
 TEST(Dialogue, AQuestionSaysWhereItsCandidateIs) {
   Dialogue d({});
   d.OnPoint(kTarget, kRobot);

@@ -64,6 +64,25 @@ wait $rp
 check "a killed peer is reported as lost (DDS liveliness) within its lease" \
   'grep -q "is lost (DDS liveliness" "$tmp/lost_robot.txt" && grep -Eq "liveliness [1-9]" "$tmp/lost_robot.txt"'
 
+# A restarted sensor process: the kinect side killed while the robot asks its question, and
+# started again (its scenario begins anew: a wave, a point). The new stream's gestures must not
+# answer the old question: the robot side sees the sequence numbers begin again, gives the
+# question up (saying so), and then serves the new stream.
+"$deixis" run "$profile" --process robot --duration 32 >"$tmp/restart_robot.txt" 2>&1 &
+rp=$!
+sleep 1
+"$deixis" run "$profile" --process kinect --duration 30 >/dev/null 2>&1 &
+kp=$!
+for _ in $(seq 200); do grep -q 'robot: Say "Is it' "$tmp/restart_robot.txt" && break; sleep 0.1; done
+asked=$(grep -c 'robot: Say "Is it' "$tmp/restart_robot.txt")
+kill -9 $kp; wait $kp 2>/dev/null
+"$deixis" run "$profile" --process kinect --duration 22 >/dev/null 2>&1
+wait $rp
+grep -E "began again|lost sight|decision:" "$tmp/restart_robot.txt"
+check "a restarted sensor process ends the question under way instead of answering it" \
+  '[ "$asked" -ge 1 ] && grep -q "gestures began again (message 0 after [0-9]*): the sensor side restarted; the question under way is given up" "$tmp/restart_robot.txt" && grep -q "decision: GaveUp" "$tmp/restart_robot.txt" && grep -q "lost sight of you" "$tmp/restart_robot.txt"'
+check "and then serves the new stream" 'grep -q "decision: Chosen" "$tmp/restart_robot.txt"'
+
 # deixis deploy: starts the host's processes, restarts one that dies, stops all on SIGTERM.
 "$deixis" deploy "$profile" --host local >"$tmp/deploy.txt" 2>&1 &
 dp=$!
