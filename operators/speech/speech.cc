@@ -1,6 +1,8 @@
 #include "operators/speech/speech.h"
 
 #include <fmt/format.h>
+#include <fsg_model.h>
+#include <jsgf.h>
 #include <pocketsphinx.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -203,10 +205,20 @@ Status YesNoRecognizer::Create(const std::string& dir, std::unique_ptr<YesNoReco
   r->impl_->ps = ps_init(r->impl_->config);
   if (r->impl_->ps == nullptr) return Internal(fmt::format("pocketsphinx: cannot load the model in {}", dir));
   g_pocketsphinx_log_set = true;
-  // Only the two answers, each optionally repeated, and silence.
-  if (ps_set_jsgf_string(r->impl_->ps, "yesno", "#JSGF V1.0; grammar yesno; public <answer> = (yes | no)+;") != 0 ||
-      ps_set_search(r->impl_->ps, "yesno") != 0)
-    return Internal("pocketsphinx: cannot set the yes/no grammar");
+  // Only the two answers, each optionally repeated, and silence. Built here rather than by
+  // ps_set_jsgf_string, which in Debian's pocketsphinx (0.8+5prealpha) never frees the grammar it
+  // parses: 7.4 KB lost per recognizer (LeakSanitizer, and +12.9 MB over bench/soak.sh's 1,800
+  // graphs). The search keeps its own reference to the FSG (as ps_set_jsgf_string's own
+  // fsg_model_free after ps_set_fsg assumes).
+  jsgf_t* grammar = jsgf_parse_string("#JSGF V1.0; grammar yesno; public <answer> = (yes | no)+;", nullptr);
+  jsgf_rule_t* rule = grammar != nullptr ? jsgf_get_public_rule(grammar) : nullptr;
+  fsg_model_t* fsg = rule != nullptr ? jsgf_build_fsg(grammar, rule, ps_get_logmath(r->impl_->ps),
+                                                      cmd_ln_float32_r(r->impl_->config, "-lw"))
+                                     : nullptr;
+  const int set = fsg != nullptr ? ps_set_fsg(r->impl_->ps, "yesno", fsg) : -1;
+  if (fsg != nullptr) fsg_model_free(fsg);
+  if (grammar != nullptr) jsgf_grammar_free(grammar);
+  if (set != 0 || ps_set_search(r->impl_->ps, "yesno") != 0) return Internal("pocketsphinx: cannot set the yes/no grammar");
   *out = std::move(r);
   return OkStatus();
 }
