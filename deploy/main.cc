@@ -387,6 +387,27 @@ int Inspect(const std::string& capture, const std::string& json, const std::stri
       std::fprintf(stderr, "deixis inspect: %s has no topic '%s'\n", capture.c_str(), topic.c_str());
       return 1;
     }
+    if (c->message_encoding == deixis::graph::kInvocationEncoding) {
+      // An operator's invocation log: one JSON line per batch, its entries decoded.
+      const auto it = c->metadata.find("inputs");
+      const size_t ports = it == c->metadata.end() ? 0 : std::strtoul(it->second.c_str(), nullptr, 10);
+      for (const auto& m : r->messages()) {
+        if (m.channel_id != c->id) continue;
+        std::vector<deixis::graph::Invocation> inv;
+        if (auto st = deixis::graph::DecodeInvocations(m.data.data(), m.data.size(), ports, &inv); !st.ok()) {
+          std::fprintf(stderr, "deixis inspect: %s: %s batch %u: %s\n", capture.c_str(), topic.c_str(), m.sequence, st.message().c_str());
+          return 1;
+        }
+        nlohmann::json entries = nlohmann::json::array();
+        for (const auto& i : inv) {
+          nlohmann::json e{{"kind", deixis::graph::InvocationKindName(i.kind)}, {"now_ns", i.now_ns}};
+          if (i.kind == deixis::graph::InvocationKind::kInput) e["port"] = i.port, e["index"] = i.index;
+          entries.push_back(e);
+        }
+        std::printf("%s\n", nlohmann::json{{"log_time", m.log_time}, {"batch", m.sequence}, {"invocations", entries}}.dump().c_str());
+      }
+      return 0;
+    }
     bool ok = true;
     const bool read = messages_of(*c, [&](const deixis::mcap::Message& m, const std::string& type, const deixis::graph::MessagePtr& msg) {
       std::string text;

@@ -63,7 +63,7 @@ Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock
       if (it == self->log_channels_.end()) {
         auto md = self->log_metadata_;
         md["operator"] = op.name;
-        md["type"] = op.type;
+        md["operator_type"] = op.type;  // not "type": on the other channels that names the message type
         md["inputs"] = std::to_string(op.inputs.size());
         const uint16_t ch = self->w_->AddChannel(0, std::string(kInvocationTopicPrefix) + op.name,
                                                  std::string(kInvocationEncoding), md);

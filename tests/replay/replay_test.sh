@@ -25,6 +25,9 @@ check "the stored capture replays exactly: each operator driven by its recorded 
   '[ $rc -eq 0 ] && grep -q "^exact replay of .*7 operators driven by their [0-9]* recorded invocations" "$tmp/r.txt" && grep -q "^identical" "$tmp/r.txt"'
 check "every output topic is compared" 'grep -q "robot.commands" "$tmp/r.txt" && grep -q "dialogue.decisions" "$tmp/r.txt"'
 check "the JSON says so" 'grep -q "\"mode\": *\"exact\"" "$tmp/r.json" && grep -q "\"first_difference\": *null" "$tmp/r.json"'
+"$deixis" inspect "$here/sim_short.mcap" --topic invocations/dialogue >"$tmp/log.jsonl"; rc=$?
+check "an operator's invocation log reads as JSON, beginning with its Open" \
+  '[ $rc -eq 0 ] && head -1 "$tmp/log.jsonl" | grep -q "^{\"batch\":0,\"invocations\":\[{\"kind\":\"open\"" && grep -q "\"kind\":\"close\"" "$tmp/log.jsonl"'
 "$deixis" replay "$here/sim_short.mcap" "$here/sim_short.yaml" --system >"$tmp/sys.txt"; rc=$?
 tail -1 "$tmp/sys.txt"
 check "and replays identically as a system (sources re-driven, the graph scheduled afresh)" \
