@@ -75,6 +75,7 @@ int Segment(const SegmentArgs& a) {
   }
   seg::SegmentOptions opt;
   opt.method = method;
+  opt.clock_ns = eval::SteadyClockNs;
   opt.ransac.max_tilt_deg = static_cast<float>(a.max_tilt);
   opt.ransac.threshold_m = static_cast<float>(a.threshold);
   opt.min_height_m = static_cast<float>(a.threshold);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -88,9 +89,14 @@ std::map<std::string, std::string> ReadCategories(const std::string& path) {
   return out;
 }
 
+int64_t SteadyClockNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 seg::SegmentOptions MosdOptions(seg::Method method) {
   seg::SegmentOptions o;
   o.method = method;
+  o.clock_ns = SteadyClockNs;
   o.ransac.max_tilt_deg = 90;
   o.ransac.threshold_m = 0.015f;
   o.min_height_m = 0.015f;

@@ -54,6 +54,8 @@ std::map<std::string, std::string> ReadCategories(const std::string& path);
 
 // The mOSD options deixis uses on these table-top scenes: the dominant plane (the camera looks down
 // at the table), 15 mm inliers, Kinect v1 focal length.
+// The steady clock in ns: what the command line times segmentation with (SegmentOptions::clock_ns).
+int64_t SteadyClockNs();
 seg::SegmentOptions MosdOptions(seg::Method method);
 
 // Segments and scores one labelled PCD file.

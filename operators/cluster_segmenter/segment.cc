@@ -2,16 +2,14 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 
 namespace deixis::seg {
 
 namespace {
-// The stages' wall time, for `deixis segment` and the benchmarks (SegmentResult::plane_ms,
-// cluster_ms): never in a message, so what the operator emits stays a function of its inputs.
-std::chrono::steady_clock::time_point Tick() { return std::chrono::steady_clock::now(); }  // replay-safe: timing only
+// The stages' wall time, from the caller's clock (SegmentOptions::clock_ns), in ms.
+double Tick(const SegmentOptions& o) { return o.clock_ns != nullptr ? o.clock_ns() / 1e6 : 0.0; }
 }  // namespace
 
 const char* MethodName(Method m) { return m == Method::kOrganized ? "organized" : "euclidean"; }
@@ -75,9 +73,9 @@ Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptio
     return OkStatus();
   }
   if (height < 2) return InvalidArgument("the organized method needs an organized cloud (this one has one row)");
-  const auto t0 = Tick();
+  const auto t0 = Tick(opt);
   DEIXIS_RETURN_IF_ERROR(FitPlaneOf(finite, opt, rng, out));
-  const auto t1 = Tick();
+  const auto t1 = Tick(opt);
   OrganizedOptions o = opt.organized;
   o.min_height_m = opt.min_height_m;
   o.min_points = opt.min_points;
@@ -87,15 +85,15 @@ Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptio
   OrganizedScratch scratch;
   OrganizedClusters(grid.data(), width, height, out->plane, o, &scratch, &out->clusters);
   for (const auto& c : out->clusters) out->stats.push_back(Describe(grid, c, out->plane));
-  out->plane_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  out->cluster_ms = std::chrono::duration<double, std::milli>(Tick() - t1).count();
+  out->plane_ms = (t1 - t0);
+  out->cluster_ms = Tick(opt) - t1;
   return OkStatus();
 }
 
 Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, SegmentResult* out) {
-  const auto t0 = Tick();
+  const auto t0 = Tick(opt);
   DEIXIS_RETURN_IF_ERROR(FitPlaneOf(pts, opt, rng, out));
-  const auto t1 = Tick();
+  const auto t1 = Tick(opt);
   // Above the plane (and near the target), in the input's indices.
   Points above;
   std::vector<int> index;
@@ -111,9 +109,9 @@ Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, 
     for (int& i : c) i = index[i];
     out->clusters.push_back(std::move(c));
   }
-  const auto t2 = Tick();
-  out->plane_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  out->cluster_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  const auto t2 = Tick(opt);
+  out->plane_ms = (t1 - t0);
+  out->cluster_ms = (t2 - t1);
   return OkStatus();
 }
 

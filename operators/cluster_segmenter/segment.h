@@ -2,6 +2,8 @@
 // then (optionally only within `radius` of a target) Euclidean clusters of what lies above it.
 #pragma once
 
+#include <cstdint>
+
 #include <optional>
 #include <random>
 #include <string>
@@ -31,6 +33,9 @@ struct SegmentOptions {
   int min_points = 30, max_points = 10'000'000;
   std::optional<Eigen::Vector3f> target;  // crop to `radius_m` around it before clustering
   float radius_m = 0.55f;
+  // The wall clock for plane_ms and cluster_ms (the command line's and the evaluation's steady
+  // clock, in ns); null, as in the graph, leaves them 0: the operator reads no clock of its own.
+  int64_t (*clock_ns)() = nullptr;
 };
 
 struct SegmentResult {
@@ -38,7 +43,7 @@ struct SegmentResult {
   int plane_inliers = 0;
   std::vector<std::vector<int>> clusters;  // indices into the input points
   std::vector<ClusterStats> stats;
-  double plane_ms = 0, cluster_ms = 0;
+  double plane_ms = 0, cluster_ms = 0;  // with SegmentOptions::clock_ns only
 };
 
 // `pts` must be finite. Fails when no plane is found. Euclidean clustering only (the points have no grid).
