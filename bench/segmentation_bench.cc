@@ -30,6 +30,7 @@
 #include <functional>
 #include <string>
 
+#include "operators/cluster_segmenter/depth_average.h"
 #include "operators/cluster_segmenter/segment.h"
 #include "operators/cluster_segmenter/synthetic_scene.h"
 #include "operators/depth_ingest/cloud_io.h"
@@ -208,6 +209,24 @@ int main(int argc, char** argv) {
         seg::DetectObjects(depth.data(), w, h, k, floor, target, organized, &scratch, &crop, &found, &buffers);
         return found.size();
       }), "objects");
+  {
+    // What the segmenter adds to every depth frame: the average of the still frames (depth_average.h),
+    // on frames with the simulator's noise, and the organized step on that average.
+    std::vector<std::vector<uint16_t>> noisy(8, depth);
+    uint64_t state = 5;
+    for (auto& d : noisy) seg::AddKinectV2Noise(&d, &state);
+    seg::DepthAverage average(8, 0.0015f);
+    size_t next = 0;
+    Row("deixis: average of still depth frames, per frame (512x424)", Time(reps, [&] {
+          average.Add(noisy[next++ % noisy.size()].data(), w, h);
+          return size_t{1};
+        }), "frame");
+    Row("deixis: organized on the average of 8 noisy frames", Time(reps, [&] {
+          seg::DetectObjects(average.depth().data(), w, h, k, floor, target, organized, &scratch, &crop, &found, &buffers,
+                             average.frames().data());
+          return found.size();
+        }), "objects");
+  }
   {
     auto fullcloud = ToPcl(full);
     Row("PCL fair: crop first, floor known, Euclidean clusters + hulls", Time(reps, [&] {

@@ -12,7 +12,7 @@ operators:
     params:
       source: sim
       scenario: scenarios/default.yaml
-      depth_rate_hz: 5             # Hz; the segmenter needs only the latest depth image
+      depth_rate_hz: 5             # Hz; the segmenter averages the last 8 still frames (1.6 s)
       truth: ../out/ground_truth.json   # what the simulated user did and meant, beside the run
   actuation:
     params:

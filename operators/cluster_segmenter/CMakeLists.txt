@@ -1,4 +1,4 @@
-add_library(deixis_segmentation STATIC geometry.cc organized.cc segment.cc synthetic_scene.cc)
+add_library(deixis_segmentation STATIC depth_average.cc geometry.cc organized.cc segment.cc synthetic_scene.cc)
 target_include_directories(deixis_segmentation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(deixis_segmentation PUBLIC Eigen3::Eigen fmt::fmt)
 

@@ -25,6 +25,10 @@ graph::Contract ClusterSegmenter::GetContract() {
       .String("method", "organized", {"organized", "euclidean"},
               "organized: boundaries on the depth grid separate touching objects; euclidean: the paper's clustering")
       .Double("concave_deg", 25, 1, 90, "deg", "organized: a concave crease sharper than this separates two objects")
+      .Int("average_frames", 8, 1, 64, "frames",
+           "organized: segment the mean of up to this many depth frames in which a pixel kept still (1: the last frame)")
+      .Double("depth_noise_m", 0.0015, 0.0001, 0.05, "m",
+              "the sensor's depth noise (one deviation) at 1 m, growing as z² (1.5 mm: the simulator's)")
       .Double("cluster_tolerance_m", 0.03, 0.002, 0.5, "m", "d_th of Euclidean cluster extraction (method euclidean)")
       .Double("min_height_m", 0.015, 0, 0.5, "m", "points closer than this to the floor are floor")
       .Double("voxel_m", 0, 0, 0.1, "m", "cluster on a voxel grid of this edge (0: every point)")
@@ -74,6 +78,8 @@ ClusterSegmenter::ClusterSegmenter(const graph::Params& p)
   objects_.voxel_m = static_cast<float>(p.GetDouble("voxel_m"));
   seg::ParseMethod(p.GetString("method"), &objects_.method);  // one of the contract's choices
   objects_.organized.concave_deg = static_cast<float>(p.GetDouble("concave_deg"));
+  objects_.organized.noise_m = static_cast<float>(p.GetDouble("depth_noise_m"));
+  average_ = seg::DepthAverage(static_cast<int>(p.GetInt("average_frames")), objects_.organized.noise_m);
   ransac_.threshold_m = static_cast<float>(p.GetDouble("ransac_threshold_m"));
   ransac_.max_tilt_deg = static_cast<float>(p.GetDouble("max_tilt_deg"));
 }
@@ -112,6 +118,7 @@ Status ClusterSegmenter::OnDepth(graph::Context& ctx, const msg::DepthFrame& f) 
                                        f.depth_mm() ? f.depth_mm()->size() : 0));
   }
   ++frames_;
+  if (objects_.method == seg::Method::kOrganized) average_.Add(f.depth_mm()->data(), w, h);
   const bool calibrate = !floor_ || fallback_used_;
   const bool refine = floor_ && !fallback_used_ && refine_every_ > 0 && frames_ % refine_every_ == 0;
   if (!calibrate && !refine) return OkStatus();
@@ -160,8 +167,11 @@ Status ClusterSegmenter::OnTarget(graph::Context& ctx, const msg::PointingTarget
   if (t.status() == msg::PointingStatus::Ok && floor_ && last_depth_ != nullptr) {
     const msg::DepthFrame* f = last_depth_->As<msg::DepthFrame>();
     const auto* k = f->intrinsics();
-    seg::DetectObjects(f->depth_mm()->data(), f->width(), f->height(), {k->fx(), k->fy(), k->cx(), k->cy()}, *floor_,
-                       center, objects_, &scratch_, &crop_, &found, &organized_);
+    const bool averaged = objects_.method == seg::Method::kOrganized && average_.width() == f->width() &&
+                          average_.height() == f->height();
+    seg::DetectObjects(averaged ? average_.depth().data() : f->depth_mm()->data(), f->width(), f->height(),
+                       {k->fx(), k->fy(), k->cx(), k->cy()}, *floor_, center, objects_, &scratch_, &crop_, &found,
+                       &organized_, averaged ? average_.frames().data() : nullptr);
   }
   std::vector<flatbuffers::Offset<msg::ObjectCandidate>> cands;
   for (const auto& c : found) {

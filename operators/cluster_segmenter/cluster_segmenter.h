@@ -11,7 +11,9 @@
 //                              profile, with a health event saying so
 //   objects  ObjectCandidates  the objects within radius_m of a pointed location, minus the
 //                              floor; possibly none. method organized (default) separates objects
-//                              that touch (organized.h); euclidean is the paper's clustering
+//                              that touch (organized.h) on the mean of the last average_frames
+//                              depth frames where the scene kept still (depth_average.h);
+//                              euclidean is the paper's clustering, on the last frame
 // Parameters (units in the contract: deixis describe)
 // Profile
 //   segmenter:
@@ -25,6 +27,7 @@
 #include <random>
 
 #include "graph/operator.h"
+#include "operators/cluster_segmenter/depth_average.h"
 #include "operators/cluster_segmenter/segment.h"
 
 namespace deixis::ops {
@@ -59,6 +62,7 @@ class ClusterSegmenter final : public graph::Operator {
   graph::MessagePtr last_depth_;
   seg::Points scratch_, crop_;
   seg::OrganizedScratch organized_;
+  seg::DepthAverage average_{8, 0.0015f};
   std::mt19937 rng_{12345};
 };
 

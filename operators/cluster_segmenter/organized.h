@@ -19,13 +19,24 @@
 //     back (a cup's rim): mOSD labels the inside and the outside of a container as two parts, and
 //     a robot that shows "the cup" needs the outside, which the fold keeps whole. LCCP has no such
 //     cue (a rim is convex); a box's edges (90°) stay well below it.
+//     Where the sampling is coarse (the normals' window is `coarse_px` pixels or fewer: a Kinect
+//     v2 beyond about 1.1 m), the normals blend neighbouring objects, so (d) a valley cue from the
+//     inverse depth w = 1/z, which is linear on any plane: w(a) + w(b) - 2 w(x) > 0 where x lies
+//     behind the chord a-b (a concave meeting, or one surface in front of another), counted when
+//     it exceeds three deviations of the noise (`noise_m`, divided by sqrt(frames) where frames
+//     were averaged) and the bend across the surface exceeds `concave_deg`; the normals' own test
+//     is skipped where their noise reaches concave_deg; crease lines run on `extend_px` past their
+//     ends (two touching cans' tops are one flat strip of a row or two).
 //  3. Connected regions of the pixels that are no boundary and have a normal (a pixel at a
 //     silhouette has none, and it must not bridge two objects), four-connected across continuous
 //     depth.
-//  4. The boundary pixels (and regions too small to be an object) are given to the region they
-//     touch, by growing all regions at once across continuous depth, so that an object keeps its
-//     edges; the same growth takes in the pixels just above the floor whose normal is not the
-//     floor's (an object's foot), which the height threshold alone would lose.
+//  4. The boundary pixels (and regions too small to be an object) are given back by seeded region
+//     growing (Adams & Bischof 1994): the pixel that continues a region's surface best (the depth
+//     its last two pixels predict) is taken first, so that an object keeps its edges and a strip
+//     of box beside a can goes to the box, not across the step to the can; on coarse grids a
+//     region grows out of a crease only along it. The same growth takes in the pixels just above
+//     the floor whose normal is not the floor's (an object's foot), which the height threshold
+//     alone would lose.
 // Why not PCL's parts: OrganizedConnectedComponentSegmentation with an edge-aware comparator needs
 // PCL's point types and normals filled for the whole image (IntegralImageNormalEstimation works on
 // the whole organized cloud), and supervoxels + LCCP build an adjacency graph of the whole cloud;
@@ -55,6 +66,13 @@ struct OrganizedOptions {
                                  //   this: a rim where the outside of a cup or bowl meets its inside
   float jump_abs_m = 0.006f;     // neighbours farther apart in depth than jump_abs + jump_rel·z²
   float jump_rel = 0.012f;       //   are on two sides of an edge (Kinect depth noise grows as z²)
+  int coarse_px = 3;             // normal windows this narrow (pixels) or less: coarse sampling, where
+                                 //   the valley cue and the creases' continuation apply (organized.cc)
+  int extend_px = 2;             // a crease line runs on this many pixels past its ends (coarse only)
+  float noise_m = 0.0015f;       // the depth noise (one standard deviation) at 1 m; it grows as z²
+  float valley_sigmas = 3;       // a valley must be this many noise deviations deep to count
+  const uint8_t* frames = nullptr;  // per grid pixel, how many frames were averaged into it
+                                    //   (DepthAverage): its noise is noise_m / sqrt(that); null: 1
   float min_height_m = 0.015f;   // closer to the floor than this: floor (unless the normal says not)
   float foot_normal_deg = 50;    // a pixel near the floor whose normal is this far from the floor's
                                  //   belongs to the object it touches
@@ -68,11 +86,18 @@ struct OrganizedOptions {
 
 // Reused buffers; a segmenter keeps one so that Process allocates nothing in steady state.
 struct OrganizedScratch {
-  std::vector<double> integral;
+  std::vector<double> integral, inverse;
   std::vector<float> area;    // (x, y, z, count) per pixel of the window, summed
   std::vector<Eigen::Vector3f> normal;
   std::vector<uint8_t> state;      // per window pixel: see organized.cc
   std::vector<int> label, parent, queue, size;
+  struct Step {  // region growing: take `pixel` into `label` across a depth step of `cost` metres
+    float cost;
+    int pixel, label;
+    bool operator<(const Step& o) const { return cost > o.cost; }  // std heaps keep the largest on top
+  };
+  std::vector<Step> heap;
+  std::vector<uint8_t> frames;  // DetectObjects: the crop window's frame counts
   int u0 = 0, v0 = 0, width = 0, height = 0;  // the window of the last call, in the grid
 };
 

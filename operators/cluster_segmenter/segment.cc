@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -117,7 +118,7 @@ Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, 
 
 void DetectObjects(const uint16_t* depth, int w, int h, const Intrinsics& k, const Plane& floor,
                    const Eigen::Vector3f& c, const ObjectOptions& opt, Points* scratch, Points* crop,
-                   std::vector<ClusterStats>* out, OrganizedScratch* organized) {
+                   std::vector<ClusterStats>* out, OrganizedScratch* organized, const uint8_t* frames) {
   out->clear();
   scratch->clear();
   const float r = opt.radius_m;
@@ -149,8 +150,15 @@ void DetectObjects(const uint16_t* depth, int w, int h, const Intrinsics& k, con
     o.target = c;
     o.radius_m = r;
     OrganizedScratch local;
+    OrganizedScratch* buffers = organized ? organized : &local;
+    if (frames) {
+      buffers->frames.resize(static_cast<size_t>(ww) * hh);
+      for (int vv = v0; vv <= v1; ++vv)
+        std::copy_n(frames + static_cast<size_t>(vv) * w + u0, ww, buffers->frames.begin() + static_cast<ptrdiff_t>(vv - v0) * ww);
+      o.frames = buffers->frames.data();
+    }
     std::vector<std::vector<int>> clusters;
-    OrganizedClusters(scratch->data(), ww, hh, floor, o, organized ? organized : &local, &clusters);
+    OrganizedClusters(scratch->data(), ww, hh, floor, o, buffers, &clusters);
     for (const auto& idx : clusters) out->push_back(Describe(*scratch, idx, floor));
     return;
   }

@@ -71,9 +71,11 @@ struct ObjectOptions {
   OrganizedOptions organized;      // kOrganized (focal length, creases, jumps); radius, heights, sizes from above
 };
 // With kOrganized the window is kept as a grid (`scratch`, NaN where empty) and `organized` holds
-// the segmenter's buffers.
+// the segmenter's buffers; `frames` (width x height, or null) says per pixel how many frames
+// depth_mm averages (DepthAverage), so that the organized method expects less noise there.
 void DetectObjects(const uint16_t* depth_mm, int width, int height, const Intrinsics& k, const Plane& floor,
                    const Eigen::Vector3f& target, const ObjectOptions& opt, Points* scratch, Points* crop,
-                   std::vector<ClusterStats>* out, OrganizedScratch* organized = nullptr);
+                   std::vector<ClusterStats>* out, OrganizedScratch* organized = nullptr,
+                   const uint8_t* frames = nullptr);
 
 }  // namespace deixis::seg
