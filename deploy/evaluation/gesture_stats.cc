@@ -182,6 +182,7 @@ sim::Population PopulationFrom(const GestureStats& st, const std::string& proven
   p.shake_face_deg = get("negate", "face_yaw_p2p_deg");
   p.point_hold_s = get("point_at", "duration_s");
   p.point_elbow_rad = get("point_at", "elbow_angle_rad");
+  p.point_hand_hip_m = get("point_at", "hand_hip_m");
   return p;
 }
 

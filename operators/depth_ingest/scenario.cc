@@ -124,6 +124,8 @@ Status ReadScenario(const std::string& path, Scenario* out) {
                     : nullptr;
           if (k == "point_elbow_rad") {
             s.style.point_elbow_rad = static_cast<float>(v);
+          } else if (k == "point_hand_hip_m") {
+            s.style.point_hand_hip_m = static_cast<float>(v);
           } else if (f == nullptr) {
             return InvalidArgument(fmt::format("{}:{}: unknown style figure '{}'", path, line(kv.first), k));
           } else {

@@ -54,18 +54,19 @@ Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
   d.shake_face_deg = draw(pop.shake_face_deg, 40.0, 100.0) / 2;
   d.point_hold_s = draw(pop.point_hold_s, 0.7, 3.0);
   d.point_elbow_rad = static_cast<float>(draw(pop.point_elbow_rad, 2.4, 3.1));
+  d.point_hand_hip_m = static_cast<float>(draw(pop.point_hand_hip_m, 0.2, 0.8));
   return d;
 }
 
 namespace {
 const char* const kSpreads[] = {"wave_s", "wave_hz", "bent_swing_rad", "straight_swing_rad", "straight_centre_rad",
                                 "nod_s", "nod_hz", "nod_face_deg", "shake_s", "shake_hz", "shake_face_deg",
-                                "point_hold_s", "point_elbow_rad"};
+                                "point_hold_s", "point_elbow_rad", "point_hand_hip_m"};
 Population::Spread* SpreadOf(Population& p, const std::string& k) {
   Population::Spread* all[] = {&p.wave_s, &p.wave_hz, &p.bent_swing_rad, &p.straight_swing_rad,
                                &p.straight_centre_rad, &p.nod_s,
                                &p.nod_hz, &p.nod_face_deg, &p.shake_s, &p.shake_hz, &p.shake_face_deg,
-                               &p.point_hold_s, &p.point_elbow_rad};
+                               &p.point_hold_s, &p.point_elbow_rad, &p.point_hand_hip_m};
   for (size_t i = 0; i < std::size(kSpreads); ++i)
     if (k == kSpreads[i]) return all[i];
   return nullptr;
@@ -247,20 +248,35 @@ ingest::BodySample BodySim::At(double t) {
       case Action::kPoint: {
         const double raise = d_.point_raise_s;
         const float w = std::min(Smooth(x / raise), Smooth((dur - x) / raise));
-        // Aim from the shoulder at the target, with a personal aiming error, the elbow slightly bent.
+        // The forearm (elbow to hand: the paper's pointing ray) aims from the elbow at the target,
+        // with a personal aiming error; the upper arm meets it at the elbow's bend, swivelled
+        // about the ray (from hanging below it, 0, to raised above it, pi) to the angle that puts
+        // the hand nearest the person's own distance from the hip (Defaults::point_hand_hip_m).
         constexpr float kDeg = static_cast<float>(kPi / 180);
         Eigen::Vector3f away = g.target - shoulder[s];
         away.y() = 0;
         const Eigen::Vector3f aimed_at = g.target + p_.overshoot_m * away.normalized();
-        Eigen::Vector3f aim = (aimed_at - shoulder[s]).normalized();
-        const Eigen::Vector3f axis = aim.cross(Eigen::Vector3f::UnitY()).normalized();
-        aim = Eigen::AngleAxisf(p_.aim_elevation_deg * kDeg, axis) * aim;
-        aim = Eigen::AngleAxisf(p_.aim_azimuth_deg * kDeg, Eigen::Vector3f::UnitY()) * aim;
-        // The forearm (elbow to hand: the paper's pointing ray) aims at the target; the upper arm
-        // hangs below it by the elbow's bend.
+        auto aim_from = [&](const Eigen::Vector3f& from) {
+          Eigen::Vector3f d = (aimed_at - from).normalized();
+          const Eigen::Vector3f axis = d.cross(Eigen::Vector3f::UnitY()).normalized();
+          d = Eigen::AngleAxisf(p_.aim_elevation_deg * kDeg, axis) * d;
+          return Eigen::AngleAxisf(p_.aim_azimuth_deg * kDeg, Eigen::Vector3f::UnitY()) * d;
+        };
         const float bend = static_cast<float>(kPi) - d_.point_elbow_rad;
-        const Eigen::Vector3f u = Eigen::AngleAxisf(-bend, axis) * aim;
-        const Eigen::Vector3f f = aim;
+        const Eigen::Vector3f& hip = j[s == 1 ? Joint::kHipRight : Joint::kHipLeft];
+        Eigen::Vector3f u = Eigen::Vector3f::UnitY(), f = aim_from(shoulder[s]);
+        float best = std::numeric_limits<float>::infinity();
+        for (int k = 0; k <= 32; ++k) {
+          Eigen::Vector3f fk = aim_from(shoulder[s]), uk;
+          for (int it = 0; it < 4; ++it) {  // the elbow moves the ray's origin: a few rounds settle it
+            const Eigen::Vector3f axis = fk.cross(Eigen::Vector3f::UnitY()).normalized();
+            uk = Eigen::AngleAxisf(static_cast<float>(kPi * k / 32), fk) * (Eigen::AngleAxisf(-bend, axis) * fk);
+            fk = aim_from(shoulder[s] + upper * uk);
+          }
+          const Eigen::Vector3f hand = shoulder[s] + upper * uk + (fore + hand_len) * fk;
+          const float miss = std::fabs((hand - hip).norm() - d_.point_hand_hip_m);
+          if (miss < best) best = miss, u = uk, f = fk;
+        }
         upper_dir[s] = ((1 - w) * upper_dir[s] + w * u).normalized();
         fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
         break;

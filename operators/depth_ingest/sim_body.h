@@ -68,6 +68,11 @@ struct Defaults {
   double shake_s = 3.0, shake_hz = 1.08, shake_face_deg = 37.5;
   double point_hold_s = 1.6, point_raise_s = 0.5;
   float point_elbow_rad = 2.86f;
+  // How far the pointing hand is from the hip on its side (m; features.h's δp): real people raise
+  // the whole arm to point (HuPBA and TestSequence: 0.47 ± 0.18 m across people), which the
+  // elbow's bend and the forearm's aim alone do not say. The elbow swivels about the pointing ray
+  // until the hand is that far from the hip (as near as the arm allows).
+  float point_hand_hip_m = 0.47f;
   // The spread of one person's repetitions around their own style (relative std of duration,
   // frequency and amplitude), from the same recordings: within a subject about 10%.
   double repeat_spread = 0.10;
@@ -87,7 +92,7 @@ struct Population {
   // frontal plane, outwards positive (radians).
   Spread straight_centre_rad;
   double straight_arm_share = 0, two_handed_share = 0;  // of people's waves
-  Spread nod_s, nod_hz, nod_face_deg, shake_s, shake_hz, shake_face_deg, point_hold_s, point_elbow_rad;
+  Spread nod_s, nod_hz, nod_face_deg, shake_s, shake_hz, shake_face_deg, point_hold_s, point_elbow_rad, point_hand_hip_m;
   std::string provenance;
 };
 Status ReadPopulation(const std::string& path, Population* out);

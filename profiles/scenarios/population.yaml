@@ -14,5 +14,6 @@ shake_hz: {mean: 1.0791, sd: 0.1916}
 shake_face_deg: {mean: 74.7580, sd: 7.5973}
 point_hold_s: {mean: 1.4819, sd: 0.6362}
 point_elbow_rad: {mean: 2.6987, sd: 0.2474}
+point_hand_hip_m: {mean: 0.4721, sd: 0.1814}
 straight_arm_share: 0.1289
 two_handed_share: 0.3778

@@ -582,7 +582,8 @@ TEST(GestureStats, TheCommittedPopulationIsTheRecordingsOwn) {
       {&now.nod_s, &committed.nod_s},             {&now.nod_hz, &committed.nod_hz},
       {&now.nod_face_deg, &committed.nod_face_deg}, {&now.shake_s, &committed.shake_s},
       {&now.shake_hz, &committed.shake_hz},       {&now.shake_face_deg, &committed.shake_face_deg},
-      {&now.point_hold_s, &committed.point_hold_s}, {&now.point_elbow_rad, &committed.point_elbow_rad}};
+      {&now.point_hold_s, &committed.point_hold_s}, {&now.point_elbow_rad, &committed.point_elbow_rad},
+      {&now.point_hand_hip_m, &committed.point_hand_hip_m}};
   int k = 0;
   for (const auto& [a, b] : pairs) {
     ASSERT_TRUE(std::isfinite(a->mean)) << "figure " << k;

@@ -152,5 +152,33 @@ TEST(SimBody, ASimulatedWaveLooksLikeTheMeasuredOnes) {
   EXPECT_NEAR(angle_sum / n, 1.70f, 0.25f);
 }
 
+// A simulated point holds the person's own hand-to-hip distance (the elbow swivels about the
+// pointing ray), and the forearm still aims at the object whatever that distance.
+TEST(SimBody, APointHoldsThePersonsHandToHipDistance) {
+  const Eigen::Vector3f object(0.1f, -0.7f, 3.1f);
+  Person person;
+  person.feet = {-1.3f, -0.7f, 2.3f};
+  person.joint_noise_m = 0;
+  person.dropout_probability = 0;
+  person.overshoot_m = 0;
+  person.aim_elevation_deg = person.aim_azimuth_deg = 0;
+  float reached[2] = {0, 0};
+  int k = 0;
+  for (float wanted : {0.42f, 0.55f}) {
+    Defaults style;
+    style.point_hand_hip_m = wanted;
+    style.point_elbow_rad = 2.5f;  // bent enough for the hand to come near the hip
+    style.point_hold_s = 2.0;
+    BodySim body(person, {{Action::kPoint, 0.0, 0, Side::kRight, object}}, 3, style);
+    const auto s = body.At(1.2).skeleton;  // in the hold: 0.5 s raise, 2 s still
+    const auto a = features::ComputeArm(s, features::Side::kRight, {});
+    reached[k++] = a.hip_hand;
+    EXPECT_NEAR(a.hip_hand, wanted, 0.03f) << "wanted " << wanted;
+    const auto hit = pointing::Intersect(a.elbow, a.hand, {{0, 1, 0}, 0.7f}, 0.0f).point;
+    EXPECT_LT(std::hypot(hit.x() - object.x(), hit.z() - object.z()), 0.05f) << hit.transpose();
+  }
+  EXPECT_GT(reached[1] - reached[0], 0.1f);
+}
+
 }  // namespace
 }  // namespace deixis::sim
