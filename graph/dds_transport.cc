@@ -119,6 +119,43 @@ class DdsWriter final : public Writer {
   EnvelopeView* loaned_ = nullptr;
 };
 
+// The writer of a topic read on other hosts: each sample holds only the message's bytes
+// (EnvelopeVar), which the sequence points at, so DDS serializes exactly those onto the wire.
+class DdsVariableWriter final : public Writer {
+ public:
+  DdsVariableWriter(dds_entity_t w, int cls, std::string topic)
+      : w_(w), capacity_(kSizeClasses[cls]), topic_(std::move(topic)), heap_(capacity_) {}
+  ~DdsVariableWriter() override { dds_delete(w_); }
+  bool zero_copy() const override { return false; }
+  Status Loan(uint8_t** data, size_t* capacity) override {
+    *data = heap_.data();
+    *capacity = capacity_;
+    return OkStatus();
+  }
+  Status Publish(size_t size) override {
+    if (size > capacity_) return TooBig(size);
+    return Write(heap_.data() + capacity_ - size, size);
+  }
+  Status Write(const uint8_t* data, size_t size) override {
+    if (size > capacity_) return TooBig(size);
+    deixis_dds_EnvelopeVar sample{};
+    sample.data._maximum = sample.data._length = static_cast<uint32_t>(size);
+    sample.data._buffer = const_cast<uint8_t*>(data);  // read, never freed: _release stays false
+    sample.data._release = false;
+    if (dds_return_t rc = dds_write(w_, &sample); rc != DDS_RETCODE_OK) return DdsError(fmt::format("writing on {}", topic_), rc);
+    return OkStatus();
+  }
+
+ private:
+  Status TooBig(size_t size) const {
+    return InvalidArgument(fmt::format("topic {}: a {} byte message is larger than its topic's {} bytes", topic_, size, capacity_));
+  }
+  dds_entity_t w_;
+  size_t capacity_;
+  std::string topic_;
+  std::vector<uint8_t> heap_;
+};
+
 // A reader's listener: liveliness changes of its writers, for its owner; and, with inline
 // delivery, the arrival of data.
 class DdsReader;
@@ -137,8 +174,8 @@ struct ReaderListener {
 class DdsReader final : public Reader {
  public:
   DdsReader(dds_entity_t participant, dds_entity_t r, int cls, std::function<void(Received)> fn,
-            std::unique_ptr<ReaderListener> sink, bool inline_delivery)
-      : r_(r), cls_(cls), fn_(std::move(fn)), sink_(std::move(sink)) {
+            std::unique_ptr<ReaderListener> sink, bool inline_delivery, bool variable_size)
+      : r_(r), cls_(cls), variable_(variable_size), fn_(std::move(fn)), sink_(std::move(sink)) {
     zero_copy_ = dds_is_shared_memory_available(r_);
     if (inline_delivery) {
       sink_->reader.store(this);
@@ -199,6 +236,11 @@ class DdsReader final : public Reader {
           continue;
         }
         Received m;
+        m.wire_bytes = ddsi_serdata_size(sd[i]);
+        if (variable_) {
+          if (Variable(sd[i], &m)) fn_(std::move(m));
+          continue;
+        }
         const EnvelopeView* env = InPlace(sd[i], &m.hold);
         // A malformed envelope (offset and size outside its data) is dropped, never read.
         if (env != nullptr &&
@@ -236,6 +278,26 @@ class DdsReader final : public Reader {
     *hold = sample;
     return reinterpret_cast<const EnvelopeView*>(sample->data());
   }
+  // The message of a variable-size envelope, read in the received sample's serialized bytes (the
+  // CDR's length and bytes), or copied out of a deserialized sample when those are not at hand.
+  bool Variable(struct ddsi_serdata* sd, Received* m) {
+    const size_t bytes = ddsi_serdata_size(sd);
+    auto ref = std::make_shared<SerRef>();
+    ref->sd = ddsi_serdata_to_ser_ref(sd, 0, bytes, &ref->iov);
+    ddsi_serdata_unref(sd);  // `ref` holds its own reference
+    if (ref->sd == nullptr || ref->iov.iov_len < bytes) return false;
+    const auto* cdr = static_cast<const uint8_t*>(ref->iov.iov_base);
+    if (!VariableEnvelopeMessage(cdr, bytes, kSizeClasses[cls_], &m->data, &m->size)) return false;
+    if (reinterpret_cast<uintptr_t>(m->data) % 8 != 0) {  // flatbuffers reads in place: aligned
+      auto copy = std::make_shared<std::vector<uint64_t>>((m->size + 7) / 8);
+      std::memcpy(copy->data(), m->data, m->size);
+      m->data = reinterpret_cast<const uint8_t*>(copy->data());
+      m->hold = copy;
+      return true;
+    }
+    m->hold = ref;
+    return true;
+  }
   struct SerRef {
     struct ddsi_serdata* sd = nullptr;
     ddsrt_iovec_t iov{};
@@ -250,6 +312,7 @@ class DdsReader final : public Reader {
 
   dds_entity_t r_, ws_ = 0, cond_ = 0, stop_ = 0;
   int cls_;
+  bool variable_;
   std::function<void(Received)> fn_;
   std::mutex drain_mu_;
   bool zero_copy_ = false;
@@ -277,10 +340,18 @@ class DdsParticipant final : public Participant {
   bool shared_memory() const override { return shm_; }
 
   Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out,
-                      const TopicQos& qos, std::string* warning) override {
+                      const TopicQos& qos, std::string* warning, bool variable_size) override {
     int cls = 0;
     dds_entity_t t = 0;
-    DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, qos, &t, &cls));
+    DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, qos, &t, &cls, variable_size));
+    if (variable_size) {
+      dds_qos_t* q = MessageQos(qos, true);
+      const dds_entity_t w = dds_create_writer(p_, t, q, nullptr);
+      dds_delete_qos(q);
+      if (w < 0) return DdsError(fmt::format("creating the writer of {}", topic), w);
+      *out = std::make_unique<DdsVariableWriter>(w, cls, topic);
+      return OkStatus();
+    }
     const bool network_only = !PoolsHold(topic, cls, qos, warning);
     dds_qos_t* q = MessageQos(qos, network_only);
     const dds_entity_t w = dds_create_writer(p_, t, q, nullptr);
@@ -291,13 +362,13 @@ class DdsParticipant final : public Participant {
   }
   Status CreateReader(const std::string& topic, size_t max_bytes, std::function<void(Received)> fn,
                       std::unique_ptr<Reader>* out, std::function<void(bool)> on_liveliness, const TopicQos& qos,
-                      bool inline_delivery) override {
+                      bool inline_delivery, bool variable_size) override {
     int cls = 0;
     dds_entity_t t = 0;
-    DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, qos, &t, &cls));
+    DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, qos, &t, &cls, variable_size));
     // The reader too: a shared-memory reader on this host ignores what a writer here sends it over
     // the network, so both ends of a topic the pools cannot hold take the network path.
-    dds_qos_t* q = MessageQos(qos, !PoolsHold(topic, cls, qos, nullptr));
+    dds_qos_t* q = MessageQos(qos, variable_size || !PoolsHold(topic, cls, qos, nullptr));
     auto sink = std::make_unique<ReaderListener>();
     sink->fn = std::move(on_liveliness);
     dds_listener_t* l = dds_create_listener(sink.get());
@@ -307,7 +378,7 @@ class DdsParticipant final : public Participant {
     dds_delete_listener(l);
     dds_delete_qos(q);
     if (r < 0) return DdsError(fmt::format("creating the reader of {}", topic), r);
-    *out = std::make_unique<DdsReader>(p_, r, cls, std::move(fn), std::move(sink), inline_delivery);
+    *out = std::make_unique<DdsReader>(p_, r, cls, std::move(fn), std::move(sink), inline_delivery, variable_size);
     return OkStatus();
   }
 
@@ -326,17 +397,18 @@ class DdsParticipant final : public Participant {
                              topic, kSampleSizes[cls], need, pools_source_, largest);
     return false;
   }
-  Status Topic(const std::string& topic, size_t max_bytes, const TopicQos& qos, dds_entity_t* t, int* cls) {
+  Status Topic(const std::string& topic, size_t max_bytes, const TopicQos& qos, dds_entity_t* t, int* cls,
+               bool variable_size) {
     *cls = SizeClassFor(max_bytes);
     if (*cls < 0)
       return InvalidArgument(fmt::format("topic {}: messages of up to {} bytes exceed the largest envelope ({} bytes)", topic,
                                          max_bytes, kSizeClasses[3]));
     // DDS topic names allow letters, digits and underscores: "<system>_<topic with . as _>".
-    std::string name = system_ + "_" + topic;
+    std::string name = system_ + (variable_size ? "_udp_" : "_") + topic;
     for (char& c : name)
       if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
-    dds_qos_t* q = MessageQos(qos);
-    *t = dds_create_topic(p_, kDescriptors[*cls], name.c_str(), q, nullptr);
+    dds_qos_t* q = MessageQos(qos, variable_size);
+    *t = dds_create_topic(p_, variable_size ? &deixis_dds_EnvelopeVar_desc : kDescriptors[*cls], name.c_str(), q, nullptr);
     dds_delete_qos(q);
     if (*t < 0) return DdsError(fmt::format("creating topic {}", name), *t);
     return OkStatus();
@@ -363,6 +435,18 @@ bool EnvelopeMessage(const uint8_t* envelope, size_t bytes, const uint8_t** data
   // fuzzer's find: offset 1 made the verifier itself read misaligned.
   if (offset % 4 != 0) return false;
   *data = envelope + kHeader + offset;
+  *size = n;
+  return true;
+}
+
+bool VariableEnvelopeMessage(const uint8_t* cdr, size_t bytes, size_t max_size, const uint8_t** data, size_t* size) {
+  // Little-endian CDR, {0x00, 0x01} (XCDR1) or {0x00, 0x07} (XCDR2), two option bytes, then the
+  // sequence's uint32 length and its bytes (a final struct of one sequence: alike in both).
+  if (bytes < 8 || cdr[0] != 0x00 || (cdr[1] != 0x01 && cdr[1] != 0x07)) return false;  // XCDR1 or XCDR2
+  uint32_t n = 0;
+  std::memcpy(&n, cdr + 4, 4);
+  if (n == 0 || n > max_size || n > bytes - 8) return false;
+  *data = cdr + 8;
   *size = n;
   return true;
 }

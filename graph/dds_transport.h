@@ -33,6 +33,10 @@ int SizeClassFor(size_t max_bytes);  // index into kSizeClasses, or -1 when none
 // malformed one (no message, offset and size outside its data, or a message that does not start
 // 4-aligned), which is dropped, never read.
 bool EnvelopeMessage(const uint8_t* envelope, size_t bytes, const uint8_t** data, size_t* size);
+// The message inside a received variable-size envelope (EnvelopeVar, between hosts) as its
+// serialized CDR lies in `bytes` bytes: false for a malformed one (not little-endian CDR, a length
+// beyond the bytes or above `max_size`, or an empty message).
+bool VariableEnvelopeMessage(const uint8_t* cdr, size_t bytes, size_t max_size, const uint8_t** data, size_t* size);
 
 // The largest message of a deixis message type that crosses processes (its topic's class).
 inline size_t MaxMessageBytes(std::string_view type) {
@@ -93,6 +97,7 @@ class Writer {
 struct Received {
   const uint8_t* data = nullptr;
   size_t size = 0;
+  size_t wire_bytes = 0;  // the sample as serialized (CDR): what went on the wire, or in shared memory
   std::shared_ptr<const void> hold;
 };
 
@@ -118,8 +123,12 @@ class Participant {
   // A message of the topic's class larger than every pool of the running RouDi would abort the
   // process when loaned: such a topic goes over the network path, and `warning` says why, with
   // the sizes.
+  // `variable_size`: the topic's readers are on other hosts: a sample holds only the message's
+  // bytes (EnvelopeVar), over UDP, never shared memory. Both ends must say the same (it is another
+  // DDS topic: "<system>_udp_<topic>").
   virtual Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out,
-                              const TopicQos& qos = TopicQos{}, std::string* warning = nullptr) = 0;
+                              const TopicQos& qos = TopicQos{}, std::string* warning = nullptr,
+                              bool variable_size = false) = 0;
   // `on_message` hears each message (see Received). `on_liveliness`
   // (optional) hears when the topic's last writer is lost (DDS liveliness: its process died or the
   // link is cut; within the 2 s lease) and when a writer is back.
@@ -129,7 +138,8 @@ class Participant {
   // of its own, woken by a waitset, that may.
   virtual Status CreateReader(const std::string& topic, size_t max_bytes, std::function<void(Received)> on_message,
                               std::unique_ptr<Reader>* out, std::function<void(bool alive)> on_liveliness = nullptr,
-                              const TopicQos& qos = TopicQos{}, bool inline_delivery = false) = 0;
+                              const TopicQos& qos = TopicQos{}, bool inline_delivery = false,
+                              bool variable_size = false) = 0;
 };
 
 }  // namespace deixis::graph::dds

@@ -138,7 +138,8 @@ struct TopicState {
   std::string transport = "in process";  // or: dds shared memory, dds udp
   std::string qos;                        // of a DDS topic, for the report
   std::vector<int> e2e_from, e2e_to;
-  dds::Writer* writer = nullptr;  // read by another process
+  dds::Writer* writer = nullptr;      // read by another process on this host (or, without hosts, any)
+  dds::Writer* net_writer = nullptr;  // read on another host: only the message's bytes go (EnvelopeVar)
 };
 
 struct EndToEndState {
@@ -314,23 +315,32 @@ class ExecutorImpl {
     if (!warning.empty()) std::fprintf(stderr, "deixis: %s\n", warning.c_str());
     for (int t : remote_out_) {
       const TopicSpec& ts = spec_.topics[t];
-      std::unique_ptr<dds::Writer> w;
       const TopicQos qos = spec_.transport.QosOf(ts.name, ts.type);
-      std::string too_big;
-      DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w, qos, &too_big));
-      if (!too_big.empty()) std::fprintf(stderr, "deixis: %s\n", too_big.c_str());
-      // The path follows the placement: shared memory to readers on this host (when loans are
-      // there), UDP to readers on other hosts.
+      // The path follows the placement: the fixed-size envelope to readers on this host (in shared
+      // memory when loans are there), the variable-size one over UDP to readers on other hosts.
       bool same_host = false, other_host = false;
       for (const auto& op : spec_.operators)
         if (op.process != process_)
           for (const auto& in : op.inputs)
             if (in.topic == ts.name) (HostOf(op.process) == host ? same_host : other_host) = true;
-      const bool shm = w->zero_copy() && same_host;
+      bool shm = false;
+      if (same_host) {
+        std::unique_ptr<dds::Writer> w;
+        std::string too_big;
+        DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w, qos, &too_big));
+        if (!too_big.empty()) std::fprintf(stderr, "deixis: %s\n", too_big.c_str());
+        shm = w->zero_copy();
+        topics_[t].writer = w.get();
+        writers_.push_back(std::move(w));
+      }
+      if (other_host) {
+        std::unique_ptr<dds::Writer> w;
+        DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w, qos, nullptr, true));
+        topics_[t].net_writer = w.get();
+        writers_.push_back(std::move(w));
+      }
       topics_[t].transport = shm && other_host ? "dds shared memory + udp" : shm ? "dds shared memory" : "dds udp";
       topics_[t].qos = QosText(qos);
-      topics_[t].writer = w.get();
-      writers_.push_back(std::move(w));
     }
     for (int t : remote_in_) {
       const TopicSpec& ts = spec_.topics[t];
@@ -365,7 +375,7 @@ class ExecutorImpl {
             PublishHealth(msg::Severity::Warning, "transport",
                           fmt::format("topic {}: its writer in another process is lost (DDS liveliness, 2 s lease)", name));
           },
-          qos, !may_block));
+          qos, !may_block, HostOf(spec_.operators[ts.producer].process) != host));
       topics_[t].transport =
           r->zero_copy() && HostOf(spec_.operators[ts.producer].process) == host ? "dds shared memory" : "dds udp";
       topics_[t].qos = QosText(qos);
@@ -732,10 +742,9 @@ class ExecutorImpl {
   // and copied into a sample for another process's.
   void Publish(int topic, MessagePtr msg) {
     TopicState& t = topics_[topic];
-    if (t.writer != nullptr) {
-      if (Status st = t.writer->Write(msg->data(), msg->size()); !st.ok())
-        PublishHealth(msg::Severity::Error, "transport", st.message());
-    }
+    for (dds::Writer* w : {t.writer, t.net_writer})
+      if (w != nullptr)
+        if (Status st = w->Write(msg->data(), msg->size()); !st.ok()) PublishHealth(msg::Severity::Error, "transport", st.message());
     Deliver(topic, std::move(msg));
   }
 
@@ -757,6 +766,8 @@ class ExecutorImpl {
     if (!t.subs.empty() || !t.taps.empty() || !t.e2e_from.empty() || !t.e2e_to.empty())
       local = std::make_shared<const MessageBuffer>(type, std::vector<uint8_t>(data, data + size));
     Status st = OkStatus();
+    if (t.net_writer != nullptr) st = t.net_writer->Write(data, size);  // before the chunk is handed over
+    if (!st.ok()) PublishHealth(msg::Severity::Error, "transport", st.message());
     if (loan->Holds(data, size)) {
       st = t.writer->Publish(size);
       fbb.Reset();  // lets go of the chunk; the next message gets a new loan

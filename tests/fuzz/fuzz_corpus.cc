@@ -1,6 +1,6 @@
 // Seeds for the message, envelope, invocation-log and capture fuzzers from a real capture: every
 // message as [type byte][its bytes] (the type byte as fuzz_message reads it) and as a DDS sample
-// (fuzz_envelope), every invocation-log batch as
+// (fuzz_envelope, in the fixed and the variable-size envelope), every invocation-log batch as
 // [input count][batch], and the capture itself whole and cut at a few places.
 // Usage: fuzz_corpus CAPTURE OUT_DIR  (writes OUT_DIR/{message,envelope,invocations,mcap}/)
 #include <cstdio>
@@ -65,6 +65,11 @@ int main(int argc, char** argv) {
       sample.insert(sample.end(), m.data.begin(), m.data.end());
       sample.resize(sample.size() + 64, 0);  // the envelope's unused tail
       Write(out / "envelope" / name, static_cast<uint8_t>(i), sample.data(), sample.size());
+      // And as the variable-size envelope of topics between hosts: {length, bytes}.
+      std::vector<uint8_t> var{0, 1, 0, 0};
+      var.insert(var.end(), reinterpret_cast<const uint8_t*>(&n), reinterpret_cast<const uint8_t*>(&n) + 4);
+      var.insert(var.end(), m.data.begin(), m.data.end());
+      Write(out / "envelope" / (name + "_var"), static_cast<uint8_t>(0x80 | i), var.data(), var.size());
     }
     ++messages;
   }

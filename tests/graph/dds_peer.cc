@@ -3,7 +3,8 @@
 // built: "at SEGMENT+OFFSET" inside a /dev/shm mapping (zero copy), or "heap". `read` prints the
 // same of each message it receives, and whether its bytes are the ones written.
 // With ROUDI_CONFIG, that is the configuration the running RouDi was started with (its pools).
-//   dds_peer write|read DOMAIN TOPIC SIZE COUNT shm|net [ROUDI_CONFIG]
+// `var`: the network path with the variable-size envelope of topics between hosts.
+//   dds_peer write|read DOMAIN TOPIC SIZE COUNT shm|net|var [ROUDI_CONFIG]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   deixis::graph::dds::Options o;
   o.domain = static_cast<uint32_t>(std::atoi(argv[1]));
   o.shared_memory = std::string(argv[5]) == "shm";
+  const bool variable = std::string(argv[5]) == "var";
   if (argc == 8) o.roudi_config = argv[6];
   const std::string topic = argv[2];
   const size_t size = std::strtoul(argv[3], nullptr, 10);
@@ -50,7 +52,7 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
       ++got;
       cv.notify_all();
-    }, &r);
+    }, &r, nullptr, {}, false, variable);
     if (!st.ok()) {
       std::printf("error %s\n", st.message().c_str());
       return 1;
@@ -63,7 +65,7 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<deixis::graph::dds::Writer> w;
   std::string too_big;
-  if (auto st = p->CreateWriter(topic, size, &w, {}, &too_big); !st.ok()) {
+  if (auto st = p->CreateWriter(topic, size, &w, {}, &too_big, variable); !st.ok()) {
     std::printf("error %s\n", st.message().c_str());
     return 1;
   }

@@ -127,6 +127,58 @@ TEST(Dds, TheNetworkPathCarriesTheBytesBetweenProcesses) {
   }
 }
 
+// Between hosts only the bytes used go on the wire: a 64-byte message in the variable-size
+// envelope is 72 bytes of CDR (its 4-byte header, the length, the bytes), where the fixed-size
+// envelope of its 4 KiB class serializes the whole array (4,108 bytes).
+TEST(Dds, BetweenHostsOnlyTheMessagesBytesGoOnTheWire) {
+  std::unique_ptr<Participant> p;
+  ASSERT_TRUE(NetworkParticipant(45, &p).ok());
+  std::mutex mu;
+  std::vector<size_t> fixed_wire, var_wire;
+  Got got;
+  std::unique_ptr<Reader> fixed, var;
+  ASSERT_TRUE(p->CreateReader("wire_fixed", 64, [&](dds::Received m) {
+                 std::lock_guard<std::mutex> lk(mu);
+                 fixed_wire.push_back(m.wire_bytes);
+               }, &fixed).ok());
+  ASSERT_TRUE(p->CreateReader("wire_var", 64, [&](dds::Received m) {
+                 {
+                   std::lock_guard<std::mutex> lk(mu);
+                   var_wire.push_back(m.wire_bytes);
+                 }
+                 got.Add(m.data, m.size);
+               }, &var, nullptr, {}, false, true).ok());
+  const std::string a = RunPeer({"write", "45", "wire_fixed", "64", "3", "net"});
+  const std::string b = RunPeer({"write", "45", "wire_var", "64", "3", "var"});
+  ASSERT_TRUE(got.WaitFor(3, 10)) << b;
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_EQ(got.messages[i].size(), 64u);
+    for (size_t k = 0; k < 64; ++k) ASSERT_EQ(got.messages[i][k], static_cast<uint8_t>(i + k)) << "message " << i;
+  }
+  std::lock_guard<std::mutex> lk(mu);
+  ASSERT_FALSE(fixed_wire.empty()) << a;
+  for (size_t n : var_wire) EXPECT_EQ(n, 72u);
+  for (size_t n : fixed_wire) EXPECT_GE(n, 4096u + 8);
+}
+
+// A variable-size envelope is read only when its CDR is whole and its length within bounds.
+TEST(Envelope, AVariableEnvelopeIsReadOnlyWithinItsBytes) {
+  uint8_t cdr[16] = {0x00, 0x01, 0, 0, 4, 0, 0, 0, 'a', 'b', 'c', 'd', 0, 0, 0, 0};
+  const uint8_t* data = nullptr;
+  size_t size = 0;
+  ASSERT_TRUE(VariableEnvelopeMessage(cdr, 12, 4096, &data, &size));
+  EXPECT_EQ(size, 4u);
+  EXPECT_EQ(data, cdr + 8);
+  EXPECT_FALSE(VariableEnvelopeMessage(cdr, 11, 4096, &data, &size));  // cut short
+  EXPECT_FALSE(VariableEnvelopeMessage(cdr, 12, 3, &data, &size));     // above the topic's size
+  EXPECT_FALSE(VariableEnvelopeMessage(cdr, 7, 4096, &data, &size));   // no length
+  cdr[1] = 0x00;                                                       // big endian
+  EXPECT_FALSE(VariableEnvelopeMessage(cdr, 12, 4096, &data, &size));
+  cdr[1] = 0x01;
+  cdr[4] = 0;  // empty
+  EXPECT_FALSE(VariableEnvelopeMessage(cdr, 12, 4096, &data, &size));
+}
+
 TEST(Dds, OversizedMessagesAreRefusedWithTheirSizes) {
   std::unique_ptr<Participant> p;
   ASSERT_TRUE(NetworkParticipant(42, &p).ok());
