@@ -6,7 +6,7 @@ duration_s: 16
 seed: 3
 person: {height_m: 1.72, x: -1.3, z: 2.4}
 objects:
-  - {kind: bottle, x: -0.25, z: 3.0}
+  - {kind: bottle, x: 0.02, z: 3.0}    # 0.33 m from the box: both within the 0.55 m of a point at the box
   - {kind: box, x: 0.35, z: 3.05}
 user:
   answers: gesture
