@@ -79,12 +79,16 @@ int Deploy(const std::string& profile, const std::string& host, bool print, cons
   o.address = h->address;
   for (const auto& x : spec.hosts) o.peers.push_back(x.address);
   const std::string roudi_toml = graph::dds::RouDiConfig(std::vector<size_t>(classes.begin(), classes.end()), 32);
-  const bool want_roudi = spec.transport.shared_memory && !classes.empty();
+  // With DDS Security every topic goes over the network path (dds_transport.h): no RouDi to start.
+  const bool want_roudi = spec.transport.shared_memory && spec.transport.security.empty() && !classes.empty();
 
   if (print) {
     std::printf("# deixis deploy %s --host %s (%s): %zu process%s\n", profile.c_str(), host.c_str(), h->address.c_str(),
                 procs.size(), procs.size() == 1 ? "" : "es");
     if (want_roudi) std::printf("iox-roudi -c <the RouDi configuration below>   # unless a RouDi runs already\n");
+    if (!spec.transport.security.empty())
+      std::printf("# DDS Security: each process's identity, the governance and the permissions in %s (deixis keys)\n",
+                  spec.transport.security.c_str());
     for (const auto& p : procs) std::printf("%s run %s --process %s\n", self.c_str(), profile.c_str(), p.c_str());
     std::printf("# Cyclone DDS configuration (every process here; shared memory only when RouDi runs)\n%s\n",
                 graph::dds::CycloneConfig(o, want_roudi).c_str());

@@ -9,6 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config procps
   libeigen3-dev libpcl-dev
   cyclonedds-dev cyclonedds-tools libiceoryx-posh-dev iceoryx iproute2
+  libddsc0debian openssl  # DDS Security: its plugins, and `deixis keys` signs with the openssl command
   libflatbuffers-dev flatbuffers-compiler
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libtiff-dev
   espeak-ng libespeak-ng-dev pocketsphinx libpocketsphinx-dev pocketsphinx-en-us

@@ -22,6 +22,7 @@
 #include "deploy/recognition_commands.h"
 #include "deploy/segment_command.h"
 #include "deploy/deploy_command.h"
+#include "deploy/keys_command.h"
 #include "deploy/profile_command.h"
 #include "deploy/simulate_command.h"
 #include "graph/capture.h"
@@ -631,6 +632,12 @@ int Main(int argc, char** argv) {
   deploy->add_option("PROFILE", dep_profile, "profile YAML")->required();
   deploy->add_option("--host", dep_host, "the host, as the profile names it")->required();
   deploy->add_flag("--print", dep_print, "print the processes and the generated Cyclone DDS and RouDi configurations");
+  std::string keys_profile, keys_out;
+  bool keys_force = false;
+  auto* keys = app.add_subcommand("keys", "make a system's DDS Security CA, host identities, governance and permissions");
+  keys->add_option("PROFILE", keys_profile, "profile YAML (its hosts, processes, topics and domain)")->required();
+  keys->add_option("--out", keys_out, "the folder to write them to (the profile's transport: {security: DIR})")->required();
+  keys->add_flag("--force", keys_force, "make a new CA even if the folder holds one");
   deixis::cli::ProfileOptions prof;
   auto* profilec = app.add_subcommand("profile", "a latency profiling run: percentiles, Chrome trace, HTML report");
   profilec->add_option("PROFILE", prof.profile, "profile YAML")->required();
@@ -694,6 +701,7 @@ int Main(int argc, char** argv) {
   if (*profilec) return deixis::cli::Profile(prof);
   if (*deploy) return deixis::cli::Deploy(dep_profile, dep_host, dep_print, std::filesystem::canonical("/proc/self/exe").string());
   if (*inspect) return Inspect(in_capture, in_json, in_topic, in_events);
+  if (*keys) return deixis::cli::Keys(keys_profile, keys_out, keys_force);
   if (*train) return deixis::cli::Train(train_args);
   if (*evalc) return deixis::cli::Eval(eval_args);
   if (*model) return deixis::cli::Model(model_args);

@@ -403,10 +403,7 @@ class DdsParticipant final : public Participant {
     if (*cls < 0)
       return InvalidArgument(fmt::format("topic {}: messages of up to {} bytes exceed the largest envelope ({} bytes)", topic,
                                          max_bytes, kSizeClasses[3]));
-    // DDS topic names allow letters, digits and underscores: "<system>_<topic with . as _>".
-    std::string name = system_ + (variable_size ? "_udp_" : "_") + topic;
-    for (char& c : name)
-      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+    const std::string name = DdsTopicName(system_, topic, variable_size);
     dds_qos_t* q = MessageQos(qos, variable_size);
     *t = dds_create_topic(p_, variable_size ? &deixis_dds_EnvelopeVar_desc : kDescriptors[*cls], name.c_str(), q, nullptr);
     dds_delete_qos(q);
@@ -437,6 +434,14 @@ bool EnvelopeMessage(const uint8_t* envelope, size_t bytes, const uint8_t** data
   *data = envelope + kHeader + offset;
   *size = n;
   return true;
+}
+
+std::string DdsTopicName(const std::string& system, const std::string& topic, bool variable_size) {
+  // DDS topic names allow letters, digits and underscores: "<system>_<topic with . as _>".
+  std::string name = system + (variable_size ? "_udp_" : "_") + topic;
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+  return name;
 }
 
 bool VariableEnvelopeMessage(const uint8_t* cdr, size_t bytes, size_t max_size, const uint8_t** data, size_t* size) {
@@ -535,10 +540,33 @@ std::string RouDiConfig(const std::vector<size_t>& payload_classes, int chunks_p
   return toml;
 }
 
+namespace {
+// Where Debian keeps Cyclone's security plugins (libddsc0debian), else the loader's own search.
+std::string SecurityPlugin(const char* name) {
+  for (const char* dir : {"/usr/lib/x86_64-linux-gnu/libddsc0debian", "/usr/lib/aarch64-linux-gnu/libddsc0debian",
+                          "/usr/lib/libddsc0debian", "/usr/local/lib"}) {
+    const std::string path = fmt::format("{}/lib{}.so", dir, name);
+    if (::access(path.c_str(), R_OK) == 0) return path;
+  }
+  return name;
+}
+}  // namespace
+
 Status Participant::Create(const Options& o, std::unique_ptr<Participant>* out, std::string* warning) {
-  const bool shm = o.shared_memory && RouDiRunning();
+  const Security& sec = o.security;
+  if (sec.enabled())
+    for (const auto& [what, file] : {std::pair{"the CA certificate", &sec.identity_ca}, {"the identity certificate", &sec.identity_certificate},
+                                     {"the private key", &sec.private_key}, {"the governance", &sec.governance},
+                                     {"the permissions", &sec.permissions}})
+      if (::access(file->c_str(), R_OK) != 0)
+        return NotFound(fmt::format("DDS Security: {} {} cannot be read ({}); `deixis keys PROFILE --out DIR` makes them",
+                                    what, *file, std::strerror(errno)));
+  // With security every topic is authenticated and encrypted on the network path; shared memory
+  // (iceoryx) is outside DDS Security and guarded by its segments' file permissions instead.
+  const bool shm = o.shared_memory && !sec.enabled() && RouDiRunning();
   if (o.shared_memory && !shm && warning != nullptr)
-    *warning = "iceoryx's RouDi is not running: the DDS topics go over the network path (no shared memory)";
+    *warning = sec.enabled() ? "DDS Security: the DDS topics go over the network path, authenticated and encrypted (no shared memory)"
+                             : "iceoryx's RouDi is not running: the DDS topics go over the network path (no shared memory)";
   dds_entity_t domain = 0;
   {
     std::lock_guard<std::mutex> lk(g_domains_mu);
@@ -547,7 +575,33 @@ Status Participant::Create(const Options& o, std::unique_ptr<Participant>* out, 
     // Already made in this process (a second participant): it keeps its first configuration.
     if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) return DdsError("creating the domain", domain);
   }
-  const dds_entity_t p = dds_create_participant(o.domain, nullptr, nullptr);
+  dds_qos_t* pq = nullptr;
+  if (sec.enabled()) {
+    pq = dds_create_qos();
+    auto file = [](const std::string& f) { return "file:" + f; };
+    dds_qset_prop(pq, "dds.sec.auth.library.path", SecurityPlugin("dds_security_auth").c_str());
+    dds_qset_prop(pq, "dds.sec.auth.library.init", "init_authentication");
+    dds_qset_prop(pq, "dds.sec.auth.library.finalize", "finalize_authentication");
+    dds_qset_prop(pq, "dds.sec.auth.identity_ca", file(sec.identity_ca).c_str());
+    dds_qset_prop(pq, "dds.sec.auth.identity_certificate", file(sec.identity_certificate).c_str());
+    dds_qset_prop(pq, "dds.sec.auth.private_key", file(sec.private_key).c_str());
+    dds_qset_prop(pq, "dds.sec.crypto.library.path", SecurityPlugin("dds_security_crypto").c_str());
+    dds_qset_prop(pq, "dds.sec.crypto.library.init", "init_crypto");
+    dds_qset_prop(pq, "dds.sec.crypto.library.finalize", "finalize_crypto");
+    dds_qset_prop(pq, "dds.sec.access.library.path", SecurityPlugin("dds_security_ac").c_str());
+    dds_qset_prop(pq, "dds.sec.access.library.init", "init_access_control");
+    dds_qset_prop(pq, "dds.sec.access.library.finalize", "finalize_access_control");
+    dds_qset_prop(pq, "dds.sec.access.permissions_ca", file(sec.identity_ca).c_str());
+    dds_qset_prop(pq, "dds.sec.access.governance", file(sec.governance).c_str());
+    dds_qset_prop(pq, "dds.sec.access.permissions", file(sec.permissions).c_str());
+  }
+  const dds_entity_t p = dds_create_participant(o.domain, pq, nullptr);
+  if (pq != nullptr) dds_delete_qos(pq);
+  if (p < 0 && sec.enabled())
+    return Internal(fmt::format("DDS Security refused this participant ({}): its identity ({}) is not signed by the CA "
+                                "({}), its key does not match it, or the governance ({}) or permissions ({}) are not "
+                                "as the CA signed them (a changed file) or do not name this identity",
+                                dds_strretcode(p), sec.identity_certificate, sec.identity_ca, sec.governance, sec.permissions));
   if (p < 0) return DdsError("creating the participant", p);
   std::string source;
   std::vector<size_t> pools = shm ? RouDiPools(o.roudi_config, &source) : std::vector<size_t>{};

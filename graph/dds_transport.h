@@ -60,8 +60,22 @@ inline constexpr size_t kChunkOverhead = 104;
 // iox-roudi reads without -c), else iceoryx 2.0's built-in pools (128 B ... 4 MiB).
 std::vector<size_t> RouDiPools(const std::string& config, std::string* source);
 
+// DDS Security's documents for one participant (files; all empty: no security). With them, Cyclone
+// DDS's builtin plugins (Debian's libddsc0debian ships them) authenticate every participant against
+// the CA, check each one's signed permissions for every topic it reads or writes, and encrypt.
+struct Security {
+  std::string identity_ca, identity_certificate, private_key;  // PEM
+  std::string governance, permissions;                        // S/MIME, signed by the CA
+  bool enabled() const { return !identity_ca.empty(); }
+};
+
+// The DDS topic name of a deixis topic: "<system>_<topic>", '.' and anything but letters, digits
+// and '_' as '_'; the variable-size envelope of topics between hosts: "<system>_udp_<topic>".
+std::string DdsTopicName(const std::string& system, const std::string& topic, bool variable_size);
+
 struct Options {
   uint32_t domain = 0;
+  Security security;                  // DDS Security; shared memory is not used with it
   std::string system = "deixis";      // topic names: "<system>/<topic>"
   std::string address = "127.0.0.1";  // the network interface (by address) to use
   std::vector<std::string> peers;     // unicast discovery peers

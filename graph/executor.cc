@@ -306,6 +306,11 @@ class ExecutorImpl {
     o.shared_memory = spec_.transport.shared_memory;
     o.roudi_config = spec_.transport.roudi_config;
     const std::string host = HostOf(process_);
+    if (!spec_.transport.security.empty()) {  // the folder `deixis keys` made: this process's identity in it
+      const std::string dir = spec_.transport.security, who = dir + "/" + process_;
+      o.security = {dir + "/ca.pem", who + "/identity.pem", who + "/identity_key.pem", dir + "/governance.p7s",
+                    dir + "/permissions.p7s"};
+    }
     for (const auto& h : spec_.hosts) {
       if (h.name == host) o.address = h.address;
       if (std::find(o.peers.begin(), o.peers.end(), h.address) == o.peers.end()) o.peers.push_back(h.address);

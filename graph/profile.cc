@@ -689,7 +689,11 @@ class Loader {
     if (raw.transport) {
       const Src& tr = *raw.transport;
       if (IsMap(tr, "`transport`")) {
-        CheckKeys(tr, {"domain", "system", "shared_memory", "multicast", "qos", "roudi_config"}, "`transport`");
+        CheckKeys(tr, {"domain", "system", "shared_memory", "multicast", "qos", "roudi_config", "security"}, "`transport`");
+        if (tr.node["security"]) {
+          const auto c = Scalar<std::string>({tr.node["security"], tr.file}, "security", "a folder", "");
+          g->transport.security = c.empty() || fs::path(c).is_absolute() ? c : (fs::path(tr.file).parent_path() / c).lexically_normal().string();
+        }
         if (tr.node["roudi_config"]) {
           const auto c = Scalar<std::string>({tr.node["roudi_config"], tr.file}, "roudi_config", "a file", "");
           g->transport.roudi_config = c.empty() || fs::path(c).is_absolute() ? c : (fs::path(tr.file).parent_path() / c).lexically_normal().string();

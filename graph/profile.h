@@ -112,6 +112,10 @@ struct TransportSpec {
   // The configuration a RouDi that deixis did not start runs with (`iox-roudi -c FILE`), for the
   // check of message sizes against its memory pools; see dds::RouDiPools for the default.
   std::string roudi_config;
+  // DDS Security (`security: DIR`, resolved against the profile's folder): the folder `deixis keys`
+  // made for this system: its CA, one identity per process, signed governance and permissions. Every
+  // participant then authenticates, and only the process that produces a topic may write it.
+  std::string security;
   TopicQos QosOf(const std::string& topic, std::string_view type) const {
     auto it = qos.find(topic);
     return it != qos.end() ? it->second : DefaultQos(type);

@@ -53,6 +53,14 @@ add_test(NAME two_processes_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transport/t
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(two_processes_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
 
+# DDS Security: a stranger on the domain cannot drive the robot (ctest -R security).
+add_executable(intruder transport/intruder.cc)
+target_link_libraries(intruder PRIVATE deixis_dds deixis_messages)
+target_include_directories(intruder PRIVATE ${PROJECT_SOURCE_DIR})
+add_test(NAME security_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transport/security_test.sh $<TARGET_FILE:deixis>
+         ${PROJECT_SOURCE_DIR} $<TARGET_FILE:intruder>)
+set_tests_properties(security_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+
 add_test(NAME two_hosts_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/transport/two_hosts_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(two_hosts_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
