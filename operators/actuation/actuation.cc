@@ -37,7 +37,8 @@ void Actuation::Publish(graph::Context& ctx) {
     auto& fbb = ctx.builder(kStatus);
     auto detail = s.detail.empty() ? 0 : fbb.CreateString(s.detail);
     auto hdr = ctx.MakeHeader(kStatus, s.at_ns);
-    ctx.Emit(kStatus, msg::CreateRobotStatus(fbb, hdr, s.command_id, static_cast<msg::RobotAction>(static_cast<int>(s.kind)),
+    const int action = s.raw_action >= 0 ? s.raw_action : static_cast<int>(s.kind);
+    ctx.Emit(kStatus, msg::CreateRobotStatus(fbb, hdr, s.command_id, static_cast<msg::RobotAction>(action),
                                              static_cast<msg::RobotState>(static_cast<int>(s.state)),  // same order
                                              s.progress, detail));
   }
@@ -55,14 +56,14 @@ Status Actuation::Process(graph::Context& ctx) {
   const int action = static_cast<int>(c->action());
   backend_->Advance(ctx.NowNs(), &out_);
   // Checked where it enters (command_guard.h): refused with a health event, never executed.
-  auto refuse = [&](dialogue::Command::Kind kind, const std::string& why) {
-    out_.push_back({robot::Status::State::kRefused, c->id(), kind, 0, why, ctx.NowNs()});
+  auto refuse = [&](dialogue::Command::Kind kind, const std::string& why, int raw_action = -1) {
+    out_.push_back({robot::Status::State::kRefused, c->id(), kind, 0, why, ctx.NowNs(), raw_action});
     ctx.Report(msg::Severity::Warning, fmt::format("robot command {} refused: {}", c->id(), why));
     Publish(ctx);
     return OkStatus();
   };
-  if (action < 0 || action > static_cast<int>(dialogue::Command::Kind::kShowObject))
-    return refuse(dialogue::Command::Kind::kSay, fmt::format("unknown action {}", action));
+  if (action < 0 || action > static_cast<int>(dialogue::Command::Kind::kStop))  // its status names the action sent
+    return refuse(dialogue::Command::Kind::kSay, fmt::format("unknown action {}", action), action);
   dialogue::Command cmd{static_cast<dialogue::Command::Kind>(action), c->text() ? c->text()->str() : "",
                         c->goal() ? Eigen::Vector3f(c->goal()->x(), c->goal()->y(), c->goal()->z()) : Eigen::Vector3f::Zero()};
   const bool needs_goal = cmd.kind == dialogue::Command::Kind::kDriveTo || cmd.kind == dialogue::Command::Kind::kWalkTo ||

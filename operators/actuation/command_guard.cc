@@ -42,6 +42,7 @@ bool CommandGuard::Allow(const dialogue::Command& c, const Eigen::Vector3f& robo
     }
     case Kind::kWaveBack:
     case Kind::kGetOff:
+    case Kind::kStop:  // never refused, never rate-limited: stopping is always safe
       return true;
   }
   *why = "unknown command kind";

@@ -20,6 +20,7 @@ int64_t SimRobot::Duration(const dialogue::Command& c) const {
     case Kind::kWaveBack: return Seconds(2.5);
     case Kind::kGetOff: return on_base_ ? Seconds(8.0) : 0;
     case Kind::kShowObject: return Seconds(3.0);
+    case Kind::kStop: return 0;
     case Kind::kWalkTo: {
       Eigen::Vector3f d = c.goal - humanoid_;
       d.y() = 0;
@@ -41,6 +42,36 @@ int64_t SimRobot::Duration(const dialogue::Command& c) const {
 }
 
 void SimRobot::Submit(uint32_t id, const dialogue::Command& c, int64_t now, std::vector<Status>* out) {
+  if (c.kind == Kind::kStop) {
+    // What runs stops where it is (a drive or a walk at the share of its way it has gone); what
+    // waits is dropped; each is reported Failed, then the Stop itself done.
+    Advance(now, out);
+    out->push_back({Status::State::kAccepted, id, c.kind, 0, "", now});
+    for (auto& q : queue_) {
+      for (size_t k = 0; k < q.size(); ++k) {
+        Job& j = q[k];
+        if (k == 0 && j.start >= 0 && j.end > j.start) {
+          const float f = std::clamp(static_cast<float>(now - j.start) / static_cast<float>(j.end - j.start), 0.0f, 1.0f);
+          if (j.cmd.kind == Kind::kDriveTo) {
+            Eigen::Vector3f d = j.cmd.goal - base_;
+            d.y() = 0;
+            if (d.norm() > 1e-3f) heading_ = std::atan2(d.x(), d.z());
+            base_ += f * d;
+            if (on_base_) humanoid_ = base_;
+          } else if (j.cmd.kind == Kind::kWalkTo) {
+            Eigen::Vector3f d = j.cmd.goal - humanoid_;
+            d.y() = 0;
+            humanoid_ += f * d;
+          }
+        }
+        out->push_back({Status::State::kFailed, j.id, j.cmd.kind, 0,
+                        k == 0 && j.start >= 0 ? fmt::format("stopped by command {}", id) : fmt::format("dropped by command {}", id), now});
+      }
+      q.clear();
+    }
+    out->push_back({Status::State::kCompleted, id, c.kind, 1.0f, "", now});
+    return;
+  }
   if (c.kind == Kind::kDriveTo || c.kind == Kind::kWalkTo) {
     // Safety: the goal must be near where the robot will be when it starts (its last goal).
     Eigen::Vector3f from = c.kind == Kind::kDriveTo ? base_ : humanoid_;

@@ -30,12 +30,13 @@ struct Limits {
 };
 
 struct Status {
-  enum class State { kAccepted, kProgress, kCompleted, kRefused } state;
+  enum class State { kAccepted, kProgress, kCompleted, kRefused, kFailed } state;  // msg::RobotState's order
   uint32_t command_id;
   dialogue::Command::Kind kind;
   float progress;
   std::string detail;
   int64_t at_ns;
+  int raw_action = -1;  // >= 0: the command's action as received, when it is none of the kinds
 };
 
 class Backend {

@@ -44,7 +44,9 @@ struct Candidate {
 };
 
 struct Command {
-  enum class Kind { kSay, kWaveBack, kDriveTo, kGetOff, kWalkTo, kShowObject } kind;
+  // In msg::RobotAction's order. kStop halts every motion and speech where it is and drops what is
+  // queued: the dialogue never issues it; a supervisor or an operator's panic button may.
+  enum class Kind { kSay, kWaveBack, kDriveTo, kGetOff, kWalkTo, kShowObject, kStop } kind;
   std::string text;                 // kSay
   Eigen::Vector3f goal{0, 0, 0};    // kDriveTo, kWalkTo, kShowObject
 };

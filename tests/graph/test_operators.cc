@@ -1,5 +1,7 @@
 #include "tests/graph/test_operators.h"
 
+#include <limits>
+#include <random>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -343,5 +345,67 @@ class TestAudio final : public graph::Operator {
 };
 DEIXIS_REGISTER_OPERATOR(TestAudio);
 
+}  // namespace
+}  // namespace deixis::testing
+
+namespace deixis::testing {
+namespace {
+// Robot commands as a stranger or a broken dialogue might send them (actuation_test.cc): one every
+// `every_ms`, `count` in all, from a seeded generator: any action byte (mostly the known ones),
+// goals finite and near, far, huge, NaN or infinite, or missing; Says empty, short, of 400
+// characters, or without text; bursts of Says.
+class TestRobotCommands final : public graph::Operator {
+ public:
+  static constexpr graph::Output<msg::RobotCommand> kOut{"commands", "random and malformed robot commands"};
+  static graph::Contract GetContract() {
+    return graph::ContractBuilder("test_robot_commands", "test: random and malformed robot commands")
+        .Out(kOut)
+        .Int("count", 500, 1, 100000, "commands", "")
+        .Int("seed", 1, 0, 1000000, "", "")
+        .Double("every_ms", 20, 0.1, 1000, "ms", "")
+        .Build();
+  }
+  explicit TestRobotCommands(const graph::Params& p)
+      : count_(static_cast<int>(p.GetInt("count"))), rng_(static_cast<uint32_t>(p.GetInt("seed"))),
+        every_(static_cast<int64_t>(p.GetDouble("every_ms") * 1e6)) {}
+  Status Open(graph::Context& ctx) override {
+    ctx.ScheduleAt(ctx.NowNs() + every_);
+    return OkStatus();
+  }
+  Status OnTimer(graph::Context& ctx) override {
+    if (sent_ >= count_) return EndOfStream();
+    std::uniform_real_distribution<float> u(0, 1);
+    auto& fbb = ctx.builder(kOut);
+    auto hdr = ctx.MakeHeader(kOut, ctx.NowNs());
+    const float a = u(rng_);
+    const uint8_t action = a < 0.85f ? static_cast<uint8_t>(rng_() % 7) : static_cast<uint8_t>(rng_() % 256);
+    const float g = u(rng_);
+    const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    auto coord = [&](float range) { return (u(rng_) * 2 - 1) * range; };
+    msg::Vec3 goal(coord(3), coord(0.5f), coord(3) + 2);
+    if (g < 0.15f) goal = msg::Vec3(coord(30), coord(30), coord(30));
+    else if (g < 0.2f) goal = msg::Vec3(coord(3), 1e30f, 2);
+    else if (g < 0.25f) goal = msg::Vec3(nan, 0, 2);
+    else if (g < 0.3f) goal = msg::Vec3(1, -inf, inf);
+    const bool has_goal = g < 0.95f;
+    const float t = u(rng_);
+    flatbuffers::Offset<flatbuffers::String> text = 0;
+    if (t < 0.6f) text = fbb.CreateString("Hello " + std::to_string(sent_));
+    else if (t < 0.7f) text = fbb.CreateString(std::string(400, 'a'));
+    else if (t < 0.8f) text = fbb.CreateString("");
+    ctx.Emit(kOut, msg::CreateRobotCommand(fbb, hdr, static_cast<uint32_t>(1000 + sent_), static_cast<msg::RobotAction>(action),
+                                           has_goal ? &goal : nullptr, text));
+    ++sent_;
+    // Now and then a burst: the next command comes at once.
+    ctx.ScheduleAt(ctx.NowNs() + (u(rng_) < 0.2f ? 1 : every_));
+    return OkStatus();
+  }
+
+ private:
+  int count_, sent_ = 0;
+  std::mt19937 rng_;
+  int64_t every_;
+};
+DEIXIS_REGISTER_OPERATOR(TestRobotCommands);
 }  // namespace
 }  // namespace deixis::testing

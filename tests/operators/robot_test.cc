@@ -156,3 +156,36 @@ TEST(SimRobot, TheHumanoidGetsOffWalksAndShows) {
 
 }  // namespace
 }  // namespace deixis::robot
+
+namespace deixis::robot {
+namespace {
+// Stop (RobotAction::Stop): the drive under way ends where the base is, what waits is dropped, each
+// reported Failed; the Stop itself is done at once; the guard never refuses it.
+TEST(SimRobot, StopHaltsTheBaseWhereItIsAndDropsWhatWaits) {
+  SimRobot r(Limits{});
+  std::vector<Status> out;
+  r.Submit(1, {dialogue::Command::Kind::kDriveTo, "", {0, 0, 4}}, 0, &out);
+  r.Submit(2, {dialogue::Command::Kind::kGetOff, "", {}}, 0, &out);
+  r.Submit(3, {dialogue::Command::Kind::kSay, std::string(120, 'a'), {}}, 0, &out);  // 7.5 s of speech
+  out.clear();
+  r.Submit(4, {dialogue::Command::Kind::kStop, "", {}}, 3'000'000'000, &out);
+  const Eigen::Vector3f at = r.Position();
+  EXPECT_GT(at.z(), 0.3f);  // it had driven for 3 s
+  EXPECT_LT(at.z(), 3.0f);  // and was far from its goal
+  std::map<uint32_t, Status::State> last;
+  for (const auto& s : out) last[s.command_id] = s.state;
+  EXPECT_EQ(last[1], Status::State::kFailed);
+  EXPECT_EQ(last[2], Status::State::kFailed);
+  EXPECT_EQ(last[3], Status::State::kFailed);
+  EXPECT_EQ(last[4], Status::State::kCompleted);
+  EXPECT_EQ(r.NextEventNs(), -1);  // nothing left to do
+  out.clear();
+  r.Advance(60'000'000'000, &out);
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(r.Position(), at);  // and it stays there
+  CommandGuard g(GuardLimits{});
+  std::string why;
+  for (int i = 0; i < 50; ++i) EXPECT_TRUE(g.Allow({dialogue::Command::Kind::kStop, "", {}}, {0, 0, 0}, i, &why)) << why;
+}
+}  // namespace
+}  // namespace deixis::robot
