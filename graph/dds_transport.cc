@@ -279,7 +279,8 @@ class DdsReader final : public Reader {
     return reinterpret_cast<const EnvelopeView*>(sample->data());
   }
   // The message of a variable-size envelope, read in the received sample's serialized bytes (the
-  // CDR's length and bytes), or copied out of a deserialized sample when those are not at hand.
+  // CDR's length and bytes; copied only when they do not start 8-aligned). A sample whose bytes
+  // cannot be had, or do not hold a whole envelope, is dropped.
   bool Variable(struct ddsi_serdata* sd, Received* m) {
     const size_t bytes = ddsi_serdata_size(sd);
     auto ref = std::make_shared<SerRef>();
