@@ -176,12 +176,13 @@ int Keys(const std::string& profile, const std::string& out, bool force) {
                  profile.c_str());
     return 1;
   }
+  const bool made = !fs::exists(dir, ec);
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
     std::fprintf(stderr, "deixis: cannot make the folder %s: %s\n", out.c_str(), ec.message().c_str());
     return 1;
   }
-  fs::permissions(dir, fs::perms::owner_all, ec);  // the keys are the system's: the owner's only
+  if (made) fs::permissions(dir, fs::perms::owner_all, ec);  // a folder of its own: the owner's only
   const std::string log = (dir / "openssl.log").string();
   std::remove(log.c_str());
   auto fail = [&](const Status& st) {
