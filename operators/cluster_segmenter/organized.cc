@@ -152,6 +152,7 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
     return true;
   };
   const float tan_half = std::tan(opt.concave_deg * static_cast<float>(M_PI) / 360.0f);
+  const float tan_concave = std::tan(opt.concave_deg * static_cast<float>(M_PI) / 180.0f);
 
   // 2b. Creases: pixels a and b on either side of (x, y) whose normals face each other (concave),
   // or turn so far that the surface folds back on itself (the rim of a cup or a bowl).
@@ -209,7 +210,7 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
       const int rn = radius(opt.normal_scale_m, p.z());
       const float pixel_noise = noise(x, y);
       const float normal_noise = 1.414f * pixel_noise / static_cast<float>(2 * rn + 1) / (2.0f * rn * p.z() / opt.focal_px);
-      const bool normals_tell = 3 * normal_noise < std::tan(opt.concave_deg * static_cast<float>(M_PI) / 180.0f);
+      const bool normals_tell = 3 * normal_noise < tan_concave;
       for (int k = 0; k < 4; ++k) {
         const int* d = kDirs[k];
         const uint8_t mark = static_cast<uint8_t>(kCrease | (k << kDirShift));
