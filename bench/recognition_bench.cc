@@ -16,8 +16,8 @@
 #include <deque>
 #include <random>
 
-#include "operators/dtw_bank/gesture_bank.h"
-#include "operators/skeleton_features/features.h"
+#include "operators/gestures/gesture_bank.h"
+#include "operators/gestures/features.h"
 
 namespace {
 

@@ -32,8 +32,8 @@
 
 #include "operators/cluster_segmenter/depth_average.h"
 #include "operators/cluster_segmenter/segment.h"
-#include "operators/cluster_segmenter/synthetic_scene.h"
-#include "operators/depth_ingest/cloud_io.h"
+#include "operators/simulator/synthetic_scene.h"
+#include "operators/cloud_io/cloud_io.h"
 
 namespace {
 

@@ -9,7 +9,10 @@ what="${1:-build}"
 shift || true
 bash deploy/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build build -j "$(nproc)"
+# The main job needs only the deixis program; the tests and benchmarks are built for `test` and
+# `build` (a bare machine: about 2 minutes instead of 5 after the packages).
+if [ "$what" = run ]; then cmake --build build -j "$(nproc)" --target deixis
+else cmake --build build -j "$(nproc)"; fi
 case "$what" in
   run) exec build/deploy/deixis run profiles/sim.yaml "$@" ;;
   test) cd build && exec ctest --output-on-failure -j "$(nproc)" "$@" ;;

@@ -9,7 +9,7 @@
 
 #include "deploy/evaluation/gesture_stats.h"
 #include "deploy/evaluation/recognition_eval.h"
-#include "operators/skeleton_features/features.h"
+#include "operators/gestures/features.h"
 
 namespace deixis::cli {
 namespace {

@@ -11,7 +11,7 @@
 
 #include "deploy/evaluation/segmentation_eval.h"
 #include "operators/cluster_segmenter/segment.h"
-#include "operators/depth_ingest/cloud_io.h"
+#include "operators/cloud_io/cloud_io.h"
 
 namespace deixis::cli {
 namespace {

@@ -17,7 +17,7 @@
 
 #include "graph/registry.h"
 #include "messages/messages.h"
-#include "operators/depth_ingest/sim_body.h"
+#include "operators/simulator/sim_body.h"
 
 namespace deixis::cli {
 

@@ -1,5 +1,5 @@
 add_library(deixis_test_operators OBJECT graph/test_operators.cc)
-target_link_libraries(deixis_test_operators PUBLIC deixis_graph deixis_segmentation deixis_speech)
+target_link_libraries(deixis_test_operators PUBLIC deixis_graph deixis_segmentation deixis_simulator deixis_speech)
 target_include_directories(deixis_test_operators PUBLIC ${PROJECT_SOURCE_DIR})
 
 deixis_test(NAME graph_test
@@ -7,20 +7,23 @@ deixis_test(NAME graph_test
        graph/message_test.cc graph/pipeline_test.cc graph/invocation_log_test.cc graph/segmenter_test.cc graph/mcap_test.cc
        graph/actuation_test.cc
        $<TARGET_OBJECTS:deixis_test_operators>
-  DEPS deixis_graph deixis_operators deixis_segmentation Eigen3::Eigen)
+  DEPS deixis_graph deixis_operators deixis_segmentation deixis_simulator Eigen3::Eigen)
 
 deixis_test(NAME operators_test
   SRCS operators/features_test.cc operators/hr2i_reader_test.cc operators/streaming_dtw_test.cc
        operators/recognition_test.cc operators/segmentation_test.cc operators/dialogue_test.cc
        operators/robot_test.cc operators/sim_body_test.cc operators/sim_world_test.cc operators/organized_test.cc
        operators/wave_swings_test.cc
-  DEPS deixis_features deixis_ingest deixis_dtw deixis_eval deixis_pointing deixis_dialogue deixis_robot)
+  DEPS deixis_gestures deixis_datasets deixis_simulator deixis_segmentation deixis_eval deixis_pointing deixis_dialogue deixis_actuation_logic)
 
 deixis_test(NAME clouds_test
   SRCS operators/real_clouds_test.cc
   DEPS deixis_segmentation deixis_cloud_io deixis_seg_eval)
 
 deixis_test(NAME speech_test SRCS operators/speech_test.cc DEPS deixis_speech)
+
+# The house's layout rule (operators never include each other; libraries never the runtime).
+add_test(NAME layout_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout/layout_test.sh ${PROJECT_SOURCE_DIR})
 
 add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})
@@ -43,7 +46,7 @@ target_link_libraries(dds_peer PRIVATE deixis_dds)
 target_include_directories(dds_peer PRIVATE ${PROJECT_SOURCE_DIR})
 # A process of the runtime over DDS (the executor with the test operators).
 add_executable(graph_dds_peer graph/graph_dds_peer.cc $<TARGET_OBJECTS:deixis_test_operators>)
-target_link_libraries(graph_dds_peer PRIVATE deixis_graph deixis_segmentation deixis_speech)
+target_link_libraries(graph_dds_peer PRIVATE deixis_graph deixis_segmentation deixis_simulator deixis_speech)
 target_include_directories(graph_dds_peer PRIVATE ${PROJECT_SOURCE_DIR})
 deixis_test(NAME dds_test SRCS graph/dds_test.cc DEPS deixis_dds LOCK iceoryx_roudi)
 target_compile_definitions(dds_test PRIVATE DEIXIS_DDS_PEER="$<TARGET_FILE:dds_peer>"

@@ -1,6 +1,6 @@
 add_library(deixis_eval STATIC metrics.cc recognition_eval.cc gesture_stats.cc episode.cc)
 target_include_directories(deixis_eval PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(deixis_eval PUBLIC deixis_dtw deixis_ingest deixis_features Threads::Threads)
+target_link_libraries(deixis_eval PUBLIC deixis_gestures deixis_datasets deixis_simulator Threads::Threads)
 
 # Segmentation scored against labelled clouds (mOSD).
 add_library(deixis_seg_eval STATIC segmentation_eval.cc)

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "operators/dtw_bank/gesture_bank.h"
-#include "operators/skeleton_features/features.h"
+#include "operators/gestures/gesture_bank.h"
+#include "operators/gestures/features.h"
 
 namespace deixis::eval {
 namespace {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "operators/depth_ingest/datasets.h"
-#include "operators/depth_ingest/sim_body.h"
+#include "operators/datasets/datasets.h"
+#include "operators/simulator/sim_body.h"
 
 namespace deixis::eval {
 

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "operators/skeleton_features/features.h"
+#include "operators/gestures/features.h"
 
 namespace deixis::eval {
 

@@ -9,10 +9,11 @@
 #include <vector>
 
 #include "deploy/evaluation/metrics.h"
-#include "operators/common/gesture_params.h"
-#include "operators/depth_ingest/datasets.h"
-#include "operators/dtw_bank/gesture_bank.h"
-#include "operators/skeleton_features/features.h"
+#include "operators/gestures/gesture_params.h"
+#include "operators/datasets/datasets.h"
+#include "operators/gestures/gesture_bank.h"
+#include "operators/gestures/point_detector.h"
+#include "operators/gestures/features.h"
 
 namespace deixis::eval {
 

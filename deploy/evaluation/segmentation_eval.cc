@@ -9,7 +9,7 @@
 #include <random>
 #include <sstream>
 
-#include "operators/depth_ingest/cloud_io.h"
+#include "operators/cloud_io/cloud_io.h"
 
 namespace deixis::eval {
 

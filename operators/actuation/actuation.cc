@@ -37,9 +37,10 @@ void Actuation::Publish(graph::Context& ctx) {
     auto& fbb = ctx.builder(kStatus);
     auto detail = s.detail.empty() ? 0 : fbb.CreateString(s.detail);
     auto hdr = ctx.MakeHeader(kStatus, s.at_ns);
-    const int action = s.raw_action >= 0 ? s.raw_action : static_cast<int>(s.kind);
-    ctx.Emit(kStatus, msg::CreateRobotStatus(fbb, hdr, s.command_id, static_cast<msg::RobotAction>(action),
-                                             static_cast<msg::RobotState>(static_cast<int>(s.state)),  // same order
+    // A refused unknown action echoes the value received, so that its sender sees which.
+    const msg::RobotAction action = s.raw_action >= 0 ? static_cast<msg::RobotAction>(s.raw_action)
+                                                      : robot::ToMessage(s.kind);
+    ctx.Emit(kStatus, msg::CreateRobotStatus(fbb, hdr, s.command_id, action, robot::ToMessage(s.state),
                                              s.progress, detail));
   }
   out_.clear();
@@ -53,26 +54,28 @@ void Actuation::Publish(graph::Context& ctx) {
 Status Actuation::Process(graph::Context& ctx) {
   const msg::RobotCommand* c = ctx.Get(kCommands);
   if (c == nullptr) return OkStatus();
-  const int action = static_cast<int>(c->action());
   backend_->Advance(ctx.NowNs(), &out_);
   // Checked where it enters (command_guard.h): refused with a health event, never executed.
-  auto refuse = [&](dialogue::Command::Kind kind, const std::string& why, int raw_action = -1) {
+  auto refuse = [&](robot::Command::Kind kind, const std::string& why, int raw_action = -1) {
     out_.push_back({robot::Status::State::kRefused, c->id(), kind, 0, why, ctx.NowNs(), raw_action});
     ctx.Report(msg::Severity::Warning, fmt::format("robot command {} refused: {}", c->id(), why));
     Publish(ctx);
     return OkStatus();
   };
-  if (action < 0 || action > static_cast<int>(dialogue::Command::Kind::kStop))  // its status names the action sent
-    return refuse(dialogue::Command::Kind::kSay, fmt::format("unknown action {}", action), action);
-  dialogue::Command cmd{static_cast<dialogue::Command::Kind>(action), c->text() ? c->text()->str() : "",
+  robot::Command::Kind kind;
+  if (!robot::FromMessage(c->action(), &kind)) {  // its status names the action sent
+    const int action = static_cast<int>(c->action());
+    return refuse(robot::Command::Kind::kSay, fmt::format("unknown action {}", action), action);
+  }
+  robot::Command cmd{kind, c->text() ? c->text()->str() : "",
                         c->goal() ? Eigen::Vector3f(c->goal()->x(), c->goal()->y(), c->goal()->z()) : Eigen::Vector3f::Zero()};
-  const bool needs_goal = cmd.kind == dialogue::Command::Kind::kDriveTo || cmd.kind == dialogue::Command::Kind::kWalkTo ||
-                          cmd.kind == dialogue::Command::Kind::kShowObject;
+  const bool needs_goal = cmd.kind == robot::Command::Kind::kDriveTo || cmd.kind == robot::Command::Kind::kWalkTo ||
+                          cmd.kind == robot::Command::Kind::kShowObject;
   if (needs_goal && c->goal() == nullptr) return refuse(cmd.kind, "no goal");
   if (std::string why; !guard_.Allow(cmd, backend_->Position(), ctx.NowNs(), &why)) return refuse(cmd.kind, why);
   backend_->Submit(c->id(), cmd, ctx.NowNs(), &out_);
   Reap(ctx, false);
-  if (cmd.kind == dialogue::Command::Kind::kSay && (speech_out_ == "device" || (speech_out_ == "wav" && !speech_dir_.empty()))) {
+  if (cmd.kind == robot::Command::Kind::kSay && (speech_out_ == "device" || (speech_out_ == "wav" && !speech_dir_.empty()))) {
     std::string wav;
     if (speech_out_ == "wav") {
       std::error_code ec;

@@ -7,8 +7,8 @@
 
 namespace deixis::robot {
 
-bool CommandGuard::Allow(const dialogue::Command& c, const Eigen::Vector3f& robot, int64_t now_ns, std::string* why) {
-  using Kind = dialogue::Command::Kind;
+bool CommandGuard::Allow(const robot::Command& c, const Eigen::Vector3f& robot, int64_t now_ns, std::string* why) {
+  using Kind = robot::Command::Kind;
   switch (c.kind) {
     case Kind::kDriveTo:
     case Kind::kWalkTo:

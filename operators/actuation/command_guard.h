@@ -15,7 +15,7 @@
 
 #include <Eigen/Core>
 
-#include "operators/dialogue/dialogue_logic.h"
+#include "operators/robot/robot.h"
 
 namespace deixis::robot {
 
@@ -30,7 +30,7 @@ class CommandGuard {
  public:
   explicit CommandGuard(const GuardLimits& l) : lim_(l), tokens_(l.say_burst) {}
   // True when `c` may go to the robot at `now_ns` with the robot at `robot`; else false and why.
-  bool Allow(const dialogue::Command& c, const Eigen::Vector3f& robot, int64_t now_ns, std::string* why);
+  bool Allow(const robot::Command& c, const Eigen::Vector3f& robot, int64_t now_ns, std::string* why);
 
  private:
   GuardLimits lim_;

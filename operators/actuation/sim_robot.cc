@@ -8,13 +8,13 @@
 
 namespace deixis::robot {
 
-using Kind = dialogue::Command::Kind;
+using Kind = robot::Command::Kind;
 
 namespace {
 int64_t Seconds(double s) { return static_cast<int64_t>(s * 1e9); }
 }  // namespace
 
-int64_t SimRobot::Duration(const dialogue::Command& c) const {
+int64_t SimRobot::Duration(const robot::Command& c) const {
   switch (c.kind) {
     case Kind::kSay: return Seconds(0.3 + 0.06 * c.text.size());
     case Kind::kWaveBack: return Seconds(2.5);
@@ -41,7 +41,7 @@ int64_t SimRobot::Duration(const dialogue::Command& c) const {
   return 0;
 }
 
-void SimRobot::Submit(uint32_t id, const dialogue::Command& c, int64_t now, std::vector<Status>* out) {
+void SimRobot::Submit(uint32_t id, const robot::Command& c, int64_t now, std::vector<Status>* out) {
   if (c.kind == Kind::kStop) {
     // What runs stops where it is (a drive or a walk at the share of its way it has gone); what
     // waits is dropped; each is reported Failed, then the Stop itself done.

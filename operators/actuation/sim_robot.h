@@ -1,4 +1,4 @@
-// The robot side behind one interface, and its simulated backend: the paper's pair, a wheeled base
+// The simulated robot backend (robot::Backend, operators/robot/robot.h): the paper's pair, a wheeled base
 // (Wifibot) that carries the sensor and a small humanoid (NAO) that speaks, waves back, gets off
 // the base, walks to an object and shows it. Plain logic on a given clock.
 //
@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-#include "operators/dialogue/dialogue_logic.h"
+#include "operators/robot/robot.h"
 
 namespace deixis::robot {
 
@@ -29,33 +29,10 @@ struct Limits {
   float walk_speed_m_s = 0.08f;
 };
 
-struct Status {
-  enum class State { kAccepted, kProgress, kCompleted, kRefused, kFailed } state;  // msg::RobotState's order
-  uint32_t command_id;
-  dialogue::Command::Kind kind;
-  float progress;
-  std::string detail;
-  int64_t at_ns;
-  int raw_action = -1;  // >= 0: the command's action as received, when it is none of the kinds
-};
-
-class Backend {
- public:
-  virtual ~Backend() = default;
-  // Accepts (or refuses, with the reason) a command at `now`.
-  virtual void Submit(uint32_t id, const dialogue::Command& c, int64_t now_ns, std::vector<Status>* out) = 0;
-  // Advances to `now` and reports what started, progressed and finished.
-  virtual void Advance(int64_t now_ns, std::vector<Status>* out) = 0;
-  // When something will next happen (-1: nothing pending).
-  virtual int64_t NextEventNs() const = 0;
-  // Where the robot (its base) is now, in the frame of the goals.
-  virtual Eigen::Vector3f Position() const = 0;
-};
-
 class SimRobot final : public Backend {
  public:
   explicit SimRobot(const Limits& l) : lim_(l) {}
-  void Submit(uint32_t id, const dialogue::Command& c, int64_t now_ns, std::vector<Status>* out) override;
+  void Submit(uint32_t id, const robot::Command& c, int64_t now_ns, std::vector<Status>* out) override;
   void Advance(int64_t now_ns, std::vector<Status>* out) override;
   int64_t NextEventNs() const override;
   Eigen::Vector3f Position() const override { return base_; }
@@ -66,13 +43,13 @@ class SimRobot final : public Backend {
  private:
   struct Job {
     uint32_t id;
-    dialogue::Command cmd;
+    robot::Command cmd;
     int64_t start = -1, end = -1;
     bool half_reported = false;
   };
   static constexpr int kVoice = 0, kBody = 1;
   static int64_t NextOf(const Job& j);
-  int64_t Duration(const dialogue::Command& c) const;
+  int64_t Duration(const robot::Command& c) const;
   void Start(Job& j, int64_t t, std::vector<Status>* out);
   Limits lim_;
   std::deque<Job> queue_[2];  // kVoice, kBody

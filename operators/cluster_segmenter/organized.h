@@ -52,7 +52,7 @@
 #include <optional>
 #include <vector>
 
-#include "operators/cluster_segmenter/geometry.h"
+#include "operators/geometry/geometry.h"
 
 namespace deixis::seg {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "graph/status.h"
-#include "operators/cluster_segmenter/geometry.h"
+#include "operators/geometry/geometry.h"
 #include "operators/cluster_segmenter/organized.h"
 
 namespace deixis::seg {

@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include "graph/registry.h"
-#include "operators/depth_ingest/sim_render.h"
+#include "operators/simulator/sim_render.h"
 
 namespace deixis::ops {
 

@@ -41,9 +41,9 @@
 
 #include "graph/file_lock.h"
 #include "graph/operator.h"
-#include "operators/depth_ingest/hr2i_reader.h"
-#include "operators/depth_ingest/scenario.h"
-#include "operators/depth_ingest/sim_user.h"
+#include "operators/datasets/hr2i_reader.h"
+#include "operators/simulator/scenario.h"
+#include "operators/simulator/sim_user.h"
 #include "operators/speech/speech.h"
 
 namespace deixis::ops {

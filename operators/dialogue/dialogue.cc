@@ -46,9 +46,9 @@ void DialogueOp::Emit(graph::Context& ctx, const dialogue::Output& o, int64_t st
     auto hdr = ctx.MakeHeader(kCommands, stamp);
     const msg::Vec3 goal = V(c.goal);
     const uint32_t id = next_id_++;
-    if (c.kind == dialogue::Command::Kind::kShowObject) show_id_ = id;
-    if (c.kind == dialogue::Command::Kind::kSay && o.question) question_say_id_ = id;
-    ctx.Emit(kCommands, msg::CreateRobotCommand(fbb, hdr, id, static_cast<msg::RobotAction>(static_cast<int>(c.kind)), &goal, text));
+    if (c.kind == robot::Command::Kind::kShowObject) show_id_ = id;
+    if (c.kind == robot::Command::Kind::kSay && o.question) question_say_id_ = id;
+    ctx.Emit(kCommands, msg::CreateRobotCommand(fbb, hdr, id, robot::ToMessage(c.kind), &goal, text));
   }
   if (o.question) {
     auto& fbb = ctx.builder(kQuestions);

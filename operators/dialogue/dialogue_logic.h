@@ -33,6 +33,8 @@
 
 #include <Eigen/Core>
 
+#include "operators/robot/robot.h"
+
 namespace deixis::dialogue {
 
 enum class State { kIdle, kSearching, kAsking, kDelivering };
@@ -43,13 +45,8 @@ struct Candidate {
   float hull_area = 0;
 };
 
-struct Command {
-  // In msg::RobotAction's order. kStop halts every motion and speech where it is and drops what is
-  // queued: the dialogue never issues it; a supervisor or an operator's panic button may.
-  enum class Kind { kSay, kWaveBack, kDriveTo, kGetOff, kWalkTo, kShowObject, kStop } kind;
-  std::string text;                 // kSay
-  Eigen::Vector3f goal{0, 0, 0};    // kDriveTo, kWalkTo, kShowObject
-};
+// The commands it issues are the robot's (operators/robot/robot.h).
+using robot::Command;
 
 struct Question {
   enum class Kind { kBiggest, kRelative } kind;

@@ -1,7 +1,7 @@
 #include "operators/dtw_bank/dtw_bank.h"
 
 #include "graph/registry.h"
-#include "operators/common/feature_convert.h"
+#include "operators/gestures/feature_convert.h"
 
 namespace deixis::ops {
 

@@ -21,7 +21,7 @@
 #include <memory>
 
 #include "graph/operator.h"
-#include "operators/dtw_bank/gesture_bank.h"
+#include "operators/gestures/gesture_bank.h"
 
 namespace deixis::ops {
 

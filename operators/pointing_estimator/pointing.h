@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "operators/cluster_segmenter/geometry.h"
+#include "operators/geometry/geometry.h"
 
 namespace deixis::pointing {
 

@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "graph/registry.h"
-#include "operators/common/feature_convert.h"
+#include "operators/gestures/feature_convert.h"
 
 namespace deixis::ops {
 

@@ -25,7 +25,7 @@
 #include <optional>
 
 #include "graph/operator.h"
-#include "operators/dtw_bank/gesture_bank.h"
+#include "operators/gestures/point_detector.h"
 #include "operators/pointing_estimator/pointing.h"
 
 namespace deixis::ops {

@@ -1,9 +1,9 @@
 #include "operators/skeleton_features/skeleton_features.h"
 
 #include "graph/registry.h"
-#include "operators/common/body_convert.h"
-#include "operators/common/gesture_params.h"
-#include "operators/dtw_bank/gesture_bank.h"
+#include "operators/body/body_convert.h"
+#include "operators/gestures/gesture_params.h"
+#include "operators/gestures/frame_input.h"
 
 namespace deixis::ops {
 namespace {

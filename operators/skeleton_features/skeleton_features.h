@@ -20,7 +20,7 @@
 #pragma once
 
 #include "graph/operator.h"
-#include "operators/skeleton_features/features.h"
+#include "operators/gestures/features.h"
 
 namespace deixis::ops {
 

@@ -1,3 +1,5 @@
+# Speech synthesis (espeak-ng) and yes/no recognition (PocketSphinx): what the speech_input
+# operator, actuation (the robot speaking) and the simulator's users (their answers) share.
 # Debian's pocketsphinx.pc names /usr/include/sphinxbase, which the package does not install (its
 # headers are under the multiarch folder), so the paths are found here instead.
 find_path(POCKETSPHINX_INCLUDE pocketsphinx.h PATH_SUFFIXES pocketsphinx REQUIRED)
@@ -11,5 +13,3 @@ target_include_directories(deixis_speech PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(deixis_speech SYSTEM PRIVATE ${POCKETSPHINX_INCLUDE} ${SPHINXBASE_INCLUDE}
                            ${SPHINXBASE_INCLUDE}/..)
 target_link_libraries(deixis_speech PUBLIC fmt::fmt PRIVATE ${POCKETSPHINX_LIB} ${SPHINXBASE_LIB})
-
-deixis_operator(NAME speech_input SRCS speech_input.cc DEPS deixis_speech)

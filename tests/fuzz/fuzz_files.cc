@@ -3,13 +3,13 @@
 // MSR Action3D skeletons, the simulated population.
 #include <string>
 
-#include "operators/common/gesture_params.h"
-#include "operators/depth_ingest/cloud_io.h"
-#include "operators/depth_ingest/datasets.h"
-#include "operators/depth_ingest/hr2i_reader.h"
-#include "operators/depth_ingest/kinect_v1_readers.h"
-#include "operators/depth_ingest/scenario.h"
-#include "operators/depth_ingest/sim_body.h"
+#include "operators/gestures/gesture_params.h"
+#include "operators/cloud_io/cloud_io.h"
+#include "operators/datasets/datasets.h"
+#include "operators/datasets/hr2i_reader.h"
+#include "operators/datasets/kinect_v1_readers.h"
+#include "operators/simulator/scenario.h"
+#include "operators/simulator/sim_body.h"
 #include "operators/speech/speech.h"
 #include "tests/fuzz/fuzz_util.h"
 

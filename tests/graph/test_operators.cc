@@ -225,7 +225,7 @@ DEIXIS_REGISTER_OPERATOR(TestResponder);
 
 // ---- scene sources for the segmenter ----
 
-#include "operators/cluster_segmenter/synthetic_scene.h"
+#include "operators/simulator/synthetic_scene.h"
 
 namespace deixis::testing {
 namespace {

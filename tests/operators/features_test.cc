@@ -1,13 +1,13 @@
 // The features of paper 2.1.1 on hand-made skeletons, eq. 1 by hand, and the authors' own wave
 // features on every development sequence.
-#include "operators/skeleton_features/features.h"
+#include "operators/gestures/features.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 
-#include "operators/depth_ingest/hr2i_reader.h"
+#include "operators/datasets/hr2i_reader.h"
 #include "tests/operators/data_dir.h"
 
 namespace deixis::features {

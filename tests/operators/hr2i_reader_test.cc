@@ -1,8 +1,8 @@
 // The reader of the authors' Kinect v2 CSV recordings: real files read whole and row-aligned,
 // malformed ones fail with FILE:LINE.
-#include "operators/depth_ingest/datasets.h"
-#include "operators/depth_ingest/hr2i_reader.h"
-#include "operators/depth_ingest/kinect_v1_readers.h"
+#include "operators/datasets/datasets.h"
+#include "operators/datasets/hr2i_reader.h"
+#include "operators/datasets/kinect_v1_readers.h"
 
 #include <gtest/gtest.h>
 

@@ -12,7 +12,7 @@
 #include "operators/cluster_segmenter/depth_average.h"
 #include "operators/cluster_segmenter/organized.h"
 #include "operators/cluster_segmenter/segment.h"
-#include "operators/cluster_segmenter/synthetic_scene.h"
+#include "operators/simulator/synthetic_scene.h"
 
 namespace deixis {
 namespace {

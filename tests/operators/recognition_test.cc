@@ -11,10 +11,11 @@
 
 #include "deploy/evaluation/metrics.h"
 #include "deploy/evaluation/recognition_eval.h"
-#include "operators/common/gesture_params.h"
-#include "operators/depth_ingest/datasets.h"
-#include "operators/dtw_bank/gesture_bank.h"
-#include "operators/dtw_bank/head_swings.h"
+#include "operators/gestures/gesture_params.h"
+#include "operators/datasets/datasets.h"
+#include "operators/gestures/gesture_bank.h"
+#include "operators/gestures/point_detector.h"
+#include "operators/gestures/head_swings.h"
 #include "tests/operators/data_dir.h"
 
 namespace deixis {

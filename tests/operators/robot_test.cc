@@ -13,7 +13,7 @@
 namespace deixis::robot {
 namespace {
 
-using Kind = dialogue::Command::Kind;
+using Kind = robot::Command::Kind;
 
 // The hostile commands: NaN and infinite goals, y = 1e30, chained goals that each stay
 // near the previous one, forty Says in a row.
@@ -51,7 +51,7 @@ TEST(CommandGuard, RandomCommandsNeverPassWithABadGoal) {
   std::vector<Status> out;
   int accepted_goals = 0;
   for (int i = 0; i < 20000; ++i) {
-    dialogue::Command c{static_cast<Kind>(kind(rng)), std::string(pick(rng) * 80, 'x'), {}};
+    robot::Command c{static_cast<Kind>(kind(rng)), std::string(pick(rng) * 80, 'x'), {}};
     for (int k = 0; k < 3; ++k) c.goal[k] = pick(rng) == 0 ? special[pick(rng)] : u(rng);
     const int64_t now = i * 50'000'000ll;
     robot.Advance(now, &out);
@@ -164,11 +164,11 @@ namespace {
 TEST(SimRobot, StopHaltsTheBaseWhereItIsAndDropsWhatWaits) {
   SimRobot r(Limits{});
   std::vector<Status> out;
-  r.Submit(1, {dialogue::Command::Kind::kDriveTo, "", {0, 0, 4}}, 0, &out);
-  r.Submit(2, {dialogue::Command::Kind::kGetOff, "", {}}, 0, &out);
-  r.Submit(3, {dialogue::Command::Kind::kSay, std::string(120, 'a'), {}}, 0, &out);  // 7.5 s of speech
+  r.Submit(1, {robot::Command::Kind::kDriveTo, "", {0, 0, 4}}, 0, &out);
+  r.Submit(2, {robot::Command::Kind::kGetOff, "", {}}, 0, &out);
+  r.Submit(3, {robot::Command::Kind::kSay, std::string(120, 'a'), {}}, 0, &out);  // 7.5 s of speech
   out.clear();
-  r.Submit(4, {dialogue::Command::Kind::kStop, "", {}}, 3'000'000'000, &out);
+  r.Submit(4, {robot::Command::Kind::kStop, "", {}}, 3'000'000'000, &out);
   const Eigen::Vector3f at = r.Position();
   EXPECT_GT(at.z(), 0.3f);  // it had driven for 3 s
   EXPECT_LT(at.z(), 3.0f);  // and was far from its goal
@@ -185,7 +185,7 @@ TEST(SimRobot, StopHaltsTheBaseWhereItIsAndDropsWhatWaits) {
   EXPECT_EQ(r.Position(), at);  // and it stays there
   CommandGuard g(GuardLimits{});
   std::string why;
-  for (int i = 0; i < 50; ++i) EXPECT_TRUE(g.Allow({dialogue::Command::Kind::kStop, "", {}}, {0, 0, 0}, i, &why)) << why;
+  for (int i = 0; i < 50; ++i) EXPECT_TRUE(g.Allow({robot::Command::Kind::kStop, "", {}}, {0, 0, 0}, i, &why)) << why;
 }
 }  // namespace
 }  // namespace deixis::robot

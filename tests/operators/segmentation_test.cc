@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "operators/cluster_segmenter/geometry.h"
-#include "operators/cluster_segmenter/synthetic_scene.h"
+#include "operators/geometry/geometry.h"
+#include "operators/simulator/synthetic_scene.h"
 #include "operators/pointing_estimator/pointing.h"
 
 namespace deixis {

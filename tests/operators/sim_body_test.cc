@@ -1,13 +1,14 @@
 // The simulated person is recognised like a real one: its gestures, fed through the same features
 // and recognisers with the parameters trained on the real recordings (never tuned on simulation),
 // are found where the screenplay put them; and pointing lands near the object pointed at.
-#include "operators/depth_ingest/sim_body.h"
+#include "operators/simulator/sim_body.h"
 
 #include <gtest/gtest.h>
 
-#include "operators/dtw_bank/gesture_bank.h"
+#include "operators/gestures/gesture_bank.h"
+#include "operators/gestures/point_detector.h"
 #include "operators/pointing_estimator/pointing.h"
-#include "operators/skeleton_features/features.h"
+#include "operators/gestures/features.h"
 #include "tests/operators/data_dir.h"
 
 namespace deixis::sim {

@@ -7,10 +7,10 @@
 #include <fstream>
 
 #include "deploy/evaluation/episode.h"
-#include "operators/cluster_segmenter/synthetic_scene.h"
-#include "operators/depth_ingest/scenario.h"
-#include "operators/depth_ingest/sim_render.h"
-#include "operators/depth_ingest/sim_user.h"
+#include "operators/simulator/synthetic_scene.h"
+#include "operators/simulator/scenario.h"
+#include "operators/simulator/sim_render.h"
+#include "operators/simulator/sim_user.h"
 
 namespace deixis::sim {
 namespace {

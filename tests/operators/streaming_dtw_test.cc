@@ -1,6 +1,6 @@
 // The streaming DTW against a brute-force reference of eq. 2 that stores the whole matrix and finds
 // each path's start by backtracking: same matches, costs, begin and end frames, report frames.
-#include "operators/dtw_bank/streaming_dtw.h"
+#include "operators/gestures/streaming_dtw.h"
 
 #include <gtest/gtest.h>
 

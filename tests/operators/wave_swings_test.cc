@@ -8,8 +8,8 @@
 #include <Eigen/Geometry>
 
 #include "deploy/evaluation/recognition_eval.h"
-#include "operators/depth_ingest/datasets.h"
-#include "operators/dtw_bank/wave_swings.h"
+#include "operators/datasets/datasets.h"
+#include "operators/gestures/wave_swings.h"
 #include "tests/operators/data_dir.h"
 
 namespace deixis {

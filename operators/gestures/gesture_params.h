@@ -1,0 +1,95 @@
+// The trained gesture parameters and reference models: one YAML file, written by `deixis train`,
+// read by skeleton_features (F and D of eq. 1), dtw_bank (models and thresholds) and
+// pointing_estimator (the static pointing thresholds).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "graph/status.h"
+#include "operators/body/kinect.h"
+#include "operators/gestures/head_swings.h"
+#include "operators/gestures/streaming_dtw.h"
+#include "operators/gestures/wave_swings.h"
+
+namespace deixis::gestures {
+
+// Where a reference model comes from: a recording and its frames (1-based, inclusive; 0: all).
+// The parameter file names the source rather than holding the model's numbers, because the
+// recordings' terms forbid copying them into the project; the model is rebuilt from it on load.
+struct ModelSource {
+  std::string path;
+  int begin = 0, end = 0;
+  bool empty() const { return path.empty(); }
+};
+
+struct WaveParams {
+  // "dtw": the paper's features and DTW against a template; "swings": the raised hand swinging
+  // sideways (wave_swings.h), our model-free recogniser; "both": either of them.
+  std::string method = "dtw";
+  WaveSwingParams swings;  // for "swings" and "both"
+  // δw divided by the arm length (paper 2.1.1 suggests it, its tests did not use it); the model
+  // and the stream must agree, so it lives here.
+  bool normalize = false;
+  float mu = 8.0f;        // μ_wave, DTW cost threshold (eq. 5)
+  float alpha = 0.3f;     // d = α|Δδw| + (1−α)|Δθw| (eq. 4)
+  ModelSource source;     // the right arm of this recording's frames
+  std::vector<dtw::Feature> model;  // R_wave: (δw, θw) per frame
+};
+
+struct FaceParams {
+  // "paper": eq. 1 features and DTW against a template (Hamming, eq. 3);
+  // "swings": the head-oscillation detector of head_swings.h (our improvement).
+  std::string method = "paper";
+  int every_f = 1;        // F of eq. 1 (frames)
+  float threshold_deg = 10;  // D of eq. 1 (degrees)
+};
+
+struct HeadParams {
+  float mu = 8.0f;        // μ_nod or μ_negate (Hamming cost)
+  ModelSource source;     // a recording with its face file
+  std::vector<dtw::Feature> model;  // R_g: (f_pitch, f_roll, f_yaw) per sample, for F and D above
+  SwingParams swings;     // for method "swings"
+  // Nods only (method "swings"): which head signal swings. "head": the skeleton's head joint about
+  // the neck; "face": the face tracker's pitch, its losses at the nod's lowest point skipped over;
+  // "either": both detectors run and the first to recognise the nod gives it. Shakes always use the
+  // face yaw.
+  std::string signal = "head";
+};
+
+struct PointParams {
+  float min_hand_hip_m = 0.3f;     // T_d (m)
+  float min_elbow_rad = 2.4f;      // T_ea (rad)
+  int frames = 10;                 // F_p (frames)
+  float max_hand_step_m = 0.04f;   // "d_E(ρ_i, ρ_{i−1}) ≈ 0": the largest hand step that is still (m)
+  // Not in eq. 8: the forearm (elbow to hand) may rise at most this far above the horizontal
+  // (degrees). A point at something on the floor aims downwards (HuPBA: 25 ± 21° below the
+  // horizontal); an arm held up in a straight-arm or two-handed wave is straight, far from the hip
+  // and still at the top of each swing, which eq. 8 alone takes for a point.
+  float max_rise_deg = 20.0f;
+};
+
+struct GestureParams {
+  WaveParams wave;
+  FaceParams face;
+  HeadParams nod, negate;
+  PointParams point;
+  int max_gap_frames = 15;  // a longer loss of tracking restarts the DTW (frames)
+  // A match beginning within this many frames of the previous one of the same recogniser
+  // continues that gesture (frames; not in the paper: its DTW stops at the first match).
+  int merge_gap_frames = 10;
+  std::string provenance;   // what it was trained on, by which command
+};
+
+// Reads a parameter file and builds the models from their sources (paths relative to the file).
+Status ReadGestureParams(const std::string& path, GestureParams* out);
+// Writes `p`; a model with a source is written as its source, otherwise inline.
+Status WriteGestureParams(const std::string& path, const GestureParams& p);
+
+// The models, built from recordings.
+Status BuildWaveModel(const ModelSource& src, bool normalize, std::vector<dtw::Feature>* out);
+Status LoadFaceAngles(const ModelSource& src, std::vector<kinect::FaceAngles>* out);
+// Eq. 1 over a face recording: its samples for F and D.
+std::vector<dtw::Feature> FaceModel(const std::vector<kinect::FaceAngles>& faces, const FaceParams& p);
+
+}  // namespace deixis::gestures

@@ -1,0 +1,142 @@
+#include "operators/gestures/wave_swings.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace deixis::gestures {
+
+void WaveSwings::EndRun(std::vector<Event>* out) {
+  if (recognized_) {
+    int64_t end = last_turn_;
+    if (raised_until_ > end) end = std::min(raised_until_, last_turn_ + p_.max_swing_frames);
+    out->push_back({Event::Type::kEnded, begin_, end, confidence_});
+  }
+  recognized_ = false;
+  swings_ = 0;
+  travel_sum_ = 0;
+}
+
+void WaveSwings::Flush(std::vector<Event>* out) {
+  EndRun(out);
+  buf_.clear();
+  direction_ = 0;
+  last_index_ = -1;
+  raised_since_ = raised_until_ = -1;
+}
+
+bool WaveSwings::SwingCounts(size_t from, size_t to, float* travel) const {
+  const Point &a = buf_[from], &b = buf_[to];
+  *travel = std::fabs(b.x - a.x);
+  if (b.index - a.index > p_.max_swing_frames) return false;
+  float hmin = a.h, hmax = a.h, zmin = a.z, zmax = a.z;
+  for (size_t k = from; k <= to; ++k) {
+    hmin = std::min(hmin, buf_[k].h);
+    hmax = std::max(hmax, buf_[k].h);
+    zmin = std::min(zmin, buf_[k].z);
+    zmax = std::max(zmax, buf_[k].z);
+  }
+  const float dx = b.x - a.x, dox = b.ox - a.ox;  // NaN when the other hand was not tracked
+  const bool mirrored = std::isfinite(dox) && dx * dox < 0 && std::fabs(dox) >= 0.5f * std::fabs(dx);
+  if (*travel < p_.forward_dominance * (zmax - zmin)) return false;
+  const float rise = hmax - hmin;
+  if (hmax >= p_.arc_min_height_m) return *travel >= p_.arc_dominance * rise;  // an arc, not a stroke
+  if (mirrored) return false;                                                 // a clap
+  if (hmin >= p_.min_height_m && *travel >= p_.dominance * rise) return true;   // held up
+  return p_.sweep_dominance > 0 && hmin >= p_.sweep_min_height_m && *travel >= p_.sweep_dominance * rise;  // a sweep
+}
+
+void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
+  if (!s.valid || !s.hand.allFinite() || !s.shoulder.allFinite() || !s.up.allFinite() || !s.lateral.allFinite())
+    return;
+  // Tracking lost for longer than half a swing: what came before does not go on after it.
+  if (last_index_ >= 0 && index - last_index_ > p_.max_swing_frames / 2 + 1) Flush(out);
+  last_index_ = index;
+
+  const Eigen::Vector3f forward = s.up.cross(s.lateral);
+  const Eigen::Vector3f d = s.hand - s.shoulder;
+  const Point pt{index, d.dot(s.lateral), d.dot(s.up), d.dot(forward),
+                 s.other_valid && s.other_hand.allFinite() ? (s.other_hand - s.shoulder).dot(s.lateral)
+                                                           : std::numeric_limits<float>::quiet_NaN()};
+  if (pt.h >= p_.min_height_m) {
+    if (raised_since_ < 0) raised_since_ = index;
+    raised_until_ = index;
+  } else {
+    raised_since_ = -1;
+  }
+  buf_.push_back(pt);
+
+  // A run is over when the swing in progress can no longer count (its extreme is already further
+  // than max_swing_frames from the last turning point), or nothing has turned for twice that (the
+  // hand held still). Not at max_swing_frames itself: a turning point is only known some frames
+  // after it, when the hand has come back by the amplitude.
+  if (swings_ > 0 && (index - last_turn_ > 2 * p_.max_swing_frames ||
+                      (direction_ != 0 && buf_[extreme_].index - last_turn_ > p_.max_swing_frames)))
+    EndRun(out);
+
+  if (direction_ == 0) {
+    // Before the first turning point: the lowest and highest x of the last max_swing_frames frames;
+    // the first move of the amplitude away from one of them makes it the first turning point.
+    size_t drop = 0;
+    while (drop < buf_.size() && buf_[drop].index < index - p_.max_swing_frames) ++drop;
+    buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(drop));
+    lo_ = hi_ = 0;
+    for (size_t k = 1; k < buf_.size(); ++k) {
+      if (buf_[k].x <= buf_[lo_].x) lo_ = k;
+      if (buf_[k].x >= buf_[hi_].x) hi_ = k;
+    }
+    size_t first;
+    if (pt.x - buf_[lo_].x >= p_.amplitude_m) {
+      first = lo_;
+      direction_ = 1;
+    } else if (buf_[hi_].x - pt.x >= p_.amplitude_m) {
+      first = hi_;
+      direction_ = -1;
+    } else {
+      return;
+    }
+    buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(first));
+    extreme_ = buf_.size() - 1;
+    last_turn_ = run_begin_ = buf_[0].index;
+    return;
+  }
+
+  // buf_[0] is the last turning point.
+  const bool extends = direction_ > 0 ? pt.x >= buf_[extreme_].x : pt.x <= buf_[extreme_].x;
+  if (extends) {
+    extreme_ = buf_.size() - 1;
+  } else if (std::fabs(pt.x - buf_[extreme_].x) >= p_.amplitude_m) {
+    // Came back by the amplitude: the extreme was a turning point, ending one swing.
+    float travel = 0;
+    if (SwingCounts(0, extreme_, &travel)) {
+      if (swings_ == 0) {
+        run_begin_ = buf_[0].index;
+        travel_sum_ = 0;
+      }
+      ++swings_;
+      travel_sum_ += travel;
+      last_turn_ = buf_[extreme_].index;
+      confidence_ = std::clamp(1.0f - p_.amplitude_m * static_cast<float>(swings_) / travel_sum_, 0.0f, 1.0f);
+      if (!recognized_ && swings_ >= p_.min_swings) {
+        recognized_ = true;
+        begin_ = run_begin_;
+        if (raised_since_ >= 0 && raised_since_ < begin_)
+          begin_ = std::max(raised_since_, run_begin_ - p_.max_swing_frames);
+        out->push_back({Event::Type::kRecognized, begin_, index, confidence_});
+      }
+    } else {
+      EndRun(out);
+    }
+    buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(extreme_));
+    extreme_ = buf_.size() - 1;
+    direction_ = -direction_;
+  }
+  // A swing still going after twice the longest: start looking for a first turning point afresh
+  // (bounds the buffer).
+  if (index - buf_[0].index > 2 * p_.max_swing_frames) {
+    EndRun(out);
+    direction_ = 0;
+  }
+}
+
+}  // namespace deixis::gestures

@@ -1,0 +1,361 @@
+#include "operators/simulator/sim_body.h"
+
+#include <Eigen/Geometry>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+
+namespace deixis::sim {
+
+using kinect::Joint;
+
+namespace {
+constexpr double kPi = M_PI;
+float Smooth(double x) { return static_cast<float>(x <= 0 ? 0 : x >= 1 ? 1 : 0.5 - 0.5 * std::cos(kPi * x)); }
+}  // namespace
+
+const char* WaveStyleName(WaveStyle w) {
+  switch (w) {
+    case WaveStyle::kBentElbow: return "bent_elbow";
+    case WaveStyle::kStraightArm: return "straight_arm";
+    case WaveStyle::kTwoHanded: return "two_handed";
+  }
+  return "?";
+}
+
+// The clip limits are what people can do, not measurements: a draw outside them is put back in.
+Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
+  auto draw = [&](const Population::Spread& sp, double lo, double hi) {
+    return std::clamp(std::normal_distribution<double>(sp.mean, sp.sd)(rng), lo, hi);
+  };
+  Defaults d;
+  d.wave_hz = draw(pop.wave_hz, 0.5, 2.0);
+  // A wave is at least one back-and-forth of the hand, beside the 0.4 s raise and lowering: the
+  // duration and the frequency are drawn apart (their spreads across people are measured apart), and
+  // a 1.2 s wave at 0.5 Hz, half a swing, is not one anybody makes.
+  d.wave_s = draw(pop.wave_s, std::max(1.2, 0.8 + 1.0 / d.wave_hz), 4.0);
+  const double u = std::uniform_real_distribution<double>(0, 1)(rng);
+  d.wave_style = u < pop.two_handed_share                               ? WaveStyle::kTwoHanded
+                 : u < pop.two_handed_share + pop.straight_arm_share ? WaveStyle::kStraightArm
+                                                                      : WaveStyle::kBentElbow;
+  d.wave_swing_rad = d.wave_style == WaveStyle::kBentElbow ? draw(pop.bent_swing_rad, 0.5, 2.2) / 2
+                                                           : draw(pop.straight_swing_rad, 0.3, 2.4) / 2;
+  d.wave_centre_rad = draw(pop.straight_centre_rad, -0.3, 1.4);
+  d.nod_s = draw(pop.nod_s, 1.5, 5.0);
+  d.nod_hz = draw(pop.nod_hz, 0.4, 1.5);
+  d.nod_face_deg = draw(pop.nod_face_deg, 12.0, 60.0) / 2;
+  d.shake_s = draw(pop.shake_s, 1.5, 5.0);
+  d.shake_hz = draw(pop.shake_hz, 0.6, 1.8);
+  d.shake_face_deg = draw(pop.shake_face_deg, 40.0, 100.0) / 2;
+  d.point_hold_s = draw(pop.point_hold_s, 0.7, 3.0);
+  d.point_elbow_rad = static_cast<float>(draw(pop.point_elbow_rad, 2.4, 3.1));
+  d.point_hand_hip_m = static_cast<float>(draw(pop.point_hand_hip_m, 0.2, 0.8));
+  return d;
+}
+
+namespace {
+const char* const kSpreads[] = {"wave_s", "wave_hz", "bent_swing_rad", "straight_swing_rad", "straight_centre_rad",
+                                "nod_s", "nod_hz", "nod_face_deg", "shake_s", "shake_hz", "shake_face_deg",
+                                "point_hold_s", "point_elbow_rad", "point_hand_hip_m"};
+Population::Spread* SpreadOf(Population& p, const std::string& k) {
+  Population::Spread* all[] = {&p.wave_s, &p.wave_hz, &p.bent_swing_rad, &p.straight_swing_rad,
+                               &p.straight_centre_rad, &p.nod_s,
+                               &p.nod_hz, &p.nod_face_deg, &p.shake_s, &p.shake_hz, &p.shake_face_deg,
+                               &p.point_hold_s, &p.point_elbow_rad, &p.point_hand_hip_m};
+  for (size_t i = 0; i < std::size(kSpreads); ++i)
+    if (k == kSpreads[i]) return all[i];
+  return nullptr;
+}
+}  // namespace
+
+Status ReadPopulation(const std::string& path, Population* out) {
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    if (!root.IsMap()) return DataLoss(fmt::format("{}: not a population file (a map of figures)", path));
+    Population p;
+    for (const char* k : kSpreads) {
+      const YAML::Node n = root[k];
+      if (!n || !n.IsMap() || !n["mean"] || !n["sd"])
+        return DataLoss(fmt::format("{}: `{}: {{mean, sd}}` missing", path, k));
+      Population::Spread* sp = SpreadOf(p, k);
+      sp->mean = n["mean"].as<double>();
+      sp->sd = n["sd"].as<double>();
+      if (!std::isfinite(sp->mean) || !(sp->sd >= 0))
+        return DataLoss(fmt::format("{}: `{}` needs a finite mean and sd >= 0", path, k));
+    }
+    for (const char* k : {"straight_arm_share", "two_handed_share"})
+      if (!root[k] || !root[k].IsScalar()) return DataLoss(fmt::format("{}: `{}: SHARE` missing", path, k));
+    p.straight_arm_share = root["straight_arm_share"].as<double>();
+    p.two_handed_share = root["two_handed_share"].as<double>();
+    if (!(p.straight_arm_share >= 0 && p.two_handed_share >= 0 && p.straight_arm_share + p.two_handed_share <= 1))
+      return DataLoss(fmt::format("{}: the wave style shares must be in [0, 1] and add up to at most 1", path));
+    if (root["provenance"]) p.provenance = root["provenance"].as<std::string>();
+    *out = p;
+    return OkStatus();
+  } catch (const YAML::BadFile&) {
+    return NotFound(fmt::format("{}: cannot open the population file", path));
+  } catch (const YAML::Exception& e) {
+    return DataLoss(fmt::format("{}:{}: {}", path, e.mark.line + 1, e.msg));
+  }
+}
+
+Status WritePopulation(const std::string& path, const Population& p) {
+  Population check = p;
+  for (const char* k : kSpreads)
+    if (!std::isfinite(SpreadOf(check, k)->mean) || !std::isfinite(SpreadOf(check, k)->sd))
+      return InvalidArgument(fmt::format("{}: the data measure no `{}` (give recordings with every gesture and "
+                                         "wave style: hr2i_hupba for the head and the point, utkinect_action3d or "
+                                         "msr_action3d for straight-arm waves)",
+                                         path, k));
+  if (!std::isfinite(p.straight_arm_share) || !std::isfinite(p.two_handed_share))
+    return InvalidArgument(fmt::format("{}: the data measure no wave styles", path));
+  std::ofstream f(path);
+  f << "# The simulated users' population, written by `deixis gesture-stats --population`; a test\n"
+       "# re-derives it from the recordings. Each figure: mean and sd across subjects.\n";
+  f << "provenance: \"" << p.provenance << "\"\n";
+  Population q = p;
+  for (const char* k : kSpreads) {
+    const Population::Spread* sp = SpreadOf(q, k);
+    f << fmt::format("{}: {{mean: {:.4f}, sd: {:.4f}}}\n", k, sp->mean, sp->sd);
+  }
+  f << fmt::format("straight_arm_share: {:.4f}\ntwo_handed_share: {:.4f}\n", p.straight_arm_share, p.two_handed_share);
+  if (!f) return Internal(fmt::format("{}: cannot write", path));
+  return OkStatus();
+}
+
+BodySim::BodySim(const Person& p, std::vector<Gesture> screenplay, uint64_t seed, const Defaults& d)
+    : p_(p), d_(d), rng_(seed), style_rng_(seed ^ 0x5DEECE66Dull) {
+  for (auto& n : noise_) n.setZero();  // Eigen does not initialise
+  for (auto& n : truth_) n.setZero();
+  for (auto& g : screenplay) play_.push_back(Instantiate(g));
+}
+
+// Fills what a gesture leaves open from the person's style, varied a little from one repetition
+// to the next (people do not repeat themselves exactly).
+Gesture BodySim::Instantiate(Gesture g) {
+  std::normal_distribution<double> vary(1.0, d_.repeat_spread);
+  auto around = [&](double v) { return v * std::clamp(vary(style_rng_), 0.7, 1.3); };
+  switch (g.action) {
+    case Action::kWave:
+      if (g.duration_s <= 0) g.duration_s = around(d_.wave_s);
+      if (g.frequency_hz <= 0) g.frequency_hz = around(d_.wave_hz);
+      if (g.amplitude <= 0) g.amplitude = around(d_.wave_swing_rad);
+      break;
+    case Action::kNod:
+      if (g.duration_s <= 0) g.duration_s = around(d_.nod_s);
+      if (g.frequency_hz <= 0) g.frequency_hz = around(d_.nod_hz);
+      if (g.amplitude <= 0) g.amplitude = around(d_.nod_face_deg);
+      break;
+    case Action::kShake:
+      if (g.duration_s <= 0) g.duration_s = around(d_.shake_s);
+      if (g.frequency_hz <= 0) g.frequency_hz = around(d_.shake_hz);
+      if (g.amplitude <= 0) g.amplitude = around(d_.shake_face_deg);
+      break;
+    case Action::kPoint:
+      if (g.duration_s <= 0) g.duration_s = around(d_.point_hold_s) + 2 * d_.point_raise_s;
+      break;
+  }
+  return g;
+}
+
+const Gesture& BodySim::Add(Gesture g) {
+  play_.push_back(Instantiate(g));
+  return play_.back();
+}
+
+double BodySim::DurationOf(const Gesture& g) const {
+  if (g.duration_s > 0) return g.duration_s;
+  switch (g.action) {
+    case Action::kWave: return d_.wave_s;
+    case Action::kNod: return d_.nod_s;
+    case Action::kShake: return d_.shake_s;
+    case Action::kPoint: return d_.point_hold_s + 2 * d_.point_raise_s;
+  }
+  return 1;
+}
+
+std::vector<std::pair<double, double>> BodySim::Intervals() const {
+  std::vector<std::pair<double, double>> out;
+  for (const auto& g : play_) out.push_back({g.start_s, g.start_s + DurationOf(g)});
+  return out;
+}
+
+ingest::BodySample BodySim::At(double t) {
+  const float H = p_.height_m;
+  const Eigen::Vector3f base = p_.feet;
+  auto at = [&](float dx, float h, float dz = 0) { return Eigen::Vector3f(base.x() + dx, base.y() + h, base.z() + dz); };
+  std::array<Eigen::Vector3f, kinect::kJointCount> j;
+  // Trunk and legs (facing −z: the person looks at the sensor).
+  j[Joint::kSpineBase] = at(0, 0.53f * H);
+  j[Joint::kSpineMid] = at(0, 0.67f * H);
+  j[Joint::kSpineShoulder] = at(0, 0.818f * H);
+  j[Joint::kNeck] = at(0, 0.86f * H);
+  j[Joint::kHipLeft] = at(-0.095f * H, 0.52f * H);
+  j[Joint::kHipRight] = at(0.095f * H, 0.52f * H);
+  j[Joint::kKneeLeft] = at(-0.09f * H, 0.285f * H);
+  j[Joint::kKneeRight] = at(0.09f * H, 0.285f * H);
+  j[Joint::kAnkleLeft] = at(-0.09f * H, 0.039f * H);
+  j[Joint::kAnkleRight] = at(0.09f * H, 0.039f * H);
+  j[Joint::kFootLeft] = at(-0.09f * H, 0.01f * H, -0.08f);
+  j[Joint::kFootRight] = at(0.09f * H, 0.01f * H, -0.08f);
+  const Eigen::Vector3f shoulder[2] = {at(-0.13f * H, 0.818f * H), at(0.13f * H, 0.818f * H)};
+  j[Joint::kShoulderLeft] = shoulder[0];
+  j[Joint::kShoulderRight] = shoulder[1];
+  const float upper = 0.186f * H, fore = 0.146f * H, hand_len = 0.05f * H;
+
+  // Arms at rest, hanging slightly outwards; gestures blend in.
+  Eigen::Vector3f upper_dir[2] = {Eigen::Vector3f(-0.1f, -1, 0).normalized(), Eigen::Vector3f(0.1f, -1, 0).normalized()};
+  Eigen::Vector3f fore_dir[2] = {Eigen::Vector3f(-0.05f, -1, -0.15f).normalized(), Eigen::Vector3f(0.05f, -1, -0.15f).normalized()};
+  float head_pitch_deg = 0, head_yaw_deg = 0;
+  for (const Gesture& g : play_) {
+    const double dur = DurationOf(g), x = t - g.start_s;
+    if (x < 0 || x > dur) continue;
+    const int s = g.arm == Side::kRight ? 1 : 0;
+    const float out = s == 1 ? 1.0f : -1.0f;  // the arm's outward x
+    switch (g.action) {
+      case Action::kWave: {
+        const float w = std::min(Smooth(x / 0.4), Smooth((dur - x) / 0.4));
+        const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.wave_hz;
+        const double amp = g.amplitude > 0 ? g.amplitude : d_.wave_swing_rad;
+        const double swing = amp * std::sin(2 * kPi * hz * x);
+        if (d_.wave_style == WaveStyle::kBentElbow) {
+          // Upper arm out to the side and a little forward; the forearm up, swinging sideways.
+          const Eigen::Vector3f u = Eigen::Vector3f(out, 0.05f, -0.25f).normalized();
+          const float phi = static_cast<float>(0.1 * out + swing);
+          const Eigen::Vector3f f = Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.15f).normalized();
+          upper_dir[s] = ((1 - w) * upper_dir[s] + w * u).normalized();
+          fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
+          break;
+        }
+        // A straight arm about the shoulder, swinging about its centre (Population::
+        // straight_centre_rad: people swing the raised arm over the head more than out to the
+        // side); with both arms, the other one mirrors it (in and out together).
+        for (int a : {s, 1 - s}) {
+          if (a != s && d_.wave_style != WaveStyle::kTwoHanded) continue;
+          const float o = a == 1 ? 1.0f : -1.0f;
+          const float phi = static_cast<float>(o * (d_.wave_centre_rad + swing));  // 0: straight up
+          const Eigen::Vector3f dir = Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.1f).normalized();
+          upper_dir[a] = ((1 - w) * upper_dir[a] + w * dir).normalized();
+          fore_dir[a] = ((1 - w) * fore_dir[a] + w * dir).normalized();
+        }
+        break;
+      }
+      case Action::kPoint: {
+        const double raise = d_.point_raise_s;
+        const float w = std::min(Smooth(x / raise), Smooth((dur - x) / raise));
+        // The forearm (elbow to hand: the paper's pointing ray) aims from the elbow at the target,
+        // with a personal aiming error; the upper arm meets it at the elbow's bend, swivelled
+        // about the ray (from hanging below it, 0, to raised above it, pi) to the angle that puts
+        // the hand nearest the person's own distance from the hip (Defaults::point_hand_hip_m).
+        constexpr float kDeg = static_cast<float>(kPi / 180);
+        Eigen::Vector3f away = g.target - shoulder[s];
+        away.y() = 0;
+        const Eigen::Vector3f aimed_at = g.target + p_.overshoot_m * away.normalized();
+        auto aim_from = [&](const Eigen::Vector3f& from) {
+          Eigen::Vector3f d = (aimed_at - from).normalized();
+          const Eigen::Vector3f axis = d.cross(Eigen::Vector3f::UnitY()).normalized();
+          d = Eigen::AngleAxisf(p_.aim_elevation_deg * kDeg, axis) * d;
+          return Eigen::AngleAxisf(p_.aim_azimuth_deg * kDeg, Eigen::Vector3f::UnitY()) * d;
+        };
+        const float bend = static_cast<float>(kPi) - d_.point_elbow_rad;
+        const Eigen::Vector3f& hip = j[s == 1 ? Joint::kHipRight : Joint::kHipLeft];
+        Eigen::Vector3f u = Eigen::Vector3f::UnitY(), f = aim_from(shoulder[s]);
+        float best = std::numeric_limits<float>::infinity();
+        for (int k = 0; k <= 32; ++k) {
+          Eigen::Vector3f fk = aim_from(shoulder[s]), uk;
+          for (int it = 0; it < 4; ++it) {  // the elbow moves the ray's origin: a few rounds settle it
+            const Eigen::Vector3f axis = fk.cross(Eigen::Vector3f::UnitY()).normalized();
+            uk = Eigen::AngleAxisf(static_cast<float>(kPi * k / 32), fk) * (Eigen::AngleAxisf(-bend, axis) * fk);
+            fk = aim_from(shoulder[s] + upper * uk);
+          }
+          const Eigen::Vector3f hand = shoulder[s] + upper * uk + (fore + hand_len) * fk;
+          const float miss = std::fabs((hand - hip).norm() - d_.point_hand_hip_m);
+          if (miss < best) best = miss, u = uk, f = fk;
+        }
+        upper_dir[s] = ((1 - w) * upper_dir[s] + w * u).normalized();
+        fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
+        break;
+      }
+      case Action::kNod: {
+        const float w = std::min(Smooth(x / 0.3), Smooth((dur - x) / 0.3));
+        const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.nod_hz;
+        const double amp = g.amplitude > 0 ? g.amplitude : d_.nod_face_deg;
+        head_pitch_deg += static_cast<float>(w * amp * (1 - std::cos(2 * kPi * hz * x)));  // down and back
+        break;
+      }
+      case Action::kShake: {
+        const float w = std::min(Smooth(x / 0.3), Smooth((dur - x) / 0.3));
+        const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.shake_hz;
+        const double amp = g.amplitude > 0 ? g.amplitude : d_.shake_face_deg;
+        head_yaw_deg += static_cast<float>(w * amp * std::sin(2 * kPi * hz * x));
+        break;
+      }
+    }
+  }
+  const int hands[2] = {Joint::kHandLeft, Joint::kHandRight}, elbows[2] = {Joint::kElbowLeft, Joint::kElbowRight},
+            wrists[2] = {Joint::kWristLeft, Joint::kWristRight}, tips[2] = {Joint::kHandTipLeft, Joint::kHandTipRight},
+            thumbs[2] = {Joint::kThumbLeft, Joint::kThumbRight};
+  for (int s = 0; s < 2; ++s) {
+    const Eigen::Vector3f e = shoulder[s] + upper * upper_dir[s];
+    const Eigen::Vector3f w = e + fore * fore_dir[s];
+    j[elbows[s]] = e;
+    j[wrists[s]] = w;
+    j[hands[s]] = w + hand_len * fore_dir[s];
+    j[tips[s]] = w + 2.2f * hand_len * fore_dir[s];
+    j[thumbs[s]] = w + 1.2f * hand_len * fore_dir[s] + Eigen::Vector3f(0, 0, -0.03f);
+  }
+  // The head joint tilts forward with a nod: about 0.45 of the face's pitch (15° of 35° measured).
+  const float hp = static_cast<float>(0.43 * head_pitch_deg * kPi / 180);
+  const float neck_head = 0.07f * H;
+  j[Joint::kHead] = j[Joint::kNeck] + neck_head * Eigen::Vector3f(0, std::cos(hp), -std::sin(hp));
+
+  ingest::BodySample out;
+  out.body_id = 72057594037930000ull;
+  out.skeleton.tracked = true;
+  // Joint noise is correlated in time (the Kinect smooths its joints): an AR(1) process per joint
+  // with the given standard deviation and a correlation of 0.95 from one frame to the next (HuPBA's
+  // head joint moves by tenths of a degree per frame about the neck when still).
+  std::normal_distribution<float> jitter(0, 1);
+  std::uniform_real_distribution<float> u01(0, 1);
+  const bool dropout = u01(rng_) < p_.dropout_probability;
+  constexpr float kCorr = 0.95f;
+  const float innovation = p_.joint_noise_m * std::sqrt(1 - kCorr * kCorr);
+  truth_ = j;
+  for (int k = 0; k < kinect::kJointCount; ++k) {
+    noise_[k] = kCorr * noise_[k] + innovation * Eigen::Vector3f(jitter(rng_), jitter(rng_), jitter(rng_));
+    out.skeleton.joint[k] = j[k] + noise_[k];
+    out.skeleton.tracking[k] = kinect::Tracking::kTracked;
+  }
+  if (dropout)
+    for (int k : {Joint::kElbowRight, Joint::kWristRight, Joint::kHandRight}) out.skeleton.tracking[k] = kinect::Tracking::kNotTracked;
+  // Now and then the sensor loses the whole body for a moment (a Poisson process in time).
+  const double dt = last_t_ < 0 ? 0 : std::max(0.0, t - last_t_);
+  last_t_ = t;
+  if (t >= lost_until_ && u01(rng_) < p_.body_losses_per_min / 60.0 * dt) lost_until_ = t + 0.2 + 0.8 * u01(rng_);
+  if (t < lost_until_) {
+    out.skeleton.tracked = false;
+    for (int k = 0; k < kinect::kJointCount; ++k) {
+      out.skeleton.joint[k].setZero();
+      out.skeleton.tracking[k] = kinect::Tracking::kNotTracked;
+    }
+    out.face.tracked = false;
+    return out;
+  }
+  // The face: lost when the head is bowed far down (as in HuPBA's nods: 33% of frames without a face).
+  std::normal_distribution<float> face_noise(0, 1.5f);
+  const float pitch = head_pitch_deg + face_noise(rng_), yaw = head_yaw_deg + face_noise(rng_);
+  out.face.tracked = pitch < 30.0f && std::fabs(yaw) < 60.0f;
+  if (out.face.tracked) {
+    out.face.pitch = pitch;
+    out.face.yaw = yaw;
+    out.face.roll = face_noise(rng_);
+  }
+  return out;
+}
+
+}  // namespace deixis::sim
