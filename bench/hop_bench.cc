@@ -49,7 +49,8 @@ class HopSource final : public graph::Operator {
         .Build();
   }
   explicit HopSource(const graph::Params& p)
-      : count_(p.GetInt("count")), bytes_(p.GetInt("payload_bytes")),
+      : count_(p.GetInt("count")),
+        bytes_(p.GetInt("payload_bytes")),
         period_ns_(static_cast<int64_t>(p.GetDouble("period_ms") * 1e6)) {}
   Status Open(graph::Context& ctx) override {
     t0_ = ctx.NowNs();
@@ -63,8 +64,9 @@ class HopSource final : public graph::Operator {
     auto vec = fbb.CreateUninitializedVector(static_cast<size_t>(bytes_ / 2), 2, &data);
     std::memset(data, static_cast<int>(n_), static_cast<size_t>(bytes_ / 2) * 2);
     auto hdr = ctx.MakeHeader(kOut, SteadyNs());  // the publish instant
-    const auto frame = msg::CreateDepthFrame(fbb, hdr, static_cast<uint32_t>(n_), 0, 0, nullptr,
-                                             flatbuffers::Offset<flatbuffers::Vector<uint16_t>>(vec));
+    const auto frame =
+        msg::CreateDepthFrame(fbb, hdr, static_cast<uint32_t>(n_), 0, 0, nullptr,
+                              flatbuffers::Offset<flatbuffers::Vector<uint16_t>>(vec));
     {
       std::lock_guard<std::mutex> lk(g_mu);
       g_built[static_cast<size_t>(n_)] = fbb.GetCurrentBufferPointer() + fbb.GetSize() - 1;
@@ -92,7 +94,8 @@ class HopSink final : public graph::Operator {
     const msg::DepthFrame* f = ctx.Get(kIn);
     if (f->frame_index() >= 10) g_hist->Add(now - f->header()->stamp_ns());  // skip warm-up
     std::lock_guard<std::mutex> lk(g_mu);
-    if (f->frame_index() < g_handed.size()) g_handed[f->frame_index()] = ctx.input()->data() + ctx.input()->size() - 1;
+    if (f->frame_index() < g_handed.size())
+      g_handed[f->frame_index()] = ctx.input()->data() + ctx.input()->size() - 1;
     return OkStatus();
   }
 };
@@ -160,9 +163,12 @@ int main(int argc, char** argv) {
   std::string json_path;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    if (a == "--frames" && i + 1 < argc) frames = std::stoi(argv[++i]);
-    else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
-    else if (a == "--period-ms" && i + 1 < argc) g_period_ms = std::stod(argv[++i]);
+    if (a == "--frames" && i + 1 < argc)
+      frames = std::stoi(argv[++i]);
+    else if (a == "--json" && i + 1 < argc)
+      json_path = argv[++i];
+    else if (a == "--period-ms" && i + 1 < argc)
+      g_period_ms = std::stod(argv[++i]);
     else {
       fmt::print(stderr, "usage: hop_bench [--frames N] [--json FILE]\n");
       return 2;
@@ -176,16 +182,22 @@ int main(int argc, char** argv) {
 
   fmt::print("in-process hop, publish -> subscriber callback ({} frames at 2 kHz, steady clock)\n",
              frames);
-  fmt::print("{:<20} {:>10} {:>10} {:>10} {:>10}  {}\n", "mode", "payload", "p50 us", "p99 us", "max us",
-             "zero copy (frames handed the builder's own buffer)");
+  fmt::print("{:<20} {:>10} {:>10} {:>10} {:>10}  {}\n", "mode", "payload", "p50 us", "p99 us",
+             "max us", "zero copy (frames handed the builder's own buffer)");
   nlohmann::json j = nlohmann::json::array();
   bool copied = false;
   for (const Row& r : rows) {
-    fmt::print("{:<20} {:>10} {:>10.2f} {:>10.2f} {:>10.2f}  {}\n", r.mode, r.bytes, r.p50 / 1e3, r.p99 / 1e3,
-               r.max / 1e3, r.zero_copy_frames < 0 ? std::string("-") : fmt::format("{} / {}", r.zero_copy_frames, r.frames));
-    nlohmann::json row{{"mode", r.mode}, {"payload_bytes", r.bytes}, {"p50_us", r.p50 / 1e3},
-                       {"p99_us", r.p99 / 1e3}, {"max_us", r.max / 1e3}};
-    if (r.zero_copy_frames >= 0) row["zero_copy_frames"] = r.zero_copy_frames, row["frames"] = r.frames;
+    fmt::print("{:<20} {:>10} {:>10.2f} {:>10.2f} {:>10.2f}  {}\n", r.mode, r.bytes, r.p50 / 1e3,
+               r.p99 / 1e3, r.max / 1e3,
+               r.zero_copy_frames < 0 ? std::string("-")
+                                      : fmt::format("{} / {}", r.zero_copy_frames, r.frames));
+    nlohmann::json row{{"mode", r.mode},
+                       {"payload_bytes", r.bytes},
+                       {"p50_us", r.p50 / 1e3},
+                       {"p99_us", r.p99 / 1e3},
+                       {"max_us", r.max / 1e3}};
+    if (r.zero_copy_frames >= 0)
+      row["zero_copy_frames"] = r.zero_copy_frames, row["frames"] = r.frames;
     copied = copied || (r.zero_copy_frames >= 0 && r.zero_copy_frames != r.frames);
     j.push_back(row);
   }

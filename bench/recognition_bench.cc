@@ -6,7 +6,8 @@
 //                      frame re-aligns the model against the last n = 2m frames (O(m·n) per frame)
 //   BM_EveryRecogniser/m  everything at once, as a profile could ask: the DTW wave with both arms
 //                      and the wave swings (method "both"), nod and negate by head swings, on a
-//                      stream where a hand waves and the head nods (turning points every few frames)
+//                      stream where a hand waves and the head nods (turning points every few
+//                      frames)
 //   BM_ShippedBank     the recognisers profiles/gestures/people.yaml runs: wave swings with both
 //                      hands, nod and negate by head swings, on the same stream
 // The counter `core_share_at_30Hz` is the fraction of one core a 30 Hz stream costs.
@@ -16,8 +17,8 @@
 #include <deque>
 #include <random>
 
-#include "operators/gestures/gesture_bank.h"
 #include "operators/gestures/features.h"
+#include "operators/gestures/gesture_bank.h"
 
 namespace {
 
@@ -56,7 +57,8 @@ std::vector<gestures::FrameInput> Stream(size_t n) {
     f.index = static_cast<int64_t>(i);
     const float ph = 0.3f * i;
     f.left = {true, 0.5f + noise(rng), 2.8f + noise(rng), 0.2f};
-    f.right = {true, 0.4f + 0.2f * std::sin(ph) + noise(rng), 1.6f + 0.6f * std::sin(ph) + noise(rng), 0.3f};
+    f.right = {true, 0.4f + 0.2f * std::sin(ph) + noise(rng),
+               1.6f + 0.6f * std::sin(ph) + noise(rng), 0.3f};
     f.face_valid = true;
     f.pitch = static_cast<int8_t>(tern(rng));
   }
@@ -83,15 +85,17 @@ void BM_Features(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
     benchmark::DoNotOptimize(f);
   }
-  state.counters["core_share_at_30Hz"] = benchmark::Counter(state.iterations() / 30.0,
-                                                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["core_share_at_30Hz"] = benchmark::Counter(
+      state.iterations() / 30.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Features);
 
 void RunBank(benchmark::State& state, const gestures::GestureParams& p,
              const std::vector<gestures::FrameInput>& stream);
 
-void BM_DtwBank(benchmark::State& state) { RunBank(state, Params(static_cast<int>(state.range(0))), Stream(4096)); }
+void BM_DtwBank(benchmark::State& state) {
+  RunBank(state, Params(static_cast<int>(state.range(0))), Stream(4096));
+}
 BENCHMARK(BM_DtwBank)->Arg(20)->Arg(40)->Arg(60);
 
 // A person waving with the right hand (a 1 Hz bent-elbow wave) and nodding, with noise.
@@ -133,8 +137,8 @@ void RunBank(benchmark::State& state, const gestures::GestureParams& p,
     i = (i + 1) % stream.size();
   }
   state.counters["detections"] = static_cast<double>(detections);  // > 0: the recognisers did fire
-  state.counters["core_share_at_30Hz"] = benchmark::Counter(state.iterations() / 30.0,
-                                                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["core_share_at_30Hz"] = benchmark::Counter(
+      state.iterations() / 30.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_EveryRecogniser(benchmark::State& state) {
@@ -154,8 +158,8 @@ void BM_ShippedBank(benchmark::State& state) {
 BENCHMARK(BM_ShippedBank);
 
 // Full DTW of the model against a window (no subsequence freedom inside the window but its start).
-float WindowDtw(const std::vector<dtw::Feature>& r, const std::deque<dtw::Feature>& w, const dtw::Distance& d,
-                std::vector<float>& prev, std::vector<float>& cur) {
+float WindowDtw(const std::vector<dtw::Feature>& r, const std::deque<dtw::Feature>& w,
+                const dtw::Distance& d, std::vector<float>& prev, std::vector<float>& cur) {
   const size_t m = r.size();
   std::fill(prev.begin(), prev.end(), 0.0f);  // free start anywhere in the window
   float best = std::numeric_limits<float>::infinity();
@@ -187,13 +191,15 @@ void BM_WindowedDtw(benchmark::State& state) {
       q->push_back(s);
       if (q->size() > n) q->pop_front();
     }
-    float c = WindowDtw(p.wave.model, left, wave_d, prev, cur) + WindowDtw(p.wave.model, right, wave_d, prev, cur) +
-              WindowDtw(p.nod.model, face, head_d, prev, cur) + WindowDtw(p.negate.model, face, head_d, prev, cur);
+    float c = WindowDtw(p.wave.model, left, wave_d, prev, cur) +
+              WindowDtw(p.wave.model, right, wave_d, prev, cur) +
+              WindowDtw(p.nod.model, face, head_d, prev, cur) +
+              WindowDtw(p.negate.model, face, head_d, prev, cur);
     benchmark::DoNotOptimize(c);
     i = (i + 1) % stream.size();
   }
-  state.counters["core_share_at_30Hz"] = benchmark::Counter(state.iterations() / 30.0,
-                                                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["core_share_at_30Hz"] = benchmark::Counter(
+      state.iterations() / 30.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_WindowedDtw)->Arg(20)->Arg(40)->Arg(60);
 

@@ -30,10 +30,10 @@
 #include <functional>
 #include <string>
 
+#include "operators/cloud_io/cloud_io.h"
 #include "operators/cluster_segmenter/depth_average.h"
 #include "operators/cluster_segmenter/segment.h"
 #include "operators/simulator/synthetic_scene.h"
-#include "operators/cloud_io/cloud_io.h"
 
 namespace {
 
@@ -50,10 +50,12 @@ Figures Time(int reps, const std::function<size_t()>& fn) {
   for (int i = 0; i < reps; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     result = fn();
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(ms.begin(), ms.end());
-  return {ms[ms.size() / 2], ms[std::min(ms.size() - 1, static_cast<size_t>(0.99 * ms.size()))], result};
+  return {ms[ms.size() / 2], ms[std::min(ms.size() - 1, static_cast<size_t>(0.99 * ms.size()))],
+          result};
 }
 
 pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const seg::Points& pts) {
@@ -92,8 +94,8 @@ size_t PclPipeline(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, float toler
   ec.extract(clusters);
   double area = 0;
   for (const auto& c : clusters) {
-    pcl::PointCloud<pcl::PointXYZ>::Ptr part(new pcl::PointCloud<pcl::PointXYZ>), flat(new pcl::PointCloud<pcl::PointXYZ>),
-        hull(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::PointCloud<pcl::PointXYZ>::Ptr part(new pcl::PointCloud<pcl::PointXYZ>),
+        flat(new pcl::PointCloud<pcl::PointXYZ>), hull(new pcl::PointCloud<pcl::PointXYZ>);
     pcl::copyPointCloud(*rest, c, *part);
     pcl::ProjectInliers<pcl::PointXYZ> proj;
     proj.setModelType(pcl::SACMODEL_PLANE);
@@ -112,8 +114,8 @@ size_t PclPipeline(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, float toler
 // The fair baseline: the same work as deixis's step, in PCL: the floor known, the points within
 // `radius` of the target and above the floor kept first (the paper's order, 2.1.5), then
 // EuclideanClusterExtraction (KdTree) and a ConvexHull per cluster, the same thresholds.
-size_t PclCropFirst(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, const seg::Plane& floor, const Eigen::Vector3f& at,
-                    float radius, float min_height, float tolerance) {
+size_t PclCropFirst(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, const seg::Plane& floor,
+                    const Eigen::Vector3f& at, float radius, float min_height, float tolerance) {
   pcl::PointIndices::Ptr keep(new pcl::PointIndices);
   const float r2 = radius * radius;
   for (int i = 0; i < static_cast<int>(cloud->size()); ++i) {
@@ -140,8 +142,8 @@ size_t PclCropFirst(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, const seg:
   coeff->values = {floor.n.x(), floor.n.y(), floor.n.z(), floor.d};
   size_t hull_points = 0;
   for (const auto& c : clusters) {
-    pcl::PointCloud<pcl::PointXYZ>::Ptr part(new pcl::PointCloud<pcl::PointXYZ>), flat(new pcl::PointCloud<pcl::PointXYZ>),
-        hull(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::PointCloud<pcl::PointXYZ>::Ptr part(new pcl::PointCloud<pcl::PointXYZ>),
+        flat(new pcl::PointCloud<pcl::PointXYZ>), hull(new pcl::PointCloud<pcl::PointXYZ>);
     pcl::copyPointCloud(*crop, c, *part);
     pcl::ProjectInliers<pcl::PointXYZ> proj;
     proj.setModelType(pcl::SACMODEL_PLANE);
@@ -171,7 +173,8 @@ size_t PclPlane(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud) {
 }
 
 void Row(const char* what, const Figures& f, const char* unit) {
-  fmt::print("  {:<62} median {:8.2f} ms   p99 {:8.2f} ms   ({} {})\n", what, f.median, f.p99, f.result, unit);
+  fmt::print("  {:<62} median {:8.2f} ms   p99 {:8.2f} ms   ({} {})\n", what, f.median, f.p99,
+             f.result, unit);
 }
 
 }  // namespace
@@ -180,8 +183,10 @@ int main(int argc, char** argv) {
   int reps = 100;
   std::string data = "../shared/data";
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--data") && i + 1 < argc) data = argv[++i];
+    if (!std::strcmp(argv[i], "--reps") && i + 1 < argc)
+      reps = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--data") && i + 1 < argc)
+      data = argv[++i];
   }
   // Synthetic Kinect v2 frame: the paper's scene, sensor 0.7 m above the floor, objects at 3 m.
   const int w = 512, h = 424;
@@ -197,54 +202,73 @@ int main(int argc, char** argv) {
   const Eigen::Vector3f target(0.0f, -0.7f, 3.0f);
   seg::Points scratch, crop;
   std::vector<seg::ClusterStats> found;
-  fmt::print("synthetic Kinect v2 frame 512x424 ({} points), paper's scene at 3 m, {} repetitions\n", full.size(), reps);
-  Row("deixis: object detection (crop first, floor known)", Time(reps, [&] {
-        seg::DetectObjects(depth.data(), w, h, k, floor, target, {}, &scratch, &crop, &found);
-        return found.size();
-      }), "objects");
+  fmt::print(
+      "synthetic Kinect v2 frame 512x424 ({} points), paper's scene at 3 m, {} repetitions\n",
+      full.size(), reps);
+  Row("deixis: object detection (crop first, floor known)",
+      Time(reps,
+           [&] {
+             seg::DetectObjects(depth.data(), w, h, k, floor, target, {}, &scratch, &crop, &found);
+             return found.size();
+           }),
+      "objects");
   seg::ObjectOptions organized;
   organized.method = seg::Method::kOrganized;
   seg::OrganizedScratch buffers;
-  Row("deixis: object detection, organized (crop window, floor known)", Time(reps, [&] {
-        seg::DetectObjects(depth.data(), w, h, k, floor, target, organized, &scratch, &crop, &found, &buffers);
-        return found.size();
-      }), "objects");
+  Row("deixis: object detection, organized (crop window, floor known)",
+      Time(reps,
+           [&] {
+             seg::DetectObjects(depth.data(), w, h, k, floor, target, organized, &scratch, &crop,
+                                &found, &buffers);
+             return found.size();
+           }),
+      "objects");
   {
-    // What the segmenter adds to every depth frame: the average of the still frames (depth_average.h),
-    // on frames with the simulator's noise, and the organized step on that average.
+    // What the segmenter adds to every depth frame: the average of the still frames
+    // (depth_average.h), on frames with the simulator's noise, and the organized step on that
+    // average.
     std::vector<std::vector<uint16_t>> noisy(8, depth);
     uint64_t state = 5;
     for (auto& d : noisy) seg::AddKinectV2Noise(&d, &state);
     seg::DepthAverage average(8, 0.0015f);
     size_t next = 0;
-    Row("deixis: average of still depth frames, per frame (512x424)", Time(reps, [&] {
-          average.Add(noisy[next++ % noisy.size()].data(), w, h);
-          return size_t{1};
-        }), "frame");
-    Row("deixis: organized on the average of 8 noisy frames", Time(reps, [&] {
-          seg::DetectObjects(average.depth().data(), w, h, k, floor, target, organized, &scratch, &crop, &found, &buffers,
-                             average.frames().data());
-          return found.size();
-        }), "objects");
+    Row("deixis: average of still depth frames, per frame (512x424)",
+        Time(reps,
+             [&] {
+               average.Add(noisy[next++ % noisy.size()].data(), w, h);
+               return size_t{1};
+             }),
+        "frame");
+    Row("deixis: organized on the average of 8 noisy frames",
+        Time(reps,
+             [&] {
+               seg::DetectObjects(average.depth().data(), w, h, k, floor, target, organized,
+                                  &scratch, &crop, &found, &buffers, average.frames().data());
+               return found.size();
+             }),
+        "objects");
   }
   {
     auto fullcloud = ToPcl(full);
-    Row("PCL fair: crop first, floor known, Euclidean clusters + hulls", Time(reps, [&] {
-          return PclCropFirst(fullcloud, floor, target, 0.55f, 0.015f, 0.03f);
-        }), "clusters");
+    Row("PCL fair: crop first, floor known, Euclidean clusters + hulls",
+        Time(reps, [&] { return PclCropFirst(fullcloud, floor, target, 0.55f, 0.015f, 0.03f); }),
+        "clusters");
   }
   auto cloud = ToPcl(full);
-  Row("PCL: SAC + ExtractIndices + Euclidean clusters + hulls (full)", Time(std::max(5, reps / 10), [&] {
-        return PclPipeline(cloud, 0.03f);
-      }), "clusters");
+  Row("PCL: SAC + ExtractIndices + Euclidean clusters + hulls (full)",
+      Time(std::max(5, reps / 10), [&] { return PclPipeline(cloud, 0.03f); }), "clusters");
   std::mt19937 rng(1);
-  Row("deixis: floor calibration (every 4th pixel)", Time(reps, [&] {
-        seg::DepthToPoints(depth.data(), w, h, k, 4, 8000, &quarter);
-        auto fit = seg::FitPlane(quarter, {}, rng);
-        return fit ? static_cast<size_t>(fit->inliers) : 0;
-      }), "inliers");
+  Row("deixis: floor calibration (every 4th pixel)",
+      Time(reps,
+           [&] {
+             seg::DepthToPoints(depth.data(), w, h, k, 4, 8000, &quarter);
+             auto fit = seg::FitPlane(quarter, {}, rng);
+             return fit ? static_cast<size_t>(fit->inliers) : 0;
+           }),
+      "inliers");
   auto qcloud = ToPcl(quarter);
-  Row("PCL: SACSegmentation on the same points", Time(reps, [&] { return PclPlane(qcloud); }), "inliers");
+  Row("PCL: SACSegmentation on the same points", Time(reps, [&] { return PclPlane(qcloud); }),
+      "inliers");
 
   // A real cloud: mOSD learn5 (Kinect, 640x480), target at the larger object.
   const std::string mosd = data + "/mosd_tabletop/learn5.pcd";
@@ -261,8 +285,10 @@ int main(int argc, char** argv) {
       seg::SegmentResult r;
       if (!seg::Segment(pts, opt, rng, &r).ok()) return 1;
       const seg::Plane table = r.plane;
-      const Eigen::Vector3f at = r.stats.empty() ? Eigen::Vector3f(0, 0, 0.6f) : r.stats[0].centroid;
-      fmt::print("real cloud {} ({} points), target at its first object, {} repetitions\n", mosd, pts.size(), reps);
+      const Eigen::Vector3f at =
+          r.stats.empty() ? Eigen::Vector3f(0, 0, 0.6f) : r.stats[0].centroid;
+      fmt::print("real cloud {} ({} points), target at its first object, {} repetitions\n", mosd,
+                 pts.size(), reps);
       // The step as the segmenter does it, at the paper's r = 0.55 m, full resolution, no voxels.
       seg::OrganizedOptions oo;
       oo.focal_px = 525;
@@ -270,39 +296,56 @@ int main(int argc, char** argv) {
       oo.radius_m = 0.55f;
       seg::OrganizedScratch buffers;
       std::vector<std::vector<int>> regions;
-      Row("deixis: organized segmentation, r 0.55 m (plane known, 640x480 grid)", Time(reps, [&] {
-            seg::OrganizedClusters(c.points.data(), c.width, c.height, table, oo, &buffers, &regions);
-            return regions.size();
-          }), "objects");
-      Row("deixis: crop + Euclidean clusters, r 0.55 m (plane known)", Time(reps, [&] {
-            seg::CropAboveFloor(pts, at, 0.55f, table, 0.015f, &crop);
-            return seg::EuclideanClusters(crop, 0.02f, 50, 10000000).size();
-          }), "objects");
+      Row("deixis: organized segmentation, r 0.55 m (plane known, 640x480 grid)",
+          Time(reps,
+               [&] {
+                 seg::OrganizedClusters(c.points.data(), c.width, c.height, table, oo, &buffers,
+                                        &regions);
+                 return regions.size();
+               }),
+          "objects");
+      Row("deixis: crop + Euclidean clusters, r 0.55 m (plane known)",
+          Time(reps,
+               [&] {
+                 seg::CropAboveFloor(pts, at, 0.55f, table, 0.015f, &crop);
+                 return seg::EuclideanClusters(crop, 0.02f, 50, 10000000).size();
+               }),
+          "objects");
       {
         auto pc = ToPcl(pts);
-        Row("PCL fair: crop first r 0.55 m, plane known, Euclidean + hulls", Time(std::max(5, reps / 4), [&] {
-              return PclCropFirst(pc, table, at, 0.55f, 0.015f, 0.02f);
-            }), "clusters");
+        Row("PCL fair: crop first r 0.55 m, plane known, Euclidean + hulls",
+            Time(std::max(5, reps / 4),
+                 [&] { return PclCropFirst(pc, table, at, 0.55f, 0.015f, 0.02f); }),
+            "clusters");
       }
-      Row("deixis: crop + clusters (plane known)", Time(reps, [&] {
-            seg::CropAboveFloor(pts, at, 0.3f, table, 0.015f, &crop);
-            return seg::EuclideanClusters(crop, 0.02f, 50, 10000000).size();
-          }), "objects");
-      Row("deixis: crop + 5 mm voxels + clusters (plane known)", Time(reps, [&] {
-            seg::CropAboveFloor(pts, at, 0.3f, table, 0.015f, &crop);
-            seg::VoxelDownsample(crop, 0.005f, &scratch);
-            return seg::EuclideanClusters(scratch, 0.02f, 10, 10000000).size();
-          }), "objects");
+      Row("deixis: crop + clusters (plane known)",
+          Time(reps,
+               [&] {
+                 seg::CropAboveFloor(pts, at, 0.3f, table, 0.015f, &crop);
+                 return seg::EuclideanClusters(crop, 0.02f, 50, 10000000).size();
+               }),
+          "objects");
+      Row("deixis: crop + 5 mm voxels + clusters (plane known)",
+          Time(reps,
+               [&] {
+                 seg::CropAboveFloor(pts, at, 0.3f, table, 0.015f, &crop);
+                 seg::VoxelDownsample(crop, 0.005f, &scratch);
+                 return seg::EuclideanClusters(scratch, 0.02f, 10, 10000000).size();
+               }),
+          "objects");
       auto pc = ToPcl(pts);
-      Row("PCL: SAC + ExtractIndices + Euclidean clusters + hulls (full)", Time(std::max(5, reps / 10), [&] {
-            return PclPipeline(pc, 0.02f);
-          }), "clusters");
+      Row("PCL: SAC + ExtractIndices + Euclidean clusters + hulls (full)",
+          Time(std::max(5, reps / 10), [&] { return PclPipeline(pc, 0.02f); }), "clusters");
       seg::SegmentOptions plane_only = opt;
-      Row("deixis: plane (RANSAC) on the whole cloud", Time(reps, [&] {
-            auto fit = seg::FitPlane(pts, plane_only.ransac, rng);
-            return fit ? static_cast<size_t>(fit->inliers) : 0;
-          }), "inliers");
-      Row("PCL: SACSegmentation on the whole cloud", Time(std::max(5, reps / 4), [&] { return PclPlane(pc); }), "inliers");
+      Row("deixis: plane (RANSAC) on the whole cloud",
+          Time(reps,
+               [&] {
+                 auto fit = seg::FitPlane(pts, plane_only.ransac, rng);
+                 return fit ? static_cast<size_t>(fit->inliers) : 0;
+               }),
+          "inliers");
+      Row("PCL: SACSegmentation on the whole cloud",
+          Time(std::max(5, reps / 4), [&] { return PclPlane(pc); }), "inliers");
     }
   } else {
     fmt::print("({} not found: real-cloud rows skipped)\n", mosd);

@@ -35,7 +35,9 @@ namespace {
 using namespace deixis::graph;
 
 int64_t Now() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 const size_t kSizes[] = {64, 4096, 65536, 524288, 2097152};
@@ -72,22 +74,28 @@ int Reader(uint32_t domain, bool shm, size_t size, int count, bool inline_delive
   std::condition_variable cv;
   std::vector<int64_t> lat;
   std::unique_ptr<dds::Reader> r;
-  if (!p->CreateReader("bench", size, [&](dds::Received m) {
-        const int64_t now = Now();
-        const uint8_t* d = m.data;
-        int64_t sent = 0;
-        std::memcpy(&sent, d, sizeof sent);
-        std::lock_guard<std::mutex> lk(mu);
-        lat.push_back(now - sent);
-        cv.notify_all();
-      }, &r, nullptr, {}, inline_delivery).ok())
+  if (!p->CreateReader(
+            "bench", size,
+            [&](dds::Received m) {
+              const int64_t now = Now();
+              const uint8_t* d = m.data;
+              int64_t sent = 0;
+              std::memcpy(&sent, d, sizeof sent);
+              std::lock_guard<std::mutex> lk(mu);
+              lat.push_back(now - sent);
+              cv.notify_all();
+            },
+            &r, nullptr, {}, inline_delivery)
+           .ok())
     return 1;
   std::printf("ready %d\n", r->zero_copy() ? 1 : 0);
   std::fflush(stdout);
   std::unique_lock<std::mutex> lk(mu);
   const int warmup = Warmup(shm);
-  cv.wait_for(lk, std::chrono::seconds(30), [&] { return static_cast<int>(lat.size()) >= warmup + count; });
-  for (size_t i = static_cast<size_t>(warmup); i < lat.size(); ++i) std::printf("%lld\n", static_cast<long long>(lat[i]));
+  cv.wait_for(lk, std::chrono::seconds(30),
+              [&] { return static_cast<int>(lat.size()) >= warmup + count; });
+  for (size_t i = static_cast<size_t>(warmup); i < lat.size(); ++i)
+    std::printf("%lld\n", static_cast<long long>(lat[i]));
   return 0;
 }
 
@@ -98,7 +106,8 @@ pid_t Spawn(const std::vector<std::string>& args, const std::string& out) {
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  if (!out.empty()) posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (!out.empty())
+    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
   if (posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) pid = -1;
   posix_spawn_file_actions_destroy(&fa);
@@ -110,23 +119,30 @@ std::string Slurp(const std::string& path) {
 }
 
 // One path and size: `count` messages back to back, then kPacedCount at 30 Hz.
-bool Measure(const char* self, uint32_t domain, bool shm, bool inline_delivery, size_t size, int count, Stats* b2b, Stats* paced,
-             bool* zero_copy) {
-  const std::string out = (std::filesystem::temp_directory_path() / fmt::format("transport_bench_{}.txt", ::getpid())).string();
-  const pid_t reader = Spawn({self, "--reader", std::to_string(domain), shm ? "shm" : "net", std::to_string(size),
-                              std::to_string(count + kPacedCount), inline_delivery ? "inline" : "thread"}, out);
-  for (int i = 0; i < 100 && Slurp(out).find("ready") == std::string::npos; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+bool Measure(const char* self, uint32_t domain, bool shm, bool inline_delivery, size_t size,
+             int count, Stats* b2b, Stats* paced, bool* zero_copy) {
+  const std::string out =
+      (std::filesystem::temp_directory_path() / fmt::format("transport_bench_{}.txt", ::getpid()))
+          .string();
+  const pid_t reader =
+      Spawn({self, "--reader", std::to_string(domain), shm ? "shm" : "net", std::to_string(size),
+             std::to_string(count + kPacedCount), inline_delivery ? "inline" : "thread"},
+            out);
+  for (int i = 0; i < 100 && Slurp(out).find("ready") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   dds::Options o;
   o.domain = domain;
   o.shared_memory = shm;
   std::unique_ptr<dds::Participant> p;
   std::unique_ptr<dds::Writer> w;
-  if (!dds::Participant::Create(o, &p, nullptr).ok() || !p->CreateWriter("bench", size, &w).ok()) return false;
+  if (!dds::Participant::Create(o, &p, nullptr).ok() || !p->CreateWriter("bench", size, &w).ok())
+    return false;
   // Zero copy only when both ends say so: the writer loans shared-memory chunks and the reader
   // (another process) reads them in place ("ready 1"); flat latency alone proves neither.
   const std::string ready = Slurp(out);
   const size_t at = ready.find("ready ");
-  const bool reader_zero_copy = at != std::string::npos && at + 6 < ready.size() && ready[at + 6] == '1';
+  const bool reader_zero_copy =
+      at != std::string::npos && at + 6 < ready.size() && ready[at + 6] == '1';
   *zero_copy = w->zero_copy() && reader_zero_copy;
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // discovery
   auto send = [&](int i) {
@@ -202,7 +218,10 @@ void InProcess(size_t size, int count, Stats* b2b, Stats* paced) {
     send(i);
     std::this_thread::sleep_for(std::chrono::microseconds(300));
   }
-  const size_t nb = [&] { std::lock_guard<std::mutex> lk(mu); return lat.size(); }();
+  const size_t nb = [&] {
+    std::lock_guard<std::mutex> lk(mu);
+    return lat.size();
+  }();
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < kPacedCount; ++i) {
     std::this_thread::sleep_until(start + std::chrono::microseconds(33333 * i));
@@ -223,21 +242,26 @@ void InProcess(size_t size, int count, Stats* b2b, Stats* paced) {
 
 int main(int argc, char** argv) {
   if (argc >= 7 && std::string(argv[1]) == "--reader")
-    return Reader(static_cast<uint32_t>(std::atoi(argv[2])), std::string(argv[3]) == "shm", std::strtoul(argv[4], nullptr, 10),
-                  std::atoi(argv[5]), std::string(argv[6]) == "inline");
+    return Reader(static_cast<uint32_t>(std::atoi(argv[2])), std::string(argv[3]) == "shm",
+                  std::strtoul(argv[4], nullptr, 10), std::atoi(argv[5]),
+                  std::string(argv[6]) == "inline");
   int count = 200;
   std::string svg_path;
   for (int i = 1; i + 1 < argc; ++i) {
-    if (std::string(argv[i]) == "--count") count = std::atoi(argv[++i]);
-    else if (std::string(argv[i]) == "--svg") svg_path = argv[++i];
+    if (std::string(argv[i]) == "--count")
+      count = std::atoi(argv[++i]);
+    else if (std::string(argv[i]) == "--svg")
+      svg_path = argv[++i];
   }
   // Our own RouDi, with a pool for each size class, unless one runs.
   pid_t roudi = -1;
-  const std::string cfg = (std::filesystem::temp_directory_path() / "transport_bench_roudi.toml").string();
+  const std::string cfg =
+      (std::filesystem::temp_directory_path() / "transport_bench_roudi.toml").string();
   if (!dds::RouDiRunning()) {
     std::ofstream(cfg) << dds::RouDiConfig({4096, 65536, 524288, 2097152}, 32);
     roudi = Spawn({"iox-roudi", "-c", cfg, "-l", "error"}, "/dev/null");
-    for (int i = 0; i < 50 && !dds::RouDiRunning(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (int i = 0; i < 50 && !dds::RouDiRunning(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   struct Row {
     std::string path;
@@ -258,11 +282,12 @@ int main(int argc, char** argv) {
       const char* name;
       bool shm, inline_delivery;
     };
-    for (const Path& p : {Path{"DDS shared memory", true, true}, Path{"DDS shared memory, thread", true, false},
-                          Path{"DDS UDP loopback", false, true}}) {
+    for (const Path& p :
+         {Path{"DDS shared memory", true, true}, Path{"DDS shared memory, thread", true, false},
+          Path{"DDS UDP loopback", false, true}}) {
       Row r{p.name, size};
-      if (!Measure(argv[0], domain++, p.shm, p.inline_delivery, size, !p.shm && size >= 524288 ? count / 4 : count, &r.b2b,
-                   &r.paced, &r.zero_copy))
+      if (!Measure(argv[0], domain++, p.shm, p.inline_delivery, size,
+                   !p.shm && size >= 524288 ? count / 4 : count, &r.b2b, &r.paced, &r.zero_copy))
         std::fprintf(stderr, "transport_bench: %s %zu failed\n", r.path.c_str(), size);
       rows.push_back(r);
     }
@@ -270,25 +295,40 @@ int main(int argc, char** argv) {
   std::printf("one-way latency, µs (p50 / p99, messages received); this host, one run\n");
   std::printf("%-26s %9s %24s %24s %s\n", "path", "payload", "back to back", "paced 30 Hz", "");
   for (const auto& r : rows)
-    std::printf("%-26s %9zu %9.1f / %8.1f (%3zu) %9.1f / %8.1f (%3zu) %s\n", r.path.c_str(), r.size, r.b2b.p50 / 1e3,
-                r.b2b.p99 / 1e3, r.b2b.n, r.paced.p50 / 1e3, r.paced.p99 / 1e3, r.paced.n,
-                r.path.rfind("DDS shared", 0) == 0 ? (r.zero_copy ? "zero-copy" : "NOT zero-copy (no RouDi?)") : "");
+    std::printf("%-26s %9zu %9.1f / %8.1f (%3zu) %9.1f / %8.1f (%3zu) %s\n", r.path.c_str(), r.size,
+                r.b2b.p50 / 1e3, r.b2b.p99 / 1e3, r.b2b.n, r.paced.p50 / 1e3, r.paced.p99 / 1e3,
+                r.paced.n,
+                r.path.rfind("DDS shared", 0) == 0
+                    ? (r.zero_copy ? "zero-copy" : "NOT zero-copy (no RouDi?)")
+                    : "");
   if (!svg_path.empty()) {
     // p50 and p99 by payload size (log-log), one line per path and mode.
     const int W = 720, H = 420, L = 70, B = 50;
-    std::string svg = fmt::format("<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' font-family='sans-serif' font-size='11'>"
-                                  "<text x='{}' y='16' font-size='13'>one-way latency by payload (p50 solid, p99 dashed), log-log</text>",
-                                  W, H, L);
-    auto x = [&](size_t s) { return L + (std::log2(static_cast<double>(s)) - 6) / (21 - 6) * (W - L - 20); };
-    auto y = [&](double us) { return H - B - (std::log10(std::max(us, 1.0)) - 0) / 5.0 * (H - B - 30); };
+    std::string svg = fmt::format(
+        "<svg xmlns='http://www.w3.org/2000/svg' width='{}' height='{}' font-family='sans-serif' "
+        "font-size='11'>"
+        "<text x='{}' y='16' font-size='13'>one-way latency by payload (p50 solid, p99 dashed), "
+        "log-log</text>",
+        W, H, L);
+    auto x = [&](size_t s) {
+      return L + (std::log2(static_cast<double>(s)) - 6) / (21 - 6) * (W - L - 20);
+    };
+    auto y = [&](double us) {
+      return H - B - (std::log10(std::max(us, 1.0)) - 0) / 5.0 * (H - B - 30);
+    };
     for (double us : {1.0, 10.0, 100.0, 1000.0, 10000.0, 100000.0})
-      svg += fmt::format("<line x1='{}' x2='{}' y1='{:.1f}' y2='{:.1f}' stroke='#ddd'/><text x='4' y='{:.1f}'>{:g} µs</text>", L,
-                         W - 20, y(us), y(us), y(us) + 4, us);
+      svg += fmt::format(
+          "<line x1='{}' x2='{}' y1='{:.1f}' y2='{:.1f}' stroke='#ddd'/><text x='4' "
+          "y='{:.1f}'>{:g} µs</text>",
+          L, W - 20, y(us), y(us), y(us) + 4, us);
     for (size_t s : kSizes)
       svg += fmt::format("<text x='{:.1f}' y='{}' text-anchor='middle'>{}</text>", x(s), H - B + 16,
-                         s >= 1048576 ? fmt::format("{} MiB", s >> 20) : s >= 1024 ? fmt::format("{} KiB", s >> 10) : fmt::format("{} B", s));
+                         s >= 1048576 ? fmt::format("{} MiB", s >> 20)
+                         : s >= 1024  ? fmt::format("{} KiB", s >> 10)
+                                      : fmt::format("{} B", s));
     const char* colors[] = {"#2a7", "#27c", "#8ad", "#c52"};
-    const char* names[] = {"in-process (by reference)", "DDS shared memory", "DDS shared memory, thread", "DDS UDP loopback"};
+    const char* names[] = {"in-process (by reference)", "DDS shared memory",
+                           "DDS shared memory, thread", "DDS UDP loopback"};
     for (int k = 0; k < 4; ++k)
       for (int mode = 0; mode < 2; ++mode)
         for (int q = 0; q < 2; ++q) {
@@ -296,13 +336,17 @@ int main(int argc, char** argv) {
           for (const auto& r : rows)
             if (r.path == names[k]) {
               const Stats& s = mode == 0 ? r.b2b : r.paced;
-              if (s.n) pts += fmt::format("{:.1f},{:.1f} ", x(r.size), y((q == 0 ? s.p50 : s.p99) / 1e3));
+              if (s.n)
+                pts += fmt::format("{:.1f},{:.1f} ", x(r.size), y((q == 0 ? s.p50 : s.p99) / 1e3));
             }
-          svg += fmt::format("<polyline points='{}' fill='none' stroke='{}' stroke-width='{}' {}/>", pts, colors[k], mode == 0 ? 2 : 1,
+          svg += fmt::format("<polyline points='{}' fill='none' stroke='{}' stroke-width='{}' {}/>",
+                             pts, colors[k], mode == 0 ? 2 : 1,
                              q == 1 ? "stroke-dasharray='4 3'" : "");
         }
     for (int k = 0; k < 4; ++k)
-      svg += fmt::format("<text x='{}' y='{}' fill='{}'>{} (thick: back to back, thin: 30 Hz)</text>", L + 10, 36 + 14 * k, colors[k], names[k]);
+      svg +=
+          fmt::format("<text x='{}' y='{}' fill='{}'>{} (thick: back to back, thin: 30 Hz)</text>",
+                      L + 10, 36 + 14 * k, colors[k], names[k]);
     svg += "</svg>\n";
     std::ofstream(svg_path) << svg;
     std::printf("plot: %s\n", svg_path.c_str());

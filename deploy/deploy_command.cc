@@ -39,7 +39,8 @@ pid_t Spawn(const std::vector<std::string>& args) {
 
 }  // namespace
 
-int Deploy(const std::string& profile, const std::string& host, bool print, const std::string& self) {
+int Deploy(const std::string& profile, const std::string& host, bool print,
+           const std::string& self) {
   graph::GraphSpec spec;
   std::vector<graph::ProfileError> errors;
   if (!graph::LoadProfile(profile, graph::Registry::Global(), &spec, &errors)) {
@@ -52,8 +53,8 @@ int Deploy(const std::string& profile, const std::string& host, bool print, cons
   if (h == nullptr) {
     std::vector<std::string> names;
     for (const auto& x : spec.hosts) names.push_back(x.name);
-    std::fprintf(stderr, "deixis deploy: %s has no host '%s' (hosts: %s)\n", profile.c_str(), host.c_str(),
-                 fmt::format("{}", fmt::join(names, ", ")).c_str());
+    std::fprintf(stderr, "deixis deploy: %s has no host '%s' (hosts: %s)\n", profile.c_str(),
+                 host.c_str(), fmt::format("{}", fmt::join(names, ", ")).c_str());
     return 1;
   }
   // The processes placed on this host (and that have operators), and the topics crossing processes.
@@ -69,7 +70,8 @@ int Deploy(const std::string& profile, const std::string& host, bool print, cons
     for (const auto& op : spec.operators)
       for (const auto& in : op.inputs)
         if (in.topic == t.name && op.process != from)
-          classes.insert(graph::dds::kSizeClasses[graph::dds::SizeClassFor(graph::dds::MaxMessageBytes(t.type))]);
+          classes.insert(graph::dds::kSizeClasses[graph::dds::SizeClassFor(
+              graph::dds::MaxMessageBytes(t.type))]);
   }
   graph::dds::Options o;
   o.domain = spec.transport.domain;
@@ -78,26 +80,37 @@ int Deploy(const std::string& profile, const std::string& host, bool print, cons
   o.shared_memory = spec.transport.shared_memory;
   o.address = h->address;
   for (const auto& x : spec.hosts) o.peers.push_back(x.address);
-  const std::string roudi_toml = graph::dds::RouDiConfig(std::vector<size_t>(classes.begin(), classes.end()), 32);
+  const std::string roudi_toml =
+      graph::dds::RouDiConfig(std::vector<size_t>(classes.begin(), classes.end()), 32);
   // With DDS Security every topic goes over the network path (dds_transport.h): no RouDi to start.
-  const bool want_roudi = spec.transport.shared_memory && spec.transport.security.empty() && !classes.empty();
+  const bool want_roudi =
+      spec.transport.shared_memory && spec.transport.security.empty() && !classes.empty();
 
   if (print) {
-    std::printf("# deixis deploy %s --host %s (%s): %zu process%s\n", profile.c_str(), host.c_str(), h->address.c_str(),
-                procs.size(), procs.size() == 1 ? "" : "es");
-    if (want_roudi) std::printf("iox-roudi -c <the RouDi configuration below>   # unless a RouDi runs already\n");
+    std::printf("# deixis deploy %s --host %s (%s): %zu process%s\n", profile.c_str(), host.c_str(),
+                h->address.c_str(), procs.size(), procs.size() == 1 ? "" : "es");
+    if (want_roudi)
+      std::printf("iox-roudi -c <the RouDi configuration below>   # unless a RouDi runs already\n");
     if (!spec.transport.security.empty())
-      std::printf("# DDS Security: each process's identity, the governance and the permissions in %s (deixis keys)\n",
-                  spec.transport.security.c_str());
-    for (const auto& p : procs) std::printf("%s run %s --process %s\n", self.c_str(), profile.c_str(), p.c_str());
-    std::printf("# Cyclone DDS configuration (every process here; shared memory only when RouDi runs)\n%s\n",
-                graph::dds::CycloneConfig(o, want_roudi).c_str());
-    std::printf("# RouDi configuration (pools for payloads of %s bytes, each + 104 bytes of chunk header)\n%s# end\n",
-                fmt::format("{}", fmt::join(classes, ", ")).c_str(), roudi_toml.c_str());
+      std::printf(
+          "# DDS Security: each process's identity, the governance and the permissions in %s "
+          "(deixis keys)\n",
+          spec.transport.security.c_str());
+    for (const auto& p : procs)
+      std::printf("%s run %s --process %s\n", self.c_str(), profile.c_str(), p.c_str());
+    std::printf(
+        "# Cyclone DDS configuration (every process here; shared memory only when RouDi "
+        "runs)\n%s\n",
+        graph::dds::CycloneConfig(o, want_roudi).c_str());
+    std::printf(
+        "# RouDi configuration (pools for payloads of %s bytes, each + 104 bytes of chunk "
+        "header)\n%s# end\n",
+        fmt::format("{}", fmt::join(classes, ", ")).c_str(), roudi_toml.c_str());
     return 0;
   }
   if (procs.empty()) {
-    std::fprintf(stderr, "deixis deploy: %s places no operator on host %s\n", profile.c_str(), host.c_str());
+    std::fprintf(stderr, "deixis deploy: %s places no operator on host %s\n", profile.c_str(),
+                 host.c_str());
     return 1;
   }
   signal(SIGTERM, OnStop);
@@ -115,8 +128,10 @@ int Deploy(const std::string& profile, const std::string& host, bool print, cons
       std::ofstream(next) << fmt::format("# pid {}\n", roudi) << roudi_toml;
       std::filesystem::rename(next, cfg);
     }
-    for (int i = 0; i < 50 && !graph::dds::RouDiRunning(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    std::printf("deploy: RouDi %s (pid %d)\n", graph::dds::RouDiRunning() ? "started" : "did NOT start", roudi);
+    for (int i = 0; i < 50 && !graph::dds::RouDiRunning(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::printf("deploy: RouDi %s (pid %d)\n",
+                graph::dds::RouDiRunning() ? "started" : "did NOT start", roudi);
   }
   struct Child {
     std::string process;
@@ -140,7 +155,8 @@ int Deploy(const std::string& profile, const std::string& host, bool print, cons
     for (auto& c : children) {
       if (dead > 0 && dead == c.pid) {
         const int backoff = std::min(30, 1 << std::min(c.restarts, 5));
-        std::printf("deploy: %s (pid %d) ended (%s); restarting it in %d s\n", c.process.c_str(), c.pid,
+        std::printf("deploy: %s (pid %d) ended (%s); restarting it in %d s\n", c.process.c_str(),
+                    c.pid,
                     WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status)).c_str()
                                       : fmt::format("signal {}", WTERMSIG(status)).c_str(),
                     backoff);
@@ -151,7 +167,8 @@ int Deploy(const std::string& profile, const std::string& host, bool print, cons
       if (c.pid < 0 && now >= c.restart_at) {
         c.pid = Spawn({self, "run", profile, "--process", c.process});
         ++c.restarts;
-        std::printf("deploy: restarted %s (pid %d, restart %d)\n", c.process.c_str(), c.pid, c.restarts);
+        std::printf("deploy: restarted %s (pid %d, restart %d)\n", c.process.c_str(), c.pid,
+                    c.restarts);
         std::fflush(stdout);
       }
     }

@@ -10,6 +10,7 @@
 
 namespace deixis::cli {
 
-int Deploy(const std::string& profile, const std::string& host, bool print, const std::string& self);
+int Deploy(const std::string& profile, const std::string& host, bool print,
+           const std::string& self);
 
 }  // namespace deixis::cli

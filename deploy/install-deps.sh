@@ -15,6 +15,7 @@ packages=(
   espeak-ng libespeak-ng-dev pocketsphinx libpocketsphinx-dev pocketsphinx-en-us
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev  # the fuzz targets (libFuzzer) and their sanitizers: tests/fuzz
+  clang-format  # tests/layout/check_format.sh (format_test)
 )
 
 # Node.js from Debian unless the machine has one already.

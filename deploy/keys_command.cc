@@ -23,7 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
 // The subject of a host's identity, as the permissions name it: attributes without spaces, since
 // Cyclone's access control compares them attribute by attribute, split at ',' and '/'.
 std::string CommonName(const graph::GraphSpec& spec, const std::string& who) {
@@ -64,7 +63,9 @@ Status Openssl(const std::vector<std::string>& args, const std::string& log) {
   std::string tail, line;
   while (std::getline(f, line))
     if (!line.empty()) tail = line;
-  if (rc < 0) return FailedPrecondition("the openssl command is needed to make the keys (Debian: apt-get install openssl)");
+  if (rc < 0)
+    return FailedPrecondition(
+        "the openssl command is needed to make the keys (Debian: apt-get install openssl)");
   return Internal(fmt::format("openssl {} failed: {}", args.empty() ? "" : args[0], tail));
 }
 
@@ -141,10 +142,15 @@ std::string PermissionsXml(const graph::GraphSpec& spec) {
   <permissions>
 )";
   for (const std::string& who : Identities(spec)) {
-    x << fmt::format("    <grant name=\"{}\">\n      <subject_name>{}</subject_name>\n", who, Subject(spec, who));
-    x << "      <validity><not_before>2020-01-01T00:00:00</not_before><not_after>2100-01-01T00:00:00</not_after></validity>\n";
-    x << fmt::format("      <allow_rule>\n        <domains><id>{}</id></domains>\n", spec.transport.domain);
-    for (const auto& [kind, topics] : {std::pair{"publish", &publish[who]}, std::pair{"subscribe", &subscribe[who]}}) {
+    x << fmt::format("    <grant name=\"{}\">\n      <subject_name>{}</subject_name>\n", who,
+                     Subject(spec, who));
+    x << "      "
+         "<validity><not_before>2020-01-01T00:00:00</not_before><not_after>2100-01-01T00:00:00</"
+         "not_after></validity>\n";
+    x << fmt::format("      <allow_rule>\n        <domains><id>{}</id></domains>\n",
+                     spec.transport.domain);
+    for (const auto& [kind, topics] :
+         {std::pair{"publish", &publish[who]}, std::pair{"subscribe", &subscribe[who]}}) {
       if (topics->empty()) continue;
       x << fmt::format("        <{}>\n          <topics>\n", kind);
       for (const auto& t : *topics) x << fmt::format("            <topic>{}</topic>\n", t);
@@ -161,28 +167,35 @@ int Keys(const std::string& profile, const std::string& out, bool force) {
   std::vector<graph::ProfileError> errors;
   if (!graph::LoadProfile(profile, graph::Registry::Global(), &spec, &errors)) {
     for (const auto& e : errors) std::fprintf(stderr, "%s\n", e.ToString().c_str());
-    std::fprintf(stderr, "deixis: %zu error%s in %s\n", errors.size(), errors.size() == 1 ? "" : "s", profile.c_str());
+    std::fprintf(stderr, "deixis: %zu error%s in %s\n", errors.size(),
+                 errors.size() == 1 ? "" : "s", profile.c_str());
     return 1;
   }
   const fs::path dir(out);
   std::error_code ec;
   if (fs::exists(dir / "ca.pem", ec) && !force) {
-    std::fprintf(stderr, "deixis: %s already holds a CA (ca.pem); --force makes a new one (every host then needs the new files)\n",
+    std::fprintf(stderr,
+                 "deixis: %s already holds a CA (ca.pem); --force makes a new one (every host then "
+                 "needs the new files)\n",
                  out.c_str());
     return 1;
   }
   if (Identities(spec).empty()) {
-    std::fprintf(stderr, "deixis: %s places no operator in a process of its own: nothing crosses DDS, no keys to make\n",
+    std::fprintf(stderr,
+                 "deixis: %s places no operator in a process of its own: nothing crosses DDS, no "
+                 "keys to make\n",
                  profile.c_str());
     return 1;
   }
   const bool made = !fs::exists(dir, ec);
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
-    std::fprintf(stderr, "deixis: cannot make the folder %s: %s\n", out.c_str(), ec.message().c_str());
+    std::fprintf(stderr, "deixis: cannot make the folder %s: %s\n", out.c_str(),
+                 ec.message().c_str());
     return 1;
   }
-  if (made) fs::permissions(dir, fs::perms::owner_all, ec);  // a folder of its own: the owner's only
+  if (made)
+    fs::permissions(dir, fs::perms::owner_all, ec);  // a folder of its own: the owner's only
   const std::string log = (dir / "openssl.log").string();
   std::remove(log.c_str());
   auto fail = [&](const Status& st) {
@@ -190,7 +203,8 @@ int Keys(const std::string& profile, const std::string& out, bool force) {
     return 1;
   };
   const std::string ca = (dir / "ca.pem").string(), ca_key = (dir / "ca_key.pem").string();
-  const std::vector<std::string> ec_key = {"-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes"};
+  const std::vector<std::string> ec_key = {"-newkey", "ec", "-pkeyopt",
+                                           "ec_paramgen_curve:prime256v1", "-nodes"};
   std::vector<std::string> args = {"req", "-x509"};
   args.insert(args.end(), ec_key.begin(), ec_key.end());
   args.insert(args.end(), {"-keyout", ca_key, "-out", ca, "-days", "3650", "-subj",
@@ -201,33 +215,42 @@ int Keys(const std::string& profile, const std::string& out, bool force) {
     fs::create_directories(h, ec);
     const std::string csr = (h / "identity.csr").string(), cert = (h / "identity.pem").string(),
                       key = (h / "identity_key.pem").string();
-    const std::string subj = "/O=deixis/CN=" + CommonName(spec, who);  // Subject(), as openssl spells it
+    const std::string subj =
+        "/O=deixis/CN=" + CommonName(spec, who);  // Subject(), as openssl spells it
     args = {"req"};
     args.insert(args.end(), ec_key.begin(), ec_key.end());
     args.insert(args.end(), {"-keyout", key, "-out", csr, "-subj", subj});
     if (Status st = Openssl(args, log); !st.ok()) return fail(st);
-    if (Status st = Openssl({"x509", "-req", "-in", csr, "-CA", ca, "-CAkey", ca_key, "-CAcreateserial", "-out", cert,
-                             "-days", "3650"}, log);
+    if (Status st = Openssl({"x509", "-req", "-in", csr, "-CA", ca, "-CAkey", ca_key,
+                             "-CAcreateserial", "-out", cert, "-days", "3650"},
+                            log);
         !st.ok())
       return fail(st);
     fs::remove(csr, ec);
   }
   for (const auto& [name, text] : {std::pair{std::string("governance"), GovernanceXml(spec)},
                                    std::pair{std::string("permissions"), PermissionsXml(spec)}}) {
-    const std::string xml = (dir / (name + ".xml")).string(), p7s = (dir / (name + ".p7s")).string();
+    const std::string xml = (dir / (name + ".xml")).string(),
+                      p7s = (dir / (name + ".p7s")).string();
     if (!WriteFile(xml, text)) {
       std::fprintf(stderr, "deixis: cannot write %s\n", xml.c_str());
       return 1;
     }
-    if (Status st = Openssl({"smime", "-sign", "-in", xml, "-text", "-out", p7s, "-signer", ca, "-inkey", ca_key}, log); !st.ok())
+    if (Status st = Openssl(
+            {"smime", "-sign", "-in", xml, "-text", "-out", p7s, "-signer", ca, "-inkey", ca_key},
+            log);
+        !st.ok())
       return fail(st);
   }
   const std::vector<std::string> ids = Identities(spec);
-  std::printf("deixis keys: %s: the CA, %zu process identit%s (", out.c_str(), ids.size(), ids.size() == 1 ? "y" : "ies");
+  std::printf("deixis keys: %s: the CA, %zu process identit%s (", out.c_str(), ids.size(),
+              ids.size() == 1 ? "y" : "ies");
   for (size_t i = 0; i < ids.size(); ++i) std::printf("%s%s", i ? ", " : "", ids[i].c_str());
-  std::printf("), governance.p7s and permissions.p7s for domain %u; put `transport: {security: %s}` in the profile\n"
-              "and copy the folder to every host without ca_key.pem, which only makes new keys\n",
-              spec.transport.domain, out.c_str());
+  std::printf(
+      "), governance.p7s and permissions.p7s for domain %u; put `transport: {security: %s}` in the "
+      "profile\n"
+      "and copy the folder to every host without ca_key.pem, which only makes new keys\n",
+      spec.transport.domain, out.c_str());
   return 0;
 }
 

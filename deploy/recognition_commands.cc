@@ -38,16 +38,20 @@ bool LoadData(const std::vector<std::string>& dirs, bool normalize_wave,
     for (const auto& s : ds.sequences) seqs->push_back(eval::Prepare(s, normalize_wave));
   }
   if (seqs->empty()) {
-    std::fprintf(stderr, "deixis: no sequences in %s\n", fmt::format("{}", fmt::join(dirs, ", ")).c_str());
+    std::fprintf(stderr, "deixis: no sequences in %s\n",
+                 fmt::format("{}", fmt::join(dirs, ", ")).c_str());
     return false;
   }
   return true;
 }
 
-nlohmann::json Head(const gestures::FaceParams& f, const gestures::HeadParams& h, bool nod = false) {
+nlohmann::json Head(const gestures::FaceParams& f, const gestures::HeadParams& h,
+                    bool nod = false) {
   if (f.method == "swings") {
-    nlohmann::json j = {{"amplitude_deg", h.swings.amplitude_deg}, {"min_swings", h.swings.min_swings},
-                        {"max_swing_frames", h.swings.max_swing_frames}, {"dominance", h.swings.dominance},
+    nlohmann::json j = {{"amplitude_deg", h.swings.amplitude_deg},
+                        {"min_swings", h.swings.min_swings},
+                        {"max_swing_frames", h.swings.max_swing_frames},
+                        {"dominance", h.swings.dominance},
                         {"median", h.swings.median}};
     if (nod) j["signal"] = h.signal;
     return j;
@@ -63,21 +67,27 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
     wave["normalize"] = p.wave.normalize;
   }
   if (p.wave.method != "dtw")
-    wave["swings"] = {{"amplitude_m", p.wave.swings.amplitude_m}, {"min_swings", p.wave.swings.min_swings},
+    wave["swings"] = {{"amplitude_m", p.wave.swings.amplitude_m},
+                      {"min_swings", p.wave.swings.min_swings},
                       {"max_swing_frames", p.wave.swings.max_swing_frames},
-                      {"min_height_m", p.wave.swings.min_height_m}, {"dominance", p.wave.swings.dominance},
+                      {"min_height_m", p.wave.swings.min_height_m},
+                      {"dominance", p.wave.swings.dominance},
                       {"arc_min_height_m", p.wave.swings.arc_min_height_m},
                       {"forward_dominance", p.wave.swings.forward_dominance},
                       {"arc_dominance", p.wave.swings.arc_dominance},
                       {"sweep_min_height_m", p.wave.swings.sweep_min_height_m},
                       {"sweep_dominance", p.wave.swings.sweep_dominance}};
   return {{"wave", wave},
-          {"face", {{"method", p.face.method}, {"every_f", p.face.every_f}, {"threshold_deg", p.face.threshold_deg}}},
+          {"face",
+           {{"method", p.face.method},
+            {"every_f", p.face.every_f},
+            {"threshold_deg", p.face.threshold_deg}}},
           {"nod", Head(p.face, p.nod, /*nod=*/true)},
           {"negate", Head(p.face, p.negate)},
-          {"point", {{"min_hand_hip_m", p.point.min_hand_hip_m},
-                     {"min_elbow_rad", p.point.min_elbow_rad},
-                     {"frames", p.point.frames}}}};
+          {"point",
+           {{"min_hand_hip_m", p.point.min_hand_hip_m},
+            {"min_elbow_rad", p.point.min_elbow_rad},
+            {"frames", p.point.frames}}}};
 }
 
 nlohmann::json ReportJson(const eval::EvalReport& r) {
@@ -89,13 +99,14 @@ nlohmann::json ReportJson(const eval::EvalReport& r) {
                       {"jaccard_at_7", {{"mean", Num(jc.mean)}, {"std", Num(jc.std)}}}};
     gj["subjects"] = nlohmann::json::object();
     for (size_t k = 0; k < s.subjects.size(); ++k)
-      gj["subjects"][s.subjects[k]] = {{"f1_at_0.4", Num(s.f1_at_04[k])}, {"jaccard_at_7", Num(s.jaccard_at_7[k])}};
+      gj["subjects"][s.subjects[k]] = {{"f1_at_0.4", Num(s.f1_at_04[k])},
+                                       {"jaccard_at_7", Num(s.jaccard_at_7[k])}};
     gj["sequences"] = nlohmann::json::object();
     for (size_t k = 0; k < s.sequences.size(); ++k)
       gj["sequences"][s.sequences[k]] = {{"f1_at_0.4", Num(s.seq_f1_at_04[k])},
                                          {"jaccard_at_7", Num(s.seq_jaccard_at_7[k])}};
-    auto curve = [&](const std::vector<double>& xs, const std::vector<std::vector<double>>& per_subject,
-                     const char* xname) {
+    auto curve = [&](const std::vector<double>& xs,
+                     const std::vector<std::vector<double>>& per_subject, const char* xname) {
       nlohmann::json c{{xname, xs}};
       std::vector<nlohmann::json> mean, sd;
       for (size_t i = 0; i < xs.size(); ++i) {
@@ -117,8 +128,11 @@ nlohmann::json ReportJson(const eval::EvalReport& r) {
 }
 
 void PrintReport(const eval::EvalReport& r, const char* title) {
-  std::printf("%s\n  F1 at overlap 0.4 (Jaccard at 7 dnc), mean ± std over subjects; false alarms per minute "
-              "of other activity\n  %-10s %4s", title, "dataset", "subj");
+  std::printf(
+      "%s\n  F1 at overlap 0.4 (Jaccard at 7 dnc), mean ± std over subjects; false alarms per "
+      "minute "
+      "of other activity\n  %-10s %4s",
+      title, "dataset", "subj");
   for (int g = 0; g < kGestures; ++g) std::printf("  %-20s", kNames[g]);
   std::printf("  %s\n", "false alarms");
   for (const eval::DatasetSummary& d : eval::ByDataset(r)) {
@@ -127,11 +141,13 @@ void PrintReport(const eval::EvalReport& r, const char* title) {
       if (std::isnan(d.f1[g].mean))
         std::printf("  %-20s", "-");
       else
-        std::printf("  %-20s", fmt::format("{:.2f} ± {:.2f} ({:.2f})", d.f1[g].mean, d.f1[g].std, d.jaccard[g].mean).c_str());
+        std::printf("  %-20s", fmt::format("{:.2f} ± {:.2f} ({:.2f})", d.f1[g].mean, d.f1[g].std,
+                                           d.jaccard[g].mean)
+                                   .c_str());
     }
     if (d.other_minutes > 0)
-      std::printf("  %.2f/min (%d wave, %d nod, %d negate in %.1f min)\n", d.FalseAlarmsPerMinute(), d.false_alarms[0],
-                  d.false_alarms[1], d.false_alarms[2], d.other_minutes);
+      std::printf("  %.2f/min (%d wave, %d nod, %d negate in %.1f min)\n", d.FalseAlarmsPerMinute(),
+                  d.false_alarms[0], d.false_alarms[1], d.false_alarms[2], d.other_minutes);
     else
       std::printf("  -\n");
   }
@@ -139,7 +155,11 @@ void PrintReport(const eval::EvalReport& r, const char* title) {
   for (const eval::DatasetSummary& d : eval::ByDataset(r)) {
     std::printf("  %-10s     ", d.dataset.c_str());
     for (int g = 0; g < kGestures; ++g)
-      std::printf("  %-20s", d.announced_n[g] ? fmt::format("{:.2f} s ({})", d.announced_median_s[g], d.announced_n[g]).c_str() : "-");
+      std::printf(
+          "  %-20s",
+          d.announced_n[g]
+              ? fmt::format("{:.2f} s ({})", d.announced_median_s[g], d.announced_n[g]).c_str()
+              : "-");
     std::printf("\n");
   }
 }
@@ -149,11 +169,15 @@ nlohmann::json DatasetsJson(const eval::EvalReport& r) {
   for (const eval::DatasetSummary& d : eval::ByDataset(r)) {
     nlohmann::json dj{{"subjects", d.subjects}};
     for (int g = 0; g < kGestures; ++g)
-      dj["gestures"][kNames[g]] = {{"f1_at_0.4", {{"mean", Num(d.f1[g].mean)}, {"std", Num(d.f1[g].std)}}},
-                                   {"jaccard_at_7", {{"mean", Num(d.jaccard[g].mean)}, {"std", Num(d.jaccard[g].std)}}},
-                                   {"announced_s", {{"median", Num(d.announced_median_s[g])}, {"n", d.announced_n[g]}}}};
-    dj["false_alarms"] = {{"minutes", d.other_minutes}, {"wave", d.false_alarms[0]}, {"nod", d.false_alarms[1]},
-                          {"negate", d.false_alarms[2]}, {"per_minute", Num(d.FalseAlarmsPerMinute())}};
+      dj["gestures"][kNames[g]] = {
+          {"f1_at_0.4", {{"mean", Num(d.f1[g].mean)}, {"std", Num(d.f1[g].std)}}},
+          {"jaccard_at_7", {{"mean", Num(d.jaccard[g].mean)}, {"std", Num(d.jaccard[g].std)}}},
+          {"announced_s", {{"median", Num(d.announced_median_s[g])}, {"n", d.announced_n[g]}}}};
+    dj["false_alarms"] = {{"minutes", d.other_minutes},
+                          {"wave", d.false_alarms[0]},
+                          {"nod", d.false_alarms[1]},
+                          {"negate", d.false_alarms[2]},
+                          {"per_minute", Num(d.FalseAlarmsPerMinute())}};
     j[d.dataset] = dj;
   }
   return j;
@@ -167,25 +191,30 @@ std::string Svg(const eval::EvalReport& r, bool f1, const std::string& title) {
   auto X = [&](double x) { return L + (x - xmin) / (xmax - xmin) * (W - L - R); };
   auto Y = [&](double y) { return H - B - y * (H - T - B); };
   std::string s = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" "
+      "font-family=\"sans-serif\" "
       "font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       "<text x=\"{}\" y=\"22\" font-size=\"14\">{}</text>\n",
       W, H, L, title);
   for (int k = 0; k <= 10; ++k) {
     const double y = k / 10.0;
-    s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>"
-                     "<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:.1f}</text>\n",
-                     L, W - R, Y(y), Y(y), L - 6, Y(y) + 4, y);
+    s += fmt::format(
+        "<line x1=\"{}\" x2=\"{}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>"
+        "<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:.1f}</text>\n",
+        L, W - R, Y(y), Y(y), L - 6, Y(y) + 4, y);
   }
   for (double x : xs0)
-    s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", X(x), H - B + 18,
-                     f1 ? fmt::format("{:.1f}", x) : fmt::format("{:.0f}", x));
-  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", (L + W - R) / 2, H - 12,
-                   f1 ? "overlap threshold for a true positive" : "\"do not care\" frames");
-  s += fmt::format("<text x=\"16\" y=\"{}\" transform=\"rotate(-90 16 {})\" text-anchor=\"middle\">{}</text>\n",
-                   (T + H - B) / 2, (T + H - B) / 2, f1 ? "F1" : "Jaccard index");
-  s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"black\"/>\n", L, W - R, Y(0), Y(0));
-  s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"black\"/>\n", L, L, Y(0), Y(1));
+    s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", X(x),
+                     H - B + 18, f1 ? fmt::format("{:.1f}", x) : fmt::format("{:.0f}", x));
+  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", (L + W - R) / 2,
+                   H - 12, f1 ? "overlap threshold for a true positive" : "\"do not care\" frames");
+  s += fmt::format(
+      "<text x=\"16\" y=\"{}\" transform=\"rotate(-90 16 {})\" text-anchor=\"middle\">{}</text>\n",
+      (T + H - B) / 2, (T + H - B) / 2, f1 ? "F1" : "Jaccard index");
+  s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"black\"/>\n", L, W - R,
+                   Y(0), Y(0));
+  s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"black\"/>\n", L, L, Y(0),
+                   Y(1));
   for (int g = 0; g < kGestures; ++g) {
     const auto& gs = r.gestures[g];
     const auto& xs0g = f1 ? gs.overlaps : gs.dncs;
@@ -201,15 +230,18 @@ std::string Svg(const eval::EvalReport& r, bool f1, const std::string& title) {
       const auto m = eval::MeanStd(col);
       if (std::isnan(m.mean)) continue;
       pts += fmt::format("{:.1f},{:.1f} ", X(xs[i]), Y(m.mean));
-      s += fmt::format("<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1:.1f}\" y2=\"{2:.1f}\" stroke=\"{3}\" "
-                       "stroke-opacity=\"0.5\"/>\n",
-                       X(xs[i]), Y(std::min(1.0, m.mean + m.std)), Y(std::max(0.0, m.mean - m.std)), kColors[g]);
+      s += fmt::format(
+          "<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1:.1f}\" y2=\"{2:.1f}\" stroke=\"{3}\" "
+          "stroke-opacity=\"0.5\"/>\n",
+          X(xs[i]), Y(std::min(1.0, m.mean + m.std)), Y(std::max(0.0, m.mean - m.std)), kColors[g]);
     }
-    s += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n", pts, kColors[g]);
-    s += fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"2\"/>"
-                     "<text x=\"{}\" y=\"{}\">{}</text>\n",
-                     W - R + 12, W - R + 32, T + 20 + 20 * g, T + 20 + 20 * g, kColors[g], W - R + 38,
-                     T + 24 + 20 * g, kNames[g]);
+    s += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n",
+                     pts, kColors[g]);
+    s += fmt::format(
+        "<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"2\"/>"
+        "<text x=\"{}\" y=\"{}\">{}</text>\n",
+        W - R + 12, W - R + 32, T + 20 + 20 * g, T + 20 + 20 * g, kColors[g], W - R + 38,
+        T + 24 + 20 * g, kNames[g]);
   }
   return s + "</svg>\n";
 }
@@ -220,7 +252,10 @@ bool WritePlots(const std::string& dir, const eval::EvalReport& r, const std::st
   for (bool f1 : {true, false}) {
     const std::string path = dir + (f1 ? "/f1_vs_overlap.svg" : "/jaccard_vs_dnc.svg");
     std::ofstream f(path);
-    f << Svg(r, f1, fmt::format("{}: {}", f1 ? "F1 by overlap threshold" : "Jaccard index by do-not-care frames", what));
+    f << Svg(
+        r, f1,
+        fmt::format("{}: {}",
+                    f1 ? "F1 by overlap threshold" : "Jaccard index by do-not-care frames", what));
     if (!f) {
       std::fprintf(stderr, "deixis: cannot write %s\n", path.c_str());
       return false;
@@ -244,10 +279,12 @@ int Train(const TrainArgs& a) {
   std::vector<std::string> warnings;
   if (!LoadData(a.data, a.normalize_wave, &seqs, &warnings)) return 1;
   const std::string models_dir =
-      a.models.empty() ? (fs::path(a.data.front()).parent_path() / "hr2i_extras").string() : a.models;
+      a.models.empty() ? (fs::path(a.data.front()).parent_path() / "hr2i_extras").string()
+                       : a.models;
   eval::ModelSources models;
   if (Status st = eval::LoadModelSources(models_dir, &models, a.normalize_wave); !st.ok()) {
-    std::fprintf(stderr, "deixis: reference models: %s (give --models DIR)\n", st.message().c_str());
+    std::fprintf(stderr, "deixis: reference models: %s (give --models DIR)\n",
+                 st.message().c_str());
     return 1;
   }
   eval::TrainOptions opt;
@@ -272,11 +309,15 @@ int Train(const TrainArgs& a) {
     std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
     return 1;
   }
-  std::printf("grid search done in %.2f s (%zu configurations; leave-one-subject-out over %zu folds)\n",
-              res.seconds, res.configurations, res.folds.size());
+  std::printf(
+      "grid search done in %.2f s (%zu configurations; leave-one-subject-out over %zu folds)\n",
+      res.seconds, res.configurations, res.folds.size());
   for (const auto& f : res.folds)
-    std::printf("  without subject %s: %s\n", f.left_out.c_str(), ParamsJson(f.params).dump().c_str());
-  if (!res.folds.empty()) PrintReport(res.losocv, "leave-one-subject-out (each subject scored with parameters trained without it):");
+    std::printf("  without subject %s: %s\n", f.left_out.c_str(),
+                ParamsJson(f.params).dump().c_str());
+  if (!res.folds.empty())
+    PrintReport(res.losocv,
+                "leave-one-subject-out (each subject scored with parameters trained without it):");
   res.params.provenance = fmt::format("deixis train --data {} ({} sequences), models from {}",
                                       fmt::join(a.data, " "), seqs.size(), models_dir);
   if (Status st = gestures::WriteGestureParams(a.out, res.params); !st.ok()) {
@@ -285,13 +326,21 @@ int Train(const TrainArgs& a) {
   }
   std::printf("parameters (trained on all %zu sequences): %s\nwritten to %s\n", seqs.size(),
               ParamsJson(res.params).dump().c_str(), a.out.c_str());
-  if (!a.plots.empty() && !res.folds.empty() && !WritePlots(a.plots, res.losocv, "LOSOCV")) return 1;
+  if (!a.plots.empty() && !res.folds.empty() && !WritePlots(a.plots, res.losocv, "LOSOCV"))
+    return 1;
   if (!a.json.empty()) {
-    nlohmann::json j{{"command", "train"}, {"data", a.data}, {"models", models_dir}, {"params", a.out},
-                     {"seconds", res.seconds}, {"configurations", res.configurations},
-                     {"chosen", ParamsJson(res.params)}, {"select", a.select}, {"warnings", warnings}};
+    nlohmann::json j{{"command", "train"},
+                     {"data", a.data},
+                     {"models", models_dir},
+                     {"params", a.out},
+                     {"seconds", res.seconds},
+                     {"configurations", res.configurations},
+                     {"chosen", ParamsJson(res.params)},
+                     {"select", a.select},
+                     {"warnings", warnings}};
     j["folds"] = nlohmann::json::array();
-    for (const auto& f : res.folds) j["folds"].push_back({{"left_out", f.left_out}, {"params", ParamsJson(f.params)}});
+    for (const auto& f : res.folds)
+      j["folds"].push_back({{"left_out", f.left_out}, {"params", ParamsJson(f.params)}});
     if (!res.folds.empty()) {
       j["gestures"] = ReportJson(res.losocv);
       j["datasets"] = DatasetsJson(res.losocv);
@@ -310,7 +359,8 @@ int Eval(const EvalArgs& a) {
   std::vector<eval::PreparedSequence> seqs;
   std::vector<std::string> warnings;
   if (!LoadData(a.data, p.wave.normalize, &seqs, &warnings)) return 1;
-  eval::EvalReport r = eval::Score(seqs, [&](const std::string&) -> const gestures::GestureParams& { return p; });
+  eval::EvalReport r =
+      eval::Score(seqs, [&](const std::string&) -> const gestures::GestureParams& { return p; });
   // The detections themselves, per sequence and gesture, beside the labels (derived figures only).
   nlohmann::json events = nlohmann::json::object();
   for (const auto& s : seqs) {
@@ -327,8 +377,9 @@ int Eval(const EvalArgs& a) {
   PrintReport(r, fmt::format("eval of {} on {} sequences:", a.params, seqs.size()).c_str());
   if (!a.plots.empty() && !WritePlots(a.plots, r, "eval")) return 1;
   if (!a.json.empty()) {
-    nlohmann::json j{{"command", "eval"}, {"data", a.data}, {"params", a.params},
-                     {"gestures", ReportJson(r)}, {"datasets", DatasetsJson(r)}, {"events", events},
+    nlohmann::json j{{"command", "eval"},           {"data", a.data},
+                     {"params", a.params},          {"gestures", ReportJson(r)},
+                     {"datasets", DatasetsJson(r)}, {"events", events},
                      {"warnings", warnings}};
     if (!WriteJson(a.json, j)) return 1;
   }
@@ -347,13 +398,16 @@ int GestureStats(const StatsArgs& a) {
   }
   const eval::GestureStats st = eval::MeasureGestures(seqs);
   nlohmann::json j{{"command", "gesture-stats"}, {"data", a.data}};
-  std::printf("how the gestures are performed (%zu sequences): mean ± std across subjects\n", seqs.size());
+  std::printf("how the gestures are performed (%zu sequences): mean ± std across subjects\n",
+              seqs.size());
   for (const auto& [g, figures] : st.by_gesture) {
     std::printf("  %s\n", g.c_str());
     for (const auto& [name, sp] : figures) {
-      std::printf("    %-30s %8.3f ± %-8.3f (%d subjects, %d instances)\n", name.c_str(), sp.mean, sp.std, sp.subjects,
-                  sp.instances);
-      j["gestures"][g][name] = {{"mean", Num(sp.mean)}, {"std", Num(sp.std)}, {"subjects", sp.subjects},
+      std::printf("    %-30s %8.3f ± %-8.3f (%d subjects, %d instances)\n", name.c_str(), sp.mean,
+                  sp.std, sp.subjects, sp.instances);
+      j["gestures"][g][name] = {{"mean", Num(sp.mean)},
+                                {"std", Num(sp.std)},
+                                {"subjects", sp.subjects},
                                 {"instances", sp.instances}};
     }
   }
@@ -362,7 +416,8 @@ int GestureStats(const StatsArgs& a) {
     std::vector<std::string> names;
     for (const auto& d : a.data) names.push_back(fs::path(d).filename().string());
     const sim::Population pop =
-        eval::PopulationFrom(st, fmt::format("deixis gesture-stats over {} ({} sequences)", fmt::join(names, ", "), seqs.size()));
+        eval::PopulationFrom(st, fmt::format("deixis gesture-stats over {} ({} sequences)",
+                                             fmt::join(names, ", "), seqs.size()));
     if (Status w = sim::WritePopulation(a.population, pop); !w.ok()) {
       std::fprintf(stderr, "deixis: %s\n", w.message().c_str());
       return 1;
@@ -409,8 +464,8 @@ int Model(const ModelArgs& a) {
     std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
     return 1;
   }
-  std::printf("%s model of %zu frames from %s (frames %d-%d; 0 = its ends) set in %s\n", a.gesture.c_str(),
-              len, a.from.c_str(), src.begin, src.end, a.into.c_str());
+  std::printf("%s model of %zu frames from %s (frames %d-%d; 0 = its ends) set in %s\n",
+              a.gesture.c_str(), len, a.from.c_str(), src.begin, src.end, a.into.c_str());
   return 0;
 }
 

@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "deploy/evaluation/segmentation_eval.h"
-#include "operators/cluster_segmenter/segment.h"
 #include "operators/cloud_io/cloud_io.h"
+#include "operators/cluster_segmenter/segment.h"
 
 namespace deixis::cli {
 namespace {
@@ -29,13 +29,15 @@ bool Parse3(const std::string& s, Eigen::Vector3f* v) {
 
 // Every figure `segment` prints is in this frame.
 constexpr const char* kFrame =
-    "camera: metres, x right, y up, z forward (a PCD file's optical-frame y, which points down, is negated)";
+    "camera: metres, x right, y up, z forward (a PCD file's optical-frame y, which points down, is "
+    "negated)";
 
 int Segment(const SegmentArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   seg::Method method;
   if (!seg::ParseMethod(a.method, &method)) {
-    std::fprintf(stderr, "deixis: --method must be euclidean or organized, not '%s'\n", a.method.c_str());
+    std::fprintf(stderr, "deixis: --method must be euclidean or organized, not '%s'\n",
+                 a.method.c_str());
     return 2;
   }
   seg::Points grid;
@@ -48,7 +50,8 @@ int Segment(const SegmentArgs& a) {
       std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
       return 1;
     }
-    seg::Intrinsics k = img.width == 512 ? seg::Intrinsics{365, 365, 256, 212} : seg::Intrinsics{525, 525, 319.5f, 239.5f};
+    seg::Intrinsics k = img.width == 512 ? seg::Intrinsics{365, 365, 256, 212}
+                                         : seg::Intrinsics{525, 525, 319.5f, 239.5f};
     if (!a.intrinsics.empty()) {
       if (std::sscanf(a.intrinsics.c_str(), "%f,%f,%f,%f", &k.fx, &k.fy, &k.cx, &k.cy) != 4) {
         std::fprintf(stderr, "deixis: --intrinsics must be fx,fy,cx,cy\n");
@@ -100,28 +103,42 @@ int Segment(const SegmentArgs& a) {
     std::fprintf(stderr, "deixis: %s: %s\n", a.cloud.c_str(), st.message().c_str());
     return 1;
   }
-  const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double total =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::printf("%s: %zu points (%dx%d); frame %s\n", a.cloud.c_str(), finite, width, height, kFrame);
-  std::printf("plane %.3f %.3f %.3f %.3f (%d inliers, %.0f%%, %.3f m from the sensor)\n", r.plane.n.x(), r.plane.n.y(),
-              r.plane.n.z(), r.plane.d, r.plane_inliers, 100.0 * r.plane_inliers / std::max<size_t>(1, finite),
-              std::fabs(r.plane.d));
-  std::printf("%zu clusters above it%s (%s):\n", r.stats.size(), opt.target ? " near the target" : "", seg::MethodName(method));
+  std::printf("plane %.3f %.3f %.3f %.3f (%d inliers, %.0f%%, %.3f m from the sensor)\n",
+              r.plane.n.x(), r.plane.n.y(), r.plane.n.z(), r.plane.d, r.plane_inliers,
+              100.0 * r.plane_inliers / std::max<size_t>(1, finite), std::fabs(r.plane.d));
+  std::printf("%zu clusters above it%s (%s):\n", r.stats.size(),
+              opt.target ? " near the target" : "", seg::MethodName(method));
   for (const auto& c : r.stats)
-    std::printf("  %6d points  centroid (%.3f, %.3f, %.3f)  hull %.4f m²  size %.2f x %.2f x %.2f m\n", c.points,
-                c.centroid.x(), c.centroid.y(), c.centroid.z(), c.hull_area, c.bbox_max.x() - c.bbox_min.x(),
-                c.bbox_max.y() - c.bbox_min.y(), c.bbox_max.z() - c.bbox_min.z());
-  std::printf("time: plane %.1f ms, clusters %.1f ms, total with loading %.1f ms\n", r.plane_ms, r.cluster_ms, total);
+    std::printf(
+        "  %6d points  centroid (%.3f, %.3f, %.3f)  hull %.4f m²  size %.2f x %.2f x %.2f m\n",
+        c.points, c.centroid.x(), c.centroid.y(), c.centroid.z(), c.hull_area,
+        c.bbox_max.x() - c.bbox_min.x(), c.bbox_max.y() - c.bbox_min.y(),
+        c.bbox_max.z() - c.bbox_min.z());
+  std::printf("time: plane %.1f ms, clusters %.1f ms, total with loading %.1f ms\n", r.plane_ms,
+              r.cluster_ms, total);
   if (!a.json.empty()) {
-    nlohmann::json j{{"input", a.cloud}, {"points", finite}, {"width", width}, {"height", height},
-                     {"frame", kFrame}, {"method", seg::MethodName(method)},
-                     {"plane", {{"coefficients", {r.plane.n.x(), r.plane.n.y(), r.plane.n.z(), r.plane.d}},
-                                {"inliers", r.plane_inliers}}},
-                     {"time_ms", {{"plane", r.plane_ms}, {"clusters", r.cluster_ms}, {"total", total}}}};
+    nlohmann::json j{
+        {"input", a.cloud},
+        {"points", finite},
+        {"width", width},
+        {"height", height},
+        {"frame", kFrame},
+        {"method", seg::MethodName(method)},
+        {"plane",
+         {{"coefficients", {r.plane.n.x(), r.plane.n.y(), r.plane.n.z(), r.plane.d}},
+          {"inliers", r.plane_inliers}}},
+        {"time_ms", {{"plane", r.plane_ms}, {"clusters", r.cluster_ms}, {"total", total}}}};
     j["clusters"] = nlohmann::json::array();
     for (size_t i = 0; i < r.stats.size(); ++i) {
       const auto& c = r.stats[i];
-      j["clusters"].push_back({{"centroid", V(c.centroid)}, {"hull_area_m2", c.hull_area},
-                               {"bbox_min", V(c.bbox_min)}, {"bbox_max", V(c.bbox_max)}, {"points", c.points},
+      j["clusters"].push_back({{"centroid", V(c.centroid)},
+                               {"hull_area_m2", c.hull_area},
+                               {"bbox_min", V(c.bbox_min)},
+                               {"bbox_max", V(c.bbox_max)},
+                               {"points", c.points},
                                {"indices", r.clusters[i]}});
     }
     if (opt.target) j["target"] = V(*opt.target);
@@ -137,10 +154,13 @@ int Segment(const SegmentArgs& a) {
 
 int SegmentScore(const SegmentScoreArgs& a) {
   std::vector<seg::Method> methods;
-  if (a.method == "both") methods = {seg::Method::kEuclidean, seg::Method::kOrganized};
-  else if (seg::Method m; seg::ParseMethod(a.method, &m)) methods = {m};
+  if (a.method == "both")
+    methods = {seg::Method::kEuclidean, seg::Method::kOrganized};
+  else if (seg::Method m; seg::ParseMethod(a.method, &m))
+    methods = {m};
   else {
-    std::fprintf(stderr, "deixis: --method must be euclidean, organized or both, not '%s'\n", a.method.c_str());
+    std::fprintf(stderr, "deixis: --method must be euclidean, organized or both, not '%s'\n",
+                 a.method.c_str());
     return 2;
   }
   const auto scenes = eval::ListScenes(a.dir);
@@ -150,12 +170,15 @@ int SegmentScore(const SegmentScoreArgs& a) {
   }
   const std::string cat_file = a.categories.empty() ? a.dir + "/PROVENANCE.md" : a.categories;
   const auto categories = eval::ReadCategories(cat_file);
-  nlohmann::json out{{"dir", a.dir}, {"scenes", scenes.size()}, {"part_min_points", 500}, {"fraction", 0.8}};
+  nlohmann::json out{
+      {"dir", a.dir}, {"scenes", scenes.size()}, {"part_min_points", 500}, {"fraction", 0.8}};
   out["methods"] = nlohmann::json::object();
   for (seg::Method m : methods) {
     seg::SegmentOptions opt = eval::MosdOptions(m);
     opt.organized.concave_deg = static_cast<float>(a.concave_deg);
-    struct Row { int scenes = 0, parts = 0, found = 0, under = 0, over = 0, lost = 0, extra = 0; };
+    struct Row {
+      int scenes = 0, parts = 0, found = 0, under = 0, over = 0, lost = 0, extra = 0;
+    };
     std::map<std::string, Row> rows;
     std::vector<double> ms;
     nlohmann::json per_scene = nlohmann::json::array();
@@ -178,37 +201,55 @@ int SegmentScore(const SegmentScoreArgs& a) {
         r.extra += s.extra;
       }
       ms.push_back(s.cluster_ms);
-      nlohmann::json js{{"scene", s.scene}, {"category", s.category}, {"clusters", s.clusters}, {"extra", s.extra},
-                        {"found", s.Count(eval::PartResult::kFound)}, {"parts", s.parts.size()}, {"cluster_ms", s.cluster_ms}};
+      nlohmann::json js{{"scene", s.scene},
+                        {"category", s.category},
+                        {"clusters", s.clusters},
+                        {"extra", s.extra},
+                        {"found", s.Count(eval::PartResult::kFound)},
+                        {"parts", s.parts.size()},
+                        {"cluster_ms", s.cluster_ms}};
       js["part_results"] = nlohmann::json::array();
       for (const auto& p : s.parts)
-        js["part_results"].push_back({{"label", p.label}, {"points", p.points}, {"outcome", eval::OutcomeName(p.outcome)},
-                                      {"recall", p.recall}, {"precision", p.precision}});
+        js["part_results"].push_back({{"label", p.label},
+                                      {"points", p.points},
+                                      {"outcome", eval::OutcomeName(p.outcome)},
+                                      {"recall", p.recall},
+                                      {"precision", p.precision}});
       per_scene.push_back(js);
       if (a.per_scene) {
-        std::printf("  %-10s %-18s %d/%zu found, %d clusters, %d extra:", s.scene.c_str(), s.category.c_str(),
-                    s.Count(eval::PartResult::kFound), s.parts.size(), s.clusters, s.extra);
+        std::printf("  %-10s %-18s %d/%zu found, %d clusters, %d extra:", s.scene.c_str(),
+                    s.category.c_str(), s.Count(eval::PartResult::kFound), s.parts.size(),
+                    s.clusters, s.extra);
         for (const auto& p : s.parts)
           if (p.outcome != eval::PartResult::kFound)
-            std::printf(" %u %s (%.2f/%.2f)", p.label, eval::OutcomeName(p.outcome), p.recall, p.precision);
+            std::printf(" %u %s (%.2f/%.2f)", p.label, eval::OutcomeName(p.outcome), p.recall,
+                        p.precision);
         std::printf("\n");
       }
     }
     std::sort(ms.begin(), ms.end());
-    std::printf("%s (%s): labelled parts of >= 500 points found as one cluster (>= 80%% of the part in it, >= 80%% of it the part)\n",
-                seg::MethodName(m), m == seg::Method::kOrganized ? "depth jumps and concave creases on the grid" : "the paper's Euclidean clustering, d_th 0.02 m");
-    std::printf("  %-20s %6s %14s %6s %6s %6s %14s\n", "category", "scenes", "found", "under", "over", "lost", "extra/scene");
+    std::printf(
+        "%s (%s): labelled parts of >= 500 points found as one cluster (>= 80%% of the part in it, "
+        ">= 80%% of it the part)\n",
+        seg::MethodName(m),
+        m == seg::Method::kOrganized ? "depth jumps and concave creases on the grid"
+                                     : "the paper's Euclidean clustering, d_th 0.02 m");
+    std::printf("  %-20s %6s %14s %6s %6s %6s %14s\n", "category", "scenes", "found", "under",
+                "over", "lost", "extra/scene");
     nlohmann::json jm{{"categories", nlohmann::json::object()}, {"scenes", per_scene}};
     auto print = [&](const std::string& name, const Row& r) {
-      std::printf("  %-20s %6d %4d/%-4d %3.0f%% %6d %6d %6d %8d (%.2f)\n", name.c_str(), r.scenes, r.found, r.parts,
-                  100.0 * r.found / std::max(1, r.parts), r.under, r.over, r.lost, r.extra, double(r.extra) / std::max(1, r.scenes));
-      jm["categories"][name] = {{"scenes", r.scenes}, {"parts", r.parts}, {"found", r.found}, {"under", r.under},
-                                {"over", r.over}, {"lost", r.lost}, {"extra", r.extra}};
+      std::printf("  %-20s %6d %4d/%-4d %3.0f%% %6d %6d %6d %8d (%.2f)\n", name.c_str(), r.scenes,
+                  r.found, r.parts, 100.0 * r.found / std::max(1, r.parts), r.under, r.over, r.lost,
+                  r.extra, double(r.extra) / std::max(1, r.scenes));
+      jm["categories"][name] = {{"scenes", r.scenes}, {"parts", r.parts}, {"found", r.found},
+                                {"under", r.under},   {"over", r.over},   {"lost", r.lost},
+                                {"extra", r.extra}};
     };
     for (const auto& [name, r] : rows)
       if (name != "all") print(name, r);
     print("all", rows["all"]);
-    std::printf("  clustering time per scene (plane known): median %.1f ms, max %.1f ms\n", ms[ms.size() / 2], ms.back());
+    std::printf("  clustering time per scene (plane known): median %.1f ms, max %.1f ms\n",
+                ms[ms.size() / 2], ms.back());
     jm["cluster_ms_median"] = ms[ms.size() / 2];
     out["methods"][seg::MethodName(m)] = jm;
   }

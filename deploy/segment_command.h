@@ -1,5 +1,6 @@
 // `deixis segment CLOUD`: the segmentation of one PCD file or depth image, and `deixis
-// segment-score DIR`: both methods scored on a folder of labelled mOSD scenes (DESIGN.md section 9).
+// segment-score DIR`: both methods scored on a folder of labelled mOSD scenes (DESIGN.md section
+// 9).
 #pragma once
 
 #include <string>

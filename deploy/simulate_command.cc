@@ -1,7 +1,7 @@
 #include "deploy/simulate_command.h"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -10,10 +10,9 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
-
-#include <unistd.h>
 
 #include "graph/registry.h"
 #include "messages/messages.h"
@@ -28,11 +27,14 @@ namespace {
 double WallS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-Eigen::Vector3f V(const msg::Vec3* v) { return v ? Eigen::Vector3f(v->x(), v->y(), v->z()) : Eigen::Vector3f::Zero(); }
+Eigen::Vector3f V(const msg::Vec3* v) {
+  return v ? Eigen::Vector3f(v->x(), v->y(), v->z()) : Eigen::Vector3f::Zero();
+}
 
 }  // namespace
 
-void AttachEpisode(graph::Executor& exec, const graph::GraphSpec& spec, graph::Clock* clock, eval::Episode* e) {
+void AttachEpisode(graph::Executor& exec, const graph::GraphSpec& spec, graph::Clock* clock,
+                   eval::Episode* e) {
   for (const auto& t : spec.topics) {
     if (t.type == "TruthEvent") {
       (void)exec.Tap(t.name, [e](const graph::MessagePtr& m) {
@@ -44,15 +46,18 @@ void AttachEpisode(graph::Executor& exec, const graph::GraphSpec& spec, graph::C
             for (const auto* o : *x->objects()) e->objects.push_back(V(&o->position()));
           e->meant = x->meant_object();
         } else if (x->kind() == msg::TruthKind::Gesture) {
-          e->truth.push_back({static_cast<eval::GKind>(x->gesture()), x->begin_ns(), x->end_ns(), x->answer_to()});
+          e->truth.push_back(
+              {static_cast<eval::GKind>(x->gesture()), x->begin_ns(), x->end_ns(), x->answer_to()});
         } else {
-          e->utterances.push_back({x->text() && x->text()->str() == "yes", x->begin_ns(), x->end_ns(), WallS()});
+          e->utterances.push_back(
+              {x->text() && x->text()->str() == "yes", x->begin_ns(), x->end_ns(), WallS()});
         }
       });
     } else if (t.type == "GestureEvent") {
       (void)exec.Tap(t.name, [e, clock](const graph::MessagePtr& m) {
         if (const auto* g = m->As<msg::GestureEvent>())
-          e->recognised.push_back({static_cast<eval::GKind>(g->gesture()), clock->NowNs(), WallS()});
+          e->recognised.push_back(
+              {static_cast<eval::GKind>(g->gesture()), clock->NowNs(), WallS()});
       });
     } else if (t.type == "RobotCommand") {
       (void)exec.Tap(t.name, [e, clock](const graph::MessagePtr& m) {
@@ -65,13 +70,14 @@ void AttachEpisode(graph::Executor& exec, const graph::GraphSpec& spec, graph::C
         if (s == nullptr) return;
         if (s->state() == msg::RobotState::Progress && s->progress() == 0.0f)
           e->started_ns.emplace(s->command_id(), s->header()->stamp_ns());
-        if (s->state() == msg::RobotState::Completed) e->completed_ns.emplace(s->command_id(), s->header()->stamp_ns());
+        if (s->state() == msg::RobotState::Completed)
+          e->completed_ns.emplace(s->command_id(), s->header()->stamp_ns());
       });
     } else if (t.type == "PointingTarget") {
       (void)exec.Tap(t.name, [e, clock](const graph::MessagePtr& m) {
         if (const auto* p = m->As<msg::PointingTarget>())
-          e->targets.push_back({p->status() == msg::PointingStatus::Ok && p->target() != nullptr, V(p->target()),
-                                clock->NowNs(), WallS()});
+          e->targets.push_back({p->status() == msg::PointingStatus::Ok && p->target() != nullptr,
+                                V(p->target()), clock->NowNs(), WallS()});
       });
     } else if (t.type == "ObjectCandidates") {
       (void)exec.Tap(t.name, [e, clock](const graph::MessagePtr& m) {
@@ -89,7 +95,8 @@ void AttachEpisode(graph::Executor& exec, const graph::GraphSpec& spec, graph::C
       });
     } else if (t.type == "Answer") {
       (void)exec.Tap(t.name, [e, clock](const graph::MessagePtr& m) {
-        if (const auto* a = m->As<msg::Answer>()) e->spoken.push_back({static_cast<int>(a->value()), clock->NowNs(), WallS()});
+        if (const auto* a = m->As<msg::Answer>())
+          e->spoken.push_back({static_cast<int>(a->value()), clock->NowNs(), WallS()});
       });
     }
   }
@@ -110,7 +117,7 @@ std::string DrawScenario(uint64_t seed, int user, double voice_share, const sim:
     return std::clamp(std::normal_distribution<double>(m, s)(rng), lo, hi);
   };
   const sim::Defaults style = sim::DrawStyle(rng, pop);
-  const double height = normal(1.70, 0.09, 1.45, 1.95);   // adults' stature, both sexes
+  const double height = normal(1.70, 0.09, 1.45, 1.95);  // adults' stature, both sexes
   const double side = uni(0, 1) < 0.5 ? -1 : 1;
   const double px = side * uni(1.1, 1.5), pz = uni(2.0, 2.6);
   const double sensor = uni(0.6, 0.8);
@@ -131,26 +138,35 @@ std::string DrawScenario(uint64_t seed, int user, double voice_share, const sim:
   const char* arm = (side > 0) == near_arm ? "left" : "right";
   const bool voice = uni(0, 1) < voice_share;
   const double wave_at = uni(0.5, 1.5);
-  const double point_at = wave_at + style.wave_s * 1.3 + uni(2.0, 3.5);  // after the robot waved back
-  const double nod_after = uni(1.0, 2.5), shake_after = nod_after + style.nod_s * 1.3 + uni(1.0, 2.5);
+  const double point_at =
+      wave_at + style.wave_s * 1.3 + uni(2.0, 3.5);  // after the robot waved back
+  const double nod_after = uni(1.0, 2.5),
+               shake_after = nod_after + style.nod_s * 1.3 + uni(1.0, 2.5);
   std::string y = fmt::format(
       "# deixis simulate --seed {} : user {} (generated)\n"
       "sensor_height_m: {:.3f}\nduration_s: 150\nseed: {}\n"
       "person: {{height_m: {:.3f}, x: {:.3f}, z: {:.3f}}}\nobjects:\n",
       seed, user, sensor, seed * 7919 + static_cast<uint64_t>(user), height, px, pz);
-  for (size_t i = 0; i < kinds.size(); ++i) y += fmt::format("  - {{kind: {}, x: {:.3f}, z: {:.3f}}}\n", kinds[i], at[i].first, at[i].second);
+  for (size_t i = 0; i < kinds.size(); ++i)
+    y += fmt::format("  - {{kind: {}, x: {:.3f}, z: {:.3f}}}\n", kinds[i], at[i].first,
+                     at[i].second);
   y += fmt::format(
       "user:\n  answers: {}\n  reaction_s: {:.3f}\n  voice: {{pitch: {}, wpm: {}}}\n"
       "  aim_deg: {{elevation: {:.3f}, azimuth: {:.3f}, overshoot_m: {:.3f}}}\n"
-      "  style: {{wave_s: {:.3f}, wave_hz: {:.3f}, wave_swing_rad: {:.3f}, wave_centre_rad: {:.3f}, nod_s: {:.3f}, nod_hz: {:.3f}, "
-      "nod_face_deg: {:.3f}, shake_s: {:.3f}, shake_hz: {:.3f}, shake_face_deg: {:.3f}, point_hold_s: {:.3f}, "
+      "  style: {{wave_s: {:.3f}, wave_hz: {:.3f}, wave_swing_rad: {:.3f}, wave_centre_rad: "
+      "{:.3f}, nod_s: {:.3f}, nod_hz: {:.3f}, "
+      "nod_face_deg: {:.3f}, shake_s: {:.3f}, shake_hz: {:.3f}, shake_face_deg: {:.3f}, "
+      "point_hold_s: {:.3f}, "
       "point_elbow_rad: {:.3f}, point_hand_hip_m: {:.3f}, wave_style: {}}}\n",
       voice ? "voice" : "gesture", normal(0.8, 0.3, 0.3, 2.0), static_cast<int>(uni(20, 80)),
-      static_cast<int>(uni(130, 190)), normal(0, 2.0, -6, 6), normal(0, 2.0, -6, 6), normal(0.10, 0.08, -0.1, 0.35), style.wave_s, style.wave_hz,
-      style.wave_swing_rad, style.wave_centre_rad, style.nod_s, style.nod_hz, style.nod_face_deg, style.shake_s, style.shake_hz,
-      style.shake_face_deg, style.point_hold_s, style.point_elbow_rad, style.point_hand_hip_m, sim::WaveStyleName(style.wave_style));
+      static_cast<int>(uni(130, 190)), normal(0, 2.0, -6, 6), normal(0, 2.0, -6, 6),
+      normal(0.10, 0.08, -0.1, 0.35), style.wave_s, style.wave_hz, style.wave_swing_rad,
+      style.wave_centre_rad, style.nod_s, style.nod_hz, style.nod_face_deg, style.shake_s,
+      style.shake_hz, style.shake_face_deg, style.point_hold_s, style.point_elbow_rad,
+      style.point_hand_hip_m, sim::WaveStyleName(style.wave_style));
   y += fmt::format(
-      "screenplay:\n  - {{at_s: {:.3f}, do: wave, arm: {}}}\n  - {{at_s: {:.3f}, do: point, object: {}, arm: {}}}\n"
+      "screenplay:\n  - {{at_s: {:.3f}, do: wave, arm: {}}}\n  - {{at_s: {:.3f}, do: point, "
+      "object: {}, arm: {}}}\n"
       "  - {{after_done_s: {:.3f}, do: nod}}\n  - {{after_done_s: {:.3f}, do: shake}}\n",
       wave_at, arm, point_at, meant, arm, nod_after, shake_after);
   return y;
@@ -177,7 +193,9 @@ struct Stat {
     return s[std::min(s.size() - 1, static_cast<size_t>(std::ceil(0.95 * s.size())) - 1)];
   }
   nlohmann::json Json() const {
-    auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+    auto num = [](double x) {
+      return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+    };
     return {{"n", v.size()}, {"mean", num(Mean())}, {"std", num(Std())}, {"p95", num(P95())}};
   }
 };
@@ -190,11 +208,14 @@ int Simulate(const SimulateOptions& o) {
     return 2;
   }
   const std::string profile = fs::absolute(o.profile).string();
-  const fs::path out = o.out_dir.empty() ? fs::temp_directory_path() / fmt::format("deixis-simulate-{}", o.seed) : fs::path(o.out_dir);
+  const fs::path out = o.out_dir.empty()
+                           ? fs::temp_directory_path() / fmt::format("deixis-simulate-{}", o.seed)
+                           : fs::path(o.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) {
-    std::fprintf(stderr, "deixis simulate: cannot make %s: %s\n", out.c_str(), ec.message().c_str());
+    std::fprintf(stderr, "deixis simulate: cannot make %s: %s\n", out.c_str(),
+                 ec.message().c_str());
     return 1;
   }
   sim::Population pop;
@@ -216,12 +237,15 @@ int Simulate(const SimulateOptions& o) {
       voiced[i] = scenario.find("answers: voice") != std::string::npos;
       std::ofstream(dir / "scenario.yaml") << scenario;
       std::ofstream(dir / "profile.yaml")
-          << "# deixis simulate: user " << i << "; replay with `deixis run " << (dir / "profile.yaml").string() << " --fast`\n"
-          << "extends: " << profile << "\nname: simulate\noperators:\n  ingest:\n    params:\n      scenario: scenario.yaml\n"
+          << "# deixis simulate: user " << i << "; replay with `deixis run "
+          << (dir / "profile.yaml").string() << " --fast`\n"
+          << "extends: " << profile
+          << "\nname: simulate\noperators:\n  ingest:\n    params:\n      scenario: scenario.yaml\n"
           << "      truth: ground_truth.json\n  actuation:\n    params:\n      speech_out: none\n";
       graph::GraphSpec spec;
       std::vector<graph::ProfileError> perr;
-      if (!graph::LoadProfile((dir / "profile.yaml").string(), graph::Registry::Global(), &spec, &perr)) {
+      if (!graph::LoadProfile((dir / "profile.yaml").string(), graph::Registry::Global(), &spec,
+                              &perr)) {
         errors[i] = perr.empty() ? "cannot load the profile" : perr[0].ToString();
         continue;
       }
@@ -231,7 +255,8 @@ int Simulate(const SimulateOptions& o) {
       opt.clock = &clock;
       opt.quiet = true;
       std::unique_ptr<graph::Executor> exec;
-      if (auto st = graph::Executor::Create(spec, graph::Registry::Global(), opt, &exec); !st.ok()) {
+      if (auto st = graph::Executor::Create(spec, graph::Registry::Global(), opt, &exec);
+          !st.ok()) {
         errors[i] = st.message();
         continue;
       }
@@ -244,10 +269,12 @@ int Simulate(const SimulateOptions& o) {
       scores[i] = eval::ScoreEpisode(ep);
       const int n = ++done;
       std::lock_guard<std::mutex> lk(print_mu);
-      if (isatty(2) && (n % 10 == 0 || n == o.users)) std::fprintf(stderr, "\r  %d/%d users", n, o.users);
+      if (isatty(2) && (n % 10 == 0 || n == o.users))
+        std::fprintf(stderr, "\r  %d/%d users", n, o.users);
     }
   };
-  const int threads = std::max(1, o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = std::max(
+      1, o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<std::thread> pool;
   for (int k = 0; k < std::min(threads, o.users); ++k) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
@@ -257,7 +284,8 @@ int Simulate(const SimulateOptions& o) {
   for (int i = 0; i < o.users; ++i)
     if (!errors[i].empty()) {
       ++failed_runs;
-      if (failed_runs <= 3) std::fprintf(stderr, "deixis simulate: user %d: %s\n", i, errors[i].c_str());
+      if (failed_runs <= 3)
+        std::fprintf(stderr, "deixis simulate: user %d: %s\n", i, errors[i].c_str());
     }
   if (failed_runs == o.users) return 1;
 
@@ -296,38 +324,47 @@ int Simulate(const SimulateOptions& o) {
     if (s.pointing_error_m) pointing_error.v.push_back(*s.pointing_error_m);
   }
   const int ran = o.users - failed_runs;
-  std::printf("deixis simulate: %d users (seed %llu), %.1f s wall on %d threads; scenarios in %s\n\n", ran,
-              static_cast<unsigned long long>(o.seed), wall, std::min(threads, o.users), out.c_str());
+  std::printf(
+      "deixis simulate: %d users (seed %llu), %.1f s wall on %d threads; scenarios in %s\n\n", ran,
+      static_cast<unsigned long long>(o.seed), wall, std::min(threads, o.users), out.c_str());
   std::printf("Table 2 (simulated)  response time (s)       recognition      paper (30 tests)\n");
   const std::map<std::string, std::pair<std::string, std::string>> paper = {
-      {"wave", {"1.72 ± 0.62", "83.33%"}}, {"point_at", {"1.91 ± 0.67", "96.67%"}},
-      {"nod", {"1.99 ± 0.49", "73.33%"}}, {"negate", {"1.47 ± 0.47", "33.33%"}}};
+      {"wave", {"1.72 ± 0.62", "83.33%"}},
+      {"point_at", {"1.91 ± 0.67", "96.67%"}},
+      {"nod", {"1.99 ± 0.49", "73.33%"}},
+      {"negate", {"1.47 ± 0.47", "33.33%"}}};
   for (const char* k : {"wave", "point_at", "nod", "negate"}) {
     const Row& r = rows[k];
-    std::printf("  %-10s %6.2f ± %4.2f (p95 %5.2f)   %6.2f%% (%d/%d)   %s, %s\n", k, r.response.Mean(), r.response.Std(),
-                r.response.P95(), r.performed ? 100.0 * r.recognised / r.performed : NAN, r.recognised, r.performed,
+    std::printf("  %-10s %6.2f ± %4.2f (p95 %5.2f)   %6.2f%% (%d/%d)   %s, %s\n", k,
+                r.response.Mean(), r.response.Std(), r.response.P95(),
+                r.performed ? 100.0 * r.recognised / r.performed : NAN, r.recognised, r.performed,
                 paper.at(k).first.c_str(), paper.at(k).second.c_str());
   }
   if (utter > 0)
-    std::printf("  %-10s %6.2f ± %4.2f (p95 %5.2f)   %6.2f%% (%d/%d)   (not in the paper)\n", "voice", voice_response.Mean(),
-                voice_response.Std(), voice_response.P95(), 100.0 * utter_ok / utter, utter_ok, utter);
-  std::printf("  %-10s %6.1f ± %4.1f ms (p95 %5.1f)  %6.2f%% (%d/%d)   0.53 ± 0.29 s, 63.33%%\n", "object", detection_ms.Mean(),
-              detection_ms.Std(), detection_ms.P95(), attempts ? 100.0 * successes / attempts : NAN, successes, attempts);
-  std::printf("  pointed location to the object meant: %.3f ± %.3f m (p95 %.3f, n %zu)\n", pointing_error.Mean(),
-              pointing_error.Std(), pointing_error.P95(), pointing_error.v.size());
+    std::printf("  %-10s %6.2f ± %4.2f (p95 %5.2f)   %6.2f%% (%d/%d)   (not in the paper)\n",
+                "voice", voice_response.Mean(), voice_response.Std(), voice_response.P95(),
+                100.0 * utter_ok / utter, utter_ok, utter);
+  std::printf("  %-10s %6.1f ± %4.1f ms (p95 %5.1f)  %6.2f%% (%d/%d)   0.53 ± 0.29 s, 63.33%%\n",
+              "object", detection_ms.Mean(), detection_ms.Std(), detection_ms.P95(),
+              attempts ? 100.0 * successes / attempts : NAN, successes, attempts);
+  std::printf("  pointed location to the object meant: %.3f ± %.3f m (p95 %.3f, n %zu)\n",
+              pointing_error.Mean(), pointing_error.Std(), pointing_error.P95(),
+              pointing_error.v.size());
   std::string by_kind;
-  for (const auto& [k, n] : false_by_kind) by_kind += fmt::format("{}{} {}", by_kind.empty() ? "" : ", ", k, n);
+  for (const auto& [k, n] : false_by_kind)
+    by_kind += fmt::format("{}{} {}", by_kind.empty() ? "" : ", ", k, n);
   std::printf("  gestures recognised that nobody made: %d%s\n\n", false_gestures,
               by_kind.empty() ? "" : (" (" + by_kind + ")").c_str());
   std::printf("Table 3 (simulated)  failures by cause       paper\n");
-  const std::map<std::string, std::string> paper3 = {{"point_not_recognised", "(in Table 2)"},
-                                                     {"wrong_pointing_location", "3.33%"},
-                                                     {"object_not_detected_or_wrong_object", "16.67%"},
-                                                     {"disambiguation_failure", "3.33%"},
-                                                     {"navigation_error", "13.33%"}};
+  const std::map<std::string, std::string> paper3 = {
+      {"point_not_recognised", "(in Table 2)"},
+      {"wrong_pointing_location", "3.33%"},
+      {"object_not_detected_or_wrong_object", "16.67%"},
+      {"disambiguation_failure", "3.33%"},
+      {"navigation_error", "13.33%"}};
   for (const auto& c : eval::FailureCauses())
-    std::printf("  %-36s %6.2f%% (%d)   %s\n", c.c_str(), attempts ? 100.0 * failures[c] / attempts : NAN, failures[c],
-                paper3.at(c).c_str());
+    std::printf("  %-36s %6.2f%% (%d)   %s\n", c.c_str(),
+                attempts ? 100.0 * failures[c] / attempts : NAN, failures[c], paper3.at(c).c_str());
   if (failed_runs) std::printf("  runs that failed to run: %d (first errors above)\n", failed_runs);
 
   if (!o.json.empty()) {
@@ -338,15 +375,19 @@ int Simulate(const SimulateOptions& o) {
     j["wall_s"] = wall;
     for (const char* k : {"wave", "point_at", "nod", "negate"}) {
       const Row& r = rows[k];
-      j["gestures"][k] = {{"performed", r.performed},
-                          {"recognised", r.recognised},
-                          {"recognition_rate", r.performed ? nlohmann::json(1.0 * r.recognised / r.performed) : nlohmann::json(nullptr)},
-                          {"response_s", r.response.Json()}};
+      j["gestures"][k] = {
+          {"performed", r.performed},
+          {"recognised", r.recognised},
+          {"recognition_rate", r.performed ? nlohmann::json(1.0 * r.recognised / r.performed)
+                                           : nlohmann::json(nullptr)},
+          {"response_s", r.response.Json()}};
     }
-    j["voice_answers"] = {{"spoken", utter}, {"understood", utter_ok}, {"response_s", voice_response.Json()}};
+    j["voice_answers"] = {
+        {"spoken", utter}, {"understood", utter_ok}, {"response_s", voice_response.Json()}};
     j["object_detection"] = {{"attempts", attempts},
                              {"successes", successes},
-                             {"success_rate", attempts ? nlohmann::json(1.0 * successes / attempts) : nlohmann::json(nullptr)},
+                             {"success_rate", attempts ? nlohmann::json(1.0 * successes / attempts)
+                                                       : nlohmann::json(nullptr)},
                              {"time_ms", detection_ms.Json()}};
     j["pointing_error_m"] = pointing_error.Json();
     j["false_gestures"] = false_gestures;

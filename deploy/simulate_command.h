@@ -13,13 +13,14 @@ namespace deixis::cli {
 
 // Records on `e` what the graph publishes on its truth, gesture, pointing, object, decision,
 // answer and robot topics (found by message type).
-void AttachEpisode(graph::Executor& exec, const graph::GraphSpec& spec, graph::Clock* clock, eval::Episode* e);
+void AttachEpisode(graph::Executor& exec, const graph::GraphSpec& spec, graph::Clock* clock,
+                   eval::Episode* e);
 
 struct SimulateOptions {
   int users = 30;
   uint64_t seed = 1;
-  std::string profile;      // the graph (default: profiles/sim.yaml next to the program's sources)
-  std::string out_dir;      // each user's scenario, profile and ground truth
+  std::string profile;  // the graph (default: profiles/sim.yaml next to the program's sources)
+  std::string out_dir;  // each user's scenario, profile and ground truth
   std::string json;
   double voice_share = 0.25;  // users who answer by voice rather than a nod or shake
   int threads = 0;            // 0: the machine's cores

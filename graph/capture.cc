@@ -10,35 +10,42 @@
 
 namespace deixis::graph {
 
-Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock, bool virtual_clock,
-                       const std::vector<std::string>& topics, const std::string& path, std::unique_ptr<Recorder>* out,
-                       Visualization* viz, bool invocations) {
+Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock,
+                       bool virtual_clock, const std::vector<std::string>& topics,
+                       const std::string& path, std::unique_ptr<Recorder>* out, Visualization* viz,
+                       bool invocations) {
   auto r = std::unique_ptr<Recorder>(new Recorder());
   r->path_ = path;
   r->viz_ = viz;
   DEIXIS_RETURN_IF_ERROR(mcap::Writer::Open(path, "deixis", &r->w_));
   Recorder* self = r.get();
   for (const auto& t : spec.topics) {
-    if (!topics.empty() && std::find(topics.begin(), topics.end(), t.name) == topics.end()) continue;
+    if (!topics.empty() && std::find(topics.begin(), topics.end(), t.name) == topics.end())
+      continue;
     const uint8_t* bfbs = nullptr;
     size_t size = 0;
-    if (!msg::BinarySchema(t.type, &bfbs, &size)) return Internal(fmt::format("no binary schema for message type {}", t.type));
-    const uint16_t schema = r->w_->AddSchema("deixis.msg." + t.type, "flatbuffer", std::vector<uint8_t>(bfbs, bfbs + size));
+    if (!msg::BinarySchema(t.type, &bfbs, &size))
+      return Internal(fmt::format("no binary schema for message type {}", t.type));
+    const uint16_t schema = r->w_->AddSchema("deixis.msg." + t.type, "flatbuffer",
+                                             std::vector<uint8_t>(bfbs, bfbs + size));
     const std::string producer = t.producer >= 0 ? spec.operators[t.producer].name : "runtime";
     const uint16_t channel = r->w_->AddChannel(
         schema, t.name, "flatbuffer",
         {{"type", t.type},
          {"producer", producer},
          {"clock", virtual_clock ? "virtual" : "steady"},
-         {"start_ns", std::to_string(clock->NowNs())},  // the run's start: replay starts its clock there
+         {"start_ns",
+          std::to_string(clock->NowNs())},  // the run's start: replay starts its clock there
          {"profile", spec.file}});
     Status st = exec.Tap(t.name, [self, channel, clock, type = t.type](const MessagePtr& m) {
       const msg::Header* h = msg::HeaderOf(m->data());
       const int64_t now = clock->NowNs();
       std::lock_guard<std::mutex> lk(self->mu_);
       if (!self->error_.ok()) return;
-      self->error_ = self->w_->Write(channel, h ? static_cast<uint32_t>(h->seq()) : 0, static_cast<uint64_t>(std::max<int64_t>(now, 0)),
-                                     h ? static_cast<uint64_t>(std::max<int64_t>(h->stamp_ns(), 0)) : 0, m->data(), m->size());
+      self->error_ = self->w_->Write(
+          channel, h ? static_cast<uint32_t>(h->seq()) : 0,
+          static_cast<uint64_t>(std::max<int64_t>(now, 0)),
+          h ? static_cast<uint64_t>(std::max<int64_t>(h->stamp_ns(), 0)) : 0, m->data(), m->size());
       if (self->viz_ != nullptr) self->WriteViz(type, m, now);
     });
     if (!st.ok()) {
@@ -46,7 +53,8 @@ Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock
     }
   }
   for (const auto& name : topics)
-    if (spec.TopicIndex(name) < 0) return InvalidArgument(fmt::format("no topic '{}' to record", name));
+    if (spec.TopicIndex(name) < 0)
+      return InvalidArgument(fmt::format("no topic '{}' to record", name));
   if (invocations) {
     const RunReport before = exec.Report();
     r->log_metadata_ = {{"process", before.process},
@@ -55,7 +63,8 @@ Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock
                         {"clock", virtual_clock ? "virtual" : "steady"},
                         {"start_ns", std::to_string(clock->NowNs())},
                         {"profile", spec.file}};
-    DEIXIS_RETURN_IF_ERROR(exec.LogInvocations([self, clock](const OperatorSpec& op, std::vector<uint8_t> batch) {
+    DEIXIS_RETURN_IF_ERROR(exec.LogInvocations([self, clock](const OperatorSpec& op,
+                                                             std::vector<uint8_t> batch) {
       const int64_t now = clock->NowNs();
       std::lock_guard<std::mutex> lk(self->mu_);
       if (!self->error_.ok()) return;
@@ -63,7 +72,8 @@ Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock
       if (it == self->log_channels_.end()) {
         auto md = self->log_metadata_;
         md["operator"] = op.name;
-        md["operator_type"] = op.type;  // not "type": on the other channels that names the message type
+        md["operator_type"] =
+            op.type;  // not "type": on the other channels that names the message type
         md["inputs"] = std::to_string(op.inputs.size());
         const uint16_t ch = self->w_->AddChannel(0, std::string(kInvocationTopicPrefix) + op.name,
                                                  std::string(kInvocationEncoding), md);
@@ -71,7 +81,8 @@ Status Recorder::Start(Executor& exec, const GraphSpec& spec, const Clock* clock
       }
       const uint64_t t = static_cast<uint64_t>(std::max<int64_t>(now, 0));
       self->log_bytes_ += batch.size();
-      self->error_ = self->w_->Write(it->second.first, it->second.second++, t, t, batch.data(), batch.size());
+      self->error_ =
+          self->w_->Write(it->second.first, it->second.second++, t, t, batch.data(), batch.size());
     }));
   }
   *out = std::move(r);
@@ -90,7 +101,10 @@ void Recorder::WriteViz(std::string_view type, const MessagePtr& m, int64_t now)
         return;
       }
       const uint16_t schema = w_->AddSchema(o.schema, "flatbuffer", bfbs);
-      it = viz_channels_.emplace(o.topic, w_->AddChannel(schema, o.topic, "flatbuffer", {{"visualization", "foxglove"}})).first;
+      it = viz_channels_
+               .emplace(o.topic, w_->AddChannel(schema, o.topic, "flatbuffer",
+                                                {{"visualization", "foxglove"}}))
+               .first;
     }
     const uint64_t t = static_cast<uint64_t>(std::max<int64_t>(now, 0));
     error_ = w_->Write(it->second, viz_seq_[o.topic]++, t, t, o.data.data(), o.data.size());

@@ -5,9 +5,9 @@
 
 #include <map>
 #include <memory>
-#include <string_view>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "graph/clock.h"
@@ -27,7 +27,8 @@ class Visualization {
     std::vector<uint8_t> data;
   };
   // What a message of `type` becomes, at `log_ns`.
-  virtual void Derive(std::string_view type, const uint8_t* data, int64_t log_ns, std::vector<Out>* out) = 0;
+  virtual void Derive(std::string_view type, const uint8_t* data, int64_t log_ns,
+                      std::vector<Out>* out) = 0;
   // The binary schema of a Foxglove type.
   virtual bool Schema(const std::string& name, std::vector<uint8_t>* bfbs) const = 0;
 };
@@ -41,8 +42,9 @@ class Recorder {
   // (the default), what each operator of the process saw, a channel `invocations/<operator>` each
   // (graph/invocation_log.h): what exact replay needs.
   static Status Start(Executor& exec, const GraphSpec& spec, const Clock* clock, bool virtual_clock,
-                      const std::vector<std::string>& topics, const std::string& path, std::unique_ptr<Recorder>* out,
-                      Visualization* viz = nullptr, bool invocations = true);
+                      const std::vector<std::string>& topics, const std::string& path,
+                      std::unique_ptr<Recorder>* out, Visualization* viz = nullptr,
+                      bool invocations = true);
   // Writes the summary; the capture is readable (up to its last chunk) even without it.
   Status Finish();
   uint64_t messages() const;
@@ -58,7 +60,8 @@ class Recorder {
   Visualization* viz_ = nullptr;
   std::map<std::string, uint16_t> viz_channels_;
   std::map<std::string, uint32_t> viz_seq_;
-  std::map<std::string, std::pair<uint16_t, uint32_t>> log_channels_;  // operator -> channel, next batch
+  std::map<std::string, std::pair<uint16_t, uint32_t>>
+      log_channels_;  // operator -> channel, next batch
   std::map<std::string, std::string> log_metadata_;
   uint64_t log_bytes_ = 0;
   Status error_;

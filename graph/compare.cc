@@ -1,7 +1,7 @@
 #include "graph/compare.h"
 
-#include <fmt/format.h>
 #include <flatbuffers/reflection.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,7 +27,8 @@ class Comparer {
 
   std::optional<FieldDifference> Table(const flatbuffers::Table* a, const flatbuffers::Table* b,
                                        const reflection::Object& obj, const std::string& path) {
-    if ((a == nullptr) != (b == nullptr)) return Diff(path, a ? "present" : "absent", b ? "present" : "absent");
+    if ((a == nullptr) != (b == nullptr))
+      return Diff(path, a ? "present" : "absent", b ? "present" : "absent");
     if (a == nullptr) return std::nullopt;
     for (const auto* f : *obj.fields()) {
       const std::string p = path.empty() ? f->name()->str() : path + "." + f->name()->str();
@@ -50,12 +51,17 @@ class Comparer {
         if (sub.is_struct()) {
           const auto* x = flatbuffers::GetFieldStruct(*a, *f);
           const auto* y = flatbuffers::GetFieldStruct(*b, *f);
-          if ((x == nullptr) != (y == nullptr)) return Diff(p, x ? "present" : "absent", y ? "present" : "absent");
+          if ((x == nullptr) != (y == nullptr))
+            return Diff(p, x ? "present" : "absent", y ? "present" : "absent");
           if (x) {
-            if (auto d = Struct(reinterpret_cast<const uint8_t*>(x), reinterpret_cast<const uint8_t*>(y), sub, p)) return d;
+            if (auto d = Struct(reinterpret_cast<const uint8_t*>(x),
+                                reinterpret_cast<const uint8_t*>(y), sub, p))
+              return d;
           }
         } else {
-          if (auto d = Table(flatbuffers::GetFieldT(*a, *f), flatbuffers::GetFieldT(*b, *f), sub, p)) return d;
+          if (auto d =
+                  Table(flatbuffers::GetFieldT(*a, *f), flatbuffers::GetFieldT(*b, *f), sub, p))
+            return d;
         }
       } else if (t == BaseType::Vector) {
         if (auto d = Vector(*a, *b, *f, p)) return d;
@@ -66,8 +72,8 @@ class Comparer {
   }
 
  private:
-  std::optional<FieldDifference> Struct(const uint8_t* a, const uint8_t* b, const reflection::Object& obj,
-                                        const std::string& path) {
+  std::optional<FieldDifference> Struct(const uint8_t* a, const uint8_t* b,
+                                        const reflection::Object& obj, const std::string& path) {
     for (const auto* f : *obj.fields()) {
       const std::string p = path + "." + f->name()->str();
       const BaseType t = f->type()->base_type();
@@ -95,10 +101,12 @@ class Comparer {
     for (size_t i = 0; i < nx; ++i) {
       const std::string p = fmt::format("{}[{}]", path, i);
       if (IsInteger(e)) {
-        const int64_t u = flatbuffers::GetAnyVectorElemI(x, e, i), v = flatbuffers::GetAnyVectorElemI(y, e, i);
+        const int64_t u = flatbuffers::GetAnyVectorElemI(x, e, i),
+                      v = flatbuffers::GetAnyVectorElemI(y, e, i);
         if (u != v) return Diff(p, u, v);
       } else if (IsFloat(e)) {
-        const double u = flatbuffers::GetAnyVectorElemF(x, e, i), v = flatbuffers::GetAnyVectorElemF(y, e, i);
+        const double u = flatbuffers::GetAnyVectorElemF(x, e, i),
+                     v = flatbuffers::GetAnyVectorElemF(y, e, i);
         if (!Same(u, v)) return Diff(p, u, v);
       } else if (e == BaseType::String) {
         const auto* u = flatbuffers::GetAnyVectorElemPointer<const flatbuffers::String>(x, i);
@@ -107,12 +115,16 @@ class Comparer {
       } else if (e == BaseType::Obj) {
         const reflection::Object& sub = *s_.objects()->Get(f.type()->index());
         if (sub.is_struct()) {
-          const uint8_t* base_x = reinterpret_cast<const uint8_t*>(x) + sizeof(flatbuffers::uoffset_t);
-          const uint8_t* base_y = reinterpret_cast<const uint8_t*>(y) + sizeof(flatbuffers::uoffset_t);
-          if (auto d = Struct(base_x + i * sub.bytesize(), base_y + i * sub.bytesize(), sub, p)) return d;
+          const uint8_t* base_x =
+              reinterpret_cast<const uint8_t*>(x) + sizeof(flatbuffers::uoffset_t);
+          const uint8_t* base_y =
+              reinterpret_cast<const uint8_t*>(y) + sizeof(flatbuffers::uoffset_t);
+          if (auto d = Struct(base_x + i * sub.bytesize(), base_y + i * sub.bytesize(), sub, p))
+            return d;
         } else {
           if (auto d = Table(flatbuffers::GetAnyVectorElemPointer<const flatbuffers::Table>(x, i),
-                             flatbuffers::GetAnyVectorElemPointer<const flatbuffers::Table>(y, i), sub, p))
+                             flatbuffers::GetAnyVectorElemPointer<const flatbuffers::Table>(y, i),
+                             sub, p))
             return d;
         }
       }
@@ -123,18 +135,23 @@ class Comparer {
   bool Differs(const reflection::Field& f, int64_t x, int64_t y) const {
     if (x == y) return false;
     if (o_.measure_times && IsTimeField(f)) {
-      if (o_.max_time_shift_ns != nullptr) *o_.max_time_shift_ns = std::max<int64_t>(*o_.max_time_shift_ns, std::llabs(x - y));
+      if (o_.max_time_shift_ns != nullptr)
+        *o_.max_time_shift_ns = std::max<int64_t>(*o_.max_time_shift_ns, std::llabs(x - y));
       return false;
     }
     if (o_.time_tolerance_ns > 0 && IsTimeField(f)) return std::llabs(x - y) > o_.time_tolerance_ns;
     return true;
   }
   static bool Same(double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); }
-  static FieldDifference Diff(const std::string& p, int64_t x, int64_t y) { return {p, std::to_string(x), std::to_string(y)}; }
+  static FieldDifference Diff(const std::string& p, int64_t x, int64_t y) {
+    return {p, std::to_string(x), std::to_string(y)};
+  }
   static FieldDifference Diff(const std::string& p, double x, double y) {
     return {p, fmt::format("{:.9g}", x), fmt::format("{:.9g}", y)};
   }
-  static FieldDifference Diff(const std::string& p, std::string x, std::string y) { return {p, std::move(x), std::move(y)}; }
+  static FieldDifference Diff(const std::string& p, std::string x, std::string y) {
+    return {p, std::move(x), std::move(y)};
+  }
 
   const reflection::Schema& s_;
   const CompareOptions& o_;
@@ -142,11 +159,12 @@ class Comparer {
 
 }  // namespace
 
-std::optional<FieldDifference> CompareMessages(const uint8_t* bfbs, const uint8_t* expected, const uint8_t* got,
-                                               const CompareOptions& options) {
+std::optional<FieldDifference> CompareMessages(const uint8_t* bfbs, const uint8_t* expected,
+                                               const uint8_t* got, const CompareOptions& options) {
   const reflection::Schema* schema = reflection::GetSchema(bfbs);
   Comparer c(*schema, options);
-  return c.Table(flatbuffers::GetAnyRoot(expected), flatbuffers::GetAnyRoot(got), *schema->root_table(), "");
+  return c.Table(flatbuffers::GetAnyRoot(expected), flatbuffers::GetAnyRoot(got),
+                 *schema->root_table(), "");
 }
 
 }  // namespace deixis::graph

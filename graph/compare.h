@@ -28,7 +28,7 @@ struct CompareOptions {
 };
 
 // nullopt when equal. `bfbs` is the root type's binary schema; both buffers must be verified.
-std::optional<FieldDifference> CompareMessages(const uint8_t* bfbs, const uint8_t* expected, const uint8_t* got,
-                                               const CompareOptions& options);
+std::optional<FieldDifference> CompareMessages(const uint8_t* bfbs, const uint8_t* expected,
+                                               const uint8_t* got, const CompareOptions& options);
 
 }  // namespace deixis::graph

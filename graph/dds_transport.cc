@@ -9,8 +9,8 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <fstream>
 #include <mutex>
@@ -22,8 +22,9 @@ namespace deixis::graph::dds {
 
 namespace {
 
-const dds_topic_descriptor_t* kDescriptors[] = {&deixis_dds_Envelope4K_desc, &deixis_dds_Envelope64K_desc,
-                                                &deixis_dds_Envelope512K_desc, &deixis_dds_Envelope2M_desc};
+const dds_topic_descriptor_t* kDescriptors[] = {
+    &deixis_dds_Envelope4K_desc, &deixis_dds_Envelope64K_desc, &deixis_dds_Envelope512K_desc,
+    &deixis_dds_Envelope2M_desc};
 const size_t kSampleSizes[] = {sizeof(deixis_dds_Envelope4K), sizeof(deixis_dds_Envelope64K),
                                sizeof(deixis_dds_Envelope512K), sizeof(deixis_dds_Envelope2M)};
 static_assert(sizeof(deixis_dds_Envelope4K::data) == kSizeClasses[0]);
@@ -44,11 +45,16 @@ dds_qos_t* MessageQos(const TopicQos& t, bool network_only = false) {
   // Shared memory allows only volatile, keep-last at most 16 and no DDS deadline: the runtime
   // monitors deadlines itself from the headers' stamps.
   dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, t.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
+  dds_qset_reliability(q, t.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+                       DDS_SECS(1));
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, t.depth);
-  dds_qset_durability(q, t.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
-  if (t.transient_local) dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, t.depth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
-  dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(2));  // a lost writer is known within 2 s
+  dds_qset_durability(q,
+                      t.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  if (t.transient_local)
+    dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, t.depth, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC,
+                      DDS_SECS(2));  // a lost writer is known within 2 s
   // A topic shared memory cannot carry is kept off it explicitly: Cyclone takes an entity to
   // iceoryx only with an infinite DDS deadline, so a finite one (a year: never missed) sends it
   // over the network path. Both ends get it, so their QoS stay compatible.
@@ -58,7 +64,8 @@ dds_qos_t* MessageQos(const TopicQos& t, bool network_only = false) {
 
 class DdsWriter final : public Writer {
  public:
-  DdsWriter(dds_entity_t w, int cls, std::string topic) : w_(w), cls_(cls), topic_(std::move(topic)) {
+  DdsWriter(dds_entity_t w, int cls, std::string topic)
+      : w_(w), cls_(cls), topic_(std::move(topic)) {
     zero_copy_ = dds_is_loan_available(w_);
     if (!zero_copy_) heap_.resize(kSampleSizes[cls_]);
   }
@@ -82,24 +89,30 @@ class DdsWriter final : public Writer {
     *capacity = kSizeClasses[cls_];
     return OkStatus();
   }
-  Status Publish(size_t size) override { return PublishAt(kSizeClasses[cls_] - std::min(size, kSizeClasses[cls_]), size); }
+  Status Publish(size_t size) override {
+    return PublishAt(kSizeClasses[cls_] - std::min(size, kSizeClasses[cls_]), size);
+  }
   // The message lies at `offset` in the loaned envelope's data.
   Status PublishAt(size_t offset, size_t size) {
-    if (loaned_ == nullptr) return FailedPrecondition(fmt::format("topic {}: nothing loaned to publish", topic_));
+    if (loaned_ == nullptr)
+      return FailedPrecondition(fmt::format("topic {}: nothing loaned to publish", topic_));
     if (size > kSizeClasses[cls_])
-      return InvalidArgument(fmt::format("topic {}: a {} byte message does not fit its {} byte envelope", topic_, size,
-                                         kSizeClasses[cls_]));
+      return InvalidArgument(
+          fmt::format("topic {}: a {} byte message does not fit its {} byte envelope", topic_, size,
+                      kSizeClasses[cls_]));
     loaned_->offset = static_cast<uint32_t>(offset);
     loaned_->size = static_cast<uint32_t>(size);
     EnvelopeView* s = loaned_;
     loaned_ = nullptr;
-    if (dds_return_t rc = dds_write(w_, s); rc != DDS_RETCODE_OK) return DdsError(fmt::format("writing on {}", topic_), rc);
+    if (dds_return_t rc = dds_write(w_, s); rc != DDS_RETCODE_OK)
+      return DdsError(fmt::format("writing on {}", topic_), rc);
     return OkStatus();
   }
   Status Write(const uint8_t* data, size_t size) override {
     if (size > kSizeClasses[cls_])
-      return InvalidArgument(fmt::format("topic {}: a {} byte message does not fit its {} byte envelope", topic_, size,
-                                         kSizeClasses[cls_]));
+      return InvalidArgument(
+          fmt::format("topic {}: a {} byte message does not fit its {} byte envelope", topic_, size,
+                      kSizeClasses[cls_]));
     uint8_t* buf = nullptr;
     size_t cap = 0;
     DEIXIS_RETURN_IF_ERROR(Loan(&buf, &cap));
@@ -142,13 +155,16 @@ class DdsVariableWriter final : public Writer {
     sample.data._maximum = sample.data._length = static_cast<uint32_t>(size);
     sample.data._buffer = const_cast<uint8_t*>(data);  // read, never freed: _release stays false
     sample.data._release = false;
-    if (dds_return_t rc = dds_write(w_, &sample); rc != DDS_RETCODE_OK) return DdsError(fmt::format("writing on {}", topic_), rc);
+    if (dds_return_t rc = dds_write(w_, &sample); rc != DDS_RETCODE_OK)
+      return DdsError(fmt::format("writing on {}", topic_), rc);
     return OkStatus();
   }
 
  private:
   Status TooBig(size_t size) const {
-    return InvalidArgument(fmt::format("topic {}: a {} byte message is larger than its topic's {} bytes", topic_, size, capacity_));
+    return InvalidArgument(
+        fmt::format("topic {}: a {} byte message is larger than its topic's {} bytes", topic_, size,
+                    capacity_));
   }
   dds_entity_t w_;
   size_t capacity_;
@@ -166,8 +182,10 @@ struct ReaderListener {
   static void OnChanged(dds_entity_t, const dds_liveliness_changed_status_t status, void* arg) {
     auto* self = static_cast<ReaderListener*>(arg);
     if (!self->fn) return;
-    if (status.alive_count == 0 && status.alive_count_change < 0) self->fn(false);
-    else if (status.alive_count_change > 0 && status.alive_count == 1) self->fn(true);
+    if (status.alive_count == 0 && status.alive_count_change < 0)
+      self->fn(false);
+    else if (status.alive_count_change > 0 && status.alive_count == 1)
+      self->fn(true);
   }
 };
 
@@ -243,8 +261,8 @@ class DdsReader final : public Reader {
         }
         const EnvelopeView* env = InPlace(sd[i], &m.hold);
         // A malformed envelope (offset and size outside its data) is dropped, never read.
-        if (env != nullptr &&
-            EnvelopeMessage(reinterpret_cast<const uint8_t*>(env), kHeader + kSizeClasses[cls_], &m.data, &m.size))
+        if (env != nullptr && EnvelopeMessage(reinterpret_cast<const uint8_t*>(env),
+                                              kHeader + kSizeClasses[cls_], &m.data, &m.size))
           fn_(std::move(m));
       }
     }
@@ -255,7 +273,9 @@ class DdsReader final : public Reader {
   // envelope of octets is its own CDR after the 4-byte encapsulation header, when little endian.
   const EnvelopeView* InPlace(struct ddsi_serdata* sd, std::shared_ptr<const void>* hold) {
     if (sd->iox_chunk != nullptr) {
-      *hold = std::shared_ptr<const void>(sd, [](const void* p) { ddsi_serdata_unref(static_cast<ddsi_serdata*>(const_cast<void*>(p))); });
+      *hold = std::shared_ptr<const void>(sd, [](const void* p) {
+        ddsi_serdata_unref(static_cast<ddsi_serdata*>(const_cast<void*>(p)));
+      });
       return static_cast<const EnvelopeView*>(sd->iox_chunk);
     }
     const size_t need = kCdrHeader + kHeader + kSizeClasses[cls_];
@@ -328,9 +348,13 @@ void ReaderListener::OnData(dds_entity_t, void* arg) {
 
 class DdsParticipant final : public Participant {
  public:
-  DdsParticipant(dds_entity_t p, dds_entity_t domain, std::string system, bool shm, std::vector<size_t> pools,
-                 std::string pools_source)
-      : p_(p), domain_(domain), system_(std::move(system)), shm_(shm), pools_(std::move(pools)),
+  DdsParticipant(dds_entity_t p, dds_entity_t domain, std::string system, bool shm,
+                 std::vector<size_t> pools, std::string pools_source)
+      : p_(p),
+        domain_(domain),
+        system_(std::move(system)),
+        shm_(shm),
+        pools_(std::move(pools)),
         pools_source_(std::move(pools_source)) {}
   ~DdsParticipant() override {
     dds_delete(p_);
@@ -362,8 +386,8 @@ class DdsParticipant final : public Participant {
     return OkStatus();
   }
   Status CreateReader(const std::string& topic, size_t max_bytes, std::function<void(Received)> fn,
-                      std::unique_ptr<Reader>* out, std::function<void(bool)> on_liveliness, const TopicQos& qos,
-                      bool inline_delivery, bool variable_size) override {
+                      std::unique_ptr<Reader>* out, std::function<void(bool)> on_liveliness,
+                      const TopicQos& qos, bool inline_delivery, bool variable_size) override {
     int cls = 0;
     dds_entity_t t = 0;
     DEIXIS_RETURN_IF_ERROR(Topic(topic, max_bytes, qos, &t, &cls, variable_size));
@@ -379,34 +403,39 @@ class DdsParticipant final : public Participant {
     dds_delete_listener(l);
     dds_delete_qos(q);
     if (r < 0) return DdsError(fmt::format("creating the reader of {}", topic), r);
-    *out = std::make_unique<DdsReader>(p_, r, cls, std::move(fn), std::move(sink), inline_delivery, variable_size);
+    *out = std::make_unique<DdsReader>(p_, r, cls, std::move(fn), std::move(sink), inline_delivery,
+                                       variable_size);
     return OkStatus();
   }
 
  private:
   // Whether the running RouDi has a pool for the topic's envelope (else a loan would abort the
   // process); true when shared memory is not in use or the QoS keeps the topic off it anyway.
-  bool PoolsHold(const std::string& topic, int cls, const TopicQos& qos, std::string* warning) const {
+  bool PoolsHold(const std::string& topic, int cls, const TopicQos& qos,
+                 std::string* warning) const {
     if (!shm_ || !SharedMemoryCanCarry(qos)) return true;
     const size_t need = kSampleSizes[cls] + kChunkOverhead;
     size_t largest = 0;
     for (size_t p : pools_) largest = std::max(largest, p);
     if (largest >= need) return true;
     if (warning != nullptr)
-      *warning = fmt::format("topic {}: a loan of its {} byte envelope needs a {} byte chunk, but the largest memory "
-                             "pool of the running RouDi ({}) holds {} bytes: over the network path instead",
-                             topic, kSampleSizes[cls], need, pools_source_, largest);
+      *warning = fmt::format(
+          "topic {}: a loan of its {} byte envelope needs a {} byte chunk, but the largest memory "
+          "pool of the running RouDi ({}) holds {} bytes: over the network path instead",
+          topic, kSampleSizes[cls], need, pools_source_, largest);
     return false;
   }
-  Status Topic(const std::string& topic, size_t max_bytes, const TopicQos& qos, dds_entity_t* t, int* cls,
-               bool variable_size) {
+  Status Topic(const std::string& topic, size_t max_bytes, const TopicQos& qos, dds_entity_t* t,
+               int* cls, bool variable_size) {
     *cls = SizeClassFor(max_bytes);
     if (*cls < 0)
-      return InvalidArgument(fmt::format("topic {}: messages of up to {} bytes exceed the largest envelope ({} bytes)", topic,
-                                         max_bytes, kSizeClasses[3]));
+      return InvalidArgument(
+          fmt::format("topic {}: messages of up to {} bytes exceed the largest envelope ({} bytes)",
+                      topic, max_bytes, kSizeClasses[3]));
     const std::string name = DdsTopicName(system_, topic, variable_size);
     dds_qos_t* q = MessageQos(qos, variable_size);
-    *t = dds_create_topic(p_, variable_size ? &deixis_dds_EnvelopeVar_desc : kDescriptors[*cls], name.c_str(), q, nullptr);
+    *t = dds_create_topic(p_, variable_size ? &deixis_dds_EnvelopeVar_desc : kDescriptors[*cls],
+                          name.c_str(), q, nullptr);
     dds_delete_qos(q);
     if (*t < 0) return DdsError(fmt::format("creating topic {}", name), *t);
     return OkStatus();
@@ -445,10 +474,12 @@ std::string DdsTopicName(const std::string& system, const std::string& topic, bo
   return name;
 }
 
-bool VariableEnvelopeMessage(const uint8_t* cdr, size_t bytes, size_t max_size, const uint8_t** data, size_t* size) {
+bool VariableEnvelopeMessage(const uint8_t* cdr, size_t bytes, size_t max_size,
+                             const uint8_t** data, size_t* size) {
   // Little-endian CDR, {0x00, 0x01} (XCDR1) or {0x00, 0x07} (XCDR2), two option bytes, then the
   // sequence's uint32 length and its bytes (a final struct of one sequence: alike in both).
-  if (bytes < 8 || cdr[0] != 0x00 || (cdr[1] != 0x01 && cdr[1] != 0x07)) return false;  // XCDR1 or XCDR2
+  if (bytes < 8 || cdr[0] != 0x00 || (cdr[1] != 0x01 && cdr[1] != 0x07))
+    return false;  // XCDR1 or XCDR2
   uint32_t n = 0;
   std::memcpy(&n, cdr + 4, 4);
   if (n == 0 || n > max_size || n > bytes - 8) return false;
@@ -527,7 +558,8 @@ std::string CycloneConfig(const Options& o, bool shared_memory) {
       "<CycloneDDS><Domain id=\"any\">"
       "<General><Interfaces><NetworkInterface address=\"{}\"/></Interfaces>"
       "<AllowMulticast>{}</AllowMulticast></General>"
-      "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>"
+      "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60</"
+      "MaxAutoParticipantIndex>"
       "<Peers>{}</Peers><LeaseDuration>2s</LeaseDuration></Discovery>"
       "<SharedMemory><Enable>{}</Enable><LogLevel>warn</LogLevel></SharedMemory>"
       "</Domain></CycloneDDS>",
@@ -537,15 +569,17 @@ std::string CycloneConfig(const Options& o, bool shared_memory) {
 std::string RouDiConfig(const std::vector<size_t>& payload_classes, int chunks_per_class) {
   std::string toml = "[general]\nversion = 1\n\n[[segment]]\n\n";
   for (size_t p : payload_classes)
-    toml += fmt::format("[[segment.mempool]]\nsize = {}\ncount = {}\n\n", (p + kHeader + kChunkOverhead + 63) / 64 * 64, chunks_per_class);
+    toml += fmt::format("[[segment.mempool]]\nsize = {}\ncount = {}\n\n",
+                        (p + kHeader + kChunkOverhead + 63) / 64 * 64, chunks_per_class);
   return toml;
 }
 
 namespace {
 // Where Debian keeps Cyclone's security plugins (libddsc0debian), else the loader's own search.
 std::string SecurityPlugin(const char* name) {
-  for (const char* dir : {"/usr/lib/x86_64-linux-gnu/libddsc0debian", "/usr/lib/aarch64-linux-gnu/libddsc0debian",
-                          "/usr/lib/libddsc0debian", "/usr/local/lib"}) {
+  for (const char* dir :
+       {"/usr/lib/x86_64-linux-gnu/libddsc0debian", "/usr/lib/aarch64-linux-gnu/libddsc0debian",
+        "/usr/lib/libddsc0debian", "/usr/local/lib"}) {
     const std::string path = fmt::format("{}/lib{}.so", dir, name);
     if (::access(path.c_str(), R_OK) == 0) return path;
   }
@@ -553,28 +587,35 @@ std::string SecurityPlugin(const char* name) {
 }
 }  // namespace
 
-Status Participant::Create(const Options& o, std::unique_ptr<Participant>* out, std::string* warning) {
+Status Participant::Create(const Options& o, std::unique_ptr<Participant>* out,
+                           std::string* warning) {
   const Security& sec = o.security;
   if (sec.enabled())
-    for (const auto& [what, file] : {std::pair{"the CA certificate", &sec.identity_ca}, {"the identity certificate", &sec.identity_certificate},
-                                     {"the private key", &sec.private_key}, {"the governance", &sec.governance},
+    for (const auto& [what, file] : {std::pair{"the CA certificate", &sec.identity_ca},
+                                     {"the identity certificate", &sec.identity_certificate},
+                                     {"the private key", &sec.private_key},
+                                     {"the governance", &sec.governance},
                                      {"the permissions", &sec.permissions}})
       if (::access(file->c_str(), R_OK) != 0)
-        return NotFound(fmt::format("DDS Security: {} {} cannot be read ({}); `deixis keys PROFILE --out DIR` makes them",
-                                    what, *file, std::strerror(errno)));
+        return NotFound(fmt::format(
+            "DDS Security: {} {} cannot be read ({}); `deixis keys PROFILE --out DIR` makes them",
+            what, *file, std::strerror(errno)));
   // With security every topic is authenticated and encrypted on the network path; shared memory
   // (iceoryx) is outside DDS Security and guarded by its segments' file permissions instead.
   const bool shm = o.shared_memory && !sec.enabled() && RouDiRunning();
   if (o.shared_memory && !shm && warning != nullptr)
-    *warning = sec.enabled() ? "DDS Security: the DDS topics go over the network path, authenticated and encrypted (no shared memory)"
-                             : "iceoryx's RouDi is not running: the DDS topics go over the network path (no shared memory)";
+    *warning = sec.enabled() ? "DDS Security: the DDS topics go over the network path, "
+                               "authenticated and encrypted (no shared memory)"
+                             : "iceoryx's RouDi is not running: the DDS topics go over the network "
+                               "path (no shared memory)";
   dds_entity_t domain = 0;
   {
     std::lock_guard<std::mutex> lk(g_domains_mu);
     const std::string xml = CycloneConfig(o, shm);
     domain = dds_create_domain(o.domain, xml.c_str());
     // Already made in this process (a second participant): it keeps its first configuration.
-    if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) return DdsError("creating the domain", domain);
+    if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET)
+      return DdsError("creating the domain", domain);
   }
   dds_qos_t* pq = nullptr;
   if (sec.enabled()) {
@@ -599,14 +640,17 @@ Status Participant::Create(const Options& o, std::unique_ptr<Participant>* out, 
   const dds_entity_t p = dds_create_participant(o.domain, pq, nullptr);
   if (pq != nullptr) dds_delete_qos(pq);
   if (p < 0 && sec.enabled())
-    return Internal(fmt::format("DDS Security refused this participant ({}): its identity ({}) is not signed by the CA "
-                                "({}), its key does not match it, or the governance ({}) or permissions ({}) are not "
-                                "as the CA signed them (a changed file) or do not name this identity",
-                                dds_strretcode(p), sec.identity_certificate, sec.identity_ca, sec.governance, sec.permissions));
+    return Internal(fmt::format(
+        "DDS Security refused this participant ({}): its identity ({}) is not signed by the CA "
+        "({}), its key does not match it, or the governance ({}) or permissions ({}) are not "
+        "as the CA signed them (a changed file) or do not name this identity",
+        dds_strretcode(p), sec.identity_certificate, sec.identity_ca, sec.governance,
+        sec.permissions));
   if (p < 0) return DdsError("creating the participant", p);
   std::string source;
   std::vector<size_t> pools = shm ? RouDiPools(o.roudi_config, &source) : std::vector<size_t>{};
-  *out = std::make_unique<DdsParticipant>(p, domain > 0 ? domain : 0, o.system, shm, std::move(pools), std::move(source));
+  *out = std::make_unique<DdsParticipant>(p, domain > 0 ? domain : 0, o.system, shm,
+                                          std::move(pools), std::move(source));
   return OkStatus();
 }
 

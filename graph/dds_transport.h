@@ -36,7 +36,8 @@ bool EnvelopeMessage(const uint8_t* envelope, size_t bytes, const uint8_t** data
 // The message inside a received variable-size envelope (EnvelopeVar, between hosts) as its
 // serialized CDR lies in `bytes` bytes: false for a malformed one (not little-endian CDR, a length
 // beyond the bytes or above `max_size`, or an empty message).
-bool VariableEnvelopeMessage(const uint8_t* cdr, size_t bytes, size_t max_size, const uint8_t** data, size_t* size);
+bool VariableEnvelopeMessage(const uint8_t* cdr, size_t bytes, size_t max_size,
+                             const uint8_t** data, size_t* size);
 
 // The largest message of a deixis message type that crosses processes (its topic's class).
 inline size_t MaxMessageBytes(std::string_view type) {
@@ -65,7 +66,7 @@ std::vector<size_t> RouDiPools(const std::string& config, std::string* source);
 // the CA, check each one's signed permissions for every topic it reads or writes, and encrypt.
 struct Security {
   std::string identity_ca, identity_certificate, private_key;  // PEM
-  std::string governance, permissions;                        // S/MIME, signed by the CA
+  std::string governance, permissions;                         // S/MIME, signed by the CA
   bool enabled() const { return !identity_ca.empty(); }
 };
 
@@ -80,8 +81,8 @@ struct Options {
   std::string address = "127.0.0.1";  // the network interface (by address) to use
   std::vector<std::string> peers;     // unicast discovery peers
   bool multicast = false;
-  bool shared_memory = true;          // used when RouDi runs
-  std::string roudi_config;           // the running RouDi's configuration, when deixis did not start it
+  bool shared_memory = true;  // used when RouDi runs
+  std::string roudi_config;   // the running RouDi's configuration, when deixis did not start it
 };
 
 // The Cyclone DDS XML for `o` (what `deixis deploy --print` shows).
@@ -111,7 +112,8 @@ class Writer {
 struct Received {
   const uint8_t* data = nullptr;
   size_t size = 0;
-  size_t wire_bytes = 0;  // the sample as serialized (CDR): what went on the wire, or in shared memory
+  size_t wire_bytes =
+      0;  // the sample as serialized (CDR): what went on the wire, or in shared memory
   std::shared_ptr<const void> hold;
 };
 
@@ -140,9 +142,9 @@ class Participant {
   // `variable_size`: the topic's readers are on other hosts: a sample holds only the message's
   // bytes (EnvelopeVar), over UDP, never shared memory. Both ends must say the same (it is another
   // DDS topic: "<system>_udp_<topic>").
-  virtual Status CreateWriter(const std::string& topic, size_t max_bytes, std::unique_ptr<Writer>* out,
-                              const TopicQos& qos = TopicQos{}, std::string* warning = nullptr,
-                              bool variable_size = false) = 0;
+  virtual Status CreateWriter(const std::string& topic, size_t max_bytes,
+                              std::unique_ptr<Writer>* out, const TopicQos& qos = TopicQos{},
+                              std::string* warning = nullptr, bool variable_size = false) = 0;
   // `on_message` hears each message (see Received). `on_liveliness`
   // (optional) hears when the topic's last writer is lost (DDS liveliness: its process died or the
   // link is cut; within the 2 s lease) and when a writer is back.
@@ -150,8 +152,10 @@ class Participant {
   // shared memory, the receive thread over UDP) as the sample arrives: one thread wake-up less
   // (measured: bench/transport_bench). It must then never block; otherwise the reader has a thread
   // of its own, woken by a waitset, that may.
-  virtual Status CreateReader(const std::string& topic, size_t max_bytes, std::function<void(Received)> on_message,
-                              std::unique_ptr<Reader>* out, std::function<void(bool alive)> on_liveliness = nullptr,
+  virtual Status CreateReader(const std::string& topic, size_t max_bytes,
+                              std::function<void(Received)> on_message,
+                              std::unique_ptr<Reader>* out,
+                              std::function<void(bool alive)> on_liveliness = nullptr,
                               const TopicQos& qos = TopicQos{}, bool inline_delivery = false,
                               bool variable_size = false) = 0;
 };

@@ -1,22 +1,21 @@
 #include "graph/executor.h"
 
-#include "graph/dds_transport.h"
-#include "graph/invocation_log.h"
-
 #include <fmt/format.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <mutex>
 #include <queue>
 #include <set>
-#include <cstdint>
 #include <thread>
 
-#include <malloc.h>
+#include "graph/dds_transport.h"
+#include "graph/invocation_log.h"
 
 namespace deixis::graph {
 namespace {
@@ -51,8 +50,10 @@ class LoanAllocator final : public flatbuffers::Allocator {
     return new uint8_t[n];
   }
   void deallocate(uint8_t* p, size_t) override {
-    if (InLoan(p)) in_use_ = false;  // the loan itself stays out until published (or reused)
-    else delete[] p;
+    if (InLoan(p))
+      in_use_ = false;  // the loan itself stays out until published (or reused)
+    else
+      delete[] p;
   }
   uint8_t* reallocate_downward(uint8_t* old_p, size_t old_size, size_t new_size, size_t in_use_back,
                                size_t in_use_front) override {
@@ -62,11 +63,15 @@ class LoanAllocator final : public flatbuffers::Allocator {
     return p;
   }
   // The finished message lies in the loan, ending at its end.
-  bool Holds(const uint8_t* p, size_t size) const { return InLoan(p) && p + size == data_ + capacity_; }
+  bool Holds(const uint8_t* p, size_t size) const {
+    return InLoan(p) && p + size == data_ + capacity_;
+  }
   void Published() { data_ = nullptr, in_use_ = false; }  // the next message gets a new loan
 
  private:
-  bool InLoan(const uint8_t* p) const { return data_ != nullptr && p >= data_ && p < data_ + capacity_; }
+  bool InLoan(const uint8_t* p) const {
+    return data_ != nullptr && p >= data_ && p < data_ + capacity_;
+  }
   dds::Writer* writer_;
   uint8_t* data_ = nullptr;
   size_t capacity_ = 0;
@@ -131,15 +136,17 @@ struct InputState {
 struct TopicState {
   const TopicSpec* spec = nullptr;
   uint64_t next_seq = 0;
-  uint64_t delivered = 0;  // messages handed to this process's taps and subscribers (Delivery::index)
+  uint64_t delivered =
+      0;  // messages handed to this process's taps and subscribers (Delivery::index)
   std::atomic<uint64_t> count{0};
   std::vector<std::pair<NodeState*, int>> subs;
   std::vector<std::function<void(const MessagePtr&)>> taps;
   std::string transport = "in process";  // or: dds shared memory, dds udp
-  std::string qos;                        // of a DDS topic, for the report
+  std::string qos;                       // of a DDS topic, for the report
   std::vector<int> e2e_from, e2e_to;
-  dds::Writer* writer = nullptr;      // read by another process on this host (or, without hosts, any)
-  dds::Writer* net_writer = nullptr;  // read on another host: only the message's bytes go (EnvelopeVar)
+  dds::Writer* writer = nullptr;  // read by another process on this host (or, without hosts, any)
+  dds::Writer* net_writer =
+      nullptr;  // read on another host: only the message's bytes go (EnvelopeVar)
 };
 
 struct EndToEndState {
@@ -201,8 +208,9 @@ class ExecutorImpl {
     if (clock_ == nullptr) return InvalidArgument("executor needs a clock");
     threaded_ = opt_.mode == ExecutorOptions::Mode::kThreaded;
     if (threaded_ && clock_->is_virtual())
-      return InvalidArgument("the threaded executor runs on the steady clock; use single mode "
-                             "with a virtual clock");
+      return InvalidArgument(
+          "the threaded executor runs on the steady clock; use single mode "
+          "with a virtual clock");
     // Which process.
     std::set<std::string> used;
     for (const auto& op : spec_.operators) used.insert(op.process);
@@ -234,7 +242,8 @@ class ExecutorImpl {
       n->index = gi;
       n->spec = &os;
       n->contract = reg.Find(os.type);
-      if (n->contract == nullptr) return NotFound(fmt::format("operator type '{}' not registered", os.type));
+      if (n->contract == nullptr)
+        return NotFound(fmt::format("operator type '{}' not registered", os.type));
       if (opt_.make_operator) n->op = opt_.make_operator(os);
       if (n->op == nullptr) n->op = reg.Create(os.type, os.params);
       n->ctx.exec_ = this;
@@ -254,10 +263,12 @@ class ExecutorImpl {
             // Driven by a capture: the topic's messages come from it, not from DDS.
           } else if (!threaded_)
             return FailedPrecondition(fmt::format(
-                "input '{}.{}' reads topic '{}' from process '{}': a process fed by others needs the threaded "
+                "input '{}.{}' reads topic '{}' from process '{}': a process fed by others needs "
+                "the threaded "
                 "executor (`executor: {{mode: threaded}}`, not --fast)",
                 n->spec->name, in.port, in.topic, spec_.operators[ts.producer].process));
-          if (std::find(remote_in_.begin(), remote_in_.end(), t) == remote_in_.end()) remote_in_.push_back(t);
+          if (std::find(remote_in_.begin(), remote_in_.end(), t) == remote_in_.end())
+            remote_in_.push_back(t);
         }
         n->inputs.push_back(std::make_unique<InputState>(&in, t));
         topics_[t].subs.push_back({n.get(), static_cast<int>(k)});
@@ -306,14 +317,16 @@ class ExecutorImpl {
     o.shared_memory = spec_.transport.shared_memory;
     o.roudi_config = spec_.transport.roudi_config;
     const std::string host = HostOf(process_);
-    if (!spec_.transport.security.empty()) {  // the folder `deixis keys` made: this process's identity in it
+    if (!spec_.transport.security
+             .empty()) {  // the folder `deixis keys` made: this process's identity in it
       const std::string dir = spec_.transport.security, who = dir + "/" + process_;
-      o.security = {dir + "/ca.pem", who + "/identity.pem", who + "/identity_key.pem", dir + "/governance.p7s",
-                    dir + "/permissions.p7s"};
+      o.security = {dir + "/ca.pem", who + "/identity.pem", who + "/identity_key.pem",
+                    dir + "/governance.p7s", dir + "/permissions.p7s"};
     }
     for (const auto& h : spec_.hosts) {
       if (h.name == host) o.address = h.address;
-      if (std::find(o.peers.begin(), o.peers.end(), h.address) == o.peers.end()) o.peers.push_back(h.address);
+      if (std::find(o.peers.begin(), o.peers.end(), h.address) == o.peers.end())
+        o.peers.push_back(h.address);
     }
     std::string warning;
     DEIXIS_RETURN_IF_ERROR(dds::Participant::Create(o, &participant_, &warning));
@@ -332,7 +345,8 @@ class ExecutorImpl {
       if (same_host) {
         std::unique_ptr<dds::Writer> w;
         std::string too_big;
-        DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w, qos, &too_big));
+        DEIXIS_RETURN_IF_ERROR(
+            participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w, qos, &too_big));
         if (!too_big.empty()) std::fprintf(stderr, "deixis: %s\n", too_big.c_str());
         shm = w->zero_copy();
         topics_[t].writer = w.get();
@@ -340,11 +354,14 @@ class ExecutorImpl {
       }
       if (other_host) {
         std::unique_ptr<dds::Writer> w;
-        DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type), &w, qos, nullptr, true));
+        DEIXIS_RETURN_IF_ERROR(participant_->CreateWriter(ts.name, dds::MaxMessageBytes(ts.type),
+                                                          &w, qos, nullptr, true));
         topics_[t].net_writer = w.get();
         writers_.push_back(std::move(w));
       }
-      topics_[t].transport = shm && other_host ? "dds shared memory + udp" : shm ? "dds shared memory" : "dds udp";
+      topics_[t].transport = shm && other_host ? "dds shared memory + udp"
+                             : shm             ? "dds shared memory"
+                                               : "dds udp";
       topics_[t].qos = QosText(qos);
     }
     for (int t : remote_in_) {
@@ -354,16 +371,20 @@ class ExecutorImpl {
       // Delivered on DDS's own thread as it arrives (one wake-up less), unless a subscriber's
       // queue may block (policy block): then on a thread of the reader's, which may wait.
       bool may_block = false;
-      for (const auto& [node, port] : topics_[t].subs) may_block |= node->inputs[port]->spec->policy == QueuePolicy::kBlock;
+      for (const auto& [node, port] : topics_[t].subs)
+        may_block |= node->inputs[port]->spec->policy == QueuePolicy::kBlock;
       DEIXIS_RETURN_IF_ERROR(participant_->CreateReader(
           ts.name, dds::MaxMessageBytes(ts.type),
           [this, t, type = ts.type, name = ts.name](dds::Received in) {
             if (stopping_.load(std::memory_order_acquire)) return;
-            // Verified and read in place: the subscribers get the chunk (or received sample) itself.
+            // Verified and read in place: the subscribers get the chunk (or received sample)
+            // itself.
             MessagePtr m;
-            if (Status st = MessageFromView(type, in.data, in.size, std::move(in.hold), &m); !st.ok()) {
+            if (Status st = MessageFromView(type, in.data, in.size, std::move(in.hold), &m);
+                !st.ok()) {
               PublishHealth(msg::Severity::Warning, "transport",
-                            fmt::format("topic {}: a message from another process was dropped: {}", name, st.message()));
+                            fmt::format("topic {}: a message from another process was dropped: {}",
+                                        name, st.message()));
               return;
             }
             Publish(t, std::move(m));
@@ -372,23 +393,28 @@ class ExecutorImpl {
           [this, name = ts.name](bool alive) {
             // A lost peer: the same counters and messages as a missed deadline in one process.
             if (alive) {
-              PublishHealth(msg::Severity::Info, "transport", fmt::format("topic {}: its writer in another process is back", name));
+              PublishHealth(msg::Severity::Info, "transport",
+                            fmt::format("topic {}: its writer in another process is back", name));
               return;
             }
             const uint64_t n = liveliness_misses_.fetch_add(1) + 1;
-            PublishMiss(msg::DeadlineKind::Liveliness, "transport", name, 2'000'000'000, clock_->NowNs(), n);
-            PublishHealth(msg::Severity::Warning, "transport",
-                          fmt::format("topic {}: its writer in another process is lost (DDS liveliness, 2 s lease)", name));
+            PublishMiss(msg::DeadlineKind::Liveliness, "transport", name, 2'000'000'000,
+                        clock_->NowNs(), n);
+            PublishHealth(
+                msg::Severity::Warning, "transport",
+                fmt::format(
+                    "topic {}: its writer in another process is lost (DDS liveliness, 2 s lease)",
+                    name));
           },
           qos, !may_block, HostOf(spec_.operators[ts.producer].process) != host));
-      topics_[t].transport =
-          r->zero_copy() && HostOf(spec_.operators[ts.producer].process) == host ? "dds shared memory" : "dds udp";
+      topics_[t].transport = r->zero_copy() && HostOf(spec_.operators[ts.producer].process) == host
+                                 ? "dds shared memory"
+                                 : "dds udp";
       topics_[t].qos = QosText(qos);
       readers_.push_back(std::move(r));
     }
     return OkStatus();
   }
-
 
   Status Tap(std::string_view topic, std::function<void(const MessagePtr&)> fn) {
     int t = spec_.TopicIndex(topic);
@@ -410,8 +436,8 @@ class ExecutorImpl {
         for (size_t k = i + 1; k < nodes_.size(); ++k) (void)nodes_[k]->op->Close(nodes_[k]->ctx);
         stop_reason_ = fmt::format("error: {} failed to open: {}", n.spec->name, st.message());
         wall_end_ = SteadyNs();
-        return FailedPrecondition(fmt::format("operator '{}' failed to open: {}", n.spec->name,
-                                              st.message()));
+        return FailedPrecondition(
+            fmt::format("operator '{}' failed to open: {}", n.spec->name, st.message()));
       }
     }
     clock_start_ = clock_->NowNs();
@@ -420,12 +446,16 @@ class ExecutorImpl {
         in->last_arrival.store(clock_start_);
         in->next_check = clock_start_ + in->spec->period_ns;
       }
-    if (threaded_) RunThreaded(); else RunSingle();
+    if (threaded_)
+      RunThreaded();
+    else
+      RunSingle();
     Status first = OkStatus();
     for (auto& n : nodes_) {
       Status st = CallClose(n.get(), clock_->NowNs());
       if (!st.ok() && first.ok())
-        first = Internal(fmt::format("operator '{}' failed to close: {}", n->spec->name, st.message()));
+        first =
+            Internal(fmt::format("operator '{}' failed to close: {}", n->spec->name, st.message()));
     }
     FlushLogs();
     clock_end_ = clock_->NowNs();
@@ -435,7 +465,8 @@ class ExecutorImpl {
 
   // ---- what each operator saw ----
 
-  Status LogInvocations(std::function<void(const OperatorSpec&, std::vector<uint8_t>)> sink, size_t batch_bytes) {
+  Status LogInvocations(std::function<void(const OperatorSpec&, std::vector<uint8_t>)> sink,
+                        size_t batch_bytes) {
     log_sink_ = std::move(sink);
     log_batch_ = std::max<size_t>(batch_bytes, 16);
     for (auto& n : nodes_) n->log = std::make_unique<InvocationEncoder>(n->inputs.size());
@@ -467,7 +498,8 @@ class ExecutorImpl {
   // ---- driven by a capture (exact replay) ----
 
   Status Drive(const DriveSpec& d) {
-    if (!opt_.isolated) return FailedPrecondition("Executor::Drive needs an executor made with `isolated`");
+    if (!opt_.isolated)
+      return FailedPrecondition("Executor::Drive needs an executor made with `isolated`");
     wall_start_ = SteadyNs();
     clock_start_ = clock_->NowNs();
     std::vector<std::pair<NodeState*, const std::vector<Invocation>*>> driven;
@@ -475,10 +507,12 @@ class ExecutorImpl {
       if (IsSource(*n)) continue;  // its outputs are the capture's
       auto it = d.logs.find(n->spec->name);
       if (it == d.logs.end())
-        return FailedPrecondition(fmt::format("no invocation log for operator '{}'", n->spec->name));
+        return FailedPrecondition(
+            fmt::format("no invocation log for operator '{}'", n->spec->name));
       const auto& log = it->second;
       if (log.empty() || log.front().kind != InvocationKind::kOpen)
-        return DataLoss(fmt::format("the invocation log of operator '{}' does not begin with its Open", n->spec->name));
+        return DataLoss(fmt::format(
+            "the invocation log of operator '{}' does not begin with its Open", n->spec->name));
       driven.push_back({n.get(), &log});
     }
     // Opened as a run opens them (consumers first), each at its recorded time.
@@ -488,8 +522,10 @@ class ExecutorImpl {
       n->ctx.now_ns_ = log->front().now_ns;
       Status st = n->op->Open(n->ctx);
       if (!st.ok()) {
-        for (size_t k = i + 1; k < driven.size(); ++k) (void)driven[k].first->op->Close(driven[k].first->ctx);
-        return FailedPrecondition(fmt::format("operator '{}' failed to open: {}", n->spec->name, st.message()));
+        for (size_t k = i + 1; k < driven.size(); ++k)
+          (void)driven[k].first->op->Close(driven[k].first->ctx);
+        return FailedPrecondition(
+            fmt::format("operator '{}' failed to open: {}", n->spec->name, st.message()));
       }
     }
     // Each operator on its own: its inputs are the captured messages, so the order among
@@ -500,8 +536,9 @@ class ExecutorImpl {
       for (size_t e = 1; e < log->size() && first.ok(); ++e) {
         const Invocation& inv = (*log)[e];
         if (closed) {
-          first = DataLoss(fmt::format("the invocation log of operator '{}' goes on after its Close (entry {})",
-                                       n->spec->name, e));
+          first = DataLoss(
+              fmt::format("the invocation log of operator '{}' goes on after its Close (entry {})",
+                          n->spec->name, e));
           break;
         }
         if (d.before) d.before(*n->spec, e);
@@ -510,29 +547,36 @@ class ExecutorImpl {
             const int topic = n->inputs[inv.port]->topic;
             MessagePtr m = d.message(topic, inv.index);
             if (m == nullptr) {
-              first = NotFound(fmt::format(
-                  "operator '{}' invocation {} reads message #{} of topic '{}', which the capture does not hold (record "
-                  "every topic an operator reads: no `record: topics`)",
-                  n->spec->name, e, inv.index, spec_.topics[topic].name));
+              first =
+                  NotFound(fmt::format("operator '{}' invocation {} reads message #{} of topic "
+                                       "'{}', which the capture does not hold (record "
+                                       "every topic an operator reads: no `record: topics`)",
+                                       n->spec->name, e, inv.index, spec_.topics[topic].name));
               break;
             }
             Invoke(n, inv.port, std::move(m), inv.index, inv.now_ns);
             break;
           }
-          case InvocationKind::kTimer: InvokeTimer(n, inv.now_ns); break;
+          case InvocationKind::kTimer:
+            InvokeTimer(n, inv.now_ns);
+            break;
           case InvocationKind::kClose: {
             n->ctx.now_ns_ = inv.now_ns;
             Status st = n->op->Close(n->ctx);
-            if (!st.ok()) first = Internal(fmt::format("operator '{}' failed to close: {}", n->spec->name, st.message()));
+            if (!st.ok())
+              first = Internal(
+                  fmt::format("operator '{}' failed to close: {}", n->spec->name, st.message()));
             closed = true;
             break;
           }
           case InvocationKind::kOpen:
-            first = DataLoss(fmt::format("the invocation log of operator '{}' opens it twice (entry {})", n->spec->name, e));
+            first = DataLoss(fmt::format(
+                "the invocation log of operator '{}' opens it twice (entry {})", n->spec->name, e));
             break;
         }
       }
-      // A capture cut short (a crash, a kill) has no Close: the operator is closed where its log ends.
+      // A capture cut short (a crash, a kill) has no Close: the operator is closed where its log
+      // ends.
       if (!closed) {
         n->ctx.now_ns_ = log->back().now_ns;
         (void)n->op->Close(n->ctx);
@@ -571,7 +615,8 @@ class ExecutorImpl {
       int64_t t_watch = NextPeriodCheck();
       int64_t t = std::min(t_timer, t_watch);
       if (duration_ns_ > 0 && t > clock_start_ + duration_ns_) {
-        if (clock_->is_virtual()) static_cast<VirtualClock*>(clock_)->AdvanceTo(clock_start_ + duration_ns_);
+        if (clock_->is_virtual())
+          static_cast<VirtualClock*>(clock_)->AdvanceTo(clock_start_ + duration_ns_);
         stop_reason_ = "duration";
         return;
       }
@@ -628,7 +673,8 @@ class ExecutorImpl {
         stop_reason_ = "stop requested";
         break;
       }
-      // A process fed by others runs until it is stopped (or its duration): its inputs may come at any time.
+      // A process fed by others runs until it is stopped (or its duration): its inputs may come at
+      // any time.
       if (remote_in_.empty() && work_.load(std::memory_order_acquire) == 0) {
         stop_reason_ = "sources ended";
         break;
@@ -749,7 +795,8 @@ class ExecutorImpl {
     TopicState& t = topics_[topic];
     for (dds::Writer* w : {t.writer, t.net_writer})
       if (w != nullptr)
-        if (Status st = w->Write(msg->data(), msg->size()); !st.ok()) PublishHealth(msg::Severity::Error, "transport", st.message());
+        if (Status st = w->Write(msg->data(), msg->size()); !st.ok())
+          PublishHealth(msg::Severity::Error, "transport", st.message());
     Deliver(topic, std::move(msg));
   }
 
@@ -771,7 +818,8 @@ class ExecutorImpl {
     if (!t.subs.empty() || !t.taps.empty() || !t.e2e_from.empty() || !t.e2e_to.empty())
       local = std::make_shared<const MessageBuffer>(type, std::vector<uint8_t>(data, data + size));
     Status st = OkStatus();
-    if (t.net_writer != nullptr) st = t.net_writer->Write(data, size);  // before the chunk is handed over
+    if (t.net_writer != nullptr)
+      st = t.net_writer->Write(data, size);  // before the chunk is handed over
     if (!st.ok()) PublishHealth(msg::Severity::Error, "transport", st.message());
     if (loan->Holds(data, size)) {
       st = t.writer->Publish(size);
@@ -794,7 +842,8 @@ class ExecutorImpl {
   void Deliver(int topic, MessagePtr msg) {
     TopicState& t = topics_[topic];
     ++t.next_seq;
-    const uint64_t index = t.delivered++;  // one thread delivers a topic: its producer's, or its reader's
+    const uint64_t index =
+        t.delivered++;  // one thread delivers a topic: its producer's, or its reader's
     t.count.fetch_add(1, std::memory_order_relaxed);
     for (auto& tap : t.taps) tap(msg);
     if (opt_.isolated) return;  // driven by a capture: every input comes from it
@@ -805,7 +854,8 @@ class ExecutorImpl {
     for (auto& [node, port] : t.subs) Enqueue(node, port, msg, arrival, index, now);
   }
 
-  void Enqueue(NodeState* n, int port, const MessagePtr& msg, uint64_t arrival, uint64_t index, int64_t now) {
+  void Enqueue(NodeState* n, int port, const MessagePtr& msg, uint64_t arrival, uint64_t index,
+               int64_t now) {
     InputState& in = *n->inputs[port];
     in.last_arrival.store(now, std::memory_order_relaxed);
     if (!threaded_) {
@@ -859,18 +909,20 @@ class ExecutorImpl {
       auto& hops = n->scratch;
       hops.clear();
       const int64_t now = clock_->NowNs();
-      if (cause != nullptr && cause_input >= 0 && cause_input < static_cast<int>(n->inputs.size())) {
+      if (cause != nullptr && cause_input >= 0 &&
+          cause_input < static_cast<int>(n->inputs.size())) {
         const msg::Header* h = cause->header();
         if (h != nullptr) {
           origin = h->origin_ns();
           if (h->trace() != nullptr) {
-            size_t total = h->trace()->size(), skip = total >= kMaxTraceHops ? total - kMaxTraceHops + 1 : 0;
+            size_t total = h->trace()->size(),
+                   skip = total >= kMaxTraceHops ? total - kMaxTraceHops + 1 : 0;
             for (size_t i = skip; i < total; ++i) hops.push_back(*h->trace()->Get(i));
           }
         }
         hops.emplace_back(static_cast<uint16_t>(n->index),
-                          static_cast<uint16_t>(n->inputs[cause_input]->topic),
-                          h ? h->seq() : 0, received, now);
+                          static_cast<uint16_t>(n->inputs[cause_input]->topic), h ? h->seq() : 0,
+                          received, now);
       } else {
         hops.emplace_back(static_cast<uint16_t>(n->index), kNoTopic, 0, ctx.received_ns_, now);
       }
@@ -937,8 +989,8 @@ class ExecutorImpl {
     for (const auto& n : nodes_)
       for (const auto& in : n->inputs)
         if (in->spec->period_ns > 0) {
-          int64_t c = std::max(in->next_check,
-                               in->last_arrival.load(std::memory_order_relaxed) + in->spec->period_ns);
+          int64_t c = std::max(in->next_check, in->last_arrival.load(std::memory_order_relaxed) +
+                                                   in->spec->period_ns);
           t = std::min(t, c + 1);  // a miss is a gap strictly longer than the period
         }
     return t;
@@ -1002,8 +1054,8 @@ class ExecutorImpl {
     }
     if (misses > 0) {
       end_to_end_misses_.fetch_add(1);
-      PublishMiss(msg::DeadlineKind::EndToEnd, e.spec->name, e.spec->to, e.spec->budget_ns,
-                  latency, misses);
+      PublishMiss(msg::DeadlineKind::EndToEnd, e.spec->name, e.spec->to, e.spec->budget_ns, latency,
+                  misses);
     }
   }
 
@@ -1033,8 +1085,13 @@ class ExecutorImpl {
     r.end_to_end_misses = end_to_end_misses_.load();
     r.liveliness_misses = liveliness_misses_.load();
     for (const auto& e : e2e_) {
-      EndToEndReport er{e.spec->name, e.spec->from, e.spec->to, e.spec->budget_ns, e.count,
-                        e.misses, e.unanswered + e.pending.size()};
+      EndToEndReport er{e.spec->name,
+                        e.spec->from,
+                        e.spec->to,
+                        e.spec->budget_ns,
+                        e.count,
+                        e.misses,
+                        e.unanswered + e.pending.size()};
       er.p50_ns = e.latency.Quantile(0.5);
       er.p99_ns = e.latency.Quantile(0.99);
       er.max_ns = e.latency.max();
@@ -1062,7 +1119,8 @@ class ExecutorImpl {
   std::atomic<bool> stop_requested_{false}, stopping_{false};
   std::atomic<int64_t> work_{0};
   std::atomic<uint64_t> arrival_{0};
-  std::atomic<uint64_t> period_misses_{0}, budget_misses_{0}, end_to_end_misses_{0}, liveliness_misses_{0};
+  std::atomic<uint64_t> period_misses_{0}, budget_misses_{0}, end_to_end_misses_{0},
+      liveliness_misses_{0};
   std::mutex health_mu_, monitor_mu_;
   flatbuffers::FlatBufferBuilder health_fbb_{256};
   std::map<std::string, uint64_t> health_shown_;
@@ -1106,7 +1164,8 @@ flatbuffers::FlatBufferBuilder& Context::BuilderFor(int output) {
     const TopicState& t = exec_->topics_[node_->out_topics[output]];
     if (t.writer != nullptr && t.writer->zero_copy()) {  // built in loaned shared memory
       auto loan = std::make_unique<LoanAllocator>(t.writer);
-      const size_t capacity = dds::kSizeClasses[dds::SizeClassFor(dds::MaxMessageBytes(t.spec->type))];
+      const size_t capacity =
+          dds::kSizeClasses[dds::SizeClassFor(dds::MaxMessageBytes(t.spec->type))];
       b = std::make_unique<flatbuffers::FlatBufferBuilder>(capacity, loan.get(), false);
       allocators_[output] = std::move(loan);
     } else {
@@ -1119,7 +1178,9 @@ void Context::ClearBuilders() {
   for (auto& b : builders_)
     if (b != nullptr && b->GetSize() > 0) b->Clear();
 }
-void Context::EmitBuffer(int output, std::string_view type) { exec_->EmitBuilt(node_, output, type); }
+void Context::EmitBuffer(int output, std::string_view type) {
+  exec_->EmitBuilt(node_, output, type);
+}
 void Context::EmitMessage(int output, MessagePtr message) {
   exec_->Publish(node_->out_topics[output], std::move(message));
 }
@@ -1145,7 +1206,8 @@ Status Executor::Tap(std::string_view topic, std::function<void(const MessagePtr
   return impl_->Tap(topic, std::move(fn));
 }
 Status Executor::Run() { return impl_->Run(); }
-Status Executor::LogInvocations(std::function<void(const OperatorSpec&, std::vector<uint8_t>)> sink, size_t batch_bytes) {
+Status Executor::LogInvocations(std::function<void(const OperatorSpec&, std::vector<uint8_t>)> sink,
+                                size_t batch_bytes) {
   return impl_->LogInvocations(std::move(sink), batch_bytes);
 }
 Status Executor::Drive(const DriveSpec& spec) { return impl_->Drive(spec); }

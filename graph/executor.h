@@ -1,16 +1,16 @@
 // The in-process executor: runs the operators of one process of a validated graph.
 //
 // Topics hand the immutable message buffer over by reference: every subscriber reads the very bytes
-// the publisher's builder wrote. Delivery per topic is in order. Each input has a bounded queue with
-// its declared policy: keep_last drops the oldest message (counted per input, reported), block makes
-// the publisher wait for space (in single mode, where nobody can wait, the queue grows instead: it
-// never drops).
+// the publisher's builder wrote. Delivery per topic is in order. Each input has a bounded queue
+// with its declared policy: keep_last drops the oldest message (counted per input, reported), block
+// makes the publisher wait for space (in single mode, where nobody can wait, the queue grows
+// instead: it never drops).
 //
 // Two modes, same results when no queue overflows:
 //   single    one thread, a fixed order: the most downstream ready operator runs first, so a sensor
-//             frame goes through the whole graph before the next is read; timers fire when no message
-//             is pending. With a VirtualClock the executor jumps from event to event (tests, --fast,
-//             replay): deterministic.
+//             frame goes through the whole graph before the next is read; timers fire when no
+//             message is pending. With a VirtualClock the executor jumps from event to event
+//             (tests, --fast, replay): deterministic.
 //   threaded  one thread per operator, steady clock: live runs.
 //
 // Deadlines (DESIGN.md section 5), each miss a DeadlineMiss on `health.deadlines` and a counter:
@@ -40,10 +40,10 @@ namespace deixis::graph {
 struct ExecutorOptions {
   enum class Mode { kSingle, kThreaded };
   Mode mode = Mode::kSingle;
-  Clock* clock = nullptr;          // required; a VirtualClock requires kSingle
-  std::string process;             // run only the operators placed here ("" : the only process)
-  double duration_s = -1;          // < 0: the profile's executor.duration_s
-  bool quiet = false;              // no health lines on stderr
+  Clock* clock = nullptr;  // required; a VirtualClock requires kSingle
+  std::string process;     // run only the operators placed here ("" : the only process)
+  double duration_s = -1;  // < 0: the profile's executor.duration_s
+  bool quiet = false;      // no health lines on stderr
   // When set and it returns an operator for a spec, that instance runs instead of the registry's
   // (replay puts its captured sources in place of the real ones).
   std::function<std::unique_ptr<Operator>(const OperatorSpec&)> make_operator;
@@ -66,16 +66,16 @@ struct DriveSpec {
 struct TopicReport {
   std::string name, type;
   uint64_t messages = 0;
-  uint64_t drops = 0;  // over all its subscribers' queues
+  uint64_t drops = 0;     // over all its subscribers' queues
   std::string transport;  // in process, dds shared memory, dds udp, dds shared memory + udp
   std::string qos;        // of a DDS topic, e.g. "reliable, keep last 8, volatile" ("" in process)
 };
 struct OperatorReport {
   std::string name, type;
-  uint64_t handled = 0;   // messages processed
-  uint64_t timers = 0;    // OnTimer calls
-  uint64_t errors = 0;    // error Status returned
-  uint64_t drops = 0;     // messages dropped from its input queues
+  uint64_t handled = 0;                        // messages processed
+  uint64_t timers = 0;                         // OnTimer calls
+  uint64_t errors = 0;                         // error Status returned
+  uint64_t drops = 0;                          // messages dropped from its input queues
   int64_t p50_ns = 0, p99_ns = 0, max_ns = 0;  // handling time, steady clock
 };
 struct EndToEndReport {
@@ -87,14 +87,14 @@ struct EndToEndReport {
 struct RunReport {
   std::string profile, process, mode;
   bool virtual_clock = false;
-  double wall_time_s = 0;     // steady clock
-  double clock_time_s = 0;    // injected clock (equals wall time when live)
+  double wall_time_s = 0;   // steady clock
+  double clock_time_s = 0;  // injected clock (equals wall time when live)
   std::vector<TopicReport> topics;
   std::vector<OperatorReport> operators;
   uint64_t period_misses = 0, budget_misses = 0, end_to_end_misses = 0, liveliness_misses = 0;
   std::vector<EndToEndReport> end_to_end;
   uint64_t health_events = 0;
-  std::string stop_reason;    // "sources ended", "duration", "signal", "error: ..."
+  std::string stop_reason;  // "sources ended", "duration", "signal", "error: ..."
 };
 
 class ExecutorImpl;
@@ -118,7 +118,8 @@ class Executor {
   // Records what each operator of this process sees (graph/invocation_log.h): a batch of a
   // operator's log goes to `sink` when it reaches `batch_bytes`, on that operator's thread, and the
   // rest after the run. Before Run only.
-  Status LogInvocations(std::function<void(const OperatorSpec&, std::vector<uint8_t>)> sink, size_t batch_bytes = 4096);
+  Status LogInvocations(std::function<void(const OperatorSpec&, std::vector<uint8_t>)> sink,
+                        size_t batch_bytes = 4096);
   // Instead of Run, for an executor made with `isolated`: opens, drives and closes every operator
   // that is not a source with its own log, in its order and at its times; the sources are not
   // run (their outputs are the capture's). Stops at the first log it cannot follow.

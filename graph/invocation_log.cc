@@ -6,17 +6,23 @@ namespace deixis::graph {
 
 namespace {
 
-uint64_t ZigZag(int64_t v) { return (static_cast<uint64_t>(v) << 1) ^ static_cast<uint64_t>(v >> 63); }
+uint64_t ZigZag(int64_t v) {
+  return (static_cast<uint64_t>(v) << 1) ^ static_cast<uint64_t>(v >> 63);
+}
 int64_t UnZigZag(uint64_t v) { return static_cast<int64_t>(v >> 1) ^ -static_cast<int64_t>(v & 1); }
 
 }  // namespace
 
 std::string_view InvocationKindName(InvocationKind k) {
   switch (k) {
-    case InvocationKind::kOpen: return "open";
-    case InvocationKind::kTimer: return "timer";
-    case InvocationKind::kClose: return "close";
-    case InvocationKind::kInput: return "input";
+    case InvocationKind::kOpen:
+      return "open";
+    case InvocationKind::kTimer:
+      return "timer";
+    case InvocationKind::kClose:
+      return "close";
+    case InvocationKind::kInput:
+      return "input";
   }
   return "?";
 }
@@ -39,7 +45,8 @@ void InvocationEncoder::Add(const Invocation& inv) {
   } else {
     Varint(static_cast<uint64_t>(inv.kind));
   }
-  Varint(ZigZag(static_cast<int64_t>(static_cast<uint64_t>(inv.now_ns) - static_cast<uint64_t>(last_now_))));
+  Varint(ZigZag(
+      static_cast<int64_t>(static_cast<uint64_t>(inv.now_ns) - static_cast<uint64_t>(last_now_))));
   last_now_ = inv.now_ns;
   ++entries_;
 }
@@ -53,16 +60,22 @@ std::vector<uint8_t> InvocationEncoder::Take() {
   return out;
 }
 
-Status DecodeInvocations(const uint8_t* data, size_t size, size_t ports, std::vector<Invocation>* out) {
+Status DecodeInvocations(const uint8_t* data, size_t size, size_t ports,
+                         std::vector<Invocation>* out) {
   size_t at = 0;
   auto varint = [&](uint64_t* v, const char* what) -> Status {
     *v = 0;
     for (int shift = 0;; shift += 7) {
-      if (at >= size) return DataLoss(fmt::format("invocation log cut short in the {} at byte {} of {}", what, at, size));
-      if (shift > 63) return DataLoss(fmt::format("invocation log: the {} at byte {} is longer than 10 bytes", what, at));
+      if (at >= size)
+        return DataLoss(
+            fmt::format("invocation log cut short in the {} at byte {} of {}", what, at, size));
+      if (shift > 63)
+        return DataLoss(
+            fmt::format("invocation log: the {} at byte {} is longer than 10 bytes", what, at));
       const uint8_t b = data[at++];
       if (shift == 63 && (b & 0x7e) != 0)
-        return DataLoss(fmt::format("invocation log: the {} at byte {} does not fit 64 bits", what, at - 1));
+        return DataLoss(
+            fmt::format("invocation log: the {} at byte {} does not fit 64 bits", what, at - 1));
       *v |= static_cast<uint64_t>(b & 0x7f) << shift;
       if ((b & 0x80) == 0) return OkStatus();
     }
@@ -76,8 +89,9 @@ Status DecodeInvocations(const uint8_t* data, size_t size, size_t ports, std::ve
     DEIXIS_RETURN_IF_ERROR(varint(&tag, "tag"));
     if (tag >= 3) {
       if (tag - 3 >= ports)
-        return DataLoss(fmt::format("invocation log: the entry at byte {} names input {}, and the operator has {}", begin,
-                                    tag - 3, ports));
+        return DataLoss(fmt::format(
+            "invocation log: the entry at byte {} names input {}, and the operator has {}", begin,
+            tag - 3, ports));
       inv.kind = InvocationKind::kInput;
       inv.port = static_cast<int>(tag - 3);
       DEIXIS_RETURN_IF_ERROR(varint(&v, "message index"));
@@ -85,8 +99,9 @@ Status DecodeInvocations(const uint8_t* data, size_t size, size_t ports, std::ve
       uint64_t& next = next_index[inv.port];
       // The magnitude of a negative step, INT64_MIN's too (whose negation is not an int64).
       if (d < 0 && 0 - static_cast<uint64_t>(d) > next)
-        return DataLoss(fmt::format("invocation log: the entry at byte {} reads message index {} on input {}, below 0",
-                                    begin, static_cast<int64_t>(next) + d, inv.port));
+        return DataLoss(fmt::format(
+            "invocation log: the entry at byte {} reads message index {} on input {}, below 0",
+            begin, static_cast<int64_t>(next) + d, inv.port));
       inv.index = next + static_cast<uint64_t>(d);
       next = inv.index + 1;
     } else {

@@ -55,6 +55,7 @@ class InvocationEncoder {
 
 // Appends the batch's entries to `out`. A batch that does not decode (cut short, an input the
 // operator does not have, an index below zero, a number too long) is a DataLoss error saying where.
-Status DecodeInvocations(const uint8_t* data, size_t size, size_t ports, std::vector<Invocation>* out);
+Status DecodeInvocations(const uint8_t* data, size_t size, size_t ports,
+                         std::vector<Invocation>* out);
 
 }  // namespace deixis::graph

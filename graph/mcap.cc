@@ -13,9 +13,21 @@ namespace {
 
 constexpr uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 enum Op : uint8_t {
-  kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
-  kMessageIndex = 0x07, kChunkIndex = 0x08, kAttachment = 0x09, kAttachmentIndex = 0x0a, kStatistics = 0x0b,
-  kMetadata = 0x0c, kMetadataIndex = 0x0d, kSummaryOffset = 0x0e, kDataEnd = 0x0f,
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kMessageIndex = 0x07,
+  kChunkIndex = 0x08,
+  kAttachment = 0x09,
+  kAttachmentIndex = 0x0a,
+  kStatistics = 0x0b,
+  kMetadata = 0x0c,
+  kMetadataIndex = 0x0d,
+  kSummaryOffset = 0x0e,
+  kDataEnd = 0x0f,
 };
 
 // Little-endian builders.
@@ -93,14 +105,15 @@ uint32_t Crc32(const uint8_t* data, size_t n, uint32_t crc) {
 
 // ---- Writer -----------------------------------------------------------------------------------
 
-Status Writer::Open(const std::string& path, const std::string& profile, std::unique_ptr<Writer>* out,
-                    size_t chunk_bytes, uint64_t chunk_span_ns) {
+Status Writer::Open(const std::string& path, const std::string& profile,
+                    std::unique_ptr<Writer>* out, size_t chunk_bytes, uint64_t chunk_span_ns) {
   auto w = std::unique_ptr<Writer>(new Writer());
   w->path_ = path;
   w->chunk_bytes_ = chunk_bytes;
   w->chunk_span_ns_ = chunk_span_ns;
   w->f_ = std::fopen(path.c_str(), "wb");
-  if (w->f_ == nullptr) return NotFound(fmt::format("{}: cannot create the capture: {}", path, std::strerror(errno)));
+  if (w->f_ == nullptr)
+    return NotFound(fmt::format("{}: cannot create the capture: {}", path, std::strerror(errno)));
   DEIXIS_RETURN_IF_ERROR(w->Put(std::vector<uint8_t>(kMagic, kMagic + 8)));
   Out h;
   h.str(profile);
@@ -118,12 +131,14 @@ Status Writer::Put(const std::vector<uint8_t>& bytes) {
   if (!error_.ok()) return error_;
   if (f_ == nullptr) return error_ = DataLoss(fmt::format("{}: the capture is not open", path_));
   if (std::fwrite(bytes.data(), 1, bytes.size(), f_) != bytes.size())
-    error_ = DataLoss(fmt::format("{}: write failed at offset {}: {}", path_, offset_, std::strerror(errno)));
+    error_ = DataLoss(
+        fmt::format("{}: write failed at offset {}: {}", path_, offset_, std::strerror(errno)));
   offset_ += bytes.size();
   return error_;
 }
 
-uint16_t Writer::AddSchema(const std::string& name, const std::string& encoding, const std::vector<uint8_t>& data) {
+uint16_t Writer::AddSchema(const std::string& name, const std::string& encoding,
+                           const std::vector<uint8_t>& data) {
   for (const auto& s : schemas_)
     if (s.name == name && s.encoding == encoding) return s.id;
   Schema s{static_cast<uint16_t>(schemas_.size() + 1), name, encoding, data};
@@ -132,7 +147,8 @@ uint16_t Writer::AddSchema(const std::string& name, const std::string& encoding,
   return s.id;
 }
 
-uint16_t Writer::AddChannel(uint16_t schema_id, const std::string& topic, const std::string& encoding,
+uint16_t Writer::AddChannel(uint16_t schema_id, const std::string& topic,
+                            const std::string& encoding,
                             const std::map<std::string, std::string>& metadata) {
   for (const auto& c : channels_)
     if (c.topic == topic) return c.id;
@@ -142,10 +158,11 @@ uint16_t Writer::AddChannel(uint16_t schema_id, const std::string& topic, const 
   return c.id;
 }
 
-Status Writer::Write(uint16_t channel, uint32_t seq, uint64_t log_time, uint64_t publish_time, const uint8_t* data,
-                     size_t size) {
+Status Writer::Write(uint16_t channel, uint32_t seq, uint64_t log_time, uint64_t publish_time,
+                     const uint8_t* data, size_t size) {
   if (closed_) return FailedPrecondition(fmt::format("{}: capture already closed", path_));
-  if (!chunk_.empty() && (chunk_.size() >= chunk_bytes_ || (log_time > chunk_start_ && log_time - chunk_start_ >= chunk_span_ns_)))
+  if (!chunk_.empty() && (chunk_.size() >= chunk_bytes_ ||
+                          (log_time > chunk_start_ && log_time - chunk_start_ >= chunk_span_ns_)))
     DEIXIS_RETURN_IF_ERROR(FlushChunk());
   Out m;
   m.u16(channel);
@@ -198,7 +215,8 @@ Status Writer::FlushChunk() {
   chunk_start_ = UINT64_MAX;
   chunk_end_ = 0;
   // A whole chunk reaches the disk's cache before the next begins: a cut-off file keeps it.
-  if (std::fflush(f_) != 0) error_ = DataLoss(fmt::format("{}: flush failed: {}", path_, std::strerror(errno)));
+  if (std::fflush(f_) != 0)
+    error_ = DataLoss(fmt::format("{}: flush failed: {}", path_, std::strerror(errno)));
   return error_;
 }
 
@@ -286,11 +304,13 @@ Status Writer::Close() {
   std::vector<uint8_t> crc_input = summary;
   crc_input.insert(crc_input.end(), footer_rec.begin(), footer_rec.end() - 4);
   const uint32_t crc = Crc32(crc_input.data(), crc_input.size());
-  for (int i = 0; i < 4; ++i) footer_rec[footer_rec.size() - 4 + i] = static_cast<uint8_t>(crc >> (8 * i));
+  for (int i = 0; i < 4; ++i)
+    footer_rec[footer_rec.size() - 4 + i] = static_cast<uint8_t>(crc >> (8 * i));
   (void)Put(summary);
   (void)Put(footer_rec);
   (void)Put(std::vector<uint8_t>(kMagic, kMagic + 8));
-  if (std::fclose(f_) != 0 && error_.ok()) error_ = DataLoss(fmt::format("{}: close failed", path_));
+  if (std::fclose(f_) != 0 && error_.ok())
+    error_ = DataLoss(fmt::format("{}: close failed", path_));
   f_ = nullptr;
   return error_;
 }
@@ -306,7 +326,8 @@ struct In {
   uint64_t base;
   const uint8_t* start;
   bool ok = true;
-  In(const uint8_t* b, size_t n, uint64_t file_offset) : p(b), end(b + n), base(file_offset), start(b) {}
+  In(const uint8_t* b, size_t n, uint64_t file_offset)
+      : p(b), end(b + n), base(file_offset), start(b) {}
   uint64_t offset() const { return base + static_cast<uint64_t>(p - start); }
   bool need(size_t n) {
     if (static_cast<size_t>(end - p) < n) ok = false;
@@ -367,7 +388,8 @@ Status Reader::Parse() {
   const size_t n = bytes_.size();
   if (n < 8 || std::memcmp(bytes_.data(), kMagic, 8) != 0)
     return DataLoss(fmt::format("{}: offset 0: not an MCAP file (bad magic)", path_));
-  // Is the end intact (footer + magic)? Then the file was closed; else read up to the last whole record.
+  // Is the end intact (footer + magic)? Then the file was closed; else read up to the last whole
+  // record.
   const bool closed = n >= 8 + 9 + 20 + 8 && std::memcmp(bytes_.data() + n - 8, kMagic, 8) == 0 &&
                       bytes_[n - 8 - 29] == kFooter;
   truncated_ = !closed;
@@ -418,8 +440,12 @@ Status Reader::Parse() {
     const uint8_t op = top.u8();
     const uint64_t len = top.u64();
     if (static_cast<uint64_t>(top.end - top.p) < len) {
-      if (closed) return DataLoss(fmt::format("{}: offset {}: record 0x{:02x} of {} bytes runs past the end of the file", path_, at, op, len));
-      note_ = fmt::format("cut off in a record at offset {} (0x{:02x}, {} of {} bytes)", at, op, top.end - top.p, len);
+      if (closed)
+        return DataLoss(
+            fmt::format("{}: offset {}: record 0x{:02x} of {} bytes runs past the end of the file",
+                        path_, at, op, len));
+      note_ = fmt::format("cut off in a record at offset {} (0x{:02x}, {} of {} bytes)", at, op,
+                          top.end - top.p, len);
       truncated_ = true;
       break;
     }
@@ -431,10 +457,15 @@ Status Reader::Parse() {
       case kAttachment:
       case kMetadata:
         break;
-      case kSchema: add_schema(body); break;
-      case kChannel: add_channel(body); break;
+      case kSchema:
+        add_schema(body);
+        break;
+      case kChannel:
+        add_channel(body);
+        break;
       case kMessage:
-        if (!add_message(body, len)) return DataLoss(fmt::format("{}: offset {}: malformed message record", path_, at));
+        if (!add_message(body, len))
+          return DataLoss(fmt::format("{}: offset {}: malformed message record", path_, at));
         break;
       case kChunk: {
         ChunkRef ref{body.u64(), body.u64(), at};
@@ -445,19 +476,25 @@ Status Reader::Parse() {
         if (!body.ok || !body.need(rlen))
           return DataLoss(fmt::format("{}: offset {}: malformed chunk header", path_, at));
         if (!compression.empty())
-          return FailedPrecondition(fmt::format("{}: offset {}: chunk compressed with '{}' (only uncompressed chunks are read)", path_, at, compression));
+          return FailedPrecondition(fmt::format(
+              "{}: offset {}: chunk compressed with '{}' (only uncompressed chunks are read)",
+              path_, at, compression));
         if (usize != rlen || (crc != 0 && Crc32(body.p, rlen) != crc))
-          return DataLoss(fmt::format("{}: offset {}: chunk CRC mismatch (the capture is corrupt)", path_, at));
+          return DataLoss(
+              fmt::format("{}: offset {}: chunk CRC mismatch (the capture is corrupt)", path_, at));
         In recs(body.p, rlen, body.offset());
         while (recs.p < recs.end) {
           const uint64_t rat = recs.offset();
           const uint8_t rop = recs.u8();
           const uint64_t rl = recs.u64();
-          if (!recs.ok || !recs.need(rl)) return DataLoss(fmt::format("{}: offset {}: malformed record in a chunk", path_, rat));
+          if (!recs.ok || !recs.need(rl))
+            return DataLoss(fmt::format("{}: offset {}: malformed record in a chunk", path_, rat));
           In rb(recs.p, rl, recs.offset());
           recs.p += rl;
-          if (rop == kSchema) add_schema(rb);
-          else if (rop == kChannel) add_channel(rb);
+          if (rop == kSchema)
+            add_schema(rb);
+          else if (rop == kChannel)
+            add_channel(rb);
           else if (rop == kMessage && !add_message(rb, rl))
             return DataLoss(fmt::format("{}: offset {}: malformed message record", path_, rat));
         }
@@ -465,10 +502,16 @@ Status Reader::Parse() {
         ++chunk_count_;
         break;
       }
-      case kDataEnd: data_end = true; break;
-      case kFooter: data_end = true; break;
+      case kDataEnd:
+        data_end = true;
+        break;
+      case kFooter:
+        data_end = true;
+        break;
       default:
-        if (op == 0 || op > 0x14) return DataLoss(fmt::format("{}: offset {}: unknown record type 0x{:02x}", path_, at, op));
+        if (op == 0 || op > 0x14)
+          return DataLoss(
+              fmt::format("{}: offset {}: unknown record type 0x{:02x}", path_, at, op));
         break;  // summary records and newer ones: skipped
     }
   }
@@ -479,9 +522,12 @@ Status Reader::Parse() {
     foot.u64();
     const uint32_t crc = foot.u32();
     if (summary_start > 0 && crc != 0) {
-      if (summary_start >= n) return DataLoss(fmt::format("{}: offset {}: footer points past the end", path_, n - 28));
+      if (summary_start >= n)
+        return DataLoss(fmt::format("{}: offset {}: footer points past the end", path_, n - 28));
       const uint32_t got = Crc32(bytes_.data() + summary_start, n - 8 - 4 - summary_start);
-      if (got != crc) return DataLoss(fmt::format("{}: offset {}: summary CRC mismatch (the capture is corrupt)", path_, summary_start));
+      if (got != crc)
+        return DataLoss(fmt::format("{}: offset {}: summary CRC mismatch (the capture is corrupt)",
+                                    path_, summary_start));
     }
     // What the summary says against what was read: a damaged record in the data section (a
     // message index of length 0 makes the following bytes read as records, one of which may end
@@ -509,17 +555,20 @@ Status Reader::Parse() {
         }
       }
       if (have_stats && (stat_messages != messages_.size() || stat_chunks != chunk_count_))
-        return DataLoss(fmt::format("{}: the summary counts {} messages in {} chunks, the data section gave {} in {} "
-                                    "(a damaged record cut the reading short: the capture is corrupt)",
-                                    path_, stat_messages, stat_chunks, messages_.size(), chunk_count_));
+        return DataLoss(fmt::format(
+            "{}: the summary counts {} messages in {} chunks, the data section gave {} in {} "
+            "(a damaged record cut the reading short: the capture is corrupt)",
+            path_, stat_messages, stat_chunks, messages_.size(), chunk_count_));
       if (chunk_indexes > 0 && chunk_indexes != chunk_count_)
-        return DataLoss(fmt::format("{}: the summary indexes {} chunks, the data section has {} (the capture is corrupt)",
-                                    path_, chunk_indexes, chunk_count_));
+        return DataLoss(fmt::format(
+            "{}: the summary indexes {} chunks, the data section has {} (the capture is corrupt)",
+            path_, chunk_indexes, chunk_count_));
     }
   } else if (note_.empty()) {
     note_ = fmt::format("no footer: read up to offset {}", top.offset());
   }
-  std::stable_sort(messages_.begin(), messages_.end(), [](const Message& a, const Message& b) { return a.log_time < b.log_time; });
+  std::stable_sort(messages_.begin(), messages_.end(),
+                   [](const Message& a, const Message& b) { return a.log_time < b.log_time; });
   return OkStatus();
 }
 
@@ -555,7 +604,8 @@ Status Reader::ReadRange(uint64_t start_ns, uint64_t end_ns, std::vector<Message
       if (m.log_time >= start_ns && m.log_time < end_ns) out->push_back(std::move(m));
     }
   }
-  std::stable_sort(out->begin(), out->end(), [](const Message& a, const Message& b) { return a.log_time < b.log_time; });
+  std::stable_sort(out->begin(), out->end(),
+                   [](const Message& a, const Message& b) { return a.log_time < b.log_time; });
   return OkStatus();
 }
 

@@ -41,14 +41,17 @@ uint32_t Crc32(const uint8_t* data, size_t n, uint32_t crc = 0);
 class Writer {
  public:
   // `chunk_bytes`: a chunk closes when it holds this much; `chunk_span_ns`: or spans this long.
-  static Status Open(const std::string& path, const std::string& profile, std::unique_ptr<Writer>* out,
-                     size_t chunk_bytes = 1 << 20, uint64_t chunk_span_ns = 1'000'000'000);
+  static Status Open(const std::string& path, const std::string& profile,
+                     std::unique_ptr<Writer>* out, size_t chunk_bytes = 1 << 20,
+                     uint64_t chunk_span_ns = 1'000'000'000);
   ~Writer();
-  uint16_t AddSchema(const std::string& name, const std::string& encoding, const std::vector<uint8_t>& data);
-  uint16_t AddChannel(uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+  uint16_t AddSchema(const std::string& name, const std::string& encoding,
+                     const std::vector<uint8_t>& data);
+  uint16_t AddChannel(uint16_t schema_id, const std::string& topic,
+                      const std::string& message_encoding,
                       const std::map<std::string, std::string>& metadata = {});
-  Status Write(uint16_t channel_id, uint32_t sequence, uint64_t log_time, uint64_t publish_time, const uint8_t* data,
-               size_t size);
+  Status Write(uint16_t channel_id, uint32_t sequence, uint64_t log_time, uint64_t publish_time,
+               const uint8_t* data, size_t size);
   // Writes the summary and the footer; without it the file is readable up to its last chunk.
   Status Close();
   uint64_t messages() const { return message_count_; }
@@ -67,7 +70,8 @@ class Writer {
   // The open chunk.
   std::vector<uint8_t> chunk_;
   uint64_t chunk_start_ = UINT64_MAX, chunk_end_ = 0;
-  std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> chunk_index_;  // channel -> (log time, offset)
+  std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>>
+      chunk_index_;  // channel -> (log time, offset)
   struct ChunkIndex {
     uint64_t start, end, offset, length, index_length, size;
     std::map<uint16_t, uint64_t> index_offsets;

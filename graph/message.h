@@ -17,14 +17,14 @@ class MessageBuffer {
  public:
   // Takes a finished builder's buffer without copying it.
   MessageBuffer(std::string_view type, flatbuffers::DetachedBuffer buf)
-      : type_(type), detached_(std::move(buf)),
-        data_(detached_.data()), size_(detached_.size()) {}
+      : type_(type), detached_(std::move(buf)), data_(detached_.data()), size_(detached_.size()) {}
   // Takes bytes that came from a file or another process; use FromBytes, which verifies them.
   MessageBuffer(std::string_view type, std::vector<uint8_t> bytes)
       : type_(type), bytes_(std::move(bytes)), data_(bytes_.data()), size_(bytes_.size()) {}
   // Reads bytes in place that `owner` keeps alive (a shared-memory chunk or a received sample of
   // another process, held until the last reader drops this buffer); use MessageFromView.
-  MessageBuffer(std::string_view type, const uint8_t* data, size_t size, std::shared_ptr<const void> owner)
+  MessageBuffer(std::string_view type, const uint8_t* data, size_t size,
+                std::shared_ptr<const void> owner)
       : type_(type), owner_(std::move(owner)), data_(data), size_(size) {}
 
   MessageBuffer(const MessageBuffer&) = delete;
@@ -53,7 +53,8 @@ class MessageBuffer {
 using MessagePtr = std::shared_ptr<const MessageBuffer>;
 
 // Verifies `bytes` as a `type_name` message (flatbuffers Verifier) before anything reads them.
-// Fails with a message naming the type and size when the type is unknown or the buffer is malformed.
+// Fails with a message naming the type and size when the type is unknown or the buffer is
+// malformed.
 Status MessageFromBytes(std::string_view type_name, std::vector<uint8_t> bytes, MessagePtr* out);
 // The same, in place: verifies the `size` bytes at `data` (kept alive by `owner`) without copying.
 Status MessageFromView(std::string_view type_name, const uint8_t* data, size_t size,

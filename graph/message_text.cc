@@ -1,8 +1,8 @@
 #include "graph/message_text.h"
 
-#include <fmt/format.h>
 #include <flatbuffers/idl.h>
 #include <flatbuffers/reflection.h>
+#include <fmt/format.h>
 
 #include <map>
 #include <memory>
@@ -21,16 +21,19 @@ Status MessageToJson(std::string_view type, const uint8_t* data, std::string* ou
   if (it == parsers.end()) {
     const uint8_t* bfbs = nullptr;
     size_t size = 0;
-    if (!msg::BinarySchema(type, &bfbs, &size)) return InvalidArgument(fmt::format("no message type '{}'", type));
+    if (!msg::BinarySchema(type, &bfbs, &size))
+      return InvalidArgument(fmt::format("no message type '{}'", type));
     auto p = std::make_unique<flatbuffers::Parser>();
     p->opts.strict_json = true;
     p->opts.indent_step = -1;
     p->opts.output_default_scalars_in_json = true;
-    if (!p->Deserialize(bfbs, size)) return Internal(fmt::format("the binary schema of {} does not load", type));
+    if (!p->Deserialize(bfbs, size))
+      return Internal(fmt::format("the binary schema of {} does not load", type));
     it = parsers.emplace(std::string(type), std::move(p)).first;
   }
   out->clear();
-  if (!flatbuffers::GenerateText(*it->second, data, out)) return Internal(fmt::format("cannot print a {} as text", type));
+  if (!flatbuffers::GenerateText(*it->second, data, out))
+    return Internal(fmt::format("cannot print a {} as text", type));
   while (!out->empty() && (out->back() == '\n' || out->back() == ' ')) out->pop_back();
   return OkStatus();
 }
@@ -56,19 +59,25 @@ bool SchemaIsSound(const uint8_t* bfbs, size_t size, std::string* why) {
     const auto* raw = reinterpret_cast<const flatbuffers::Table*>(t);
     const int rb = raw->GetField<int8_t>(reflection::Type::VT_BASE_TYPE, 0);
     const int re = raw->GetField<int8_t>(reflection::Type::VT_ELEMENT, 0);
-    if (rb < reflection::None || rb > reflection::MaxBaseType || re < reflection::None || re > reflection::MaxBaseType)
+    if (rb < reflection::None || rb > reflection::MaxBaseType || re < reflection::None ||
+        re > reflection::MaxBaseType)
       return *what = fmt::format("base type {} / element {} (flatbuffers has 0 to {})", rb, re,
                                  static_cast<int>(reflection::MaxBaseType)),
              false;
     const reflection::BaseType b = t->base_type();
     const reflection::BaseType e = t->element();
-    const bool obj = b == reflection::Obj || ((b == reflection::Vector || b == reflection::Array) && e == reflection::Obj);
+    const bool obj = b == reflection::Obj ||
+                     ((b == reflection::Vector || b == reflection::Array) && e == reflection::Obj);
     const bool uni = b == reflection::Union || b == reflection::UType ||
-                     ((b == reflection::Vector || b == reflection::Array) && (e == reflection::Union || e == reflection::UType));
+                     ((b == reflection::Vector || b == reflection::Array) &&
+                      (e == reflection::Union || e == reflection::UType));
     if (obj && !(t->index() >= 0 && t->index() < objects))
-      return *what = fmt::format("table or struct index {} (the schema has {})", t->index(), objects), false;
+      return *what =
+                 fmt::format("table or struct index {} (the schema has {})", t->index(), objects),
+             false;
     if (uni && !(t->index() >= 0 && t->index() < enums))
-      return *what = fmt::format("union index {} (the schema has {} enums)", t->index(), enums), false;
+      return *what = fmt::format("union index {} (the schema has {} enums)", t->index(), enums),
+             false;
     if (!obj && !uni && t->index() >= enums)  // an enum-typed scalar, or -1
       return *what = fmt::format("enum index {} (the schema has {})", t->index(), enums), false;
     return true;
@@ -78,7 +87,8 @@ bool SchemaIsSound(const uint8_t* bfbs, size_t size, std::string* why) {
     if (o->fields() == nullptr) continue;
     for (const reflection::Field* f : *o->fields())
       if (!type_ok(f->type(), &what)) {
-        *why = fmt::format("field {}.{} has {}", o->name() ? o->name()->str() : "?", f->name() ? f->name()->str() : "?", what);
+        *why = fmt::format("field {}.{} has {}", o->name() ? o->name()->str() : "?",
+                           f->name() ? f->name()->str() : "?", what);
         return false;
       }
   }

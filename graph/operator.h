@@ -51,7 +51,8 @@ struct ParamSpec {
   std::string unit;
   std::string doc;
   std::vector<std::string> choices;  // for kString: the allowed values (empty: any)
-  bool is_path = false;  // kString naming a file: a relative value is resolved against the profile's folder
+  bool is_path =
+      false;  // kString naming a file: a relative value is resolved against the profile's folder
 };
 
 // Validated parameter values of one operator instance (defaults filled in by the loader).
@@ -124,12 +125,14 @@ class ContractBuilder {
   // real sensor does not have).
   template <msg::MessageType T>
   ContractBuilder& InOptional(const Input<T>& p) {
-    c_.inputs.push_back({std::string(p.name), std::string(msg::TypeName<T>()), std::string(p.doc), true});
+    c_.inputs.push_back(
+        {std::string(p.name), std::string(msg::TypeName<T>()), std::string(p.doc), true});
     return *this;
   }
   template <msg::MessageType T>
   ContractBuilder& Out(const Output<T>& p) {
-    c_.outputs.push_back({std::string(p.name), std::string(msg::TypeName<T>()), std::string(p.doc)});
+    c_.outputs.push_back(
+        {std::string(p.name), std::string(msg::TypeName<T>()), std::string(p.doc)});
     return *this;
   }
   ContractBuilder& Bool(std::string name, bool def, std::string doc);

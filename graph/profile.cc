@@ -107,10 +107,12 @@ class Loader {
       return;
     }
     ++suppressed_;
-    std::string note = fmt::format("{} more error{} not shown (the first {} are above)", suppressed_,
-                                   suppressed_ == 1 ? "" : "s", kMaxErrors);
-    if (errors_->size() == kMaxErrors) errors_->push_back({loc, std::move(note)});
-    else errors_->back().message = std::move(note);
+    std::string note = fmt::format("{} more error{} not shown (the first {} are above)",
+                                   suppressed_, suppressed_ == 1 ? "" : "s", kMaxErrors);
+    if (errors_->size() == kMaxErrors)
+      errors_->push_back({loc, std::move(note)});
+    else
+      errors_->back().message = std::move(note);
   }
   bool ErrorsFull() const { return errors_->size() >= kMaxErrors; }
   bool ok() const { return errors_->empty(); }
@@ -129,12 +131,14 @@ class Loader {
     for (auto it = map.node.begin(); it != map.node.end(); ++it) {
       const Loc loc{map.file, it->first.Mark().line + 1};
       if (!it->first.IsScalar()) {
-        Error(loc, fmt::format("a key in {} must be a plain name, got '{}'", what, Dump(it->first)));
+        Error(loc,
+              fmt::format("a key in {} must be a plain name, got '{}'", what, Dump(it->first)));
         continue;
       }
       std::string key = it->first.Scalar();
       if (auto [at, fresh] = seen.emplace(key, loc.line); !fresh) {
-        Error(loc, fmt::format("'{}' is given twice in {} (first on line {})", key, what, at->second));
+        Error(loc,
+              fmt::format("'{}' is given twice in {} (first on line {})", key, what, at->second));
         continue;
       }
       out.push_back({std::move(key), {it->second, map.file}, loc});
@@ -150,8 +154,7 @@ class Loader {
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string list;
         for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        Error(e.loc,
-              fmt::format("unknown key '{}' in {} (allowed: {})", key, what, list));
+        Error(e.loc, fmt::format("unknown key '{}' in {} (allowed: {})", key, what, list));
       }
     }
   }
@@ -164,28 +167,35 @@ class Loader {
       const Src& q = e.value;
       const int t = g->TopicIndex(topic);
       if (t < 0) {
-        Error(e.loc, fmt::format("`transport: qos` names topic '{}', which no operator makes", topic));
+        Error(e.loc,
+              fmt::format("`transport: qos` names topic '{}', which no operator makes", topic));
         continue;
       }
       if (!IsMap(q, fmt::format("`transport: qos: {}`", topic))) continue;
-      CheckKeys(q, {"reliability", "depth", "durability"}, fmt::format("`transport: qos: {}`", topic));
+      CheckKeys(q, {"reliability", "depth", "durability"},
+                fmt::format("`transport: qos: {}`", topic));
       TopicQos v = DefaultQos(g->topics[t].type);
       if (q.node["reliability"]) {
-        const auto r = Scalar<std::string>({q.node["reliability"], q.file}, "reliability", "a string", "");
+        const auto r =
+            Scalar<std::string>({q.node["reliability"], q.file}, "reliability", "a string", "");
         if (r != "reliable" && r != "best_effort")
-          Error({q.file, q.node["reliability"].Mark().line + 1}, fmt::format("reliability '{}': use reliable or best_effort", r));
+          Error({q.file, q.node["reliability"].Mark().line + 1},
+                fmt::format("reliability '{}': use reliable or best_effort", r));
         v.reliable = r != "best_effort";
       }
       if (q.node["durability"]) {
-        const auto d = Scalar<std::string>({q.node["durability"], q.file}, "durability", "a string", "");
+        const auto d =
+            Scalar<std::string>({q.node["durability"], q.file}, "durability", "a string", "");
         if (d != "volatile" && d != "transient_local")
-          Error({q.file, q.node["durability"].Mark().line + 1}, fmt::format("durability '{}': use volatile or transient_local", d));
+          Error({q.file, q.node["durability"].Mark().line + 1},
+                fmt::format("durability '{}': use volatile or transient_local", d));
         v.transient_local = d == "transient_local";
       }
       if (q.node["depth"]) {
         const int64_t d = Scalar<int64_t>({q.node["depth"], q.file}, "depth", "an integer", 8);
         if (d < 1 || d > 1000)
-          Error({q.file, q.node["depth"].Mark().line + 1}, fmt::format("history depth {} is out of range [1, 1000]", d));
+          Error({q.file, q.node["depth"].Mark().line + 1},
+                fmt::format("history depth {} is out of range [1, 1000]", d));
         v.depth = static_cast<int>(std::clamp<int64_t>(d, 1, 1000));
       }
       g->transport.qos[topic] = v;
@@ -232,8 +242,9 @@ class Loader {
       return false;
     }
     const bool deployment = static_cast<bool>(root["extends"]);
-    CheckKeys(top, {"extends", "name", "description", "operators", "deadlines", "hosts", "processes",
-                    "placement", "executor", "record", "transport"},
+    CheckKeys(top,
+              {"extends", "name", "description", "operators", "deadlines", "hosts", "processes",
+               "placement", "executor", "record", "transport"},
               "a profile");
     if (deployment) {
       Src ext{root["extends"], path};
@@ -321,7 +332,8 @@ class Loader {
       }
       if (auto outs = Child(body, "outputs")) {
         if (IsMap(*outs, fmt::format("outputs of '{}'", name)))
-          for (const Entry& o : Entries(*outs, fmt::format("outputs of '{}'", name))) op.outputs[o.key] = o.value;
+          for (const Entry& o : Entries(*outs, fmt::format("outputs of '{}'", name)))
+            op.outputs[o.key] = o.value;
       }
       if (auto ins = Child(body, "inputs")) {
         if (IsMap(*ins, fmt::format("inputs of '{}'", name))) ReadInputs(*ins, deployment, &op);
@@ -403,8 +415,9 @@ class Loader {
     constexpr double kMaxMs = 86'400'000.0;
     double ms = Scalar<double>(s, what, "a number of milliseconds", 0.0);
     if (!std::isfinite(ms) || ms < min_ms || ms > kMaxMs) {
-      Error(s.loc(), fmt::format("{} must be a number of milliseconds in [{}, {}] (a day), got '{}'", what, min_ms,
-                                 kMaxMs, Dump(s.node)));
+      Error(s.loc(),
+            fmt::format("{} must be a number of milliseconds in [{}, {}] (a day), got '{}'", what,
+                        min_ms, kMaxMs, Dump(s.node)));
       return 0;
     }
     return static_cast<int64_t>(std::llround(ms * 1e6));
@@ -439,9 +452,9 @@ class Loader {
         try {
           double v = s.node.as<double>();
           if (!std::isfinite(v) || v < spec.min || v > spec.max) {
-            Error(s.loc(), fmt::format("{} = {} is out of range [{}, {}]{}", what, Dump(s.node),
-                                       spec.min, spec.max,
-                                       spec.unit.empty() ? "" : " " + spec.unit));
+            Error(s.loc(),
+                  fmt::format("{} = {} is out of range [{}, {}]{}", what, Dump(s.node), spec.min,
+                              spec.max, spec.unit.empty() ? "" : " " + spec.unit));
             return std::nullopt;
           }
           return ParamValue{v};
@@ -456,15 +469,15 @@ class Loader {
           v = (fs::path(s.file).parent_path() / v).lexically_normal().string();
         if (!spec.choices.empty() &&
             std::find(spec.choices.begin(), spec.choices.end(), v) == spec.choices.end()) {
-          Error(s.loc(), fmt::format("{} = '{}' is not one of: {}", what, v,
-                                     fmt::join(spec.choices, ", ")));
+          Error(s.loc(),
+                fmt::format("{} = '{}' is not one of: {}", what, v, fmt::join(spec.choices, ", ")));
           return std::nullopt;
         }
         return ParamValue{v};
       }
     }
-    Error(s.loc(), fmt::format("{} must be a {}, got '{}'", what, ParamTypeName(spec.type),
-                               Dump(s.node)));
+    Error(s.loc(),
+          fmt::format("{} must be a {}, got '{}'", what, ParamTypeName(spec.type), Dump(s.node)));
     return std::nullopt;
   }
 
@@ -477,8 +490,8 @@ class Loader {
       HostSpec h{name, "", s.loc()};
       if (s.node.IsMap()) {
         CheckKeys(s, {"address"}, fmt::format("host '{}'", name));
-        if (s.node["address"]) h.address = Scalar<std::string>({s.node["address"], s.file},
-                                                              "address", "a string", "");
+        if (s.node["address"])
+          h.address = Scalar<std::string>({s.node["address"], s.file}, "address", "a string", "");
       } else if (!s.node.IsNull()) {
         Error(s.loc(), fmt::format("host '{}' must be a mapping like {{address: 10.0.0.2}}", name));
       }
@@ -500,7 +513,8 @@ class Loader {
     }
     std::string default_process;
     if (raw.default_process) {
-      default_process = Scalar<std::string>(*raw.default_process, "placement.default", "a string", "");
+      default_process =
+          Scalar<std::string>(*raw.default_process, "placement.default", "a string", "");
     } else if (g->processes.size() == 1) {
       default_process = g->processes[0].name;
     }
@@ -542,7 +556,8 @@ class Loader {
           for (const auto& p : c->params) known.push_back(p.name);
           Error(r.param_key_locs.at(key),
                 fmt::format("unknown parameter '{}' for operator type '{}' (parameters: {})", key,
-                            op.type, known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
+                            op.type,
+                            known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
           continue;
         }
         if (auto v = ParseParam(*spec, s, name)) values[key] = *v;
@@ -553,8 +568,9 @@ class Loader {
         if (c->InputIndex(ri.port) < 0) {
           std::vector<std::string> ports;
           for (const auto& p : c->inputs) ports.push_back(p.name);
-          Error(ri.loc, fmt::format("operator type '{}' has no input '{}' (inputs: {})", op.type,
-                                    ri.port, ports.empty() ? "none" : fmt::format("{}", fmt::join(ports, ", "))));
+          Error(ri.loc,
+                fmt::format("operator type '{}' has no input '{}' (inputs: {})", op.type, ri.port,
+                            ports.empty() ? "none" : fmt::format("{}", fmt::join(ports, ", "))));
         }
       }
       for (const auto& port : c->inputs) {
@@ -571,8 +587,8 @@ class Loader {
         InputSpec in;
         in.port = port.name;
         in.loc = ri->loc;
-        in.topic = Scalar<std::string>(ri->topic, fmt::format("topic of input '{}.{}'", name, port.name),
-                                       "a topic name", "");
+        in.topic = Scalar<std::string>(
+            ri->topic, fmt::format("topic of input '{}.{}'", name, port.name), "a topic name", "");
         if (ri->queue) {
           int64_t q = Scalar<int64_t>(*ri->queue, "queue", "an integer", 8);
           if (q < 1 || q > 4096)
@@ -585,13 +601,15 @@ class Loader {
           if (p == "block") {
             in.policy = QueuePolicy::kBlock;
           } else if (p != "keep_last") {
-            Error(ri->policy->loc(),
-                  fmt::format("policy of '{}.{}' = '{}': use keep_last or block", name, port.name, p));
+            Error(ri->policy->loc(), fmt::format("policy of '{}.{}' = '{}': use keep_last or block",
+                                                 name, port.name, p));
           }
         }
         if (ri->period_ms)
-          in.period_ns = Millis(*ri->period_ms, fmt::format("period_ms of '{}.{}'", name, port.name), 0.1);
-        if (ri->back_edge) in.back_edge = Scalar<bool>(*ri->back_edge, "back_edge", "true or false", false);
+          in.period_ns =
+              Millis(*ri->period_ms, fmt::format("period_ms of '{}.{}'", name, port.name), 0.1);
+        if (ri->back_edge)
+          in.back_edge = Scalar<bool>(*ri->back_edge, "back_edge", "true or false", false);
         if (in.back_edge && in.policy == QueuePolicy::kBlock)
           Error(ri->loc, fmt::format("input '{}.{}' is a back edge with policy block, which can "
                                      "deadlock the loop: use keep_last",
@@ -603,8 +621,9 @@ class Loader {
         if (c->OutputIndex(port) < 0) {
           std::vector<std::string> ports;
           for (const auto& p : c->outputs) ports.push_back(p.name);
-          Error(s.loc(), fmt::format("operator type '{}' has no output '{}' (outputs: {})", op.type,
-                                     port, ports.empty() ? "none" : fmt::format("{}", fmt::join(ports, ", "))));
+          Error(s.loc(),
+                fmt::format("operator type '{}' has no output '{}' (outputs: {})", op.type, port,
+                            ports.empty() ? "none" : fmt::format("{}", fmt::join(ports, ", "))));
         }
       }
       for (const auto& port : c->outputs) {
@@ -666,20 +685,25 @@ class Loader {
       if (IsMap(ex, "`executor`")) {
         CheckKeys(ex, {"mode", "trace", "seed", "duration_s"}, "`executor`");
         if (ex.node["mode"]) {
-          g->executor.mode = Scalar<std::string>({ex.node["mode"], ex.file}, "mode", "a string", "");
+          g->executor.mode =
+              Scalar<std::string>({ex.node["mode"], ex.file}, "mode", "a string", "");
           if (g->executor.mode != "threaded" && g->executor.mode != "single")
             Error({ex.file, ex.node["mode"].Mark().line + 1},
                   fmt::format("executor mode '{}': use threaded or single", g->executor.mode));
         }
         if (ex.node["trace"])
-          g->executor.trace = Scalar<bool>({ex.node["trace"], ex.file}, "trace", "true or false", true);
+          g->executor.trace =
+              Scalar<bool>({ex.node["trace"], ex.file}, "trace", "true or false", true);
         if (ex.node["seed"])
           g->executor.seed = Scalar<uint64_t>({ex.node["seed"], ex.file}, "seed", "an integer", 1);
         if (ex.node["duration_s"]) {
           const Src d{ex.node["duration_s"], ex.file};
           g->executor.duration_s = Scalar<double>(d, "duration_s", "a number", 0);
-          if (!std::isfinite(g->executor.duration_s) || g->executor.duration_s < 0 || g->executor.duration_s > 1e7) {
-            Error(d.loc(), fmt::format("duration_s must be a number of seconds in [0, 1e7], got '{}'", Dump(d.node)));
+          if (!std::isfinite(g->executor.duration_s) || g->executor.duration_s < 0 ||
+              g->executor.duration_s > 1e7) {
+            Error(d.loc(),
+                  fmt::format("duration_s must be a number of seconds in [0, 1e7], got '{}'",
+                              Dump(d.node)));
             g->executor.duration_s = 0;
           }
         }
@@ -689,25 +713,43 @@ class Loader {
     if (raw.transport) {
       const Src& tr = *raw.transport;
       if (IsMap(tr, "`transport`")) {
-        CheckKeys(tr, {"domain", "system", "shared_memory", "multicast", "qos", "roudi_config", "security"}, "`transport`");
+        CheckKeys(
+            tr,
+            {"domain", "system", "shared_memory", "multicast", "qos", "roudi_config", "security"},
+            "`transport`");
         if (tr.node["security"]) {
-          const auto c = Scalar<std::string>({tr.node["security"], tr.file}, "security", "a folder", "");
-          g->transport.security = c.empty() || fs::path(c).is_absolute() ? c : (fs::path(tr.file).parent_path() / c).lexically_normal().string();
+          const auto c =
+              Scalar<std::string>({tr.node["security"], tr.file}, "security", "a folder", "");
+          g->transport.security =
+              c.empty() || fs::path(c).is_absolute()
+                  ? c
+                  : (fs::path(tr.file).parent_path() / c).lexically_normal().string();
         }
         if (tr.node["roudi_config"]) {
-          const auto c = Scalar<std::string>({tr.node["roudi_config"], tr.file}, "roudi_config", "a file", "");
-          g->transport.roudi_config = c.empty() || fs::path(c).is_absolute() ? c : (fs::path(tr.file).parent_path() / c).lexically_normal().string();
+          const auto c =
+              Scalar<std::string>({tr.node["roudi_config"], tr.file}, "roudi_config", "a file", "");
+          g->transport.roudi_config =
+              c.empty() || fs::path(c).is_absolute()
+                  ? c
+                  : (fs::path(tr.file).parent_path() / c).lexically_normal().string();
         }
         if (tr.node["domain"]) {
-          const int64_t d = Scalar<int64_t>({tr.node["domain"], tr.file}, "domain", "an integer", 0);
-          if (d < 0 || d > 230) Error({tr.file, tr.node["domain"].Mark().line + 1}, fmt::format("DDS domain {} is out of range [0, 230]", d));
+          const int64_t d =
+              Scalar<int64_t>({tr.node["domain"], tr.file}, "domain", "an integer", 0);
+          if (d < 0 || d > 230)
+            Error({tr.file, tr.node["domain"].Mark().line + 1},
+                  fmt::format("DDS domain {} is out of range [0, 230]", d));
           g->transport.domain = static_cast<uint32_t>(std::clamp<int64_t>(d, 0, 230));
         }
-        if (tr.node["system"]) g->transport.system = Scalar<std::string>({tr.node["system"], tr.file}, "system", "a name", g->name);
+        if (tr.node["system"])
+          g->transport.system =
+              Scalar<std::string>({tr.node["system"], tr.file}, "system", "a name", g->name);
         if (tr.node["shared_memory"])
-          g->transport.shared_memory = Scalar<bool>({tr.node["shared_memory"], tr.file}, "shared_memory", "true or false", true);
+          g->transport.shared_memory = Scalar<bool>({tr.node["shared_memory"], tr.file},
+                                                    "shared_memory", "true or false", true);
         if (tr.node["multicast"])
-          g->transport.multicast = Scalar<bool>({tr.node["multicast"], tr.file}, "multicast", "true or false", false);
+          g->transport.multicast =
+              Scalar<bool>({tr.node["multicast"], tr.file}, "multicast", "true or false", false);
         if (tr.node["qos"]) ParseQos({tr.node["qos"], tr.file}, g);
       }
     }
@@ -716,15 +758,21 @@ class Loader {
       if (IsMap(rec, "`record`")) {
         CheckKeys(rec, {"topics", "out", "visualize", "invocations"}, "`record`");
         if (rec.node["visualize"])
-          g->record.visualize = Scalar<bool>({rec.node["visualize"], rec.file}, "visualize", "true or false", false);
+          g->record.visualize =
+              Scalar<bool>({rec.node["visualize"], rec.file}, "visualize", "true or false", false);
         if (rec.node["invocations"])
-          g->record.invocations = Scalar<bool>({rec.node["invocations"], rec.file}, "invocations", "true or false", true);
+          g->record.invocations = Scalar<bool>({rec.node["invocations"], rec.file}, "invocations",
+                                               "true or false", true);
         g->record.enabled = true;
         if (!rec.node["out"]) {
           Error(rec.loc(), "`record` needs `out:`, the capture file to write");
         } else {
-          const std::string out = Scalar<std::string>({rec.node["out"], rec.file}, "out", "a path", "");
-          g->record.out = fs::path(out).is_absolute() ? out : (fs::path(rec.file).parent_path() / out).lexically_normal().string();
+          const std::string out =
+              Scalar<std::string>({rec.node["out"], rec.file}, "out", "a path", "");
+          g->record.out =
+              fs::path(out).is_absolute()
+                  ? out
+                  : (fs::path(rec.file).parent_path() / out).lexically_normal().string();
         }
         if (auto t = rec.node["topics"]) {
           if (!t.IsSequence()) {
@@ -733,7 +781,8 @@ class Loader {
             for (const auto& name : t) {
               const std::string topic = name.as<std::string>("");
               if (g->TopicIndex(topic) < 0)
-                Error({rec.file, name.Mark().line + 1}, fmt::format("`record` names topic '{}', which no operator produces", topic));
+                Error({rec.file, name.Mark().line + 1},
+                      fmt::format("`record` names topic '{}', which no operator produces", topic));
               g->record.topics.push_back(topic);
             }
           }
@@ -741,8 +790,9 @@ class Loader {
       }
     }
     if (!g->end_to_end.empty() && !g->executor.trace)
-      Error(g->end_to_end[0].loc, "end_to_end deadlines follow the header trace: they need "
-                                  "`executor: {trace: true}`");
+      Error(g->end_to_end[0].loc,
+            "end_to_end deadlines follow the header trace: they need "
+            "`executor: {trace: true}`");
   }
 
   void BuildTopics(GraphSpec* g) {
@@ -757,18 +807,20 @@ class Loader {
         const OutputSpec& out = op.outputs[k];
         auto it = topics.find(out.topic);
         if (it != topics.end()) {
-          std::string other = it->second.producer < 0
-                                  ? "the runtime"
-                                  : fmt::format("'{}.{}' at {}:{}", g->operators[it->second.producer].name,
-                                                g->operators[it->second.producer].outputs[it->second.producer_port].port,
-                                                producer_loc[out.topic].file,
-                                                producer_loc[out.topic].line);
+          std::string other =
+              it->second.producer < 0
+                  ? "the runtime"
+                  : fmt::format(
+                        "'{}.{}' at {}:{}", g->operators[it->second.producer].name,
+                        g->operators[it->second.producer].outputs[it->second.producer_port].port,
+                        producer_loc[out.topic].file, producer_loc[out.topic].line);
           Error(out.loc, fmt::format("topic '{}' has two producers: '{}.{}' and {}; give one of "
                                      "them another topic",
                                      out.topic, op.name, out.port, other));
           continue;
         }
-        topics[out.topic] = {out.topic, c->outputs[k].type, static_cast<int>(i), static_cast<int>(k), {}};
+        topics[out.topic] = {
+            out.topic, c->outputs[k].type, static_cast<int>(i), static_cast<int>(k), {}};
         producer_loc[out.topic] = out.loc;
       }
     }
@@ -788,7 +840,8 @@ class Loader {
           for (const auto& [n, t] : topics) names.push_back({EditDistance(n, in.topic), n});
           std::sort(names.begin(), names.end());
           std::string listed;
-          for (size_t j = 0; j < names.size() && j < 8; ++j) listed += (j ? ", " : "") + names[j].second;
+          for (size_t j = 0; j < names.size() && j < 8; ++j)
+            listed += (j ? ", " : "") + names[j].second;
           if (names.size() > 8) listed += fmt::format(", and {} more", names.size() - 8);
           Error(in.loc, fmt::format("input '{}.{}' reads topic '{}', which no operator produces "
                                     "(topics: {})",
@@ -798,18 +851,21 @@ class Loader {
         if (it->second.producer < 0 && in.policy == QueuePolicy::kBlock) {
           // The runtime publishes health from every thread while holding one lock: a blocking
           // reader of it could stall (or, if it reports trouble itself, deadlock) the graph.
-          Error(in.loc, fmt::format("input '{}.{}' reads the runtime's topic '{}' with policy block: "
-                                    "use keep_last",
-                                    op.name, in.port, in.topic));
+          Error(in.loc,
+                fmt::format("input '{}.{}' reads the runtime's topic '{}' with policy block: "
+                            "use keep_last",
+                            op.name, in.port, in.topic));
           continue;
         }
         const std::string& want = c->inputs[c->InputIndex(in.port)].type;
         if (it->second.type != want) {
-          std::string who = it->second.producer < 0
-                                ? "the runtime"
-                                : fmt::format("'{}.{}' at {}:{}", g->operators[it->second.producer].name,
-                                              g->operators[it->second.producer].outputs[it->second.producer_port].port,
-                                              producer_loc[in.topic].file, producer_loc[in.topic].line);
+          std::string who =
+              it->second.producer < 0
+                  ? "the runtime"
+                  : fmt::format(
+                        "'{}.{}' at {}:{}", g->operators[it->second.producer].name,
+                        g->operators[it->second.producer].outputs[it->second.producer_port].port,
+                        producer_loc[in.topic].file, producer_loc[in.topic].line);
           Error(in.loc, fmt::format("message-type mismatch: input '{}.{}' expects {} but topic "
                                     "'{}' carries {} (produced by {})",
                                     op.name, in.port, want, in.topic, it->second.type, who));

@@ -46,10 +46,10 @@ std::string_view QueuePolicyName(QueuePolicy p);
 struct InputSpec {
   std::string port;
   std::string topic;
-  int queue = 8;                  // bounded queue depth
+  int queue = 8;  // bounded queue depth
   QueuePolicy policy = QueuePolicy::kKeepLast;
-  int64_t period_ns = 0;          // 0: no period deadline
-  bool back_edge = false;         // closes a declared loop (e.g. RobotStatus back to dialogue)
+  int64_t period_ns = 0;   // 0: no period deadline
+  bool back_edge = false;  // closes a declared loop (e.g. RobotStatus back to dialogue)
   Loc loc;
 };
 
@@ -67,7 +67,7 @@ struct OperatorSpec {
   std::vector<InputSpec> inputs;    // in contract order
   std::vector<OutputSpec> outputs;  // in contract order
   std::string process;
-  int64_t budget_ns = 0;            // 0: no budget
+  int64_t budget_ns = 0;  // 0: no budget
   Loc loc;
 };
 
@@ -92,10 +92,11 @@ struct ProcessSpec {
 };
 
 struct ExecutorSpec {
-  std::string mode = "threaded";  // threaded: one thread per operator; single: one thread, fixed order
-  bool trace = true;              // per-hop trace stamps in every header
+  std::string mode =
+      "threaded";     // threaded: one thread per operator; single: one thread, fixed order
+  bool trace = true;  // per-hop trace stamps in every header
   uint64_t seed = 1;
-  double duration_s = 0;          // stop after this much (clock) time; 0: when the sources end
+  double duration_s = 0;  // stop after this much (clock) time; 0: when the sources end
 };
 
 // `transport:` of a profile: how topics cross processes and hosts (Cyclone DDS). Which path a
@@ -103,18 +104,18 @@ struct ExecutorSpec {
 
 struct TransportSpec {
   uint32_t domain = 0;
-  std::string system;         // topic-name prefix that keeps systems apart (default: the profile's name)
+  std::string system;  // topic-name prefix that keeps systems apart (default: the profile's name)
   bool shared_memory = true;  // between processes of one host, when iceoryx's RouDi runs
   bool multicast = false;     // discovery by unicast to the hosts' addresses unless set
-  // `qos: {TOPIC: {reliability: reliable|best_effort, depth: N, durability: volatile|transient_local}}`
-  // over DefaultQos of each topic's type.
+  // `qos: {TOPIC: {reliability: reliable|best_effort, depth: N, durability:
+  // volatile|transient_local}}` over DefaultQos of each topic's type.
   std::map<std::string, TopicQos> qos;
   // The configuration a RouDi that deixis did not start runs with (`iox-roudi -c FILE`), for the
   // check of message sizes against its memory pools; see dds::RouDiPools for the default.
   std::string roudi_config;
   // DDS Security (`security: DIR`, resolved against the profile's folder): the folder `deixis keys`
-  // made for this system: its CA, one identity per process, signed governance and permissions. Every
-  // participant then authenticates, and only the process that produces a topic may write it.
+  // made for this system: its CA, one identity per process, signed governance and permissions.
+  // Every participant then authenticates, and only the process that produces a topic may write it.
   std::string security;
   TopicQos QosOf(const std::string& topic, std::string_view type) const {
     auto it = qos.find(topic);
@@ -126,15 +127,16 @@ struct TransportSpec {
 struct RecordSpec {
   bool enabled = false;
   std::vector<std::string> topics;
-  std::string out;  // resolved against the profile's folder
+  std::string out;         // resolved against the profile's folder
   bool visualize = false;  // add Foxglove visualization channels
-  bool invocations = true;  // what each operator saw: exact replay needs it (graph/invocation_log.h)
+  bool invocations =
+      true;  // what each operator saw: exact replay needs it (graph/invocation_log.h)
 };
 
 struct TopicSpec {
   std::string name;
   std::string type;
-  int producer = -1;              // operator index; -1 for the runtime's own topics (health.*)
+  int producer = -1;  // operator index; -1 for the runtime's own topics (health.*)
   int producer_port = -1;
   struct Consumer {
     int op;

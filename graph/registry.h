@@ -49,13 +49,13 @@ concept RegistrableOperator = std::is_base_of_v<Operator, T> && requires(const P
 
 }  // namespace deixis::graph
 
-#define DEIXIS_REGISTER_OPERATOR(Class)                                                         \
-  static_assert(::deixis::graph::RegistrableOperator<Class>,                                    \
-                #Class " must derive from graph::Operator, have a static Contract GetContract()" \
-                " and a constructor from const graph::Params&");                                 \
-  [[maybe_unused]] static const bool deixis_registered_##Class =                                \
-      ::deixis::graph::Registry::Global().Add(                                                  \
-          Class::GetContract(),                                                                 \
-          [](const ::deixis::graph::Params& p) -> std::unique_ptr<::deixis::graph::Operator> {  \
-            return std::make_unique<Class>(p);                                                  \
+#define DEIXIS_REGISTER_OPERATOR(Class)                                                        \
+  static_assert(::deixis::graph::RegistrableOperator<Class>, #Class                            \
+                " must derive from graph::Operator, have a static Contract GetContract()"      \
+                " and a constructor from const graph::Params&");                               \
+  [[maybe_unused]] static const bool deixis_registered_##Class =                               \
+      ::deixis::graph::Registry::Global().Add(                                                 \
+          Class::GetContract(),                                                                \
+          [](const ::deixis::graph::Params& p) -> std::unique_ptr<::deixis::graph::Operator> { \
+            return std::make_unique<Class>(p);                                                 \
           })

@@ -1,11 +1,10 @@
 #include "graph/replay.h"
 
-#include <charconv>
-
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <set>
@@ -31,7 +30,8 @@ class CapturedSource final : public Operator {
     MessagePtr msg;
   };
   explicit CapturedSource(std::vector<Item> items) : items_(std::move(items)) {
-    std::stable_sort(items_.begin(), items_.end(), [](const Item& a, const Item& b) { return a.at < b.at; });
+    std::stable_sort(items_.begin(), items_.end(),
+                     [](const Item& a, const Item& b) { return a.at < b.at; });
   }
   Status Open(Context& ctx) override {
     if (!items_.empty()) ctx.ScheduleAt(items_.front().at);
@@ -78,23 +78,29 @@ Status ReadCapture(const std::string& path, ReplayResult* result, Capture* cap) 
   DEIXIS_RETURN_IF_ERROR(mcap::Reader::Open(path, &cap->reader));
   const mcap::Reader& reader = *cap->reader;
   if (reader.truncated())
-    return DataLoss(fmt::format("{}: the capture is incomplete ({}): replay needs a whole capture", path, reader.note()));
+    return DataLoss(fmt::format("{}: the capture is incomplete ({}): replay needs a whole capture",
+                                path, reader.note()));
   result->capture_clock = "virtual";
   for (const auto& c : reader.channels()) {
-    if (auto it = c.metadata.find("clock"); it != c.metadata.end()) result->capture_clock = it->second;
-    if (auto it = c.metadata.find("mode"); it != c.metadata.end()) result->capture_mode = it->second;
+    if (auto it = c.metadata.find("clock"); it != c.metadata.end())
+      result->capture_clock = it->second;
+    if (auto it = c.metadata.find("mode"); it != c.metadata.end())
+      result->capture_mode = it->second;
     if (auto it = c.metadata.find("start_ns"); it != c.metadata.end()) {
       const std::string& v = it->second;
       const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), cap->start_ns);
       if (ec != std::errc() || end != v.data() + v.size() || cap->start_ns < 0)
-        return DataLoss(fmt::format("{}: channel '{}' has start_ns '{}', not a time in nanoseconds", path, c.topic, v));
+        return DataLoss(fmt::format("{}: channel '{}' has start_ns '{}', not a time in nanoseconds",
+                                    path, c.topic, v));
     }
   }
   std::map<uint16_t, const mcap::Channel*> by_id;
   for (const auto& c : reader.channels()) by_id[c.id] = &c;
   for (const auto& m : reader.messages()) {
     auto it = by_id.find(m.channel_id);
-    if (it == by_id.end()) return DataLoss(fmt::format("{}: a message on channel {}, which the capture never declares", path, m.channel_id));
+    if (it == by_id.end())
+      return DataLoss(fmt::format("{}: a message on channel {}, which the capture never declares",
+                                  path, m.channel_id));
     if (it->second->message_encoding == kInvocationEncoding) continue;
     CapturedTopic& t = cap->topics[it->second->topic];
     if (t.raw.empty()) {
@@ -105,40 +111,45 @@ Status ReadCapture(const std::string& path, ReplayResult* result, Capture* cap) 
   }
   if (!reader.messages().empty()) {
     cap->base = &reader.messages()[0];
-    result->capture_s = (reader.messages().back().log_time - reader.messages().front().log_time) / 1e9;
+    result->capture_s =
+        (reader.messages().back().log_time - reader.messages().front().log_time) / 1e9;
   }
   return OkStatus();
 }
 
 // Message `i` of a captured topic, verified as `type` (the profile's), or nullptr when the capture
 // has no such message.
-Status CapturedMessage(const std::string& path, const std::string& topic, const std::string& type, CapturedTopic* t,
-                       size_t i, MessagePtr* out) {
+Status CapturedMessage(const std::string& path, const std::string& topic, const std::string& type,
+                       CapturedTopic* t, size_t i, MessagePtr* out) {
   *out = nullptr;
   if (i >= t->raw.size()) return OkStatus();
   if (t->parsed.size() < t->raw.size()) t->parsed.resize(t->raw.size());
   if (t->parsed[i] == nullptr) {
     Status st = MessageFromBytes(type, t->raw[i]->data, &t->parsed[i]);
-    if (!st.ok()) return DataLoss(fmt::format("{}: topic '{}' message {}: {}", path, topic, t->raw[i]->sequence, st.message()));
+    if (!st.ok())
+      return DataLoss(fmt::format("{}: topic '{}' message {}: {}", path, topic, t->raw[i]->sequence,
+                                  st.message()));
   }
   *out = t->parsed[i];
   return OkStatus();
 }
 
-double Seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double Seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
-
-std::string DescribeInvocation(const GraphSpec& spec, const OperatorSpec& op, size_t entry, const Invocation& inv,
-                               int64_t start_ns) {
+std::string DescribeInvocation(const GraphSpec& spec, const OperatorSpec& op, size_t entry,
+                               const Invocation& inv, int64_t start_ns) {
   const double t = (inv.now_ns - start_ns) / 1e9;
   if (inv.kind != InvocationKind::kInput)
     return fmt::format("#{} ({}, at {:.6f} s)", entry, InvocationKindName(inv.kind), t);
   const InputSpec& in = op.inputs[static_cast<size_t>(inv.port)];
-  return fmt::format("#{} (input {}: message #{} of topic {}, at {:.6f} s)", entry, in.port, inv.index, in.topic, t);
+  return fmt::format("#{} (input {}: message #{} of topic {}, at {:.6f} s)", entry, in.port,
+                     inv.index, in.topic, t);
 }
 
-Status ExactReplay(const std::string& path, const GraphSpec& profile, const Registry& registry, Capture& cap,
-                   ReplayResult* result) {
+Status ExactReplay(const std::string& path, const GraphSpec& profile, const Registry& registry,
+                   Capture& cap, ReplayResult* result) {
   const mcap::Reader& reader = *cap.reader;
   // The invocation logs, by operator.
   std::map<std::string, const mcap::Channel*> log_channel;
@@ -148,27 +159,34 @@ Status ExactReplay(const std::string& path, const GraphSpec& profile, const Regi
   for (const auto& c : reader.channels()) {
     if (c.message_encoding != kInvocationEncoding) continue;
     auto op = c.metadata.find("operator");
-    if (op == c.metadata.end()) return DataLoss(fmt::format("{}: invocation log channel '{}' names no operator", path, c.topic));
+    if (op == c.metadata.end())
+      return DataLoss(
+          fmt::format("{}: invocation log channel '{}' names no operator", path, c.topic));
     log_channel[op->second] = &c;
     if (auto p = c.metadata.find("process"); p != c.metadata.end()) {
       if (process_known && p->second != process)
-        return DataLoss(fmt::format("{}: invocation logs of two processes ('{}', '{}'): a capture holds one process", path,
-                                    process, p->second));
+        return DataLoss(fmt::format(
+            "{}: invocation logs of two processes ('{}', '{}'): a capture holds one process", path,
+            process, p->second));
       process = p->second;
       process_known = true;
     }
     if (auto sd = c.metadata.find("seed"); sd != c.metadata.end()) {
-      const auto [end, ec] = std::from_chars(sd->second.data(), sd->second.data() + sd->second.size(), seed);
+      const auto [end, ec] =
+          std::from_chars(sd->second.data(), sd->second.data() + sd->second.size(), seed);
       if (ec != std::errc() || end != sd->second.data() + sd->second.size())
-        return DataLoss(fmt::format("{}: invocation log '{}' has seed '{}', not a number", path, c.topic, sd->second));
+        return DataLoss(fmt::format("{}: invocation log '{}' has seed '{}', not a number", path,
+                                    c.topic, sd->second));
     }
   }
   if (log_channel.empty())
-    return FailedPrecondition(fmt::format(
-        "{} has no invocation logs (a capture made before deixis recorded what each operator saw, or with `record: "
-        "{{invocations: false}}`): exact replay is impossible; `deixis replay --system` re-drives its sources and compares "
-        "what the graph decides",
-        path));
+    return FailedPrecondition(
+        fmt::format("{} has no invocation logs (a capture made before deixis recorded what each "
+                    "operator saw, or with `record: "
+                    "{{invocations: false}}`): exact replay is impossible; `deixis replay "
+                    "--system` re-drives its sources and compares "
+                    "what the graph decides",
+                    path));
   result->process = process;
   // The capture's seed: each operator's ctx.rng() draws what it drew.
   GraphSpec spec = profile;
@@ -190,18 +208,25 @@ Status ExactReplay(const std::string& path, const GraphSpec& profile, const Regi
     }
     auto it = log_channel.find(op.name);
     if (it == log_channel.end())
-      return FailedPrecondition(fmt::format("{}: no invocation log for operator '{}' of process '{}': the capture was made "
-                                            "with another profile (replay with that one)",
-                                            path, op.name, process.empty() ? "(the only one)" : process));
+      return FailedPrecondition(fmt::format(
+          "{}: no invocation log for operator '{}' of process '{}': the capture was made "
+          "with another profile (replay with that one)",
+          path, op.name, process.empty() ? "(the only one)" : process));
     auto& b = batches[it->second];
-    std::stable_sort(b.begin(), b.end(), [](const mcap::Message* x, const mcap::Message* y) { return x->sequence < y->sequence; });
+    std::stable_sort(b.begin(), b.end(), [](const mcap::Message* x, const mcap::Message* y) {
+      return x->sequence < y->sequence;
+    });
     std::vector<Invocation>& log = drive.logs[op.name];
     for (size_t k = 0; k < b.size(); ++k) {
       if (b[k]->sequence != k)
-        return DataLoss(fmt::format("{}: the invocation log of '{}' lacks batch {} (it has {} batches)", path, op.name, k, b.size()));
+        return DataLoss(
+            fmt::format("{}: the invocation log of '{}' lacks batch {} (it has {} batches)", path,
+                        op.name, k, b.size()));
       result->log_bytes += b[k]->data.size();
       Status st = DecodeInvocations(b[k]->data.data(), b[k]->data.size(), op.inputs.size(), &log);
-      if (!st.ok()) return DataLoss(fmt::format("{}: operator '{}', batch {}: {}", path, op.name, k, st.message()));
+      if (!st.ok())
+        return DataLoss(
+            fmt::format("{}: operator '{}', batch {}: {}", path, op.name, k, st.message()));
     }
     result->invocations += log.size();
     ++result->operators;
@@ -209,20 +234,25 @@ Status ExactReplay(const std::string& path, const GraphSpec& profile, const Regi
   }
   for (const auto& [name, c] : log_channel)
     if (!op_of.count(name))
-      return FailedPrecondition(fmt::format("{}: an invocation log for operator '{}', which {} does not place in process "
-                                            "'{}': replay with the profile the capture was made with",
-                                            path, name, spec.file, process));
+      return FailedPrecondition(
+          fmt::format("{}: an invocation log for operator '{}', which {} does not place in process "
+                      "'{}': replay with the profile the capture was made with",
+                      path, name, spec.file, process));
   if (result->operators == 0)
-    return FailedPrecondition(fmt::format("{}: process '{}' of {} has no operator but sources: nothing to replay", path,
-                                          process, spec.file));
+    return FailedPrecondition(
+        fmt::format("{}: process '{}' of {} has no operator but sources: nothing to replay", path,
+                    process, spec.file));
   for (const auto& t : spec.topics)
-    if (driven_topics.count(t.name) && !cap.topics.count(t.name) && reader.FindChannel(t.name) == nullptr)
+    if (driven_topics.count(t.name) && !cap.topics.count(t.name) &&
+        reader.FindChannel(t.name) == nullptr)
       result->missing_topics.push_back(t.name);
   if (!result->missing_topics.empty())
-    return FailedPrecondition(fmt::format(
-        "{}: no channel for {} of the topics this profile produces ({}): nothing could be compared there; record "
-        "them (all topics: no `record: topics`), or replay with the profile the capture was made with",
-        path, result->missing_topics.size(), fmt::join(result->missing_topics, ", ")));
+    return FailedPrecondition(
+        fmt::format("{}: no channel for {} of the topics this profile produces ({}): nothing could "
+                    "be compared there; record "
+                    "them (all topics: no `record: topics`), or replay with the profile the "
+                    "capture was made with",
+                    path, result->missing_topics.size(), fmt::join(result->missing_topics, ", ")));
 
   // Inputs: every captured message a driven operator reads, by topic index.
   Status lookup_error = OkStatus();
@@ -266,9 +296,10 @@ Status ExactReplay(const std::string& path, const GraphSpec& profile, const Regi
   std::map<std::string, std::vector<Produced>> produced;
   for (const auto& t : spec.topics) {
     if (!driven_topics.count(t.name)) continue;
-    DEIXIS_RETURN_IF_ERROR(exec->Tap(t.name, [&produced, &current_op, &current_entry, name = t.name](const MessagePtr& m) {
-      produced[name].push_back({m, current_op, current_entry});
-    }));
+    DEIXIS_RETURN_IF_ERROR(exec->Tap(
+        t.name, [&produced, &current_op, &current_entry, name = t.name](const MessagePtr& m) {
+          produced[name].push_back({m, current_op, current_entry});
+        }));
   }
   const double t0 = Seconds();
   Status run = exec->Drive(drive);
@@ -289,13 +320,16 @@ Status ExactReplay(const std::string& path, const GraphSpec& profile, const Regi
   };
   auto describe = [&](const Produced& p) {
     const auto& log = drive.logs[p.op];
-    return p.entry < log.size() ? DescribeInvocation(spec, *op_of[p.op], p.entry, log[p.entry], cap.start_ns) : "";
+    return p.entry < log.size()
+               ? DescribeInvocation(spec, *op_of[p.op], p.entry, log[p.entry], cap.start_ns)
+               : "";
   };
   for (const auto& t : spec.topics) {
     if (!driven_topics.count(t.name)) continue;
     CapturedTopic& want = cap.topics[t.name];
     const auto& got = produced[t.name];
-    const std::string producer = t.producer >= 0 ? spec.operators[static_cast<size_t>(t.producer)].name : "";
+    const std::string producer =
+        t.producer >= 0 ? spec.operators[static_cast<size_t>(t.producer)].name : "";
     const uint8_t* bfbs = nullptr;
     size_t size = 0;
     msg::BinarySchema(t.type, &bfbs, &size);
@@ -309,23 +343,28 @@ Status ExactReplay(const std::string& path, const GraphSpec& profile, const Regi
       MessagePtr wm;
       DEIXIS_RETURN_IF_ERROR(CapturedMessage(path, t.name, t.type, &want, i, &wm));
       if (auto d = CompareMessages(bfbs, wm->data(), g.data(), co)) {
-        consider(cap.Order(want.raw[i]), ReplayDifference{t.name, want.raw[i]->sequence, i, *d, got[i].op, describe(got[i])});
+        consider(cap.Order(want.raw[i]), ReplayDifference{t.name, want.raw[i]->sequence, i, *d,
+                                                          got[i].op, describe(got[i])});
         break;
       }
     }
     if (want.raw.size() != got.size()) {
-      ReplayDifference d{t.name, n < want.raw.size() ? want.raw[n]->sequence : 0, n,
-                         {"message count", std::to_string(want.raw.size()), std::to_string(got.size())}, producer, ""};
+      ReplayDifference d{
+          t.name,   n < want.raw.size() ? want.raw[n]->sequence : 0,
+          n,        {"message count", std::to_string(want.raw.size()), std::to_string(got.size())},
+          producer, ""};
       if (n < got.size()) d.invocation = describe(got[n]);
-      consider(n < want.raw.size() ? cap.Order(want.raw[n]) : (want.raw.empty() ? 0 : cap.Order(want.raw.back()) + 1),
+      consider(n < want.raw.size() ? cap.Order(want.raw[n])
+                                   : (want.raw.empty() ? 0 : cap.Order(want.raw.back()) + 1),
                std::move(d));
     }
   }
   if (result->compared == 0 && !result->first)
-    return FailedPrecondition(fmt::format("{}: no output message was compared (the operators produced nothing that the "
-                                          "capture holds, and the capture nothing they produced): this replay proves "
-                                          "nothing",
-                                          path));
+    return FailedPrecondition(
+        fmt::format("{}: no output message was compared (the operators produced nothing that the "
+                    "capture holds, and the capture nothing they produced): this replay proves "
+                    "nothing",
+                    path));
   return OkStatus();
 }
 
@@ -335,11 +374,13 @@ Status SystemReplay(const std::string& capture, const GraphSpec& spec, const Reg
   std::set<std::string> processes;
   for (const auto& op : spec.operators) processes.insert(op.process);
   if (processes.size() > 1)
-    return FailedPrecondition(fmt::format("{}: a system replay schedules a whole graph in one process, and {} has {}: "
-                                          "replay its capture exactly (without --system)",
-                                          capture, spec.file, processes.size()));
-  result->tolerance_ns = options.time_tolerance_ns >= 0 ? options.time_tolerance_ns
-                         : result->capture_clock == "virtual" ? 0 : -1;
+    return FailedPrecondition(
+        fmt::format("{}: a system replay schedules a whole graph in one process, and {} has {}: "
+                    "replay its capture exactly (without --system)",
+                    capture, spec.file, processes.size()));
+  result->tolerance_ns = options.time_tolerance_ns >= 0       ? options.time_tolerance_ns
+                         : result->capture_clock == "virtual" ? 0
+                                                              : -1;
   // The source operators are replaced by their captured outputs.
   std::set<std::string> source_topics;
   std::map<std::string, std::vector<CapturedSource::Item>> feeds;
@@ -348,21 +389,27 @@ Status SystemReplay(const std::string& capture, const GraphSpec& spec, const Reg
     for (size_t k = 0; k < op.outputs.size(); ++k) {
       const std::string& topic = op.outputs[k].topic;
       if (reader.FindChannel(topic) == nullptr)
-        return InvalidArgument(fmt::format("{}: no channel '{}', an output of the source '{}': the capture cannot drive this graph",
-                                           capture, topic, op.name));
+        return InvalidArgument(
+            fmt::format("{}: no channel '{}', an output of the source '{}': the capture cannot "
+                        "drive this graph",
+                        capture, topic, op.name));
       source_topics.insert(topic);
       result->input_topics.push_back(topic);
       const std::string& type = spec.topics[spec.TopicIndex(topic)].type;
       for (const mcap::Message* m : cap.topics[topic].raw) {
         MessagePtr msg;
         Status st = MessageFromBytes(type, m->data, &msg);
-        if (!st.ok()) return DataLoss(fmt::format("{}: topic '{}' message {}: {}", capture, topic, m->sequence, st.message()));
-        feeds[op.name].push_back({static_cast<int64_t>(m->log_time), static_cast<int>(k), std::move(msg)});
+        if (!st.ok())
+          return DataLoss(fmt::format("{}: topic '{}' message {}: {}", capture, topic, m->sequence,
+                                      st.message()));
+        feeds[op.name].push_back(
+            {static_cast<int64_t>(m->log_time), static_cast<int>(k), std::move(msg)});
         ++result->inputs;
       }
     }
   }
-  if (feeds.empty() && result->input_topics.empty()) return InvalidArgument(fmt::format("{} has no source operator to replay", spec.file));
+  if (feeds.empty() && result->input_topics.empty())
+    return InvalidArgument(fmt::format("{} has no source operator to replay", spec.file));
 
   VirtualClock clock(cap.start_ns);
   ExecutorOptions opt;
@@ -372,7 +419,8 @@ Status SystemReplay(const std::string& capture, const GraphSpec& spec, const Reg
   // The replay ends where the capture ends (a run stopped by --duration or a signal stops there
   // too): 1 µs past its last message.
   if (!reader.messages().empty())
-    opt.duration_s = (static_cast<int64_t>(reader.messages().back().log_time) - cap.start_ns + 1000) / 1e9;
+    opt.duration_s =
+        (static_cast<int64_t>(reader.messages().back().log_time) - cap.start_ns + 1000) / 1e9;
   opt.make_operator = [&](const OperatorSpec& op) -> std::unique_ptr<Operator> {
     if (!IsSourceSpec(op)) return nullptr;
     return std::make_unique<CapturedSource>(std::move(feeds[op.name]));
@@ -390,16 +438,21 @@ Status SystemReplay(const std::string& capture, const GraphSpec& spec, const Reg
   // another profile), never "identical".
   if (!result->missing_topics.empty() && !options.update)
     return FailedPrecondition(fmt::format(
-        "{}: no channel for {} of the topics this profile produces ({}): nothing could be compared there; record "
-        "them (all topics: no `record: topics`), or replay with the profile the capture was made with",
+        "{}: no channel for {} of the topics this profile produces ({}): nothing could be compared "
+        "there; record "
+        "them (all topics: no `record: topics`), or replay with the profile the capture was made "
+        "with",
         capture, result->missing_topics.size(), fmt::join(result->missing_topics, ", ")));
   for (const auto& t : spec.topics) {
-    if (source_topics.count(t.name) || t.producer < 0 || reader.FindChannel(t.name) == nullptr) continue;
-    DEIXIS_RETURN_IF_ERROR(exec->Tap(t.name, [&produced, name = t.name](const MessagePtr& m) { produced[name].push_back(m); }));
+    if (source_topics.count(t.name) || t.producer < 0 || reader.FindChannel(t.name) == nullptr)
+      continue;
+    DEIXIS_RETURN_IF_ERROR(exec->Tap(
+        t.name, [&produced, name = t.name](const MessagePtr& m) { produced[name].push_back(m); }));
   }
   std::unique_ptr<Recorder> rewrite;
   const std::string tmp = capture + ".update";
-  if (options.update) DEIXIS_RETURN_IF_ERROR(Recorder::Start(*exec, spec, &clock, true, {}, tmp, &rewrite));
+  if (options.update)
+    DEIXIS_RETURN_IF_ERROR(Recorder::Start(*exec, spec, &clock, true, {}, tmp, &rewrite));
   const double t0 = Seconds();
   DEIXIS_RETURN_IF_ERROR(exec->Run());
   result->wall_s = Seconds() - t0;
@@ -425,7 +478,8 @@ Status SystemReplay(const std::string& capture, const GraphSpec& spec, const Reg
   };
   // Topics in the graph's (sorted) order; within a topic, message by message.
   for (const auto& t : spec.topics) {
-    if (source_topics.count(t.name) || t.producer < 0 || reader.FindChannel(t.name) == nullptr) continue;
+    if (source_topics.count(t.name) || t.producer < 0 || reader.FindChannel(t.name) == nullptr)
+      continue;
     const auto& want = cap.topics[t.name].raw;
     const auto& got = produced[t.name];
     const uint8_t* bfbs = nullptr;
@@ -437,8 +491,12 @@ Status SystemReplay(const std::string& capture, const GraphSpec& spec, const Reg
       ++result->per_topic[t.name];
       MessagePtr w;
       Status st = MessageFromBytes(t.type, want[i]->data, &w);
-      if (!st.ok()) return DataLoss(fmt::format("{}: topic '{}' message {}: {}", capture, t.name, want[i]->sequence, st.message()));
-      if (w->size() == got[i]->size() && std::equal(w->data(), w->data() + w->size(), got[i]->data())) continue;
+      if (!st.ok())
+        return DataLoss(fmt::format("{}: topic '{}' message {}: {}", capture, t.name,
+                                    want[i]->sequence, st.message()));
+      if (w->size() == got[i]->size() &&
+          std::equal(w->data(), w->data() + w->size(), got[i]->data()))
+        continue;
       int64_t shift = 0;
       co.max_time_shift_ns = &shift;
       if (auto d = CompareMessages(bfbs, w->data(), got[i]->data(), co)) {
@@ -452,26 +510,33 @@ Status SystemReplay(const std::string& capture, const GraphSpec& spec, const Reg
     }
     if (want.size() != got.size())
       consider(n < want.size() ? order(want[n]) : (want.empty() ? 0 : order(want.back()) + 1),
-               ReplayDifference{t.name, n < want.size() ? want[n]->sequence : 0, n,
-                                {"message count", std::to_string(want.size()), std::to_string(got.size())}, "", ""});
+               ReplayDifference{
+                   t.name,
+                   n < want.size() ? want[n]->sequence : 0,
+                   n,
+                   {"message count", std::to_string(want.size()), std::to_string(got.size())},
+                   "",
+                   ""});
   }
   if (result->compared == 0 && !result->first && !options.update)
-    return FailedPrecondition(fmt::format("{}: no output message was compared (the graph produced nothing that the "
-                                          "capture holds, and the capture nothing it produced): this replay proves "
-                                          "nothing",
-                                          capture));
+    return FailedPrecondition(
+        fmt::format("{}: no output message was compared (the graph produced nothing that the "
+                    "capture holds, and the capture nothing it produced): this replay proves "
+                    "nothing",
+                    capture));
   return OkStatus();
 }
 
 }  // namespace
 
-Status Replay(const std::string& capture, const GraphSpec& spec, const Registry& registry, const ReplayOptions& options,
-              ReplayResult* result) {
+Status Replay(const std::string& capture, const GraphSpec& spec, const Registry& registry,
+              const ReplayOptions& options, ReplayResult* result) {
   *result = ReplayResult{};
   Capture cap;
   DEIXIS_RETURN_IF_ERROR(ReadCapture(capture, result, &cap));
   if (options.update && options.mode != ReplayMode::kSystem)
-    return InvalidArgument("--update rewrites a capture with what a system replay produces: it needs --system");
+    return InvalidArgument(
+        "--update rewrites a capture with what a system replay produces: it needs --system");
   if (options.mode == ReplayMode::kSystem) {
     result->mode = "system";
     return SystemReplay(capture, spec, registry, options, cap, result);

@@ -47,28 +47,28 @@ struct ReplayDifference {
 };
 
 struct ReplayResult {
-  std::string mode;                     // "exact" or "system"
-  size_t inputs = 0;                    // source messages fed (system), captured messages read (exact)
-  size_t compared = 0;                  // output messages compared
+  std::string mode;     // "exact" or "system"
+  size_t inputs = 0;    // source messages fed (system), captured messages read (exact)
+  size_t compared = 0;  // output messages compared
   std::map<std::string, size_t> per_topic;  // compared, by topic
   std::vector<std::string> input_topics;
   // Topics the profile produces that the capture has no channel for (then the replay is an error,
   // unless it updates the capture).
   std::vector<std::string> missing_topics;
   std::optional<ReplayDifference> first;
-  double wall_s = 0, capture_s = 0;     // replay time and the capture's span
-  double open_s = 0;                    // exact: of wall_s, opening the operators (models, files)
-  int64_t tolerance_ns = 0;             // system: < 0 when times were measured, not compared
-  std::string capture_clock;            // "virtual" or "steady"
-  std::string capture_mode;             // "single" or "threaded" ("" in a capture without logs)
-  std::string process;                  // the captured process (exact)
+  double wall_s = 0, capture_s = 0;       // replay time and the capture's span
+  double open_s = 0;                      // exact: of wall_s, opening the operators (models, files)
+  int64_t tolerance_ns = 0;               // system: < 0 when times were measured, not compared
+  std::string capture_clock;              // "virtual" or "steady"
+  std::string capture_mode;               // "single" or "threaded" ("" in a capture without logs)
+  std::string process;                    // the captured process (exact)
   size_t operators = 0, invocations = 0;  // exact: operators driven and their invocations
-  uint64_t log_bytes = 0;               // the capture's invocation logs
-  size_t time_shifted = 0;              // system, live capture: messages whose times differ
-  int64_t max_time_shift_ns = 0;        // and the largest difference
+  uint64_t log_bytes = 0;                 // the capture's invocation logs
+  size_t time_shifted = 0;                // system, live capture: messages whose times differ
+  int64_t max_time_shift_ns = 0;          // and the largest difference
 };
 
-Status Replay(const std::string& capture, const GraphSpec& spec, const Registry& registry, const ReplayOptions& options,
-              ReplayResult* result);
+Status Replay(const std::string& capture, const GraphSpec& spec, const Registry& registry,
+              const ReplayOptions& options, ReplayResult* result);
 
 }  // namespace deixis::graph

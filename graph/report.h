@@ -1,9 +1,9 @@
-// The run report: JSON for scripts (`deixis run --report FILE.json`) and a short summary for people.
+// The run report: JSON for scripts (`deixis run --report FILE.json`) and a short summary for
+// people.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "graph/executor.h"
 

@@ -6,8 +6,15 @@
 
 namespace deixis {
 
-enum class StatusCode { kOk, kInvalidArgument, kNotFound, kDataLoss, kFailedPrecondition, kInternal,
-                        kEndOfStream };
+enum class StatusCode {
+  kOk,
+  kInvalidArgument,
+  kNotFound,
+  kDataLoss,
+  kFailedPrecondition,
+  kInternal,
+  kEndOfStream
+};
 
 class [[nodiscard]] Status {
  public:
@@ -26,7 +33,9 @@ class [[nodiscard]] Status {
 };
 
 inline Status OkStatus() { return {}; }
-inline Status InvalidArgument(std::string m) { return {StatusCode::kInvalidArgument, std::move(m)}; }
+inline Status InvalidArgument(std::string m) {
+  return {StatusCode::kInvalidArgument, std::move(m)};
+}
 inline Status NotFound(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
 inline Status DataLoss(std::string m) { return {StatusCode::kDataLoss, std::move(m)}; }
 inline Status FailedPrecondition(std::string m) {
@@ -35,10 +44,10 @@ inline Status FailedPrecondition(std::string m) {
 inline Status Internal(std::string m) { return {StatusCode::kInternal, std::move(m)}; }
 inline Status EndOfStream() { return {StatusCode::kEndOfStream, "end of stream"}; }
 
-#define DEIXIS_RETURN_IF_ERROR(expr)        \
-  do {                                      \
-    ::deixis::Status _st = (expr);          \
-    if (!_st.ok()) return _st;              \
+#define DEIXIS_RETURN_IF_ERROR(expr) \
+  do {                               \
+    ::deixis::Status _st = (expr);   \
+    if (!_st.ok()) return _st;       \
   } while (0)
 
 }  // namespace deixis

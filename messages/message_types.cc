@@ -1,6 +1,6 @@
-#include "messages/messages.h"
-
 #include <array>
+
+#include "messages/messages.h"
 
 namespace deixis::msg {
 namespace {

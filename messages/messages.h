@@ -50,16 +50,19 @@ DEIXIS_MESSAGE_TYPES(DEIXIS_CHECK_HEADER_FIRST)
 // Short, stable name of a message type ("BodyFrame"): what profiles, contracts and captures use.
 template <typename T>
 constexpr std::string_view TypeName();
-#define DEIXIS_TYPE_NAME(T)                    \
-  template <>                                  \
-  constexpr std::string_view TypeName<T>() {   \
-    return #T;                                 \
+#define DEIXIS_TYPE_NAME(T)                  \
+  template <>                                \
+  constexpr std::string_view TypeName<T>() { \
+    return #T;                               \
   }
 DEIXIS_MESSAGE_TYPES(DEIXIS_TYPE_NAME)
 #undef DEIXIS_TYPE_NAME
 
 template <typename T>
-concept MessageType = requires { TypeName<T>(); } && std::is_base_of_v<flatbuffers::Table, T>;
+concept MessageType = requires {
+  TypeName<T>();
+}
+&&std::is_base_of_v<flatbuffers::Table, T>;
 
 struct MessageTypeInfo {
   std::string_view name;

@@ -24,6 +24,9 @@ deixis_test(NAME speech_test SRCS operators/speech_test.cc DEPS deixis_speech)
 
 # The house's layout rule (operators never include each other; libraries never the runtime).
 add_test(NAME layout_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout/layout_test.sh ${PROJECT_SOURCE_DIR})
+# Every C++ source as clang-format writes it (skipped where clang-format is missing).
+add_test(NAME format_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format_test PROPERTIES SKIP_RETURN_CODE 77)
 
 add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})

@@ -7,25 +7,29 @@ namespace deixis::eval {
 
 const char* GKindName(GKind k) {
   switch (k) {
-    case GKind::kWave: return "wave";
-    case GKind::kNod: return "nod";
-    case GKind::kNegate: return "negate";
-    case GKind::kPointAt: return "point_at";
+    case GKind::kWave:
+      return "wave";
+    case GKind::kNod:
+      return "nod";
+    case GKind::kNegate:
+      return "negate";
+    case GKind::kPointAt:
+      return "point_at";
   }
   return "?";
 }
 
 const std::vector<std::string>& FailureCauses() {
-  static const std::vector<std::string> causes = {
-      "point_not_recognised", "wrong_pointing_location", "object_not_detected_or_wrong_object",
-      "disambiguation_failure", "navigation_error"};
+  static const std::vector<std::string> causes = {"point_not_recognised", "wrong_pointing_location",
+                                                  "object_not_detected_or_wrong_object",
+                                                  "disambiguation_failure", "navigation_error"};
   return causes;
 }
 
 namespace {
 constexpr int64_t kLateNs = 2'000'000'000;  // an event may end up to 2 s after the gesture
 constexpr float kSameObjectM = 0.15f;
-constexpr int kShowObject = 5;               // msg::RobotAction::ShowObject
+constexpr int kShowObject = 5;  // msg::RobotAction::ShowObject
 
 float FloorDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
   return std::hypot(a.x() - b.x(), a.z() - b.z());
@@ -57,7 +61,8 @@ EpisodeScore ScoreEpisode(const Episode& e, float radius_m) {
     o.is_answer = t.answer_to != 0;
     for (size_t i = 0; i < e.recognised.size(); ++i) {
       const auto& r = e.recognised[i];
-      if (used[i] || r.kind != t.kind || r.at_ns < t.begin_ns || r.at_ns > t.end_ns + kLateNs) continue;
+      if (used[i] || r.kind != t.kind || r.at_ns < t.begin_ns || r.at_ns > t.end_ns + kLateNs)
+        continue;
       used[i] = true;
       o.recognised = true;
       double compute = 0;
@@ -84,13 +89,15 @@ EpisodeScore ScoreEpisode(const Episode& e, float radius_m) {
         ++sc.utterances_understood;
         double compute = 0;
         if (auto start = ResponseStart(e, a.at_ns, a.wall_s, &compute))
-          sc.voice_response_s.push_back(*start - u.end_ns / 1e9 + compute + std::max(0.0, a.wall_s - u.wall_s));
+          sc.voice_response_s.push_back(*start - u.end_ns / 1e9 + compute +
+                                        std::max(0.0, a.wall_s - u.wall_s));
       }
       break;
     }
   }
 
-  sc.attempted = std::any_of(e.truth.begin(), e.truth.end(), [](const auto& t) { return t.kind == GKind::kPointAt; });
+  sc.attempted = std::any_of(e.truth.begin(), e.truth.end(),
+                             [](const auto& t) { return t.kind == GKind::kPointAt; });
   if (!sc.attempted || e.meant < 0 || e.meant >= static_cast<int>(e.objects.size())) return sc;
   const Eigen::Vector3f object = e.objects[e.meant];
   if (point_seen_at < 0) {
@@ -115,8 +122,11 @@ EpisodeScore ScoreEpisode(const Episode& e, float radius_m) {
       break;
     }
   if (cands != nullptr) sc.detection_ms = std::max(0.0, (cands->wall_s - target->wall_s) * 1e3);
-  const bool found = cands != nullptr && std::any_of(cands->centroids.begin(), cands->centroids.end(),
-                                                     [&](const Eigen::Vector3f& c) { return FloorDistance(c, object) <= kSameObjectM; });
+  const bool found =
+      cands != nullptr &&
+      std::any_of(cands->centroids.begin(), cands->centroids.end(), [&](const Eigen::Vector3f& c) {
+        return FloorDistance(c, object) <= kSameObjectM;
+      });
   if (!found) {
     sc.failure = "object_not_detected_or_wrong_object";
     return sc;
@@ -133,7 +143,8 @@ EpisodeScore ScoreEpisode(const Episode& e, float radius_m) {
   }
   bool shown = false;
   for (const auto& c : e.commands)
-    if (c.action == kShowObject && c.at_ns >= target->at_ns && e.completed_ns.count(c.id)) shown = true;
+    if (c.action == kShowObject && c.at_ns >= target->at_ns && e.completed_ns.count(c.id))
+      shown = true;
   if (!shown) {
     sc.failure = "navigation_error";
     return sc;

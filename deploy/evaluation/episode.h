@@ -21,13 +21,12 @@
 //   (the robot did not complete showing it).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace deixis::eval {
 
@@ -47,12 +46,12 @@ struct Episode {
   };
   struct Recognised {
     GKind kind;
-    int64_t at_ns;     // when it was published
-    double wall_s;     // steady-clock time of the tap (for measured compute)
+    int64_t at_ns;  // when it was published
+    double wall_s;  // steady-clock time of the tap (for measured compute)
   };
   struct Command {
     uint32_t id;
-    int action;        // msg::RobotAction
+    int action;  // msg::RobotAction
     int64_t at_ns;
     double wall_s;
   };
@@ -68,12 +67,12 @@ struct Episode {
     double wall_s;
   };
   struct Decision {
-    int outcome;       // msg::DecisionOutcome: 0 chosen, 1 no object, 2 gave up
+    int outcome;  // msg::DecisionOutcome: 0 chosen, 1 no object, 2 gave up
     Eigen::Vector3f object;
     int64_t at_ns;
   };
   struct Answer {
-    int value;         // msg::AnswerValue: 0 no, 1 yes, 2 unknown
+    int value;  // msg::AnswerValue: 0 no, 1 yes, 2 unknown
     int64_t at_ns;
     double wall_s = 0;
   };
@@ -103,13 +102,13 @@ struct EpisodeScore {
   std::vector<GestureOutcome> gestures;
   int utterances = 0, utterances_understood = 0;  // voiced answers, and those recognised right
   std::vector<double> voice_response_s;
-  int false_gestures = 0;                 // recognised with nothing of that kind performed
+  int false_gestures = 0;                    // recognised with nothing of that kind performed
   std::map<std::string, int> false_by_kind;  // the same by GKindName
-  bool attempted = false;                 // a point was performed
+  bool attempted = false;                    // a point was performed
   bool success = false;
-  std::string failure;                    // empty on success
-  std::optional<double> pointing_error_m; // floor distance, target to the object meant
-  std::optional<double> detection_ms;     // pointed location -> candidates, measured
+  std::string failure;                     // empty on success
+  std::optional<double> pointing_error_m;  // floor distance, target to the object meant
+  std::optional<double> detection_ms;      // pointed location -> candidates, measured
 };
 
 EpisodeScore ScoreEpisode(const Episode& e, float radius_m = 0.55f);

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "operators/gestures/gesture_bank.h"
 #include "operators/gestures/features.h"
+#include "operators/gestures/gesture_bank.h"
 
 namespace deixis::eval {
 namespace {
@@ -50,26 +50,30 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
       };
       const double seconds = (iv.end - iv.begin + 1) / kFps;
       add("duration_s", seconds);
-      std::vector<double> lx[2], ly[2], elbow[2], hip[2], elev[2], reach[2], arm_angle[2], pitch, yaw, fpitch;
+      std::vector<double> lx[2], ly[2], elbow[2], hip[2], elev[2], reach[2], arm_angle[2], pitch,
+          yaw, fpitch;
       int faces = 0;
       for (int i = iv.begin; i <= iv.end; ++i) {
         const auto& sk = s.recording.frames[i].skeleton;
         for (int side = 0; side < 2; ++side) {
-          const auto a = features::ComputeArm(sk, side ? features::Side::kRight : features::Side::kLeft, {});
+          const auto a =
+              features::ComputeArm(sk, side ? features::Side::kRight : features::Side::kLeft, {});
           if (!a.valid) continue;
           lx[side].push_back(a.hand.x() - a.shoulder.x());
           ly[side].push_back(a.hand.y() - sk.joint[kinect::kHead].y());
           elbow[side].push_back(a.elbow_angle);
           hip[side].push_back(a.hip_hand);
           reach[side].push_back((a.hand - a.shoulder).norm());
-          // The arm's angle from upright in the frontal plane, outwards positive (the person's right
-          // is +x in every reader's frame): negative when the hand crosses over the head. Only
-          // while the hand is above its shoulder: MSR Action3D labels the whole clip, the hand at
-          // rest by the hip included.
+          // The arm's angle from upright in the frontal plane, outwards positive (the person's
+          // right is +x in every reader's frame): negative when the hand crosses over the head.
+          // Only while the hand is above its shoulder: MSR Action3D labels the whole clip, the hand
+          // at rest by the hip included.
           const float out = side ? a.hand.x() - a.shoulder.x() : a.shoulder.x() - a.hand.x();
-          if (a.hand.y() > a.shoulder.y()) arm_angle[side].push_back(std::atan2(out, a.hand.y() - a.shoulder.y()));
+          if (a.hand.y() > a.shoulder.y())
+            arm_angle[side].push_back(std::atan2(out, a.hand.y() - a.shoulder.y()));
           const Eigen::Vector3f d = (a.hand - a.elbow).normalized();
-          elev[side].push_back(std::asin(std::clamp(-d.y(), -1.0f, 1.0f)) * kDeg);  // below horizontal
+          elev[side].push_back(std::asin(std::clamp(-d.y(), -1.0f, 1.0f)) *
+                               kDeg);  // below horizontal
         }
         bool hv;
         float hp, ht;
@@ -84,7 +88,8 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
       }
       add("face_tracked_fraction", static_cast<double>(faces) / (iv.end - iv.begin + 1));
       // The arm that moves (or is raised) most is the gesturing one.
-      const int arm = PeakToPeak(lx[1]) + PeakToPeak(ly[1]) >= PeakToPeak(lx[0]) + PeakToPeak(ly[0]) ? 1 : 0;
+      const int arm =
+          PeakToPeak(lx[1]) + PeakToPeak(ly[1]) >= PeakToPeak(lx[0]) + PeakToPeak(ly[0]) ? 1 : 0;
       switch (iv.gesture) {
         case ingest::Gesture::kWave: {
           add("hand_lateral_p2p_m", PeakToPeak(lx[arm]));
@@ -109,7 +114,9 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
           if (straight) {
             // The arm's sweep about the shoulder: the hand's sideways travel over its reach.
             const double r = Mean(reach[arm]);
-            if (r > 0.1) add("straight_swing_p2p_rad", 2 * std::asin(std::min(1.0, PeakToPeak(lx[arm]) / 2 / r)));
+            if (r > 0.1)
+              add("straight_swing_p2p_rad",
+                  2 * std::asin(std::min(1.0, PeakToPeak(lx[arm]) / 2 / r)));
           } else {
             add("bent_swing_p2p_rad", PeakToPeak(elbow[arm]));
           }
@@ -129,7 +136,8 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
           add("hand_hip_m", Quantile(hip[arm], 0.5));
           add("forearm_below_horizontal_deg", Quantile(elev[arm], 0.5));
           std::vector<double> steps;
-          for (size_t k = 1; k < lx[arm].size(); ++k) steps.push_back(std::fabs(lx[arm][k] - lx[arm][k - 1]));
+          for (size_t k = 1; k < lx[arm].size(); ++k)
+            steps.push_back(std::fabs(lx[arm][k] - lx[arm][k - 1]));
           add("hand_step_p95_m", Quantile(steps, 0.95));
           break;
         }

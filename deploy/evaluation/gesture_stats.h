@@ -11,7 +11,8 @@
 
 namespace deixis::eval {
 
-// One figure over people: the mean over each subject's instances, then mean and std across subjects.
+// One figure over people: the mean over each subject's instances, then mean and std across
+// subjects.
 struct Spread {
   double mean = 0, std = 0;
   int subjects = 0, instances = 0;

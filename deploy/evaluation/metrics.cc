@@ -14,7 +14,8 @@ double Overlap(const Span& a, const Span& b) {
   return static_cast<double>(inter) / uni;
 }
 
-double JaccardDnc(const std::vector<Span>& truth, const std::vector<Span>& detected, int frames, int dnc) {
+double JaccardDnc(const std::vector<Span>& truth, const std::vector<Span>& detected, int frames,
+                  int dnc) {
   std::vector<uint8_t> t(frames, 0), d(frames, 0), skip(frames, 0);
   auto fill = [frames](std::vector<uint8_t>& v, const Span& s) {
     for (int i = std::max(0, s.begin); i <= std::min(frames - 1, s.end); ++i) v[i] = 1;

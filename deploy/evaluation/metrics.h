@@ -18,7 +18,8 @@ double Overlap(const Span& a, const Span& b);
 // frames around each boundary of each labelled instance: for 7, the three frames before it, the
 // boundary frame and the three after (floor((dnc−1)/2) before, floor(dnc/2) after). When neither
 // the labels nor the detections cover any frame the index is undefined: NaN (left out of means).
-double JaccardDnc(const std::vector<Span>& truth, const std::vector<Span>& detected, int frames, int dnc);
+double JaccardDnc(const std::vector<Span>& truth, const std::vector<Span>& detected, int frames,
+                  int dnc);
 
 struct Counts {
   int tp = 0, fp = 0, fn = 0;

@@ -26,10 +26,11 @@ PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave) {
   features::ArmFeatureOptions opt;  // the paper's features
   opt.normalize_wave_distance = normalize_wave;
   for (const auto& f : s.recording.frames) {
-    for (auto [side, dst] : {std::pair{features::Side::kLeft, &p.left},
-                             std::pair{features::Side::kRight, &p.right}}) {
+    for (auto [side, dst] :
+         {std::pair{features::Side::kLeft, &p.left}, std::pair{features::Side::kRight, &p.right}}) {
       const features::ArmFeatures a = features::ComputeArm(f.skeleton, side, opt);
-      dst->push_back({a.valid, a.neck_hand, a.elbow_angle, a.hip_hand, a.hand, a.elbow, a.shoulder});
+      dst->push_back(
+          {a.valid, a.neck_hand, a.elbow_angle, a.hip_hand, a.hand, a.elbow, a.shoulder});
     }
     p.face.push_back(f.face);
     bool hv = false;
@@ -39,13 +40,15 @@ PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave) {
     p.body.push_back(features::ComputeBodyAxes(f.skeleton));
   }
   for (const auto& o : s.other_activity) p.other_activity.push_back({o.begin, o.end});
-  for (const auto& iv : s.labels) p.truth[static_cast<int>(iv.gesture)].push_back({iv.begin, iv.end});
+  for (const auto& iv : s.labels)
+    p.truth[static_cast<int>(iv.gesture)].push_back({iv.begin, iv.end});
   for (int g = 0; g < kGestures; ++g) p.unscored[g] = s.unscored[g];
   p.clip = s.clip;
   return p;
 }
 
-Counts CountsFor(const PreparedSequence& s, int g, const std::vector<Span>& detected, double min_overlap) {
+Counts CountsFor(const PreparedSequence& s, int g, const std::vector<Span>& detected,
+                 double min_overlap) {
   if (!s.clip) return MatchByOverlap(s.truth[g], detected, min_overlap);
   Counts c;
   const bool labelled = !s.truth[g].empty(), found = !detected.empty();
@@ -98,8 +101,9 @@ std::vector<gestures::FrameInput> Frames(const PreparedSequence& s) {
   return f;
 }
 
-void RunBank(const std::vector<gestures::FrameInput>& frames, const GestureParams& p, unsigned kinds,
-             std::array<std::vector<Span>, kGestures>* out, std::array<std::vector<int>, kGestures>* announced = nullptr) {
+void RunBank(const std::vector<gestures::FrameInput>& frames, const GestureParams& p,
+             unsigned kinds, std::array<std::vector<Span>, kGestures>* out,
+             std::array<std::vector<int>, kGestures>* announced = nullptr) {
   gestures::DtwBank bank(p, kinds);
   std::vector<gestures::Detection> det;
   for (const auto& f : frames) bank.Push(f, &det);
@@ -121,7 +125,8 @@ void RunBank(const std::vector<gestures::FrameInput>& frames, const GestureParam
 }
 
 void RunPoint(const std::vector<gestures::FrameInput>& frames, const GestureParams& p,
-              std::array<std::vector<Span>, kGestures>* out, std::array<std::vector<int>, kGestures>* announced = nullptr) {
+              std::array<std::vector<Span>, kGestures>* out,
+              std::array<std::vector<int>, kGestures>* announced = nullptr) {
   gestures::PointDetector pd(p.point);
   std::vector<gestures::PointDetector::Event> ev;
   for (const auto& f : frames) pd.Push(f, &ev);
@@ -144,8 +149,9 @@ constexpr unsigned kWaveBit = 1u, kHeadBits = 2u | 4u;
 
 }  // namespace
 
-std::array<std::vector<Span>, kGestures> Detect(const PreparedSequence& s, const GestureParams& p,
-                                                std::array<std::vector<int>, kGestures>* announced) {
+std::array<std::vector<Span>, kGestures> Detect(
+    const PreparedSequence& s, const GestureParams& p,
+    std::array<std::vector<int>, kGestures>* announced) {
   std::array<std::vector<Span>, kGestures> out;
   std::array<std::vector<int>, kGestures> at;
   std::vector<gestures::FrameInput> frames = Frames(s);
@@ -155,7 +161,8 @@ std::array<std::vector<Span>, kGestures> Detect(const PreparedSequence& s, const
   for (int g = 0; g < kGestures; ++g) {
     std::vector<size_t> order(out[g].size());
     std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return out[g][a].begin < out[g][b].begin; });
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return out[g][a].begin < out[g][b].begin; });
     std::vector<Span> spans;
     std::vector<int> when;
     for (size_t k : order) {
@@ -236,23 +243,28 @@ Grid PaperGrid() {
 
 Status OverrideGrid(const std::string& spec, Grid* g) {
   const size_t eq = spec.find('=');
-  if (eq == std::string::npos) return InvalidArgument(fmt::format("grid override '{}': use NAME=FROM:TO:STEP or NAME=VALUE", spec));
+  if (eq == std::string::npos)
+    return InvalidArgument(
+        fmt::format("grid override '{}': use NAME=FROM:TO:STEP or NAME=VALUE", spec));
   const std::string name = spec.substr(0, eq), val = spec.substr(eq + 1);
   if (name == "nod_signal") {
     g->nod_signal.clear();
     std::stringstream in(val);
     for (std::string v; std::getline(in, v, ',');) {
       if (v != "head" && v != "face" && v != "either")
-        return InvalidArgument(fmt::format("grid override '{}': nod_signal is a list of head, face, either", spec));
+        return InvalidArgument(
+            fmt::format("grid override '{}': nod_signal is a list of head, face, either", spec));
       g->nod_signal.push_back(v);
     }
-    if (g->nod_signal.empty()) return InvalidArgument(fmt::format("grid override '{}': no signal", spec));
+    if (g->nod_signal.empty())
+      return InvalidArgument(fmt::format("grid override '{}': no signal", spec));
     return OkStatus();
   }
   float from, to, step;
   std::vector<float> values;
   if (std::sscanf(val.c_str(), "%f:%f:%f", &from, &to, &step) == 3) {
-    if (!(step > 0) || to < from) return InvalidArgument(fmt::format("grid override '{}': empty range", spec));
+    if (!(step > 0) || to < from)
+      return InvalidArgument(fmt::format("grid override '{}': empty range", spec));
     values = Range(from, to, step);
   } else if (std::sscanf(val.c_str(), "%f", &from) == 1) {
     values = {from};
@@ -264,34 +276,59 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     for (float x : values) v.push_back(static_cast<int>(std::lround(x)));
     return v;
   };
-  if (name == "mu_wave") g->mu_wave = values;
-  else if (name == "alpha") g->alpha = values;
-  else if (name == "mu_face") g->mu_face = values;
-  else if (name == "threshold_deg" || name == "D") g->threshold_deg = values;
-  else if (name == "every_f" || name == "F") g->every_f = ints();
-  else if (name == "min_hand_hip_m" || name == "T_d") g->min_hand_hip_m = values;
-  else if (name == "min_elbow_rad" || name == "T_ea") g->min_elbow_rad = values;
-  else if (name == "point_frames" || name == "F_p") g->point_frames = ints();
-  else if (name == "swing_amplitude_deg") g->swing_amplitude_deg = values;
-  else if (name == "swing_min") g->swing_min = ints();
-  else if (name == "swing_max_frames") g->swing_max_frames = ints();
-  else if (name == "swing_dominance") g->swing_dominance = values;
-  else if (name == "swing_median") g->swing_median = ints();
-  else if (name == "nod_swing_median") g->nod_swing_median = ints();
-  else if (name == "wave_amplitude_m") g->wave_amplitude_m = values;
-  else if (name == "wave_min_swings") g->wave_min_swings = ints();
-  else if (name == "wave_max_swing_frames") g->wave_max_swing_frames = ints();
-  else if (name == "wave_min_height_m") g->wave_min_height_m = values;
-  else if (name == "wave_dominance") g->wave_dominance = values;
-  else if (name == "wave_arc_min_height_m") g->wave_arc_min_height_m = values;
-  else if (name == "wave_forward_dominance") g->wave_forward_dominance = values;
-  else if (name == "wave_arc_dominance") g->wave_arc_dominance = values;
-  else if (name == "wave_sweep_dominance") g->wave_sweep_dominance = values;
-  else if (name == "wave_sweep_min_height_m") g->wave_sweep_min_height_m = values;
+  if (name == "mu_wave")
+    g->mu_wave = values;
+  else if (name == "alpha")
+    g->alpha = values;
+  else if (name == "mu_face")
+    g->mu_face = values;
+  else if (name == "threshold_deg" || name == "D")
+    g->threshold_deg = values;
+  else if (name == "every_f" || name == "F")
+    g->every_f = ints();
+  else if (name == "min_hand_hip_m" || name == "T_d")
+    g->min_hand_hip_m = values;
+  else if (name == "min_elbow_rad" || name == "T_ea")
+    g->min_elbow_rad = values;
+  else if (name == "point_frames" || name == "F_p")
+    g->point_frames = ints();
+  else if (name == "swing_amplitude_deg")
+    g->swing_amplitude_deg = values;
+  else if (name == "swing_min")
+    g->swing_min = ints();
+  else if (name == "swing_max_frames")
+    g->swing_max_frames = ints();
+  else if (name == "swing_dominance")
+    g->swing_dominance = values;
+  else if (name == "swing_median")
+    g->swing_median = ints();
+  else if (name == "nod_swing_median")
+    g->nod_swing_median = ints();
+  else if (name == "wave_amplitude_m")
+    g->wave_amplitude_m = values;
+  else if (name == "wave_min_swings")
+    g->wave_min_swings = ints();
+  else if (name == "wave_max_swing_frames")
+    g->wave_max_swing_frames = ints();
+  else if (name == "wave_min_height_m")
+    g->wave_min_height_m = values;
+  else if (name == "wave_dominance")
+    g->wave_dominance = values;
+  else if (name == "wave_arc_min_height_m")
+    g->wave_arc_min_height_m = values;
+  else if (name == "wave_forward_dominance")
+    g->wave_forward_dominance = values;
+  else if (name == "wave_arc_dominance")
+    g->wave_arc_dominance = values;
+  else if (name == "wave_sweep_dominance")
+    g->wave_sweep_dominance = values;
+  else if (name == "wave_sweep_min_height_m")
+    g->wave_sweep_min_height_m = values;
   else
-    return InvalidArgument(fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, "
-                                       "F_p, swing_*, wave_*)",
-                                       spec));
+    return InvalidArgument(
+        fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, "
+                    "F_p, swing_*, wave_*)",
+                    spec));
   return OkStatus();
 }
 
@@ -300,13 +337,16 @@ size_t GridSize(const Grid& g) {
   size_t sweeps = 0;
   bool off = false;
   for (float sd : g.wave_sweep_dominance) {
-    if (sd > 0) sweeps += g.wave_sweep_min_height_m.size();
-    else off = true;
+    if (sd > 0)
+      sweeps += g.wave_sweep_min_height_m.size();
+    else
+      off = true;
   }
   sweeps += off ? 1 : 0;
   return g.mu_wave.size() * g.alpha.size() +
          g.mu_face.size() * g.threshold_deg.size() * g.every_f.size() +
-         g.swing_amplitude_deg.size() * g.swing_min.size() * g.swing_max_frames.size() * g.swing_dominance.size() *
+         g.swing_amplitude_deg.size() * g.swing_min.size() * g.swing_max_frames.size() *
+             g.swing_dominance.size() *
              (g.swing_median.size() + g.nod_signal.size() * g.nod_swing_median.size()) +
          g.wave_amplitude_m.size() * g.wave_min_swings.size() * g.wave_max_swing_frames.size() *
              g.wave_min_height_m.size() * g.wave_dominance.size() * g.wave_arc_min_height_m.size() *
@@ -329,7 +369,8 @@ Summary MeanStd(const std::vector<double>& v) {
   return s;
 }
 
-std::array<int, 3> FalseAlarms(const PreparedSequence& s, const std::array<std::vector<Span>, kGestures>& detected) {
+std::array<int, 3> FalseAlarms(const PreparedSequence& s,
+                               const std::array<std::vector<Span>, kGestures>& detected) {
   std::array<int, 3> n{};
   for (int g = 0; g < 3; ++g)
     for (const Span& d : detected[g]) {
@@ -350,7 +391,8 @@ std::vector<DatasetSummary> ByDataset(const EvalReport& r) {
   };
   std::vector<std::string> names;
   for (const auto& sub : r.gestures[0].subjects)
-    if (std::find(names.begin(), names.end(), dataset_of(sub)) == names.end()) names.push_back(dataset_of(sub));
+    if (std::find(names.begin(), names.end(), dataset_of(sub)) == names.end())
+      names.push_back(dataset_of(sub));
   names.push_back("all");
   std::vector<DatasetSummary> out;
   for (const auto& name : names) {
@@ -396,7 +438,8 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
   for (int k = 1; k <= 15; ++k) dncs.push_back(k);
   std::vector<std::string> subjects;
   for (const auto& s : seqs)
-    if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end()) subjects.push_back(s.subject);
+    if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end())
+      subjects.push_back(s.subject);
   // counts[g][subject][overlap], jaccards[g][subject][dnc] -> list over sequences
   std::array<std::map<std::string, std::vector<Counts>>, kGestures> counts;
   std::array<std::map<std::string, std::vector<std::vector<double>>>, kGestures> jac;
@@ -425,7 +468,9 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
             best = o;
             when = announced[g][k];
           }
-        if (when >= 0) r.announced.push_back({s.dataset, g, (when - t.begin) / 30.0, (t.end - t.begin + 1) / 30.0});
+        if (when >= 0)
+          r.announced.push_back(
+              {s.dataset, g, (when - t.begin) / 30.0, (t.end - t.begin + 1) / 30.0});
       }
     }
     if (!s.other_activity.empty()) {
@@ -439,7 +484,8 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
       for (size_t k = 0; k < overlaps.size(); ++k)
         counts[g][s.subject][k] += CountsFor(s, g, det[g], overlaps[k]);
       for (size_t k = 0; k < dncs.size(); ++k)
-        jac[g][s.subject][k].push_back(JaccardDnc(s.truth[g], det[g], s.frames, static_cast<int>(dncs[k])));
+        jac[g][s.subject][k].push_back(
+            JaccardDnc(s.truth[g], det[g], s.frames, static_cast<int>(dncs[k])));
       GestureScores& gs = r.gestures[g];
       gs.sequences.push_back(s.name);
       gs.seq_f1_at_04.push_back(CountsFor(s, g, det[g], 0.4).F1());
@@ -472,8 +518,9 @@ struct Cell {
 };
 
 // Runs `eval(config, seq)` over every configuration and sequence on all cores.
-std::vector<std::vector<Cell>> Table(size_t configs, const std::vector<PreparedSequence>& seqs,
-                                     const std::function<Cell(size_t, const PreparedSequence&)>& eval) {
+std::vector<std::vector<Cell>> Table(
+    size_t configs, const std::vector<PreparedSequence>& seqs,
+    const std::function<Cell(size_t, const PreparedSequence&)>& eval) {
   std::vector<std::vector<Cell>> t(configs, std::vector<Cell>(seqs.size()));
   const unsigned n = std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> pool;
@@ -488,8 +535,8 @@ std::vector<std::vector<Cell>> Table(size_t configs, const std::vector<PreparedS
 
 // Runs the recognisers of `gestures` (all DTW/swing ones, or the pointing detector) with `p` on
 // one sequence's frames and scores each of them; `run` false scores no detection at all.
-Cell Evaluate(const std::vector<gestures::FrameInput>& frames, const PreparedSequence& s, const GestureParams& p,
-              std::initializer_list<int> which, bool run = true) {
+Cell Evaluate(const std::vector<gestures::FrameInput>& frames, const PreparedSequence& s,
+              const GestureParams& p, std::initializer_list<int> which, bool run = true) {
   std::array<std::vector<Span>, kGestures> det;
   if (run) {
     unsigned bits = 0;
@@ -533,7 +580,8 @@ std::vector<gestures::SwingParams> SwingGrid(const std::vector<float>& amplitude
 // the four populations it raised negate (0.72 -> 0.89) and lost nods (0.94 -> 0.69: the subtle
 // nodder's 2 degrees are the edge of the range, and their neighbours at 4 miss them).
 size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
-              const std::string& left_out, int group_first, int gestures, const std::vector<size_t>& dims = {}) {
+              const std::string& left_out, int group_first, int gestures,
+              const std::vector<size_t>& dims = {}) {
   std::vector<std::string> datasets;
   std::vector<int> ds_of(seqs.size());
   for (size_t s = 0; s < seqs.size(); ++s) {
@@ -592,8 +640,9 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
   size_t best = 0;
   for (size_t c = 1; c < t.size(); ++c) {
     const double d = decide[c] - decide[best];
-    if (d > 1e-12 || (std::fabs(d) <= 1e-12 && (f1s[c] > f1s[best] + 1e-12 ||
-                                                (std::fabs(f1s[c] - f1s[best]) <= 1e-12 && js[c] > js[best] + 1e-12))))
+    if (d > 1e-12 || (std::fabs(d) <= 1e-12 &&
+                      (f1s[c] > f1s[best] + 1e-12 ||
+                       (std::fabs(f1s[c] - f1s[best]) <= 1e-12 && js[c] > js[best] + 1e-12))))
       best = c;
   }
   return best;
@@ -619,7 +668,9 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   base.negate.source = {models.negate_path};
 
   // Wave: μ_wave × α.
-  struct WaveCfg { float mu, alpha; };
+  struct WaveCfg {
+    float mu, alpha;
+  };
   std::vector<WaveCfg> wave;
   for (float mu : g.mu_wave)
     for (float a : g.alpha) wave.push_back({mu, a});
@@ -644,11 +695,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   for (float sd : g.wave_sweep_dominance)
     for (size_t k = 0; k < g.wave_sweep_min_height_m.size() && (sd > 0 || k == 0); ++k)
       sweeps.push_back({sd, g.wave_sweep_min_height_m[k]});
-  const std::vector<size_t> hand_dims{g.wave_amplitude_m.size(),      g.wave_min_swings.size(),
-                                      g.wave_max_swing_frames.size(), g.wave_min_height_m.size(),
-                                      g.wave_dominance.size(),        g.wave_arc_min_height_m.size(),
-                                      g.wave_forward_dominance.size(), g.wave_arc_dominance.size(),
-                                      sweeps.size()};
+  const std::vector<size_t> hand_dims{
+      g.wave_amplitude_m.size(),       g.wave_min_swings.size(),    g.wave_max_swing_frames.size(),
+      g.wave_min_height_m.size(),      g.wave_dominance.size(),     g.wave_arc_min_height_m.size(),
+      g.wave_forward_dominance.size(), g.wave_arc_dominance.size(), sweeps.size()};
   if (opt.wave_method != "dtw") {
     for (float a : g.wave_amplitude_m)
       for (int n : g.wave_min_swings)
@@ -658,8 +708,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
               for (float mh : g.wave_arc_min_height_m)
                 for (float fd : g.wave_forward_dominance)
                   for (float ad : g.wave_arc_dominance)
-                    for (auto [sd, sh] : sweeps) hand.push_back({a, n, mf, h, dom, mh, fd, ad, sh, sd});
-    say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(), seqs.size()));
+                    for (auto [sd, sh] : sweeps)
+                      hand.push_back({a, n, mf, h, dom, mh, fd, ad, sh, sd});
+    say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(),
+                    seqs.size()));
     hand_t = Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {
       GestureParams p = base;
       p.wave.method = "swings";
@@ -669,14 +721,18 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   }
 
   // Face: F × D × μ (μ_nod = μ_negate, as in the paper). Models and samples depend on F and D.
-  struct FaceCfg { int f; float d, mu; };
+  struct FaceCfg {
+    int f;
+    float d, mu;
+  };
   std::vector<FaceCfg> face;
   for (int f : g.every_f)
     for (float d : g.threshold_deg)
       for (float mu : g.mu_face) face.push_back({f, d, mu});
   say(fmt::format("nod/negate: {} configurations x {} sequences", face.size(), seqs.size()));
   std::map<std::pair<int, float>, std::vector<std::vector<gestures::FrameInput>>> face_frames;
-  std::map<std::pair<int, float>, std::pair<std::vector<dtw::Feature>, std::vector<dtw::Feature>>> face_models;
+  std::map<std::pair<int, float>, std::pair<std::vector<dtw::Feature>, std::vector<dtw::Feature>>>
+      face_models;
   for (int f : g.every_f)
     for (float d : g.threshold_deg) {
       gestures::FaceParams fp;
@@ -689,7 +745,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
         FaceSamples(s.face, fp, &fr);
         ff.push_back(std::move(fr));
       }
-      face_models[{f, d}] = {gestures::FaceModel(models.nod, fp), gestures::FaceModel(models.negate, fp)};
+      face_models[{f, d}] = {gestures::FaceModel(models.nod, fp),
+                             gestures::FaceModel(models.negate, fp)};
     }
   auto face_t = Table(face.size(), seqs, [&](size_t c, const PreparedSequence& s) {
     GestureParams p = base;
@@ -712,15 +769,17 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     swings = SwingGrid(g.swing_amplitude_deg, g, g.swing_median);
     nod_swings = SwingGrid(g.swing_amplitude_deg, g, g.nod_swing_median);
     nod_signals = g.nod_signal;
-    say(fmt::format("head swings: {} configurations x {} sequences for negate, x {} signals for nod", swings.size(),
-                    seqs.size(), nod_signals.size()));
-    nod_t = Table(nod_swings.size() * nod_signals.size(), seqs, [&](size_t c, const PreparedSequence& s) {
-      GestureParams p = base;
-      p.face.method = "swings";
-      p.nod.swings = nod_swings[c % nod_swings.size()];
-      p.nod.signal = nod_signals[c / nod_swings.size()];
-      return Evaluate(frames[seq_index(s)], s, p, {1});
-    });
+    say(fmt::format(
+        "head swings: {} configurations x {} sequences for negate, x {} signals for nod",
+        swings.size(), seqs.size(), nod_signals.size()));
+    nod_t = Table(nod_swings.size() * nod_signals.size(), seqs,
+                  [&](size_t c, const PreparedSequence& s) {
+                    GestureParams p = base;
+                    p.face.method = "swings";
+                    p.nod.swings = nod_swings[c % nod_swings.size()];
+                    p.nod.signal = nod_signals[c / nod_swings.size()];
+                    return Evaluate(frames[seq_index(s)], s, p, {1});
+                  });
     negate_t = Table(swings.size(), seqs, [&](size_t c, const PreparedSequence& s) {
       GestureParams p = base;
       p.face.method = "swings";
@@ -730,7 +789,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   }
 
   // Pointing: T_d × T_ea × F_p.
-  struct PointCfg { float td, tea; int fp; };
+  struct PointCfg {
+    float td, tea;
+    int fp;
+  };
   std::vector<PointCfg> point;
   for (float td : g.min_hand_hip_m)
     for (float tea : g.min_elbow_rad)
@@ -744,15 +806,18 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     return Evaluate(frames[seq_index(s)], s, p, {3});
   });
 
-  const std::vector<size_t> swing_dims{g.swing_amplitude_deg.size(), g.swing_min.size(), g.swing_max_frames.size(),
-                                       g.swing_dominance.size(), g.swing_median.size()};
-  const std::vector<size_t> nod_dims{nod_signals.size(),        g.swing_amplitude_deg.size(), g.swing_min.size(),
-                                     g.swing_max_frames.size(), g.swing_dominance.size(),     g.nod_swing_median.size()};
+  const std::vector<size_t> swing_dims{g.swing_amplitude_deg.size(), g.swing_min.size(),
+                                       g.swing_max_frames.size(), g.swing_dominance.size(),
+                                       g.swing_median.size()};
+  const std::vector<size_t> nod_dims{nod_signals.size(),       g.swing_amplitude_deg.size(),
+                                     g.swing_min.size(),       g.swing_max_frames.size(),
+                                     g.swing_dominance.size(), g.nod_swing_median.size()};
   const bool plateau = opt.select == "plateau";
   auto dims = [&](std::vector<size_t> d) { return plateau ? d : std::vector<size_t>{}; };
   auto params_for = [&](const std::string& left_out) {
     GestureParams p = base;
-    const WaveCfg& w = wave[Choose(wave_t, seqs, left_out, 0, 1, dims({g.mu_wave.size(), g.alpha.size()}))];
+    const WaveCfg& w =
+        wave[Choose(wave_t, seqs, left_out, 0, 1, dims({g.mu_wave.size(), g.alpha.size()}))];
     p.wave.mu = w.mu;
     p.wave.alpha = w.alpha;
     if (opt.wave_method == "swings") {
@@ -762,7 +827,9 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       p.wave.method = "both";
       p.wave.swings = hand[Choose(hand_t, seqs, left_out, 0, 1, dims(hand_dims))];
     }
-    const FaceCfg& f = face[Choose(face_t, seqs, left_out, 1, 2, dims({g.every_f.size(), g.threshold_deg.size(), g.mu_face.size()}))];
+    const FaceCfg& f =
+        face[Choose(face_t, seqs, left_out, 1, 2,
+                    dims({g.every_f.size(), g.threshold_deg.size(), g.mu_face.size()}))];
     p.face.every_f = f.f;
     p.face.threshold_deg = f.d;
     p.nod.mu = p.negate.mu = f.mu;
@@ -775,7 +842,9 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       p.nod.signal = nod_signals[nc / nod_swings.size()];
       p.negate.swings = swings[Choose(negate_t, seqs, left_out, 2, 1, dims(swing_dims))];
     }
-    const PointCfg& pc = point[Choose(point_t, seqs, left_out, 3, 1, dims({g.min_hand_hip_m.size(), g.min_elbow_rad.size(), g.point_frames.size()}))];
+    const PointCfg& pc = point[Choose(
+        point_t, seqs, left_out, 3, 1,
+        dims({g.min_hand_hip_m.size(), g.min_elbow_rad.size(), g.point_frames.size()}))];
     p.point.min_hand_hip_m = pc.td;
     p.point.min_elbow_rad = pc.tea;
     p.point.frames = pc.fp;
@@ -786,14 +855,17 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   out->folds.clear();
   std::vector<std::string> subjects;
   for (const auto& s : seqs)
-    if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end()) subjects.push_back(s.subject);
+    if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end())
+      subjects.push_back(s.subject);
   if (opt.cross_validate && subjects.size() > 1) {
     for (const auto& sub : subjects) out->folds.push_back({sub, params_for(sub)});
     std::map<std::string, const GestureParams*> by_subject;
     for (const auto& f : out->folds) by_subject[f.left_out] = &f.params;
-    out->losocv = Score(seqs, [&](const std::string& s) -> const GestureParams& { return *by_subject.at(s); });
+    out->losocv = Score(
+        seqs, [&](const std::string& s) -> const GestureParams& { return *by_subject.at(s); });
   }
-  out->configurations = wave.size() + hand.size() + face.size() + swings.size() + nod_swings.size() * nod_signals.size() + point.size();
+  out->configurations = wave.size() + hand.size() + face.size() + swings.size() +
+                        nod_swings.size() * nod_signals.size() + point.size();
   out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return OkStatus();
 }

@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "deploy/evaluation/metrics.h"
-#include "operators/gestures/gesture_params.h"
 #include "operators/datasets/datasets.h"
-#include "operators/gestures/gesture_bank.h"
-#include "operators/gestures/point_detector.h"
 #include "operators/gestures/features.h"
+#include "operators/gestures/gesture_bank.h"
+#include "operators/gestures/gesture_params.h"
+#include "operators/gestures/point_detector.h"
 
 namespace deixis::eval {
 
@@ -27,20 +27,21 @@ struct PreparedSequence {
   std::vector<kinect::FaceAngles> face;
   std::vector<std::array<float, 3>> head;  // valid (0/1), pitch, tilt of the head joint
   std::vector<features::BodyAxes> body;
-  std::vector<Span> other_activity;        // ingest::Sequence::other_activity
+  std::vector<Span> other_activity;  // ingest::Sequence::other_activity
   std::array<std::vector<Span>, kGestures> truth;
   std::array<bool, kGestures> unscored{};  // labels known to be broken or absent: not scored
   bool clip = false;                       // a segmented clip: scored per clip
 };
 
 // The counts of gesture g in one sequence: by overlap for streams, per clip for clips.
-Counts CountsFor(const PreparedSequence& s, int g, const std::vector<Span>& detected, double min_overlap);
+Counts CountsFor(const PreparedSequence& s, int g, const std::vector<Span>& detected,
+                 double min_overlap);
 // `normalize_wave`: δw divided by the arm length (must match the parameters used with it).
 PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave = false);
 
 // The reference recordings the models are built from.
 struct ModelSources {
-  std::vector<dtw::Feature> wave;  // (δw, θw) of the right arm, every frame
+  std::vector<dtw::Feature> wave;               // (δw, θw) of the right arm, every frame
   std::vector<kinect::FaceAngles> nod, negate;  // face angles, every frame
   std::string wave_path, nod_path, negate_path;
 };
@@ -53,8 +54,9 @@ void FaceSamples(const std::vector<kinect::FaceAngles>& faces, const gestures::F
 
 // Detections per gesture over one sequence with `p` (point_at: each whole hold).
 // `announced` (optional): per detection, the frame at which it was first reported.
-std::array<std::vector<Span>, kGestures> Detect(const PreparedSequence& s, const gestures::GestureParams& p,
-                                                std::array<std::vector<int>, kGestures>* announced = nullptr);
+std::array<std::vector<Span>, kGestures> Detect(
+    const PreparedSequence& s, const gestures::GestureParams& p,
+    std::array<std::vector<int>, kGestures>* announced = nullptr);
 
 struct Grid {
   std::vector<float> mu_wave, alpha, mu_face, threshold_deg;
@@ -80,10 +82,10 @@ size_t GridSize(const Grid& g);
 // Scores of one gesture over a set of subjects: per subject, then mean and std across them.
 struct GestureScores {
   std::vector<std::string> subjects;
-  std::vector<double> f1_at_04, jaccard_at_7;          // per subject
+  std::vector<double> f1_at_04, jaccard_at_7;  // per subject
   std::vector<std::string> sequences;
-  std::vector<double> seq_f1_at_04, seq_jaccard_at_7;  // per sequence
-  std::vector<double> overlaps, dncs;                  // curve abscissae
+  std::vector<double> seq_f1_at_04, seq_jaccard_at_7;        // per sequence
+  std::vector<double> overlaps, dncs;                        // curve abscissae
   std::vector<std::vector<double>> f1_curve, jaccard_curve;  // [subject][point]
 };
 
@@ -96,8 +98,8 @@ Summary MeanStd(const std::vector<double>& v);  // NaNs left out; sample std
 // activity (PreparedSequence::other_activity), per sequence.
 struct FalseAlarmRow {
   std::string dataset, subject, sequence;
-  double minutes = 0;               // of other activity (frames at 30 Hz)
-  std::array<int, 3> count{};       // wave, nod, negate
+  double minutes = 0;          // of other activity (frames at 30 Hz)
+  std::array<int, 3> count{};  // wave, nod, negate
 };
 
 // A labelled gesture found in a stream: how long after its labelled start it was announced (the
@@ -122,22 +124,26 @@ struct DatasetSummary {
   std::array<Summary, kGestures> f1, jaccard;  // NaN mean: not labelled there
   double other_minutes = 0;
   std::array<int, 3> false_alarms{};
-  std::array<double, kGestures> announced_median_s{std::nan(""), std::nan(""), std::nan(""), std::nan("")};
+  std::array<double, kGestures> announced_median_s{std::nan(""), std::nan(""), std::nan(""),
+                                                   std::nan("")};
   std::array<int, kGestures> announced_n{};
   double FalseAlarmsPerMinute() const {
-    return other_minutes > 0 ? (false_alarms[0] + false_alarms[1] + false_alarms[2]) / other_minutes : std::nan("");
+    return other_minutes > 0 ? (false_alarms[0] + false_alarms[1] + false_alarms[2]) / other_minutes
+                             : std::nan("");
   }
 };
 // The datasets in the order their subjects first appear (a subject's dataset is its prefix before
 // '/'), then "all" over every subject.
 std::vector<DatasetSummary> ByDataset(const EvalReport& r);
 // The false alarms of `s` (wave, nod, negate) among `detected`.
-std::array<int, 3> FalseAlarms(const PreparedSequence& s, const std::array<std::vector<Span>, kGestures>& detected);
+std::array<int, 3> FalseAlarms(const PreparedSequence& s,
+                               const std::array<std::vector<Span>, kGestures>& detected);
 
 // Scores fixed parameters on `seqs` (each sequence scored with `params[subject]` when given per
 // subject, as in LOSOCV, else with `params[""]`).
-EvalReport Score(const std::vector<PreparedSequence>& seqs,
-                 const std::function<const gestures::GestureParams&(const std::string& subject)>& params);
+EvalReport Score(
+    const std::vector<PreparedSequence>& seqs,
+    const std::function<const gestures::GestureParams&(const std::string& subject)>& params);
 
 struct TrainOptions {
   Grid grid = PaperGrid();
@@ -157,9 +163,9 @@ struct FoldChoice {
 };
 
 struct TrainResult {
-  gestures::GestureParams params;    // chosen on every subject: what a profile uses
-  std::vector<FoldChoice> folds;     // chosen without each subject
-  EvalReport losocv;                 // each subject scored with its fold's parameters
+  gestures::GestureParams params;  // chosen on every subject: what a profile uses
+  std::vector<FoldChoice> folds;   // chosen without each subject
+  EvalReport losocv;               // each subject scored with its fold's parameters
   double seconds = 0;
   size_t configurations = 0;
 };

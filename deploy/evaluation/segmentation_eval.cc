@@ -15,19 +15,25 @@ namespace deixis::eval {
 
 const char* OutcomeName(PartResult::Outcome o) {
   switch (o) {
-    case PartResult::kFound: return "found";
-    case PartResult::kUnder: return "under-segmented";
-    case PartResult::kOver: return "over-segmented";
-    case PartResult::kLost: return "lost";
+    case PartResult::kFound:
+      return "found";
+    case PartResult::kUnder:
+      return "under-segmented";
+    case PartResult::kOver:
+      return "over-segmented";
+    case PartResult::kLost:
+      return "lost";
   }
   return "?";
 }
 
 int SceneScore::Count(PartResult::Outcome o) const {
-  return static_cast<int>(std::count_if(parts.begin(), parts.end(), [o](const PartResult& p) { return p.outcome == o; }));
+  return static_cast<int>(std::count_if(parts.begin(), parts.end(),
+                                        [o](const PartResult& p) { return p.outcome == o; }));
 }
 
-SceneScore ScoreClusters(const std::vector<uint32_t>& labels, const std::vector<std::vector<int>>& clusters,
+SceneScore ScoreClusters(const std::vector<uint32_t>& labels,
+                         const std::vector<std::vector<int>>& clusters,
                          const SegScoreOptions& opt) {
   SceneScore s;
   s.clusters = static_cast<int>(clusters.size());
@@ -56,10 +62,14 @@ SceneScore ScoreClusters(const std::vector<uint32_t>& labels, const std::vector<
       p.recall = double(best_in) / size;
       p.precision = double(best_in) / clusters[static_cast<size_t>(best)].size();
     }
-    if (p.recall >= opt.fraction && p.precision >= opt.fraction) p.outcome = PartResult::kFound;
-    else if (p.recall >= 0.5 && p.precision < opt.fraction) p.outcome = PartResult::kUnder;
-    else if (holding >= 2) p.outcome = PartResult::kOver;
-    else p.outcome = PartResult::kLost;
+    if (p.recall >= opt.fraction && p.precision >= opt.fraction)
+      p.outcome = PartResult::kFound;
+    else if (p.recall >= 0.5 && p.precision < opt.fraction)
+      p.outcome = PartResult::kUnder;
+    else if (holding >= 2)
+      p.outcome = PartResult::kOver;
+    else
+      p.outcome = PartResult::kLost;
     s.parts.push_back(p);
   }
   s.extra = static_cast<int>(std::count(accounted.begin(), accounted.end(), false));
@@ -81,7 +91,8 @@ std::map<std::string, std::string> ReadCategories(const std::string& path) {
         c.erase(c.find_last_not_of(' ') + 1);
         cells.push_back(c);
       }
-      if (cells.size() >= 3 && (cells[0] == "dev" || cells[0] == "test") && !cells[1].empty()) out[cells[1]] = cells[2];
+      if (cells.size() >= 3 && (cells[0] == "dev" || cells[0] == "test") && !cells[1].empty())
+        out[cells[1]] = cells[2];
     } else if (auto tab = line.find('\t'); tab != std::string::npos) {
       out[line.substr(0, tab)] = line.substr(tab + 1);
     }
@@ -90,7 +101,9 @@ std::map<std::string, std::string> ReadCategories(const std::string& path) {
 }
 
 int64_t SteadyClockNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 seg::SegmentOptions MosdOptions(seg::Method method) {
@@ -106,10 +119,12 @@ seg::SegmentOptions MosdOptions(seg::Method method) {
   return o;
 }
 
-Status ScoreScene(const std::string& pcd, const seg::SegmentOptions& opt, SceneScore* out, const SegScoreOptions& score) {
+Status ScoreScene(const std::string& pcd, const seg::SegmentOptions& opt, SceneScore* out,
+                  const SegScoreOptions& score) {
   ingest::Cloud c;
   if (Status st = ingest::LoadPcd(pcd, &c); !st.ok()) return st;
-  if (c.labels.size() != c.points.size()) return InvalidArgument(fmt::format("{}: no `label` field", pcd));
+  if (c.labels.size() != c.points.size())
+    return InvalidArgument(fmt::format("{}: no `label` field", pcd));
   std::mt19937 rng(1);
   seg::SegmentResult r;
   if (Status st = seg::SegmentGrid(c.points, c.width, c.height, opt, rng, &r); !st.ok())
@@ -130,7 +145,8 @@ std::vector<std::string> ListScenes(const std::string& dir) {
   auto key = [](const std::string& p) {
     const std::string stem = std::filesystem::path(p).stem().string();
     const size_t d = stem.find_first_of("0123456789");
-    return std::make_pair(stem.substr(0, d), d == std::string::npos ? -1L : std::atol(stem.c_str() + d));
+    return std::make_pair(stem.substr(0, d),
+                          d == std::string::npos ? -1L : std::atol(stem.c_str() + d));
   };
   std::sort(out.begin(), out.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
   return out;

@@ -4,8 +4,8 @@
 // object; disjoint pieces of one object have different labels of its decade). A model-free method
 // cannot know that two disjoint pieces belong together, so each distinct label >= 20 with at least
 // `min_part_points` points is one part to find. With P a part and C a cluster:
-//   found       some C holds >= `fraction` of P, and >= `fraction` of C is P (one cluster is the part)
-//   under       not found; the cluster holding most of P holds >= half of it, but less than
+//   found       some C holds >= `fraction` of P, and >= `fraction` of C is P (one cluster is the
+//   part) under       not found; the cluster holding most of P holds >= half of it, but less than
 //               `fraction` of that cluster is P (P was merged with something else)
 //   over        not found, not under; two or more clusters each hold >= 10 % of P (P was split)
 //   lost        none of these: most of P is in no cluster (taken for the plane, or fragments)
@@ -45,11 +45,12 @@ struct SceneScore {
 };
 
 // Scores clusters (indices into `labels`) against the labels.
-SceneScore ScoreClusters(const std::vector<uint32_t>& labels, const std::vector<std::vector<int>>& clusters,
+SceneScore ScoreClusters(const std::vector<uint32_t>& labels,
+                         const std::vector<std::vector<int>>& clusters,
                          const SegScoreOptions& opt = {});
 
-// The categories of a mOSD folder: the `| split | scene | category | ...` table of its PROVENANCE.md,
-// or a file of `scene<TAB>category` lines. Scenes not listed are "uncategorised".
+// The categories of a mOSD folder: the `| split | scene | category | ...` table of its
+// PROVENANCE.md, or a file of `scene<TAB>category` lines. Scenes not listed are "uncategorised".
 std::map<std::string, std::string> ReadCategories(const std::string& path);
 
 // The mOSD options deixis uses on these table-top scenes: the dominant plane (the camera looks down

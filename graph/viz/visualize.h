@@ -22,7 +22,8 @@ bool FoxgloveSchema(std::string_view type, const uint8_t** data, size_t* size);
 
 class FoxgloveScene final : public graph::Visualization {
  public:
-  void Derive(std::string_view type, const uint8_t* data, int64_t log_ns, std::vector<Out>* out) override;
+  void Derive(std::string_view type, const uint8_t* data, int64_t log_ns,
+              std::vector<Out>* out) override;
   bool Schema(const std::string& name, std::vector<uint8_t>* bfbs) const override;
 
  private:

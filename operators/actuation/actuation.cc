@@ -16,13 +16,17 @@ graph::Contract Actuation::GetContract() {
       .String("backend", "sim", {"sim"}, "the robot backend")
       .Double("max_goal_distance_m", 6.0, 0.1, 50.0, "m", "goals further than this are refused")
       .Double("max_base_speed_m_s", 0.4, 0.05, 2.0, "m/s", "the base never drives faster")
-      .String("speech_out", "auto", {"auto", "device", "wav", "none"}, "where the robot's Says are spoken")
-      .Path("speech_dir", "", "the WAV files of the Says (speech_out wav, or auto without a sound card)")
+      .String("speech_out", "auto", {"auto", "device", "wav", "none"},
+              "where the robot's Says are spoken")
+      .Path("speech_dir", "",
+            "the WAV files of the Says (speech_out wav, or auto without a sound card)")
       .Build();
 }
 
-Actuation::Actuation(const graph::Params& p) : speech_out_(p.GetString("speech_out")), speech_dir_(p.GetString("speech_dir")) {
-  if (speech_out_ == "auto") speech_out_ = speech::AudioDevicePresent() ? "device" : speech_dir_.empty() ? "none" : "wav";
+Actuation::Actuation(const graph::Params& p)
+    : speech_out_(p.GetString("speech_out")), speech_dir_(p.GetString("speech_dir")) {
+  if (speech_out_ == "auto")
+    speech_out_ = speech::AudioDevicePresent() ? "device" : speech_dir_.empty() ? "none" : "wav";
   robot::Limits l;
   l.max_goal_distance_m = static_cast<float>(p.GetDouble("max_goal_distance_m"));
   l.max_base_speed_m_s = static_cast<float>(p.GetDouble("max_base_speed_m_s"));
@@ -38,10 +42,10 @@ void Actuation::Publish(graph::Context& ctx) {
     auto detail = s.detail.empty() ? 0 : fbb.CreateString(s.detail);
     auto hdr = ctx.MakeHeader(kStatus, s.at_ns);
     // A refused unknown action echoes the value received, so that its sender sees which.
-    const msg::RobotAction action = s.raw_action >= 0 ? static_cast<msg::RobotAction>(s.raw_action)
-                                                      : robot::ToMessage(s.kind);
-    ctx.Emit(kStatus, msg::CreateRobotStatus(fbb, hdr, s.command_id, action, robot::ToMessage(s.state),
-                                             s.progress, detail));
+    const msg::RobotAction action =
+        s.raw_action >= 0 ? static_cast<msg::RobotAction>(s.raw_action) : robot::ToMessage(s.kind);
+    ctx.Emit(kStatus, msg::CreateRobotStatus(fbb, hdr, s.command_id, action,
+                                             robot::ToMessage(s.state), s.progress, detail));
   }
   out_.clear();
   const int64_t next = backend_->NextEventNs();
@@ -57,7 +61,8 @@ Status Actuation::Process(graph::Context& ctx) {
   backend_->Advance(ctx.NowNs(), &out_);
   // Checked where it enters (command_guard.h): refused with a health event, never executed.
   auto refuse = [&](robot::Command::Kind kind, const std::string& why, int raw_action = -1) {
-    out_.push_back({robot::Status::State::kRefused, c->id(), kind, 0, why, ctx.NowNs(), raw_action});
+    out_.push_back(
+        {robot::Status::State::kRefused, c->id(), kind, 0, why, ctx.NowNs(), raw_action});
     ctx.Report(msg::Severity::Warning, fmt::format("robot command {} refused: {}", c->id(), why));
     Publish(ctx);
     return OkStatus();
@@ -68,14 +73,18 @@ Status Actuation::Process(graph::Context& ctx) {
     return refuse(robot::Command::Kind::kSay, fmt::format("unknown action {}", action), action);
   }
   robot::Command cmd{kind, c->text() ? c->text()->str() : "",
-                        c->goal() ? Eigen::Vector3f(c->goal()->x(), c->goal()->y(), c->goal()->z()) : Eigen::Vector3f::Zero()};
-  const bool needs_goal = cmd.kind == robot::Command::Kind::kDriveTo || cmd.kind == robot::Command::Kind::kWalkTo ||
+                     c->goal() ? Eigen::Vector3f(c->goal()->x(), c->goal()->y(), c->goal()->z())
+                               : Eigen::Vector3f::Zero()};
+  const bool needs_goal = cmd.kind == robot::Command::Kind::kDriveTo ||
+                          cmd.kind == robot::Command::Kind::kWalkTo ||
                           cmd.kind == robot::Command::Kind::kShowObject;
   if (needs_goal && c->goal() == nullptr) return refuse(cmd.kind, "no goal");
-  if (std::string why; !guard_.Allow(cmd, backend_->Position(), ctx.NowNs(), &why)) return refuse(cmd.kind, why);
+  if (std::string why; !guard_.Allow(cmd, backend_->Position(), ctx.NowNs(), &why))
+    return refuse(cmd.kind, why);
   backend_->Submit(c->id(), cmd, ctx.NowNs(), &out_);
   Reap(ctx, false);
-  if (cmd.kind == robot::Command::Kind::kSay && (speech_out_ == "device" || (speech_out_ == "wav" && !speech_dir_.empty()))) {
+  if (cmd.kind == robot::Command::Kind::kSay &&
+      (speech_out_ == "device" || (speech_out_ == "wav" && !speech_dir_.empty()))) {
     std::string wav;
     if (speech_out_ == "wav") {
       std::error_code ec;
@@ -83,8 +92,10 @@ Status Actuation::Process(graph::Context& ctx) {
       wav = fmt::format("{}/say_{:04d}.wav", speech_dir_, c->id());
     }
     int pid = 0;
-    if (Status st = speech::StartSpeaking(cmd.text, wav, 150, &pid); st.ok()) speaking_.push_back(pid);
-    else ctx.Report(msg::Severity::Warning, st.message());
+    if (Status st = speech::StartSpeaking(cmd.text, wav, 150, &pid); st.ok())
+      speaking_.push_back(pid);
+    else
+      ctx.Report(msg::Severity::Warning, st.message());
   }
   Publish(ctx);
   return OkStatus();

@@ -7,14 +7,18 @@
 // Parameters
 //   backend              string  sim (the simulated Wifibot + NAO); a real robot backend implements
 //                                robot::Backend
-//   max_goal_distance_m  double  goals further than this from the robot (all three axes) are refused
+//   max_goal_distance_m  double  goals further than this from the robot (all three axes) are
+//   refused
 //                                whatever the command says; every command is checked first
-//                                (command_guard.h: finite goals, the workspace, Say length and rate)
-//                                and a refused one is a RobotStatus Refused and a health event
+//                                (command_guard.h: finite goals, the workspace, Say length and
+//                                rate) and a refused one is a RobotStatus Refused and a health
+//                                event
 //   max_base_speed_m_s   double  the base never drives faster
-//   speech_out           string  where the robot's Says are spoken by espeak-ng: `device` (the sound
-//                                card), `wav` (files in speech_dir), `auto` (the sound card when the
-//                                machine has one, else WAV files when speech_dir is set), `none`
+//   speech_out           string  where the robot's Says are spoken by espeak-ng: `device` (the
+//   sound
+//                                card), `wav` (files in speech_dir), `auto` (the sound card when
+//                                the machine has one, else WAV files when speech_dir is set),
+//                                `none`
 //   speech_dir           path    the WAV files' folder (say_<id>.wav)
 // espeak-ng runs beside the graph (never waited for in Process); one that fails is a health event.
 #pragma once

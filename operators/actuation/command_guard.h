@@ -10,10 +10,9 @@
 //   stranger's forty Says in a row are not all spoken).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "operators/robot/robot.h"
 
@@ -30,7 +29,8 @@ class CommandGuard {
  public:
   explicit CommandGuard(const GuardLimits& l) : lim_(l), tokens_(l.say_burst) {}
   // True when `c` may go to the robot at `now_ns` with the robot at `robot`; else false and why.
-  bool Allow(const robot::Command& c, const Eigen::Vector3f& robot, int64_t now_ns, std::string* why);
+  bool Allow(const robot::Command& c, const Eigen::Vector3f& robot, int64_t now_ns,
+             std::string* why);
 
  private:
   GuardLimits lim_;

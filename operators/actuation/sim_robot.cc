@@ -16,11 +16,16 @@ int64_t Seconds(double s) { return static_cast<int64_t>(s * 1e9); }
 
 int64_t SimRobot::Duration(const robot::Command& c) const {
   switch (c.kind) {
-    case Kind::kSay: return Seconds(0.3 + 0.06 * c.text.size());
-    case Kind::kWaveBack: return Seconds(2.5);
-    case Kind::kGetOff: return on_base_ ? Seconds(8.0) : 0;
-    case Kind::kShowObject: return Seconds(3.0);
-    case Kind::kStop: return 0;
+    case Kind::kSay:
+      return Seconds(0.3 + 0.06 * c.text.size());
+    case Kind::kWaveBack:
+      return Seconds(2.5);
+    case Kind::kGetOff:
+      return on_base_ ? Seconds(8.0) : 0;
+    case Kind::kShowObject:
+      return Seconds(3.0);
+    case Kind::kStop:
+      return 0;
     case Kind::kWalkTo: {
       Eigen::Vector3f d = c.goal - humanoid_;
       d.y() = 0;
@@ -30,7 +35,9 @@ int64_t SimRobot::Duration(const robot::Command& c) const {
       Eigen::Vector3f d = c.goal - base_;
       d.y() = 0;
       const float dist = d.norm();
-      float turn = dist > 1e-3f ? std::fabs(std::remainder(std::atan2(d.x(), d.z()) - heading_, 2.0f * static_cast<float>(M_PI))) : 0;
+      float turn = dist > 1e-3f ? std::fabs(std::remainder(std::atan2(d.x(), d.z()) - heading_,
+                                                           2.0f * static_cast<float>(M_PI)))
+                                : 0;
       // Trapezoidal speed profile: accelerate, cruise, brake.
       const float v = lim_.max_base_speed_m_s, a = lim_.base_accel_m_s2;
       const float ramp = v * v / a;  // distance spent accelerating and braking
@@ -51,7 +58,8 @@ void SimRobot::Submit(uint32_t id, const robot::Command& c, int64_t now, std::ve
       for (size_t k = 0; k < q.size(); ++k) {
         Job& j = q[k];
         if (k == 0 && j.start >= 0 && j.end > j.start) {
-          const float f = std::clamp(static_cast<float>(now - j.start) / static_cast<float>(j.end - j.start), 0.0f, 1.0f);
+          const float f = std::clamp(
+              static_cast<float>(now - j.start) / static_cast<float>(j.end - j.start), 0.0f, 1.0f);
           if (j.cmd.kind == Kind::kDriveTo) {
             Eigen::Vector3f d = j.cmd.goal - base_;
             d.y() = 0;
@@ -65,7 +73,9 @@ void SimRobot::Submit(uint32_t id, const robot::Command& c, int64_t now, std::ve
           }
         }
         out->push_back({Status::State::kFailed, j.id, j.cmd.kind, 0,
-                        k == 0 && j.start >= 0 ? fmt::format("stopped by command {}", id) : fmt::format("dropped by command {}", id), now});
+                        k == 0 && j.start >= 0 ? fmt::format("stopped by command {}", id)
+                                               : fmt::format("dropped by command {}", id),
+                        now});
       }
       q.clear();
     }
@@ -81,7 +91,9 @@ void SimRobot::Submit(uint32_t id, const robot::Command& c, int64_t now, std::ve
     d.y() = 0;
     if (!c.goal.allFinite() || d.norm() > lim_.max_goal_distance_m) {
       out->push_back({Status::State::kRefused, id, c.kind, 0,
-                      fmt::format("goal {:.2f} m away exceeds the {:.1f} m limit", d.norm(), lim_.max_goal_distance_m), now});
+                      fmt::format("goal {:.2f} m away exceeds the {:.1f} m limit", d.norm(),
+                                  lim_.max_goal_distance_m),
+                      now});
       return;
     }
   }
@@ -123,9 +135,14 @@ void SimRobot::Advance(int64_t now, std::vector<Status>* out) {
         if (on_base_) humanoid_ = base_;
         break;
       }
-      case Kind::kGetOff: on_base_ = false; break;
-      case Kind::kWalkTo: humanoid_ = {j.cmd.goal.x(), humanoid_.y(), j.cmd.goal.z()}; break;
-      default: break;
+      case Kind::kGetOff:
+        on_base_ = false;
+        break;
+      case Kind::kWalkTo:
+        humanoid_ = {j.cmd.goal.x(), humanoid_.y(), j.cmd.goal.z()};
+        break;
+      default:
+        break;
     }
     out->push_back({Status::State::kCompleted, j.id, j.cmd.kind, 1.0f, "", j.end});
     const int64_t t = j.end;
@@ -134,7 +151,9 @@ void SimRobot::Advance(int64_t now, std::vector<Status>* out) {
   }
 }
 
-int64_t SimRobot::NextOf(const Job& j) { return j.half_reported || j.end == j.start ? j.end : j.start + (j.end - j.start) / 2; }
+int64_t SimRobot::NextOf(const Job& j) {
+  return j.half_reported || j.end == j.start ? j.end : j.start + (j.end - j.start) / 2;
+}
 
 int64_t SimRobot::NextEventNs() const {
   int64_t t = -1;

@@ -1,6 +1,6 @@
-// The simulated robot backend (robot::Backend, operators/robot/robot.h): the paper's pair, a wheeled base
-// (Wifibot) that carries the sensor and a small humanoid (NAO) that speaks, waves back, gets off
-// the base, walks to an object and shows it. Plain logic on a given clock.
+// The simulated robot backend (robot::Backend, operators/robot/robot.h): the paper's pair, a
+// wheeled base (Wifibot) that carries the sensor and a small humanoid (NAO) that speaks, waves
+// back, gets off the base, walks to an object and shows it. Plain logic on a given clock.
 //
 // Durations (SimRobot): speech 0.3 s + 0.06 s per character (NAO's text-to-speech pace); wave back
 // 2.5 s; the base turns at up to `max_turn_rad_s` then drives with an acceleration ramp up to
@@ -10,12 +10,11 @@
 // greets while it waves back, asks while it drives).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <deque>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "operators/robot/robot.h"
 
@@ -32,7 +31,8 @@ struct Limits {
 class SimRobot final : public Backend {
  public:
   explicit SimRobot(const Limits& l) : lim_(l) {}
-  void Submit(uint32_t id, const robot::Command& c, int64_t now_ns, std::vector<Status>* out) override;
+  void Submit(uint32_t id, const robot::Command& c, int64_t now_ns,
+              std::vector<Status>* out) override;
   void Advance(int64_t now_ns, std::vector<Status>* out) override;
   int64_t NextEventNs() const override;
   Eigen::Vector3f Position() const override { return base_; }

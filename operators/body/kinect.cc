@@ -11,9 +11,11 @@ FaceAngles FaceAnglesFromQuaternion(float x, float y, float z, float w) {
   if (!(n > 1e-12) || !std::isfinite(n)) return a;  // all zeros: no face tracked
   constexpr double kDeg = 180.0 / M_PI;
   a.tracked = true;
-  a.pitch = static_cast<float>(std::atan2(2.0 * (y * z + w * x), w * w - x * x - y * y + z * z) * kDeg);
+  a.pitch =
+      static_cast<float>(std::atan2(2.0 * (y * z + w * x), w * w - x * x - y * y + z * z) * kDeg);
   a.yaw = static_cast<float>(std::asin(std::clamp(2.0 * (w * y - x * z), -1.0, 1.0)) * kDeg);
-  a.roll = static_cast<float>(std::atan2(2.0 * (x * y + w * z), w * w + x * x - y * y - z * z) * kDeg);
+  a.roll =
+      static_cast<float>(std::atan2(2.0 * (x * y + w * z), w * w + x * x - y * y - z * z) * kDeg);
   return a;
 }
 

@@ -1,20 +1,38 @@
 // Kinect v2 body model: the 25 joints in JointType order, and a skeleton as plain data.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
-
-#include <Eigen/Core>
 
 namespace deixis::kinect {
 
 enum Joint : int {
-  kSpineBase = 0, kSpineMid = 1, kNeck = 2, kHead = 3,
-  kShoulderLeft = 4, kElbowLeft = 5, kWristLeft = 6, kHandLeft = 7,
-  kShoulderRight = 8, kElbowRight = 9, kWristRight = 10, kHandRight = 11,
-  kHipLeft = 12, kKneeLeft = 13, kAnkleLeft = 14, kFootLeft = 15,
-  kHipRight = 16, kKneeRight = 17, kAnkleRight = 18, kFootRight = 19,
-  kSpineShoulder = 20, kHandTipLeft = 21, kThumbLeft = 22, kHandTipRight = 23, kThumbRight = 24,
+  kSpineBase = 0,
+  kSpineMid = 1,
+  kNeck = 2,
+  kHead = 3,
+  kShoulderLeft = 4,
+  kElbowLeft = 5,
+  kWristLeft = 6,
+  kHandLeft = 7,
+  kShoulderRight = 8,
+  kElbowRight = 9,
+  kWristRight = 10,
+  kHandRight = 11,
+  kHipLeft = 12,
+  kKneeLeft = 13,
+  kAnkleLeft = 14,
+  kFootLeft = 15,
+  kHipRight = 16,
+  kKneeRight = 17,
+  kAnkleRight = 18,
+  kFootRight = 19,
+  kSpineShoulder = 20,
+  kHandTipLeft = 21,
+  kThumbLeft = 22,
+  kHandTipRight = 23,
+  kThumbRight = 24,
 };
 inline constexpr int kJointCount = 25;
 // A joint further than this from the sensor in any axis is not a measurement (a depth sensor sees

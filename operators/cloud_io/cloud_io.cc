@@ -27,13 +27,16 @@ constexpr uint64_t kMaxSide = 16384, kMaxPoints = 64ull << 20;
 Status CheckPcdHeader(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    if (std::filesystem::is_directory(path, ec)) return InvalidArgument(fmt::format("{}: is a folder, not a PCD file", path));
+    if (std::filesystem::is_directory(path, ec))
+      return InvalidArgument(fmt::format("{}: is a folder, not a PCD file", path));
     return NotFound(fmt::format("{}: no such file", path));
   }
   const uint64_t file_size = std::filesystem::file_size(path, ec);
   std::ifstream in(path, std::ios::binary);
   if (!in) return NotFound(fmt::format("{}: cannot open", path));
-  auto bad = [&](const std::string& why) { return DataLoss(fmt::format("{}: not a valid PCD file: {}", path, why)); };
+  auto bad = [&](const std::string& why) {
+    return DataLoss(fmt::format("{}: not a valid PCD file: {}", path, why));
+  };
   uint64_t width = 0, height = 0, points = 0, step = 0;
   size_t fields = 0;
   std::vector<uint64_t> sizes, counts;
@@ -70,7 +73,8 @@ Status CheckPcdHeader(const std::string& path) {
       (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = v[0];
     } else if (key == "DATA") {
       ls >> data;
-      if (data != "ascii" && data != "binary" && data != "binary_compressed") return bad("DATA '" + data + "'");
+      if (data != "ascii" && data != "binary" && data != "binary_compressed")
+        return bad("DATA '" + data + "'");
     } else if (key != "VERSION" && key != "TYPE" && key != "VIEWPOINT") {
       std::string shown = line.substr(0, 40);
       for (char& ch : shown)
@@ -82,11 +86,14 @@ Status CheckPcdHeader(const std::string& path) {
     return bad("FIELDS, SIZE and COUNT do not match");
   if (height == 0) height = 1;
   if (width == 0 || width > kMaxSide * kMaxSide || height > kMaxSide || width * height > kMaxPoints)
-    return bad(fmt::format("WIDTH x HEIGHT {} x {} (at most {} points)", width, height, kMaxPoints));
-  if (points != 0 && points != width * height) return bad(fmt::format("POINTS {} is not WIDTH x HEIGHT", points));
+    return bad(
+        fmt::format("WIDTH x HEIGHT {} x {} (at most {} points)", width, height, kMaxPoints));
+  if (points != 0 && points != width * height)
+    return bad(fmt::format("POINTS {} is not WIDTH x HEIGHT", points));
   for (size_t i = 0; i < fields; ++i) {
     const uint64_t c = counts.empty() ? 1 : counts[i];
-    if (sizes[i] == 0 || sizes[i] > 8 || c == 0 || c > 4096) return bad("a field's SIZE or COUNT is out of range");
+    if (sizes[i] == 0 || sizes[i] > 8 || c == 0 || c > 4096)
+      return bad("a field's SIZE or COUNT is out of range");
     step += sizes[i] * c;
   }
   const uint64_t header = static_cast<uint64_t>(in.tellg());
@@ -99,8 +106,10 @@ Status CheckPcdHeader(const std::string& path) {
   if (data == "binary_compressed") {
     uint32_t sz[2] = {0, 0};
     if (!in.read(reinterpret_cast<char*>(sz), sizeof sz)) return bad("no compressed sizes");
-    if (sz[0] == 0 || sz[0] > body - sizeof sz) return bad(fmt::format("compressed size {} in {} bytes", sz[0], body));
-    if (sz[1] != need) return bad(fmt::format("uncompressed size {} for {} bytes of points", sz[1], need));
+    if (sz[0] == 0 || sz[0] > body - sizeof sz)
+      return bad(fmt::format("compressed size {} in {} bytes", sz[0], body));
+    if (sz[1] != need)
+      return bad(fmt::format("uncompressed size {} for {} bytes of points", sz[1], need));
   }
   return OkStatus();
 }
@@ -112,7 +121,8 @@ Status LoadPcd(const std::string& path, Cloud* out) {
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   try {
-    if (reader.read(path, blob) < 0) return DataLoss(fmt::format("{}: not a readable PCD file", path));
+    if (reader.read(path, blob) < 0)
+      return DataLoss(fmt::format("{}: not a readable PCD file", path));
   } catch (const std::exception& e) {
     return DataLoss(fmt::format("{}: not a readable PCD file: {}", path, e.what()));
   }
@@ -128,10 +138,12 @@ Status LoadPcd(const std::string& path, Cloud* out) {
   for (int i : {ix, iy, iz})
     if (blob.fields[i].datatype != pcl::PCLPointField::FLOAT32)
       return DataLoss(fmt::format("{}: field {} is not a 32-bit float", path, blob.fields[i].name));
-  if (il >= 0 && blob.fields[il].datatype != pcl::PCLPointField::UINT32 && blob.fields[il].datatype != pcl::PCLPointField::INT32)
+  if (il >= 0 && blob.fields[il].datatype != pcl::PCLPointField::UINT32 &&
+      blob.fields[il].datatype != pcl::PCLPointField::INT32)
     return DataLoss(fmt::format("{}: field label is not a 32-bit integer", path));
   const size_t n = static_cast<size_t>(blob.width) * blob.height;
-  if (blob.data.size() < n * blob.point_step) return DataLoss(fmt::format("{}: truncated data", path));
+  if (blob.data.size() < n * blob.point_step)
+    return DataLoss(fmt::format("{}: truncated data", path));
   *out = Cloud{};
   out->width = static_cast<int>(blob.width);
   out->height = static_cast<int>(blob.height);
@@ -162,10 +174,12 @@ Status LoadDepthTiff(const std::string& path, DepthImage* out) {
   if (bits != 16 || spp != 1 || w == 0 || h == 0 || w > kMaxSide || h > kMaxSide ||
       static_cast<uint64_t>(w) * h > kMaxPoints) {
     TIFFClose(t);
-    return DataLoss(fmt::format("{}: {}x{}, {} bits x {} samples; a depth image is 16 bits x 1, at most {} pixels a side",
-                                path, w, h, bits, spp, kMaxSide));
+    return DataLoss(fmt::format(
+        "{}: {}x{}, {} bits x {} samples; a depth image is 16 bits x 1, at most {} pixels a side",
+        path, w, h, bits, spp, kMaxSide));
   }
-  *out = DepthImage{static_cast<int>(w), static_cast<int>(h), std::vector<uint16_t>(static_cast<size_t>(w) * h)};
+  *out = DepthImage{static_cast<int>(w), static_cast<int>(h),
+                    std::vector<uint16_t>(static_cast<size_t>(w) * h)};
   for (uint32_t row = 0; row < h; ++row)
     if (TIFFReadScanline(t, out->depth_mm.data() + static_cast<size_t>(row) * w, row) < 0) {
       TIFFClose(t);

@@ -3,20 +3,19 @@
 // with PCL (all its encodings, binary_compressed included); depth TIFFs with libtiff.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "graph/status.h"
 
 namespace deixis::ingest {
 
 struct Cloud {
-  int width = 0, height = 0;                // height 1 when unorganized
-  std::vector<Eigen::Vector3f> points;      // NaN where invalid (organized clouds keep them)
-  std::vector<uint32_t> labels;             // per point when the file has a `label` field
+  int width = 0, height = 0;            // height 1 when unorganized
+  std::vector<Eigen::Vector3f> points;  // NaN where invalid (organized clouds keep them)
+  std::vector<uint32_t> labels;         // per point when the file has a `label` field
 };
 
 // PCD clouds are in the optical frame (y down); y is negated on loading.

@@ -10,26 +10,37 @@
 namespace deixis::ops {
 
 graph::Contract ClusterSegmenter::GetContract() {
-  return graph::ContractBuilder("cluster_segmenter",
-                                "paper 2.1.4-2.1.5: floor calibration and the objects near the pointed location")
+  return graph::ContractBuilder(
+             "cluster_segmenter",
+             "paper 2.1.4-2.1.5: floor calibration and the objects near the pointed location")
       .In(kDepth)
       .In(kTarget)
       .Out(kFloor)
       .Out(kObjects)
-      .Int("calibration_stride", 4, 1, 16, "pixels", "use every n-th pixel for the floor calibration")
+      .Int("calibration_stride", 4, 1, 16, "pixels",
+           "use every n-th pixel for the floor calibration")
       .Double("ransac_threshold_m", 0.02, 0.001, 0.2, "m", "floor inlier distance")
-      .Double("max_tilt_deg", 15, 1, 60, "deg", "largest angle between the floor normal and the sensor's y axis")
-      .Int("refine_every", 30, 0, 100000, "frames", "re-fit the floor near the reference this often (0: never)")
-      .String("floor_points", "", {}, "fallback: three floor points `x,y,z; x,y,z; x,y,z` (m, camera space)")
-      .Double("radius_m", 0.55, 0.05, 5, "m", "r: objects are searched within this distance of the target")
+      .Double("max_tilt_deg", 15, 1, 60, "deg",
+              "largest angle between the floor normal and the sensor's y axis")
+      .Int("refine_every", 30, 0, 100000, "frames",
+           "re-fit the floor near the reference this often (0: never)")
+      .String("floor_points", "", {},
+              "fallback: three floor points `x,y,z; x,y,z; x,y,z` (m, camera space)")
+      .Double("radius_m", 0.55, 0.05, 5, "m",
+              "r: objects are searched within this distance of the target")
       .String("method", "organized", {"organized", "euclidean"},
-              "organized: boundaries on the depth grid separate touching objects; euclidean: the paper's clustering")
-      .Double("concave_deg", 25, 1, 90, "deg", "organized: a concave crease sharper than this separates two objects")
+              "organized: boundaries on the depth grid separate touching objects; euclidean: the "
+              "paper's clustering")
+      .Double("concave_deg", 25, 1, 90, "deg",
+              "organized: a concave crease sharper than this separates two objects")
       .Int("average_frames", 8, 1, 64, "frames",
-           "organized: segment the mean of up to this many depth frames in which a pixel kept still (1: the last frame)")
+           "organized: segment the mean of up to this many depth frames in which a pixel kept "
+           "still (1: the last frame)")
       .Double("depth_noise_m", 0.0015, 0.0001, 0.05, "m",
-              "the sensor's depth noise (one deviation) at 1 m, growing as z² (1.5 mm: the simulator's)")
-      .Double("cluster_tolerance_m", 0.03, 0.002, 0.5, "m", "d_th of Euclidean cluster extraction (method euclidean)")
+              "the sensor's depth noise (one deviation) at 1 m, growing as z² (1.5 mm: the "
+              "simulator's)")
+      .Double("cluster_tolerance_m", 0.03, 0.002, 0.5, "m",
+              "d_th of Euclidean cluster extraction (method euclidean)")
       .Double("min_height_m", 0.015, 0, 0.5, "m", "points closer than this to the floor are floor")
       .Double("voxel_m", 0, 0, 0.1, "m", "cluster on a voxel grid of this edge (0: every point)")
       .Int("min_cluster_points", 30, 1, 1000000, "points", "smaller clusters are noise")
@@ -79,7 +90,8 @@ ClusterSegmenter::ClusterSegmenter(const graph::Params& p)
   seg::ParseMethod(p.GetString("method"), &objects_.method);  // one of the contract's choices
   objects_.organized.concave_deg = static_cast<float>(p.GetDouble("concave_deg"));
   objects_.organized.noise_m = static_cast<float>(p.GetDouble("depth_noise_m"));
-  average_ = seg::DepthAverage(static_cast<int>(p.GetInt("average_frames")), objects_.organized.noise_m);
+  average_ =
+      seg::DepthAverage(static_cast<int>(p.GetInt("average_frames")), objects_.organized.noise_m);
   ransac_.threshold_m = static_cast<float>(p.GetDouble("ransac_threshold_m"));
   ransac_.max_tilt_deg = static_cast<float>(p.GetDouble("max_tilt_deg"));
 }
@@ -91,13 +103,15 @@ Status ClusterSegmenter::Open(graph::Context&) {
   return OkStatus();
 }
 
-void ClusterSegmenter::PublishFloor(graph::Context& ctx, msg::FloorSource source, int inliers, int64_t stamp) {
+void ClusterSegmenter::PublishFloor(graph::Context& ctx, msg::FloorSource source, int inliers,
+                                    int64_t stamp) {
   auto& fbb = ctx.builder(kFloor);
   auto hdr = ctx.MakeHeader(kFloor, stamp);
   const Eigen::Vector3f p = -floor_->d * floor_->n;  // the floor point nearest the sensor
   const msg::Vec3 point(p.x(), p.y(), p.z());
-  ctx.Emit(kFloor, msg::CreateFloorPlane(fbb, hdr, floor_->n.x(), floor_->n.y(), floor_->n.z(), floor_->d,
-                                         source, static_cast<uint32_t>(inliers), &point));
+  ctx.Emit(kFloor,
+           msg::CreateFloorPlane(fbb, hdr, floor_->n.x(), floor_->n.y(), floor_->n.z(), floor_->d,
+                                 source, static_cast<uint32_t>(inliers), &point));
 }
 
 Status ClusterSegmenter::Process(graph::Context& ctx) {
@@ -111,19 +125,21 @@ Status ClusterSegmenter::Process(graph::Context& ctx) {
 
 Status ClusterSegmenter::OnDepth(graph::Context& ctx, const msg::DepthFrame& f) {
   const int w = f.width(), h = f.height();
-  if (f.depth_mm() == nullptr || static_cast<int64_t>(f.depth_mm()->size()) != int64_t{w} * h || f.intrinsics() == nullptr ||
-      !(f.intrinsics()->fx() > 0) || !(f.intrinsics()->fy() > 0)) {
+  if (f.depth_mm() == nullptr || static_cast<int64_t>(f.depth_mm()->size()) != int64_t{w} * h ||
+      f.intrinsics() == nullptr || !(f.intrinsics()->fx() > 0) || !(f.intrinsics()->fy() > 0)) {
     last_depth_.reset();
-    return InvalidArgument(fmt::format("depth frame {}: {}x{} with {} values", f.frame_index(), w, h,
-                                       f.depth_mm() ? f.depth_mm()->size() : 0));
+    return InvalidArgument(fmt::format("depth frame {}: {}x{} with {} values", f.frame_index(), w,
+                                       h, f.depth_mm() ? f.depth_mm()->size() : 0));
   }
   ++frames_;
   if (objects_.method == seg::Method::kOrganized) average_.Add(f.depth_mm()->data(), w, h);
   const bool calibrate = !floor_ || fallback_used_;
-  const bool refine = floor_ && !fallback_used_ && refine_every_ > 0 && frames_ % refine_every_ == 0;
+  const bool refine =
+      floor_ && !fallback_used_ && refine_every_ > 0 && frames_ % refine_every_ == 0;
   if (!calibrate && !refine) return OkStatus();
   const auto* k = f.intrinsics();
-  seg::DepthToPoints(f.depth_mm()->data(), w, h, {k->fx(), k->fy(), k->cx(), k->cy()}, stride_, 8000, &scratch_);
+  seg::DepthToPoints(f.depth_mm()->data(), w, h, {k->fx(), k->fy(), k->cx(), k->cy()}, stride_,
+                     8000, &scratch_);
   seg::RansacOptions opt = ransac_;
   if (refine) {  // planes with a normal similar to the reference are floor
     opt.axis = floor_->n;
@@ -143,10 +159,11 @@ Status ClusterSegmenter::OnDepth(graph::Context& ctx, const msg::DepthFrame& f) 
   if (fallback_ && !fallback_used_) {
     floor_ = fallback_;
     fallback_used_ = true;
-    ctx.Report(msg::Severity::Warning,
-               fmt::format("floor calibration failed (no plane within {}° of the sensor's vertical axis "
-                           "holding a tenth of the points): using the three floor points of the profile",
-                           ransac_.max_tilt_deg));
+    ctx.Report(
+        msg::Severity::Warning,
+        fmt::format("floor calibration failed (no plane within {}° of the sensor's vertical axis "
+                    "holding a tenth of the points): using the three floor points of the profile",
+                    ransac_.max_tilt_deg));
     PublishFloor(ctx, msg::FloorSource::ThreePoints, 0, stamp);
   } else if (!fallback_) {
     ctx.Report(msg::Severity::Error,
@@ -167,19 +184,22 @@ Status ClusterSegmenter::OnTarget(graph::Context& ctx, const msg::PointingTarget
   if (t.status() == msg::PointingStatus::Ok && floor_ && last_depth_ != nullptr) {
     const msg::DepthFrame* f = last_depth_->As<msg::DepthFrame>();
     const auto* k = f->intrinsics();
-    const bool averaged = objects_.method == seg::Method::kOrganized && average_.width() == f->width() &&
-                          average_.height() == f->height();
-    seg::DetectObjects(averaged ? average_.depth().data() : f->depth_mm()->data(), f->width(), f->height(),
-                       {k->fx(), k->fy(), k->cx(), k->cy()}, *floor_, center, objects_, &scratch_, &crop_, &found,
-                       &organized_, averaged ? average_.frames().data() : nullptr);
+    const bool averaged = objects_.method == seg::Method::kOrganized &&
+                          average_.width() == f->width() && average_.height() == f->height();
+    seg::DetectObjects(averaged ? average_.depth().data() : f->depth_mm()->data(), f->width(),
+                       f->height(), {k->fx(), k->fy(), k->cx(), k->cy()}, *floor_, center, objects_,
+                       &scratch_, &crop_, &found, &organized_,
+                       averaged ? average_.frames().data() : nullptr);
   }
   std::vector<flatbuffers::Offset<msg::ObjectCandidate>> cands;
   for (const auto& c : found) {
     std::vector<msg::Vec3> hull;
     for (const auto& p : c.hull) hull.emplace_back(p.x(), p.y(), p.z());
     const msg::Vec3 centroid(c.centroid.x(), c.centroid.y(), c.centroid.z());
-    const msg::Vec3 lo(c.bbox_min.x(), c.bbox_min.y(), c.bbox_min.z()), hi(c.bbox_max.x(), c.bbox_max.y(), c.bbox_max.z());
-    cands.push_back(msg::CreateObjectCandidate(fbb, &centroid, c.hull_area, &lo, &hi, static_cast<uint32_t>(c.points),
+    const msg::Vec3 lo(c.bbox_min.x(), c.bbox_min.y(), c.bbox_min.z()),
+        hi(c.bbox_max.x(), c.bbox_max.y(), c.bbox_max.z());
+    cands.push_back(msg::CreateObjectCandidate(fbb, &centroid, c.hull_area, &lo, &hi,
+                                               static_cast<uint32_t>(c.points),
                                                fbb.CreateVectorOfStructs(hull)));
   }
   auto vec = fbb.CreateVector(cands);

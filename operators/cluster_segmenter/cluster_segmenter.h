@@ -37,7 +37,8 @@ class ClusterSegmenter final : public graph::Operator {
   static constexpr graph::Input<msg::DepthFrame> kDepth{"depth", "depth images"};
   static constexpr graph::Input<msg::PointingTarget> kTarget{"target", "the pointed location"};
   static constexpr graph::Output<msg::FloorPlane> kFloor{"floor", "the reference floor"};
-  static constexpr graph::Output<msg::ObjectCandidates> kObjects{"objects", "objects near the target"};
+  static constexpr graph::Output<msg::ObjectCandidates> kObjects{"objects",
+                                                                 "objects near the target"};
   static graph::Contract GetContract();
 
   explicit ClusterSegmenter(const graph::Params& p);

@@ -34,7 +34,8 @@ void DepthAverage::Add(const uint16_t* depth, int width, int height) {
       const float gate = spread[c] * noise_per_mm2 * m * m + 1.0f;
       if (std::fabs(v - m) <= gate) {
         if (c < cap) ++c;
-        m += (v - m) / c;  // the mean of the last frames; past the cap, a moving average of that span
+        m += (v - m) /
+             c;  // the mean of the last frames; past the cap, a moving average of that span
       } else {
         c = 1, m = v;  // it moved: start again
       }

@@ -17,7 +17,8 @@ namespace deixis::seg {
 class DepthAverage {
  public:
   // noise_m: the depth noise (one standard deviation) at 1 m, growing as z² (OrganizedOptions).
-  DepthAverage(int max_frames, float noise_m) : max_frames_(max_frames < 1 ? 1 : max_frames), noise_m_(noise_m) {}
+  DepthAverage(int max_frames, float noise_m)
+      : max_frames_(max_frames < 1 ? 1 : max_frames), noise_m_(noise_m) {}
 
   // One frame, millimetres, 0 where there is no measurement. A frame of another size starts over.
   void Add(const uint16_t* depth_mm, int width, int height);

@@ -1,7 +1,6 @@
 #include "operators/cluster_segmenter/organized.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,12 +11,12 @@ namespace {
 
 // Per window pixel, in OrganizedScratch::state.
 enum : uint8_t {
-  kNone = 0,       // no measurement
-  kContext = 1,    // measured, not to be segmented (floor, outside the sphere): smoothing only
-  kObject = 2,     // above the floor, in the sphere
-  kFoot = 3,       // just above the floor: taken only by growth, and only if its normal says so
-  kCrease = 0x10,  // flag: on a crease
-  kDirShift = 5,   // bits 5-6: which of kDirs found it (the crease runs across that direction)
+  kNone = 0,         // no measurement
+  kContext = 1,      // measured, not to be segmented (floor, outside the sphere): smoothing only
+  kObject = 2,       // above the floor, in the sphere
+  kFoot = 3,         // just above the floor: taken only by growth, and only if its normal says so
+  kCrease = 0x10,    // flag: on a crease
+  kDirShift = 5,     // bits 5-6: which of kDirs found it (the crease runs across that direction)
   kExtended = 0x80,  // flag: a crease line's continuation (extend_px), not found itself
 };
 
@@ -52,7 +51,9 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
   const int W = u1 - u0 + 1, H = v1 - v0 + 1;
   const size_t n = static_cast<size_t>(W) * H;
   s->u0 = u0, s->v0 = v0, s->width = W, s->height = H;
-  auto at = [&](int x, int y) -> const Eigen::Vector3f& { return grid[static_cast<size_t>(y + v0) * width + (x + u0)]; };
+  auto at = [&](int x, int y) -> const Eigen::Vector3f& {
+    return grid[static_cast<size_t>(y + v0) * width + (x + u0)];
+  };
 
   s->state.assign(n, kNone);
   s->integral.assign(static_cast<size_t>(W + 1) * (H + 1) * 4, 0.0);
@@ -71,19 +72,23 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
       for (int k = 0; k < 4; ++k) c[k] = up[k] + row[k];
     }
   }
-  // The mean of the measured points in the box of half-width r around (x, y), clipped to the window.
+  // The mean of the measured points in the box of half-width r around (x, y), clipped to the
+  // window.
   auto mean = [&](int x, int y, int r, Eigen::Vector3f* m) {
-    const int xa = std::max(0, x - r), xb = std::min(W, x + r + 1), ya = std::max(0, y - r), yb = std::min(H, y + r + 1);
+    const int xa = std::max(0, x - r), xb = std::min(W, x + r + 1), ya = std::max(0, y - r),
+              yb = std::min(H, y + r + 1);
     const double *a = cell(xa, ya), *b = cell(xb, ya), *c = cell(xa, yb), *d = cell(xb, yb);
     const double cnt = d[3] - b[3] - c[3] + a[3];
     if (cnt < 1) return false;
-    *m = Eigen::Vector3f(static_cast<float>((d[0] - b[0] - c[0] + a[0]) / cnt), static_cast<float>((d[1] - b[1] - c[1] + a[1]) / cnt),
+    *m = Eigen::Vector3f(static_cast<float>((d[0] - b[0] - c[0] + a[0]) / cnt),
+                         static_cast<float>((d[1] - b[1] - c[1] + a[1]) / cnt),
                          static_cast<float>((d[2] - b[2] - c[2] + a[2]) / cnt));
     return true;
   };
   auto jump = [&](float z) { return opt.jump_abs_m + opt.jump_rel * z * z; };
   auto radius = [&](float scale, float z) {
-    return std::clamp(static_cast<int>(std::lround(scale * opt.focal_px / z)), 1, opt.max_window_px);
+    return std::clamp(static_cast<int>(std::lround(scale * opt.focal_px / z)), 1,
+                      opt.max_window_px);
   };
   auto state = [&](int x, int y) { return s->state[static_cast<size_t>(y) * W + x]; };
   // The depth noise at a window pixel (one deviation, metres), averaged frames included.
@@ -120,7 +125,9 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
       }
       if (!ok) continue;
       Eigen::Vector3f l, rr, t, b;
-      if (!mean(x - r, y, r, &l) || !mean(x + r, y, r, &rr) || !mean(x, y - r, r, &t) || !mean(x, y + r, r, &b)) continue;
+      if (!mean(x - r, y, r, &l) || !mean(x + r, y, r, &rr) || !mean(x, y - r, r, &t) ||
+          !mean(x, y + r, r, &b))
+        continue;
       Eigen::Vector3f nn = (rr - l).cross(b - t);
       const float len = nn.norm();
       if (!(len > 1e-12f)) continue;
@@ -144,7 +151,8 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
     }
   }
   auto wmean = [&](int x, int y, double* w) {  // 3x3, clipped to the window
-    const int xa = std::max(0, x - 1), xb = std::min(W, x + 2), ya = std::max(0, y - 1), yb = std::min(H, y + 2);
+    const int xa = std::max(0, x - 1), xb = std::min(W, x + 2), ya = std::max(0, y - 1),
+              yb = std::min(H, y + 2);
     const double *a = wcell(xa, ya), *b = wcell(xb, ya), *c = wcell(xa, yb), *d = wcell(xb, yb);
     const double cnt = d[1] - b[1] - c[1] + a[1];
     if (cnt < 1) return false;
@@ -169,7 +177,8 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
     const float z = at(x, y).z();
     const int c = std::max(2, radius(opt.crease_scale_m, z));
     const int xa = x - c * d[0], ya = y - c * d[1], xb = x + c * d[0], yb = y + c * d[1];
-    if (xa < 0 || xb < 0 || xa >= W || xb >= W || ya < 0 || yb < 0 || ya >= H || yb >= H) return false;
+    if (xa < 0 || xb < 0 || xa >= W || xb >= W || ya < 0 || yb < 0 || ya >= H || yb >= H)
+      return false;
     double wa, wb, wx = 0;
     if (!wmean(xa, ya, &wa) || !wmean(xb, yb, &wb)) return false;
     // At x itself, the mean runs along the crease only (across it, it would fill the valley in).
@@ -191,7 +200,8 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
     const Eigen::Vector3f& qa = at(xa, ya);
     const Eigen::Vector3f& qb = at(xb, yb);
     if (!Measured(qa) || !Measured(qb)) return false;
-    const Eigen::Vector3f pa = qa * static_cast<float>(1.0 / (wa * qa.z())), pb = qb * static_cast<float>(1.0 / (wb * qb.z()));
+    const Eigen::Vector3f pa = qa * static_cast<float>(1.0 / (wa * qa.z())),
+                          pb = qb * static_cast<float>(1.0 / (wb * qb.z()));
     const Eigen::Vector3f px = at(x, y) * static_cast<float>(1.0 / (wx * z));
     const Eigen::Vector3f ab = pb - pa;
     const float ab2 = ab.squaredNorm();
@@ -209,14 +219,17 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
       // noise, and only the valley cue (which knows the noise) is asked.
       const int rn = radius(opt.normal_scale_m, p.z());
       const float pixel_noise = noise(x, y);
-      const float normal_noise = 1.414f * pixel_noise / static_cast<float>(2 * rn + 1) / (2.0f * rn * p.z() / opt.focal_px);
+      const float normal_noise = 1.414f * pixel_noise / static_cast<float>(2 * rn + 1) /
+                                 (2.0f * rn * p.z() / opt.focal_px);
       const bool normals_tell = 3 * normal_noise < tan_concave;
       for (int k = 0; k < 4; ++k) {
         const int* d = kDirs[k];
         const uint8_t mark = static_cast<uint8_t>(kCrease | (k << kDirShift));
         const int xa = x - c * d[0], ya = y - c * d[1], xb = x + c * d[0], yb = y + c * d[1];
-        const bool inside = !(xa < 0 || xb < 0 || xa >= W || xb >= W || ya < 0 || yb < 0 || ya >= H || yb >= H);
-        const bool have_normals = inside && normals_tell && std::isfinite(s->normal[static_cast<size_t>(ya) * W + xa].x()) &&
+        const bool inside =
+            !(xa < 0 || xb < 0 || xa >= W || xb >= W || ya < 0 || yb < 0 || ya >= H || yb >= H);
+        const bool have_normals = inside && normals_tell &&
+                                  std::isfinite(s->normal[static_cast<size_t>(ya) * W + xa].x()) &&
                                   std::isfinite(s->normal[static_cast<size_t>(yb) * W + xb].x());
         if (coarse(p.z()) && valley(x, y, d)) {
           s->state[static_cast<size_t>(y) * W + x] |= mark;
@@ -298,7 +311,9 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
   for (size_t i = 0; i < n; ++i) {
     if (!seed(i)) continue;
     const int root = find(static_cast<int>(i));
-    if (root == static_cast<int>(i) && s->area[i] >= opt.min_region_m2 && s->size[i] >= opt.min_region_px) s->size[i] = -(++regions);  // label as a negative
+    if (root == static_cast<int>(i) && s->area[i] >= opt.min_region_m2 &&
+        s->size[i] >= opt.min_region_px)
+      s->size[i] = -(++regions);  // label as a negative
   }
   for (size_t i = 0; i < n; ++i) {
     if (!seed(i)) continue;
@@ -316,8 +331,9 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
     return std::isfinite(nn.x()) && std::fabs(nn.dot(floor.n)) < cos_foot;
   };
   // Seeded region growing (Adams & Bischof, 1994): the unlabelled pixel that continues a region
-  // best, by the smallest depth step, is taken first. So a strip of the box beside a can goes to the
-  // box along its own surface, not to the can across the 3 cm step where the can stands in front.
+  // best, by the smallest depth step, is taken first. So a strip of the box beside a can goes to
+  // the box along its own surface, not to the can across the 3 cm step where the can stands in
+  // front.
   auto& heap = s->heap;
   heap.clear();
   // A region takes the pixels of a crease it reaches but grows out of them only along the crease:
@@ -362,9 +378,11 @@ void OrganizedClusters(const Eigen::Vector3f* grid, int width, int height, const
       if (l >= 0) out[static_cast<size_t>(l)].push_back((y + v0) * width + (x + u0));
     }
   for (auto& c : out)
-    if (static_cast<int>(c.size()) >= opt.min_points && static_cast<int>(c.size()) <= opt.max_points)
+    if (static_cast<int>(c.size()) >= opt.min_points &&
+        static_cast<int>(c.size()) <= opt.max_points)
       clusters->push_back(std::move(c));
-  std::stable_sort(clusters->begin(), clusters->end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  std::stable_sort(clusters->begin(), clusters->end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
 }
 
 }  // namespace deixis::seg

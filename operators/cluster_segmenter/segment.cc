@@ -16,13 +16,17 @@ double Tick(const SegmentOptions& o) { return o.clock_ns != nullptr ? o.clock_ns
 const char* MethodName(Method m) { return m == Method::kOrganized ? "organized" : "euclidean"; }
 
 bool ParseMethod(const std::string& s, Method* m) {
-  if (s == "euclidean") *m = Method::kEuclidean;
-  else if (s == "organized") *m = Method::kOrganized;
-  else return false;
+  if (s == "euclidean")
+    *m = Method::kEuclidean;
+  else if (s == "organized")
+    *m = Method::kOrganized;
+  else
+    return false;
   return true;
 }
 
-void DepthToGrid(const uint16_t* depth, int width, int height, const Intrinsics& k, uint16_t max_mm, Points* grid) {
+void DepthToGrid(const uint16_t* depth, int width, int height, const Intrinsics& k, uint16_t max_mm,
+                 Points* grid) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   grid->assign(static_cast<size_t>(width) * height, Eigen::Vector3f::Constant(nan));
   const float ifx = 1.0f / k.fx, ify = 1.0f / k.fy;
@@ -32,30 +36,36 @@ void DepthToGrid(const uint16_t* depth, int width, int height, const Intrinsics&
       const uint16_t d = depth[i];
       if (d == 0 || d >= max_mm) continue;
       const float z = d * 0.001f;
-      (*grid)[i] = {(static_cast<float>(u) - k.cx) * ifx * z, (k.cy - static_cast<float>(v)) * ify * z, z};
+      (*grid)[i] = {(static_cast<float>(u) - k.cx) * ifx * z,
+                    (k.cy - static_cast<float>(v)) * ify * z, z};
     }
 }
 
 namespace {
 // The plane step both methods share: RANSAC on every plane_stride-th point; `out` reset to hold it.
-Status FitPlaneOf(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, SegmentResult* out) {
+Status FitPlaneOf(const Points& pts, const SegmentOptions& opt, std::mt19937& rng,
+                  SegmentResult* out) {
   Points sample;
   const Points* fit_on = &pts;
   if (opt.plane_stride > 1) {
-    for (size_t i = 0; i < pts.size(); i += static_cast<size_t>(opt.plane_stride)) sample.push_back(pts[i]);
+    for (size_t i = 0; i < pts.size(); i += static_cast<size_t>(opt.plane_stride))
+      sample.push_back(pts[i]);
     fit_on = &sample;
   }
   auto fit = FitPlane(*fit_on, opt.ransac, rng);
-  if (!fit) return NotFound(fmt::format("no plane within {}° of the axis among {} points", opt.ransac.max_tilt_deg, pts.size()));
+  if (!fit)
+    return NotFound(fmt::format("no plane within {}° of the axis among {} points",
+                                opt.ransac.max_tilt_deg, pts.size()));
   *out = SegmentResult{};
   out->plane = fit->plane;
-  for (const auto& p : pts) out->plane_inliers += std::fabs(fit->plane.Distance(p)) <= opt.ransac.threshold_m;
+  for (const auto& p : pts)
+    out->plane_inliers += std::fabs(fit->plane.Distance(p)) <= opt.ransac.threshold_m;
   return OkStatus();
 }
 }  // namespace
 
-Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptions& opt, std::mt19937& rng,
-                   SegmentResult* out) {
+Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptions& opt,
+                   std::mt19937& rng, SegmentResult* out) {
   if (static_cast<size_t>(width) * height != grid.size())
     return InvalidArgument(fmt::format("a {}x{} grid needs {} points, not {}", width, height,
                                        static_cast<size_t>(width) * height, grid.size()));
@@ -73,7 +83,8 @@ Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptio
       for (int& i : c) i = index[i];
     return OkStatus();
   }
-  if (height < 2) return InvalidArgument("the organized method needs an organized cloud (this one has one row)");
+  if (height < 2)
+    return InvalidArgument("the organized method needs an organized cloud (this one has one row)");
   const auto t0 = Tick(opt);
   DEIXIS_RETURN_IF_ERROR(FitPlaneOf(finite, opt, rng, out));
   const auto t1 = Tick(opt);
@@ -91,7 +102,8 @@ Status SegmentGrid(const Points& grid, int width, int height, const SegmentOptio
   return OkStatus();
 }
 
-Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, SegmentResult* out) {
+Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng,
+               SegmentResult* out) {
   const auto t0 = Tick(opt);
   DEIXIS_RETURN_IF_ERROR(FitPlaneOf(pts, opt, rng, out));
   const auto t1 = Tick(opt);
@@ -117,8 +129,9 @@ Status Segment(const Points& pts, const SegmentOptions& opt, std::mt19937& rng, 
 }
 
 void DetectObjects(const uint16_t* depth, int w, int h, const Intrinsics& k, const Plane& floor,
-                   const Eigen::Vector3f& c, const ObjectOptions& opt, Points* scratch, Points* crop,
-                   std::vector<ClusterStats>* out, OrganizedScratch* organized, const uint8_t* frames) {
+                   const Eigen::Vector3f& c, const ObjectOptions& opt, Points* scratch,
+                   Points* crop, std::vector<ClusterStats>* out, OrganizedScratch* organized,
+                   const uint8_t* frames) {
   out->clear();
   scratch->clear();
   const float r = opt.radius_m;
@@ -140,7 +153,8 @@ void DetectObjects(const uint16_t* depth, int w, int h, const Intrinsics& k, con
         const uint16_t d = depth[static_cast<size_t>(vv) * w + uu];
         if (d == 0) continue;
         const float zz = d * 0.001f;
-        (*scratch)[static_cast<size_t>(vv - v0) * ww + (uu - u0)] = {(uu - k.cx) * ifx * zz, (k.cy - vv) * ify * zz, zz};
+        (*scratch)[static_cast<size_t>(vv - v0) * ww + (uu - u0)] = {(uu - k.cx) * ifx * zz,
+                                                                     (k.cy - vv) * ify * zz, zz};
       }
     OrganizedOptions o = opt.organized;
     o.focal_px = k.fx;
@@ -154,7 +168,8 @@ void DetectObjects(const uint16_t* depth, int w, int h, const Intrinsics& k, con
     if (frames) {
       buffers->frames.resize(static_cast<size_t>(ww) * hh);
       for (int vv = v0; vv <= v1; ++vv)
-        std::copy_n(frames + static_cast<size_t>(vv) * w + u0, ww, buffers->frames.begin() + static_cast<ptrdiff_t>(vv - v0) * ww);
+        std::copy_n(frames + static_cast<size_t>(vv) * w + u0, ww,
+                    buffers->frames.begin() + static_cast<ptrdiff_t>(vv - v0) * ww);
       o.frames = buffers->frames.data();
     }
     std::vector<std::vector<int>> clusters;

@@ -1,7 +1,5 @@
 #include "operators/datasets/datasets.h"
 
-#include "operators/datasets/kinect_v1_readers.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -11,14 +9,20 @@
 #include <regex>
 #include <sstream>
 
+#include "operators/datasets/kinect_v1_readers.h"
+
 namespace deixis::ingest {
 
 const char* GestureName(Gesture g) {
   switch (g) {
-    case Gesture::kWave: return "wave";
-    case Gesture::kNod: return "nod";
-    case Gesture::kNegate: return "negate";
-    case Gesture::kPointAt: return "point_at";
+    case Gesture::kWave:
+      return "wave";
+    case Gesture::kNod:
+      return "nod";
+    case Gesture::kNegate:
+      return "negate";
+    case Gesture::kPointAt:
+      return "point_at";
   }
   return "?";
 }
@@ -56,8 +60,11 @@ Status ReadHr2iGroundTruth(const std::string& path, std::string* subject,
   if (!in) return NotFound(fmt::format("{}: cannot open", path));
   std::string line;
   int n = 0;
-  auto error = [&](const std::string& what) { return DataLoss(fmt::format("{}:{}: {}", path, n, what)); };
-  if (!std::getline(in, line) || (++n, line.rfind("sep=", 0) != 0)) return error("expected `sep=, `");
+  auto error = [&](const std::string& what) {
+    return DataLoss(fmt::format("{}:{}: {}", path, n, what));
+  };
+  if (!std::getline(in, line) || (++n, line.rfind("sep=", 0) != 0))
+    return error("expected `sep=, `");
   if (!std::getline(in, line)) return error("missing header");
   ++n;
   const std::vector<std::string> header = SplitTrim(line);
@@ -67,11 +74,13 @@ Status ReadHr2iGroundTruth(const std::string& path, std::string* subject,
     std::vector<std::string> f = SplitTrim(line);
     if (f.empty()) continue;
     if (f.size() != 4 && f.size() != 3)
-      return error(fmt::format("{} fields, expected UserId, GestureType, FirstFrame, LastFrame", f.size()));
+      return error(
+          fmt::format("{} fields, expected UserId, GestureType, FirstFrame, LastFrame", f.size()));
     if (f.size() == 4 && !header_has_user && warnings != nullptr && n == 3)
-      warnings->push_back(fmt::format("{}:2: the header lacks UserId but the rows have 4 fields; "
-                                      "read by position (UserId first)",
-                                      path));
+      warnings->push_back(
+          fmt::format("{}:2: the header lacks UserId but the rows have 4 fields; "
+                      "read by position (UserId first)",
+                      path));
     const size_t o = f.size() == 4 ? 1 : 0;
     int type, first, last;
     if (!ToInt(f[o], &type) || !ToInt(f[o + 1], &first) || !ToInt(f[o + 2], &last))
@@ -82,10 +91,11 @@ Status ReadHr2iGroundTruth(const std::string& path, std::string* subject,
     if (first < 1 || last < 1) return error("frames count from 1");
     if (first > last) {
       if (warnings != nullptr)
-        warnings->push_back(fmt::format("{}:{}: {} interval {}-{} starts after it ends: rejected; "
-                                        "this sequence is left out of the {} scores",
-                                        path, n, GestureName(static_cast<Gesture>(type)), first, last,
-                                        GestureName(static_cast<Gesture>(type))));
+        warnings->push_back(
+            fmt::format("{}:{}: {} interval {}-{} starts after it ends: rejected; "
+                        "this sequence is left out of the {} scores",
+                        path, n, GestureName(static_cast<Gesture>(type)), first, last,
+                        GestureName(static_cast<Gesture>(type))));
       if (unscored != nullptr) (*unscored)[type] = true;
       continue;
     }
@@ -124,15 +134,18 @@ Status ReadUtLabels(const std::string& path, std::map<std::string, std::vector<U
     if (a == "NaN" && b == "NaN") continue;
     int s0, s1;
     if (!ToInt(a, &s0) || !ToInt(b, &s1))
-      return DataLoss(fmt::format("{}:{}: {} interval `{} {}` is not two frame numbers", path, n, first, a, b));
-    if (block.empty()) return DataLoss(fmt::format("{}:{}: a label before any `sSS_eEE` line", path, n));
+      return DataLoss(
+          fmt::format("{}:{}: {} interval `{} {}` is not two frame numbers", path, n, first, a, b));
+    if (block.empty())
+      return DataLoss(fmt::format("{}:{}: a label before any `sSS_eEE` line", path, n));
     (*blocks)[block].push_back({first.substr(0, first.size() - 1), s0, s1});
   }
   return OkStatus();
 }
 
 // The files of `dir` whose names match `re`, sorted by name, with their match groups.
-std::vector<std::pair<fs::path, std::vector<std::string>>> Matching(const std::string& dir, const std::regex& re) {
+std::vector<std::pair<fs::path, std::vector<std::string>>> Matching(const std::string& dir,
+                                                                    const std::regex& re) {
   std::vector<std::pair<fs::path, std::vector<std::string>>> out;
   for (const auto& e : fs::directory_iterator(dir)) {
     std::smatch m;
@@ -157,7 +170,8 @@ Status LoadUtKinect(const std::string& dir, Dataset* out) {
     int first = 0;
     DEIXIS_RETURN_IF_ERROR(ReadUtKinectJoints(f.string(), &s.recording, &first));
     auto it = blocks.find(s.name);
-    if (it == blocks.end()) return NotFound(fmt::format("{}/actionLabel.txt: no labels for {}", dir, s.name));
+    if (it == blocks.end())
+      return NotFound(fmt::format("{}/actionLabel.txt: no labels for {}", dir, s.name));
     const int n = static_cast<int>(s.recording.frames.size());
     bool wave = false;
     for (const UtAction& a : it->second) {
@@ -170,7 +184,8 @@ Status LoadUtKinect(const std::string& dir, Dataset* out) {
         s.other_activity.push_back({b, e});
       }
     }
-    if (!wave) return NotFound(fmt::format("{}/actionLabel.txt: no waveHands interval for {}", dir, s.name));
+    if (!wave)
+      return NotFound(fmt::format("{}/actionLabel.txt: no waveHands interval for {}", dir, s.name));
     s.unscored = {false, true, true, true};
     out->sequences.push_back(std::move(s));
   }
@@ -204,13 +219,18 @@ Status LoadTestSequences(const std::string& dir, Dataset* out) {
       std::vector<std::string> fld = SplitTrim(line);
       if (fld.empty()) continue;
       int type, first, last;
-      if (fld.size() != 3 || !ToInt(fld[0], &type) || !ToInt(fld[1], &first) || !ToInt(fld[2], &last))
+      if (fld.size() != 3 || !ToInt(fld[0], &type) || !ToInt(fld[1], &first) ||
+          !ToInt(fld[2], &last))
         return DataLoss(fmt::format("{}:{}: expected GestureType, FirstFrame, LastFrame", gt, n));
-      if (type != 0 && type != 1) return DataLoss(fmt::format("{}:{}: GestureType {} (0 wave, 1 point_at)", gt, n, type));
-      if (first > last) return DataLoss(fmt::format("{}:{}: interval {}-{} starts after it ends", gt, n, first, last));
+      if (type != 0 && type != 1)
+        return DataLoss(fmt::format("{}:{}: GestureType {} (0 wave, 1 point_at)", gt, n, type));
+      if (first > last)
+        return DataLoss(
+            fmt::format("{}:{}: interval {}-{} starts after it ends", gt, n, first, last));
       raw.push_back({type == 0 ? Gesture::kWave : Gesture::kPointAt, first - 1, last - 1});
     }
-    std::sort(raw.begin(), raw.end(), [](const Interval& a, const Interval& b) { return a.begin < b.begin; });
+    std::sort(raw.begin(), raw.end(),
+              [](const Interval& a, const Interval& b) { return a.begin < b.begin; });
     for (const Interval& iv : raw) {
       Interval* prev = nullptr;
       for (auto& l : s.labels)
@@ -229,7 +249,8 @@ Status LoadTestSequences(const std::string& dir, Dataset* out) {
 }
 
 Status LoadMsr(const std::string& dir, Dataset* out) {
-  for (const auto& [f, m] : Matching(dir, std::regex("a([0-9]+)_(s[0-9]+)_(e[0-9]+)_skeleton3D\\.txt"))) {
+  for (const auto& [f, m] :
+       Matching(dir, std::regex("a([0-9]+)_(s[0-9]+)_(e[0-9]+)_skeleton3D\\.txt"))) {
     Sequence s;
     s.dataset = "msr";
     s.name = f.stem().string();
@@ -256,7 +277,8 @@ Status LoadDataset(const std::string& dir, Dataset* out) {
   if (fs::exists(fs::path(dir) / "actionLabel.txt", ec)) return LoadUtKinect(dir, out);
   if (fs::exists(fs::path(dir) / "gt_testseq0.csv", ec)) return LoadTestSequences(dir, out);
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename().string().find("_skeleton3D.txt") != std::string::npos) return LoadMsr(dir, out);
+    if (e.path().filename().string().find("_skeleton3D.txt") != std::string::npos)
+      return LoadMsr(dir, out);
   const std::regex seq_re("HuPBA_seqs([0-9]+)\\.csv");  // the hr2i_hupba layout
   std::vector<std::pair<int, fs::path>> found;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -265,34 +287,40 @@ Status LoadDataset(const std::string& dir, Dataset* out) {
     if (std::regex_match(name, m, seq_re)) found.push_back({std::stoi(m[1]), e.path()});
   }
   if (found.empty())
-    return NotFound(fmt::format("{}: no dataset recognised (hr2i_hupba, utkinect_action3d or "
-                                "msr_action3d layout)",
-                                dir));
+    return NotFound(
+        fmt::format("{}: no dataset recognised (hr2i_hupba, utkinect_action3d or "
+                    "msr_action3d layout)",
+                    dir));
   std::sort(found.begin(), found.end());
   for (const auto& [num, path] : found) {
     Sequence s;
     s.name = path.stem().string();
     DEIXIS_RETURN_IF_ERROR(ReadHr2iRecording(path.string(), &s.recording));
     const fs::path gt = path.parent_path() / "GT" / ("gt_" + s.name + ".csv");
-    if (!fs::exists(gt, ec)) return NotFound(fmt::format("{}: no ground truth for {}", gt.string(), s.name));
-    DEIXIS_RETURN_IF_ERROR(ReadHr2iGroundTruth(gt.string(), &s.subject, &s.labels, &out->warnings, &s.unscored));
+    if (!fs::exists(gt, ec))
+      return NotFound(fmt::format("{}: no ground truth for {}", gt.string(), s.name));
+    DEIXIS_RETURN_IF_ERROR(
+        ReadHr2iGroundTruth(gt.string(), &s.subject, &s.labels, &out->warnings, &s.unscored));
     if (s.subject.empty()) s.subject = s.name;
     s.subject = "hupba/" + s.subject;
     s.dataset = "hupba";
     const int frames = static_cast<int>(s.recording.frames.size());
     for (const Interval& iv : s.labels)
       if (iv.end >= frames)
-        return DataLoss(fmt::format("{}: a {} label ends at frame {} but the sequence has {} frames",
-                                    gt.string(), GestureName(iv.gesture), iv.end + 1, frames));
+        return DataLoss(
+            fmt::format("{}: a {} label ends at frame {} but the sequence has {} frames",
+                        gt.string(), GestureName(iv.gesture), iv.end + 1, frames));
     // The unlabelled stretches: the user is in view doing something other than the four gestures
     // (standing, walking in, talking). A second either side of every label is left out, since the
     // labels' boundaries are not that exact.
     std::vector<Interval> sorted = s.labels;
-    std::sort(sorted.begin(), sorted.end(), [](const Interval& a, const Interval& b) { return a.begin < b.begin; });
+    std::sort(sorted.begin(), sorted.end(),
+              [](const Interval& a, const Interval& b) { return a.begin < b.begin; });
     int from = 0;
     constexpr int kMargin = 30;
     for (const Interval& iv : sorted) {
-      if (iv.begin - kMargin - 1 >= from + kMargin) s.other_activity.push_back({from, iv.begin - kMargin - 1});
+      if (iv.begin - kMargin - 1 >= from + kMargin)
+        s.other_activity.push_back({from, iv.begin - kMargin - 1});
       from = std::max(from, iv.end + kMargin + 1);
     }
     if (frames - 1 >= from) s.other_activity.push_back({from, frames - 1});

@@ -12,7 +12,8 @@ namespace {
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\r' || s.back() == '\t')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\r' || s.back() == '\t'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -101,12 +102,14 @@ Status ReadSkeleton(const std::string& path, Recording* out) {
         return r.Error(fmt::format("Joint{} is `{}`, expected `<type> <x> <y> <z> <state>`", j,
                                    fields[kSkeletonLead + j]));
       if (type != j) return r.Error(fmt::format("Joint{} has joint type {}", j, type));
-      if (state < 0 || state > 2) return r.Error(fmt::format("Joint{} has tracking state {}", j, state));
+      if (state < 0 || state > 2)
+        return r.Error(fmt::format("Joint{} has tracking state {}", j, state));
       s.skeleton.joint[j] = {x, y, z};
       s.skeleton.tracking[j] = static_cast<kinect::Tracking>(state);
       // NaN, infinite or absurd coordinates (from_chars reads "nan" and "inf") are a joint the
       // sensor did not see, not a position: every consumer skips untracked joints.
-      if (!s.skeleton.joint[j].allFinite() || s.skeleton.joint[j].cwiseAbs().maxCoeff() > kinect::kMaxJointM) {
+      if (!s.skeleton.joint[j].allFinite() ||
+          s.skeleton.joint[j].cwiseAbs().maxCoeff() > kinect::kMaxJointM) {
         s.skeleton.joint[j].setConstant(std::numeric_limits<float>::quiet_NaN());
         s.skeleton.tracking[j] = kinect::Tracking::kNotTracked;
       }
@@ -131,11 +134,12 @@ Status ReadFaces(const std::string& path, Recording* out) {
       return r.Error(fmt::format("more face rows than the {} skeleton rows", out->frames.size()));
     Split(r.line, ',', &fields);
     if (fields.size() <= kFaceRotationField)
-      return r.Error(fmt::format("{} fields, expected at least {}", fields.size(), kFaceRotationField + 1));
+      return r.Error(
+          fmt::format("{} fields, expected at least {}", fields.size(), kFaceRotationField + 1));
     Tokens(fields[kFaceRotationField], &tok);
     float q[4];
-    if (tok.size() != 4 || !Parse(tok[0], &q[0]) || !Parse(tok[1], &q[1]) || !Parse(tok[2], &q[2]) ||
-        !Parse(tok[3], &q[3]))
+    if (tok.size() != 4 || !Parse(tok[0], &q[0]) || !Parse(tok[1], &q[1]) ||
+        !Parse(tok[2], &q[2]) || !Parse(tok[3], &q[3]))
       return r.Error(fmt::format("FaceRotation is `{}`, expected `<x> <y> <z> <w>`",
                                  fields[kFaceRotationField]));
     out->frames[row].face = kinect::FaceAnglesFromQuaternion(q[0], q[1], q[2], q[3]);

@@ -13,19 +13,19 @@ using kinect::Joint;
 
 // Kinect v1 SDK order (UTKinect) to v2 joints.
 constexpr std::array<int, 20> kV1ToV2 = {
-    Joint::kSpineBase, Joint::kSpineMid, Joint::kNeck, Joint::kHead,
-    Joint::kShoulderLeft, Joint::kElbowLeft, Joint::kWristLeft, Joint::kHandLeft,
+    Joint::kSpineBase,     Joint::kSpineMid,   Joint::kNeck,       Joint::kHead,
+    Joint::kShoulderLeft,  Joint::kElbowLeft,  Joint::kWristLeft,  Joint::kHandLeft,
     Joint::kShoulderRight, Joint::kElbowRight, Joint::kWristRight, Joint::kHandRight,
-    Joint::kHipLeft, Joint::kKneeLeft, Joint::kAnkleLeft, Joint::kFootLeft,
-    Joint::kHipRight, Joint::kKneeRight, Joint::kAnkleRight, Joint::kFootRight};
+    Joint::kHipLeft,       Joint::kKneeLeft,   Joint::kAnkleLeft,  Joint::kFootLeft,
+    Joint::kHipRight,      Joint::kKneeRight,  Joint::kAnkleRight, Joint::kFootRight};
 
 // MSR Action3D order (PROVENANCE) to v2 joints.
 constexpr std::array<int, 20> kMsrToV2 = {
-    Joint::kShoulderLeft, Joint::kShoulderRight, Joint::kNeck, Joint::kSpineMid,
-    Joint::kHipLeft, Joint::kHipRight, Joint::kSpineBase,
-    Joint::kElbowLeft, Joint::kElbowRight, Joint::kWristLeft, Joint::kWristRight,
-    Joint::kHandLeft, Joint::kHandRight, Joint::kKneeLeft, Joint::kKneeRight,
-    Joint::kAnkleLeft, Joint::kAnkleRight, Joint::kFootLeft, Joint::kFootRight, Joint::kHead};
+    Joint::kShoulderLeft, Joint::kShoulderRight, Joint::kNeck,       Joint::kSpineMid,
+    Joint::kHipLeft,      Joint::kHipRight,      Joint::kSpineBase,  Joint::kElbowLeft,
+    Joint::kElbowRight,   Joint::kWristLeft,     Joint::kWristRight, Joint::kHandLeft,
+    Joint::kHandRight,    Joint::kKneeLeft,      Joint::kKneeRight,  Joint::kAnkleLeft,
+    Joint::kAnkleRight,   Joint::kFootLeft,      Joint::kFootRight,  Joint::kHead};
 
 BodySample FromV1(const std::array<Eigen::Vector3f, 20>& j, const std::array<int, 20>& map) {
   BodySample s;
@@ -76,7 +76,8 @@ Status ReadUtKinectJoints(const std::string& path, Recording* out, int* first_fr
       return DataLoss(fmt::format("{}:{}: frame number {} is not a frame number", path, n, frame));
     const int f = static_cast<int>(frame);
     if (!rows.empty() && f < rows.back().first)
-      return DataLoss(fmt::format("{}:{}: frame number {} after {}", path, n, f, rows.back().first));
+      return DataLoss(
+          fmt::format("{}:{}: frame number {} after {}", path, n, f, rows.back().first));
     if (!rows.empty() && f == rows.back().first) {
       rows.back().second = j;  // a repeated frame number: the last row wins
     } else {
@@ -90,7 +91,8 @@ Status ReadUtKinectJoints(const std::string& path, Recording* out, int* first_fr
   for (size_t r = 0; r + 1 < rows.size(); ++r) {
     const int a = rows[r].first, b = rows[r + 1].first;
     for (int f = a; f < b; ++f)
-      out->frames.push_back(FromV1(Lerp(rows[r].second, rows[r + 1].second, float(f - a) / float(b - a)), kV1ToV2));
+      out->frames.push_back(
+          FromV1(Lerp(rows[r].second, rows[r + 1].second, float(f - a) / float(b - a)), kV1ToV2));
   }
   out->frames.push_back(FromV1(rows.back().second, kV1ToV2));
   return OkStatus();
@@ -117,13 +119,15 @@ Status ReadMsrAction3D(const std::string& path, Recording* out) {
       k = 0;
     }
   }
-  if (k != 0) return DataLoss(fmt::format("{}: {} lines is not a whole number of 20-joint frames", path, n));
+  if (k != 0)
+    return DataLoss(fmt::format("{}: {} lines is not a whole number of 20-joint frames", path, n));
   if (frames.empty()) return DataLoss(fmt::format("{}: no frames", path));
   *out = Recording{};
   out->path = path;
   for (size_t i = 0; i < frames.size(); ++i) {
     out->frames.push_back(FromV1(frames[i], kMsrToV2));
-    if (i + 1 < frames.size()) out->frames.push_back(FromV1(Lerp(frames[i], frames[i + 1], 0.5f), kMsrToV2));
+    if (i + 1 < frames.size())
+      out->frames.push_back(FromV1(Lerp(frames[i], frames[i + 1], 0.5f), kMsrToV2));
   }
   return OkStatus();
 }

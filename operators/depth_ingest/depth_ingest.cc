@@ -1,12 +1,12 @@
 #include "operators/depth_ingest/depth_ingest.h"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "graph/registry.h"
 #include "operators/simulator/sim_render.h"
@@ -26,7 +26,8 @@ graph::Contract DepthIngest::GetContract() {
       .String("source", "recording", {"recording", "sim"}, "where frames come from")
       .Path("path", "", "recording file (relative: from the profile's folder)")
       .Path("scenario", "", "scenario file (source sim)")
-      .Path("truth", "", "write the ground truth here as JSON at the end (source sim; empty: do not)")
+      .Path("truth", "",
+            "write the ground truth here as JSON at the end (source sim; empty: do not)")
       .Bool("render_person", true, "draw the person into the depth images (source sim)")
       .Double("depth_rate_hz", 5.0, 0.1, 30.0, "Hz", "depth frames per second (source sim)")
       .Double("rate_hz", 30.0, 0.1, 1000.0, "Hz", "frame rate of the stream")
@@ -35,9 +36,14 @@ graph::Contract DepthIngest::GetContract() {
 }
 
 DepthIngest::DepthIngest(const graph::Params& p)
-    : source_(p.GetString("source")), path_(p.GetString("path")), scenario_path_(p.GetString("scenario")),
-      truth_path_(p.GetString("truth")), render_person_(p.GetBool("render_person")),
-      rate_hz_(p.GetDouble("rate_hz")), depth_rate_hz_(p.GetDouble("depth_rate_hz")), loop_(p.GetBool("loop")) {}
+    : source_(p.GetString("source")),
+      path_(p.GetString("path")),
+      scenario_path_(p.GetString("scenario")),
+      truth_path_(p.GetString("truth")),
+      render_person_(p.GetBool("render_person")),
+      rate_hz_(p.GetDouble("rate_hz")),
+      depth_rate_hz_(p.GetDouble("depth_rate_hz")),
+      loop_(p.GetBool("loop")) {}
 
 namespace {
 constexpr int kW = 512, kH = 424;
@@ -46,10 +52,14 @@ constexpr double kTailS = 3.0;  // the stream goes on this long after the user's
 
 msg::GestureKind KindOf(sim::Action a) {
   switch (a) {
-    case sim::Action::kWave: return msg::GestureKind::Wave;
-    case sim::Action::kNod: return msg::GestureKind::Nod;
-    case sim::Action::kShake: return msg::GestureKind::Negate;
-    case sim::Action::kPoint: return msg::GestureKind::PointAt;
+    case sim::Action::kWave:
+      return msg::GestureKind::Wave;
+    case sim::Action::kNod:
+      return msg::GestureKind::Nod;
+    case sim::Action::kShake:
+      return msg::GestureKind::Negate;
+    case sim::Action::kPoint:
+      return msg::GestureKind::PointAt;
   }
   return msg::GestureKind::Wave;
 }
@@ -68,23 +78,28 @@ Status DepthIngest::Open(graph::Context& ctx) {
 Status DepthIngest::OpenSim(graph::Context& ctx) {
   if (scenario_path_.empty()) return InvalidArgument("source `sim` needs `scenario`");
   // One run at a time writes beside this ground truth (and the speech files in the same folder).
-  if (!truth_path_.empty()) DEIXIS_RETURN_IF_ERROR(graph::FileLock::Acquire(truth_path_ + ".lock", &out_lock_));
+  if (!truth_path_.empty())
+    DEIXIS_RETURN_IF_ERROR(graph::FileLock::Acquire(truth_path_ + ".lock", &out_lock_));
   DEIXIS_RETURN_IF_ERROR(sim::ReadScenario(scenario_path_, &scenario_));
-  body_ = std::make_unique<sim::BodySim>(scenario_.person, scenario_.screenplay, scenario_.seed, scenario_.style);
+  body_ = std::make_unique<sim::BodySim>(scenario_.person, scenario_.screenplay, scenario_.seed,
+                                         scenario_.style);
   for (const auto& g : body_->gestures()) performed_.push_back({g});
-  user_ = std::make_unique<sim::SimUser>(scenario_.user, scenario_.ObjectPositions(), scenario_.after_done,
-                                         scenario_.LastScriptedEnd(), scenario_.seed * 31 + 7);
+  user_ = std::make_unique<sim::SimUser>(scenario_.user, scenario_.ObjectPositions(),
+                                         scenario_.after_done, scenario_.LastScriptedEnd(),
+                                         scenario_.seed * 31 + 7);
   user_->SetMeant(scenario_.meant_object);
   if (scenario_.user.answers == sim::AnswerBy::kVoice) {
     // The user's voice: espeak-ng at their pitch and pace, 16 kHz as a microphone would give it.
     for (auto [text, out] : {std::pair{"yes", &voice_yes_}, std::pair{"no", &voice_no_}}) {
       speech::Audio a;
-      DEIXIS_RETURN_IF_ERROR(speech::Synthesize(text, scenario_.voice_wpm, scenario_.voice_pitch, &a));
+      DEIXIS_RETURN_IF_ERROR(
+          speech::Synthesize(text, scenario_.voice_wpm, scenario_.voice_pitch, &a));
       out->rate = 16000;
       out->samples = speech::Resample(a.samples, a.rate, 16000);
     }
   }
-  scene_ = seg::RenderBoxes(kW, kH, kKinect, scenario_.sensor_height_m, scenario_.Boxes(), 0, scenario_.Cylinders());
+  scene_ = seg::RenderBoxes(kW, kH, kKinect, scenario_.sensor_height_m, scenario_.Boxes(), 0,
+                            scenario_.Cylinders());
   noisy_.resize(scene_.size());
   noise_state_ ^= scenario_.seed * 0x2545F4914F6CDD1Dull;
   ctx.ScheduleAt(t0_);
@@ -95,11 +110,13 @@ Status DepthIngest::Process(graph::Context& ctx) {
   if (user_ == nullptr) return OkStatus();  // a recording does not listen
   const double now = Seconds(ctx.NowNs());
   if (const msg::Question* q = ctx.Get(kQuestions)) {
-    const Eigen::Vector3f about = q->about() ? Eigen::Vector3f(q->about()->x(), q->about()->y(), q->about()->z())
-                                             : Eigen::Vector3f::Zero();
+    const Eigen::Vector3f about =
+        q->about() ? Eigen::Vector3f(q->about()->x(), q->about()->y(), q->about()->z())
+                   : Eigen::Vector3f::Zero();
     user_->OnQuestion(q->id(), about, q->text() ? q->text()->str() : "", now);
   } else if (const msg::RobotCommand* c = ctx.Get(kCommands)) {
-    user_->OnCommand(c->id(), c->action() == msg::RobotAction::Say, c->text() ? c->text()->str() : "", now);
+    user_->OnCommand(c->id(), c->action() == msg::RobotAction::Say,
+                     c->text() ? c->text()->str() : "", now);
   } else if (const msg::RobotStatus* s = ctx.Get(kStatus)) {
     if (s->state() == msg::RobotState::Completed || s->state() == msg::RobotState::Refused ||
         s->state() == msg::RobotState::Failed)
@@ -147,7 +164,8 @@ Status DepthIngest::TickSim(graph::Context& ctx, int64_t now) {
   for (const auto& p : performed_) last_end = std::max(last_end, p.g.start_s + p.g.duration_s);
   for (const auto& u : utterances_) last_end = std::max(last_end, u.end_s);
   const auto quiet = user_->QuietAfter();
-  if (t > scenario_.duration_s || (quiet && t > std::max(last_end, *quiet) + kTailS)) return EndOfStream();
+  if (t > scenario_.duration_s || (quiet && t > std::max(last_end, *quiet) + kTailS))
+    return EndOfStream();
 
   const ingest::BodySample sample = body_->At(t);
   const int every = std::max(1, static_cast<int>(std::lround(rate_hz_ / depth_rate_hz_)));
@@ -167,7 +185,8 @@ Status DepthIngest::TickSim(graph::Context& ctx, int64_t now) {
 // the scenario. The person is drawn over the static scene (floor and objects) first.
 void DepthIngest::EmitDepth(graph::Context& ctx, int64_t now) {
   noisy_ = scene_;
-  if (render_person_) sim::RenderBody(body_->true_joints(), body_->height(), kKinect, kW, kH, &noisy_);
+  if (render_person_)
+    sim::RenderBody(body_->true_joints(), body_->height(), kKinect, kW, kH, &noisy_);
   seg::AddKinectV2Noise(&noisy_, &noise_state_);
   auto& fbb = ctx.builder(kDepth);
   auto data = fbb.CreateVector(noisy_);
@@ -181,8 +200,9 @@ void DepthIngest::EmitBody(graph::Context& ctx, const ingest::BodySample& s, int
   auto hdr = ctx.MakeHeader(kBody, now);
   std::array<msg::Joint, kinect::kJointCount> joints;
   for (int j = 0; j < kinect::kJointCount; ++j)
-    joints[j] = msg::Joint(s.skeleton.joint[j].x(), s.skeleton.joint[j].y(), s.skeleton.joint[j].z(),
-                           static_cast<msg::TrackingState>(s.skeleton.tracking[j]));
+    joints[j] =
+        msg::Joint(s.skeleton.joint[j].x(), s.skeleton.joint[j].y(), s.skeleton.joint[j].z(),
+                   static_cast<msg::TrackingState>(s.skeleton.tracking[j]));
   auto jv = fbb.CreateVectorOfStructs(joints.data(), joints.size());
   const msg::FaceOrientation face(s.face.pitch, s.face.yaw, s.face.roll);
   msg::BodyFrameBuilder b(fbb);
@@ -200,11 +220,12 @@ void DepthIngest::EmitTruthScene(graph::Context& ctx, int64_t now) {
   auto& fbb = ctx.builder(kTruth);
   std::vector<msg::TruthObject> objs;
   for (const auto& o : scenario_.objects)
-    objs.emplace_back(msg::Vec3(o.x, -scenario_.sensor_height_m, o.z), static_cast<uint8_t>(o.kind == "box"));
+    objs.emplace_back(msg::Vec3(o.x, -scenario_.sensor_height_m, o.z),
+                      static_cast<uint8_t>(o.kind == "box"));
   auto ov = fbb.CreateVectorOfStructs(objs);
   auto hdr = ctx.MakeHeader(kTruth, now);
-  ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Scene, msg::GestureKind::Wave, msg::Arm::None, now,
-                                         now, 0, scenario_.meant_object, ov));
+  ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Scene, msg::GestureKind::Wave,
+                                         msg::Arm::None, now, now, 0, scenario_.meant_object, ov));
 }
 
 void DepthIngest::EmitTruthGesture(graph::Context& ctx, const Performed& p, int64_t now) {
@@ -213,8 +234,9 @@ void DepthIngest::EmitTruthGesture(graph::Context& ctx, const Performed& p, int6
   const msg::Arm arm = p.g.action == sim::Action::kWave || p.g.action == sim::Action::kPoint
                            ? (p.g.arm == sim::Side::kLeft ? msg::Arm::Left : msg::Arm::Right)
                            : msg::Arm::None;
-  ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Gesture, KindOf(p.g.action), arm, Ns(p.g.start_s),
-                                         Ns(p.g.start_s + p.g.duration_s), p.answer_to, user_->meant()));
+  ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Gesture, KindOf(p.g.action), arm,
+                                         Ns(p.g.start_s), Ns(p.g.start_s + p.g.duration_s),
+                                         p.answer_to, user_->meant()));
 }
 
 void DepthIngest::EmitUtterance(graph::Context& ctx, Utterance& u, int64_t now) {
@@ -224,8 +246,9 @@ void DepthIngest::EmitUtterance(graph::Context& ctx, Utterance& u, int64_t now) 
     auto& fbb = ctx.builder(kTruth);
     auto text = fbb.CreateString(u.yes ? "yes" : "no");
     auto hdr = ctx.MakeHeader(kTruth, now);
-    ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Voice, msg::GestureKind::Wave, msg::Arm::None,
-                                           Ns(u.begin_s), Ns(u.end_s), u.answer_to, user_->meant(), 0, text));
+    ctx.Emit(kTruth, msg::CreateTruthEvent(fbb, hdr, msg::TruthKind::Voice, msg::GestureKind::Wave,
+                                           msg::Arm::None, Ns(u.begin_s), Ns(u.end_s), u.answer_to,
+                                           user_->meant(), 0, text));
   }
   // The room: background noise 30 dB below the voice's peak, a new draw for every utterance.
   int peak = 1;
@@ -233,7 +256,8 @@ void DepthIngest::EmitUtterance(graph::Context& ctx, Utterance& u, int64_t now) 
   const float sd = peak * 0.0316f / 3;
   std::vector<int16_t> pcm(v.samples.size());
   for (size_t i = 0; i < pcm.size(); ++i)
-    pcm[i] = static_cast<int16_t>(std::clamp(v.samples[i] + seg::NearNormal(&noise_state_) * sd, -32768.0f, 32767.0f));
+    pcm[i] = static_cast<int16_t>(
+        std::clamp(v.samples[i] + seg::NearNormal(&noise_state_) * sd, -32768.0f, 32767.0f));
   auto& fbb = ctx.builder(kAudio);
   auto samples = fbb.CreateVector(pcm);
   auto hdr = ctx.MakeHeader(kAudio, Ns(u.begin_s));
@@ -248,11 +272,13 @@ Status DepthIngest::Close(graph::Context&) {
   j["scenario"] = scenario_path_;
   j["seed"] = scenario_.seed;
   j["sensor_height_m"] = scenario_.sensor_height_m;
-  j["person"] = {{"height_m", scenario_.person.height_m},
-                 {"feet", {scenario_.person.feet.x(), scenario_.person.feet.y(), scenario_.person.feet.z()}}};
+  j["person"] = {
+      {"height_m", scenario_.person.height_m},
+      {"feet", {scenario_.person.feet.x(), scenario_.person.feet.y(), scenario_.person.feet.z()}}};
   j["objects"] = nlohmann::json::array();
   for (const auto& o : scenario_.objects)
-    j["objects"].push_back({{"kind", o.kind}, {"position", {o.x, -scenario_.sensor_height_m, o.z}}});
+    j["objects"].push_back(
+        {{"kind", o.kind}, {"position", {o.x, -scenario_.sensor_height_m, o.z}}});
   j["meant_object"] = user_->meant();
   j["gestures"] = nlohmann::json::array();
   for (const auto& p : performed_) {
@@ -267,10 +293,14 @@ Status DepthIngest::Close(graph::Context&) {
   }
   j["utterances"] = nlohmann::json::array();
   for (const auto& u : utterances_)
-    j["utterances"].push_back({{"text", u.yes ? "yes" : "no"}, {"begin_s", u.begin_s}, {"end_s", u.end_s},
-                               {"answers_question", u.answer_to}, {"performed", u.sent}});
+    j["utterances"].push_back({{"text", u.yes ? "yes" : "no"},
+                               {"begin_s", u.begin_s},
+                               {"end_s", u.end_s},
+                               {"answers_question", u.answer_to},
+                               {"performed", u.sent}});
   std::error_code ec;
-  if (auto dir = std::filesystem::path(truth_path_).parent_path(); !dir.empty()) std::filesystem::create_directories(dir, ec);
+  if (auto dir = std::filesystem::path(truth_path_).parent_path(); !dir.empty())
+    std::filesystem::create_directories(dir, ec);
   std::ofstream f(truth_path_);
   if (!f) return Internal(fmt::format("{}: cannot write the ground truth", truth_path_));
   f << j.dump(2) << "\n";

@@ -50,10 +50,14 @@ namespace deixis::ops {
 
 class DepthIngest final : public graph::Operator {
  public:
-  static constexpr graph::Input<msg::Question> kQuestions{"questions", "the robot's questions (simulated user)"};
-  static constexpr graph::Input<msg::RobotCommand> kCommands{"commands", "robot commands (simulated user)"};
-  static constexpr graph::Input<msg::RobotStatus> kStatus{"status", "robot progress (simulated user)"};
-  static constexpr graph::Input<msg::Decision> kDecisions{"decisions", "the robot's decisions (simulated user)"};
+  static constexpr graph::Input<msg::Question> kQuestions{"questions",
+                                                          "the robot's questions (simulated user)"};
+  static constexpr graph::Input<msg::RobotCommand> kCommands{"commands",
+                                                             "robot commands (simulated user)"};
+  static constexpr graph::Input<msg::RobotStatus> kStatus{"status",
+                                                          "robot progress (simulated user)"};
+  static constexpr graph::Input<msg::Decision> kDecisions{"decisions",
+                                                          "the robot's decisions (simulated user)"};
   static constexpr graph::Output<msg::BodyFrame> kBody{"body", "tracked body, one per frame"};
   static constexpr graph::Output<msg::DepthFrame> kDepth{"depth", "depth image, millimetres"};
   static constexpr graph::Output<msg::AudioFrame> kAudio{"audio", "spoken answers (source sim)"};

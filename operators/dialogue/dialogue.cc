@@ -7,7 +7,9 @@
 namespace deixis::ops {
 
 graph::Contract DialogueOp::GetContract() {
-  return graph::ContractBuilder("dialogue", "paper 2.1.5 and 2.2: answers gestures, asks yes/no questions, picks the object")
+  return graph::ContractBuilder(
+             "dialogue",
+             "paper 2.1.5 and 2.2: answers gestures, asks yes/no questions, picks the object")
       .In(kGestures)
       .In(kTargets)
       .In(kObjects)
@@ -16,10 +18,14 @@ graph::Contract DialogueOp::GetContract() {
       .Out(kCommands)
       .Out(kQuestions)
       .Out(kDecisions)
-      .Double("biggest_ratio", 1.5, 1.0, 10.0, "", "ask about the biggest when hull areas differ by this ratio")
-      .Double("answer_timeout_s", 8.0, 0.5, 120.0, "s", "repeat the question after this, once, then give up")
-      .Double("search_timeout_s", 10.0, 0.5, 120.0, "s", "no candidates this long after a point: say nothing is seen")
-      .Double("approach_m", 0.6, 0.0, 3.0, "m", "the base stops this far short of the pointed location")
+      .Double("biggest_ratio", 1.5, 1.0, 10.0, "",
+              "ask about the biggest when hull areas differ by this ratio")
+      .Double("answer_timeout_s", 8.0, 0.5, 120.0, "s",
+              "repeat the question after this, once, then give up")
+      .Double("search_timeout_s", 10.0, 0.5, 120.0, "s",
+              "no candidates this long after a point: say nothing is seen")
+      .Double("approach_m", 0.6, 0.0, 3.0, "m",
+              "the base stops this far short of the pointed location")
       .Bool("acknowledge_unasked", true, "acknowledge a yes/no when nothing was asked")
       .Build();
 }
@@ -48,23 +54,27 @@ void DialogueOp::Emit(graph::Context& ctx, const dialogue::Output& o, int64_t st
     const uint32_t id = next_id_++;
     if (c.kind == robot::Command::Kind::kShowObject) show_id_ = id;
     if (c.kind == robot::Command::Kind::kSay && o.question) question_say_id_ = id;
-    ctx.Emit(kCommands, msg::CreateRobotCommand(fbb, hdr, id, robot::ToMessage(c.kind), &goal, text));
+    ctx.Emit(kCommands,
+             msg::CreateRobotCommand(fbb, hdr, id, robot::ToMessage(c.kind), &goal, text));
   }
   if (o.question) {
     auto& fbb = ctx.builder(kQuestions);
     auto text = fbb.CreateString(o.question->text);
     auto hdr = ctx.MakeHeader(kQuestions, stamp);
     const msg::Vec3 about = V(o.question->about);
-    ctx.Emit(kQuestions, msg::CreateQuestion(fbb, hdr, ++question_id_, static_cast<msg::QuestionKind>(o.question->kind),
-                                             static_cast<uint32_t>(o.question->candidate),
-                                             static_cast<uint8_t>(o.question->attempt), text, &about));
+    ctx.Emit(kQuestions,
+             msg::CreateQuestion(fbb, hdr, ++question_id_,
+                                 static_cast<msg::QuestionKind>(o.question->kind),
+                                 static_cast<uint32_t>(o.question->candidate),
+                                 static_cast<uint8_t>(o.question->attempt), text, &about));
   }
   if (o.decision) {
     auto& fbb = ctx.builder(kDecisions);
     auto hdr = ctx.MakeHeader(kDecisions, stamp);
     const msg::Vec3 obj = V(o.decision->object);
-    ctx.Emit(kDecisions, msg::CreateDecision(fbb, hdr, static_cast<msg::DecisionOutcome>(o.decision->outcome),
-                                             o.decision->candidate, &obj));
+    ctx.Emit(kDecisions,
+             msg::CreateDecision(fbb, hdr, static_cast<msg::DecisionOutcome>(o.decision->outcome),
+                                 o.decision->candidate, &obj));
   }
   if (d_.deadline_ns() >= 0 && d_.deadline_ns() != scheduled_) {
     scheduled_ = d_.deadline_ns();
@@ -85,9 +95,11 @@ Status DialogueOp::Process(graph::Context& ctx) {
       const dialogue::State was = d_.state();
       dialogue::Output o = d_.OnSensorRestart();
       ctx.Report(msg::Severity::Warning,
-                 fmt::format("{} began again (message {} after {}): the sensor side restarted; {}", kNames[stream], seq,
-                             last_seq_[stream],
-                             o.decision ? fmt::format("the {} under way is given up", was == dialogue::State::kAsking ? "question" : "search")
+                 fmt::format("{} began again (message {} after {}): the sensor side restarted; {}",
+                             kNames[stream], seq, last_seq_[stream],
+                             o.decision ? fmt::format("the {} under way is given up",
+                                                      was == dialogue::State::kAsking ? "question"
+                                                                                      : "search")
                                         : std::string("nothing was under way")));
       // Every stream of the sensor side starts again with it.
       for (bool& s : seen_) s = false;
@@ -98,10 +110,17 @@ Status DialogueOp::Process(graph::Context& ctx) {
   }
   if (const msg::GestureEvent* g = ctx.Get(kGestures)) {
     switch (g->gesture()) {
-      case msg::GestureKind::Wave: Emit(ctx, d_.OnWave(), now); break;
-      case msg::GestureKind::Nod: Emit(ctx, d_.OnAnswer(true, now), now); break;
-      case msg::GestureKind::Negate: Emit(ctx, d_.OnAnswer(false, now), now); break;
-      case msg::GestureKind::PointAt: break;  // acted on with its target
+      case msg::GestureKind::Wave:
+        Emit(ctx, d_.OnWave(), now);
+        break;
+      case msg::GestureKind::Nod:
+        Emit(ctx, d_.OnAnswer(true, now), now);
+        break;
+      case msg::GestureKind::Negate:
+        Emit(ctx, d_.OnAnswer(false, now), now);
+        break;
+      case msg::GestureKind::PointAt:
+        break;  // acted on with its target
     }
   } else if (const msg::PointingTarget* t = ctx.Get(kTargets)) {
     std::optional<Eigen::Vector3f> target;
@@ -113,19 +132,24 @@ Status DialogueOp::Process(graph::Context& ctx) {
     if (o->candidates() != nullptr)
       for (const auto* k : *o->candidates())
         if (k->centroid() != nullptr)
-          c.push_back({{k->centroid()->x(), k->centroid()->y(), k->centroid()->z()}, k->hull_area()});
+          c.push_back(
+              {{k->centroid()->x(), k->centroid()->y(), k->centroid()->z()}, k->hull_area()});
     Emit(ctx, d_.OnCandidates(c, now), now);
   } else if (const msg::Answer* a = ctx.Get(kAnswers)) {
-    if (a->value() != msg::AnswerValue::Unknown) Emit(ctx, d_.OnAnswer(a->value() == msg::AnswerValue::Yes, now), now);
+    if (a->value() != msg::AnswerValue::Unknown)
+      Emit(ctx, d_.OnAnswer(a->value() == msg::AnswerValue::Yes, now), now);
   } else if (const msg::RobotStatus* s = ctx.Get(kStatus)) {
-    const bool finished = s->state() == msg::RobotState::Completed || s->state() == msg::RobotState::Refused ||
+    const bool finished = s->state() == msg::RobotState::Completed ||
+                          s->state() == msg::RobotState::Refused ||
                           s->state() == msg::RobotState::Failed;
     if (finished && s->command_id() == question_say_id_) {
       d_.OnQuestionSpoken(now);
       Emit(ctx, {}, now);  // reschedules the answer timer
     }
-    if (s->command_id() == show_id_ && s->state() == msg::RobotState::Completed) Emit(ctx, d_.OnDelivered(), now);
-    if (s->command_id() == show_id_ && s->state() == msg::RobotState::Refused) Emit(ctx, d_.OnDelivered(), now);
+    if (s->command_id() == show_id_ && s->state() == msg::RobotState::Completed)
+      Emit(ctx, d_.OnDelivered(), now);
+    if (s->command_id() == show_id_ && s->state() == msg::RobotState::Refused)
+      Emit(ctx, d_.OnDelivered(), now);
   }
   return OkStatus();
 }

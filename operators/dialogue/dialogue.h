@@ -16,8 +16,9 @@
 //   answer_timeout_s  double  repeat the question after this, once, then give up
 //   approach_m        double  the base stops this far short of the pointed location
 //   acknowledge_unasked  bool  say "Yes/No, understood." to a yes/no when nothing was asked
-// A sequence number that does not grow on gestures, targets or objects means the sensor side started
-// again: a search or a question under way is given up (dialogue_logic.h), with a health event.
+// A sequence number that does not grow on gestures, targets or objects means the sensor side
+// started again: a search or a question under way is given up (dialogue_logic.h), with a health
+// event.
 #pragma once
 
 #include "graph/operator.h"
@@ -46,7 +47,7 @@ class DialogueOp final : public graph::Operator {
   dialogue::Dialogue d_;
   uint32_t next_id_ = 1, question_id_ = 0, show_id_ = 0;
   uint32_t question_say_id_ = 0;  // the Say that asks the current question
-  int64_t scheduled_ = -1;  // the answer deadline a timer is set for
+  int64_t scheduled_ = -1;        // the answer deadline a timer is set for
   // The sensor side's streams (gestures, targets, objects): the last sequence number seen on each.
   // One that does not grow means its process started again (sequence numbers count from 0 per run).
   uint64_t last_seq_[3] = {0, 0, 0};

@@ -6,19 +6,25 @@ namespace deixis::dialogue {
 
 const char* StateName(State s) {
   switch (s) {
-    case State::kIdle: return "idle";
-    case State::kSearching: return "searching";
-    case State::kAsking: return "asking";
-    case State::kDelivering: return "delivering";
+    case State::kIdle:
+      return "idle";
+    case State::kSearching:
+      return "searching";
+    case State::kAsking:
+      return "asking";
+    case State::kDelivering:
+      return "delivering";
   }
   return "?";
 }
 
 const std::vector<Transition> kTransitions = {
     {State::kIdle, "wave", State::kIdle, "wave back, greet"},
-    {State::kIdle, "point_at(target)", State::kSearching, "say 'let me see', drive towards the target"},
+    {State::kIdle, "point_at(target)", State::kSearching,
+     "say 'let me see', drive towards the target"},
     {State::kSearching, "candidates: 0", State::kIdle, "say there is nothing there (NoObject)"},
-    {State::kSearching, "candidates: 1", State::kDelivering, "get off, walk to it, show it (Chosen)"},
+    {State::kSearching, "candidates: 1", State::kDelivering,
+     "get off, walk to it, show it (Chosen)"},
     {State::kSearching, "candidates: 2 or 3", State::kAsking, "ask about one candidate"},
     {State::kSearching, "timeout", State::kIdle, "say it cannot see there (NoObject)"},
     {State::kAsking, "yes", State::kDelivering, "that candidate (Chosen)"},
@@ -37,7 +43,8 @@ Output Dialogue::OnSensorRestart() {
   if (state_ != State::kSearching && state_ != State::kAsking) return {};
   Output o;
   o.decision = Decision{Decision::Outcome::kGaveUp};
-  o.commands.push_back({Command::Kind::kSay, "Sorry, I lost sight of you. Please show me again.", {}});
+  o.commands.push_back(
+      {Command::Kind::kSay, "Sorry, I lost sight of you. Please show me again.", {}});
   state_ = State::kIdle;
   asking_.reset();
   cand_.clear();
@@ -52,17 +59,20 @@ Output Dialogue::OnWave() {
   return o;
 }
 
-Output Dialogue::OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot, int64_t now_ns) {
+Output Dialogue::OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot,
+                         int64_t now_ns) {
   Output o;
   if (state_ != State::kIdle) return o;  // one request at a time
   if (!target) {
-    o.commands.push_back({Command::Kind::kSay, "Sorry, I could not tell where you are pointing.", {}});
+    o.commands.push_back(
+        {Command::Kind::kSay, "Sorry, I could not tell where you are pointing.", {}});
     return o;
   }
   Eigen::Vector3f d = *target - robot;
   d.y() = 0;
   const float len = d.norm();
-  const Eigen::Vector3f goal = len > p_.approach_m ? Eigen::Vector3f(robot + d * ((len - p_.approach_m) / len)) : robot;
+  const Eigen::Vector3f goal =
+      len > p_.approach_m ? Eigen::Vector3f(robot + d * ((len - p_.approach_m) / len)) : robot;
   o.commands.push_back({Command::Kind::kSay, "Let me see.", {}});
   o.commands.push_back({Command::Kind::kDriveTo, "", goal});
   state_ = State::kSearching;
@@ -107,7 +117,8 @@ Output Dialogue::Ask(int attempt, int64_t now_ns) {
     q = *asking_;
     q.attempt = attempt;
   } else {
-    std::sort(live.begin(), live.end(), [&](int a, int b) { return cand_[a].hull_area > cand_[b].hull_area; });
+    std::sort(live.begin(), live.end(),
+              [&](int a, int b) { return cand_[a].hull_area > cand_[b].hull_area; });
     const bool clear = live.size() >= 2 && cand_[live[1]].hull_area > 0 &&
                        cand_[live[0]].hull_area >= p_.biggest_ratio * cand_[live[1]].hull_area;
     if (clear) {
@@ -123,7 +134,8 @@ Output Dialogue::Ask(int attempt, int64_t now_ns) {
   q.about = cand_[q.candidate].centroid;
   Output o;
   o.question = q;
-  o.commands.push_back({Command::Kind::kSay, attempt > 1 ? "Sorry, once more: " + q.text : q.text, {}});
+  o.commands.push_back(
+      {Command::Kind::kSay, attempt > 1 ? "Sorry, once more: " + q.text : q.text, {}});
   asking_ = q;
   asked_at_ = now_ns;
   spoken_ = false;
@@ -142,7 +154,8 @@ Output Dialogue::OnAnswer(bool yes, int64_t now_ns) {
   if (yes) return Choose(c);
   alive_[c] = false;
   const auto left = std::count(alive_.begin(), alive_.end(), true);
-  if (left == 1) return Choose(static_cast<int>(std::find(alive_.begin(), alive_.end(), true) - alive_.begin()));
+  if (left == 1)
+    return Choose(static_cast<int>(std::find(alive_.begin(), alive_.end(), true) - alive_.begin()));
   asking_.reset();
   return Ask(1, now_ns);
 }
@@ -165,7 +178,8 @@ Output Dialogue::OnTime(int64_t now_ns) {
   if (asking_->attempt < 2) return Ask(2, now_ns);
   Output o;
   o.decision = Decision{Decision::Outcome::kGaveUp};
-  o.commands.push_back({Command::Kind::kSay, "Sorry, I did not understand. Let us try again later.", {}});
+  o.commands.push_back(
+      {Command::Kind::kSay, "Sorry, I did not understand. Let us try again later.", {}});
   state_ = State::kIdle;
   asking_.reset();
   return o;

@@ -4,20 +4,19 @@
 // States and transitions (deixis describe prints the same table from kTransitions):
 //   idle       --wave-->                  idle        wave back, greet
 //   idle       --point_at(target)-->      searching   "let me see", drive towards the target
-//   searching  --candidates: 0-->         idle        "I see nothing there"        (Decision NoObject)
-//   searching  --candidates: 1-->         delivering  get off, walk to it, show it  (Decision Chosen)
-//   searching  --candidates: 2 or 3-->    asking      ask about one candidate
-//   searching  --timeout-->               idle        "I cannot see there"         (Decision NoObject)
-//   asking     --yes-->                   delivering  that candidate                (Decision Chosen)
-//   asking     --no, one left-->          delivering  the remaining one             (Decision Chosen)
-//   asking     --no, two left-->          asking      ask about another
-//   asking     --question spoken-->       asking      the answer timeout starts
-//   asking     --timeout, first time-->   asking      ask again
-//   asking     --timeout, second time-->  idle        apologise                     (Decision GaveUp)
-//   delivering --done-->                  idle
-//   idle       --yes/no, not asked-->     idle        acknowledge ("Yes, understood.")
-//   searching  --sensor restarted-->      idle        "I lost sight of you"         (Decision GaveUp)
-//   asking     --sensor restarted-->      idle        "I lost sight of you"         (Decision GaveUp)
+//   searching  --candidates: 0-->         idle        "I see nothing there"        (Decision
+//   NoObject) searching  --candidates: 1-->         delivering  get off, walk to it, show it
+//   (Decision Chosen) searching  --candidates: 2 or 3-->    asking      ask about one candidate
+//   searching  --timeout-->               idle        "I cannot see there"         (Decision
+//   NoObject) asking     --yes-->                   delivering  that candidate (Decision Chosen)
+//   asking     --no, one left-->          delivering  the remaining one             (Decision
+//   Chosen) asking     --no, two left-->          asking      ask about another asking --question
+//   spoken-->       asking      the answer timeout starts asking     --timeout, first time-->
+//   asking      ask again asking     --timeout, second time-->  idle        apologise (Decision
+//   GaveUp) delivering --done-->                  idle idle       --yes/no, not asked-->     idle
+//   acknowledge ("Yes, understood.") searching  --sensor restarted-->      idle        "I lost
+//   sight of you"         (Decision GaveUp) asking     --sensor restarted-->      idle        "I
+//   lost sight of you"         (Decision GaveUp)
 // A restarted sensor process (its streams begin again: the person, the scene, even the room may be
 // others) ends a search or a question: a yes or no from the new stream must not answer the old
 // question. A delivery under way goes on: the object was chosen and the robot knows where it is.
@@ -26,12 +25,11 @@
 // right?": the user faces the sensor, so their right is the sensor's +x).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "operators/robot/robot.h"
 
@@ -50,10 +48,10 @@ using robot::Command;
 
 struct Question {
   enum class Kind { kBiggest, kRelative } kind;
-  int candidate;                    // index into the candidates
-  int attempt;                      // 1, then 2 when repeated after a timeout
+  int candidate;  // index into the candidates
+  int attempt;    // 1, then 2 when repeated after a timeout
   std::string text;
-  Eigen::Vector3f about{0, 0, 0};   // that candidate's centroid
+  Eigen::Vector3f about{0, 0, 0};  // that candidate's centroid
 };
 
 struct Decision {
@@ -69,12 +67,13 @@ struct Output {
 };
 
 struct Params {
-  float biggest_ratio = 1.5f;        // hull areas "clearly differ" beyond this ratio
+  float biggest_ratio = 1.5f;  // hull areas "clearly differ" beyond this ratio
   int64_t answer_timeout_ns = 8'000'000'000;
-  int64_t search_timeout_ns = 10'000'000'000;  // no candidates this long after a point: nothing seen
-  float approach_m = 0.6f;           // the base stops this far short of the target
-  bool acknowledge_unasked = true;   // a yes/no while idle is acknowledged (the paper's user test
-                                     // timed the answer to nods and shakes made after the task)
+  int64_t search_timeout_ns =
+      10'000'000'000;               // no candidates this long after a point: nothing seen
+  float approach_m = 0.6f;          // the base stops this far short of the target
+  bool acknowledge_unasked = true;  // a yes/no while idle is acknowledged (the paper's user test
+                                    // timed the answer to nods and shakes made after the task)
 };
 
 struct Transition {
@@ -92,16 +91,17 @@ class Dialogue {
 
   Output OnWave();
   // A point_at with its floor target (nullopt: no target could be computed).
-  Output OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot, int64_t now_ns = 0);
+  Output OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot,
+                 int64_t now_ns = 0);
   Output OnCandidates(const std::vector<Candidate>& c, int64_t now_ns);
   Output OnAnswer(bool yes, int64_t now_ns);
   // The robot has finished saying the question (it may have been busy driving): the user's time to
   // answer starts now. Until then the timeout waits (at most four times as long, for a robot that
   // never reports).
   void OnQuestionSpoken(int64_t now_ns);
-  Output OnTime(int64_t now_ns);          // handles the answer timeout
-  Output OnDelivered();                   // the robot has shown the object
-  Output OnSensorRestart();               // the sensor side's streams began again
+  Output OnTime(int64_t now_ns);  // handles the answer timeout
+  Output OnDelivered();           // the robot has shown the object
+  Output OnSensorRestart();       // the sensor side's streams began again
   int64_t deadline_ns() const {
     if (state_ == State::kSearching) return searched_at_ + p_.search_timeout_ns;
     if (state_ != State::kAsking) return -1;

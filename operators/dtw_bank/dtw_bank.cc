@@ -16,7 +16,8 @@ graph::Contract DtwBankOp::GetContract() {
 DtwBankOp::DtwBankOp(const graph::Params& p) : path_(p.GetString("gestures")) { frames_.fill(-1); }
 
 Status DtwBankOp::Open(graph::Context&) {
-  if (path_.empty()) return InvalidArgument("needs `gestures:`, the parameters written by deixis train");
+  if (path_.empty())
+    return InvalidArgument("needs `gestures:`, the parameters written by deixis train");
   gestures::GestureParams g;
   DEIXIS_RETURN_IF_ERROR(gestures::ReadGestureParams(path_, &g));
   bank_ = std::make_unique<gestures::DtwBank>(g);
@@ -31,7 +32,8 @@ int64_t DtwBankOp::StampOf(int64_t frame) const {
 
 Status DtwBankOp::Process(graph::Context& ctx) {
   const msg::FeatureFrame* f = ctx.Get(kFeatures);
-  if (f == nullptr || f->header() == nullptr) return InvalidArgument("feature frame without a header");
+  if (f == nullptr || f->header() == nullptr)
+    return InvalidArgument("feature frame without a header");
   const int64_t index = f->frame_index();
   frames_[index % kHistory] = index;
   stamps_[index % kHistory] = f->header()->stamp_ns();
@@ -64,11 +66,10 @@ Status DtwBankOp::Process(graph::Context& ctx) {
     const int64_t end_ns = StampOf(d.end), begin_ns = StampOf(d.begin);
     auto& fbb = ctx.builder(kGestures);
     auto hdr = ctx.MakeHeader(kGestures, end_ns != 0 ? end_ns : f->header()->stamp_ns());
-    ctx.Emit(kGestures, msg::CreateGestureEvent(fbb, hdr, static_cast<msg::GestureKind>(d.kind),
-                                                static_cast<msg::Arm>(d.arm),
-                                                static_cast<uint32_t>(d.begin),
-                                                static_cast<uint32_t>(d.end), begin_ns, end_ns, d.cost,
-                                                d.confidence));
+    ctx.Emit(kGestures, msg::CreateGestureEvent(
+                            fbb, hdr, static_cast<msg::GestureKind>(d.kind),
+                            static_cast<msg::Arm>(d.arm), static_cast<uint32_t>(d.begin),
+                            static_cast<uint32_t>(d.end), begin_ns, end_ns, d.cost, d.confidence));
   }
   return OkStatus();
 }

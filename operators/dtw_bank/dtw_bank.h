@@ -3,7 +3,8 @@
 // Inputs
 //   features  FeatureFrame  per-frame features (skeleton_features)
 // Outputs
-//   gestures  GestureEvent  one per recognised gesture, as soon as it is recognised; header.stamp_ns
+//   gestures  GestureEvent  one per recognised gesture, as soon as it is recognised;
+//   header.stamp_ns
 //                           and end_ns are the time of the gesture's last frame (its end), so the
 //                           end-to-end deadline from a gesture to the robot's response is measured
 //                           from the moment the person finished it

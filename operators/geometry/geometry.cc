@@ -2,10 +2,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 
 namespace deixis::seg {
 
@@ -91,7 +90,8 @@ std::optional<PlaneFit> FitPlane(const Points& pts, const RansacOptions& opt, st
       if (p_good >= 1.0) {
         needed = it + 1;
       } else {
-        needed = static_cast<int>(std::ceil(std::log(1.0 - opt.confidence) / std::log(1.0 - p_good)));
+        needed =
+            static_cast<int>(std::ceil(std::log(1.0 - opt.confidence) / std::log(1.0 - p_good)));
       }
     }
   }
@@ -121,23 +121,25 @@ void VoxelDownsample(const Points& pts, float voxel, Points* out) {
   for (size_t i = 0; i < pts.size(); ++i) {
     const Eigen::Vector3f& p = pts[i];
     constexpr int kOff = 1 << 20;
-    order[i] = {(static_cast<uint64_t>(static_cast<int>(std::floor(p.x() * inv)) + kOff) << 42) |
-                    (static_cast<uint64_t>(static_cast<int>(std::floor(p.y() * inv)) + kOff) << 21) |
-                    static_cast<uint64_t>(static_cast<int>(std::floor(p.z() * inv)) + kOff),
-                static_cast<int>(i)};
+    order[i] = {
+        (static_cast<uint64_t>(static_cast<int>(std::floor(p.x() * inv)) + kOff) << 42) |
+            (static_cast<uint64_t>(static_cast<int>(std::floor(p.y() * inv)) + kOff) << 21) |
+            static_cast<uint64_t>(static_cast<int>(std::floor(p.z() * inv)) + kOff),
+        static_cast<int>(i)};
   }
   std::sort(order.begin(), order.end());
   for (size_t i = 0; i < order.size();) {
     size_t j = i;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    while (j < order.size() && order[j].first == order[i].first) sum += pts[order[j++].second].cast<double>();
+    while (j < order.size() && order[j].first == order[i].first)
+      sum += pts[order[j++].second].cast<double>();
     out->push_back((sum / static_cast<double>(j - i)).cast<float>());
     i = j;
   }
 }
 
-void CropAboveFloor(const Points& pts, const Eigen::Vector3f& center, float radius, const Plane& floor,
-                    float min_height, Points* out) {
+void CropAboveFloor(const Points& pts, const Eigen::Vector3f& center, float radius,
+                    const Plane& floor, float min_height, Points* out) {
   out->clear();
   const float r2 = radius * radius;
   for (const auto& p : pts)
@@ -146,7 +148,8 @@ void CropAboveFloor(const Points& pts, const Eigen::Vector3f& center, float radi
 
 namespace {
 
-// Cells of the clustering grid, packed into one 64-bit key (21 bits per axis, offset to be positive).
+// Cells of the clustering grid, packed into one 64-bit key (21 bits per axis, offset to be
+// positive).
 uint64_t PackCell(int x, int y, int z) {
   constexpr int kOff = 1 << 20;
   return (static_cast<uint64_t>(x + kOff) << 42) | (static_cast<uint64_t>(y + kOff) << 21) |
@@ -205,7 +208,8 @@ std::vector<std::vector<int>> EuclideanClusters(const Points& pts, float toleran
   std::vector<std::array<int, 3>> cell(n);
   std::vector<std::pair<uint64_t, int>> order(n);
   for (int i = 0; i < n; ++i) {
-    cell[i] = {static_cast<int>(std::floor(pts[i].x() * inv)), static_cast<int>(std::floor(pts[i].y() * inv)),
+    cell[i] = {static_cast<int>(std::floor(pts[i].x() * inv)),
+               static_cast<int>(std::floor(pts[i].y() * inv)),
                static_cast<int>(std::floor(pts[i].z() * inv))};
     order[i] = {PackCell(cell[i][0], cell[i][1], cell[i][2]), i};
   }
@@ -245,7 +249,8 @@ std::vector<std::vector<int>> EuclideanClusters(const Points& pts, float toleran
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dz = -1; dz <= 1; ++dz) {
-            CellTable::Cell* r = table.Find(PackCell(cell[a][0] + dx, cell[a][1] + dy, cell[a][2] + dz));
+            CellTable::Cell* r =
+                table.Find(PackCell(cell[a][0] + dx, cell[a][1] + dy, cell[a][2] + dz));
             if (r == nullptr) continue;
             // take() moves the taken point to the front, behind `undone`: what is at k afterwards
             // was already looked at, so k simply goes on.
@@ -307,8 +312,10 @@ ClusterStats Describe(const Points& pts, const std::vector<int>& idx, const Plan
   if (idx.empty()) return s;
   // An orthonormal basis (e1, e2) of the floor plane.
   const Eigen::Vector3f n = floor.n;
-  const Eigen::Vector3f e1 = (std::fabs(n.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitZ())
-                                 .cross(n).normalized();
+  const Eigen::Vector3f e1 =
+      (std::fabs(n.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitZ())
+          .cross(n)
+          .normalized();
   const Eigen::Vector3f e2 = n.cross(e1);
   s.bbox_min = s.bbox_max = pts[idx[0]];
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();

@@ -5,12 +5,11 @@
 // z back-projects to x = (u − cx)·z/fx, y = (cy − v)·z/fy (image rows grow downwards).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace deixis::seg {
 
@@ -37,8 +36,8 @@ std::optional<Plane> PlaneFromPoints(const Eigen::Vector3f& a, const Eigen::Vect
                                      const Eigen::Vector3f& c);
 
 struct RansacOptions {
-  float threshold_m = 0.02f;       // inlier distance
-  float confidence = 0.99f;        // adaptive stopping: stop when this sure of the best model
+  float threshold_m = 0.02f;  // inlier distance
+  float confidence = 0.99f;   // adaptive stopping: stop when this sure of the best model
   int max_iterations = 500;
   // Only planes whose normal is within this angle of `axis` are candidates (the floor).
   float max_tilt_deg = 15.0f;
@@ -65,8 +64,8 @@ std::optional<Plane> FitLeastSquares(const Points& pts);
 void VoxelDownsample(const Points& pts, float voxel, Points* out);
 
 // Points within `radius` of `center`, keeping those more than `min_height` above `floor`.
-void CropAboveFloor(const Points& pts, const Eigen::Vector3f& center, float radius, const Plane& floor,
-                    float min_height, Points* out);
+void CropAboveFloor(const Points& pts, const Eigen::Vector3f& center, float radius,
+                    const Plane& floor, float min_height, Points* out);
 
 // Euclidean cluster extraction (paper 2.1.5): connected components of the graph joining points
 // closer than `tolerance`, kept when their size is in [min_size, max_size]. Uses a hash grid of
@@ -77,8 +76,8 @@ std::vector<std::vector<int>> EuclideanClusters(const Points& pts, float toleran
 struct ClusterStats {
   Eigen::Vector3f centroid{0, 0, 0};
   Eigen::Vector3f bbox_min{0, 0, 0}, bbox_max{0, 0, 0};
-  float hull_area = 0;                 // m², of the points projected on the floor plane
-  std::vector<Eigen::Vector3f> hull;   // hull vertices, on the floor plane
+  float hull_area = 0;                // m², of the points projected on the floor plane
+  std::vector<Eigen::Vector3f> hull;  // hull vertices, on the floor plane
   int points = 0;
 };
 ClusterStats Describe(const Points& pts, const std::vector<int>& idx, const Plane& floor);

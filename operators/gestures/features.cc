@@ -47,8 +47,8 @@ ArmFeatures ComputeArm(const kinect::Skeleton& s, Side side, const ArmFeatureOpt
   if (!std::isfinite(f.elbow_angle)) return f;  // degenerate arm (two joints at one point)
   f.neck_hand = (s.joint[Joint::kNeck] - s.joint[hand]).cast<double>().norm();
   if (opt.normalize_wave_distance) {
-    const float arm = (s.joint[shoulder] - s.joint[elbow]).norm() +
-                      (s.joint[elbow] - s.joint[hand]).norm();
+    const float arm =
+        (s.joint[shoulder] - s.joint[elbow]).norm() + (s.joint[elbow] - s.joint[hand]).norm();
     if (!(arm > 1e-3f)) return f;
     f.neck_hand /= arm;
   }

@@ -1,9 +1,8 @@
 // Gesture-specific features of paper section 2.1.1, as plain logic (no runtime types).
 #pragma once
 
-#include <cstdint>
-
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "operators/body/kinect.h"
 
@@ -19,11 +18,11 @@ struct ArmFeatureOptions {
 };
 
 struct ArmFeatures {
-  bool valid = false;      // false: a needed joint was not tracked or not finite
-  float neck_hand = 0;     // δw = |neck − hand|
-  float elbow_angle = 0;   // θw = θp = angle(elbow→shoulder, elbow→hand), radians in [0, π]
-  float hip_hand = 0;      // δp = |hand − hip| on the same side
-  Eigen::Vector3f hand{0, 0, 0};   // ρp
+  bool valid = false;     // false: a needed joint was not tracked or not finite
+  float neck_hand = 0;    // δw = |neck − hand|
+  float elbow_angle = 0;  // θw = θp = angle(elbow→shoulder, elbow→hand), radians in [0, π]
+  float hip_hand = 0;     // δp = |hand − hip| on the same side
+  Eigen::Vector3f hand{0, 0, 0};  // ρp
   Eigen::Vector3f elbow{0, 0, 0};
   Eigen::Vector3f shoulder{0, 0, 0};
 };
@@ -51,7 +50,7 @@ ArmFeatures ComputeArm(const kinect::Skeleton& s, Side side, const ArmFeatureOpt
 class FaceFeatureSampler {
  public:
   struct Sample {
-    bool valid = false;   // false on non-sampled frames, missing faces and after a gap
+    bool valid = false;  // false on non-sampled frames, missing faces and after a gap
     int8_t pitch = 0, roll = 0, yaw = 0;
   };
   FaceFeatureSampler(int every_f_frames, float threshold_deg)

@@ -4,9 +4,8 @@
 // offline evaluation consume it.
 #pragma once
 
-#include <cstdint>
-
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "operators/body/kinect.h"
 
@@ -23,9 +22,9 @@ struct ArmInput {
 };
 
 struct FrameInput {
-  int64_t index = 0;       // frame index in the stream, strictly increasing
+  int64_t index = 0;  // frame index in the stream, strictly increasing
   ArmInput left, right;
-  bool face_valid = false; // a sampled frame of eq. 1 with a face
+  bool face_valid = false;  // a sampled frame of eq. 1 with a face
   int8_t pitch = 0, roll = 0, yaw = 0;
   kinect::FaceAngles face;  // the raw angles, every frame (method "swings")
   // The head joint about the neck, from the skeleton (degrees): forward pitch and sideways tilt.

@@ -35,23 +35,29 @@ DtwBank::DtwBank(const GestureParams& p, unsigned kinds)
       kinds_(kinds),
       merge_gap_(p.merge_gap_frames),
       nod_swings_max_(p.nod.swings.max_swing_frames),
-      // A pause of up to a swing's length between the swings of a waving does not end it (UTKinect's
-      // subjects rest their arms at the sides or over the head between waves).
-      wave_merge_gap_(p.wave.method != "dtw" ? std::max<int64_t>(p.merge_gap_frames, p.wave.swings.max_swing_frames)
-                                             : p.merge_gap_frames) {
+      // A pause of up to a swing's length between the swings of a waving does not end it
+      // (UTKinect's subjects rest their arms at the sides or over the head between waves).
+      wave_merge_gap_(p.wave.method != "dtw"
+                          ? std::max<int64_t>(p.merge_gap_frames, p.wave.swings.max_swing_frames)
+                          : p.merge_gap_frames) {
   for (auto& k : last_end_)
     for (auto& a : k) a = -1000000;
   const int64_t gap = p.max_gap_frames, face_gap = p.max_gap_frames + p.face.every_f;
-  rec_.push_back({Kind::kWave, Side::kLeft, dtw::StreamingDtw(p.wave.model, WaveDistance(p.wave.alpha), p.wave.mu), gap});
-  rec_.push_back({Kind::kWave, Side::kRight, dtw::StreamingDtw(p.wave.model, WaveDistance(p.wave.alpha), p.wave.mu), gap});
-  rec_.push_back({Kind::kNod, Side::kNone, dtw::StreamingDtw(p.nod.model, HeadDistance(), p.nod.mu), face_gap});
-  rec_.push_back({Kind::kNegate, Side::kNone, dtw::StreamingDtw(p.negate.model, HeadDistance(), p.negate.mu), face_gap});
+  rec_.push_back({Kind::kWave, Side::kLeft,
+                  dtw::StreamingDtw(p.wave.model, WaveDistance(p.wave.alpha), p.wave.mu), gap});
+  rec_.push_back({Kind::kWave, Side::kRight,
+                  dtw::StreamingDtw(p.wave.model, WaveDistance(p.wave.alpha), p.wave.mu), gap});
+  rec_.push_back({Kind::kNod, Side::kNone, dtw::StreamingDtw(p.nod.model, HeadDistance(), p.nod.mu),
+                  face_gap});
+  rec_.push_back({Kind::kNegate, Side::kNone,
+                  dtw::StreamingDtw(p.negate.model, HeadDistance(), p.negate.mu), face_gap});
 }
 
 void DtwBank::Emit(Detection d, std::vector<Detection>* out) {
   // Waves of the two hands are one gesture; nod and negate have no arm.
   int64_t& last = last_end_[static_cast<int>(d.kind)][0];
-  if (d.begin - last <= (d.kind == Kind::kWave ? wave_merge_gap_ : merge_gap_)) d.continuation = true;
+  if (d.begin - last <= (d.kind == Kind::kWave ? wave_merge_gap_ : merge_gap_))
+    d.continuation = true;
   last = std::max(last, d.end);
   out->push_back(d);
 }
@@ -62,7 +68,8 @@ void DtwBank::Report(Recogniser& r, const dtw::Match& m, int64_t at, std::vector
   Emit({r.kind, r.arm, m.begin, m.end, m.cost, at, false, conf}, out);
 }
 
-void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s, std::vector<Detection>* out) {
+void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s,
+                   std::vector<Detection>* out) {
   // A long loss of tracking: what came before cannot continue into what comes after.
   if (r.last >= 0 && index - r.last > r.max_gap) {
     if (auto m = r.dtw.Flush()) Report(r, *m, index, out);
@@ -83,8 +90,10 @@ void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
     HandSwing(left_swings_, Side::kLeft, f, out);
     HandSwing(right_swings_, Side::kRight, f, out);
   }
-  if (wave && wave_dtw_ && f.left.valid) Feed(rec_[0], f.index, {f.left.neck_hand, f.left.elbow_angle, 0}, out);
-  if (wave && wave_dtw_ && f.right.valid) Feed(rec_[1], f.index, {f.right.neck_hand, f.right.elbow_angle, 0}, out);
+  if (wave && wave_dtw_ && f.left.valid)
+    Feed(rec_[0], f.index, {f.left.neck_hand, f.left.elbow_angle, 0}, out);
+  if (wave && wave_dtw_ && f.right.valid)
+    Feed(rec_[1], f.index, {f.right.neck_hand, f.right.elbow_angle, 0}, out);
   if (swings_) {
     if (kinds_ & (1u << static_cast<int>(Kind::kNod))) {
       // The head joint's pitch counts while the face has been seen within the last swing: a person
@@ -123,17 +132,20 @@ void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
 void DtwBank::Swings(HeadSwings&, Kind kind, const std::vector<HeadSwings::Event>& ev,
                      std::vector<Detection>* out) {
   for (const auto& e : ev)
-    Emit({kind, Side::kNone, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded, e.confidence},
+    Emit({kind, Side::kNone, e.begin, e.end, 0.0f, e.end, e.type == HeadSwings::Event::Type::kEnded,
+          e.confidence},
          out);
 }
 
 void DtwBank::WaveEvents(Side side, std::vector<Detection>* out) {
   for (const auto& e : wave_scratch_)
-    Emit({Kind::kWave, side, e.begin, e.end, 0.0f, e.end, e.type == WaveSwings::Event::Type::kEnded, e.confidence},
+    Emit({Kind::kWave, side, e.begin, e.end, 0.0f, e.end, e.type == WaveSwings::Event::Type::kEnded,
+          e.confidence},
          out);
 }
 
-void DtwBank::HandSwing(WaveSwings& w, Side side, const FrameInput& f, std::vector<Detection>* out) {
+void DtwBank::HandSwing(WaveSwings& w, Side side, const FrameInput& f,
+                        std::vector<Detection>* out) {
   const ArmInput& a = side == Side::kLeft ? f.left : f.right;
   const ArmInput& other = side == Side::kLeft ? f.right : f.left;
   WaveSwings::Sample s;
@@ -153,7 +165,8 @@ void DtwBank::HandSwing(WaveSwings& w, Side side, const FrameInput& f, std::vect
 
 void DtwBank::Flush(std::vector<Detection>* out) {
   if (wave_swings_)
-    for (auto [w, side] : {std::pair{&left_swings_, Side::kLeft}, std::pair{&right_swings_, Side::kRight}}) {
+    for (auto [w, side] :
+         {std::pair{&left_swings_, Side::kLeft}, std::pair{&right_swings_, Side::kRight}}) {
       wave_scratch_.clear();
       w->Flush(&wave_scratch_);
       WaveEvents(side, out);

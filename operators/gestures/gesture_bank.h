@@ -3,11 +3,10 @@
 // the offline evaluation both drive it. The static pointing detector is point_detector.h.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "operators/body/kinect.h"
 #include "operators/gestures/frame_input.h"
@@ -20,9 +19,9 @@ namespace deixis::gestures {
 struct Detection {
   Kind kind;
   Side arm;
-  int64_t begin, end;     // frame indices, inclusive
-  float cost;             // DTW cost (0 for the swing recognisers and pointing)
-  int64_t reported_at;    // frame index at which it was known
+  int64_t begin, end;   // frame indices, inclusive
+  float cost;           // DTW cost (0 for the swing recognisers and pointing)
+  int64_t reported_at;  // frame index at which it was known
   // True when it begins within `merge_gap_frames` of the previous match of the same recogniser:
   // the same gesture going on (a wave is several oscillations, each matching the model). The
   // first match is the gesture; continuations only extend its end.
@@ -60,7 +59,8 @@ class DtwBank {
   // detection of the same gesture and arm, whichever recogniser made that one.
   void Emit(Detection d, std::vector<Detection>* out);
   int64_t last_end_[4][3];
-  void Swings(HeadSwings& h, Kind kind, const std::vector<HeadSwings::Event>& ev, std::vector<Detection>* out);
+  void Swings(HeadSwings& h, Kind kind, const std::vector<HeadSwings::Event>& ev,
+              std::vector<Detection>* out);
   std::vector<Recogniser> rec_;
   void HandSwing(WaveSwings& w, Side side, const FrameInput& f, std::vector<Detection>* out);
   void WaveEvents(Side side, std::vector<Detection>* out);

@@ -1,10 +1,9 @@
 #include "operators/gestures/gesture_params.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -20,8 +19,8 @@ std::vector<dtw::Feature> ReadModel(const YAML::Node& n, int dims, const std::st
     throw std::runtime_error(what + ": `model` must be a non-empty list of frames");
   for (const auto& row : n) {
     if (!row.IsSequence() || static_cast<int>(row.size()) != dims)
-      throw std::runtime_error(fmt::format("{}: line {}: a model frame has {} values", what,
-                                           row.Mark().line + 1, dims));
+      throw std::runtime_error(
+          fmt::format("{}: line {}: a model frame has {} values", what, row.Mark().line + 1, dims));
     dtw::Feature f{0, 0, 0};
     for (int k = 0; k < dims; ++k) f[k] = row[k].as<float>();
     out.push_back(f);
@@ -43,7 +42,8 @@ ModelSource ReadSource(const YAML::Node& n, const std::string& params_path) {
   ModelSource s;
   s.path = n["path"].as<std::string>();
   if (std::filesystem::path(s.path).is_relative())
-    s.path = (std::filesystem::path(params_path).parent_path() / s.path).lexically_normal().string();
+    s.path =
+        (std::filesystem::path(params_path).parent_path() / s.path).lexically_normal().string();
   if (n["begin"]) s.begin = n["begin"].as<int>();
   if (n["end"]) s.end = n["end"].as<int>();
   return s;
@@ -51,7 +51,8 @@ ModelSource ReadSource(const YAML::Node& n, const std::string& params_path) {
 
 void WriteSource(YAML::Emitter& e, const ModelSource& s, const std::string& params_path) {
   std::error_code ec;
-  std::filesystem::path dir = std::filesystem::absolute(std::filesystem::path(params_path)).parent_path();
+  std::filesystem::path dir =
+      std::filesystem::absolute(std::filesystem::path(params_path)).parent_path();
   std::filesystem::path rel = std::filesystem::relative(std::filesystem::absolute(s.path), dir, ec);
   e << YAML::Key << "source" << YAML::Value << YAML::Flow << YAML::BeginMap;
   e << YAML::Key << "path" << YAML::Value << (ec || rel.empty() ? s.path : rel.string());
@@ -64,7 +65,8 @@ Status Range(const ModelSource& src, size_t n, size_t* b, size_t* e) {
   *b = src.begin > 0 ? static_cast<size_t>(src.begin - 1) : 0;
   *e = src.end > 0 ? static_cast<size_t>(src.end - 1) : n - 1;
   if (*b > *e || *e >= n)
-    return InvalidArgument(fmt::format("{}: frames {}-{} are outside 1-{}", src.path, src.begin, src.end, n));
+    return InvalidArgument(
+        fmt::format("{}: frames {}-{} are outside 1-{}", src.path, src.begin, src.end, n));
   return OkStatus();
 }
 
@@ -79,17 +81,20 @@ Status BuildWaveModel(const ModelSource& src, bool normalize, std::vector<dtw::F
   opt.normalize_wave_distance = normalize;
   out->clear();
   for (size_t i = b; i <= e; ++i) {
-    const features::ArmFeatures a = features::ComputeArm(r.frames[i].skeleton, features::Side::kRight, opt);
+    const features::ArmFeatures a =
+        features::ComputeArm(r.frames[i].skeleton, features::Side::kRight, opt);
     if (a.valid) out->push_back({a.neck_hand, a.elbow_angle, 0});
   }
-  if (out->size() < 2) return DataLoss(fmt::format("{}: fewer than 2 usable wave frames", src.path));
+  if (out->size() < 2)
+    return DataLoss(fmt::format("{}: fewer than 2 usable wave frames", src.path));
   return OkStatus();
 }
 
 Status LoadFaceAngles(const ModelSource& src, std::vector<kinect::FaceAngles>* out) {
   ingest::Recording r;
   DEIXIS_RETURN_IF_ERROR(ingest::ReadHr2iRecording(src.path, &r));
-  if (!r.has_faces) return NotFound(fmt::format("{}: a face model needs the _faces.csv beside it", src.path));
+  if (!r.has_faces)
+    return NotFound(fmt::format("{}: a face model needs the _faces.csv beside it", src.path));
   size_t b, e;
   DEIXIS_RETURN_IF_ERROR(Range(src, r.frames.size(), &b, &e));
   out->clear();
@@ -97,7 +102,8 @@ Status LoadFaceAngles(const ModelSource& src, std::vector<kinect::FaceAngles>* o
   return OkStatus();
 }
 
-std::vector<dtw::Feature> FaceModel(const std::vector<kinect::FaceAngles>& faces, const FaceParams& p) {
+std::vector<dtw::Feature> FaceModel(const std::vector<kinect::FaceAngles>& faces,
+                                    const FaceParams& p) {
   features::FaceFeatureSampler s(p.every_f, p.threshold_deg);
   std::vector<dtw::Feature> out;
   for (const auto& f : faces) {
@@ -117,13 +123,15 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     if (w["normalize"]) p.wave.normalize = w["normalize"].as<bool>();
     if (w["method"]) p.wave.method = w["method"].as<std::string>();
     if (p.wave.method != "dtw" && p.wave.method != "swings" && p.wave.method != "both")
-      return InvalidArgument(fmt::format("{}: wave method '{}': use dtw, swings or both", path, p.wave.method));
+      return InvalidArgument(
+          fmt::format("{}: wave method '{}': use dtw, swings or both", path, p.wave.method));
     if (auto sw = w["swings"]) {
       if (sw["amplitude_cm"])
-        return InvalidArgument(fmt::format("{}: wave.swings has `amplitude_cm`, the parameters of the first hand-swing "
-                                           "recogniser; the wave recogniser changed (wave_swings.h): retrain with "
-                                           "deixis train",
-                                           path));
+        return InvalidArgument(fmt::format(
+            "{}: wave.swings has `amplitude_cm`, the parameters of the first hand-swing "
+            "recogniser; the wave recogniser changed (wave_swings.h): retrain with "
+            "deixis train",
+            path));
       WaveSwingParams& ws = p.wave.swings;
       ws.amplitude_m = sw["amplitude_m"].as<float>();
       ws.min_swings = sw["min_swings"].as<int>();
@@ -136,14 +144,16 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
       if (sw["arc_dominance"]) ws.arc_dominance = sw["arc_dominance"].as<float>();
       if (sw["sweep_min_height_m"]) ws.sweep_min_height_m = sw["sweep_min_height_m"].as<float>();
       if (sw["sweep_dominance"]) ws.sweep_dominance = sw["sweep_dominance"].as<float>();
-      if (!(ws.amplitude_m > 0) || ws.min_swings < 1 || ws.max_swing_frames < 2 || !std::isfinite(ws.min_height_m) ||
-          !(ws.dominance >= 0) || !(ws.forward_dominance >= 0) || !std::isfinite(ws.arc_min_height_m) ||
-          !(ws.arc_dominance >= 0) || !(ws.sweep_dominance >= 0) || !std::isfinite(ws.arc_dominance) ||
+      if (!(ws.amplitude_m > 0) || ws.min_swings < 1 || ws.max_swing_frames < 2 ||
+          !std::isfinite(ws.min_height_m) || !(ws.dominance >= 0) || !(ws.forward_dominance >= 0) ||
+          !std::isfinite(ws.arc_min_height_m) || !(ws.arc_dominance >= 0) ||
+          !(ws.sweep_dominance >= 0) || !std::isfinite(ws.arc_dominance) ||
           !std::isfinite(ws.sweep_dominance) || !std::isfinite(ws.sweep_min_height_m))
-        return InvalidArgument(fmt::format("{}: wave.swings: amplitude_m > 0, min_swings >= 1, max_swing_frames >= 2, "
-                                           "dominance, forward_dominance, arc_dominance and sweep_dominance >= 0, "
-                                           "heights finite",
-                                           path));
+        return InvalidArgument(
+            fmt::format("{}: wave.swings: amplitude_m > 0, min_swings >= 1, max_swing_frames >= 2, "
+                        "dominance, forward_dominance, arc_dominance and sweep_dominance >= 0, "
+                        "heights finite",
+                        path));
     }
     if (w["source"]) {
       p.wave.source = ReadSource(w["source"], path);
@@ -153,7 +163,8 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     auto f = root["face"];
     if (f["method"]) p.face.method = f["method"].as<std::string>();
     if (p.face.method != "paper" && p.face.method != "swings")
-      return InvalidArgument(fmt::format("{}: face method '{}': use paper or swings", path, p.face.method));
+      return InvalidArgument(
+          fmt::format("{}: face method '{}': use paper or swings", path, p.face.method));
     p.face.every_f = f["every_f"].as<int>();
     p.face.threshold_deg = f["threshold_deg"].as<float>();
     for (auto [name, head] : {std::pair{"nod", &p.nod}, std::pair{"negate", &p.negate}}) {
@@ -170,14 +181,17 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
         head->swings.dominance = sw["dominance"].as<float>();
         if (sw["median"]) head->swings.median = sw["median"].as<int>();
         if (head->swings.median != 1 && head->swings.median != 3)
-          return InvalidArgument(fmt::format("{}: {}.swings.median {}: 1 (off) or 3", path, name, head->swings.median));
+          return InvalidArgument(fmt::format("{}: {}.swings.median {}: 1 (off) or 3", path, name,
+                                             head->swings.median));
       }
       if (root[name]["signal"]) {
         if (head == &p.negate)
-          return InvalidArgument(fmt::format("{}: negate.signal: a shake is always the face yaw; remove it", path));
+          return InvalidArgument(
+              fmt::format("{}: negate.signal: a shake is always the face yaw; remove it", path));
         head->signal = root[name]["signal"].as<std::string>();
         if (head->signal != "head" && head->signal != "face" && head->signal != "either")
-          return InvalidArgument(fmt::format("{}: nod.signal '{}': use head, face or either", path, head->signal));
+          return InvalidArgument(
+              fmt::format("{}: nod.signal '{}': use head, face or either", path, head->signal));
       }
     }
     auto pt = root["point"];
@@ -190,7 +204,8 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     if (root["merge_gap_frames"]) p.merge_gap_frames = root["merge_gap_frames"].as<int>();
     if (root["provenance"]) p.provenance = root["provenance"].as<std::string>();
     if (p.face.every_f < 1 || p.point.frames < 1 || !(p.wave.alpha >= 0 && p.wave.alpha <= 1))
-      return InvalidArgument(fmt::format("{}: every_f and frames must be >= 1, alpha in [0, 1]", path));
+      return InvalidArgument(
+          fmt::format("{}: every_f and frames must be >= 1, alpha in [0, 1]", path));
     // Thresholds are numbers a detector can compare with: NaN passes no comparison and, in a
     // threshold, silently turns a test off (or on).
     auto finite = [](std::initializer_list<float> v) {
@@ -198,21 +213,24 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
         if (!std::isfinite(x)) return false;
       return true;
     };
-    if (!finite({p.wave.mu, p.face.threshold_deg, p.nod.mu, p.negate.mu, p.point.min_hand_hip_m, p.point.min_elbow_rad,
-                 p.point.max_hand_step_m}) ||
+    if (!finite({p.wave.mu, p.face.threshold_deg, p.nod.mu, p.negate.mu, p.point.min_hand_hip_m,
+                 p.point.min_elbow_rad, p.point.max_hand_step_m}) ||
         !(p.wave.mu >= 0) || !(p.point.max_hand_step_m > 0))
-      return InvalidArgument(fmt::format("{}: mu, threshold_deg, min_hand_hip_m, min_elbow_rad and max_hand_step_m must "
-                                         "be finite (mu >= 0, max_hand_step_m > 0)",
-                                         path));
+      return InvalidArgument(fmt::format(
+          "{}: mu, threshold_deg, min_hand_hip_m, min_elbow_rad and max_hand_step_m must "
+          "be finite (mu >= 0, max_hand_step_m > 0)",
+          path));
     for (const HeadParams* head : {&p.nod, &p.negate}) {
       const SwingParams& sw = head->swings;
-      if (!(sw.amplitude_deg > 0 && sw.amplitude_deg < 360) || sw.min_swings < 1 || sw.max_swing_frames < 2 ||
-          !(sw.dominance > 0 && std::isfinite(sw.dominance)))
-        return InvalidArgument(fmt::format("{}: {}.swings: amplitude_deg in (0, 360), min_swings >= 1, "
-                                           "max_swing_frames >= 2, dominance > 0 and finite",
-                                           path, head == &p.nod ? "nod" : "negate"));
+      if (!(sw.amplitude_deg > 0 && sw.amplitude_deg < 360) || sw.min_swings < 1 ||
+          sw.max_swing_frames < 2 || !(sw.dominance > 0 && std::isfinite(sw.dominance)))
+        return InvalidArgument(
+            fmt::format("{}: {}.swings: amplitude_deg in (0, 360), min_swings >= 1, "
+                        "max_swing_frames >= 2, dominance > 0 and finite",
+                        path, head == &p.nod ? "nod" : "negate"));
     }
-    if (!p.wave.source.empty()) DEIXIS_RETURN_IF_ERROR(BuildWaveModel(p.wave.source, p.wave.normalize, &p.wave.model));
+    if (!p.wave.source.empty())
+      DEIXIS_RETURN_IF_ERROR(BuildWaveModel(p.wave.source, p.wave.normalize, &p.wave.model));
     for (HeadParams* head : {&p.nod, &p.negate}) {
       if (head->source.empty()) continue;
       std::vector<kinect::FaceAngles> faces;
@@ -252,8 +270,12 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::Key << "forward_dominance" << YAML::Value << p.wave.swings.forward_dominance;
   e << YAML::Key << "arc_dominance" << YAML::Value << p.wave.swings.arc_dominance;
   e << YAML::Key << "sweep_min_height_m" << YAML::Value << p.wave.swings.sweep_min_height_m;
-  e << YAML::Key << "sweep_dominance" << YAML::Value << p.wave.swings.sweep_dominance << YAML::EndMap;
-  if (!p.wave.source.empty()) WriteSource(e, p.wave.source, path); else WriteModel(e, p.wave.model, 2);
+  e << YAML::Key << "sweep_dominance" << YAML::Value << p.wave.swings.sweep_dominance
+    << YAML::EndMap;
+  if (!p.wave.source.empty())
+    WriteSource(e, p.wave.source, path);
+  else
+    WriteModel(e, p.wave.model, 2);
   e << YAML::EndMap;
   e << YAML::Key << "face" << YAML::Value << YAML::Flow << YAML::BeginMap;
   e << YAML::Key << "method" << YAML::Value << p.face.method;
@@ -269,7 +291,10 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
     e << YAML::Key << "dominance" << YAML::Value << head->swings.dominance;
     e << YAML::Key << "median" << YAML::Value << head->swings.median << YAML::EndMap;
     if (head == &p.nod) e << YAML::Key << "signal" << YAML::Value << head->signal;
-    if (!head->source.empty()) WriteSource(e, head->source, path); else WriteModel(e, head->model, 3);
+    if (!head->source.empty())
+      WriteSource(e, head->source, path);
+    else
+      WriteModel(e, head->model, 3);
     e << YAML::EndMap;
   }
   e << YAML::Key << "point" << YAML::Value << YAML::Flow << YAML::BeginMap;

@@ -31,9 +31,9 @@ struct WaveParams {
   // δw divided by the arm length (paper 2.1.1 suggests it, its tests did not use it); the model
   // and the stream must agree, so it lives here.
   bool normalize = false;
-  float mu = 8.0f;        // μ_wave, DTW cost threshold (eq. 5)
-  float alpha = 0.3f;     // d = α|Δδw| + (1−α)|Δθw| (eq. 4)
-  ModelSource source;     // the right arm of this recording's frames
+  float mu = 8.0f;                  // μ_wave, DTW cost threshold (eq. 5)
+  float alpha = 0.3f;               // d = α|Δδw| + (1−α)|Δθw| (eq. 4)
+  ModelSource source;               // the right arm of this recording's frames
   std::vector<dtw::Feature> model;  // R_wave: (δw, θw) per frame
 };
 
@@ -41,15 +41,15 @@ struct FaceParams {
   // "paper": eq. 1 features and DTW against a template (Hamming, eq. 3);
   // "swings": the head-oscillation detector of head_swings.h (our improvement).
   std::string method = "paper";
-  int every_f = 1;        // F of eq. 1 (frames)
+  int every_f = 1;           // F of eq. 1 (frames)
   float threshold_deg = 10;  // D of eq. 1 (degrees)
 };
 
 struct HeadParams {
-  float mu = 8.0f;        // μ_nod or μ_negate (Hamming cost)
-  ModelSource source;     // a recording with its face file
+  float mu = 8.0f;                  // μ_nod or μ_negate (Hamming cost)
+  ModelSource source;               // a recording with its face file
   std::vector<dtw::Feature> model;  // R_g: (f_pitch, f_roll, f_yaw) per sample, for F and D above
-  SwingParams swings;     // for method "swings"
+  SwingParams swings;               // for method "swings"
   // Nods only (method "swings"): which head signal swings. "head": the skeleton's head joint about
   // the neck; "face": the face tracker's pitch, its losses at the nod's lowest point skipped over;
   // "either": both detectors run and the first to recognise the nod gives it. Shakes always use the
@@ -58,10 +58,11 @@ struct HeadParams {
 };
 
 struct PointParams {
-  float min_hand_hip_m = 0.3f;     // T_d (m)
-  float min_elbow_rad = 2.4f;      // T_ea (rad)
-  int frames = 10;                 // F_p (frames)
-  float max_hand_step_m = 0.04f;   // "d_E(ρ_i, ρ_{i−1}) ≈ 0": the largest hand step that is still (m)
+  float min_hand_hip_m = 0.3f;  // T_d (m)
+  float min_elbow_rad = 2.4f;   // T_ea (rad)
+  int frames = 10;              // F_p (frames)
+  float max_hand_step_m =
+      0.04f;  // "d_E(ρ_i, ρ_{i−1}) ≈ 0": the largest hand step that is still (m)
   // Not in eq. 8: the forearm (elbow to hand) may rise at most this far above the horizontal
   // (degrees). A point at something on the floor aims downwards (HuPBA: 25 ± 21° below the
   // horizontal); an arm held up in a straight-arm or two-handed wave is straight, far from the hip
@@ -78,7 +79,7 @@ struct GestureParams {
   // A match beginning within this many frames of the previous one of the same recogniser
   // continues that gesture (frames; not in the paper: its DTW stops at the first match).
   int merge_gap_frames = 10;
-  std::string provenance;   // what it was trained on, by which command
+  std::string provenance;  // what it was trained on, by which command
 };
 
 // Reads a parameter file and builds the models from their sources (paths relative to the file).
@@ -90,6 +91,7 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p);
 Status BuildWaveModel(const ModelSource& src, bool normalize, std::vector<dtw::Feature>* out);
 Status LoadFaceAngles(const ModelSource& src, std::vector<kinect::FaceAngles>* out);
 // Eq. 1 over a face recording: its samples for F and D.
-std::vector<dtw::Feature> FaceModel(const std::vector<kinect::FaceAngles>& faces, const FaceParams& p);
+std::vector<dtw::Feature> FaceModel(const std::vector<kinect::FaceAngles>& faces,
+                                    const FaceParams& p);
 
 }  // namespace deixis::gestures

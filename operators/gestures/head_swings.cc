@@ -16,7 +16,8 @@ float HeadSwings::Confidence() const {
 }
 
 void HeadSwings::EndGesture(std::vector<Event>* out) {
-  if (recognized_) out->push_back({Event::Type::kEnded, turns_.front().index, turns_.back().index, Confidence()});
+  if (recognized_)
+    out->push_back({Event::Type::kEnded, turns_.front().index, turns_.back().index, Confidence()});
   recognized_ = false;
   turns_.clear();
 }
@@ -28,13 +29,16 @@ void HeadSwings::Reset(std::vector<Event>* out) {
 }
 
 void HeadSwings::Flush(std::vector<Event>* out) {
-  if (!pending_.empty()) Process(pending_.back().index, pending_.back().v, pending_.back().other, out);
+  if (!pending_.empty())
+    Process(pending_.back().index, pending_.back().v, pending_.back().other, out);
   pending_.clear();
   Reset(out);
 }
 
 namespace {
-float Median3(float a, float b, float c) { return std::max(std::min(a, b), std::min(std::max(a, b), c)); }
+float Median3(float a, float b, float c) {
+  return std::max(std::min(a, b), std::min(std::max(a, b), c));
+}
 }  // namespace
 
 void HeadSwings::Push(int64_t index, bool valid, float v, float other, std::vector<Event>* out) {

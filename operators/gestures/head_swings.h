@@ -72,10 +72,10 @@ class HeadSwings {
   SwingParams p_;
   int64_t last_index_ = -1;
   bool have_extreme_ = false;
-  int direction_ = 0;           // +1 rising, -1 falling, 0 not yet known
-  Turn extreme_{0, 0};          // running extreme since the last turning point
-  Turn lo_{0, 0}, hi_{0, 0};    // before the first swing: the recent lowest and highest
-  std::vector<Turn> turns_;     // turning points of the current run of swings
+  int direction_ = 0;                    // +1 rising, -1 falling, 0 not yet known
+  Turn extreme_{0, 0};                   // running extreme since the last turning point
+  Turn lo_{0, 0}, hi_{0, 0};             // before the first swing: the recent lowest and highest
+  std::vector<Turn> turns_;              // turning points of the current run of swings
   float other_min_ = 0, other_max_ = 0;  // the other axis since the last turning point
   bool recognized_ = false;
 };

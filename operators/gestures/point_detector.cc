@@ -5,7 +5,8 @@
 
 namespace deixis::gestures {
 
-void PointDetector::Step(Hold& h, Side side, const ArmInput& a, int64_t index, std::vector<Event>* out) {
+void PointDetector::Step(Hold& h, Side side, const ArmInput& a, int64_t index,
+                         std::vector<Event>* out) {
   constexpr int64_t kMaxLostFrames = 2;
   auto end_hold = [&] {
     if (h.recognized) out->push_back({Event::Type::kEnded, side, h.begin, h.last});
@@ -17,7 +18,8 @@ void PointDetector::Step(Hold& h, Side side, const ArmInput& a, int64_t index, s
   }
   const Eigen::Vector3f forearm = a.hand - a.elbow;
   const float n = forearm.norm();
-  const bool aims_down = n > 1e-3f && forearm.y() / n <= std::sin(p_.max_rise_deg * static_cast<float>(M_PI) / 180.0f);
+  const bool aims_down =
+      n > 1e-3f && forearm.y() / n <= std::sin(p_.max_rise_deg * static_cast<float>(M_PI) / 180.0f);
   const bool pose = a.hip_hand > p_.min_hand_hip_m && a.elbow_angle > p_.min_elbow_rad && aims_down;
   const bool still = h.count == 0 || (a.hand - h.hand).norm() <= p_.max_hand_step_m;
   if (!pose || !still || (h.count > 0 && index - h.last > kMaxLostFrames + 1)) {

@@ -2,10 +2,9 @@
 // and the offline evaluation drive it.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "operators/gestures/frame_input.h"
 #include "operators/gestures/gesture_params.h"

@@ -30,9 +30,9 @@ std::optional<Match> StreamingDtw::Push(int64_t t, const Feature& s, std::option
   const size_t m = ref_.size();
   if (m == 0) return std::nullopt;
   // Row 0 is zero at every frame, with the path starting at this frame.
-  float below_cost = 0.0f;        // m_{i-1, j}   (row 0: 0)
+  float below_cost = 0.0f;  // m_{i-1, j}   (row 0: 0)
   int64_t below_start = t;
-  float diag_cost = 0.0f;         // m_{i-1, j-1} (row 0: 0, a path starting at this frame)
+  float diag_cost = 0.0f;  // m_{i-1, j-1} (row 0: 0, a path starting at this frame)
   int64_t diag_start = t;
   for (size_t i = 0; i < m; ++i) {
     const float left_cost = have_column_ ? cost_[i] : kInf;  // m_{i, j-1}

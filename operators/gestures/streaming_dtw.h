@@ -47,9 +47,9 @@ struct Distance {
 };
 
 struct Match {
-  int64_t begin = 0;  // stream index of the first frame of the match
-  int64_t end = 0;    // stream index of the last frame
-  float cost = 0;     // m_{m,end}
+  int64_t begin = 0;        // stream index of the first frame of the match
+  int64_t end = 0;          // stream index of the last frame
+  float cost = 0;           // m_{m,end}
   int64_t reported_at = 0;  // stream index at which it could be reported
 };
 
@@ -77,7 +77,7 @@ class StreamingDtw {
   std::vector<Feature> ref_;
   Distance dist_;
   float mu_;
-  std::vector<float> cost_, next_cost_;        // column j-1 and j, rows 1..m at [0..m-1]
+  std::vector<float> cost_, next_cost_;  // column j-1 and j, rows 1..m at [0..m-1]
   std::vector<int64_t> start_, next_start_;
   bool have_column_ = false;
   float cand_cost_ = kInf;

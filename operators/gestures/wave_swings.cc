@@ -37,17 +37,21 @@ bool WaveSwings::SwingCounts(size_t from, size_t to, float* travel) const {
     zmax = std::max(zmax, buf_[k].z);
   }
   const float dx = b.x - a.x, dox = b.ox - a.ox;  // NaN when the other hand was not tracked
-  const bool mirrored = std::isfinite(dox) && dx * dox < 0 && std::fabs(dox) >= 0.5f * std::fabs(dx);
+  const bool mirrored =
+      std::isfinite(dox) && dx * dox < 0 && std::fabs(dox) >= 0.5f * std::fabs(dx);
   if (*travel < p_.forward_dominance * (zmax - zmin)) return false;
   const float rise = hmax - hmin;
-  if (hmax >= p_.arc_min_height_m) return *travel >= p_.arc_dominance * rise;  // an arc, not a stroke
-  if (mirrored) return false;                                                 // a clap
-  if (hmin >= p_.min_height_m && *travel >= p_.dominance * rise) return true;   // held up
-  return p_.sweep_dominance > 0 && hmin >= p_.sweep_min_height_m && *travel >= p_.sweep_dominance * rise;  // a sweep
+  if (hmax >= p_.arc_min_height_m)
+    return *travel >= p_.arc_dominance * rise;  // an arc, not a stroke
+  if (mirrored) return false;                   // a clap
+  if (hmin >= p_.min_height_m && *travel >= p_.dominance * rise) return true;  // held up
+  return p_.sweep_dominance > 0 && hmin >= p_.sweep_min_height_m &&
+         *travel >= p_.sweep_dominance * rise;  // a sweep
 }
 
 void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
-  if (!s.valid || !s.hand.allFinite() || !s.shoulder.allFinite() || !s.up.allFinite() || !s.lateral.allFinite())
+  if (!s.valid || !s.hand.allFinite() || !s.shoulder.allFinite() || !s.up.allFinite() ||
+      !s.lateral.allFinite())
     return;
   // Tracking lost for longer than half a swing: what came before does not go on after it.
   if (last_index_ >= 0 && index - last_index_ > p_.max_swing_frames / 2 + 1) Flush(out);
@@ -56,8 +60,9 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
   const Eigen::Vector3f forward = s.up.cross(s.lateral);
   const Eigen::Vector3f d = s.hand - s.shoulder;
   const Point pt{index, d.dot(s.lateral), d.dot(s.up), d.dot(forward),
-                 s.other_valid && s.other_hand.allFinite() ? (s.other_hand - s.shoulder).dot(s.lateral)
-                                                           : std::numeric_limits<float>::quiet_NaN()};
+                 s.other_valid && s.other_hand.allFinite()
+                     ? (s.other_hand - s.shoulder).dot(s.lateral)
+                     : std::numeric_limits<float>::quiet_NaN()};
   if (pt.h >= p_.min_height_m) {
     if (raised_since_ < 0) raised_since_ = index;
     raised_until_ = index;
@@ -116,7 +121,8 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
       ++swings_;
       travel_sum_ += travel;
       last_turn_ = buf_[extreme_].index;
-      confidence_ = std::clamp(1.0f - p_.amplitude_m * static_cast<float>(swings_) / travel_sum_, 0.0f, 1.0f);
+      confidence_ =
+          std::clamp(1.0f - p_.amplitude_m * static_cast<float>(swings_) / travel_sum_, 0.0f, 1.0f);
       if (!recognized_ && swings_ >= p_.min_swings) {
         recognized_ = true;
         begin_ = run_begin_;

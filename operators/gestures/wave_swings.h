@@ -16,8 +16,8 @@
 //  - A swing (one turning point to the next) counts when it lasts at most `max_swing_frames` and
 //    goes sideways more than forward: |Δx| ≥ `forward_dominance` · the range of z over it (a throw,
 //    a punch or a push goes forward; a straight arm waving over the head swings forward and back
-//    too, as far as half its sideways travel in MSR Action3D's high waves, so this is a loose test),
-//    and in one of two ways:
+//    too, as far as half its sideways travel in MSR Action3D's high waves, so this is a loose
+//    test), and in one of two ways:
 //     - an arc: the hand rises to `arc_min_height_m` above its shoulder during the swing. People
 //       wave with the whole arm in big arcs, from the hip to over the head and back (UTKinect's
 //       subjects with both arms, MSR Action3D's two-hand wave, one of the HuPBA test sequences
@@ -47,33 +47,32 @@
 //    just reaches the threshold, 0.5 for swings twice as wide, towards 1 for wide ones.
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
 
 namespace deixis::gestures {
 
 struct WaveSwingParams {
   float amplitude_m = 0.10f;
   int min_swings = 2;
-  int max_swing_frames = 30;   // at the 30 Hz the readers and the sensor give
+  int max_swing_frames = 30;  // at the 30 Hz the readers and the sensor give
   float min_height_m = -0.10f;
   float dominance = 1.0f;
   float arc_min_height_m = 0.30f;
   float forward_dominance = 0.5f;
-  float arc_dominance = 0.0f;        // 0: any arc counts (the recogniser before it existed)
+  float arc_dominance = 0.0f;  // 0: any arc counts (the recogniser before it existed)
   float sweep_min_height_m = -0.35f;
-  float sweep_dominance = 0.0f;      // 0: no sweeps
+  float sweep_dominance = 0.0f;  // 0: no sweeps
 };
 
 class WaveSwings {
  public:
   struct Sample {
-    bool valid = false;           // the arm and its shoulder tracked
+    bool valid = false;  // the arm and its shoulder tracked
     Eigen::Vector3f hand{0, 0, 0}, shoulder{0, 0, 0};
-    bool other_valid = false;     // the other hand, for the mirror test
+    bool other_valid = false;  // the other hand, for the mirror test
     Eigen::Vector3f other_hand{0, 0, 0};
     Eigen::Vector3f up{0, 1, 0}, lateral{1, 0, 0};  // the body's axes (the sensor's when unknown)
   };
@@ -90,24 +89,24 @@ class WaveSwings {
   struct Point {
     int64_t index;
     float x, h, z;
-    float ox;          // the other hand's x (NaN when not tracked)
+    float ox;  // the other hand's x (NaN when not tracked)
   };
   void EndRun(std::vector<Event>* out);
   bool SwingCounts(size_t from, size_t to, float* travel) const;
   WaveSwingParams p_;
   int64_t last_index_ = -1;
-  int direction_ = 0;              // +1 x rising, -1 falling, 0 before the first turning point
-  std::vector<Point> buf_;         // frames since the last turning point (it is buf_[0] once known)
-  size_t extreme_ = 0;             // index into buf_ of the running extreme
-  size_t lo_ = 0, hi_ = 0;         // before the first turning point: the recent extremes
+  int direction_ = 0;       // +1 x rising, -1 falling, 0 before the first turning point
+  std::vector<Point> buf_;  // frames since the last turning point (it is buf_[0] once known)
+  size_t extreme_ = 0;      // index into buf_ of the running extreme
+  size_t lo_ = 0, hi_ = 0;  // before the first turning point: the recent extremes
   // The current run of counting swings.
   int swings_ = 0;
   float travel_sum_ = 0;
   int64_t run_begin_ = 0, last_turn_ = 0;
-  int64_t raised_since_ = -1;      // first frame of the current stretch with the hand raised
-  int64_t raised_until_ = -1;      // last frame with the hand raised
+  int64_t raised_since_ = -1;  // first frame of the current stretch with the hand raised
+  int64_t raised_until_ = -1;  // last frame with the hand raised
   bool recognized_ = false;
-  int64_t begin_ = 0;              // of the wave recognised
+  int64_t begin_ = 0;  // of the wave recognised
   float confidence_ = 0;
 };
 

@@ -1,10 +1,9 @@
 // The pointed floor location of paper 2.1.4 (eq. 9), as plain logic.
 #pragma once
 
+#include <Eigen/Core>
 #include <deque>
 #include <optional>
-
-#include <Eigen/Core>
 
 #include "operators/geometry/geometry.h"
 

@@ -1,18 +1,17 @@
 // What the robot is told and what it answers, apart from any robot: the commands the dialogue
-// issues (paper 2.2: the NAO speaks, waves back, gets off the Wifibot, walks to the object and shows
-// it; the base drives), the statuses a robot reports for them, and the interface a robot backend
-// fills (actuation's SimRobot today; a real robot's driver behind the same four calls).
+// issues (paper 2.2: the NAO speaks, waves back, gets off the Wifibot, walks to the object and
+// shows it; the base drives), the statuses a robot reports for them, and the interface a robot
+// backend fills (actuation's SimRobot today; a real robot's driver behind the same four calls).
 //
 // The RobotCommand and RobotStatus messages carry these as msg::RobotAction and msg::RobotState;
 // the one mapping between the two is here (FromMessage / ToMessage), by name, so that reordering
 // either enum cannot silently turn a "say" into a "drive to".
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "messages/robot_generated.h"
 
@@ -22,8 +21,8 @@ struct Command {
   // kStop halts every motion and speech where it is and drops what is queued: the dialogue never
   // issues it; a supervisor or an operator's panic button may.
   enum class Kind { kSay, kWaveBack, kDriveTo, kGetOff, kWalkTo, kShowObject, kStop } kind;
-  std::string text;                 // kSay
-  Eigen::Vector3f goal{0, 0, 0};    // kDriveTo, kWalkTo, kShowObject
+  std::string text;               // kSay
+  Eigen::Vector3f goal{0, 0, 0};  // kDriveTo, kWalkTo, kShowObject
 };
 
 const char* KindName(Command::Kind k);

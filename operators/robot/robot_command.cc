@@ -6,39 +6,67 @@ using Kind = Command::Kind;
 
 const char* KindName(Kind k) {
   switch (k) {
-    case Kind::kSay: return "say";
-    case Kind::kWaveBack: return "wave_back";
-    case Kind::kDriveTo: return "drive_to";
-    case Kind::kGetOff: return "get_off";
-    case Kind::kWalkTo: return "walk_to";
-    case Kind::kShowObject: return "show_object";
-    case Kind::kStop: return "stop";
+    case Kind::kSay:
+      return "say";
+    case Kind::kWaveBack:
+      return "wave_back";
+    case Kind::kDriveTo:
+      return "drive_to";
+    case Kind::kGetOff:
+      return "get_off";
+    case Kind::kWalkTo:
+      return "walk_to";
+    case Kind::kShowObject:
+      return "show_object";
+    case Kind::kStop:
+      return "stop";
   }
   return "?";
 }
 
 bool FromMessage(msg::RobotAction a, Kind* out) {
   switch (a) {
-    case msg::RobotAction::Say: *out = Kind::kSay; return true;
-    case msg::RobotAction::WaveBack: *out = Kind::kWaveBack; return true;
-    case msg::RobotAction::DriveTo: *out = Kind::kDriveTo; return true;
-    case msg::RobotAction::GetOff: *out = Kind::kGetOff; return true;
-    case msg::RobotAction::WalkTo: *out = Kind::kWalkTo; return true;
-    case msg::RobotAction::ShowObject: *out = Kind::kShowObject; return true;
-    case msg::RobotAction::Stop: *out = Kind::kStop; return true;
+    case msg::RobotAction::Say:
+      *out = Kind::kSay;
+      return true;
+    case msg::RobotAction::WaveBack:
+      *out = Kind::kWaveBack;
+      return true;
+    case msg::RobotAction::DriveTo:
+      *out = Kind::kDriveTo;
+      return true;
+    case msg::RobotAction::GetOff:
+      *out = Kind::kGetOff;
+      return true;
+    case msg::RobotAction::WalkTo:
+      *out = Kind::kWalkTo;
+      return true;
+    case msg::RobotAction::ShowObject:
+      *out = Kind::kShowObject;
+      return true;
+    case msg::RobotAction::Stop:
+      *out = Kind::kStop;
+      return true;
   }
   return false;
 }
 
 msg::RobotAction ToMessage(Kind k) {
   switch (k) {
-    case Kind::kSay: return msg::RobotAction::Say;
-    case Kind::kWaveBack: return msg::RobotAction::WaveBack;
-    case Kind::kDriveTo: return msg::RobotAction::DriveTo;
-    case Kind::kGetOff: return msg::RobotAction::GetOff;
-    case Kind::kWalkTo: return msg::RobotAction::WalkTo;
-    case Kind::kShowObject: return msg::RobotAction::ShowObject;
-    case Kind::kStop: return msg::RobotAction::Stop;
+    case Kind::kSay:
+      return msg::RobotAction::Say;
+    case Kind::kWaveBack:
+      return msg::RobotAction::WaveBack;
+    case Kind::kDriveTo:
+      return msg::RobotAction::DriveTo;
+    case Kind::kGetOff:
+      return msg::RobotAction::GetOff;
+    case Kind::kWalkTo:
+      return msg::RobotAction::WalkTo;
+    case Kind::kShowObject:
+      return msg::RobotAction::ShowObject;
+    case Kind::kStop:
+      return msg::RobotAction::Stop;
   }
   return msg::RobotAction::Say;  // unreachable: every kind is listed
 }
@@ -46,11 +74,16 @@ msg::RobotAction ToMessage(Kind k) {
 msg::RobotState ToMessage(Status::State s) {
   using S = Status::State;
   switch (s) {
-    case S::kAccepted: return msg::RobotState::Accepted;
-    case S::kProgress: return msg::RobotState::Progress;
-    case S::kCompleted: return msg::RobotState::Completed;
-    case S::kRefused: return msg::RobotState::Refused;
-    case S::kFailed: return msg::RobotState::Failed;
+    case S::kAccepted:
+      return msg::RobotState::Accepted;
+    case S::kProgress:
+      return msg::RobotState::Progress;
+    case S::kCompleted:
+      return msg::RobotState::Completed;
+    case S::kRefused:
+      return msg::RobotState::Refused;
+    case S::kFailed:
+      return msg::RobotState::Failed;
   }
   return msg::RobotState::Failed;
 }

@@ -25,9 +25,9 @@
 #include <vector>
 
 #include "graph/status.h"
-#include "operators/simulator/synthetic_scene.h"
 #include "operators/simulator/sim_body.h"
 #include "operators/simulator/sim_user.h"
+#include "operators/simulator/synthetic_scene.h"
 
 namespace deixis::sim {
 
@@ -43,16 +43,17 @@ struct Scenario {
   uint64_t seed = 1;
   Person person;
   std::vector<SceneObject> objects;
-  std::vector<Gesture> screenplay;     // at fixed times
-  std::vector<Gesture> after_done;     // start_s counted from the end of the robot's task
-  int meant_object = -1;               // the object of the (last) point
+  std::vector<Gesture> screenplay;  // at fixed times
+  std::vector<Gesture> after_done;  // start_s counted from the end of the robot's task
+  int meant_object = -1;            // the object of the (last) point
   UserParams user;
   Defaults style;
   int voice_pitch = 50, voice_wpm = 160;
-  std::vector<seg::Box> Boxes() const;  // the bottles and boxes, on the floor
-  std::vector<seg::Cylinder> Cylinders() const;  // the cans, on the floor
+  std::vector<seg::Box> Boxes() const;                   // the bottles and boxes, on the floor
+  std::vector<seg::Cylinder> Cylinders() const;          // the cans, on the floor
   std::vector<Eigen::Vector3f> ObjectPositions() const;  // footprint centres, on the floor
-  double LastScriptedEnd() const;      // when the last fixed-time step ends (with the style's durations)
+  double LastScriptedEnd()
+      const;  // when the last fixed-time step ends (with the style's durations)
 };
 
 // A malformed file fails with FILE:LINE: what.

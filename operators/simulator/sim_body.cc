@@ -1,10 +1,9 @@
 #include "operators/simulator/sim_body.h"
 
-#include <Eigen/Geometry>
-
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -16,14 +15,19 @@ using kinect::Joint;
 
 namespace {
 constexpr double kPi = M_PI;
-float Smooth(double x) { return static_cast<float>(x <= 0 ? 0 : x >= 1 ? 1 : 0.5 - 0.5 * std::cos(kPi * x)); }
+float Smooth(double x) {
+  return static_cast<float>(x <= 0 ? 0 : x >= 1 ? 1 : 0.5 - 0.5 * std::cos(kPi * x));
+}
 }  // namespace
 
 const char* WaveStyleName(WaveStyle w) {
   switch (w) {
-    case WaveStyle::kBentElbow: return "bent_elbow";
-    case WaveStyle::kStraightArm: return "straight_arm";
-    case WaveStyle::kTwoHanded: return "two_handed";
+    case WaveStyle::kBentElbow:
+      return "bent_elbow";
+    case WaveStyle::kStraightArm:
+      return "straight_arm";
+    case WaveStyle::kTwoHanded:
+      return "two_handed";
   }
   return "?";
 }
@@ -36,15 +40,16 @@ Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
   Defaults d;
   d.wave_hz = draw(pop.wave_hz, 0.5, 2.0);
   // A wave is at least one back-and-forth of the hand, beside the 0.4 s raise and lowering: the
-  // duration and the frequency are drawn apart (their spreads across people are measured apart), and
-  // a 1.2 s wave at 0.5 Hz, half a swing, is not one anybody makes.
+  // duration and the frequency are drawn apart (their spreads across people are measured apart),
+  // and a 1.2 s wave at 0.5 Hz, half a swing, is not one anybody makes.
   d.wave_s = draw(pop.wave_s, std::max(1.2, 0.8 + 1.0 / d.wave_hz), 4.0);
   const double u = std::uniform_real_distribution<double>(0, 1)(rng);
-  d.wave_style = u < pop.two_handed_share                               ? WaveStyle::kTwoHanded
+  d.wave_style = u < pop.two_handed_share                            ? WaveStyle::kTwoHanded
                  : u < pop.two_handed_share + pop.straight_arm_share ? WaveStyle::kStraightArm
-                                                                      : WaveStyle::kBentElbow;
-  d.wave_swing_rad = d.wave_style == WaveStyle::kBentElbow ? draw(pop.bent_swing_rad, 0.5, 2.2) / 2
-                                                           : draw(pop.straight_swing_rad, 0.3, 2.4) / 2;
+                                                                     : WaveStyle::kBentElbow;
+  d.wave_swing_rad = d.wave_style == WaveStyle::kBentElbow
+                         ? draw(pop.bent_swing_rad, 0.5, 2.2) / 2
+                         : draw(pop.straight_swing_rad, 0.3, 2.4) / 2;
   d.wave_centre_rad = draw(pop.straight_centre_rad, -0.3, 1.4);
   d.nod_s = draw(pop.nod_s, 1.5, 5.0);
   d.nod_hz = draw(pop.nod_hz, 0.4, 1.5);
@@ -59,14 +64,35 @@ Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
 }
 
 namespace {
-const char* const kSpreads[] = {"wave_s", "wave_hz", "bent_swing_rad", "straight_swing_rad", "straight_centre_rad",
-                                "nod_s", "nod_hz", "nod_face_deg", "shake_s", "shake_hz", "shake_face_deg",
-                                "point_hold_s", "point_elbow_rad", "point_hand_hip_m"};
+const char* const kSpreads[] = {"wave_s",
+                                "wave_hz",
+                                "bent_swing_rad",
+                                "straight_swing_rad",
+                                "straight_centre_rad",
+                                "nod_s",
+                                "nod_hz",
+                                "nod_face_deg",
+                                "shake_s",
+                                "shake_hz",
+                                "shake_face_deg",
+                                "point_hold_s",
+                                "point_elbow_rad",
+                                "point_hand_hip_m"};
 Population::Spread* SpreadOf(Population& p, const std::string& k) {
-  Population::Spread* all[] = {&p.wave_s, &p.wave_hz, &p.bent_swing_rad, &p.straight_swing_rad,
-                               &p.straight_centre_rad, &p.nod_s,
-                               &p.nod_hz, &p.nod_face_deg, &p.shake_s, &p.shake_hz, &p.shake_face_deg,
-                               &p.point_hold_s, &p.point_elbow_rad, &p.point_hand_hip_m};
+  Population::Spread* all[] = {&p.wave_s,
+                               &p.wave_hz,
+                               &p.bent_swing_rad,
+                               &p.straight_swing_rad,
+                               &p.straight_centre_rad,
+                               &p.nod_s,
+                               &p.nod_hz,
+                               &p.nod_face_deg,
+                               &p.shake_s,
+                               &p.shake_hz,
+                               &p.shake_face_deg,
+                               &p.point_hold_s,
+                               &p.point_elbow_rad,
+                               &p.point_hand_hip_m};
   for (size_t i = 0; i < std::size(kSpreads); ++i)
     if (k == kSpreads[i]) return all[i];
   return nullptr;
@@ -76,7 +102,8 @@ Population::Spread* SpreadOf(Population& p, const std::string& k) {
 Status ReadPopulation(const std::string& path, Population* out) {
   try {
     const YAML::Node root = YAML::LoadFile(path);
-    if (!root.IsMap()) return DataLoss(fmt::format("{}: not a population file (a map of figures)", path));
+    if (!root.IsMap())
+      return DataLoss(fmt::format("{}: not a population file (a map of figures)", path));
     Population p;
     for (const char* k : kSpreads) {
       const YAML::Node n = root[k];
@@ -89,11 +116,14 @@ Status ReadPopulation(const std::string& path, Population* out) {
         return DataLoss(fmt::format("{}: `{}` needs a finite mean and sd >= 0", path, k));
     }
     for (const char* k : {"straight_arm_share", "two_handed_share"})
-      if (!root[k] || !root[k].IsScalar()) return DataLoss(fmt::format("{}: `{}: SHARE` missing", path, k));
+      if (!root[k] || !root[k].IsScalar())
+        return DataLoss(fmt::format("{}: `{}: SHARE` missing", path, k));
     p.straight_arm_share = root["straight_arm_share"].as<double>();
     p.two_handed_share = root["two_handed_share"].as<double>();
-    if (!(p.straight_arm_share >= 0 && p.two_handed_share >= 0 && p.straight_arm_share + p.two_handed_share <= 1))
-      return DataLoss(fmt::format("{}: the wave style shares must be in [0, 1] and add up to at most 1", path));
+    if (!(p.straight_arm_share >= 0 && p.two_handed_share >= 0 &&
+          p.straight_arm_share + p.two_handed_share <= 1))
+      return DataLoss(
+          fmt::format("{}: the wave style shares must be in [0, 1] and add up to at most 1", path));
     if (root["provenance"]) p.provenance = root["provenance"].as<std::string>();
     *out = p;
     return OkStatus();
@@ -108,10 +138,11 @@ Status WritePopulation(const std::string& path, const Population& p) {
   Population check = p;
   for (const char* k : kSpreads)
     if (!std::isfinite(SpreadOf(check, k)->mean) || !std::isfinite(SpreadOf(check, k)->sd))
-      return InvalidArgument(fmt::format("{}: the data measure no `{}` (give recordings with every gesture and "
-                                         "wave style: hr2i_hupba for the head and the point, utkinect_action3d or "
-                                         "msr_action3d for straight-arm waves)",
-                                         path, k));
+      return InvalidArgument(
+          fmt::format("{}: the data measure no `{}` (give recordings with every gesture and "
+                      "wave style: hr2i_hupba for the head and the point, utkinect_action3d or "
+                      "msr_action3d for straight-arm waves)",
+                      path, k));
   if (!std::isfinite(p.straight_arm_share) || !std::isfinite(p.two_handed_share))
     return InvalidArgument(fmt::format("{}: the data measure no wave styles", path));
   std::ofstream f(path);
@@ -123,7 +154,8 @@ Status WritePopulation(const std::string& path, const Population& p) {
     const Population::Spread* sp = SpreadOf(q, k);
     f << fmt::format("{}: {{mean: {:.4f}, sd: {:.4f}}}\n", k, sp->mean, sp->sd);
   }
-  f << fmt::format("straight_arm_share: {:.4f}\ntwo_handed_share: {:.4f}\n", p.straight_arm_share, p.two_handed_share);
+  f << fmt::format("straight_arm_share: {:.4f}\ntwo_handed_share: {:.4f}\n", p.straight_arm_share,
+                   p.two_handed_share);
   if (!f) return Internal(fmt::format("{}: cannot write", path));
   return OkStatus();
 }
@@ -171,10 +203,14 @@ const Gesture& BodySim::Add(Gesture g) {
 double BodySim::DurationOf(const Gesture& g) const {
   if (g.duration_s > 0) return g.duration_s;
   switch (g.action) {
-    case Action::kWave: return d_.wave_s;
-    case Action::kNod: return d_.nod_s;
-    case Action::kShake: return d_.shake_s;
-    case Action::kPoint: return d_.point_hold_s + 2 * d_.point_raise_s;
+    case Action::kWave:
+      return d_.wave_s;
+    case Action::kNod:
+      return d_.nod_s;
+    case Action::kShake:
+      return d_.shake_s;
+    case Action::kPoint:
+      return d_.point_hold_s + 2 * d_.point_raise_s;
   }
   return 1;
 }
@@ -188,7 +224,9 @@ std::vector<std::pair<double, double>> BodySim::Intervals() const {
 ingest::BodySample BodySim::At(double t) {
   const float H = p_.height_m;
   const Eigen::Vector3f base = p_.feet;
-  auto at = [&](float dx, float h, float dz = 0) { return Eigen::Vector3f(base.x() + dx, base.y() + h, base.z() + dz); };
+  auto at = [&](float dx, float h, float dz = 0) {
+    return Eigen::Vector3f(base.x() + dx, base.y() + h, base.z() + dz);
+  };
   std::array<Eigen::Vector3f, kinect::kJointCount> j;
   // Trunk and legs (facing −z: the person looks at the sensor).
   j[Joint::kSpineBase] = at(0, 0.53f * H);
@@ -209,8 +247,10 @@ ingest::BodySample BodySim::At(double t) {
   const float upper = 0.186f * H, fore = 0.146f * H, hand_len = 0.05f * H;
 
   // Arms at rest, hanging slightly outwards; gestures blend in.
-  Eigen::Vector3f upper_dir[2] = {Eigen::Vector3f(-0.1f, -1, 0).normalized(), Eigen::Vector3f(0.1f, -1, 0).normalized()};
-  Eigen::Vector3f fore_dir[2] = {Eigen::Vector3f(-0.05f, -1, -0.15f).normalized(), Eigen::Vector3f(0.05f, -1, -0.15f).normalized()};
+  Eigen::Vector3f upper_dir[2] = {Eigen::Vector3f(-0.1f, -1, 0).normalized(),
+                                  Eigen::Vector3f(0.1f, -1, 0).normalized()};
+  Eigen::Vector3f fore_dir[2] = {Eigen::Vector3f(-0.05f, -1, -0.15f).normalized(),
+                                 Eigen::Vector3f(0.05f, -1, -0.15f).normalized()};
   float head_pitch_deg = 0, head_yaw_deg = 0;
   for (const Gesture& g : play_) {
     const double dur = DurationOf(g), x = t - g.start_s;
@@ -227,7 +267,8 @@ ingest::BodySample BodySim::At(double t) {
           // Upper arm out to the side and a little forward; the forearm up, swinging sideways.
           const Eigen::Vector3f u = Eigen::Vector3f(out, 0.05f, -0.25f).normalized();
           const float phi = static_cast<float>(0.1 * out + swing);
-          const Eigen::Vector3f f = Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.15f).normalized();
+          const Eigen::Vector3f f =
+              Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.15f).normalized();
           upper_dir[s] = ((1 - w) * upper_dir[s] + w * u).normalized();
           fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
           break;
@@ -239,7 +280,8 @@ ingest::BodySample BodySim::At(double t) {
           if (a != s && d_.wave_style != WaveStyle::kTwoHanded) continue;
           const float o = a == 1 ? 1.0f : -1.0f;
           const float phi = static_cast<float>(o * (d_.wave_centre_rad + swing));  // 0: straight up
-          const Eigen::Vector3f dir = Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.1f).normalized();
+          const Eigen::Vector3f dir =
+              Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.1f).normalized();
           upper_dir[a] = ((1 - w) * upper_dir[a] + w * dir).normalized();
           fore_dir[a] = ((1 - w) * fore_dir[a] + w * dir).normalized();
         }
@@ -268,9 +310,11 @@ ingest::BodySample BodySim::At(double t) {
         float best = std::numeric_limits<float>::infinity();
         for (int k = 0; k <= 32; ++k) {
           Eigen::Vector3f fk = aim_from(shoulder[s]), uk;
-          for (int it = 0; it < 4; ++it) {  // the elbow moves the ray's origin: a few rounds settle it
+          for (int it = 0; it < 4;
+               ++it) {  // the elbow moves the ray's origin: a few rounds settle it
             const Eigen::Vector3f axis = fk.cross(Eigen::Vector3f::UnitY()).normalized();
-            uk = Eigen::AngleAxisf(static_cast<float>(kPi * k / 32), fk) * (Eigen::AngleAxisf(-bend, axis) * fk);
+            uk = Eigen::AngleAxisf(static_cast<float>(kPi * k / 32), fk) *
+                 (Eigen::AngleAxisf(-bend, axis) * fk);
             fk = aim_from(shoulder[s] + upper * uk);
           }
           const Eigen::Vector3f hand = shoulder[s] + upper * uk + (fore + hand_len) * fk;
@@ -285,7 +329,8 @@ ingest::BodySample BodySim::At(double t) {
         const float w = std::min(Smooth(x / 0.3), Smooth((dur - x) / 0.3));
         const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.nod_hz;
         const double amp = g.amplitude > 0 ? g.amplitude : d_.nod_face_deg;
-        head_pitch_deg += static_cast<float>(w * amp * (1 - std::cos(2 * kPi * hz * x)));  // down and back
+        head_pitch_deg +=
+            static_cast<float>(w * amp * (1 - std::cos(2 * kPi * hz * x)));  // down and back
         break;
       }
       case Action::kShake: {
@@ -297,8 +342,10 @@ ingest::BodySample BodySim::At(double t) {
       }
     }
   }
-  const int hands[2] = {Joint::kHandLeft, Joint::kHandRight}, elbows[2] = {Joint::kElbowLeft, Joint::kElbowRight},
-            wrists[2] = {Joint::kWristLeft, Joint::kWristRight}, tips[2] = {Joint::kHandTipLeft, Joint::kHandTipRight},
+  const int hands[2] = {Joint::kHandLeft, Joint::kHandRight},
+            elbows[2] = {Joint::kElbowLeft, Joint::kElbowRight},
+            wrists[2] = {Joint::kWristLeft, Joint::kWristRight},
+            tips[2] = {Joint::kHandTipLeft, Joint::kHandTipRight},
             thumbs[2] = {Joint::kThumbLeft, Joint::kThumbRight};
   for (int s = 0; s < 2; ++s) {
     const Eigen::Vector3f e = shoulder[s] + upper * upper_dir[s];
@@ -327,16 +374,19 @@ ingest::BodySample BodySim::At(double t) {
   const float innovation = p_.joint_noise_m * std::sqrt(1 - kCorr * kCorr);
   truth_ = j;
   for (int k = 0; k < kinect::kJointCount; ++k) {
-    noise_[k] = kCorr * noise_[k] + innovation * Eigen::Vector3f(jitter(rng_), jitter(rng_), jitter(rng_));
+    noise_[k] =
+        kCorr * noise_[k] + innovation * Eigen::Vector3f(jitter(rng_), jitter(rng_), jitter(rng_));
     out.skeleton.joint[k] = j[k] + noise_[k];
     out.skeleton.tracking[k] = kinect::Tracking::kTracked;
   }
   if (dropout)
-    for (int k : {Joint::kElbowRight, Joint::kWristRight, Joint::kHandRight}) out.skeleton.tracking[k] = kinect::Tracking::kNotTracked;
+    for (int k : {Joint::kElbowRight, Joint::kWristRight, Joint::kHandRight})
+      out.skeleton.tracking[k] = kinect::Tracking::kNotTracked;
   // Now and then the sensor loses the whole body for a moment (a Poisson process in time).
   const double dt = last_t_ < 0 ? 0 : std::max(0.0, t - last_t_);
   last_t_ = t;
-  if (t >= lost_until_ && u01(rng_) < p_.body_losses_per_min / 60.0 * dt) lost_until_ = t + 0.2 + 0.8 * u01(rng_);
+  if (t >= lost_until_ && u01(rng_) < p_.body_losses_per_min / 60.0 * dt)
+    lost_until_ = t + 0.2 + 0.8 * u01(rng_);
   if (t < lost_until_) {
     out.skeleton.tracked = false;
     for (int k = 0; k < kinect::kJointCount; ++k) {
@@ -346,7 +396,8 @@ ingest::BodySample BodySim::At(double t) {
     out.face.tracked = false;
     return out;
   }
-  // The face: lost when the head is bowed far down (as in HuPBA's nods: 33% of frames without a face).
+  // The face: lost when the head is bowed far down (as in HuPBA's nods: 33% of frames without a
+  // face).
   std::normal_distribution<float> face_noise(0, 1.5f);
   const float pitch = head_pitch_deg + face_noise(rng_), yaw = head_yaw_deg + face_noise(rng_);
   out.face.tracked = pitch < 30.0f && std::fabs(yaw) < 60.0f;

@@ -9,13 +9,12 @@
 // is +x (as the Kinect reports it).
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "graph/status.h"
 #include "operators/datasets/hr2i_reader.h"
@@ -28,11 +27,11 @@ enum class Side { kLeft, kRight };
 struct Gesture {
   Action action;
   double start_s = 0;
-  double duration_s = 0;              // 0: the measured mean for the action
+  double duration_s = 0;  // 0: the measured mean for the action
   Side arm = Side::kRight;
-  Eigen::Vector3f target{0, 0, 0};    // kPoint: a point on the floor
-  double frequency_hz = 0;            // 0: the measured mean
-  double amplitude = 0;               // 0: the measured mean (wave: forearm swing, rad; nod/shake: deg)
+  Eigen::Vector3f target{0, 0, 0};  // kPoint: a point on the floor
+  double frequency_hz = 0;          // 0: the measured mean
+  double amplitude = 0;  // 0: the measured mean (wave: forearm swing, rad; nod/shake: deg)
 };
 
 struct Person {
@@ -92,7 +91,8 @@ struct Population {
   // frontal plane, outwards positive (radians).
   Spread straight_centre_rad;
   double straight_arm_share = 0, two_handed_share = 0;  // of people's waves
-  Spread nod_s, nod_hz, nod_face_deg, shake_s, shake_hz, shake_face_deg, point_hold_s, point_elbow_rad, point_hand_hip_m;
+  Spread nod_s, nod_hz, nod_face_deg, shake_s, shake_hz, shake_face_deg, point_hold_s,
+      point_elbow_rad, point_hand_hip_m;
   std::string provenance;
 };
 Status ReadPopulation(const std::string& path, Population* out);

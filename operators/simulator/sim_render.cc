@@ -19,7 +19,8 @@ struct Capsule {
 // the swept sphere is a cylinder between the end points plus a sphere at each end.
 float Hit(const Capsule& c, const Eigen::Vector3f& d) {
   const Eigen::Vector3f ba = c.b - c.a, oa = -c.a;
-  const float baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa), rdoa = d.dot(oa), oaoa = oa.dot(oa);
+  const float baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa), rdoa = d.dot(oa),
+              oaoa = oa.dot(oa);
   const float dd = d.dot(d);
   constexpr float kInf = std::numeric_limits<float>::infinity();
   if (baba > 1e-12f) {
@@ -48,8 +49,8 @@ float Hit(const Capsule& c, const Eigen::Vector3f& d) {
 
 }  // namespace
 
-int RenderBody(const std::array<Eigen::Vector3f, kinect::kJointCount>& j, float H, const seg::Intrinsics& k,
-               int width, int height, std::vector<uint16_t>* depth_mm) {
+int RenderBody(const std::array<Eigen::Vector3f, kinect::kJointCount>& j, float H,
+               const seg::Intrinsics& k, int width, int height, std::vector<uint16_t>* depth_mm) {
   // Radii as fractions of the height (a slim adult: 1.72 m gives a 10 cm head, 4 cm upper arm).
   const std::vector<Capsule> body = {
       {j[Joint::kHead], j[Joint::kHead], 0.058f * H},
@@ -78,10 +79,24 @@ int RenderBody(const std::array<Eigen::Vector3f, kinect::kJointCount>& j, float 
     auto u = [&](const Eigen::Vector3f& p, float z) { return k.cx + k.fx * p.x() / z; };
     auto v = [&](const Eigen::Vector3f& p, float z) { return k.cy - k.fy * p.y() / z; };
     const float pad = k.fx * c.r / std::min(za, zb) + 1;
-    const int u0 = std::max(0, static_cast<int>(std::floor(std::min({u(c.a, za), u(c.b, zb), u(c.a, c.a.z() + c.r), u(c.b, c.b.z() + c.r)}) - pad)));
-    const int u1 = std::min(width - 1, static_cast<int>(std::ceil(std::max({u(c.a, za), u(c.b, zb), u(c.a, c.a.z() + c.r), u(c.b, c.b.z() + c.r)}) + pad)));
-    const int v0 = std::max(0, static_cast<int>(std::floor(std::min({v(c.a, za), v(c.b, zb), v(c.a, c.a.z() + c.r), v(c.b, c.b.z() + c.r)}) - pad)));
-    const int v1 = std::min(height - 1, static_cast<int>(std::ceil(std::max({v(c.a, za), v(c.b, zb), v(c.a, c.a.z() + c.r), v(c.b, c.b.z() + c.r)}) + pad)));
+    const int u0 = std::max(
+        0, static_cast<int>(std::floor(
+               std::min({u(c.a, za), u(c.b, zb), u(c.a, c.a.z() + c.r), u(c.b, c.b.z() + c.r)}) -
+               pad)));
+    const int u1 = std::min(
+        width - 1,
+        static_cast<int>(std::ceil(
+            std::max({u(c.a, za), u(c.b, zb), u(c.a, c.a.z() + c.r), u(c.b, c.b.z() + c.r)}) +
+            pad)));
+    const int v0 = std::max(
+        0, static_cast<int>(std::floor(
+               std::min({v(c.a, za), v(c.b, zb), v(c.a, c.a.z() + c.r), v(c.b, c.b.z() + c.r)}) -
+               pad)));
+    const int v1 = std::min(
+        height - 1,
+        static_cast<int>(std::ceil(
+            std::max({v(c.a, za), v(c.b, zb), v(c.a, c.a.z() + c.r), v(c.b, c.b.z() + c.r)}) +
+            pad)));
     for (int y = v0; y <= v1; ++y)
       for (int x = u0; x <= u1; ++x) {
         const Eigen::Vector3f d((x - k.cx) / k.fx, (k.cy - y) / k.fy, 1.0f);  // z = t

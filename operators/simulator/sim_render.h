@@ -3,14 +3,13 @@
 // the nearest surface. Plain logic.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "operators/geometry/geometry.h"
 #include "operators/body/kinect.h"
+#include "operators/geometry/geometry.h"
 
 namespace deixis::sim {
 

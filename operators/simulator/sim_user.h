@@ -9,14 +9,13 @@
 // when that is the one they pointed at.
 #pragma once
 
-#include <cstdint>
+#include <Eigen/Core>
 #include <algorithm>
+#include <cstdint>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "operators/simulator/sim_body.h"
 
@@ -26,28 +25,28 @@ enum class AnswerBy { kGesture, kVoice, kNone };
 
 struct Reaction {
   enum class Kind { kGesture, kVoice } kind;
-  double at_s = 0;           // when the user starts
-  Gesture gesture;           // kGesture: nod or shake (start_s = at_s), or a screenplay step
-  bool yes = false;          // an answer's value
-  uint32_t answer_to = 0;    // the question answered (0: not an answer)
+  double at_s = 0;         // when the user starts
+  Gesture gesture;         // kGesture: nod or shake (start_s = at_s), or a screenplay step
+  bool yes = false;        // an answer's value
+  uint32_t answer_to = 0;  // the question answered (0: not an answer)
 };
 
 struct UserParams {
   AnswerBy answers = AnswerBy::kGesture;
-  double reaction_s = 0.8;         // mean delay from the end of the question to the answer
+  double reaction_s = 0.8;  // mean delay from the end of the question to the answer
   double reaction_sd_s = 0.25;
   // When the robot does not finish a task (a missed point, a search that found nothing), the user
   // goes on once robot and user have both been still this long after the scripted steps...
   double idle_s = 8;
-  double done_timeout_s = 120;     // ...and at the latest this long after the last scripted step
+  double done_timeout_s = 120;  // ...and at the latest this long after the last scripted step
 };
 
 class SimUser {
  public:
   // `objects`: the real objects' floor positions; `after_done`: screenplay steps whose start_s
   // counts from the end of the robot's task.
-  SimUser(const UserParams& p, std::vector<Eigen::Vector3f> objects, std::vector<Gesture> after_done,
-          double last_scripted_end_s, uint64_t seed);
+  SimUser(const UserParams& p, std::vector<Eigen::Vector3f> objects,
+          std::vector<Gesture> after_done, double last_scripted_end_s, uint64_t seed);
 
   void SetMeant(int object) { meant_ = object; }
   int meant() const { return meant_; }
@@ -81,12 +80,12 @@ class SimUser {
     uint32_t say_id = 0;  // the robot's Say of it
   };
   std::optional<Pending> question_;
-  std::vector<uint32_t> busy_;     // robot commands issued and not yet finished
+  std::vector<uint32_t> busy_;  // robot commands issued and not yet finished
   std::vector<std::pair<uint32_t, std::string>> says_;  // Says not yet finished
   bool decided_ = false, done_ = false;
   double done_at_ = -1;
-  std::vector<Reaction> due_;      // scheduled, not yet released
-  double robot_active_s_ = 0;      // the robot's last command or completion
+  std::vector<Reaction> due_;  // scheduled, not yet released
+  double robot_active_s_ = 0;  // the robot's last command or completion
   double own_end_s_ = 0;
 };
 

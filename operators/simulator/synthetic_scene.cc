@@ -1,9 +1,8 @@
 #include "operators/simulator/synthetic_scene.h"
 
 #include <Eigen/Geometry>
-
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace deixis::seg {
@@ -21,8 +20,11 @@ float NearNormal(uint64_t* state) {
   x ^= x << 13;
   x ^= x >> 7;
   x ^= x << 17;
-  const float n = (static_cast<float>(x & 0xFFFF) + static_cast<float>((x >> 16) & 0xFFFF) +
-                   static_cast<float>((x >> 32) & 0xFFFF) + static_cast<float>((x >> 48) & 0xFFFF)) / 65535.0f - 2.0f;
+  const float n =
+      (static_cast<float>(x & 0xFFFF) + static_cast<float>((x >> 16) & 0xFFFF) +
+       static_cast<float>((x >> 32) & 0xFFFF) + static_cast<float>((x >> 48) & 0xFFFF)) /
+          65535.0f -
+      2.0f;
   return n * 1.732f;
 }
 
@@ -36,10 +38,12 @@ void AddKinectV2Noise(std::vector<uint16_t>* depth, uint64_t* state) {
 }
 
 std::vector<uint16_t> RenderBoxes(int width, int height, const Intrinsics& k, float floor_height,
-                                  const std::vector<Box>& boxes, float tilt_deg, const std::vector<Cylinder>& cylinders) {
+                                  const std::vector<Box>& boxes, float tilt_deg,
+                                  const std::vector<Cylinder>& cylinders) {
   std::vector<uint16_t> depth(static_cast<size_t>(width) * height, 0);
   const Eigen::Vector3f n =
-      Eigen::AngleAxisf(tilt_deg * static_cast<float>(M_PI) / 180, Eigen::Vector3f::UnitX()) * Eigen::Vector3f::UnitY();
+      Eigen::AngleAxisf(tilt_deg * static_cast<float>(M_PI) / 180, Eigen::Vector3f::UnitX()) *
+      Eigen::Vector3f::UnitY();
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u) {
       const Eigen::Vector3f d((u - k.cx) / k.fx, (k.cy - v) / k.fy, 1.0f);
@@ -77,7 +81,8 @@ std::vector<uint16_t> RenderBoxes(int width, int height, const Intrinsics& k, fl
         }
       }
       if (std::isfinite(best) && best * d.z() < 8.0f)
-        depth[static_cast<size_t>(v) * width + u] = static_cast<uint16_t>(std::lround(best * d.z() * 1000));
+        depth[static_cast<size_t>(v) * width + u] =
+            static_cast<uint16_t>(std::lround(best * d.z() * 1000));
     }
   return depth;
 }

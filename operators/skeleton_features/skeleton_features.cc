@@ -2,8 +2,8 @@
 
 #include "graph/registry.h"
 #include "operators/body/body_convert.h"
-#include "operators/gestures/gesture_params.h"
 #include "operators/gestures/frame_input.h"
+#include "operators/gestures/gesture_params.h"
 
 namespace deixis::ops {
 namespace {
@@ -22,19 +22,22 @@ graph::Contract SkeletonFeatures::GetContract() {
                                 "paper 2.1.1: wave, point and face features of a tracked body")
       .In(kBody)
       .Out(kFeatures)
-      .Path("gestures", "", "trained gesture parameters (deixis train): F, D of eq. 1, δw normalisation")
+      .Path("gestures", "",
+            "trained gesture parameters (deixis train): F, D of eq. 1, δw normalisation")
       .String("min_tracking", "inferred", {"inferred", "tracked"},
               "lowest joint tracking state a feature may use")
       .Build();
 }
 
-SkeletonFeatures::SkeletonFeatures(const graph::Params& p) : gestures_path_(p.GetString("gestures")) {
+SkeletonFeatures::SkeletonFeatures(const graph::Params& p)
+    : gestures_path_(p.GetString("gestures")) {
   arm_opt_.min_tracking = p.GetString("min_tracking") == "tracked" ? kinect::Tracking::kTracked
                                                                    : kinect::Tracking::kInferred;
 }
 
 Status SkeletonFeatures::Open(graph::Context&) {
-  if (gestures_path_.empty()) return InvalidArgument("needs `gestures:`, the parameters written by deixis train");
+  if (gestures_path_.empty())
+    return InvalidArgument("needs `gestures:`, the parameters written by deixis train");
   gestures::GestureParams g;
   DEIXIS_RETURN_IF_ERROR(gestures::ReadGestureParams(gestures_path_, &g));
   face_ = features::FaceFeatureSampler(g.face.every_f, g.face.threshold_deg);

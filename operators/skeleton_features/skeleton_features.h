@@ -28,7 +28,7 @@ class SkeletonFeatures final : public graph::Operator {
  public:
   static constexpr graph::Input<msg::BodyFrame> kBody{"body", "tracked body, 30 Hz"};
   static constexpr graph::Output<msg::FeatureFrame> kFeatures{"features",
-                                                               "arm and face features per frame"};
+                                                              "arm and face features per frame"};
   static graph::Contract GetContract();
 
   explicit SkeletonFeatures(const graph::Params& p);

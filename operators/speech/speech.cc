@@ -6,14 +6,13 @@
 #include <pocketsphinx.h>
 #include <spawn.h>
 #include <sys/wait.h>
-
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdlib>
-#include <filesystem>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 
@@ -23,9 +22,12 @@ namespace deixis::speech {
 
 const char* AnswerName(Answer a) {
   switch (a) {
-    case Answer::kYes: return "yes";
-    case Answer::kNo: return "no";
-    case Answer::kUnknown: return "unknown";
+    case Answer::kYes:
+      return "yes";
+    case Answer::kNo:
+      return "no";
+    case Answer::kUnknown:
+      return "unknown";
   }
   return "?";
 }
@@ -51,8 +53,9 @@ bool Finished(int pid, bool wait, Status* result) {
   if (r == 0) return false;
   if (r < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
     *result = Internal(fmt::format("espeak-ng (pid {}) failed: {}", pid,
-                                   r < 0 ? "lost" : WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status))
-                                                                      : "killed"));
+                                   r < 0               ? "lost"
+                                   : WIFEXITED(status) ? fmt::format("exit {}", WEXITSTATUS(status))
+                                                       : "killed"));
   else
     *result = OkStatus();
   return true;
@@ -75,14 +78,25 @@ Status SpeakToWav(const std::string& text, const std::string& wav_path, int wpm)
   DEIXIS_RETURN_IF_ERROR(StartSpeaking(text, wav_path, wpm, &pid));
   Status done;
   Finished(pid, true, &done);
-  return done.ok() ? OkStatus() : Internal(fmt::format("espeak-ng failed to write {}: {}", wav_path, done.message()));
+  return done.ok()
+             ? OkStatus()
+             : Internal(fmt::format("espeak-ng failed to write {}: {}", wav_path, done.message()));
 }
 
 namespace {
 Status ParseWav(const std::vector<char>& data, const std::string& what, Audio* out) {
-  auto u16 = [&](size_t o) { uint16_t v; std::memcpy(&v, data.data() + o, 2); return v; };
-  auto u32 = [&](size_t o) { uint32_t v; std::memcpy(&v, data.data() + o, 4); return v; };
-  if (data.size() < 12 || std::memcmp(data.data(), "RIFF", 4) != 0 || std::memcmp(data.data() + 8, "WAVE", 4) != 0)
+  auto u16 = [&](size_t o) {
+    uint16_t v;
+    std::memcpy(&v, data.data() + o, 2);
+    return v;
+  };
+  auto u32 = [&](size_t o) {
+    uint32_t v;
+    std::memcpy(&v, data.data() + o, 4);
+    return v;
+  };
+  if (data.size() < 12 || std::memcmp(data.data(), "RIFF", 4) != 0 ||
+      std::memcmp(data.data() + 8, "WAVE", 4) != 0)
     return DataLoss(fmt::format("{}: not a RIFF/WAVE file", what));
   int channels = 0, bits = 0;
   *out = Audio{};
@@ -95,14 +109,19 @@ Status ParseWav(const std::vector<char>& data, const std::string& what, Audio* o
       out->rate = static_cast<int>(u32(body + 4));
       bits = u16(body + 14);
     } else if (std::memcmp(data.data() + o, "data", 4) == 0) {
-      if (bits != 16 || channels < 1) return DataLoss(fmt::format("{}: {} bits, {} channels; 16-bit PCM needed", what, bits, channels));
+      if (bits != 16 || channels < 1)
+        return DataLoss(
+            fmt::format("{}: {} bits, {} channels; 16-bit PCM needed", what, bits, channels));
       // A rate no microphone has (0, negative as a signed int, or absurd) is no sound to resample.
       if (out->rate < 1000 || out->rate > 384000)
-        return DataLoss(fmt::format("{}: a sample rate of {} Hz (1 to 384 kHz expected)", what, static_cast<uint32_t>(out->rate)));
+        return DataLoss(fmt::format("{}: a sample rate of {} Hz (1 to 384 kHz expected)", what,
+                                    static_cast<uint32_t>(out->rate)));
       // espeak-ng writes a data size of 0x7fffffff when streaming: use what is there.
-      const size_t n = std::min<size_t>(size, data.size() - body) / (2 * static_cast<size_t>(channels));
+      const size_t n =
+          std::min<size_t>(size, data.size() - body) / (2 * static_cast<size_t>(channels));
       out->samples.resize(n);
-      for (size_t i = 0; i < n; ++i) std::memcpy(&out->samples[i], data.data() + body + i * 2 * channels, 2);
+      for (size_t i = 0; i < n; ++i)
+        std::memcpy(&out->samples[i], data.data() + body + i * 2 * channels, 2);
       return OkStatus();
     }
     o = body + size + (size & 1);
@@ -126,7 +145,8 @@ Status Synthesize(const std::string& text, int wpm, int pitch, Audio* out) {
   posix_spawn_file_actions_adddup2(&fa, fd[1], 1);
   posix_spawn_file_actions_addclose(&fa, fd[0]);
   const std::string speed = std::to_string(wpm), p = std::to_string(pitch);
-  std::vector<std::string> args = {"espeak-ng", "-v", "en-us", "-s", speed, "-p", p, "--stdout", "--", text};
+  std::vector<std::string> args = {"espeak-ng", "-v", "en-us",    "-s", speed,
+                                   "-p",        p,    "--stdout", "--", text};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -198,19 +218,24 @@ Status YesNoRecognizer::Create(const std::string& dir, std::unique_ptr<YesNoReco
   const std::string hmm = dir + "/en-us", dict = dir + "/cmudict-en-us.dict";
   std::lock_guard<std::mutex> lk(g_pocketsphinx_mu);
   r->impl_->config = g_pocketsphinx_log_set
-                         ? cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), nullptr)
-                         : cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-logfn",
-                                       "/dev/null", nullptr);
-  if (r->impl_->config == nullptr) return NotFound(fmt::format("pocketsphinx: no model in {} (apt-get install pocketsphinx-en-us)", dir));
+                         ? cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict",
+                                       dict.c_str(), nullptr)
+                         : cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict",
+                                       dict.c_str(), "-logfn", "/dev/null", nullptr);
+  if (r->impl_->config == nullptr)
+    return NotFound(
+        fmt::format("pocketsphinx: no model in {} (apt-get install pocketsphinx-en-us)", dir));
   r->impl_->ps = ps_init(r->impl_->config);
-  if (r->impl_->ps == nullptr) return Internal(fmt::format("pocketsphinx: cannot load the model in {}", dir));
+  if (r->impl_->ps == nullptr)
+    return Internal(fmt::format("pocketsphinx: cannot load the model in {}", dir));
   g_pocketsphinx_log_set = true;
   // Only the two answers, each optionally repeated, and silence. Built here rather than by
   // ps_set_jsgf_string, which in Debian's pocketsphinx (0.8+5prealpha) never frees the grammar it
   // parses: 7.4 KB lost per recognizer (LeakSanitizer, and +12.9 MB over bench/soak.sh's 1,800
   // graphs). The search keeps its own reference to the FSG (as ps_set_jsgf_string's own
   // fsg_model_free after ps_set_fsg assumes).
-  jsgf_t* grammar = jsgf_parse_string("#JSGF V1.0; grammar yesno; public <answer> = (yes | no)+;", nullptr);
+  jsgf_t* grammar =
+      jsgf_parse_string("#JSGF V1.0; grammar yesno; public <answer> = (yes | no)+;", nullptr);
   jsgf_rule_t* rule = grammar != nullptr ? jsgf_get_public_rule(grammar) : nullptr;
   fsg_model_t* fsg = rule != nullptr ? jsgf_build_fsg(grammar, rule, ps_get_logmath(r->impl_->ps),
                                                       cmd_ln_float32_r(r->impl_->config, "-lw"))
@@ -218,7 +243,8 @@ Status YesNoRecognizer::Create(const std::string& dir, std::unique_ptr<YesNoReco
   const int set = fsg != nullptr ? ps_set_fsg(r->impl_->ps, "yesno", fsg) : -1;
   if (fsg != nullptr) fsg_model_free(fsg);
   if (grammar != nullptr) jsgf_grammar_free(grammar);
-  if (set != 0 || ps_set_search(r->impl_->ps, "yesno") != 0) return Internal("pocketsphinx: cannot set the yes/no grammar");
+  if (set != 0 || ps_set_search(r->impl_->ps, "yesno") != 0)
+    return Internal("pocketsphinx: cannot set the yes/no grammar");
   *out = std::move(r);
   return OkStatus();
 }
@@ -233,8 +259,10 @@ Recognition YesNoRecognizer::Recognize(const std::vector<int16_t>& pcm) {
   const char* hyp = ps_get_hyp(ps, &score);
   if (hyp == nullptr) return r;
   r.hypothesis = hyp;
-  r.confidence = std::exp(static_cast<double>(ps_get_prob(ps)) * std::log(1.0001));  // logmath base 1.0001
-  const bool yes = r.hypothesis.find("yes") != std::string::npos, no = r.hypothesis.find("no") != std::string::npos;
+  r.confidence =
+      std::exp(static_cast<double>(ps_get_prob(ps)) * std::log(1.0001));  // logmath base 1.0001
+  const bool yes = r.hypothesis.find("yes") != std::string::npos,
+             no = r.hypothesis.find("no") != std::string::npos;
   r.answer = yes == no ? Answer::kUnknown : yes ? Answer::kYes : Answer::kNo;
   return r;
 }

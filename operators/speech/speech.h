@@ -23,7 +23,8 @@ Status SpeakToWav(const std::string& text, const std::string& wav_path, int word
 
 // Starts espeak-ng speaking `text` into `wav_path`, or to the audio device when `wav_path` is
 // empty, without waiting for it: the process id is returned, for Finished() to collect.
-Status StartSpeaking(const std::string& text, const std::string& wav_path, int words_per_minute, int* pid);
+Status StartSpeaking(const std::string& text, const std::string& wav_path, int words_per_minute,
+                     int* pid);
 // Whether a started espeak-ng has ended (without blocking unless `wait`); a failure is an error.
 bool Finished(int pid, bool wait, Status* result);
 // Whether this machine has a sound card to play on (an ALSA playback device or a PulseAudio /
@@ -48,7 +49,8 @@ struct Recognition {
 
 class YesNoRecognizer {
  public:
-  // Loads the acoustic model and dictionary from `model_dir` (default: Debian's pocketsphinx-en-us).
+  // Loads the acoustic model and dictionary from `model_dir` (default: Debian's
+  // pocketsphinx-en-us).
   static Status Create(const std::string& model_dir, std::unique_ptr<YesNoRecognizer>* out);
   ~YesNoRecognizer();
   // One utterance of 16 kHz mono audio.

@@ -7,7 +7,8 @@
 namespace deixis::ops {
 
 graph::Contract SpeechInput::GetContract() {
-  return graph::ContractBuilder("speech_input", "paper 2.1.5: yes/no answers by voice (pocketsphinx)")
+  return graph::ContractBuilder("speech_input",
+                                "paper 2.1.5: yes/no answers by voice (pocketsphinx)")
       .In(kAudio)
       .Out(kAnswers)
       .Path("model_dir", speech::kDefaultModelDir, "pocketsphinx acoustic model folder")
@@ -18,7 +19,9 @@ graph::Contract SpeechInput::GetContract() {
 SpeechInput::SpeechInput(const graph::Params& p)
     : model_dir_(p.GetString("model_dir")), min_confidence_(p.GetDouble("min_confidence")) {}
 
-Status SpeechInput::Open(graph::Context&) { return speech::YesNoRecognizer::Create(model_dir_, &rec_); }
+Status SpeechInput::Open(graph::Context&) {
+  return speech::YesNoRecognizer::Create(model_dir_, &rec_);
+}
 
 Status SpeechInput::Process(graph::Context& ctx) {
   const msg::AudioFrame* a = ctx.Get(kAudio);
@@ -27,8 +30,9 @@ Status SpeechInput::Process(graph::Context& ctx) {
   const size_t n = a->samples() ? a->samples()->size() : 0;
   if (a->sample_rate() < 4000 || a->sample_rate() > 192000 || n > size_t{a->sample_rate()} * 30) {
     // Not an utterance a microphone gives (and resampling it could take any amount of memory).
-    ctx.Report(msg::Severity::Warning, fmt::format("audio of {} samples at {} Hz: not recognised (4-192 kHz, at most 30 s)",
-                                                   n, a->sample_rate()));
+    ctx.Report(msg::Severity::Warning,
+               fmt::format("audio of {} samples at {} Hz: not recognised (4-192 kHz, at most 30 s)",
+                           n, a->sample_rate()));
   } else if (n > 0) {
     std::vector<int16_t> pcm(a->samples()->begin(), a->samples()->end());
     r = rec_->Recognize(speech::Resample(pcm, static_cast<int>(a->sample_rate()), 16000));
@@ -38,7 +42,8 @@ Status SpeechInput::Process(graph::Context& ctx) {
     v = r.answer == speech::Answer::kYes ? msg::AnswerValue::Yes : msg::AnswerValue::No;
   auto& fbb = ctx.builder(kAnswers);
   auto hdr = ctx.MakeHeader(kAnswers, ctx.NowNs());
-  ctx.Emit(kAnswers, msg::CreateAnswer(fbb, hdr, 0, v, msg::AnswerSource::Speech, static_cast<float>(r.confidence)));
+  ctx.Emit(kAnswers, msg::CreateAnswer(fbb, hdr, 0, v, msg::AnswerSource::Speech,
+                                       static_cast<float>(r.confidence)));
   return OkStatus();
 }
 

@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::filesystem::path out = argv[2];
-  for (const char* d : {"message", "envelope", "invocations", "mcap"}) std::filesystem::create_directories(out / d);
+  for (const char* d : {"message", "envelope", "invocations", "mcap"})
+    std::filesystem::create_directories(out / d);
   std::unique_ptr<deixis::mcap::Reader> r;
   if (auto st = deixis::mcap::Reader::Open(argv[1], &r); !st.ok()) {
     std::fprintf(stderr, "fuzz_corpus: %s\n", st.message().c_str());
@@ -46,7 +47,8 @@ int main(int argc, char** argv) {
     if (c->message_encoding == deixis::graph::kInvocationEncoding) {
       const auto it = c->metadata.find("inputs");
       const int ports = it == c->metadata.end() ? 0 : std::stoi(it->second);
-      Write(out / "invocations" / ("log" + std::to_string(logs++)), static_cast<uint8_t>(ports), m.data.data(), m.data.size());
+      Write(out / "invocations" / ("log" + std::to_string(logs++)), static_cast<uint8_t>(ports),
+            m.data.data(), m.data.size());
       continue;
     }
     const auto t = c->metadata.find("type");
@@ -60,16 +62,20 @@ int main(int argc, char** argv) {
       // As a DDS sample: CDR little-endian encapsulation, then the envelope {offset 0, size, data}.
       std::vector<uint8_t> sample{0, 1, 0, 0};
       const uint32_t offset = 0, n = static_cast<uint32_t>(m.data.size());
-      sample.insert(sample.end(), reinterpret_cast<const uint8_t*>(&offset), reinterpret_cast<const uint8_t*>(&offset) + 4);
-      sample.insert(sample.end(), reinterpret_cast<const uint8_t*>(&n), reinterpret_cast<const uint8_t*>(&n) + 4);
+      sample.insert(sample.end(), reinterpret_cast<const uint8_t*>(&offset),
+                    reinterpret_cast<const uint8_t*>(&offset) + 4);
+      sample.insert(sample.end(), reinterpret_cast<const uint8_t*>(&n),
+                    reinterpret_cast<const uint8_t*>(&n) + 4);
       sample.insert(sample.end(), m.data.begin(), m.data.end());
       sample.resize(sample.size() + 64, 0);  // the envelope's unused tail
       Write(out / "envelope" / name, static_cast<uint8_t>(i), sample.data(), sample.size());
       // And as the variable-size envelope of topics between hosts: {length, bytes}.
       std::vector<uint8_t> var{0, 1, 0, 0};
-      var.insert(var.end(), reinterpret_cast<const uint8_t*>(&n), reinterpret_cast<const uint8_t*>(&n) + 4);
+      var.insert(var.end(), reinterpret_cast<const uint8_t*>(&n),
+                 reinterpret_cast<const uint8_t*>(&n) + 4);
       var.insert(var.end(), m.data.begin(), m.data.end());
-      Write(out / "envelope" / (name + "_var"), static_cast<uint8_t>(0x80 | i), var.data(), var.size());
+      Write(out / "envelope" / (name + "_var"), static_cast<uint8_t>(0x80 | i), var.data(),
+            var.size());
     }
     ++messages;
   }
@@ -77,8 +83,10 @@ int main(int argc, char** argv) {
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   for (size_t cut : {bytes.size(), bytes.size() / 2, size_t{70000}, size_t{4096}}) {
     if (cut > bytes.size()) continue;
-    std::ofstream(out / "mcap" / ("cut" + std::to_string(cut)), std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(cut));
+    std::ofstream(out / "mcap" / ("cut" + std::to_string(cut)), std::ios::binary)
+        .write(bytes.data(), static_cast<std::streamsize>(cut));
   }
-  std::printf("fuzz_corpus: %zu messages, %zu invocation-log batches, 4 captures from %s\n", messages, logs, argv[1]);
+  std::printf("fuzz_corpus: %zu messages, %zu invocation-log batches, 4 captures from %s\n",
+              messages, logs, argv[1]);
   return 0;
 }

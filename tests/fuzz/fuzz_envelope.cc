@@ -1,12 +1,12 @@
 // The DDS receive path, from the bytes a sample arrives as: the first byte picks the topic's
 // message type, the rest is the serialized sample (the 4-byte CDR encapsulation header, then the
 // envelope {offset, size, data}; with the first byte's top bit, the variable-size envelope
-// {length, bytes} of topics between hosts). As the reader does: a big-endian or malformed envelope is
-// dropped; the message in it is verified in place, then read all the way (as JSON).
+// {length, bytes} of topics between hosts). As the reader does: a big-endian or malformed envelope
+// is dropped; the message in it is verified in place, then read all the way (as JSON).
 #include <cstdint>
 #include <cstring>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "graph/dds_transport.h"
 #include "graph/message.h"
@@ -30,7 +30,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } else {
     if ((cdr[1] & 1) != 1) return 0;  // not little endian: dropped
     if (!deixis::graph::dds::EnvelopeMessage(cdr + 4, size - 1 - 4, &msg, &n)) return 0;
-    if (msg < cdr + 4 || msg + n > cdr + size - 1) std::abort();  // the envelope's check let it out of its bytes
+    if (msg < cdr + 4 || msg + n > cdr + size - 1)
+      std::abort();  // the envelope's check let it out of its bytes
   }
   deixis::graph::MessagePtr m;
   if (!deixis::graph::MessageFromView(t.name, msg, n, nullptr, &m).ok()) return 0;

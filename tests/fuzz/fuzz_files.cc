@@ -3,11 +3,11 @@
 // MSR Action3D skeletons, the simulated population.
 #include <string>
 
-#include "operators/gestures/gesture_params.h"
 #include "operators/cloud_io/cloud_io.h"
 #include "operators/datasets/datasets.h"
 #include "operators/datasets/hr2i_reader.h"
 #include "operators/datasets/kinect_v1_readers.h"
+#include "operators/gestures/gesture_params.h"
 #include "operators/simulator/scenario.h"
 #include "operators/simulator/sim_body.h"
 #include "operators/speech/speech.h"
@@ -56,18 +56,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       std::string subject;
       std::vector<deixis::ingest::Interval> labels;
       std::vector<std::string> warnings;
-      (void)deixis::ingest::ReadHr2iGroundTruth(WriteInput("in_labels.csv", data, size), &subject, &labels, &warnings);
+      (void)deixis::ingest::ReadHr2iGroundTruth(WriteInput("in_labels.csv", data, size), &subject,
+                                                &labels, &warnings);
       break;
     }
     case 7: {
       deixis::ingest::Recording r;
       int first = 0;
-      (void)deixis::ingest::ReadUtKinectJoints(WriteInput("joints_s01_e01.txt", data, size), &r, &first);
+      (void)deixis::ingest::ReadUtKinectJoints(WriteInput("joints_s01_e01.txt", data, size), &r,
+                                               &first);
       break;
     }
     case 8: {
       deixis::ingest::Recording r;
-      (void)deixis::ingest::ReadMsrAction3D(WriteInput("a01_s01_e01_skeleton3D.txt", data, size), &r);
+      (void)deixis::ingest::ReadMsrAction3D(WriteInput("a01_s01_e01_skeleton3D.txt", data, size),
+                                            &r);
       break;
     }
     case 9: {

@@ -13,6 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (const auto& i : log) enc.Add(i);
   const std::vector<uint8_t> again = enc.Take();
   std::vector<deixis::graph::Invocation> back;
-  if (!deixis::graph::DecodeInvocations(again.data(), again.size(), ports, &back).ok() || back != log) std::abort();
+  if (!deixis::graph::DecodeInvocations(again.data(), again.size(), ports, &back).ok() ||
+      back != log)
+    std::abort();
   return 0;
 }

@@ -25,7 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const uint8_t* bfbs = nullptr;
   size_t n = 0;
   if (deixis::msg::BinarySchema(std::string(t.name), &bfbs, &n)) {
-    if (deixis::graph::CompareMessages(bfbs, m->data(), m->data(), {})) std::abort();  // a message equals itself
+    if (deixis::graph::CompareMessages(bfbs, m->data(), m->data(), {}))
+      std::abort();  // a message equals itself
   }
   return 0;
 }

@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const bool linked = [] {
     std::error_code ec;
     for (const char* p : {"sim.yaml", "hupba.yaml", "two-laptops.yaml"})
-      std::filesystem::create_symlink(std::string(DEIXIS_SOURCE_DIR) + "/profiles/" + p, deixis::fuzz::Dir() + "/" + p, ec);
+      std::filesystem::create_symlink(std::string(DEIXIS_SOURCE_DIR) + "/profiles/" + p,
+                                      deixis::fuzz::Dir() + "/" + p, ec);
     return true;
   }();
   (void)linked;

@@ -14,7 +14,8 @@ namespace deixis::fuzz {
 
 inline std::string Dir() {
   static const std::string dir = [] {
-    const std::filesystem::path base = std::filesystem::exists("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
+    const std::filesystem::path base =
+        std::filesystem::exists("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
     const std::filesystem::path d = base / ("deixis-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d.string();

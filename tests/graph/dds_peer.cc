@@ -5,12 +5,12 @@
 // With ROUDI_CONFIG, that is the configuration the running RouDi was started with (its pools).
 // `var`: the network path with the variable-size envelope of topics between hosts.
 //   dds_peer write|read DOMAIN TOPIC SIZE COUNT shm|net|var [ROUDI_CONFIG]
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <string>
-#include <condition_variable>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include "graph/dds_transport.h"
@@ -39,20 +39,23 @@ int main(int argc, char** argv) {
     std::condition_variable cv;
     int got = 0;
     std::unique_ptr<deixis::graph::dds::Reader> r;
-    auto st = p->CreateReader(topic, size, [&](deixis::graph::dds::Received m) {
-      const uint8_t* d = m.data;
-      const size_t n = m.size;
-      std::string where = "heap";
-      size_t off = 0;
-      if (deixis::testing::ShmOffset(d, &where, &off)) where += "+" + std::to_string(off);
-      bool same = n == size;
-      for (size_t k = 0; same && k < n; ++k) same = d[k] == static_cast<uint8_t>(got + k);
-      std::lock_guard<std::mutex> lk(mu);
-      std::printf("message %d at %s %s\n", got, where.c_str(), same ? "intact" : "CHANGED");
-      std::fflush(stdout);
-      ++got;
-      cv.notify_all();
-    }, &r, nullptr, {}, false, variable);
+    auto st = p->CreateReader(
+        topic, size,
+        [&](deixis::graph::dds::Received m) {
+          const uint8_t* d = m.data;
+          const size_t n = m.size;
+          std::string where = "heap";
+          size_t off = 0;
+          if (deixis::testing::ShmOffset(d, &where, &off)) where += "+" + std::to_string(off);
+          bool same = n == size;
+          for (size_t k = 0; same && k < n; ++k) same = d[k] == static_cast<uint8_t>(got + k);
+          std::lock_guard<std::mutex> lk(mu);
+          std::printf("message %d at %s %s\n", got, where.c_str(), same ? "intact" : "CHANGED");
+          std::fflush(stdout);
+          ++got;
+          cv.notify_all();
+        },
+        &r, nullptr, {}, false, variable);
     if (!st.ok()) {
       std::printf("error %s\n", st.message().c_str());
       return 1;

@@ -3,24 +3,22 @@
 // shared-memory chunk and read in place, without a copy on either side (proved by address: the
 // same /dev/shm segment and offset in both processes); without RouDi, shared memory falls back to
 // the network path with a warning, at once; oversized messages are refused with the sizes.
-#include "graph/dds_transport.h"
-
-#include <gtest/gtest.h>
-
-#include <cstring>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
+#include "graph/dds_transport.h"
 #include "tests/graph/shm_maps.h"
 
 extern char** environ;
@@ -38,7 +36,8 @@ struct Got {
     messages.emplace_back(d, d + n);
     std::string seg;
     size_t off = 0;
-    where.push_back(testing::ShmOffset(d, &seg, &off) ? std::make_pair(seg, off) : std::make_pair(std::string(), size_t{0}));
+    where.push_back(testing::ShmOffset(d, &seg, &off) ? std::make_pair(seg, off)
+                                                      : std::make_pair(std::string(), size_t{0}));
     cv.notify_all();
   }
   bool WaitFor(size_t n, int seconds) {
@@ -48,7 +47,8 @@ struct Got {
 };
 
 // Starts dds_peer (or `binary`) with its stdout into `out`.
-pid_t StartPeer(const std::vector<std::string>& args, const std::string& out, const char* binary = DEIXIS_DDS_PEER) {
+pid_t StartPeer(const std::vector<std::string>& args, const std::string& out,
+                const char* binary = DEIXIS_DDS_PEER) {
   std::vector<std::string> a = {binary};
   a.insert(a.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -69,7 +69,9 @@ std::string Slurp(const std::string& path) {
 
 // Runs dds_peer to its end; returns its stdout.
 std::string RunPeer(const std::vector<std::string>& args) {
-  const std::string out = (std::filesystem::temp_directory_path() / ("dds_peer_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("dds_peer_" + std::to_string(::getpid()) + ".txt"))
+          .string();
   const pid_t pid = StartPeer(args, out);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -118,7 +120,9 @@ TEST(Dds, TheNetworkPathCarriesTheBytesBetweenProcesses) {
   EXPECT_FALSE(p->shared_memory());
   Got got;
   std::unique_ptr<Reader> r;
-  ASSERT_TRUE(p->CreateReader("net_test", 1000, [&](dds::Received m) { got.Add(m.data, m.size); }, &r).ok());
+  ASSERT_TRUE(p->CreateReader(
+                   "net_test", 1000, [&](dds::Received m) { got.Add(m.data, m.size); }, &r)
+                  .ok());
   const std::string peer = RunPeer({"write", "41", "net_test", "1000", "5", "net"});
   ASSERT_TRUE(got.WaitFor(5, 10)) << peer;
   for (int i = 0; i < 5; ++i) {
@@ -137,23 +141,32 @@ TEST(Dds, BetweenHostsOnlyTheMessagesBytesGoOnTheWire) {
   std::vector<size_t> fixed_wire, var_wire;
   Got got;
   std::unique_ptr<Reader> fixed, var;
-  ASSERT_TRUE(p->CreateReader("wire_fixed", 64, [&](dds::Received m) {
-                 std::lock_guard<std::mutex> lk(mu);
-                 fixed_wire.push_back(m.wire_bytes);
-               }, &fixed).ok());
-  ASSERT_TRUE(p->CreateReader("wire_var", 64, [&](dds::Received m) {
-                 {
-                   std::lock_guard<std::mutex> lk(mu);
-                   var_wire.push_back(m.wire_bytes);
-                 }
-                 got.Add(m.data, m.size);
-               }, &var, nullptr, {}, false, true).ok());
+  ASSERT_TRUE(p->CreateReader(
+                   "wire_fixed", 64,
+                   [&](dds::Received m) {
+                     std::lock_guard<std::mutex> lk(mu);
+                     fixed_wire.push_back(m.wire_bytes);
+                   },
+                   &fixed)
+                  .ok());
+  ASSERT_TRUE(p->CreateReader(
+                   "wire_var", 64,
+                   [&](dds::Received m) {
+                     {
+                       std::lock_guard<std::mutex> lk(mu);
+                       var_wire.push_back(m.wire_bytes);
+                     }
+                     got.Add(m.data, m.size);
+                   },
+                   &var, nullptr, {}, false, true)
+                  .ok());
   const std::string a = RunPeer({"write", "45", "wire_fixed", "64", "3", "net"});
   const std::string b = RunPeer({"write", "45", "wire_var", "64", "3", "var"});
   ASSERT_TRUE(got.WaitFor(3, 10)) << b;
   for (int i = 0; i < 3; ++i) {
     ASSERT_EQ(got.messages[i].size(), 64u);
-    for (size_t k = 0; k < 64; ++k) ASSERT_EQ(got.messages[i][k], static_cast<uint8_t>(i + k)) << "message " << i;
+    for (size_t k = 0; k < 64; ++k)
+      ASSERT_EQ(got.messages[i][k], static_cast<uint8_t>(i + k)) << "message " << i;
   }
   std::lock_guard<std::mutex> lk(mu);
   ASSERT_FALSE(fixed_wire.empty()) << a;
@@ -185,11 +198,14 @@ TEST(Dds, OversizedMessagesAreRefusedWithTheirSizes) {
   std::unique_ptr<Writer> w;
   Status st = p->CreateWriter("big", 3 << 20, &w);
   EXPECT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("exceed the largest envelope (2097152 bytes)"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("exceed the largest envelope (2097152 bytes)"), std::string::npos)
+      << st.message();
   ASSERT_TRUE(p->CreateWriter("small", 100, &w).ok());
   std::vector<uint8_t> msg(5000, 1);
   st = w->Write(msg.data(), msg.size());
-  EXPECT_NE(st.message().find("a 5000 byte message does not fit its 4096 byte envelope"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("a 5000 byte message does not fit its 4096 byte envelope"),
+            std::string::npos)
+      << st.message();
 }
 
 TEST(Dds, WithoutRouDiSharedMemoryFallsBackToTheNetworkAtOnce) {
@@ -215,13 +231,15 @@ class RouDi {
     for (auto& s : a) argv.push_back(s.data());
     argv.push_back(nullptr);
     if (posix_spawnp(&pid_, "iox-roudi", nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    for (int i = 0; i < 50 && pid_ > 0 && !RouDiRunning(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (int i = 0; i < 50 && pid_ > 0 && !RouDiRunning(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   ~RouDi() {
     if (pid_ > 0) {
       kill(pid_, SIGTERM);
       int status = 0;
-      for (int i = 0; i < 50 && waitpid(pid_, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      for (int i = 0; i < 50 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
       if (waitpid(pid_, &status, WNOHANG) == 0) {
         kill(pid_, SIGKILL);
         waitpid(pid_, &status, 0);
@@ -229,7 +247,8 @@ class RouDi {
     }
   }
   bool up() const { return pid_ > 0 && RouDiRunning(); }
-  const std::string cfg = (std::filesystem::temp_directory_path() / "deixis-test-roudi.toml").string();
+  const std::string cfg =
+      (std::filesystem::temp_directory_path() / "deixis-test-roudi.toml").string();
 
  private:
   pid_t pid_ = -1;
@@ -243,19 +262,25 @@ TEST(Dds, ATopicLargerThanEveryPoolOfTheRunningRouDiGoesOverTheNetwork) {
   RouDi roudi({4096, 65536});
   if (!roudi.up()) GTEST_SKIP() << "iox-roudi could not be started (apt-get install iceoryx)";
   const auto dir = std::filesystem::temp_directory_path();
-  const std::string rout = (dir / ("dds_big_reader_" + std::to_string(::getpid()) + ".txt")).string();
-  const std::string wout = (dir / ("dds_big_writer_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string rout =
+      (dir / ("dds_big_reader_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string wout =
+      (dir / ("dds_big_writer_" + std::to_string(::getpid()) + ".txt")).string();
   const pid_t reader = StartPeer({"read", "48", "big_test", "300000", "3", "shm", roudi.cfg}, rout);
   for (int i = 0; i < 50 && Slurp(rout).find("ready") == std::string::npos; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  const pid_t writer = StartPeer({"write", "48", "big_test", "300000", "3", "shm", roudi.cfg}, wout);
+  const pid_t writer =
+      StartPeer({"write", "48", "big_test", "300000", "3", "shm", roudi.cfg}, wout);
   int status = 0;
   waitpid(writer, &status, 0);
   waitpid(reader, &status, 0);
   const std::string r = Slurp(rout), w = Slurp(wout);
-  EXPECT_NE(w.find("warning topic big_test: a loan of its 524296 byte envelope needs a 524400 byte chunk, but the largest "
-                   "memory pool of the running RouDi (" + roudi.cfg + ") holds 65664 bytes: over the network path instead"),
-            std::string::npos) << w;
+  EXPECT_NE(w.find("warning topic big_test: a loan of its 524296 byte envelope needs a 524400 byte "
+                   "chunk, but the largest "
+                   "memory pool of the running RouDi (" +
+                   roudi.cfg + ") holds 65664 bytes: over the network path instead"),
+            std::string::npos)
+      << w;
   EXPECT_NE(w.find("writer network"), std::string::npos) << w;
   for (int i = 0; i < 3; ++i)
     EXPECT_NE(r.find("message " + std::to_string(i) + " at heap intact"), std::string::npos) << r;
@@ -286,8 +311,10 @@ TEST(Dds, SharedMemoryCarriesAMessageWithoutACopyOnEitherSide) {
     ASSERT_NE(wp, std::string::npos) << w;
     ASSERT_NE(rp, std::string::npos) << r;
     const std::string wat = w.substr(wp + tag.size(), w.find('\n', wp) - wp - tag.size());
-    const std::string rat = r.substr(rp + tag.size(), r.find(' ', rp + tag.size()) - rp - tag.size());
-    EXPECT_EQ(wat.rfind("/dev/shm/", 0), 0u) << "the writer did not build in shared memory: " << wat;
+    const std::string rat =
+        r.substr(rp + tag.size(), r.find(' ', rp + tag.size()) - rp - tag.size());
+    EXPECT_EQ(wat.rfind("/dev/shm/", 0), 0u)
+        << "the writer did not build in shared memory: " << wat;
     EXPECT_EQ(rat, wat) << "reader:\n" << r << "writer:\n" << w;
     EXPECT_NE(r.find(tag + rat + " intact"), std::string::npos) << r;
   }
@@ -297,7 +324,9 @@ TEST(Dds, SharedMemoryCarriesAMessageWithoutACopyOnEitherSide) {
 // straight into a loaned shared-memory chunk, and the sink operator in the other process is handed
 // that very chunk (the same /dev/shm segment and offset); nothing copies the message in between.
 std::string WriteProfile(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / (name + std::to_string(::getpid()) + ".yaml")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / (name + std::to_string(::getpid()) + ".yaml"))
+          .string();
   std::ofstream(path) << text;
   return path;
 }
@@ -311,11 +340,15 @@ std::vector<std::string> Lines(const std::string& text, const std::string& prefi
 
 // Runs process `first.first` of `profile` for `first.second` seconds and, `gap` later, process
 // `second.first` for `second.second` seconds (each a graph_dds_peer); returns their outputs.
-std::pair<std::string, std::string> RunGraphPair(const std::string& profile, std::pair<std::string, std::string> first,
-                                                 std::chrono::milliseconds gap, std::pair<std::string, std::string> second) {
+std::pair<std::string, std::string> RunGraphPair(const std::string& profile,
+                                                 std::pair<std::string, std::string> first,
+                                                 std::chrono::milliseconds gap,
+                                                 std::pair<std::string, std::string> second) {
   const auto dir = std::filesystem::temp_directory_path();
-  const std::string out1 = (dir / ("graph_" + first.first + "_" + std::to_string(::getpid()) + ".txt")).string();
-  const std::string out2 = (dir / ("graph_" + second.first + "_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string out1 =
+      (dir / ("graph_" + first.first + "_" + std::to_string(::getpid()) + ".txt")).string();
+  const std::string out2 =
+      (dir / ("graph_" + second.first + "_" + std::to_string(::getpid()) + ".txt")).string();
   const pid_t p1 = StartPeer({profile, first.first, first.second}, out1, DEIXIS_GRAPH_DDS_PEER);
   std::this_thread::sleep_for(gap);
   const pid_t p2 = StartPeer({profile, second.first, second.second}, out2, DEIXIS_GRAPH_DDS_PEER);
@@ -326,12 +359,14 @@ std::pair<std::string, std::string> RunGraphPair(const std::string& profile, std
 }
 
 // A test source in process a, a test sink in process b, on topic "frames".
-std::string SourceSinkProfile(const std::string& name, const std::string& source_params, const std::string& transport) {
+std::string SourceSinkProfile(const std::string& name, const std::string& source_params,
+                              const std::string& transport) {
   return WriteProfile(name, "name: " + name + R"(
 hosts: {local: {address: 127.0.0.1}}
 processes: {a: {host: local}, b: {host: local}}
 operators:
-  src: {type: test_source, process: a, outputs: {out: frames}, params: )" + source_params + R"(}
+  src: {type: test_source, process: a, outputs: {out: frames}, params: )" +
+                                source_params + R"(}
   sink: {type: test_sink, process: b, inputs: {in: frames}}
 executor: {mode: threaded}
 transport: )" + transport + "\n");
@@ -342,14 +377,17 @@ TEST(DdsRuntime, AnOperatorBuildsInSharedMemoryAndTheOtherProcessReadsItInPlace)
   RouDi roudi;
   if (!roudi.up()) GTEST_SKIP() << "iox-roudi could not be started (apt-get install iceoryx)";
   const std::string profile = SourceSinkProfile(
-      "zc", "{count: 1000, silent_after: 5, period_ms: 100, payload_bytes: 300000, start_ms: 1500}", "{domain: 46}");
+      "zc", "{count: 1000, silent_after: 5, period_ms: 100, payload_bytes: 300000, start_ms: 1500}",
+      "{domain: 46}");
   // b's reader is there first; a's source starts 1.5 s after its Open, once discovery is done.
-  const auto [bs, as] = RunGraphPair(profile, {"b", "6"}, std::chrono::milliseconds(1000), {"a", "3.5"});
+  const auto [bs, as] =
+      RunGraphPair(profile, {"b", "6"}, std::chrono::milliseconds(1000), {"a", "3.5"});
   const auto built = Lines(as, "src frame "), handed = Lines(bs, "sink frame ");
   ASSERT_EQ(built.size(), 5u) << as;
   ASSERT_EQ(handed.size(), 5u) << "process b:\n" << bs << "process a:\n" << as;
   for (size_t i = 0; i < 5; ++i) {
-    EXPECT_NE(built[i].find(" at /dev/shm/"), std::string::npos) << "not built in shared memory: " << built[i];
+    EXPECT_NE(built[i].find(" at /dev/shm/"), std::string::npos)
+        << "not built in shared memory: " << built[i];
     EXPECT_EQ(handed[i], built[i]) << "frame " << i << " was not read where it was built";
   }
   EXPECT_NE(as.find("topic frames messages 5 path dds shared memory"), std::string::npos) << as;
@@ -362,15 +400,20 @@ TEST(DdsRuntime, ATransientLocalTopicReachesALateJoinerOverTheNetworkPath) {
   if (RouDiRunning()) GTEST_SKIP() << "another RouDi runs on this host: this test starts its own";
   RouDi roudi;
   if (!roudi.up()) GTEST_SKIP() << "iox-roudi could not be started (apt-get install iceoryx)";
-  const std::string profile = SourceSinkProfile("latched", "{count: 1000, silent_after: 6, period_ms: 50, payload_bytes: 100}",
-                                                "{domain: 47, qos: {frames: {durability: transient_local, depth: 4}}}");
+  const std::string profile = SourceSinkProfile(
+      "latched", "{count: 1000, silent_after: 6, period_ms: 50, payload_bytes: 100}",
+      "{domain: 47, qos: {frames: {durability: transient_local, depth: 4}}}");
   // All six are sent before b starts: nobody listens then.
-  const auto [as, bs] = RunGraphPair(profile, {"a", "7"}, std::chrono::milliseconds(2500), {"b", "3"});
+  const auto [as, bs] =
+      RunGraphPair(profile, {"a", "7"}, std::chrono::milliseconds(2500), {"b", "3"});
   const auto handed = Lines(bs, "sink frame ");
   ASSERT_EQ(handed.size(), 4u) << "process b:\n" << bs << "process a:\n" << as;
-  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(handed[i].substr(0, 2), std::to_string(i + 2) + " ") << handed[i];
-  EXPECT_NE(bs.find("path dds udp qos reliable, keep last 4, transient local"), std::string::npos) << bs;
-  EXPECT_NE(as.find("path dds udp qos reliable, keep last 4, transient local"), std::string::npos) << as;
+  for (size_t i = 0; i < 4; ++i)
+    EXPECT_EQ(handed[i].substr(0, 2), std::to_string(i + 2) + " ") << handed[i];
+  EXPECT_NE(bs.find("path dds udp qos reliable, keep last 4, transient local"), std::string::npos)
+      << bs;
+  EXPECT_NE(as.find("path dds udp qos reliable, keep last 4, transient local"), std::string::npos)
+      << as;
 }
 
 }  // namespace

@@ -16,11 +16,14 @@ struct Miss {
 
 std::vector<Miss>* TapMisses(TestRun& run) {
   auto* misses = new std::vector<Miss>();
-  EXPECT_TRUE(run.exec->Tap("health.deadlines", [misses](const graph::MessagePtr& m) {
-                     const auto* d = m->As<msg::DeadlineMiss>();
-                     misses->push_back({d->kind(), d->name()->str(), d->topic()->str(),
-                                        d->expected_ns(), d->actual_ns(), d->count()});
-                   }).ok());
+  EXPECT_TRUE(run.exec
+                  ->Tap("health.deadlines",
+                        [misses](const graph::MessagePtr& m) {
+                          const auto* d = m->As<msg::DeadlineMiss>();
+                          misses->push_back({d->kind(), d->name()->str(), d->topic()->str(),
+                                             d->expected_ns(), d->actual_ns(), d->count()});
+                        })
+                  .ok());
   return misses;
 }
 

@@ -58,9 +58,9 @@ operators:
 )";
   TestRun run(LoadText(yaml), GetParam());
   std::vector<const uint8_t*> published;
-  ASSERT_TRUE(run.exec->Tap("frames", [&](const graph::MessagePtr& m) {
-                     published.push_back(m->data());
-                   }).ok());
+  ASSERT_TRUE(
+      run.exec->Tap("frames", [&](const graph::MessagePtr& m) { published.push_back(m->data()); })
+          .ok());
   run.Run();
   auto built = run.SeenBy("src"), a = run.SeenBy("a"), b = run.SeenBy("b");
   ASSERT_EQ(published.size(), 20u);
@@ -69,8 +69,10 @@ operators:
   ASSERT_EQ(b.size(), 20u);
   for (size_t i = 0; i < published.size(); ++i) {
     ASSERT_NE(built[i].last, nullptr);
-    EXPECT_EQ(a[i].last, built[i].last) << "frame " << i << ": sink a got a copy, not the builder's buffer";
-    EXPECT_EQ(b[i].last, built[i].last) << "frame " << i << ": sink b got a copy, not the builder's buffer";
+    EXPECT_EQ(a[i].last, built[i].last)
+        << "frame " << i << ": sink a got a copy, not the builder's buffer";
+    EXPECT_EQ(b[i].last, built[i].last)
+        << "frame " << i << ": sink b got a copy, not the builder's buffer";
     EXPECT_EQ(a[i].data, published[i]) << "frame " << i;
     EXPECT_EQ(b[i].data, published[i]) << "frame " << i;
   }
@@ -160,9 +162,12 @@ operators:
 )";
   TestRun run(LoadText(yaml));
   std::vector<std::string> events;
-  ASSERT_TRUE(run.exec->Tap("health.events", [&](const graph::MessagePtr& m) {
-                     events.push_back(m->As<msg::HealthEvent>()->what()->str());
-                   }).ok());
+  ASSERT_TRUE(run.exec
+                  ->Tap("health.events",
+                        [&](const graph::MessagePtr& m) {
+                          events.push_back(m->As<msg::HealthEvent>()->what()->str());
+                        })
+                  .ok());
   graph::RunReport r = run.Run();
   EXPECT_EQ(FindOp(r, "relay")->errors, 3u);
   ASSERT_EQ(events.size(), 3u);

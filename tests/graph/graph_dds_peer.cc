@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   graph::GraphSpec spec;
   std::vector<graph::ProfileError> errors;
   if (!graph::LoadProfile(argv[1], graph::Registry::Global(), &spec, &errors)) {
-    for (const auto& e : errors) std::printf("error %s:%d: %s\n", e.loc.file.c_str(), e.loc.line, e.message.c_str());
+    for (const auto& e : errors)
+      std::printf("error %s:%d: %s\n", e.loc.file.c_str(), e.loc.line, e.message.c_str());
     return 1;
   }
   graph::SteadyClock clock;
@@ -56,7 +57,7 @@ int main(int argc, char** argv) {
       }
   }
   for (const auto& t : exec->Report().topics)
-    std::printf("topic %s messages %llu path %s qos %s\n", t.name.c_str(), static_cast<unsigned long long>(t.messages),
-                t.transport.c_str(), t.qos.c_str());
+    std::printf("topic %s messages %llu path %s qos %s\n", t.name.c_str(),
+                static_cast<unsigned long long>(t.messages), t.transport.c_str(), t.qos.c_str());
   return 0;
 }

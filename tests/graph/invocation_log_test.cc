@@ -14,7 +14,8 @@ namespace {
 using graph::Invocation;
 using graph::InvocationKind;
 
-std::vector<Invocation> RoundTrip(const std::vector<Invocation>& in, size_t ports, size_t* bytes = nullptr) {
+std::vector<Invocation> RoundTrip(const std::vector<Invocation>& in, size_t ports,
+                                  size_t* bytes = nullptr) {
   graph::InvocationEncoder enc(ports);
   for (const auto& i : in) enc.Add(i);
   const std::vector<uint8_t> batch = enc.Take();
@@ -82,7 +83,8 @@ TEST(InvocationLog, ALogThatDoesNotDecodeIsAnErrorSayingWhere) {
   // An input the operator does not have.
   Status st = graph::DecodeInvocations(good.data(), good.size(), 1, &out);
   EXPECT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("names input 1, and the operator has 1"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("names input 1, and the operator has 1"), std::string::npos)
+      << st.message();
   // A message index below zero (step -1 from 0).
   const std::vector<uint8_t> below{3, 1, 0};
   st = graph::DecodeInvocations(below.data(), below.size(), 1, &out);
@@ -129,13 +131,17 @@ operators:
     TestRun run(spec, /*threaded=*/true);
     std::mutex mu;
     for (const char* t : {"frames", "relayed"})
-      ASSERT_TRUE(run.exec->Tap(t, [&captured, t](const graph::MessagePtr& m) { captured[t].push_back(m); }).ok());
+      ASSERT_TRUE(
+          run.exec->Tap(t, [&captured, t](const graph::MessagePtr& m) { captured[t].push_back(m); })
+              .ok());
     ASSERT_TRUE(run.exec
                     ->LogInvocations(
                         [&](const graph::OperatorSpec& op, std::vector<uint8_t> batch) {
                           std::lock_guard<std::mutex> lk(mu);
                           const size_t ports = op.inputs.size();
-                          ASSERT_TRUE(graph::DecodeInvocations(batch.data(), batch.size(), ports, &logs[op.name]).ok());
+                          ASSERT_TRUE(graph::DecodeInvocations(batch.data(), batch.size(), ports,
+                                                               &logs[op.name])
+                                          .ok());
                         },
                         64)  // small batches: many of them
                     .ok());
@@ -198,7 +204,8 @@ operators:
   std::unique_ptr<graph::Executor> third;
   ASSERT_TRUE(graph::Executor::Create(spec, graph::Registry::Global(), opt, &third).ok());
   st = third->Drive(drive);
-  EXPECT_NE(st.message().find("no invocation log for operator 'sink'"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("no invocation log for operator 'sink'"), std::string::npos)
+      << st.message();
 }
 
 }  // namespace

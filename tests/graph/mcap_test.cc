@@ -3,16 +3,13 @@
 // independent check is @mcap/core's reader (tests/capture/mcap_core_check.mjs, in ctest).
 #include "graph/mcap.h"
 
+#include <flatbuffers/reflection.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <fmt/format.h>
-
+#include <cstring>
 #include <filesystem>
 #include <fstream>
-
-#include <flatbuffers/reflection.h>
-
-#include <cstring>
 
 #include "graph/message_text.h"
 #include "messages/schemas.h"
@@ -24,7 +21,8 @@ namespace {
 // one of them ended the data, and the capture was "complete" with 63 of its 1,020 messages (and
 // replayed "identical"). The summary's counts now catch it.
 TEST(Mcap, ADamagedRecordThatCutsTheReadingShortIsCaughtByTheSummary) {
-  std::ifstream in(std::string(DEIXIS_SOURCE_DIR) + "/tests/replay/sim_short.mcap", std::ios::binary);
+  std::ifstream in(std::string(DEIXIS_SOURCE_DIR) + "/tests/replay/sim_short.mcap",
+                   std::ios::binary);
   std::vector<uint8_t> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(b.size(), 1000u);
   size_t p = 8;
@@ -41,20 +39,25 @@ TEST(Mcap, ADamagedRecordThatCutsTheReadingShortIsCaughtByTheSummary) {
     p += 9 + len;
   }
   ASSERT_TRUE(patched);
-  const std::string path = (std::filesystem::temp_directory_path() / "deixis-bad-index.mcap").string();
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "deixis-bad-index.mcap").string();
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
   std::unique_ptr<Reader> r;
-  ASSERT_TRUE(Reader::Open(std::string(DEIXIS_SOURCE_DIR) + "/tests/replay/sim_short.mcap", &r).ok());
+  ASSERT_TRUE(
+      Reader::Open(std::string(DEIXIS_SOURCE_DIR) + "/tests/replay/sim_short.mcap", &r).ok());
   const size_t messages = r->messages().size();
   const uint64_t chunks = r->chunks();
   const Status st = Reader::Open(path, &r);
   ASSERT_FALSE(st.ok());
   // The whole capture's counts, as the intact file gives them; the damaged one stops early.
-  EXPECT_NE(st.message().find(fmt::format("the summary counts {} messages in {} chunks, the data section gave ",
-                                          messages, chunks)),
-            std::string::npos)
+  EXPECT_NE(
+      st.message().find(fmt::format(
+          "the summary counts {} messages in {} chunks, the data section gave ", messages, chunks)),
+      std::string::npos)
       << st.message();
-  EXPECT_NE(st.message().find("a damaged record cut the reading short"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("a damaged record cut the reading short"), std::string::npos)
+      << st.message();
 }
 
 // A capture's schema whose field points past the schema's tables: flatbuffers' verifier passed
@@ -71,7 +74,9 @@ TEST(Schemas, AnOutOfRangeTypeIndexIsRefusedBeforeAnyWalk) {
   for (const reflection::Object* o : *s->objects())
     for (const reflection::Field* f : *o->fields())
       if (at == 0 && f->type()->base_type() == reflection::Obj)
-        if (const uint8_t* p = reinterpret_cast<const flatbuffers::Table*>(f->type())->GetAddressOf(reflection::Type::VT_INDEX)) at = static_cast<size_t>(p - bfbs);
+        if (const uint8_t* p = reinterpret_cast<const flatbuffers::Table*>(f->type())->GetAddressOf(
+                reflection::Type::VT_INDEX))
+          at = static_cast<size_t>(p - bfbs);
   ASSERT_NE(at, 0u) << "a field of a table type";
   const int32_t huge = 9999;
   std::memcpy(bad.data() + at, &huge, sizeof huge);
@@ -94,7 +99,8 @@ TEST(Schemas, ABaseTypeOutsideFlatbuffersTypesIsRefused) {
   for (const reflection::Object* o : *s->objects())
     for (const reflection::Field* f : *o->fields())
       if (at == 0)
-        if (const uint8_t* p = reinterpret_cast<const flatbuffers::Table*>(f->type())->GetAddressOf(reflection::Type::VT_BASE_TYPE))
+        if (const uint8_t* p = reinterpret_cast<const flatbuffers::Table*>(f->type())->GetAddressOf(
+                reflection::Type::VT_BASE_TYPE))
           at = static_cast<size_t>(p - bfbs);
   ASSERT_NE(at, 0u) << "a field with a stored base type";
   bad[at] = 43;
@@ -119,10 +125,14 @@ std::string WriteSample(const std::string& name, bool close = true) {
   const uint16_t b = w->AddChannel(s, "other", "flatbuffer");
   for (uint32_t i = 0; i < 300; ++i) {
     std::vector<uint8_t> data(50 + i % 7, static_cast<uint8_t>(i));
-    EXPECT_TRUE(w->Write(i % 3 == 0 ? b : a, i, 1'000'000'000ull + i * 10'000'000ull, i, data.data(), data.size()).ok());
+    EXPECT_TRUE(w->Write(i % 3 == 0 ? b : a, i, 1'000'000'000ull + i * 10'000'000ull, i,
+                         data.data(), data.size())
+                    .ok());
   }
-  if (close) EXPECT_TRUE(w->Close().ok());
-  else w.release();  // never closed: as if the power went (its chunks were flushed as they closed)
+  if (close)
+    EXPECT_TRUE(w->Close().ok());
+  else
+    w.release();  // never closed: as if the power went (its chunks were flushed as they closed)
   return path;
 }
 
@@ -151,7 +161,8 @@ TEST(Mcap, WhatIsWrittenIsReadBackInTimeOrderWithItsChannelsAndSchemas) {
 // A capture that cannot be created is an error at Open, and nothing is written on destruction
 // (the destructor wrote to the null file handle: SIGSEGV).
 TEST(Mcap, ACaptureThatCannotBeCreatedIsAnErrorAndNoCrash) {
-  for (const std::string& path : {std::string("/nonexistent-folder/c.mcap"), std::filesystem::temp_directory_path().string()}) {
+  for (const std::string& path : {std::string("/nonexistent-folder/c.mcap"),
+                                  std::filesystem::temp_directory_path().string()}) {
     std::unique_ptr<Writer> w;
     Status st = Writer::Open(path, "deixis-test", &w);
     EXPECT_FALSE(st.ok()) << path;
@@ -170,7 +181,8 @@ TEST(Mcap, ACaptureCutOffMidWriteIsReadUpToItsLastWholeChunk) {
   EXPECT_NE(r->note().find("cut off"), std::string::npos) << r->note();
   EXPECT_GT(r->messages().size(), 100u);
   EXPECT_LT(r->messages().size(), 300u);
-  for (size_t i = 0; i < r->messages().size(); ++i) EXPECT_EQ(r->messages()[i].sequence, i);  // a prefix
+  for (size_t i = 0; i < r->messages().size(); ++i)
+    EXPECT_EQ(r->messages()[i].sequence, i);  // a prefix
 
   const std::string never = WriteSample("never_closed.mcap", false);
   ASSERT_TRUE(Reader::Open(never, &r).ok());
@@ -199,7 +211,8 @@ TEST(Mcap, EveryMessageTypeHasItsBinarySchema) {
   size_t size = 0;
   ASSERT_TRUE(msg::BinarySchema("BodyFrame", &data, &size));
   EXPECT_GT(size, 200u);
-  EXPECT_EQ(std::string(reinterpret_cast<const char*>(data) + 4, 4), "BFBS");  // reflection's file identifier
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(data) + 4, 4),
+            "BFBS");  // reflection's file identifier
   EXPECT_FALSE(msg::BinarySchema("NoSuchType", &data, &size));
 }
 

@@ -1,7 +1,7 @@
 // Messages read from a file or another process are verified before anything reads them.
-#include <gtest/gtest.h>
-
 #include "graph/message.h"
+
+#include <gtest/gtest.h>
 
 namespace deixis::graph {
 namespace {

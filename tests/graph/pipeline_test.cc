@@ -1,16 +1,14 @@
 // The shipped graph on a real recording, on the virtual clock: the gestures it announces, in
 // order, for HuPBA sequence 10 (whose labels are: point_at 292-468, negate 588-655, nod 693-789,
 // wave 815-882, 1-based). Derived figures only; the recording is read from ../shared/data.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <fstream>
 #include <iterator>
-
-#include <unistd.h>
-
-#include <fmt/format.h>
 
 #include "graph/file_lock.h"
 #include "graph/mcap.h"
@@ -33,12 +31,13 @@ TEST(Replay, ACaptureWithANonNumericStartIsAClearError) {
   }
   graph::GraphSpec spec;
   std::vector<graph::ProfileError> errors;
-  ASSERT_TRUE(graph::LoadProfile(std::string(DEIXIS_SOURCE_DIR) + "/profiles/sim.yaml", graph::Registry::Global(),
-                                 &spec, &errors));
+  ASSERT_TRUE(graph::LoadProfile(std::string(DEIXIS_SOURCE_DIR) + "/profiles/sim.yaml",
+                                 graph::Registry::Global(), &spec, &errors));
   graph::ReplayResult result;
   Status st = graph::Replay(path, spec, graph::Registry::Global(), {}, &result);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("channel 'body' has start_ns '12abc', not a time in nanoseconds"), std::string::npos)
+  EXPECT_NE(st.message().find("channel 'body' has start_ns '12abc', not a time in nanoseconds"),
+            std::string::npos)
       << st.message();
 }
 
@@ -51,7 +50,8 @@ TEST(OutputLock, ASecondWriterOfTheSameFolderIsRefusedWhileTheFirstHoldsIt) {
   ASSERT_TRUE(graph::FileLock::Acquire(path, &first).ok());
   const Status st = graph::FileLock::Acquire(path, &second);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find(fmt::format("another run (pid {}) is writing beside it", ::getpid())), std::string::npos)
+  EXPECT_NE(st.message().find(fmt::format("another run (pid {}) is writing beside it", ::getpid())),
+            std::string::npos)
       << st.message();
   first.reset();
   EXPECT_TRUE(graph::FileLock::Acquire(path, &second).ok());
@@ -69,10 +69,13 @@ TEST(Pipeline, RecordingProfileAnnouncesTheGesturesOfHupbaSequence10InOrder) {
     uint32_t begin, end;
   };
   std::vector<Ev> events;
-  ASSERT_TRUE(run.exec->Tap("gestures", [&](const graph::MessagePtr& m) {
-                     auto* g = m->As<msg::GestureEvent>();
-                     events.push_back({g->gesture(), g->begin_frame(), g->end_frame()});
-                   }).ok());
+  ASSERT_TRUE(run.exec
+                  ->Tap("gestures",
+                        [&](const graph::MessagePtr& m) {
+                          auto* g = m->As<msg::GestureEvent>();
+                          events.push_back({g->gesture(), g->begin_frame(), g->end_frame()});
+                        })
+                  .ok());
   graph::RunReport r = run.Run();
   ASSERT_EQ(events.size(), 3u);
   EXPECT_EQ(events[0].kind, msg::GestureKind::Negate);
@@ -103,22 +106,33 @@ TEST(Pipeline, TheSimulatedUserTestEndsWithTheCookieBoxShown) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");  // the gesture models are rebuilt from it
   graph::GraphSpec spec;
   std::vector<graph::ProfileError> errors;
-  ASSERT_TRUE(graph::LoadProfile(std::string(DEIXIS_SOURCE_DIR) + "/profiles/sim.yaml", graph::Registry::Global(),
-                                 &spec, &errors));
+  ASSERT_TRUE(graph::LoadProfile(std::string(DEIXIS_SOURCE_DIR) + "/profiles/sim.yaml",
+                                 graph::Registry::Global(), &spec, &errors));
   TestRun run(spec);
   std::vector<std::pair<msg::DecisionOutcome, Eigen::Vector3f>> decisions;
   std::vector<msg::RobotAction> actions;
   std::vector<std::string> questions;
-  ASSERT_TRUE(run.exec->Tap("dialogue.decisions", [&](const graph::MessagePtr& m) {
-                     auto* d = m->As<msg::Decision>();
-                     decisions.push_back({d->outcome(), {d->object()->x(), d->object()->y(), d->object()->z()}});
-                   }).ok());
-  ASSERT_TRUE(run.exec->Tap("robot.commands", [&](const graph::MessagePtr& m) {
-                     actions.push_back(m->As<msg::RobotCommand>()->action());
-                   }).ok());
-  ASSERT_TRUE(run.exec->Tap("dialogue.questions", [&](const graph::MessagePtr& m) {
-                     questions.push_back(m->As<msg::Question>()->text()->str());
-                   }).ok());
+  ASSERT_TRUE(
+      run.exec
+          ->Tap("dialogue.decisions",
+                [&](const graph::MessagePtr& m) {
+                  auto* d = m->As<msg::Decision>();
+                  decisions.push_back(
+                      {d->outcome(), {d->object()->x(), d->object()->y(), d->object()->z()}});
+                })
+          .ok());
+  ASSERT_TRUE(run.exec
+                  ->Tap("robot.commands",
+                        [&](const graph::MessagePtr& m) {
+                          actions.push_back(m->As<msg::RobotCommand>()->action());
+                        })
+                  .ok());
+  ASSERT_TRUE(run.exec
+                  ->Tap("dialogue.questions",
+                        [&](const graph::MessagePtr& m) {
+                          questions.push_back(m->As<msg::Question>()->text()->str());
+                        })
+                  .ok());
   graph::RunReport r = run.Run();
   ASSERT_EQ(decisions.size(), 1u);
   EXPECT_EQ(decisions[0].first, msg::DecisionOutcome::Chosen);
@@ -150,7 +164,8 @@ struct SimFrames {
 
 SimFrames PlaySim(const std::string& scenario, bool render_person) {
   const std::string yaml = fmt::format(
-      "name: simonly\nhosts: {{local: {{address: 127.0.0.1}}}}\nprocesses: {{main: {{host: local}}}}\n"
+      "name: simonly\nhosts: {{local: {{address: 127.0.0.1}}}}\nprocesses: {{main: {{host: "
+      "local}}}}\n"
       "placement: {{default: main}}\noperators:\n  ingest:\n    type: depth_ingest\n"
       "    params: {{source: sim, scenario: {}, render_person: {}}}\n"
       "    outputs: {{body: body, depth: depth, audio: audio, truth: truth}}\n",
@@ -158,14 +173,21 @@ SimFrames PlaySim(const std::string& scenario, bool render_person) {
   graph::GraphSpec spec = LoadText(yaml, "simonly.yaml");
   TestRun run(spec);
   SimFrames f;
-  EXPECT_TRUE(run.exec->Tap("body", [&](const graph::MessagePtr& m) { f.body = Fnv(f.body, m->data(), m->size()); }).ok());
-  EXPECT_TRUE(run.exec->Tap("depth", [&](const graph::MessagePtr& m) {
-                     f.depth = Fnv(f.depth, m->data(), m->size());
-                     if (f.depth_frames++ == 0) {
-                       const auto* d = m->As<msg::DepthFrame>();
-                       f.first_depth.assign(d->depth_mm()->begin(), d->depth_mm()->end());
-                     }
-                   }).ok());
+  EXPECT_TRUE(
+      run.exec
+          ->Tap("body",
+                [&](const graph::MessagePtr& m) { f.body = Fnv(f.body, m->data(), m->size()); })
+          .ok());
+  EXPECT_TRUE(run.exec
+                  ->Tap("depth",
+                        [&](const graph::MessagePtr& m) {
+                          f.depth = Fnv(f.depth, m->data(), m->size());
+                          if (f.depth_frames++ == 0) {
+                            const auto* d = m->As<msg::DepthFrame>();
+                            f.first_depth.assign(d->depth_mm()->begin(), d->depth_mm()->end());
+                          }
+                        })
+                  .ok());
   run.Run();
   return f;
 }
@@ -181,7 +203,8 @@ std::string ScenarioWithSeed(int seed, const std::string& answers = "gesture") {
 
 TEST(SimSource, TheSameSeedGivesTheSameFramesAndThePersonIsInTheDepthImages) {
   const SimFrames a = PlaySim(ScenarioWithSeed(1), true), b = PlaySim(ScenarioWithSeed(1), true),
-                  c = PlaySim(ScenarioWithSeed(2), true), bare = PlaySim(ScenarioWithSeed(1), false);
+                  c = PlaySim(ScenarioWithSeed(2), true),
+                  bare = PlaySim(ScenarioWithSeed(1), false);
   EXPECT_GT(a.depth_frames, 50u);  // 12 s at 5 Hz
   EXPECT_EQ(a.body, b.body);
   EXPECT_EQ(a.depth, b.depth);
@@ -192,7 +215,8 @@ TEST(SimSource, TheSameSeedGivesTheSameFramesAndThePersonIsInTheDepthImages) {
   ASSERT_EQ(a.first_depth.size(), bare.first_depth.size());
   size_t nearer = 0;
   for (size_t i = 0; i < a.first_depth.size(); ++i)
-    nearer += a.first_depth[i] != 0 && (bare.first_depth[i] == 0 || a.first_depth[i] + 150 < bare.first_depth[i]);
+    nearer += a.first_depth[i] != 0 &&
+              (bare.first_depth[i] == 0 || a.first_depth[i] + 150 < bare.first_depth[i]);
   EXPECT_GT(nearer, 3000u);
   EXPECT_LT(nearer, 30000u);
 }
@@ -202,16 +226,26 @@ TEST(SimSource, TheSameSeedGivesTheSameFramesAndThePersonIsInTheDepthImages) {
 TEST(SpeechInput, HearsYesAndNoAndSurvivesUtterancesNoMicrophoneGives) {
   graph::GraphSpec spec = LoadText(
       "name: speech\nhosts: {local: {address: 127.0.0.1}}\nprocesses: {main: {host: local}}\n"
-      "placement: {default: main}\noperators:\n  mic:\n    type: test_audio\n    outputs: {audio: audio}\n"
-      "  speech:\n    type: speech_input\n    inputs: {audio: audio}\n    outputs: {answers: answers}\n",
+      "placement: {default: main}\noperators:\n  mic:\n    type: test_audio\n    outputs: {audio: "
+      "audio}\n"
+      "  speech:\n    type: speech_input\n    inputs: {audio: audio}\n    outputs: {answers: "
+      "answers}\n",
       "speech.yaml");
   TestRun run(spec);
   std::vector<msg::AnswerValue> answers;
   std::vector<std::string> health;
-  ASSERT_TRUE(run.exec->Tap("answers", [&](const graph::MessagePtr& m) { answers.push_back(m->As<msg::Answer>()->value()); }).ok());
-  ASSERT_TRUE(run.exec->Tap("health.events", [&](const graph::MessagePtr& m) {
-                     health.push_back(m->As<msg::HealthEvent>()->what()->str());
-                   }).ok());
+  ASSERT_TRUE(run.exec
+                  ->Tap("answers",
+                        [&](const graph::MessagePtr& m) {
+                          answers.push_back(m->As<msg::Answer>()->value());
+                        })
+                  .ok());
+  ASSERT_TRUE(run.exec
+                  ->Tap("health.events",
+                        [&](const graph::MessagePtr& m) {
+                          health.push_back(m->As<msg::HealthEvent>()->what()->str());
+                        })
+                  .ok());
   graph::RunReport r = run.Run();
   ASSERT_EQ(answers.size(), 4u);
   EXPECT_EQ(answers[0], msg::AnswerValue::Yes);
@@ -222,7 +256,8 @@ TEST(SpeechInput, HearsYesAndNoAndSurvivesUtterancesNoMicrophoneGives) {
   EXPECT_NE(health[0].find("at 1 Hz"), std::string::npos) << health[0];
 }
 
-// A user who answers by voice: espeak-ng speaks "yes", pocketsphinx hears it, the dialogue takes it.
+// A user who answers by voice: espeak-ng speaks "yes", pocketsphinx hears it, the dialogue takes
+// it.
 TEST(Pipeline, AVoicedYesAnswersTheRobotsQuestion) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");
   std::string scen = ScenarioWithSeed(1, "voice");
@@ -233,22 +268,31 @@ TEST(Pipeline, AVoicedYesAnswersTheRobotsQuestion) {
     std::ofstream(scen) << text;
   }
   const std::string profile = WriteTemp(
-      "voice.yaml", fmt::format("extends: {}/profiles/sim.yaml\nname: voice\noperators:\n  ingest:\n    params:\n"
-                                "      scenario: {}\n      truth: \"\"\n  actuation:\n    params:\n      speech_out: none\n",
-                                DEIXIS_SOURCE_DIR, scen));
+      "voice.yaml",
+      fmt::format("extends: {}/profiles/sim.yaml\nname: voice\noperators:\n  ingest:\n    params:\n"
+                  "      scenario: {}\n      truth: \"\"\n  actuation:\n    params:\n      "
+                  "speech_out: none\n",
+                  DEIXIS_SOURCE_DIR, scen));
   graph::GraphSpec spec;
   std::vector<graph::ProfileError> errors;
-  ASSERT_TRUE(graph::LoadProfile(profile, graph::Registry::Global(), &spec, &errors)) << errors[0].ToString();
+  ASSERT_TRUE(graph::LoadProfile(profile, graph::Registry::Global(), &spec, &errors))
+      << errors[0].ToString();
   TestRun run(spec);
   std::vector<msg::AnswerValue> answers;
   std::vector<std::pair<msg::DecisionOutcome, float>> decisions;
-  ASSERT_TRUE(run.exec->Tap("dialogue.answers", [&](const graph::MessagePtr& m) {
-                     answers.push_back(m->As<msg::Answer>()->value());
-                   }).ok());
-  ASSERT_TRUE(run.exec->Tap("dialogue.decisions", [&](const graph::MessagePtr& m) {
-                     auto* d = m->As<msg::Decision>();
-                     decisions.push_back({d->outcome(), d->object()->x()});
-                   }).ok());
+  ASSERT_TRUE(run.exec
+                  ->Tap("dialogue.answers",
+                        [&](const graph::MessagePtr& m) {
+                          answers.push_back(m->As<msg::Answer>()->value());
+                        })
+                  .ok());
+  ASSERT_TRUE(run.exec
+                  ->Tap("dialogue.decisions",
+                        [&](const graph::MessagePtr& m) {
+                          auto* d = m->As<msg::Decision>();
+                          decisions.push_back({d->outcome(), d->object()->x()});
+                        })
+                  .ok());
   run.Run();
   ASSERT_EQ(answers.size(), 1u);
   EXPECT_EQ(answers[0], msg::AnswerValue::Yes);  // "is it the biggest one?" - the box, yes

@@ -31,8 +31,8 @@ TEST(Profiles, EveryShippedProfileLoads) {
 TEST(Profiles, SimPutsEverythingInOneProcessWithDefaultsFilledIn) {
   graph::GraphSpec spec;
   std::vector<graph::ProfileError> errors;
-  ASSERT_TRUE(graph::LoadProfile((kSource / "profiles/sim.yaml").string(), graph::Registry::Global(),
-                                 &spec, &errors));
+  ASSERT_TRUE(graph::LoadProfile((kSource / "profiles/sim.yaml").string(),
+                                 graph::Registry::Global(), &spec, &errors));
   ASSERT_EQ(spec.processes.size(), 1u);
   for (const auto& op : spec.operators) EXPECT_EQ(op.process, "main") << op.name;
   const auto& features = spec.operators[spec.OperatorIndex("features")];
@@ -52,7 +52,8 @@ TEST(Profiles, TopicQosComesFromTheProfileOverTheTypesDefault) {
   const std::string path = (fs::temp_directory_path() / "qos_profile.yaml").string();
   std::ofstream(path) << "extends: " << (kSource / "profiles/sim.yaml").string() << "\n"
                       << "transport: {qos: {body: {reliability: best_effort, depth: 2}}}\n";
-  ASSERT_TRUE(graph::LoadProfile(path, graph::Registry::Global(), &spec, &errors)) << errors[0].ToString();
+  ASSERT_TRUE(graph::LoadProfile(path, graph::Registry::Global(), &spec, &errors))
+      << errors[0].ToString();
   const graph::TopicQos body = spec.transport.QosOf("body", "BodyFrame");
   EXPECT_FALSE(body.reliable);
   EXPECT_EQ(body.depth, 2);
@@ -99,7 +100,8 @@ TEST_P(BrokenProfile, FailsWithItsExpectedError) {
              e.message.find(want.text) != std::string::npos;
   }
   EXPECT_TRUE(found) << "expected " << p.string() << ":" << want.line << ": " << want.text
-                     << "\ngot:\n" << all;
+                     << "\ngot:\n"
+                     << all;
 }
 
 std::vector<std::string> BrokenFixtures() {
@@ -157,7 +159,8 @@ operators:
 TEST(Profiles, ErrorsOfAHugeBrokenProfileAreCappedAndSummarised) {
   std::string yaml = "operators:\n  src: {type: test_source, outputs: {out: frames}}\n";
   for (int i = 0; i < 8000; ++i) {
-    yaml += fmt::format("  s{}: {{type: test_sink, inputs: {{in: {{topic: framez, policy: block}}}}}}\n", i);
+    yaml += fmt::format(
+        "  s{}: {{type: test_sink, inputs: {{in: {{topic: framez, policy: block}}}}}}\n", i);
     yaml += fmt::format("  t{}: {{type: test_source, outputs: {{out: topic{}}}}}\n", i, i);
   }
   std::vector<graph::ProfileError> errors = LoadErrors(WriteTemp("huge.yaml", yaml));
@@ -165,10 +168,12 @@ TEST(Profiles, ErrorsOfAHugeBrokenProfileAreCappedAndSummarised) {
   size_t bytes = 0;
   for (const auto& e : errors) bytes += e.ToString().size();
   EXPECT_LT(bytes, 100'000u);
-  EXPECT_NE(errors[0].message.find("reads topic 'framez', which no operator produces (topics: frames, "),
-            std::string::npos)
+  EXPECT_NE(
+      errors[0].message.find("reads topic 'framez', which no operator produces (topics: frames, "),
+      std::string::npos)
       << errors[0].message;  // the closest name first
-  EXPECT_NE(errors[0].message.find("and 799"), std::string::npos) << errors[0].message;  // and the health topics
+  EXPECT_NE(errors[0].message.find("and 799"), std::string::npos)
+      << errors[0].message;  // and the health topics
   EXPECT_EQ(errors.back().message, "7900 more errors not shown (the first 100 are above)");
 }
 

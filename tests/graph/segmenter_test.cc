@@ -1,5 +1,5 @@
-// cluster_segmenter in a graph, on rendered depth frames: calibration, the three-point fallback of a
-// tilted sensor, the objects near a pointed location, and bad frames.
+// cluster_segmenter in a graph, on rendered depth frames: calibration, the three-point fallback of
+// a tilted sensor, the objects near a pointed location, and bad frames.
 #include <gtest/gtest.h>
 
 #include "tests/graph/test_util.h"
@@ -7,7 +7,8 @@
 namespace deixis::testing {
 namespace {
 
-std::string Graph(const std::string& scene_params, const std::string& segmenter_params, double x = 0, double z = 3) {
+std::string Graph(const std::string& scene_params, const std::string& segmenter_params,
+                  double x = 0, double z = 3) {
   return fmt::format(R"(
 operators:
   scene: {{type: test_depth_scene, params: {{{}}}, outputs: {{depth: depth}}}}
@@ -30,16 +31,26 @@ struct Seen {
 Seen RunGraph(const std::string& yaml) {
   TestRun run(LoadText(yaml));
   Seen s;
-  EXPECT_TRUE(run.exec->Tap("floor", [&](const graph::MessagePtr& m) {
-                     auto* f = m->As<msg::FloorPlane>();
-                     s.floors.emplace_back(f->b(), f->d(), f->source());
-                   }).ok());
-  EXPECT_TRUE(run.exec->Tap("objects", [&](const graph::MessagePtr& m) {
-                     s.objects.push_back(static_cast<int>(m->As<msg::ObjectCandidates>()->candidates()->size()));
-                   }).ok());
-  EXPECT_TRUE(run.exec->Tap("health.events", [&](const graph::MessagePtr& m) {
-                     s.health.push_back(m->As<msg::HealthEvent>()->what()->str());
-                   }).ok());
+  EXPECT_TRUE(run.exec
+                  ->Tap("floor",
+                        [&](const graph::MessagePtr& m) {
+                          auto* f = m->As<msg::FloorPlane>();
+                          s.floors.emplace_back(f->b(), f->d(), f->source());
+                        })
+                  .ok());
+  EXPECT_TRUE(run.exec
+                  ->Tap("objects",
+                        [&](const graph::MessagePtr& m) {
+                          s.objects.push_back(static_cast<int>(
+                              m->As<msg::ObjectCandidates>()->candidates()->size()));
+                        })
+                  .ok());
+  EXPECT_TRUE(run.exec
+                  ->Tap("health.events",
+                        [&](const graph::MessagePtr& m) {
+                          s.health.push_back(m->As<msg::HealthEvent>()->what()->str());
+                        })
+                  .ok());
   run.Run();
   return s;
 }
@@ -56,10 +67,11 @@ TEST(Segmenter, CalibratesTheFloorAndFindsTheThreeObjects) {
   EXPECT_TRUE(s.health.empty());
 }
 
-// A sensor pitched down by 30° (the floor fills the view, 30° off its y axis): no floor near it; the profile's three points are used and
-// the failure is said.
+// A sensor pitched down by 30° (the floor fills the view, 30° off its y axis): no floor near it;
+// the profile's three points are used and the failure is said.
 TEST(Segmenter, ATiltedSensorFallsBackToTheThreeFloorPoints) {
-  Seen s = RunGraph(Graph("count: 2, tilt_deg: -30", "floor_points: '0,-0.7,2; 1,-0.7,3; -1,-0.7,4'"));
+  Seen s =
+      RunGraph(Graph("count: 2, tilt_deg: -30", "floor_points: '0,-0.7,2; 1,-0.7,3; -1,-0.7,4'"));
   ASSERT_EQ(s.floors.size(), 1u);
   EXPECT_EQ(std::get<2>(s.floors[0]), msg::FloorSource::ThreePoints);
   EXPECT_NEAR(std::get<1>(s.floors[0]), 0.7f, 1e-5);

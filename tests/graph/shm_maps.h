@@ -18,7 +18,8 @@ inline bool ShmOffset(const void* p, std::string* segment, size_t* offset) {
     uintptr_t lo = 0, hi = 0, file_off = 0;
     char perms[8] = {0};
     char path[512] = {0};
-    if (std::sscanf(line.c_str(), "%" SCNxPTR "-%" SCNxPTR " %7s %" SCNxPTR " %*s %*s %511s", &lo, &hi, perms, &file_off, path) < 4)
+    if (std::sscanf(line.c_str(), "%" SCNxPTR "-%" SCNxPTR " %7s %" SCNxPTR " %*s %*s %511s", &lo,
+                    &hi, perms, &file_off, path) < 4)
       continue;
     if (a < lo || a >= hi) continue;
     const std::string file = path;

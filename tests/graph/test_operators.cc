@@ -1,12 +1,12 @@
 #include "tests/graph/test_operators.h"
 
+#include <fmt/format.h>
+
+#include <chrono>
 #include <limits>
 #include <random>
-#include <chrono>
 #include <thread>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "graph/registry.h"
 #include "operators/speech/speech.h"
@@ -54,13 +54,17 @@ class TestSource final : public graph::Operator {
         .Int("burst", 1, 1, 1000, "", "frames per timer call")
         .Int("payload_bytes", 16, 0, 16 << 20, "B", "payload size")
         .Int("silent_after", -1, -1, 1'000'000'000, "", "emit nothing after this many frames")
-        .Double("start_ms", 0, 0, 1e6, "ms", "the first frame this long after Open (a DDS reader elsewhere matches first)")
+        .Double("start_ms", 0, 0, 1e6, "ms",
+                "the first frame this long after Open (a DDS reader elsewhere matches first)")
         .Build();
   }
   explicit TestSource(const graph::Params& p)
-      : count_(p.GetInt("count")), period_ns_(static_cast<int64_t>(p.GetDouble("period_ms") * 1e6)),
-        burst_(p.GetInt("burst")), payload_(p.GetInt("payload_bytes")),
-        silent_after_(p.GetInt("silent_after")), start_ns_(static_cast<int64_t>(p.GetDouble("start_ms") * 1e6)) {}
+      : count_(p.GetInt("count")),
+        period_ns_(static_cast<int64_t>(p.GetDouble("period_ms") * 1e6)),
+        burst_(p.GetInt("burst")),
+        payload_(p.GetInt("payload_bytes")),
+        silent_after_(p.GetInt("silent_after")),
+        start_ns_(static_cast<int64_t>(p.GetDouble("start_ms") * 1e6)) {}
   Status Open(graph::Context& ctx) override {
     t0_ = ctx.NowNs() + start_ns_;
     ctx.ScheduleAt(t0_);
@@ -74,7 +78,8 @@ class TestSource final : public graph::Operator {
         auto& fbb = ctx.builder(kOut);
         const uint8_t* last = fbb.GetCurrentBufferPointer() + fbb.GetSize() - 1;
         std::lock_guard<std::mutex> lk(TheRecorder().mu);
-        TheRecorder().seen[ctx.name()].push_back({last, static_cast<uint32_t>(index_), 0, ctx.NowNs(), last});
+        TheRecorder().seen[ctx.name()].push_back(
+            {last, static_cast<uint32_t>(index_), 0, ctx.NowNs(), last});
       }
       ctx.Emit(kOut, frame);
     }
@@ -104,7 +109,8 @@ class TestRelay final : public graph::Operator {
         .Build();
   }
   explicit TestRelay(const graph::Params& p)
-      : work_ms_(p.GetDouble("work_ms")), every_(p.GetInt("work_every")),
+      : work_ms_(p.GetDouble("work_ms")),
+        every_(p.GetInt("work_every")),
         fail_every_(p.GetInt("fail_every")) {}
   Status Process(graph::Context& ctx) override {
     const msg::DepthFrame* f = ctx.Get(kIn);
@@ -138,9 +144,9 @@ class TestSink final : public graph::Operator {
     const msg::DepthFrame* f = ctx.Get(kIn);
     {
       std::lock_guard<std::mutex> lk(TheRecorder().mu);
-      TheRecorder().seen[ctx.name()].push_back(
-          {ctx.input()->data(), f->frame_index(), f->header()->seq(), ctx.NowNs(),
-           ctx.input()->data() + ctx.input()->size() - 1});
+      TheRecorder().seen[ctx.name()].push_back({ctx.input()->data(), f->frame_index(),
+                                                f->header()->seq(), ctx.NowNs(),
+                                                ctx.input()->data() + ctx.input()->size() - 1});
     }
     Work(work_ms_);
     return OkStatus();
@@ -167,7 +173,8 @@ class TestGestures final : public graph::Operator {
         .Build();
   }
   explicit TestGestures(const graph::Params& p)
-      : count_(p.GetInt("count")), period_ns_(static_cast<int64_t>(p.GetDouble("period_ms") * 1e6)) {}
+      : count_(p.GetInt("count")),
+        period_ns_(static_cast<int64_t>(p.GetDouble("period_ms") * 1e6)) {}
   Status Open(graph::Context& ctx) override {
     ctx.ScheduleAt(ctx.NowNs() + period_ns_);
     return OkStatus();
@@ -243,7 +250,9 @@ class TestDepthScene final : public graph::Operator {
         .Build();
   }
   explicit TestDepthScene(const graph::Params& p)
-      : count_(p.GetInt("count")), tilt_(static_cast<float>(p.GetDouble("tilt_deg"))), corrupt_(p.GetBool("corrupt")) {}
+      : count_(p.GetInt("count")),
+        tilt_(static_cast<float>(p.GetDouble("tilt_deg"))),
+        corrupt_(p.GetBool("corrupt")) {}
   Status Open(graph::Context& ctx) override {
     const seg::Intrinsics k{365, 365, 256, 212};
     depth_ = seg::RenderBoxes(512, 424, k, 0.7f,
@@ -288,7 +297,8 @@ class TestTarget final : public graph::Operator {
         .Build();
   }
   explicit TestTarget(const graph::Params& p)
-      : x_(static_cast<float>(p.GetDouble("x"))), z_(static_cast<float>(p.GetDouble("z"))),
+      : x_(static_cast<float>(p.GetDouble("x"))),
+        z_(static_cast<float>(p.GetDouble("z"))),
         at_(static_cast<int64_t>(p.GetDouble("at_ms") * 1e6)) {}
   Status Open(graph::Context& ctx) override {
     ctx.ScheduleAt(ctx.NowNs() + at_);
@@ -300,7 +310,8 @@ class TestTarget final : public graph::Operator {
     auto& fbb = ctx.builder(kOut);
     auto hdr = ctx.MakeHeader(kOut, ctx.NowNs());
     const msg::Vec3 hand(0.3f, 0.2f, 2.0f), dir(0, -0.7f, 0.7f), target(x_, -0.7f, z_);
-    ctx.Emit(kOut, msg::CreatePointingTarget(fbb, hdr, msg::PointingStatus::Ok, msg::Arm::Right, &hand, &dir, &target, ctx.NowNs()));
+    ctx.Emit(kOut, msg::CreatePointingTarget(fbb, hdr, msg::PointingStatus::Ok, msg::Arm::Right,
+                                             &hand, &dir, &target, ctx.NowNs()));
     return OkStatus();
   }
 
@@ -317,7 +328,9 @@ class TestAudio final : public graph::Operator {
  public:
   static constexpr graph::Output<msg::AudioFrame> kOut{"audio", "utterances"};
   static graph::Contract GetContract() {
-    return graph::ContractBuilder("test_audio", "test: spoken and malformed utterances").Out(kOut).Build();
+    return graph::ContractBuilder("test_audio", "test: spoken and malformed utterances")
+        .Out(kOut)
+        .Build();
   }
   explicit TestAudio(const graph::Params&) {}
   Status Open(graph::Context& ctx) override {
@@ -356,9 +369,11 @@ namespace {
 // characters, or without text; bursts of Says.
 class TestRobotCommands final : public graph::Operator {
  public:
-  static constexpr graph::Output<msg::RobotCommand> kOut{"commands", "random and malformed robot commands"};
+  static constexpr graph::Output<msg::RobotCommand> kOut{"commands",
+                                                         "random and malformed robot commands"};
   static graph::Contract GetContract() {
-    return graph::ContractBuilder("test_robot_commands", "test: random and malformed robot commands")
+    return graph::ContractBuilder("test_robot_commands",
+                                  "test: random and malformed robot commands")
         .Out(kOut)
         .Int("count", 500, 1, 100000, "commands", "")
         .Int("seed", 1, 0, 1000000, "", "")
@@ -366,7 +381,8 @@ class TestRobotCommands final : public graph::Operator {
         .Build();
   }
   explicit TestRobotCommands(const graph::Params& p)
-      : count_(static_cast<int>(p.GetInt("count"))), rng_(static_cast<uint32_t>(p.GetInt("seed"))),
+      : count_(static_cast<int>(p.GetInt("count"))),
+        rng_(static_cast<uint32_t>(p.GetInt("seed"))),
         every_(static_cast<int64_t>(p.GetDouble("every_ms") * 1e6)) {}
   Status Open(graph::Context& ctx) override {
     ctx.ScheduleAt(ctx.NowNs() + every_);
@@ -378,22 +394,32 @@ class TestRobotCommands final : public graph::Operator {
     auto& fbb = ctx.builder(kOut);
     auto hdr = ctx.MakeHeader(kOut, ctx.NowNs());
     const float a = u(rng_);
-    const uint8_t action = a < 0.85f ? static_cast<uint8_t>(rng_() % 7) : static_cast<uint8_t>(rng_() % 256);
+    const uint8_t action =
+        a < 0.85f ? static_cast<uint8_t>(rng_() % 7) : static_cast<uint8_t>(rng_() % 256);
     const float g = u(rng_);
-    const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity(),
+                nan = std::numeric_limits<float>::quiet_NaN();
     auto coord = [&](float range) { return (u(rng_) * 2 - 1) * range; };
     msg::Vec3 goal(coord(3), coord(0.5f), coord(3) + 2);
-    if (g < 0.15f) goal = msg::Vec3(coord(30), coord(30), coord(30));
-    else if (g < 0.2f) goal = msg::Vec3(coord(3), 1e30f, 2);
-    else if (g < 0.25f) goal = msg::Vec3(nan, 0, 2);
-    else if (g < 0.3f) goal = msg::Vec3(1, -inf, inf);
+    if (g < 0.15f)
+      goal = msg::Vec3(coord(30), coord(30), coord(30));
+    else if (g < 0.2f)
+      goal = msg::Vec3(coord(3), 1e30f, 2);
+    else if (g < 0.25f)
+      goal = msg::Vec3(nan, 0, 2);
+    else if (g < 0.3f)
+      goal = msg::Vec3(1, -inf, inf);
     const bool has_goal = g < 0.95f;
     const float t = u(rng_);
     flatbuffers::Offset<flatbuffers::String> text = 0;
-    if (t < 0.6f) text = fbb.CreateString("Hello " + std::to_string(sent_));
-    else if (t < 0.7f) text = fbb.CreateString(std::string(400, 'a'));
-    else if (t < 0.8f) text = fbb.CreateString("");
-    ctx.Emit(kOut, msg::CreateRobotCommand(fbb, hdr, static_cast<uint32_t>(1000 + sent_), static_cast<msg::RobotAction>(action),
+    if (t < 0.6f)
+      text = fbb.CreateString("Hello " + std::to_string(sent_));
+    else if (t < 0.7f)
+      text = fbb.CreateString(std::string(400, 'a'));
+    else if (t < 0.8f)
+      text = fbb.CreateString("");
+    ctx.Emit(kOut, msg::CreateRobotCommand(fbb, hdr, static_cast<uint32_t>(1000 + sent_),
+                                           static_cast<msg::RobotAction>(action),
                                            has_goal ? &goal : nullptr, text));
     ++sent_;
     // Now and then a burst: the next command comes at once.

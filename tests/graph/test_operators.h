@@ -13,11 +13,12 @@
 namespace deixis::testing {
 
 struct Seen {
-  const uint8_t* data;   // address of the buffer the operator was handed
+  const uint8_t* data;  // address of the buffer the operator was handed
   uint32_t frame_index;
   uint64_t seq;
-  int64_t at_ns;         // clock when handed over
-  const uint8_t* last = nullptr;  // its last byte (a builder builds from the end: where the producer started)
+  int64_t at_ns;  // clock when handed over
+  const uint8_t* last =
+      nullptr;  // its last byte (a builder builds from the end: where the producer started)
 };
 
 // What the sinks saw, by sink name; and, by source name, where each frame was built (`last`: the

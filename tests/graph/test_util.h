@@ -1,6 +1,7 @@
 // Helpers for the graph tests: profiles from strings, and a run on a chosen clock.
 #pragma once
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,8 +9,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "graph/executor.h"
 #include "graph/profile.h"

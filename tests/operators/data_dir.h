@@ -14,9 +14,9 @@ inline std::string DataDir(const std::string& sub) {
   return std::filesystem::is_directory(p) ? p.string() : std::string();
 }
 
-#define DEIXIS_REQUIRE_DATA(var, sub)                                                     \
-  const std::string var = ::deixis::testing::DataDir(sub);                                \
-  if (var.empty())                                                                        \
+#define DEIXIS_REQUIRE_DATA(var, sub)                                                   \
+  const std::string var = ::deixis::testing::DataDir(sub);                              \
+  if (var.empty())                                                                      \
   GTEST_SKIP() << "the real recordings are not here (" << DEIXIS_DATA_DIR << "/" << sub \
                << " is missing; set DEIXIS_DATA_DIR)"
 

@@ -1,7 +1,7 @@
 // The dialogue on scripted events: every branch of the state machine.
-#include "operators/dialogue/dialogue_logic.h"
-
 #include <gtest/gtest.h>
+
+#include "operators/dialogue/dialogue_logic.h"
 
 namespace deixis::dialogue {
 namespace {
@@ -21,8 +21,9 @@ Dialogue Searching() {
 }
 
 bool Shows(const Output& o, int candidate, const std::vector<Candidate>& c) {
-  return o.decision && o.decision->outcome == Decision::Outcome::kChosen && o.decision->candidate == candidate &&
-         !o.commands.empty() && o.commands.back().kind == Command::Kind::kShowObject &&
+  return o.decision && o.decision->outcome == Decision::Outcome::kChosen &&
+         o.decision->candidate == candidate && !o.commands.empty() &&
+         o.commands.back().kind == Command::Kind::kShowObject &&
          o.commands.back().goal.isApprox(c[candidate].centroid);
 }
 

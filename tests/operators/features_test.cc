@@ -98,16 +98,16 @@ kinect::FaceAngles Face(float pitch, float yaw, float roll) { return {true, pitc
 // Eq. 1 by hand with F = 2, D = 5: frames 0, 2, 4, ... are sampled; ΔO against the previous sample.
 TEST(FaceFeatures, FollowsEquationOneByHand) {
   FaceFeatureSampler s(2, 5.0f);
-  auto a = s.Push(Face(0, 0, 0));     // frame 0: sampled, no previous
+  auto a = s.Push(Face(0, 0, 0));  // frame 0: sampled, no previous
   EXPECT_FALSE(a.valid);
   EXPECT_FALSE(s.Push(Face(3, 0, 0)).valid);  // frame 1: not sampled
-  auto b = s.Push(Face(8, -2, 6));    // frame 2: Δ = (8, -2, 6)
+  auto b = s.Push(Face(8, -2, 6));            // frame 2: Δ = (8, -2, 6)
   ASSERT_TRUE(b.valid);
   EXPECT_EQ(b.pitch, 1);
-  EXPECT_EQ(b.yaw, 0);   // |−2| < 5
+  EXPECT_EQ(b.yaw, 0);  // |−2| < 5
   EXPECT_EQ(b.roll, 1);
-  s.Push(Face(0, 0, 0));              // frame 3
-  auto c = s.Push(Face(3, -9, 1));    // frame 4: Δ = (−5, −7, −5): |Δ| ≥ D counts
+  s.Push(Face(0, 0, 0));            // frame 3
+  auto c = s.Push(Face(3, -9, 1));  // frame 4: Δ = (−5, −7, −5): |Δ| ≥ D counts
   ASSERT_TRUE(c.valid);
   EXPECT_EQ(c.pitch, -1);
   EXPECT_EQ(c.yaw, -1);

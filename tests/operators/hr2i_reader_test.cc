@@ -1,17 +1,15 @@
 // The reader of the authors' Kinect v2 CSV recordings: real files read whole and row-aligned,
 // malformed ones fail with FILE:LINE.
-#include "operators/datasets/datasets.h"
 #include "operators/datasets/hr2i_reader.h"
-#include "operators/datasets/kinect_v1_readers.h"
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include <filesystem>
-#include <fstream>
-
+#include "operators/datasets/datasets.h"
+#include "operators/datasets/kinect_v1_readers.h"
 #include "tests/operators/data_dir.h"
 
 namespace deixis::ingest {
@@ -73,14 +71,18 @@ TEST(Hr2iReader, ATruncatedRowNamesFileAndLine) {
 TEST(Hr2iReader, NaNAndAbsurdJointsAreNotTracked) {
   std::string row = "0, 0, 0, 0, 1, 42, ";
   for (int j = 0; j < 25; ++j)
-    row += (j == 7 ? std::string("7 nan 1 2 2") : j == 8 ? std::string("8 1e30 1 2 2") : j == 9 ? std::string("9 1 inf 2 2")
-                                                                                           : JointField(j, 0.1f * j, 1.0f, 2.0f, 2)) + ", ";
+    row += (j == 7   ? std::string("7 nan 1 2 2")
+            : j == 8 ? std::string("8 1e30 1 2 2")
+            : j == 9 ? std::string("9 1 inf 2 2")
+                     : JointField(j, 0.1f * j, 1.0f, 2.0f, 2)) +
+           ", ";
   for (int j = 0; j < 25; ++j) row += std::to_string(j) + " 1 0 0 0, ";
   Recording rec;
   Status st = ReadHr2iRecording(Write("nan.csv", kHeader + row + "\n"), &rec);
   ASSERT_TRUE(st.ok()) << st.message();
   ASSERT_EQ(rec.frames.size(), 1u);
-  for (int j : {7, 8, 9}) EXPECT_EQ(rec.frames[0].skeleton.tracking[j], kinect::Tracking::kNotTracked) << j;
+  for (int j : {7, 8, 9})
+    EXPECT_EQ(rec.frames[0].skeleton.tracking[j], kinect::Tracking::kNotTracked) << j;
   EXPECT_EQ(rec.frames[0].skeleton.tracking[6], kinect::Tracking::kTracked);
 }
 
@@ -89,7 +91,8 @@ TEST(KinectV1Readers, AbsurdJointsAreNotTrackedAndAbsurdFrameNumbersAreErrors) {
   {
     std::ofstream f(p);
     for (int fr = 0; fr < 2; ++fr)
-      for (int i = 0; i < 20; ++i) f << (i == 12 ? "1e30 0.2 2.0 1\n" : "0.1 0.2 2.0 1\n");  // joint 13: R-hand
+      for (int i = 0; i < 20; ++i)
+        f << (i == 12 ? "1e30 0.2 2.0 1\n" : "0.1 0.2 2.0 1\n");  // joint 13: R-hand
   }
   Recording rec;
   ASSERT_TRUE(ReadMsrAction3D(p.string(), &rec).ok());
@@ -102,17 +105,20 @@ TEST(KinectV1Readers, AbsurdJointsAreNotTrackedAndAbsurdFrameNumbersAreErrors) {
   int first = 0;
   Status st = ReadUtKinectJoints(path, &rec, &first);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find(":2: frame number 1e+300 is not a frame number"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find(":2: frame number 1e+300 is not a frame number"), std::string::npos)
+      << st.message();
 }
 
 TEST(Hr2iReader, FaceRowsMustAlignWithSkeletonRows) {
   std::string path = Write("seq.csv", kHeader + Row() + "\n" + Row() + "\n");
-  Write("seq_faces.csv", "sep=, \nInInfraredSpace, Bounding Box\n"
-                         "1, 0 0 0 0, 0 0, 0 0, 0 0, 0 0, 0 0, 0 0 0 0, 1, 1\n");
+  Write("seq_faces.csv",
+        "sep=, \nInInfraredSpace, Bounding Box\n"
+        "1, 0 0 0 0, 0 0, 0 0, 0 0, 0 0, 0 0, 0 0 0 0, 1, 1\n");
   Recording rec;
   Status st = ReadHr2iRecording(path, &rec);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("1 face rows for 2 skeleton rows"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("1 face rows for 2 skeleton rows"), std::string::npos)
+      << st.message();
 }
 
 TEST(Hr2iReader, MissingFileIsNotFound) {
@@ -160,7 +166,8 @@ TEST(KinectV1Readers, UtKinectEpisodesBecomeThirtyHertzStreamsWithTheirWave) {
     double sum = 0;
     for (int i = s.labels[0].begin; i <= s.labels[0].end; ++i) {
       const auto& f = s.recording.frames[i].skeleton;
-      sum += std::max(f.joint[kinect::kHandLeft].y(), f.joint[kinect::kHandRight].y()) - f.joint[kinect::kHead].y();
+      sum += std::max(f.joint[kinect::kHandLeft].y(), f.joint[kinect::kHandRight].y()) -
+             f.joint[kinect::kHead].y();
     }
     mean_sum += sum / (s.labels[0].end - s.labels[0].begin + 1);
   }
@@ -210,7 +217,10 @@ TEST(KinectV1Readers, UtKinectJointsAndFrameTimesOfAKnownRow) {
   std::vector<std::vector<double>> rows;
   for (auto& r : Numbers(dir + "/joints_s04_e01.txt", 20)) {
     ASSERT_EQ(r.size(), 61u);
-    if (!rows.empty() && rows.back()[0] == r[0]) rows.back() = r; else rows.push_back(r);
+    if (!rows.empty() && rows.back()[0] == r[0])
+      rows.back() = r;
+    else
+      rows.push_back(r);
   }
   ASSERT_GE(rows.size(), 2u);
   Recording rec;
@@ -218,11 +228,12 @@ TEST(KinectV1Readers, UtKinectJointsAndFrameTimesOfAKnownRow) {
   ASSERT_TRUE(ReadUtKinectJoints(dir + "/joints_s04_e01.txt", &rec, &first).ok());
   ASSERT_EQ(first, static_cast<int>(rows[0][0]));
   // Kinect v1 SDK order (PROVENANCE) -> the v2 joints the features use.
-  const int v2[20] = {kinect::kSpineBase, kinect::kSpineMid, kinect::kNeck, kinect::kHead,
-                      kinect::kShoulderLeft, kinect::kElbowLeft, kinect::kWristLeft, kinect::kHandLeft,
-                      kinect::kShoulderRight, kinect::kElbowRight, kinect::kWristRight, kinect::kHandRight,
-                      kinect::kHipLeft, kinect::kKneeLeft, kinect::kAnkleLeft, kinect::kFootLeft,
-                      kinect::kHipRight, kinect::kKneeRight, kinect::kAnkleRight, kinect::kFootRight};
+  const int v2[20] = {
+      kinect::kSpineBase,     kinect::kSpineMid,   kinect::kNeck,       kinect::kHead,
+      kinect::kShoulderLeft,  kinect::kElbowLeft,  kinect::kWristLeft,  kinect::kHandLeft,
+      kinect::kShoulderRight, kinect::kElbowRight, kinect::kWristRight, kinect::kHandRight,
+      kinect::kHipLeft,       kinect::kKneeLeft,   kinect::kAnkleLeft,  kinect::kFootLeft,
+      kinect::kHipRight,      kinect::kKneeRight,  kinect::kAnkleRight, kinect::kFootRight};
   const int step = static_cast<int>(rows[1][0] - rows[0][0]);
   ASSERT_GT(step, 1);  // frame numbers step by 2-6: the rows are 7-15 Hz on the 30 Hz index
   for (int r = 0; r < 2; ++r) {
@@ -230,7 +241,8 @@ TEST(KinectV1Readers, UtKinectJointsAndFrameTimesOfAKnownRow) {
     ASSERT_LT(at, static_cast<int>(rec.frames.size()));
     for (int k = 0; k < 20; ++k)
       for (int c = 0; c < 3; ++c)
-        EXPECT_NEAR(rec.frames[at].skeleton.joint[v2[k]][c], rows[r][1 + 3 * k + c], 1e-5) << "row " << r << " joint " << k;
+        EXPECT_NEAR(rec.frames[at].skeleton.joint[v2[k]][c], rows[r][1 + 3 * k + c], 1e-5)
+            << "row " << r << " joint " << k;
   }
   // Halfway between the two rows: the mean of the two.
   if (step % 2 == 0) {
@@ -247,17 +259,20 @@ TEST(KinectV1Readers, MsrJointsAndFrameTimesOfAKnownFrame) {
   Recording rec;
   ASSERT_TRUE(ReadMsrAction3D(path, &rec).ok());
   // MSR order (PROVENANCE) -> v2.
-  const int v2[20] = {kinect::kShoulderLeft, kinect::kShoulderRight, kinect::kNeck, kinect::kSpineMid,
-                      kinect::kHipLeft, kinect::kHipRight, kinect::kSpineBase, kinect::kElbowLeft,
-                      kinect::kElbowRight, kinect::kWristLeft, kinect::kWristRight, kinect::kHandLeft,
-                      kinect::kHandRight, kinect::kKneeLeft, kinect::kKneeRight, kinect::kAnkleLeft,
-                      kinect::kAnkleRight, kinect::kFootLeft, kinect::kFootRight, kinect::kHead};
+  const int v2[20] = {
+      kinect::kShoulderLeft, kinect::kShoulderRight, kinect::kNeck,       kinect::kSpineMid,
+      kinect::kHipLeft,      kinect::kHipRight,      kinect::kSpineBase,  kinect::kElbowLeft,
+      kinect::kElbowRight,   kinect::kWristLeft,     kinect::kWristRight, kinect::kHandLeft,
+      kinect::kHandRight,    kinect::kKneeLeft,      kinect::kKneeRight,  kinect::kAnkleLeft,
+      kinect::kAnkleRight,   kinect::kFootLeft,      kinect::kFootRight,  kinect::kHead};
   for (int f = 0; f < 2; ++f)
     for (int k = 0; k < 20; ++k)
       for (int c = 0; c < 3; ++c)
-        EXPECT_NEAR(rec.frames[2 * f].skeleton.joint[v2[k]][c], rows[20 * f + k][c], 1e-5) << "frame " << f << " joint " << k;
+        EXPECT_NEAR(rec.frames[2 * f].skeleton.joint[v2[k]][c], rows[20 * f + k][c], 1e-5)
+            << "frame " << f << " joint " << k;
   // 15 fps: frame 1 of the clip is 1/15 s in, index 2 at 30 Hz; index 1 is halfway.
-  EXPECT_NEAR(rec.frames[1].skeleton.joint[kinect::kHead].x(), 0.5 * (rows[19][0] + rows[39][0]), 1e-5);
+  EXPECT_NEAR(rec.frames[1].skeleton.joint[kinect::kHead].x(), 0.5 * (rows[19][0] + rows[39][0]),
+              1e-5);
   // The clip's length: twice its frames less one.
   const size_t lines = Numbers(path, 1u << 20).size();
   EXPECT_EQ(rec.frames.size(), 2 * (lines / 20) - 1);
@@ -272,7 +287,8 @@ TEST(KinectV1Readers, AClipThatIsNotWholeFramesIsAClearError) {
   Recording rec;
   Status st = ReadMsrAction3D(p.string(), &rec);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("not a whole number of 20-joint frames"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("not a whole number of 20-joint frames"), std::string::npos)
+      << st.message();
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // Touching objects (issue #13) on synthetic Kinect v2 frames with the simulator's depth noise: the
 // organized segmentation separates what the paper's Euclidean clustering joins, and keeps each
 // object whole.
+#include "operators/cluster_segmenter/organized.h"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -10,7 +12,6 @@
 #include <map>
 
 #include "operators/cluster_segmenter/depth_average.h"
-#include "operators/cluster_segmenter/organized.h"
 #include "operators/cluster_segmenter/segment.h"
 #include "operators/simulator/synthetic_scene.h"
 
@@ -94,8 +95,10 @@ Outcome Segment(const Rendered& scene, seg::Method method, int frames, uint64_t 
   opt.target = s.target;
   opt.radius_m = 0.55f;
   opt.organized.focal_px = kK.fx;
-  if (frames > 0) opt.organized.frames = average.frames().data();
-  else opt.organized.noise_m = 0.0002f;  // a clean rendering: only the millimetre rounding
+  if (frames > 0)
+    opt.organized.frames = average.frames().data();
+  else
+    opt.organized.noise_m = 0.0002f;  // a clean rendering: only the millimetre rounding
   std::mt19937 rng(1);
   seg::SegmentResult r;
   EXPECT_TRUE(seg::SegmentGrid(grid, kW, kH, opt, rng, &r).ok());
@@ -107,7 +110,8 @@ Outcome Segment(const Rendered& scene, seg::Method method, int frames, uint64_t 
     if (o >= 0) ++size[o];
   for (int o = 0; o < out.objects; ++o) {
     for (const auto& c : r.clusters) {
-      const int in = static_cast<int>(std::count_if(c.begin(), c.end(), [&](int i) { return owner[i] == o; }));
+      const int in =
+          static_cast<int>(std::count_if(c.begin(), c.end(), [&](int i) { return owner[i] == o; }));
       if (in >= 0.8 * size[o] && in >= 0.8 * c.size()) {
         ++out.found;
         break;
@@ -144,23 +148,29 @@ Scene ThreeCans(float z) {
 // It was replaced by the low box set back 4 cm.)
 Scene BoxesSideBySide(float z) {  // a tall box and a low one, side to side, the low one set back
   const float h = kFloorH;
-  return {{seg::BoxOnFloor(-0.075f, z, 0.15f, 0.15f, 0.20f, h), seg::BoxOnFloor(0.06f, z + 0.025f, 0.12f, 0.12f, 0.12f, h)},
+  return {{seg::BoxOnFloor(-0.075f, z, 0.15f, 0.15f, 0.20f, h),
+           seg::BoxOnFloor(0.06f, z + 0.025f, 0.12f, 0.12f, 0.12f, h)},
           {},
           {0, -h, z}};
 }
 Scene BottleAgainstBox(float z) {  // a bottle taller than the box it stands against
   const float h = kFloorH, r = 0.035f;
-  return {{seg::BoxOnFloor(0.0f, z + 0.05f, 0.25f, 0.10f, 0.18f, h)}, {seg::CylinderOnFloor(-0.04f, z - r, r, 0.26f, h)}, {0, -h, z}};
+  return {{seg::BoxOnFloor(0.0f, z + 0.05f, 0.25f, 0.10f, 0.18f, h)},
+          {seg::CylinderOnFloor(-0.04f, z - r, r, 0.26f, h)},
+          {0, -h, z}};
 }
 Scene CanBesideBox(float z) {  // a can against the side of a box, not its front
   const float h = kFloorH, r = 0.033f;
-  return {{seg::BoxOnFloor(-0.05f, z, 0.10f, 0.20f, 0.22f, h)}, {seg::CylinderOnFloor(r, z - 0.03f, r, 0.12f, h)}, {0, -h, z}};
+  return {{seg::BoxOnFloor(-0.05f, z, 0.10f, 0.20f, 0.22f, h)},
+          {seg::CylinderOnFloor(r, z - 0.03f, r, 0.12f, h)},
+          {0, -h, z}};
 }
 Scene TwoCansAgainstBox(float z) {  // two cans side by side, both against a box
   const float h = kFloorH, r = 0.033f;
-  return {{seg::BoxOnFloor(0.0f, z + 0.04f, 0.24f, 0.08f, 0.25f, h)},
-          {seg::CylinderOnFloor(-r, z - r, r, 0.12f, h), seg::CylinderOnFloor(r, z - r, r, 0.12f, h)},
-          {0, -h, z}};
+  return {
+      {seg::BoxOnFloor(0.0f, z + 0.04f, 0.24f, 0.08f, 0.25f, h)},
+      {seg::CylinderOnFloor(-r, z - r, r, 0.12f, h), seg::CylinderOnFloor(r, z - r, r, 0.12f, h)},
+      {0, -h, z}};
 }
 
 struct Tally {
@@ -175,7 +185,8 @@ Tally Score(const std::function<Scene(float)>& layout, int frames, int seeds) {
   for (float z = 1.25f; z < 3.01f; z += 0.25f) {
     const Rendered scene = Render(layout(z));
     for (int seed = 1; seed <= (frames ? seeds : 1); ++seed) {
-      const Outcome o = Segment(scene, seg::Method::kOrganized, frames, static_cast<uint64_t>(seed));
+      const Outcome o =
+          Segment(scene, seg::Method::kOrganized, frames, static_cast<uint64_t>(seed));
       t.found += o.found, t.objects += o.objects, t.extra += std::max(0, o.clusters - o.objects);
     }
   }
@@ -183,7 +194,8 @@ Tally Score(const std::function<Scene(float)>& layout, int frames, int seeds) {
 }
 
 const std::vector<std::function<Scene(float)>> kDevelopment = {CanAgainstBox, ThreeCans};
-const std::vector<std::function<Scene(float)>> kHeldApart = {BoxesSideBySide, BottleAgainstBox, CanBesideBox, TwoCansAgainstBox};
+const std::vector<std::function<Scene(float)>> kHeldApart = {BoxesSideBySide, BottleAgainstBox,
+                                                             CanBesideBox, TwoCansAgainstBox};
 
 // The figures README "Objects that touch" quotes; each assertion is a floor a little under them.
 TEST(OrganizedSegmentation, SeparatesTouchingObjectsAt1To3Metres) {
@@ -194,22 +206,26 @@ TEST(OrganizedSegmentation, SeparatesTouchingObjectsAt1To3Metres) {
     double floor;
   };
   const Row rows[] = {
-      {"development, clean", &kDevelopment, 0, 0.90},   {"development, 8 frames", &kDevelopment, 8, 0.90},
-      {"development, 1 frame", &kDevelopment, 1, 0.60}, {"held apart, clean", &kHeldApart, 0, 0.85},
-      {"held apart, 8 frames", &kHeldApart, 8, 0.83},   {"held apart, 1 frame", &kHeldApart, 1, 0.65},
+      {"development, clean", &kDevelopment, 0, 0.90},
+      {"development, 8 frames", &kDevelopment, 8, 0.90},
+      {"development, 1 frame", &kDevelopment, 1, 0.60},
+      {"held apart, clean", &kHeldApart, 0, 0.85},
+      {"held apart, 8 frames", &kHeldApart, 8, 0.83},
+      {"held apart, 1 frame", &kHeldApart, 1, 0.65},
   };
-  const char* names[] = {"can against box", "three cans", "boxes side by side", "bottle against box", "can beside box",
-                         "two cans against box"};
+  const char* names[] = {"can against box",    "three cans",     "boxes side by side",
+                         "bottle against box", "can beside box", "two cans against box"};
   for (const Row& r : rows) {
     Tally t;
     std::string each;
     for (size_t i = 0; i < r.layouts->size(); ++i) {
       const Tally one = Score((*r.layouts)[i], r.frames, 3);
       t.found += one.found, t.objects += one.objects, t.extra += one.extra;
-      each += fmt::format(" {} {}/{};", names[i + (r.layouts == &kDevelopment ? 0 : 2)], one.found, one.objects);
+      each += fmt::format(" {} {}/{};", names[i + (r.layouts == &kDevelopment ? 0 : 2)], one.found,
+                          one.objects);
     }
-    std::printf("%-24s %4d / %4d found (%.0f %%), %d extra clusters:%s\n", r.name, t.found, t.objects, 100 * t.Share(),
-                t.extra, each.c_str());
+    std::printf("%-24s %4d / %4d found (%.0f %%), %d extra clusters:%s\n", r.name, t.found,
+                t.objects, 100 * t.Share(), t.extra, each.c_str());
     EXPECT_GE(t.Share(), r.floor) << r.name;
   }
 }
@@ -238,7 +254,8 @@ TEST(OrganizedSegmentation, KeepsOneBoxAndOneCanWhole) {
     Scene box{{seg::BoxOnFloor(0, z, 0.20f, 0.20f, 0.25f, kFloorH)}, {}, {0, -kFloorH, z}};
     Scene can{{}, {seg::CylinderOnFloor(0, z, 0.04f, 0.15f, kFloorH)}, {0, -kFloorH, z}};
     for (int frames : {0, 1, 8}) {
-      const Outcome b = Segment(box, seg::Method::kOrganized, frames), c = Segment(can, seg::Method::kOrganized, frames);
+      const Outcome b = Segment(box, seg::Method::kOrganized, frames),
+                    c = Segment(can, seg::Method::kOrganized, frames);
       EXPECT_EQ(b.found, 1) << z << " m, frames " << frames;
       EXPECT_EQ(b.clusters, 1) << z << " m, frames " << frames;
       EXPECT_EQ(c.found, 1) << z << " m, frames " << frames;
@@ -265,7 +282,8 @@ TEST(OrganizedSegmentation, DetectObjectsOnTheCropWindowSeparatesThem) {
   seg::Points scratch, crop;
   seg::OrganizedScratch buffers;
   std::vector<seg::ClusterStats> found;
-  seg::DetectObjects(depth.data(), kW, kH, kK, kFloor, s.target, opt, &scratch, &crop, &found, &buffers);
+  seg::DetectObjects(depth.data(), kW, kH, kK, kFloor, s.target, opt, &scratch, &crop, &found,
+                     &buffers);
   ASSERT_EQ(found.size(), 3u);
   std::vector<float> xs;
   for (const auto& c : found) xs.push_back(c.centroid.x());
@@ -281,7 +299,8 @@ TEST(OrganizedSegmentation, DetectObjectsOnTheCropWindowSeparatesThem) {
 // The segmenter's average of still frames: n frames divide the noise by about sqrt(n); what moves
 // starts again at once; a missing measurement neither counts nor erases.
 TEST(DepthAverage, DividesTheNoiseAndForgetsWhatMoves) {
-  const auto clean = seg::RenderBoxes(kW, kH, kK, kFloorH, {seg::BoxOnFloor(0, 2.0f, 0.3f, 0.3f, 0.3f, kFloorH)});
+  const auto clean =
+      seg::RenderBoxes(kW, kH, kK, kFloorH, {seg::BoxOnFloor(0, 2.0f, 0.3f, 0.3f, 0.3f, kFloorH)});
   auto spread = [&](const std::vector<uint16_t>& d) {  // RMS error against the clean image
     double sum = 0;
     int n = 0;
@@ -302,7 +321,8 @@ TEST(DepthAverage, DividesTheNoiseAndForgetsWhatMoves) {
   EXPECT_GT(one, 2.0);  // the noise is there: a few mm within 4 m
   EXPECT_LT(eight, one / std::sqrt(8.0) * 1.3) << one << " mm -> " << eight << " mm";
   EXPECT_GT(eight, one / std::sqrt(8.0) * 0.7) << one << " mm -> " << eight << " mm";
-  const size_t box = static_cast<size_t>(320) * kW + 256;  // the box's front, below the image centre
+  const size_t box =
+      static_cast<size_t>(320) * kW + 256;  // the box's front, below the image centre
   ASSERT_GT(clean[box], 0);
   ASSERT_LT(clean[box], 2000);
   EXPECT_EQ(avg.frames()[box], 8);

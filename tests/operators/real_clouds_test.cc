@@ -7,8 +7,8 @@
 #include <map>
 
 #include "deploy/evaluation/segmentation_eval.h"
-#include "operators/cluster_segmenter/segment.h"
 #include "operators/cloud_io/cloud_io.h"
+#include "operators/cluster_segmenter/segment.h"
 #include "tests/operators/data_dir.h"
 
 namespace deixis {
@@ -31,7 +31,8 @@ std::string LoadError(const std::string& path) {
 }
 
 const char* kHeader =
-    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT "
+    "1\n"
     "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\n";
 
 // PCL's reader crashed (SIGSEGV) on these, or allocated what the header declared.
@@ -39,40 +40,48 @@ TEST(HostileClouds, EmptyRandomFolderAndLyingHeadersAreClearErrors) {
   EXPECT_NE(LoadError(TempFile("empty.pcd", "")).find("no DATA line"), std::string::npos);
   std::string noise(3000, '\0');
   for (size_t i = 0; i < noise.size(); ++i) noise[i] = static_cast<char>((i * 2654435761u) >> 13);
-  EXPECT_NE(LoadError(TempFile("noise.pcd", noise)).find("not a valid PCD file"), std::string::npos);
-  EXPECT_NE(LoadError(std::filesystem::temp_directory_path().string()).find("is a folder"), std::string::npos);
+  EXPECT_NE(LoadError(TempFile("noise.pcd", noise)).find("not a valid PCD file"),
+            std::string::npos);
+  EXPECT_NE(LoadError(std::filesystem::temp_directory_path().string()).find("is a folder"),
+            std::string::npos);
   auto with = [](std::string h, const std::string& from, const std::string& to) {
     h.replace(h.find(from), from.size(), to);
     return h;
   };
   const std::string two_points(24, '\0');
-  EXPECT_TRUE(LoadError(TempFile("ok.pcd", std::string(kHeader) + "DATA binary\n" + two_points)).empty());
-  EXPECT_NE(LoadError(TempFile("w.pcd", with(kHeader, "WIDTH 2", "WIDTH 2147483647") + "DATA binary\n" + two_points))
+  EXPECT_TRUE(
+      LoadError(TempFile("ok.pcd", std::string(kHeader) + "DATA binary\n" + two_points)).empty());
+  EXPECT_NE(LoadError(TempFile("w.pcd", with(kHeader, "WIDTH 2", "WIDTH 2147483647") +
+                                            "DATA binary\n" + two_points))
                 .find("WIDTH x HEIGHT"),
             std::string::npos);
-  EXPECT_NE(LoadError(TempFile("neg.pcd", with(kHeader, "WIDTH 2", "WIDTH -5") + "DATA binary\n" + two_points))
+  EXPECT_NE(LoadError(TempFile("neg.pcd",
+                               with(kHeader, "WIDTH 2", "WIDTH -5") + "DATA binary\n" + two_points))
                 .find("WIDTH is not one non-negative integer"),
             std::string::npos);
-  EXPECT_NE(LoadError(TempFile("count.pcd", with(kHeader, "COUNT 1 1 1", "COUNT 1000000000 1 1") + "DATA binary\n" +
-                                                two_points))
+  EXPECT_NE(LoadError(TempFile("count.pcd", with(kHeader, "COUNT 1 1 1", "COUNT 1000000000 1 1") +
+                                                "DATA binary\n" + two_points))
                 .find("SIZE or COUNT"),
             std::string::npos);
-  EXPECT_NE(LoadError(TempFile("short.pcd", std::string(kHeader) + "DATA binary\n" + two_points.substr(0, 10)))
+  EXPECT_NE(LoadError(TempFile("short.pcd",
+                               std::string(kHeader) + "DATA binary\n" + two_points.substr(0, 10)))
                 .find("24 bytes of points declared, 10 in the file"),
             std::string::npos);
   const std::string zero_sizes(8, '\0');
-  EXPECT_NE(LoadError(TempFile("zero.pcd", std::string(kHeader) + "DATA binary_compressed\n" + zero_sizes + "abcd"))
+  EXPECT_NE(LoadError(TempFile("zero.pcd", std::string(kHeader) + "DATA binary_compressed\n" +
+                                               zero_sizes + "abcd"))
                 .find("compressed size 0"),
             std::string::npos);
   std::string huge = std::string("\x04\0\0\0", 4) + std::string("\xff\xff\xff\xff", 4) + "abcd";
-  EXPECT_NE(LoadError(TempFile("huge.pcd", std::string(kHeader) + "DATA binary_compressed\n" + huge))
-                .find("uncompressed size 4294967295"),
-            std::string::npos);
+  EXPECT_NE(
+      LoadError(TempFile("huge.pcd", std::string(kHeader) + "DATA binary_compressed\n" + huge))
+          .find("uncompressed size 4294967295"),
+      std::string::npos);
 }
 
 seg::SegmentOptions Options() {
   seg::SegmentOptions o;
-  o.ransac.max_tilt_deg = 90;    // the dominant plane: these cameras look down at the table
+  o.ransac.max_tilt_deg = 90;  // the dominant plane: these cameras look down at the table
   o.ransac.threshold_m = 0.015f;
   o.min_height_m = 0.015f;
   o.tolerance_m = 0.02f;
@@ -82,8 +91,9 @@ seg::SegmentOptions Options() {
 
 struct Scores {
   double plane_precision, plane_recall;
-  std::map<int, std::pair<double, double>> objects;  // object -> (precision, recall) of its best cluster
-  std::map<int, int> clusters_holding;               // object -> clusters holding > 10% of it
+  std::map<int, std::pair<double, double>>
+      objects;                          // object -> (precision, recall) of its best cluster
+  std::map<int, int> clusters_holding;  // object -> clusters holding > 10% of it
 };
 
 Scores ScoreMosd(const std::string& path) {
@@ -143,13 +153,14 @@ TEST(Mosd, EveryLabelledObjectIsOneClusterAndTheTableIsThePlane) {
   const std::map<std::string, int> objects = {{"learn5", 2}, {"learn30", 2}, {"learn40", 3}};
   for (const auto& [scene, count] : objects) {
     Scores s = ScoreMosd(dir + "/" + scene + ".pcd");
-    std::printf("%s: plane precision %.3f recall %.3f\n", scene.c_str(), s.plane_precision, s.plane_recall);
+    std::printf("%s: plane precision %.3f recall %.3f\n", scene.c_str(), s.plane_precision,
+                s.plane_recall);
     EXPECT_GE(s.plane_precision, 0.95) << scene;
     EXPECT_GE(s.plane_recall, 0.95) << scene;
     ASSERT_EQ(static_cast<int>(s.objects.size()), count) << scene;
     for (const auto& [obj, pr] : s.objects) {
-      std::printf("  object %d: precision %.3f recall %.3f, clusters holding >10%%: %d\n", obj, pr.first,
-                  pr.second, s.clusters_holding[obj]);
+      std::printf("  object %d: precision %.3f recall %.3f, clusters holding >10%%: %d\n", obj,
+                  pr.first, pr.second, s.clusters_holding[obj]);
       const bool occluded = scene == "learn30" && obj == 3;
       EXPECT_EQ(s.clusters_holding[obj], occluded ? 2 : 1) << scene << " object " << obj;
       EXPECT_GE(pr.first, 0.90) << scene << " object " << obj;
@@ -185,11 +196,13 @@ TEST(FloorScenes, TheCarpetFloorAndItsTwoForegroundObjects) {
 TEST(FloorScenes, TheDepthImageGivesTheSameFloor) {
   DEIXIS_REQUIRE_DATA(dir, "pcl_floor_scenes");
   ingest::DepthImage img;
-  Status st = ingest::LoadDepthTiff(dir + "/grabber_sequences/tiff/frame_20121214T142255.814212_depth.tiff", &img);
+  Status st = ingest::LoadDepthTiff(
+      dir + "/grabber_sequences/tiff/frame_20121214T142255.814212_depth.tiff", &img);
   ASSERT_TRUE(st.ok()) << st.message();
   ASSERT_EQ(img.width, 640);
   seg::Points pts;
-  seg::DepthToPoints(img.depth_mm.data(), img.width, img.height, {525, 525, 320, 240}, 1, 10000, &pts);
+  seg::DepthToPoints(img.depth_mm.data(), img.width, img.height, {525, 525, 320, 240}, 1, 10000,
+                     &pts);
   std::mt19937 rng(1);
   seg::SegmentResult r;
   ASSERT_TRUE(seg::Segment(pts, Options(), rng, &r).ok());
@@ -204,15 +217,22 @@ TEST(FloorScenes, TheDepthImageGivesTheSameFloor) {
 // cup's other part.
 TEST(Mosd, TheOrganizedSegmentationFindsTheLabelledPartsOfEveryDevelopmentScene) {
   DEIXIS_REQUIRE_DATA(dir, "mosd_tabletop");
-  const std::map<std::string, int> floor = {  // parts found, at least
+  const std::map<std::string, int> floor = {
+      // parts found, at least
       {"learn0", 2},  {"learn5", 2},  {"learn8", 2},  {"learn16", 3}, {"learn17", 2},
       {"learn20", 2}, {"learn24", 3}, {"learn25", 2}, {"learn28", 3}, {"learn30", 3},
       {"learn32", 3}, {"learn33", 7}, {"learn36", 5}, {"learn40", 3}, {"learn44", 4}};
   int found = 0, parts = 0, extra = 0, euclidean_found = 0;
   for (const auto& [scene, at_least] : floor) {
     eval::SceneScore s, e;
-    ASSERT_TRUE(eval::ScoreScene(dir + "/" + scene + ".pcd", eval::MosdOptions(seg::Method::kOrganized), &s).ok()) << scene;
-    ASSERT_TRUE(eval::ScoreScene(dir + "/" + scene + ".pcd", eval::MosdOptions(seg::Method::kEuclidean), &e).ok()) << scene;
+    ASSERT_TRUE(
+        eval::ScoreScene(dir + "/" + scene + ".pcd", eval::MosdOptions(seg::Method::kOrganized), &s)
+            .ok())
+        << scene;
+    ASSERT_TRUE(
+        eval::ScoreScene(dir + "/" + scene + ".pcd", eval::MosdOptions(seg::Method::kEuclidean), &e)
+            .ok())
+        << scene;
     ASSERT_FALSE(s.parts.empty()) << scene << ": no labelled part scored";
     EXPECT_GE(s.Count(eval::PartResult::kFound), at_least) << scene;
     found += s.Count(eval::PartResult::kFound);
@@ -220,7 +240,8 @@ TEST(Mosd, TheOrganizedSegmentationFindsTheLabelledPartsOfEveryDevelopmentScene)
     parts += static_cast<int>(s.parts.size());
     extra += s.extra;
   }
-  std::printf("organized: %d / %d parts found, %d extra clusters; euclidean: %d found\n", found, parts, extra, euclidean_found);
+  std::printf("organized: %d / %d parts found, %d extra clusters; euclidean: %d found\n", found,
+              parts, extra, euclidean_found);
   EXPECT_EQ(parts, 51);
   EXPECT_LE(extra, 2);
   EXPECT_GT(found, euclidean_found + 10);  // what the method is for: touching and stacked objects
@@ -232,13 +253,18 @@ TEST(MosdScoring, CountsFoundMergedSplitAndExtraAsDefined) {
   std::vector<uint32_t> labels(3000, 1);
   for (int i = 0; i < 1000; ++i) labels[i] = 20;
   for (int i = 1000; i < 2000; ++i) labels[i] = 30;
-  auto range = [](int a, int b) { std::vector<int> v; for (int i = a; i < b; ++i) v.push_back(i); return v; };
+  auto range = [](int a, int b) {
+    std::vector<int> v;
+    for (int i = a; i < b; ++i) v.push_back(i);
+    return v;
+  };
   auto found = eval::ScoreClusters(labels, {range(0, 1000), range(1000, 2000)});
   EXPECT_EQ(found.Count(eval::PartResult::kFound), 2);
   EXPECT_EQ(found.extra, 0);
   auto merged = eval::ScoreClusters(labels, {range(0, 2000)});
   EXPECT_EQ(merged.Count(eval::PartResult::kUnder), 2);
-  auto split = eval::ScoreClusters(labels, {range(0, 500), range(500, 1000), range(1000, 2000), range(2000, 2600)});
+  auto split = eval::ScoreClusters(
+      labels, {range(0, 500), range(500, 1000), range(1000, 2000), range(2000, 2600)});
   EXPECT_EQ(split.Count(eval::PartResult::kOver), 1);
   EXPECT_EQ(split.Count(eval::PartResult::kFound), 1);
   EXPECT_EQ(split.extra, 2);  // the second half of part 20, and the table piece
@@ -248,7 +274,8 @@ TEST(MosdScoring, CountsFoundMergedSplitAndExtraAsDefined) {
 
 TEST(CloudIo, ABrokenFileIsAClearError) {
   auto p = std::filesystem::temp_directory_path() / "broken.pcd";
-  std::ofstream(p) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA ascii\n1 2 3\n";
+  std::ofstream(p) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+                      "10\nHEIGHT 1\nPOINTS 10\nDATA ascii\n1 2 3\n";
   ingest::Cloud c;
   Status st = ingest::LoadPcd(p.string(), &c);
   EXPECT_FALSE(st.ok());

@@ -3,19 +3,18 @@
 // the real HuPBA recordings.
 #include <gtest/gtest.h>
 
-#include <tuple>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "deploy/evaluation/metrics.h"
 #include "deploy/evaluation/recognition_eval.h"
-#include "operators/gestures/gesture_params.h"
 #include "operators/datasets/datasets.h"
 #include "operators/gestures/gesture_bank.h"
-#include "operators/gestures/point_detector.h"
+#include "operators/gestures/gesture_params.h"
 #include "operators/gestures/head_swings.h"
+#include "operators/gestures/point_detector.h"
 #include "tests/operators/data_dir.h"
 
 namespace deixis {
@@ -66,7 +65,8 @@ TEST(Metrics, F1MatchesOneToOneAtTheOverlapThreshold) {
 // ---- labels ----
 
 TEST(Labels, AHeaderWithoutUserIdIsReadByPosition) {
-  std::string path = Temp("gt_a.csv", "sep=, \nGestureType, FirstFrame, LastFrame\n5, 0, 75, 125\n5, -1, 130, 140\n");
+  std::string path = Temp(
+      "gt_a.csv", "sep=, \nGestureType, FirstFrame, LastFrame\n5, 0, 75, 125\n5, -1, 130, 140\n");
   std::string subject;
   std::vector<ingest::Interval> labels;
   std::vector<std::string> warnings;
@@ -81,7 +81,9 @@ TEST(Labels, AHeaderWithoutUserIdIsReadByPosition) {
 }
 
 TEST(Labels, AnInvertedIntervalIsRejectedWithAWarningAndLeftUnscored) {
-  std::string path = Temp("gt_b.csv", "sep=, \nUserId, GestureType, FirstFrame, LastFrame\n5, 3, 468, 211\n5, 1, 250, 319\n");
+  std::string path =
+      Temp("gt_b.csv",
+           "sep=, \nUserId, GestureType, FirstFrame, LastFrame\n5, 3, 468, 211\n5, 1, 250, 319\n");
   std::string subject;
   std::vector<ingest::Interval> labels;
   std::vector<std::string> warnings;
@@ -92,12 +94,14 @@ TEST(Labels, AnInvertedIntervalIsRejectedWithAWarningAndLeftUnscored) {
   EXPECT_TRUE(unscored[3]);
   EXPECT_FALSE(unscored[1]);
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_NE(warnings[0].find(path + ":3: point_at interval 468-211 starts after it ends"), std::string::npos)
+  EXPECT_NE(warnings[0].find(path + ":3: point_at interval 468-211 starts after it ends"),
+            std::string::npos)
       << warnings[0];
 }
 
 TEST(Labels, AMalformedRowNamesFileAndLine) {
-  std::string path = Temp("gt_c.csv", "sep=, \nUserId, GestureType, FirstFrame, LastFrame\n5, 3, x, 211\n");
+  std::string path =
+      Temp("gt_c.csv", "sep=, \nUserId, GestureType, FirstFrame, LastFrame\n5, 3, x, 211\n");
   std::string subject;
   std::vector<ingest::Interval> labels;
   Status st = ingest::ReadHr2iGroundTruth(path, &subject, &labels, nullptr);
@@ -115,7 +119,7 @@ gestures::FrameInput Pointing(int64_t i, bool pose, float hand_x = 0.4f) {
   f.right.elbow_angle = pose ? 3.0f : 1.5f;
   f.right.hand = {hand_x, 0.8f, 2.0f};
   f.right.elbow = {hand_x - 0.25f, 0.9f, 2.0f};  // the forearm aims down a little
-  f.left.valid = true;  // left arm resting
+  f.left.valid = true;                           // left arm resting
   f.left.hip_hand = 0.1f;
   f.left.elbow_angle = 3.0f;
   return f;
@@ -190,8 +194,8 @@ TEST(PointDetector, ToleratesTwoLostFramesButNotThree) {
 
 // ---- head swings ----
 
-std::vector<gestures::HeadSwings::Event> Swing(float amp_value, float amp_other, int period, int frames,
-                                               const gestures::SwingParams& p) {
+std::vector<gestures::HeadSwings::Event> Swing(float amp_value, float amp_other, int period,
+                                               int frames, const gestures::SwingParams& p) {
   gestures::HeadSwings h(p);
   std::vector<gestures::HeadSwings::Event> ev;
   for (int i = 0; i < 30; ++i) h.Push(i, true, 0, 0, &ev);  // still
@@ -238,8 +242,10 @@ TEST(HeadSwings, ATurnKnownLateStillContinuesTheShake) {
   for (; i < 20; ++i) h.Push(i, true, -40, 0, &ev);
   for (int half = 0; half < 5; ++half) {
     const float s = half % 2 == 0 ? 1.0f : -1.0f;  // towards +40, then -40, ...
-    for (int k = 1; k <= 8; ++k, ++i) h.Push(i, true, s * (-40 + 80 * k / 8.0f), 0, &ev);   // the swing
-    for (int k = 1; k <= 12; ++k, ++i) h.Push(i, true, s * (40 - 4 * k / 12.0f), 0, &ev);  // lingering
+    for (int k = 1; k <= 8; ++k, ++i)
+      h.Push(i, true, s * (-40 + 80 * k / 8.0f), 0, &ev);  // the swing
+    for (int k = 1; k <= 12; ++k, ++i)
+      h.Push(i, true, s * (40 - 4 * k / 12.0f), 0, &ev);  // lingering
   }
   for (int k = 0; k < 60; ++k, ++i) h.Push(i, true, 0, 0, &ev);
   h.Flush(&ev);
@@ -259,9 +265,12 @@ TEST(HeadSwings, AOneFrameJumpOfTheOtherAxisIsNotAMovementWithMedian3) {
     gestures::HeadSwings h(p);
     std::vector<gestures::HeadSwings::Event> ev;
     for (int i = 0; i < 200; ++i) {
-      const float yaw = i >= 20 && i < 140 ? 35.0f * static_cast<float>(std::sin(2 * M_PI * (i - 20) / 24)) : 0.0f;
+      const float yaw = i >= 20 && i < 140
+                            ? 35.0f * static_cast<float>(std::sin(2 * M_PI * (i - 20) / 24))
+                            : 0.0f;
       float pitch = 0;
-      if (i >= 20 && i < 140 && (i - 20) % 12 == 0 && glitch_frames > 0) pitch = 60;  // in every swing
+      if (i >= 20 && i < 140 && (i - 20) % 12 == 0 && glitch_frames > 0)
+        pitch = 60;  // in every swing
       if (glitch_frames > 1 && i >= 20 && i < 140 && (i - 20) % 12 < glitch_frames) pitch = 60;
       h.Push(i, true, yaw, pitch, &ev);
     }
@@ -271,7 +280,8 @@ TEST(HeadSwings, AOneFrameJumpOfTheOtherAxisIsNotAMovementWithMedian3) {
     return recognised;
   };
   EXPECT_EQ(shakes(1, 0), 1) << "the shake";
-  EXPECT_EQ(shakes(1, 1), 0) << "without the median, a one-frame jump in every swing: no swing counts";
+  EXPECT_EQ(shakes(1, 1), 0)
+      << "without the median, a one-frame jump in every swing: no swing counts";
   EXPECT_EQ(shakes(3, 1), 1) << "with it the shake is one";
   EXPECT_EQ(shakes(3, 3), 0) << "a tilt of three frames is still a movement of the other axis";
 }
@@ -308,7 +318,8 @@ TEST(DtwBank, ANodFromTheFacePitchOverTheLossesAtItsLowestPoints) {
     for (int i = 0; i < 200; ++i) {
       gestures::FrameInput f;
       f.index = i;
-      const float pitch = i < 30 ? 0.0f : 20.0f * static_cast<float>(std::sin(2 * M_PI * (i - 30) / 30));
+      const float pitch =
+          i < 30 ? 0.0f : 20.0f * static_cast<float>(std::sin(2 * M_PI * (i - 30) / 30));
       f.face.tracked = pitch < 15.0f;  // lost when bowed furthest
       f.face.pitch = f.face.tracked ? pitch : 0.0f;
       f.face.yaw = 0;
@@ -390,7 +401,8 @@ TEST(GestureParams, RoundTripsThroughItsFile) {
 
 TEST(GestureParams, ABrokenFileIsAClearError) {
   gestures::GestureParams q;
-  Status st = gestures::ReadGestureParams(Temp("bad.yaml", "wave: {mu: 3, alpha: 0.5, model: [[1, 2, 3]]}\n"), &q);
+  Status st = gestures::ReadGestureParams(
+      Temp("bad.yaml", "wave: {mu: 3, alpha: 0.5, model: [[1, 2, 3]]}\n"), &q);
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("a model frame has 2 values"), std::string::npos) << st.message();
 }
@@ -411,18 +423,22 @@ TEST(GestureParams, AnUnknownNodSignalIsAClearError) {
   gestures::GestureParams q;
   Status st = gestures::ReadGestureParams(Temp("signal.yaml", text), &q);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("nod.signal 'chin': use head, face or either"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("nod.signal 'chin': use head, face or either"), std::string::npos)
+      << st.message();
 }
 
 // NaN thresholds (and a median filter that does not exist) were taken as they were.
 TEST(GestureParams, NaNThresholdsAreClearErrors) {
   const std::string text = WrittenParamsText("nan.yaml");
   const std::pair<std::string, std::string> edits[] = {
-      {"min_hand_hip_m: ", "must be finite"}, {"amplitude_deg: ", "swings: amplitude_deg in (0, 360)"},
-      {"dominance: ", "dominance > 0 and finite"}, {"median: ", "median"}};
+      {"min_hand_hip_m: ", "must be finite"},
+      {"amplitude_deg: ", "swings: amplitude_deg in (0, 360)"},
+      {"dominance: ", "dominance > 0 and finite"},
+      {"median: ", "median"}};
   for (const auto& [key, want] : edits) {
     std::string t = text;
-    const size_t at = t.find(key, key == "dominance: " ? t.find("negate:") : 0);  // the shake's, not the wave's
+    const size_t at =
+        t.find(key, key == "dominance: " ? t.find("negate:") : 0);  // the shake's, not the wave's
     ASSERT_NE(at, std::string::npos) << key;
     const size_t end = t.find_first_of(",}\n", at);
     t.replace(at + key.size(), end - at - key.size(), key == "median: " ? "2" : ".nan");
@@ -439,15 +455,16 @@ TEST(GestureParams, NaNThresholdsAreClearErrors) {
 TEST(GestureParams, TheShippedParametersLoadWithTheirModels) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");
   gestures::GestureParams p;
-  Status st = gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/hupba.yaml", &p);
+  Status st = gestures::ReadGestureParams(
+      std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/hupba.yaml", &p);
   ASSERT_TRUE(st.ok()) << st.message();
   EXPECT_EQ(p.wave.model.size(), 36u);
   EXPECT_FALSE(p.nod.model.empty());
 }
 
 // The HuPBA development sequences, prepared, and the authors' reference models.
-void PrepareHupba(const std::string& dir, const std::string& extras, std::vector<eval::PreparedSequence>* seqs,
-                  eval::ModelSources* models) {
+void PrepareHupba(const std::string& dir, const std::string& extras,
+                  std::vector<eval::PreparedSequence>* seqs, eval::ModelSources* models) {
   ingest::Dataset ds;
   ASSERT_TRUE(ingest::LoadDataset(dir, &ds).ok());
   for (const auto& s : ds.sequences) seqs->push_back(eval::Prepare(s));
@@ -456,7 +473,8 @@ void PrepareHupba(const std::string& dir, const std::string& extras, std::vector
 
 // Leave-one-subject-out over the HuPBA users, as in paper 3.1.1: the figures must not fall below
 // what this implementation reached when it was written (wave 0.94, nod 0.58, negate 0.70,
-// point 0.91 with the head-swing method), less a small margin; the paper had 0.84, 0.60, 0.61, 0.82.
+// point 0.91 with the head-swing method), less a small margin; the paper had 0.84, 0.60, 0.61,
+// 0.82.
 TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
@@ -503,16 +521,18 @@ TEST(Losocv, AFoldNeverSeesTheSubjectItScores) {
   opt.face_method = "swings";
   opt.wave_method = "swings";
   // A small grid, so that the test is quick; its ranges still let the folds disagree.
-  for (const char* g : {"mu_face=7", "F=4", "D=10", "mu_wave=3", "alpha=0.5", "T_ea=2.3", "F_p=15",
-                        "swing_dominance=1.5:3:1.5", "swing_max_frames=35:55:10", "wave_max_swing_frames=45",
-                        "wave_dominance=1", "wave_forward_dominance=0.5", "wave_arc_min_height_m=0.3"})
+  for (const char* g :
+       {"mu_face=7", "F=4", "D=10", "mu_wave=3", "alpha=0.5", "T_ea=2.3", "F_p=15",
+        "swing_dominance=1.5:3:1.5", "swing_max_frames=35:55:10", "wave_max_swing_frames=45",
+        "wave_dominance=1", "wave_forward_dominance=0.5", "wave_arc_min_height_m=0.3"})
     ASSERT_TRUE(eval::OverrideGrid(g, &opt.grid).ok()) << g;
   eval::TrainResult all;
   ASSERT_TRUE(eval::Train(seqs, models, opt, &all).ok());
   ASSERT_EQ(all.folds.size(), 4u);
   auto key = [](const gestures::GestureParams& p) {
-    return std::tuple(p.nod.swings.amplitude_deg, p.nod.swings.max_swing_frames, p.nod.swings.dominance,
-                      p.negate.swings.amplitude_deg, p.negate.swings.max_swing_frames, p.wave.swings.amplitude_m,
+    return std::tuple(p.nod.swings.amplitude_deg, p.nod.swings.max_swing_frames,
+                      p.nod.swings.dominance, p.negate.swings.amplitude_deg,
+                      p.negate.swings.max_swing_frames, p.wave.swings.amplitude_m,
                       p.wave.swings.min_height_m, p.point.min_hand_hip_m);
   };
   int differs = 0;
@@ -528,7 +548,8 @@ TEST(Losocv, AFoldNeverSeesTheSubjectItScores) {
     EXPECT_EQ(key(fold.params), key(without.params)) << "fold without " << fold.left_out;
     differs += key(fold.params) != key(all.params);
   }
-  EXPECT_GT(differs, 0) << "every fold chose what all subjects choose: the check above compared nothing";
+  EXPECT_GT(differs, 0)
+      << "every fold chose what all subjects choose: the check above compared nothing";
 }
 
 }  // namespace
@@ -556,11 +577,12 @@ TEST(GestureStats, HupbaFiguresAreThoseOfPeople) {
   EXPECT_GT(st.by_gesture.at("nod").at("head_pitch_p2p_deg").mean, 5);
   EXPECT_GT(st.by_gesture.at("negate").at("face_yaw_p2p_deg").mean, 20);
   EXPECT_GT(st.by_gesture.at("point_at").at("elbow_angle_rad").mean, 2.5);  // an outstretched arm
-  EXPECT_EQ(st.by_gesture.at("point_at").at("duration_s").instances, 20);  // 21 less seq 28's broken row
+  EXPECT_EQ(st.by_gesture.at("point_at").at("duration_s").instances,
+            20);  // 21 less seq 28's broken row
 }
 
-// The simulator's population (profiles/scenarios/population.yaml) is what gesture-stats measures on the
-// four populations today: re-derived here, figure by figure, from the recordings.
+// The simulator's population (profiles/scenarios/population.yaml) is what gesture-stats measures on
+// the four populations today: re-derived here, figure by figure, from the recordings.
 TEST(GestureStats, TheCommittedPopulationIsTheRecordingsOwn) {
   DEIXIS_REQUIRE_DATA(hupba, "hr2i_hupba");
   DEIXIS_REQUIRE_DATA(utk, "utkinect_action3d");
@@ -574,21 +596,29 @@ TEST(GestureStats, TheCommittedPopulationIsTheRecordingsOwn) {
   }
   const sim::Population now = eval::PopulationFrom(eval::MeasureGestures(seqs), "");
   sim::Population committed;
-  const Status st = sim::ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &committed);
+  const Status st = sim::ReadPopulation(
+      std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &committed);
   ASSERT_TRUE(st.ok()) << st.message();
   const std::pair<const sim::Population::Spread*, const sim::Population::Spread*> pairs[] = {
-      {&now.wave_s, &committed.wave_s},           {&now.wave_hz, &committed.wave_hz},
-      {&now.bent_swing_rad, &committed.bent_swing_rad}, {&now.straight_swing_rad, &committed.straight_swing_rad},
+      {&now.wave_s, &committed.wave_s},
+      {&now.wave_hz, &committed.wave_hz},
+      {&now.bent_swing_rad, &committed.bent_swing_rad},
+      {&now.straight_swing_rad, &committed.straight_swing_rad},
       {&now.straight_centre_rad, &committed.straight_centre_rad},
-      {&now.nod_s, &committed.nod_s},             {&now.nod_hz, &committed.nod_hz},
-      {&now.nod_face_deg, &committed.nod_face_deg}, {&now.shake_s, &committed.shake_s},
-      {&now.shake_hz, &committed.shake_hz},       {&now.shake_face_deg, &committed.shake_face_deg},
-      {&now.point_hold_s, &committed.point_hold_s}, {&now.point_elbow_rad, &committed.point_elbow_rad},
+      {&now.nod_s, &committed.nod_s},
+      {&now.nod_hz, &committed.nod_hz},
+      {&now.nod_face_deg, &committed.nod_face_deg},
+      {&now.shake_s, &committed.shake_s},
+      {&now.shake_hz, &committed.shake_hz},
+      {&now.shake_face_deg, &committed.shake_face_deg},
+      {&now.point_hold_s, &committed.point_hold_s},
+      {&now.point_elbow_rad, &committed.point_elbow_rad},
       {&now.point_hand_hip_m, &committed.point_hand_hip_m}};
   int k = 0;
   for (const auto& [a, b] : pairs) {
     ASSERT_TRUE(std::isfinite(a->mean)) << "figure " << k;
-    EXPECT_NEAR(a->mean, b->mean, 1e-4) << "figure " << k << ": regenerate with deixis gesture-stats --population";
+    EXPECT_NEAR(a->mean, b->mean, 1e-4)
+        << "figure " << k << ": regenerate with deixis gesture-stats --population";
     EXPECT_NEAR(a->sd, b->sd, 1e-4) << "figure " << k;
     ++k;
   }

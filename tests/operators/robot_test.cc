@@ -1,7 +1,5 @@
 // The simulated robot: commands in order with realistic durations, and safety limits that hold
 // whatever a command says.
-#include "operators/actuation/sim_robot.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <random>
 
 #include "operators/actuation/command_guard.h"
+#include "operators/actuation/sim_robot.h"
 
 namespace deixis::robot {
 namespace {
@@ -21,7 +20,8 @@ TEST(CommandGuard, RefusesWhatNoStrangerMayMakeTheRobotDo) {
   CommandGuard g(GuardLimits{});
   std::string why;
   const Eigen::Vector3f at(0, 0, 0);
-  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN(),
+              inf = std::numeric_limits<float>::infinity();
   EXPECT_FALSE(g.Allow({Kind::kShowObject, "", {nan, 0, 1}}, at, 0, &why));
   EXPECT_EQ(why, "goal is not a finite position");
   EXPECT_FALSE(g.Allow({Kind::kWalkTo, "", {0, 0, inf}}, at, 0, &why));
@@ -33,7 +33,8 @@ TEST(CommandGuard, RefusesWhatNoStrangerMayMakeTheRobotDo) {
   EXPECT_FALSE(g.Allow({Kind::kDriveTo, "", {0, 0, 11.8f}}, at, 0, &why));
   EXPECT_FALSE(g.Allow({Kind::kSay, std::string(301, 'a'), {}}, at, 0, &why));
   int spoken = 0;
-  for (int i = 0; i < 40; ++i) spoken += g.Allow({Kind::kSay, "hello", {}}, at, i * 10'000'000ll, &why);
+  for (int i = 0; i < 40; ++i)
+    spoken += g.Allow({Kind::kSay, "hello", {}}, at, i * 10'000'000ll, &why);
   EXPECT_EQ(spoken, 6);  // the burst, in 0.4 s
   EXPECT_TRUE(g.Allow({Kind::kSay, "hello", {}}, at, 3'000'000'000ll, &why));  // refilled
 }
@@ -44,8 +45,12 @@ TEST(CommandGuard, RandomCommandsNeverPassWithABadGoal) {
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> kind(0, 5), pick(0, 5);
   std::uniform_real_distribution<float> u(-20, 20);
-  const float special[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                           -std::numeric_limits<float>::infinity(), 1e30f, -1e30f, 0.0f};
+  const float special[] = {std::numeric_limits<float>::quiet_NaN(),
+                           std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity(),
+                           1e30f,
+                           -1e30f,
+                           0.0f};
   CommandGuard g(GuardLimits{});
   SimRobot robot(Limits{});
   std::vector<Status> out;
@@ -89,7 +94,8 @@ TEST(SimRobot, SpeaksWhileItMovesAndRunsEachChannelInOrder) {
   std::vector<std::pair<uint32_t, int64_t>> done;
   for (const auto& s : out)
     if (s.state == Status::State::kCompleted) done.push_back({s.command_id, s.at_ns});
-  const int64_t hello = static_cast<int64_t>((0.3 + 0.06 * 6) * 1e9), look = static_cast<int64_t>((0.3 + 0.06 * 5) * 1e9);
+  const int64_t hello = static_cast<int64_t>((0.3 + 0.06 * 6) * 1e9),
+                look = static_cast<int64_t>((0.3 + 0.06 * 5) * 1e9);
   ASSERT_EQ(done.size(), 4u);  // in time order
   EXPECT_EQ(done[0], std::make_pair(2u, hello));
   EXPECT_EQ(done[1], std::make_pair(4u, hello + look));
@@ -106,7 +112,7 @@ TEST(SimRobot, DrivesWithAnAccelerationRamp) {
   r.Submit(1, {Kind::kDriveTo, "", {0, -0.7f, 2.4f}}, 0, &out);
   r.Advance(6'799'000'000, &out);
   EXPECT_NEAR(r.base().z(), 0.0f, 1e-6);  // not there yet
-  r.Advance(6'801'000'000, &out);  // (float rounding: within a microsecond of 6.8 s)
+  r.Advance(6'801'000'000, &out);         // (float rounding: within a microsecond of 6.8 s)
   EXPECT_NEAR(r.base().z(), 2.4f, 1e-5);
 }
 
@@ -185,7 +191,8 @@ TEST(SimRobot, StopHaltsTheBaseWhereItIsAndDropsWhatWaits) {
   EXPECT_EQ(r.Position(), at);  // and it stays there
   CommandGuard g(GuardLimits{});
   std::string why;
-  for (int i = 0; i < 50; ++i) EXPECT_TRUE(g.Allow({robot::Command::Kind::kStop, "", {}}, {0, 0, 0}, i, &why)) << why;
+  for (int i = 0; i < 50; ++i)
+    EXPECT_TRUE(g.Allow({robot::Command::Kind::kStop, "", {}}, {0, 0, 0}, i, &why)) << why;
 }
 }  // namespace
 }  // namespace deixis::robot

@@ -1,13 +1,14 @@
 // Floor, pointing and objects (paper 2.1.4-2.1.5) on synthetic Kinect v2 frames with known
-// geometry: a floor 0.7 m under the sensor, the paper's two milk bottles and a cookie box ~3 m away.
+// geometry: a floor 0.7 m under the sensor, the paper's two milk bottles and a cookie box ~3 m
+// away.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 
 #include "operators/geometry/geometry.h"
-#include "operators/simulator/synthetic_scene.h"
 #include "operators/pointing_estimator/pointing.h"
+#include "operators/simulator/synthetic_scene.h"
 
 namespace deixis {
 namespace {
@@ -27,15 +28,16 @@ Box OnFloor(float x, float z, float sx, float sz, float height, float floor_h) {
 
 // The paper's set-up: two milk bottles and a cookie box about 3 m away, sensor 0.7 m up.
 std::vector<Box> PaperScene(float floor_h) {
-  return {OnFloor(-0.25f, 2.9f, 0.08f, 0.08f, 0.25f, floor_h), OnFloor(0.0f, 3.0f, 0.08f, 0.08f, 0.25f, floor_h),
+  return {OnFloor(-0.25f, 2.9f, 0.08f, 0.08f, 0.25f, floor_h),
+          OnFloor(0.0f, 3.0f, 0.08f, 0.08f, 0.25f, floor_h),
           OnFloor(0.28f, 2.95f, 0.20f, 0.06f, 0.30f, floor_h)};
 }
 
 // Back-projection of a pixel with known depth lands where the camera model says.
 TEST(DepthToPoints, BackProjectsKnownPixels) {
   std::vector<uint16_t> depth(kW * kH, 0);
-  depth[212 * kW + 256] = 2000;   // the principal point, 2 m
-  depth[0 * kW + 0] = 1000;       // top-left corner, 1 m
+  depth[212 * kW + 256] = 2000;  // the principal point, 2 m
+  depth[0 * kW + 0] = 1000;      // top-left corner, 1 m
   seg::Points pts;
   seg::DepthToPoints(depth.data(), kW, kH, kK, 1, 8000, &pts);
   ASSERT_EQ(pts.size(), 2u);  // invalid (zero) pixels skipped
@@ -64,7 +66,8 @@ TEST(Floor, RansacFindsTheFloorUnderTheSensor) {
 TEST(Floor, ARegularCloudDoesNotAliasTheScoring) {
   seg::Points pts;
   for (int i = 0; i < 200000; ++i) {
-    const float x = -2.0f + 4.0f * static_cast<float>(i % 500) / 500, z = 1.0f + 3.0f * static_cast<float>(i / 500) / 400;
+    const float x = -2.0f + 4.0f * static_cast<float>(i % 500) / 500,
+                z = 1.0f + 3.0f * static_cast<float>(i / 500) / 400;
     pts.push_back({x, i % 10 == 0 ? -0.3f : -0.7f, z});
   }
   std::mt19937 rng(1);
@@ -108,9 +111,12 @@ TEST(Pointing, IntersectsTheRayWithTheFloor) {
 }
 
 TEST(Pointing, AParallelOrUpwardRayHasNoTarget) {
-  EXPECT_EQ(pointing::Intersect({0, 0, 2}, {0, 0, 2.5f}, kFloor, 0).status, pointing::Status::kParallelToFloor);
-  EXPECT_EQ(pointing::Intersect({0, 0, 2}, {0, 0.3f, 2.3f}, kFloor, 0).status, pointing::Status::kPointsUpward);
-  EXPECT_EQ(pointing::Intersect({0, 0, 2}, {0, 0, 2}, kFloor, 0).status, pointing::Status::kParallelToFloor);
+  EXPECT_EQ(pointing::Intersect({0, 0, 2}, {0, 0, 2.5f}, kFloor, 0).status,
+            pointing::Status::kParallelToFloor);
+  EXPECT_EQ(pointing::Intersect({0, 0, 2}, {0, 0.3f, 2.3f}, kFloor, 0).status,
+            pointing::Status::kPointsUpward);
+  EXPECT_EQ(pointing::Intersect({0, 0, 2}, {0, 0, 2}, kFloor, 0).status,
+            pointing::Status::kParallelToFloor);
 }
 
 TEST(Pointing, AveragesTheLastFramesOfTheArm) {
@@ -130,7 +136,8 @@ TEST(Objects, FindsTheTwoBottlesAndTheBoxOfThePapersScene) {
   ASSERT_EQ(clusters.size(), 3u);
   std::vector<seg::ClusterStats> stats;
   for (const auto& c : clusters) stats.push_back(seg::Describe(crop, c, kFloor));
-  std::sort(stats.begin(), stats.end(), [](const auto& a, const auto& b) { return a.centroid.x() < b.centroid.x(); });
+  std::sort(stats.begin(), stats.end(),
+            [](const auto& a, const auto& b) { return a.centroid.x() < b.centroid.x(); });
   EXPECT_NEAR(stats[0].centroid.x(), -0.25f, 0.03);
   EXPECT_NEAR(stats[1].centroid.x(), 0.0f, 0.03);
   EXPECT_NEAR(stats[2].centroid.x(), 0.28f, 0.03);
@@ -143,7 +150,8 @@ TEST(Objects, FindsTheTwoBottlesAndTheBoxOfThePapersScene) {
 // Seen from 3 m at 0.7 m height the tops are one pixel row: the floor-projected hulls are slivers.
 // After the robot has driven up (1.2 m away) the tops show, and the box is clearly the biggest.
 TEST(Objects, TheBoxIsTheBiggestSeenFromNearby) {
-  std::vector<Box> scene = {OnFloor(-0.2f, 1.2f, 0.08f, 0.08f, 0.25f, 0.7f), OnFloor(0.0f, 1.25f, 0.08f, 0.08f, 0.25f, 0.7f),
+  std::vector<Box> scene = {OnFloor(-0.2f, 1.2f, 0.08f, 0.08f, 0.25f, 0.7f),
+                            OnFloor(0.0f, 1.25f, 0.08f, 0.08f, 0.25f, 0.7f),
                             OnFloor(0.22f, 1.2f, 0.20f, 0.06f, 0.30f, 0.7f)};
   auto depth = Render(0.7f, scene);
   seg::Points all, crop;
@@ -153,7 +161,8 @@ TEST(Objects, TheBoxIsTheBiggestSeenFromNearby) {
   ASSERT_EQ(clusters.size(), 3u);
   std::vector<seg::ClusterStats> stats;
   for (const auto& c : clusters) stats.push_back(seg::Describe(crop, c, kFloor));
-  std::sort(stats.begin(), stats.end(), [](const auto& a, const auto& b) { return a.centroid.x() < b.centroid.x(); });
+  std::sort(stats.begin(), stats.end(),
+            [](const auto& a, const auto& b) { return a.centroid.x() < b.centroid.x(); });
   EXPECT_GT(stats[2].hull_area, 1.5f * stats[0].hull_area);
   EXPECT_GT(stats[2].hull_area, 1.5f * stats[1].hull_area);
   EXPECT_NEAR(stats[2].hull_area, 0.20f * 0.06f, 0.004);  // the box's top, 20 x 6 cm

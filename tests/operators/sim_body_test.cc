@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include "operators/gestures/features.h"
 #include "operators/gestures/gesture_bank.h"
 #include "operators/gestures/point_detector.h"
 #include "operators/pointing_estimator/pointing.h"
-#include "operators/gestures/features.h"
 #include "tests/operators/data_dir.h"
 
 namespace deixis::sim {
@@ -31,7 +31,8 @@ Found Recognise(BodySim& body, double seconds, const gestures::GestureParams& p)
     const ingest::BodySample b = body.At(i / 30.0);
     gestures::FrameInput in;
     in.index = i;
-    for (auto [side, dst] : {std::pair{features::Side::kLeft, &in.left}, std::pair{features::Side::kRight, &in.right}}) {
+    for (auto [side, dst] : {std::pair{features::Side::kLeft, &in.left},
+                             std::pair{features::Side::kRight, &in.right}}) {
       const auto a = features::ComputeArm(b.skeleton, side, {});
       *dst = {a.valid, a.neck_hand, a.elbow_angle, a.hip_hand, a.hand, a.elbow, a.shoulder};
     }
@@ -60,7 +61,8 @@ Found Recognise(BodySim& body, double seconds, const gestures::GestureParams& p)
 
 gestures::GestureParams Shipped() {
   gestures::GestureParams p;
-  Status st = gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p);
+  Status st = gestures::ReadGestureParams(
+      std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p);
   EXPECT_TRUE(st.ok()) << st.message();
   return p;
 }
@@ -75,13 +77,16 @@ TEST(SimBody, ItsGesturesAreRecognisedWithTheParametersTrainedOnRealPeople) {
   person.feet = {-1.3f, -0.7f, 2.3f};
   person.aim_elevation_deg = 2.0f;
   BodySim body(person,
-               {{Action::kWave, 1.0}, {Action::kPoint, 5.0, 0, Side::kRight, object}, {Action::kNod, 10.0},
+               {{Action::kWave, 1.0},
+                {Action::kPoint, 5.0, 0, Side::kRight, object},
+                {Action::kNod, 10.0},
                 {Action::kShake, 15.0}},
                42);
   Found f = Recognise(body, 20.0, p);
   auto found = [&](gestures::Kind k, double from_s, double to_s) {
     for (const auto& d : f.dynamic)
-      if (d.kind == k && !d.continuation && d.end >= from_s * 30 && d.begin <= to_s * 30) return true;
+      if (d.kind == k && !d.continuation && d.end >= from_s * 30 && d.begin <= to_s * 30)
+        return true;
     return false;
   };
   EXPECT_TRUE(found(gestures::Kind::kWave, 1.0, 3.2));
@@ -100,7 +105,9 @@ TEST(SimBody, StraightArmAndTwoHandedWavesAreWaves) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");
   const gestures::GestureParams p = Shipped();
   Population pop;
-  ASSERT_TRUE(ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop).ok());
+  ASSERT_TRUE(
+      ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop)
+          .ok());
   for (WaveStyle style : {WaveStyle::kBentElbow, WaveStyle::kStraightArm, WaveStyle::kTwoHanded}) {
     Defaults d;
     d.wave_style = style;
@@ -108,20 +115,24 @@ TEST(SimBody, StraightArmAndTwoHandedWavesAreWaves) {
     d.wave_hz = 0.8;
     // The population's mean person: half the measured mean peak-to-peak swings, about the measured
     // centre.
-    d.wave_swing_rad = (style == WaveStyle::kBentElbow ? pop.bent_swing_rad.mean : pop.straight_swing_rad.mean) / 2;
+    d.wave_swing_rad =
+        (style == WaveStyle::kBentElbow ? pop.bent_swing_rad.mean : pop.straight_swing_rad.mean) /
+        2;
     d.wave_centre_rad = pop.straight_centre_rad.mean;
     Person person;
     person.feet = {-1.3f, -0.7f, 2.3f};
     BodySim body(person, {{Action::kWave, 1.0}}, 42, d);
     const Found f = Recognise(body, 6.0, p);
     int waves = 0;
-    for (const auto& det : f.dynamic) waves += det.kind == gestures::Kind::kWave && !det.continuation;
+    for (const auto& det : f.dynamic)
+      waves += det.kind == gestures::Kind::kWave && !det.continuation;
     EXPECT_EQ(waves, 1) << WaveStyleName(style);
   }
 }
 
 TEST(SimBody, TheSameSeedGivesTheSameFrames) {
-  BodySim a(Person{}, {{Action::kWave, 0.5}}, 7), b(Person{}, {{Action::kWave, 0.5}}, 7), c(Person{}, {{Action::kWave, 0.5}}, 8);
+  BodySim a(Person{}, {{Action::kWave, 0.5}}, 7), b(Person{}, {{Action::kWave, 0.5}}, 7),
+      c(Person{}, {{Action::kWave, 0.5}}, 8);
   bool differ = false;
   for (int i = 0; i < 60; ++i) {
     const auto x = a.At(i / 30.0), y = b.At(i / 30.0), z = c.At(i / 30.0);

@@ -7,15 +7,16 @@
 #include <fstream>
 
 #include "deploy/evaluation/episode.h"
-#include "operators/simulator/synthetic_scene.h"
 #include "operators/simulator/scenario.h"
 #include "operators/simulator/sim_render.h"
 #include "operators/simulator/sim_user.h"
+#include "operators/simulator/synthetic_scene.h"
 
 namespace deixis::sim {
 namespace {
 
-const std::vector<Eigen::Vector3f> kObjects = {{-0.25f, -0.7f, 3.0f}, {0.05f, -0.7f, 3.2f}, {0.35f, -0.7f, 3.05f}};
+const std::vector<Eigen::Vector3f> kObjects = {
+    {-0.25f, -0.7f, 3.0f}, {0.05f, -0.7f, 3.2f}, {0.35f, -0.7f, 3.05f}};
 
 SimUser User(AnswerBy by, int meant, std::vector<Gesture> after = {}) {
   UserParams p;
@@ -72,7 +73,7 @@ TEST(SimUser, GoesOnAfterAWhileWhenTheRobotNeverFinishesTheTask) {
   u.OnCommandFinished(1, 11.0);
   EXPECT_TRUE(u.Due(18.0).empty());  // still within the user's patience (8 s of stillness)
   auto r = u.Due(19.5);
-  ASSERT_EQ(r.size(), 0u);           // released half a second after giving up waiting...
+  ASSERT_EQ(r.size(), 0u);            // released half a second after giving up waiting...
   EXPECT_EQ(u.Due(20.1).size(), 1u);  // ...here
 }
 
@@ -85,11 +86,12 @@ TEST(SimRender, ThePersonStandsInTheDepthImageInFrontOfWhatIsBehind) {
   BodySim body(Person{1.72f, {-1.0f, -0.7f, 2.4f}}, {}, 1);
   body.At(0);
   const int covered = RenderBody(body.true_joints(), 1.72f, k, 512, 424, &depth);
-  EXPECT_GT(covered, 5000);   // a person at 2.4 m covers thousands of pixels
+  EXPECT_GT(covered, 5000);  // a person at 2.4 m covers thousands of pixels
   EXPECT_LT(covered, 40000);
   // The middle of the trunk: nearer than the box behind it, at the person's depth less the trunk.
   const Eigen::Vector3f mid = body.true_joints()[kinect::Joint::kSpineMid];
-  const int u = static_cast<int>(k.cx + k.fx * mid.x() / mid.z()), v = static_cast<int>(k.cy - k.fy * mid.y() / mid.z());
+  const int u = static_cast<int>(k.cx + k.fx * mid.x() / mid.z()),
+            v = static_cast<int>(k.cy - k.fy * mid.y() / mid.z());
   const size_t i = static_cast<size_t>(v) * 512 + u;
   EXPECT_NEAR(depth[i] * 0.001, 2.4 - 0.075 * 1.72, 0.04);
   EXPECT_TRUE(before[i] == 0 || before[i] > depth[i]);
@@ -116,7 +118,10 @@ TEST(Scenario, ReadsTheUserAndTheStepsAfterTheTask) {
 
 TEST(Scenario, AMalformedFileNamesItsLine) {
   Scenario s;
-  Status st = ReadScenario(Write("s1.yaml", "objects:\n  - {kind: box, x: 0, z: 3}\nscreenplay:\n  - {at_s: 1, after_done_s: 2, do: nod}\n"), &s);
+  Status st = ReadScenario(Write("s1.yaml",
+                                 "objects:\n  - {kind: box, x: 0, z: 3}\nscreenplay:\n  - {at_s: "
+                                 "1, after_done_s: 2, do: nod}\n"),
+                           &s);
   EXPECT_FALSE(st.ok());
   EXPECT_NE(st.message().find(":4: give a step either"), std::string::npos) << st.message();
   st = ReadScenario(Write("s2.yaml", "user: {answers: telepathy}\n"), &s);
@@ -128,9 +133,11 @@ TEST(Scenario, AMalformedFileNamesItsLine) {
 // NaN, infinities and absurd numbers were taken as they were (a person .nan m tall, an object at
 // 1e30 m): each is a FILE:LINE error now.
 TEST(Scenario, NumbersOutsideWhatARoomCanBeAreErrors) {
-  const std::string ok = "objects:\n  - {kind: box, x: 0, z: 3}\nscreenplay:\n  - {at_s: 1, do: wave}\n";
+  const std::string ok =
+      "objects:\n  - {kind: box, x: 0, z: 3}\nscreenplay:\n  - {at_s: 1, do: wave}\n";
   Scenario s;
-  ASSERT_TRUE(ReadScenario(Write("n0.yaml", "person: {height_m: 1.7, x: 0, z: 2}\n" + ok), &s).ok());
+  ASSERT_TRUE(
+      ReadScenario(Write("n0.yaml", "person: {height_m: 1.7, x: 0, z: 2}\n" + ok), &s).ok());
   const std::pair<std::string, std::string> bad[] = {
       {"person: {height_m: .nan}\n" + ok, ":1: person height_m .nan is not in"},
       {"person: {x: .inf}\n" + ok, ":1: person x .inf is not in"},
@@ -139,7 +146,8 @@ TEST(Scenario, NumbersOutsideWhatARoomCanBeAreErrors) {
       {"user: {reaction_s: .nan}\n", ":1: reaction_s .nan is not in"},
       {"user: {aim_deg: {elevation: 400}}\n", ":1: aim elevation 400 is not in"},
       {"user: {style: {nod_s: .inf}}\n", "must be positive"},
-      {"objects:\n  - {kind: box, x: 0, z: 3}\nscreenplay:\n  - {at_s: .nan, do: wave}\n", ":4: at_s .nan is not in"},
+      {"objects:\n  - {kind: box, x: 0, z: 3}\nscreenplay:\n  - {at_s: .nan, do: wave}\n",
+       ":4: at_s .nan is not in"},
   };
   int k = 0;
   for (const auto& [text, want] : bad) {
@@ -155,24 +163,29 @@ TEST(Population, ABrokenPopulationFileIsAClearError) {
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("`wave_hz: {mean, sd}` missing"), std::string::npos) << st.message();
   std::string all;
-  for (const char* k : {"wave_s", "wave_hz", "bent_swing_rad", "straight_swing_rad", "straight_centre_rad", "nod_s",
-                        "nod_hz", "nod_face_deg",
-                        "shake_s", "shake_hz", "shake_face_deg", "point_hold_s", "point_elbow_rad",
-                        "point_hand_hip_m"})
+  for (const char* k :
+       {"wave_s", "wave_hz", "bent_swing_rad", "straight_swing_rad", "straight_centre_rad", "nod_s",
+        "nod_hz", "nod_face_deg", "shake_s", "shake_hz", "shake_face_deg", "point_hold_s",
+        "point_elbow_rad", "point_hand_hip_m"})
     all += std::string(k) + ": {mean: 1, sd: 0.1}\n";
   st = ReadPopulation(Write("p1.yaml", all), &pop);
-  EXPECT_NE(st.message().find("`straight_arm_share: SHARE` missing"), std::string::npos) << st.message();
-  st = ReadPopulation(Write("p2.yaml", all + "straight_arm_share: 0.7\ntwo_handed_share: 0.6\n"), &pop);
+  EXPECT_NE(st.message().find("`straight_arm_share: SHARE` missing"), std::string::npos)
+      << st.message();
+  st = ReadPopulation(Write("p2.yaml", all + "straight_arm_share: 0.7\ntwo_handed_share: 0.6\n"),
+                      &pop);
   EXPECT_NE(st.message().find("add up to at most 1"), std::string::npos) << st.message();
   st = ReadPopulation(Write("p3.yaml", "[1, 2"), &pop);
   EXPECT_FALSE(st.ok());
-  EXPECT_TRUE(ReadPopulation(Write("p4.yaml", all + "straight_arm_share: 0.2\ntwo_handed_share: 0.3\n"), &pop).ok());
+  EXPECT_TRUE(ReadPopulation(
+                  Write("p4.yaml", all + "straight_arm_share: 0.2\ntwo_handed_share: 0.3\n"), &pop)
+                  .ok());
   EXPECT_EQ(pop.two_handed_share, 0.3);
   // A population the data do not fully measure is not written.
   Population partial = pop;
   partial.straight_swing_rad.mean = std::nan("");
   st = WritePopulation(Write("p5.yaml", ""), partial);
-  EXPECT_NE(st.message().find("measure no `straight_swing_rad`"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("measure no `straight_swing_rad`"), std::string::npos)
+      << st.message();
   const std::string path = Write("p6.yaml", "");
   ASSERT_TRUE(WritePopulation(path, pop).ok());
   Population back;
@@ -183,7 +196,9 @@ TEST(Population, ABrokenPopulationFileIsAClearError) {
 
 TEST(Population, PeopleDifferAsTheRecordingsSayAndTheSameSeedGivesTheSamePeople) {
   Population pop;
-  ASSERT_TRUE(ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop).ok());
+  ASSERT_TRUE(
+      ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop)
+          .ok());
   std::mt19937_64 a(5), b(5);
   double sum = 0, sum2 = 0;
   int styles[3] = {0, 0, 0};
@@ -202,7 +217,8 @@ TEST(Population, PeopleDifferAsTheRecordingsSayAndTheSameSeedGivesTheSamePeople)
   EXPECT_NEAR(sd, pop.wave_hz.sd, 0.06);
   EXPECT_NEAR(styles[2] / double(kN), pop.two_handed_share, 0.03);
   EXPECT_NEAR(styles[1] / double(kN), pop.straight_arm_share, 0.03);
-  EXPECT_GT(styles[1] + styles[2], kN / 10) << "the population has straight-arm and two-handed wavers";
+  EXPECT_GT(styles[1] + styles[2], kN / 10)
+      << "the population has straight-arm and two-handed wavers";
 }
 
 }  // namespace
@@ -217,8 +233,11 @@ Episode Scripted() {
   e.objects = {{-0.2f, -0.7f, 3.0f}, {0.2f, -0.7f, 3.0f}};
   e.meant = 1;
   const int64_t s = 1'000'000'000;
-  e.truth = {{GKind::kWave, 1 * s, 3 * s}, {GKind::kPointAt, 5 * s, 7 * s}, {GKind::kNod, 12 * s, 15 * s, 1}};
-  e.recognised = {{GKind::kWave, 2 * s, 0.0}, {GKind::kPointAt, 6 * s, 0.0}, {GKind::kNod, 14 * s, 0.0}};
+  e.truth = {{GKind::kWave, 1 * s, 3 * s},
+             {GKind::kPointAt, 5 * s, 7 * s},
+             {GKind::kNod, 12 * s, 15 * s, 1}};
+  e.recognised = {
+      {GKind::kWave, 2 * s, 0.0}, {GKind::kPointAt, 6 * s, 0.0}, {GKind::kNod, 14 * s, 0.0}};
   e.commands = {{1, 1, 2 * s, 0.0}, {2, 0, 6 * s, 0.0}, {3, 0, 14 * s, 0.0}, {4, 5, 14 * s, 0.0}};
   e.started_ns = {{1, 2 * s}, {2, 7 * s}, {3, 14 * s}, {4, 30 * s}};
   e.completed_ns = {{4, 33 * s}};
@@ -233,7 +252,8 @@ TEST(Episode, ScoresASuccessfulUserTestLikeThePaper) {
   ASSERT_EQ(sc.gestures.size(), 3u);
   for (const auto& g : sc.gestures) EXPECT_TRUE(g.recognised);
   EXPECT_DOUBLE_EQ(*sc.gestures[0].response_s, -1.0);  // answered a second before the wave ended
-  EXPECT_DOUBLE_EQ(*sc.gestures[1].response_s, 2.0);   // a point: from its start (robot busy till 7 s)
+  EXPECT_DOUBLE_EQ(*sc.gestures[1].response_s,
+                   2.0);  // a point: from its start (robot busy till 7 s)
   EXPECT_DOUBLE_EQ(*sc.gestures[2].response_s, -1.0);
   EXPECT_TRUE(sc.gestures[2].is_answer);
   EXPECT_TRUE(sc.success) << sc.failure;

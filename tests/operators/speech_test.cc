@@ -10,7 +10,8 @@ namespace deixis::speech {
 namespace {
 
 Recognition SayAndHear(YesNoRecognizer& r, const std::string& text) {
-  const std::string wav = (std::filesystem::temp_directory_path() / ("deixis-speech-" + text + ".wav")).string();
+  const std::string wav =
+      (std::filesystem::temp_directory_path() / ("deixis-speech-" + text + ".wav")).string();
   Status st = SpeakToWav(text, wav);
   EXPECT_TRUE(st.ok()) << st.message();
   Audio a;
@@ -61,7 +62,9 @@ TEST(Speech, AWavWithAnImpossibleRateIsAClearError) {
     Audio a;
     Status st = ReadWav(p.string(), &a);
     ASSERT_FALSE(st.ok()) << rate;
-    EXPECT_NE(st.message().find("sample rate of " + std::to_string(rate) + " Hz"), std::string::npos) << st.message();
+    EXPECT_NE(st.message().find("sample rate of " + std::to_string(rate) + " Hz"),
+              std::string::npos)
+        << st.message();
   }
   EXPECT_TRUE(Resample(std::vector<int16_t>(10, 1), -5, 16000).empty());
 }

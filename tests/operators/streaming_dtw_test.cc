@@ -40,7 +40,14 @@ std::vector<Match> BruteForce(const std::vector<Feature>& ref, const std::vector
     while (true) {
       int w = pred(i, j);
       if (i - 1 == 0 && w != 2) return static_cast<int64_t>(j);  // came from row 0: starts here
-      if (w == 0) { --i; --j; } else if (w == 1) { --i; } else { --j; }
+      if (w == 0) {
+        --i;
+        --j;
+      } else if (w == 1) {
+        --i;
+      } else {
+        --j;
+      }
     }
   };
   std::vector<Match> out;

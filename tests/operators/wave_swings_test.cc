@@ -1,15 +1,16 @@
 // The wave recogniser of wave_swings.h: every style of wave is one, claps, punches and throws are
-// not; on synthetic hands first (each rule on its own), then on the real recordings of each dataset.
+// not; on synthetic hands first (each rule on its own), then on the real recordings of each
+// dataset.
+#include "operators/gestures/wave_swings.h"
+
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
 
-#include <Eigen/Geometry>
-
 #include "deploy/evaluation/recognition_eval.h"
 #include "operators/datasets/datasets.h"
-#include "operators/gestures/wave_swings.h"
 #include "tests/operators/data_dir.h"
 
 namespace deixis {
@@ -32,8 +33,8 @@ struct Body {
 // sensor) for frame i; the left hand's likewise about the left shoulder, or at rest.
 using HandPath = std::function<Eigen::Vector3f(int)>;
 
-std::vector<WaveSwings::Event> Waves(const WaveSwingParams& p, const HandPath& right, const HandPath& left,
-                                   int frames, Body body = {}) {
+std::vector<WaveSwings::Event> Waves(const WaveSwingParams& p, const HandPath& right,
+                                     const HandPath& left, int frames, Body body = {}) {
   const Eigen::Vector3f sr(0.18f, 0.45f, 0), sl(-0.18f, 0.45f, 0);
   WaveSwings rec(p), rec_left(p);
   std::vector<WaveSwings::Event> ev;
@@ -113,7 +114,8 @@ HandPath DrawX(int stroke, int from, int to) {
     if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
     const int k = (i - from) % (3 * stroke);
     const float t = static_cast<float>(k % stroke) / stroke;
-    Eigen::Vector3f tl(-0.2f, 0.45f, -0.3f), br(0.2f, -0.35f, -0.3f), tr(0.2f, 0.45f, -0.3f), bl(-0.2f, -0.35f, -0.3f);
+    Eigen::Vector3f tl(-0.2f, 0.45f, -0.3f), br(0.2f, -0.35f, -0.3f), tr(0.2f, 0.45f, -0.3f),
+        bl(-0.2f, -0.35f, -0.3f);
     if (k < stroke) return Eigen::Vector3f(tl + t * (br - tl));
     if (k < 2 * stroke) return Eigen::Vector3f(br + t * (tr - br));
     return Eigen::Vector3f(tr + t * (bl - tr));
@@ -141,24 +143,30 @@ WaveSwingParams Params() {
 }
 
 TEST(WaveSwings, EveryStyleOfWaveIsAWave) {
-  EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 30, 30, 150), Rest(), 200))) << "bent elbow";
+  EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 30, 30, 150), Rest(), 200)))
+      << "bent elbow";
   EXPECT_TRUE(Recognised(Waves(Params(), StraightArm(36, 30, 150), Rest(), 200))) << "straight arm";
   EXPECT_TRUE(Recognised(Waves(Params(), Rest(), StraightArm(36, 30, 150), 200))) << "left hand";
-  EXPECT_TRUE(Recognised(Waves(Params(), Arc(1, 60, 30, 210), Arc(-1, 60, 30, 210), 260))) << "two-handed arcs";
-  EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 80, 30, 300), Rest(), 350))) << "slow (2.7 s a wave)";
-  EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 16, 30, 120), Rest(), 160))) << "fast (0.5 s a wave)";
+  EXPECT_TRUE(Recognised(Waves(Params(), Arc(1, 60, 30, 210), Arc(-1, 60, 30, 210), 260)))
+      << "two-handed arcs";
+  EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 80, 30, 300), Rest(), 350)))
+      << "slow (2.7 s a wave)";
+  EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 16, 30, 120), Rest(), 160)))
+      << "fast (0.5 s a wave)";
 }
 
 TEST(WaveSwings, AWaveAtAnAngleToTheSensorIsStillAWave) {
   for (float deg : {-60.0f, -30.0f, 30.0f, 60.0f}) {
     Body b;
     b.yaw = deg * kPi / 180;
-    EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 30, 30, 150), Rest(), 200, b))) << deg << "°";
+    EXPECT_TRUE(Recognised(Waves(Params(), BentElbow(0.15f, 30, 30, 150), Rest(), 200, b)))
+        << deg << "°";
   }
 }
 
 TEST(WaveSwings, ClapsPunchesAndALoweredHandAreNot) {
-  EXPECT_FALSE(Recognised(Waves(Params(), Clap(1, 20, 30, 150), Clap(-1, 20, 30, 150), 200))) << "clap";
+  EXPECT_FALSE(Recognised(Waves(Params(), Clap(1, 20, 30, 150), Clap(-1, 20, 30, 150), 200)))
+      << "clap";
   EXPECT_FALSE(Recognised(Waves(Params(), Punch(24, 30, 150), Rest(), 200))) << "punch";
   // A hand swinging sideways at the hip (a tennis swing's height): not raised.
   auto low = [](int i) {
@@ -174,23 +182,28 @@ TEST(WaveSwings, AnArcMustGoSidewaysMoreThanUpAndDown) {
   p.amplitude_m = 0.2f;
   p.max_swing_frames = 60;
   // Without the arc's dominance test the strokes of an X over the shoulder are arcs.
-  EXPECT_TRUE(Recognised(Waves(p, DrawX(15, 30, 210), Rest(), 260))) << "arcs without a dominance test";
+  EXPECT_TRUE(Recognised(Waves(p, DrawX(15, 30, 210), Rest(), 260)))
+      << "arcs without a dominance test";
   p.arc_dominance = 1.0f;
   EXPECT_FALSE(Recognised(Waves(p, DrawX(15, 30, 210), Rest(), 260))) << "drawing an X";
   EXPECT_TRUE(Recognised(Waves(p, StraightArm(36, 30, 150), Rest(), 200))) << "straight arm";
-  EXPECT_TRUE(Recognised(Waves(p, Arc(1, 60, 30, 210), Arc(-1, 60, 30, 210), 260))) << "two-handed arcs";
+  EXPECT_TRUE(Recognised(Waves(p, Arc(1, 60, 30, 210), Arc(-1, 60, 30, 210), 260)))
+      << "two-handed arcs";
 }
 
 TEST(WaveSwings, ASweepAcrossTheChestCountsOnlyWhenSweepsAreOn) {
   WaveSwingParams p = Params();
   p.min_height_m = 0.0f;
   p.amplitude_m = 0.2f;
-  EXPECT_FALSE(Recognised(Waves(p, Sweep(30, 30, 150), Rest(), 200))) << "below the shoulder, sweeps off";
+  EXPECT_FALSE(Recognised(Waves(p, Sweep(30, 30, 150), Rest(), 200)))
+      << "below the shoulder, sweeps off";
   p.sweep_dominance = 3.0f;
   p.sweep_min_height_m = -0.35f;
   EXPECT_TRUE(Recognised(Waves(p, Sweep(30, 30, 150), Rest(), 200))) << "the horizontal arm wave";
   // Still not at the hip, nor two hands clapping at the chest.
-  auto low = [](int i) { return Eigen::Vector3f(0.3f * std::sin(2 * kPi * i / 30.0f), -0.55f, -0.1f); };
+  auto low = [](int i) {
+    return Eigen::Vector3f(0.3f * std::sin(2 * kPi * i / 30.0f), -0.55f, -0.1f);
+  };
   EXPECT_FALSE(Recognised(Waves(p, low, Rest(), 200))) << "at the hip";
   EXPECT_FALSE(Recognised(Waves(p, Clap(1, 20, 30, 150), Clap(-1, 20, 30, 150), 200))) << "clap";
 }
@@ -204,8 +217,8 @@ TEST(WaveSwings, AnnouncedWithinTwoSwingsAndReportsTheWholeWaving) {
   // amplitude (a little under a quarter period): by 30 + 8 + 30 + 10 frames.
   EXPECT_LE(ev[0].end, 30 + 8 + 30 + 10);
   ASSERT_EQ(ev[1].type, WaveSwings::Event::Type::kEnded);
-  EXPECT_LE(ev[1].begin, 32);   // from the raise of the hand
-  EXPECT_GE(ev[1].end, 140);    // to its last swing
+  EXPECT_LE(ev[1].begin, 32);         // from the raise of the hand
+  EXPECT_GE(ev[1].end, 140);          // to its last swing
   EXPECT_GT(ev[1].confidence, 0.3f);  // swings of 30 cm against a 12 cm amplitude
   EXPECT_LE(ev[1].confidence, 1.0f);
 }
@@ -238,7 +251,9 @@ struct Hits {
 // wave or, for `negatives`, in the whole clip or stretch).
 Hits WavesIn(const std::string& dir, const std::function<bool(const ingest::Sequence&)>& want) {
   gestures::GestureParams p;
-  EXPECT_TRUE(gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p).ok());
+  EXPECT_TRUE(gestures::ReadGestureParams(
+                  std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p)
+                  .ok());
   ingest::Dataset ds;
   EXPECT_TRUE(ingest::LoadDataset(dir, &ds).ok());
   Hits h;
@@ -261,7 +276,8 @@ TEST(WaveSwingsOnRecordings, MsrActionWavesOfEveryStyleAndNotClapsOrThrows) {
   const Hits horizontal = WavesIn(dir, [](const auto& s) { return Action(s, "a02_"); });
   const Hits two = WavesIn(dir, [](const auto& s) { return Action(s, "a11_"); });
   const Hits clap = WavesIn(dir, [](const auto& s) { return Action(s, "a10_"); });
-  const Hits throws = WavesIn(dir, [](const auto& s) { return Action(s, "a06_") || Action(s, "a20_"); });
+  const Hits throws =
+      WavesIn(dir, [](const auto& s) { return Action(s, "a06_") || Action(s, "a20_"); });
   ASSERT_EQ(high.total, 21);
   ASSERT_EQ(two.total, 21);
   // The shipped parameters reach 17 / 5 / 21 of 21 and fire on 0 claps and 2 throws (README);
@@ -278,14 +294,17 @@ TEST(WaveSwingsOnRecordings, UtKinectTwoHandedWavesAndNotItsClapsOrThrows) {
   DEIXIS_REQUIRE_DATA(dir, "utkinect_action3d");
   DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
   gestures::GestureParams p;
-  ASSERT_TRUE(gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p).ok());
+  ASSERT_TRUE(gestures::ReadGestureParams(
+                  std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p)
+                  .ok());
   ingest::Dataset ds;
   ASSERT_TRUE(ingest::LoadDataset(dir, &ds).ok());
   ASSERT_EQ(ds.sequences.size(), 14u);
   int found = 0, false_alarms = 0, other = 0;
   for (const auto& s : ds.sequences) {
     ASSERT_EQ(s.labels.size(), 1u);
-    ASSERT_EQ(s.other_activity.size() + (s.name == "s10_e02" ? 1u : 0u), 9u) << s.name;  // s10_e02: carry NaN
+    ASSERT_EQ(s.other_activity.size() + (s.name == "s10_e02" ? 1u : 0u), 9u)
+        << s.name;  // s10_e02: carry NaN
     const eval::PreparedSequence ps = eval::Prepare(s);
     const auto det = eval::Detect(ps, p);
     found += eval::CountsFor(ps, 0, det[0], 0.4).tp;
@@ -302,7 +321,9 @@ TEST(WaveSwingsOnRecordings, HupbaBentElbowWaves) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
   gestures::GestureParams p;
-  ASSERT_TRUE(gestures::ReadGestureParams(std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p).ok());
+  ASSERT_TRUE(gestures::ReadGestureParams(
+                  std::string(DEIXIS_SOURCE_DIR) + "/profiles/gestures/people.yaml", &p)
+                  .ok());
   p.wave.method = "swings";  // the swing recogniser alone, whatever the profile combines it with
   ingest::Dataset ds;
   ASSERT_TRUE(ingest::LoadDataset(dir, &ds).ok());
@@ -316,11 +337,14 @@ TEST(WaveSwingsOnRecordings, HupbaBentElbowWaves) {
   EXPECT_GE(tp, 18);  // 20 of 20 with the shipped parameters
   // Announced within two swings or so: HuPBA waves at about 1 Hz; the median is 1.17 s after
   // the labelled start with the shipped parameters.
-  const eval::EvalReport r = eval::Score(std::vector<eval::PreparedSequence>(), [&](const std::string&) -> const gestures::GestureParams& { return p; });
+  const eval::EvalReport r =
+      eval::Score(std::vector<eval::PreparedSequence>(),
+                  [&](const std::string&) -> const gestures::GestureParams& { return p; });
   EXPECT_TRUE(r.announced.empty());  // nothing scored, nothing announced
   std::vector<eval::PreparedSequence> seqs;
   for (const auto& s : ds.sequences) seqs.push_back(eval::Prepare(s));
-  const eval::EvalReport all = eval::Score(seqs, [&](const std::string&) -> const gestures::GestureParams& { return p; });
+  const eval::EvalReport all =
+      eval::Score(seqs, [&](const std::string&) -> const gestures::GestureParams& { return p; });
   const auto by = eval::ByDataset(all);
   ASSERT_FALSE(by.empty());
   EXPECT_GE(by[0].announced_n[0], 18);

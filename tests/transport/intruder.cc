@@ -1,5 +1,5 @@
-// A stranger on the robot's DDS domain (security_test.sh): a plain participant, no credentials, that
-// knows the system's name and topic and commands the robot to drive to (1.23, 0, 1.77) every
+// A stranger on the robot's DDS domain (security_test.sh): a plain participant, no credentials,
+// that knows the system's name and topic and commands the robot to drive to (1.23, 0, 1.77) every
 // 100 ms, in both envelopes (the fixed one of one host, the variable one between hosts).
 //   intruder DOMAIN SYSTEM ADDRESS SECONDS
 #include <chrono>
@@ -29,18 +29,23 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::unique_ptr<dds::Writer> fixed, var;
-  if (!p->CreateWriter("robot.commands", 4096, &fixed).ok() || !p->CreateWriter("robot.commands", 4096, &var, {}, nullptr, true).ok()) {
+  if (!p->CreateWriter("robot.commands", 4096, &fixed).ok() ||
+      !p->CreateWriter("robot.commands", 4096, &var, {}, nullptr, true).ok()) {
     std::printf("error: no writer\n");
     return 1;
   }
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(std::atof(argv[4]));
+  const auto until =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(std::atof(argv[4]));
   int sent = 0;
   for (uint32_t id = 7000; std::chrono::steady_clock::now() < until; ++id) {
     flatbuffers::FlatBufferBuilder fbb;
     const deixis::msg::Vec3 goal(1.23f, 0.0f, 1.77f);
     auto hdr = deixis::msg::CreateHeader(fbb, static_cast<uint64_t>(id), 0);
-    fbb.Finish(deixis::msg::CreateRobotCommand(fbb, hdr, id, deixis::msg::RobotAction::DriveTo, &goal));
-    if (fixed->Write(fbb.GetBufferPointer(), fbb.GetSize()).ok() && var->Write(fbb.GetBufferPointer(), fbb.GetSize()).ok()) ++sent;
+    fbb.Finish(
+        deixis::msg::CreateRobotCommand(fbb, hdr, id, deixis::msg::RobotAction::DriveTo, &goal));
+    if (fixed->Write(fbb.GetBufferPointer(), fbb.GetSize()).ok() &&
+        var->Write(fbb.GetBufferPointer(), fbb.GetSize()).ok())
+      ++sent;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   std::printf("sent %d DriveTo commands\n", sent);
