@@ -14,6 +14,7 @@
 #include <set>
 #include <thread>
 
+#include "deploy/cli_support.h"
 #include "graph/dds_transport.h"
 #include "graph/profile.h"
 #include "graph/registry.h"
@@ -42,11 +43,7 @@ pid_t Spawn(const std::vector<std::string>& args) {
 int Deploy(const std::string& profile, const std::string& host, bool print,
            const std::string& self) {
   graph::GraphSpec spec;
-  std::vector<graph::ProfileError> errors;
-  if (!graph::LoadProfile(profile, graph::Registry::Global(), &spec, &errors)) {
-    for (const auto& e : errors) std::fprintf(stderr, "%s\n", e.ToString().c_str());
-    return 1;
-  }
+  if (!LoadProfile(profile, &spec)) return 1;
   const graph::HostSpec* h = nullptr;
   for (const auto& x : spec.hosts)
     if (x.name == host) h = &x;

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "deploy/cli_support.h"
 #include "graph/dds_transport.h"
 #include "graph/registry.h"
 
@@ -164,13 +165,7 @@ std::string PermissionsXml(const graph::GraphSpec& spec) {
 
 int Keys(const std::string& profile, const std::string& out, bool force) {
   graph::GraphSpec spec;
-  std::vector<graph::ProfileError> errors;
-  if (!graph::LoadProfile(profile, graph::Registry::Global(), &spec, &errors)) {
-    for (const auto& e : errors) std::fprintf(stderr, "%s\n", e.ToString().c_str());
-    std::fprintf(stderr, "deixis: %zu error%s in %s\n", errors.size(),
-                 errors.size() == 1 ? "" : "s", profile.c_str());
-    return 1;
-  }
+  if (!LoadProfile(profile, &spec)) return 1;
   const fs::path dir(out);
   std::error_code ec;
   if (fs::exists(dir / "ca.pem", ec) && !force) {

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "deploy/cli_support.h"
 #include "graph/executor.h"
 #include "graph/profile.h"
 #include "graph/registry.h"
@@ -22,11 +23,6 @@ namespace deixis::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-graph::Executor* g_profiled = nullptr;
-void OnSignal(int) {
-  if (g_profiled != nullptr) g_profiled->RequestStop();
-}
 
 struct Samples {
   std::vector<int64_t> v;  // ns
@@ -100,11 +96,7 @@ std::string Html(const std::string& s) {
 
 int Profile(const ProfileOptions& o) {
   graph::GraphSpec spec;
-  std::vector<graph::ProfileError> errors;
-  if (!graph::LoadProfile(o.profile, graph::Registry::Global(), &spec, &errors)) {
-    for (const auto& e : errors) std::fprintf(stderr, "%s\n", e.ToString().c_str());
-    return 1;
-  }
+  if (!LoadProfile(o.profile, &spec)) return 1;
   if (!spec.executor.trace) {
     std::fprintf(stderr,
                  "deixis profile: %s has `executor: {trace: false}`: profiling reads the headers' "
@@ -121,8 +113,7 @@ int Profile(const ProfileOptions& o) {
   }
   graph::SteadyClock clock;
   graph::ExecutorOptions opt;
-  opt.mode = spec.executor.mode == "single" ? graph::ExecutorOptions::Mode::kSingle
-                                            : graph::ExecutorOptions::Mode::kThreaded;
+  opt.mode = spec.executor.mode;
   opt.clock = &clock;
   opt.process = o.process;
   opt.duration_s = o.duration_s;
@@ -179,14 +170,11 @@ int Profile(const ProfileOptions& o) {
       }
     });
   }
-  g_profiled = exec.get();
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  StopOnSignal stop(exec.get());
   std::printf("profiling %s (live clock, %s executor)...\n", o.profile.c_str(),
-              spec.executor.mode.c_str());
+              graph::ExecutorModeName(spec.executor.mode));
   std::fflush(stdout);
   Status st = exec->Run();
-  g_profiled = nullptr;
   if (!st.ok()) {
     std::fprintf(stderr, "deixis profile: %s\n", st.message().c_str());
     return 1;
@@ -211,7 +199,7 @@ int Profile(const ProfileOptions& o) {
 
   nlohmann::json j;
   j["profile"] = o.profile;
-  j["mode"] = spec.executor.mode;
+  j["mode"] = graph::ExecutorModeName(spec.executor.mode);
   j["wall_s"] = r.wall_time_s;
   j["operators"] = nlohmann::json::object();
   for (const auto& [n, s] : op_latency) j["operators"][node_name(n)] = s.Json();
@@ -277,8 +265,8 @@ int Profile(const ProfileOptions& o) {
       "{}, budget {}, "
       "end-to-end {}. Open <code>trace.json</code> in Perfetto (ui.perfetto.dev) for every "
       "slice.</p>",
-      Html(o.profile), spec.executor.mode, r.wall_time_s, r.period_misses, r.budget_misses,
-      r.end_to_end_misses);
+      Html(o.profile), graph::ExecutorModeName(spec.executor.mode), r.wall_time_s, r.period_misses,
+      r.budget_misses, r.end_to_end_misses);
   auto table = [&](const std::string& title,
                    const std::vector<std::pair<std::string, const Samples*>>& rows) {
     html += "<h2>" + title +

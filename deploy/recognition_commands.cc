@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "deploy/cli_support.h"
 #include "deploy/evaluation/gesture_stats.h"
 #include "deploy/evaluation/recognition_eval.h"
 #include "operators/gestures/features.h"
@@ -263,13 +264,6 @@ bool WritePlots(const std::string& dir, const eval::EvalReport& r, const std::st
     std::printf("plot: %s\n", path.c_str());
   }
   return true;
-}
-
-bool WriteJson(const std::string& path, const nlohmann::json& j) {
-  std::ofstream f(path);
-  f << j.dump(2) << "\n";
-  if (!f) std::fprintf(stderr, "deixis: cannot write %s\n", path.c_str());
-  return static_cast<bool>(f);
 }
 
 }  // namespace

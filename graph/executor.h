@@ -38,7 +38,7 @@
 namespace deixis::graph {
 
 struct ExecutorOptions {
-  enum class Mode { kSingle, kThreaded };
+  using Mode = ExecutorMode;  // the profile's `executor: mode`, or single for --fast and replay
   Mode mode = Mode::kSingle;
   Clock* clock = nullptr;  // required; a VirtualClock requires kSingle
   std::string process;     // run only the operators placed here ("" : the only process)

@@ -12,6 +12,10 @@
 
 namespace deixis::graph {
 
+const char* ExecutorModeName(ExecutorMode m) {
+  return m == ExecutorMode::kSingle ? "single" : "threaded";
+}
+
 std::string ProfileError::ToString() const {
   return fmt::format("{}:{}: {}", loc.file, loc.line, message);
 }
@@ -685,11 +689,15 @@ class Loader {
       if (IsMap(ex, "`executor`")) {
         CheckKeys(ex, {"mode", "trace", "seed", "duration_s"}, "`executor`");
         if (ex.node["mode"]) {
-          g->executor.mode =
+          const std::string mode =
               Scalar<std::string>({ex.node["mode"], ex.file}, "mode", "a string", "");
-          if (g->executor.mode != "threaded" && g->executor.mode != "single")
+          if (mode == "threaded")
+            g->executor.mode = ExecutorMode::kThreaded;
+          else if (mode == "single")
+            g->executor.mode = ExecutorMode::kSingle;
+          else
             Error({ex.file, ex.node["mode"].Mark().line + 1},
-                  fmt::format("executor mode '{}': use threaded or single", g->executor.mode));
+                  fmt::format("executor mode '{}': use threaded or single", mode));
         }
         if (ex.node["trace"])
           g->executor.trace =

@@ -91,9 +91,12 @@ struct ProcessSpec {
   Loc loc;
 };
 
+// threaded: one thread per operator; single: one thread, the operators in a fixed order.
+enum class ExecutorMode { kSingle, kThreaded };
+const char* ExecutorModeName(ExecutorMode m);  // "single", "threaded": the profile's words
+
 struct ExecutorSpec {
-  std::string mode =
-      "threaded";     // threaded: one thread per operator; single: one thread, fixed order
+  ExecutorMode mode = ExecutorMode::kThreaded;
   bool trace = true;  // per-hop trace stamps in every header
   uint64_t seed = 1;
   double duration_s = 0;  // stop after this much (clock) time; 0: when the sources end
