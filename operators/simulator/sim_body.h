@@ -1,7 +1,7 @@
 // The simulated person (issue: the simulator): a Kinect v2 skeleton of a given height standing on
 // the floor facing the sensor, animated through a screenplay of gestures whose durations,
 // amplitudes and speeds default to what people do in the real recordings (`deixis gesture-stats`
-// on ../shared/data/hr2i_hupba; README "How people perform the gestures"). Plain logic, seeded:
+// on ../shared/data/hr2i_hupba; docs/results.md, "How people perform the gestures"). Plain logic, seeded:
 // the same seed gives the same frames.
 //
 // Body proportions are Drillis & Contini's (segment lengths as fractions of the height).
@@ -42,7 +42,7 @@ struct Person {
   float body_losses_per_min = 0.5f;      // the whole body lost for 0.2-1 s (tracked = false)
   // Where the arm actually points, around the target: a personal bias (degrees) in elevation
   // (+: points further) and azimuth (+: to the sensor's +x). Not measured in ../shared/data (no
-  // recording there has the pointed object's position): an assumption, see README.
+  // recording there has the pointed object's position): an assumption, see docs/results.md.
   float aim_elevation_deg = 0.0f;
   float aim_azimuth_deg = 0.0f;
   // People point beyond the object (paper 2.1.4, which moves the pointed location back by 10 cm

@@ -561,7 +561,7 @@ namespace deixis {
 namespace {
 
 // The figures the simulator's users are drawn from, on HuPBA: within what people physically do
-// (the measured values, printed by `deixis gesture-stats`, are in the README).
+// (the measured values, printed by `deixis gesture-stats`, are in docs/results.md).
 TEST(GestureStats, HupbaFiguresAreThoseOfPeople) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   ingest::Dataset ds;
