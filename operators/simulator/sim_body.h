@@ -1,8 +1,8 @@
 // The simulated person (issue: the simulator): a Kinect v2 skeleton of a given height standing on
 // the floor facing the sensor, animated through a screenplay of gestures whose durations,
 // amplitudes and speeds default to what people do in the real recordings (`deixis gesture-stats`
-// on ../shared/data/hr2i_hupba; docs/results.md, "How people perform the gestures"). Plain logic, seeded:
-// the same seed gives the same frames.
+// on ../shared/data/hr2i_hupba; docs/results.md, "How people perform the gestures"). Plain logic,
+// seeded: the same seed gives the same frames.
 //
 // Body proportions are Drillis & Contini's (segment lengths as fractions of the height).
 // Coordinates: camera space, metres, y up, z forward; the person faces the sensor, so their right

@@ -197,7 +197,8 @@ const std::vector<std::function<Scene(float)>> kDevelopment = {CanAgainstBox, Th
 const std::vector<std::function<Scene(float)>> kHeldApart = {BoxesSideBySide, BottleAgainstBox,
                                                              CanBesideBox, TwoCansAgainstBox};
 
-// The figures docs/results.md ("Objects that touch") quotes; each assertion is a floor a little under them.
+// The figures docs/results.md ("Objects that touch") quotes; each assertion is a floor a little
+// under them.
 TEST(OrganizedSegmentation, SeparatesTouchingObjectsAt1To3Metres) {
   struct Row {
     const char* name;

@@ -280,9 +280,10 @@ TEST(WaveSwingsOnRecordings, MsrActionWavesOfEveryStyleAndNotClapsOrThrows) {
       WavesIn(dir, [](const auto& s) { return Action(s, "a06_") || Action(s, "a20_"); });
   ASSERT_EQ(high.total, 21);
   ASSERT_EQ(two.total, 21);
-  // The shipped parameters reach 17 / 5 / 21 of 21 and fire on 0 claps and 2 throws (docs/results.md);
-  // the floors leave a margin of about one clip so that a regression shows. The horizontal arm
-  // wave (an outstretched arm sweeping at or below shoulder height) is the style found least.
+  // The shipped parameters reach 17 / 5 / 21 of 21 and fire on 0 claps and 2 throws
+  // (docs/results.md); the floors leave a margin of about one clip so that a regression shows. The
+  // horizontal arm wave (an outstretched arm sweeping at or below shoulder height) is the style
+  // found least.
   EXPECT_GE(high.hit, 15) << "high arm wave (straight arm)";
   EXPECT_GE(horizontal.hit, 4) << "horizontal arm wave";
   EXPECT_GE(two.hit, 19) << "two hand wave";
