@@ -1,7 +1,8 @@
-// In-process hop: publish -> subscriber callback, by payload size, for both executor modes, on the
-// steady clock. The publisher stamps the message as the last step before Emit; the subscriber
-// reads the steady clock first thing in Process. A copy baseline (what one memcpy of the payload
-// would add) is measured in the same run for comparison.
+// In-process hop: publish -> subscriber callback, by payload size, for both executor modes (and the
+// threaded one with run to completion off), on the steady clock. The publisher stamps the message
+// as the last step before Emit; the subscriber reads the steady clock first thing in Process. A
+// copy baseline (what one memcpy of the payload would add) is measured in the same run for
+// comparison.
 //
 //   build/bench/hop_bench [--frames N] [--json FILE]
 #include <fmt/format.h>
@@ -109,13 +110,14 @@ struct Row {
 };
 
 Row Measure(const std::string& mode, int64_t bytes, int frames) {
-  const std::string yaml = fmt::format(R"(
+  const std::string yaml =
+      fmt::format(R"(
 operators:
   src: {{type: bench_hop_source, params: {{count: {}, payload_bytes: {}, period_ms: {}}}, outputs: {{out: frames}}}}
   sink: {{type: bench_hop_sink, inputs: {{in: {{topic: frames, queue: 64, policy: block}}}}}}
 executor: {{mode: {}, trace: true}}
 )",
-                                       frames, bytes, g_period_ms, mode);
+                  frames, bytes, g_period_ms, mode == "single" ? "single" : "threaded");
   const std::string path = fmt::format("/tmp/deixis-hop-bench-{}.yaml", ::getpid());
   std::ofstream(path) << yaml;
   graph::GraphSpec spec;
@@ -127,8 +129,11 @@ executor: {{mode: {}, trace: true}}
   graph::SteadyClock clock;
   graph::ExecutorOptions opt;
   opt.clock = &clock;
-  opt.mode = mode == "threaded" ? graph::ExecutorOptions::Mode::kThreaded
-                                : graph::ExecutorOptions::Mode::kSingle;
+  opt.mode = mode == "single" ? graph::ExecutorOptions::Mode::kSingle
+                              : graph::ExecutorOptions::Mode::kThreaded;
+  // "threaded": the default, a cheap idle consumer run to completion by the producer's worker;
+  // "threaded, woken": every operator on its own thread, woken through its condition variable.
+  opt.run_to_completion = mode != "threaded, woken";
   std::unique_ptr<graph::Executor> exec;
   if (!graph::Executor::Create(spec, graph::Registry::Global(), opt, &exec).ok()) std::exit(1);
   graph::Histogram h;
@@ -176,7 +181,7 @@ int main(int argc, char** argv) {
   }
   const std::vector<int64_t> sizes = {64, 64 << 10, 512 << 10};
   std::vector<Row> rows;
-  for (const char* mode : {"single", "threaded"})
+  for (const char* mode : {"single", "threaded", "threaded, woken"})
     for (int64_t b : sizes) rows.push_back(Measure(mode, b, frames));
   for (int64_t b : sizes) rows.push_back(CopyBaseline(b, frames));
 
@@ -201,7 +206,7 @@ int main(int argc, char** argv) {
     copied = copied || (r.zero_copy_frames >= 0 && r.zero_copy_frames != r.frames);
     j.push_back(row);
   }
-  for (const char* mode : {"single", "threaded"}) {
+  for (const char* mode : {"single", "threaded", "threaded, woken"}) {
     const Row *small = nullptr, *large = nullptr;
     for (const Row& r : rows)
       if (r.mode == mode) {

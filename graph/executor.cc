@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <queue>
@@ -173,6 +174,18 @@ struct NodeState {
   std::mutex mu;
   std::condition_variable cv, space_cv;
   std::thread thread;
+  // Threaded mode, under mu: a thread is invoking the operator (its own worker, or a producer's
+  // worker running it to completion, see Enqueue); its worker waits on cv with nothing to do.
+  bool running = false, parked = false;
+  // Taken over by a producer's worker and not yet started by it: that worker's list (Enqueue).
+  const void* taken_by = nullptr;
+  // Whether it may be run to completion at all: no input it feeds blocks when full. Then a
+  // taken-over operator never waits on anyone while it runs; and no one waits on one taken over
+  // and not yet started, since a queue that fills gives it back to its worker (Enqueue).
+  bool inline_ok = false;
+  // The operator's last handling time (steady ns), for the run-to-completion choice; unknown
+  // (never run) counts as too long.
+  std::atomic<int64_t> last_handling_ns{std::numeric_limits<int64_t>::max()};
   Histogram handling;
   uint64_t handled = 0, timer_calls = 0, errors = 0, budget_misses = 0;
   std::vector<msg::TraceHop> scratch;
@@ -667,6 +680,12 @@ class ExecutorImpl {
   // ---- the threaded mode ----
 
   void RunThreaded() {
+    for (auto& n : nodes_) {
+      n->inline_ok = true;
+      for (int topic : n->out_topics)
+        for (auto& [sub, port] : topics_[topic].subs)
+          if (sub->inputs[port]->spec->policy == QueuePolicy::kBlock) n->inline_ok = false;
+    }
     for (auto& n : nodes_) n->thread = std::thread([this, p = n.get()] { Worker(p); });
     for (;;) {
       if (stop_requested_.load(std::memory_order_relaxed)) {
@@ -701,34 +720,85 @@ class ExecutorImpl {
     for (auto& n : nodes_) n->thread.join();
   }
 
+  // Run to completion (threaded mode). A message for an operator whose worker is parked, idle,
+  // and whose handling is short is not handed over with a futex wake (10-60 µs on this machine,
+  // bench/hop_bench) but run by the producing worker itself, right after the producer's own
+  // invocation returns (so the producer's handling time and budget stay its own). An operator is
+  // never run by two threads at once (`running`), its queue order is kept (the producer drains
+  // the queue the same way the worker would), and a heavy operator (the segmentation, ~8 ms)
+  // keeps its own thread so that a source is never held up by it.
+  static constexpr int64_t kInlineMaxNs = 200'000;
+  static thread_local std::vector<NodeState*>* t_deferred;
+
   void Worker(NodeState* n) {
+    std::vector<NodeState*> deferred;
+    t_deferred = &deferred;
     std::unique_lock<std::mutex> lk(n->mu);
     while (!stopping_.load(std::memory_order_acquire)) {
+      if (n->running) {  // a producer's worker runs it to completion
+        n->cv.wait_for(lk, std::chrono::milliseconds(50));
+        continue;
+      }
       int port = BestInput(n);
       if (port >= 0) {
         Delivery d = n->inputs[port]->q.Pop();
+        n->running = true;
         lk.unlock();
         n->space_cv.notify_all();
         Invoke(n, port, std::move(d.msg), d.index, clock_->NowNs());
         work_.fetch_sub(1, std::memory_order_acq_rel);
+        RunDeferred(&deferred);
         lk.lock();
+        n->running = false;
         continue;
       }
       if (!n->timers.empty()) {
         int64_t t = n->timers.top(), now = clock_->NowNs();
         if (t <= now) {
           n->timers.pop();
+          n->running = true;
           lk.unlock();
           InvokeTimer(n, clock_->NowNs());
           work_.fetch_sub(1, std::memory_order_acq_rel);
+          RunDeferred(&deferred);
           lk.lock();
+          n->running = false;
           continue;
         }
+        n->parked = true;
         n->cv.wait_for(lk, std::chrono::nanoseconds(std::min<int64_t>(t - now, 50'000'000)));
       } else {
+        n->parked = true;
         n->cv.wait_for(lk, std::chrono::milliseconds(50));
       }
+      n->parked = false;
     }
+    t_deferred = nullptr;
+  }
+
+  // The operators this worker took over from Enqueue: each runs here until its queues are empty
+  // (which may take over more), then goes back to its own worker.
+  void RunDeferred(std::vector<NodeState*>* deferred) {
+    for (size_t k = 0; k < deferred->size(); ++k) {
+      NodeState* c = (*deferred)[k];
+      std::unique_lock<std::mutex> lk(c->mu);
+      if (c->taken_by != deferred) continue;  // given back to its worker since (see Enqueue)
+      c->taken_by = nullptr;
+      for (;;) {
+        const int port = stopping_.load(std::memory_order_acquire) ? -1 : BestInput(c);
+        if (port < 0) break;
+        Delivery d = c->inputs[port]->q.Pop();
+        lk.unlock();
+        c->space_cv.notify_all();
+        Invoke(c, port, std::move(d.msg), d.index, clock_->NowNs());
+        work_.fetch_sub(1, std::memory_order_acq_rel);
+        lk.lock();
+      }
+      c->running = false;
+      lk.unlock();
+      c->cv.notify_one();  // its worker sees to its timers (and to a stop)
+    }
+    deferred->clear();
   }
 
   // ---- invoking operators ----
@@ -748,6 +818,7 @@ class ExecutorImpl {
     ctx.input_.reset();
     ctx.input_index_ = -1;
     ++n->handled;
+    n->last_handling_ns.store(s1 - s0, std::memory_order_relaxed);
     After(n, st, s1 - s0, c1 - c0);
   }
 
@@ -880,6 +951,20 @@ class ExecutorImpl {
     }
     in.q.Push({msg, arrival, index});
     work_.fetch_add(1, std::memory_order_acq_rel);
+    if (n->taken_by != nullptr && in.q.full()) {
+      // A burst fills its queue before the worker that took it over has started it: it goes back
+      // to its own worker, which drains it meanwhile (as without the take-over; nothing dropped
+      // that would not have been).
+      n->taken_by = nullptr;
+      n->running = false;
+    } else if (t_deferred != nullptr && opt_.run_to_completion && n->inline_ok && n->parked &&
+               !n->running && n->last_handling_ns.load(std::memory_order_relaxed) <= kInlineMaxNs &&
+               !stopping_.load(std::memory_order_acquire)) {
+      n->running = true;  // taken over: this worker runs it once its own invocation returns
+      n->taken_by = t_deferred;
+      t_deferred->push_back(n);
+      return;
+    }
     lk.unlock();
     n->cv.notify_one();
   }
@@ -1130,6 +1215,8 @@ class ExecutorImpl {
   std::function<void(const OperatorSpec&, std::vector<uint8_t>)> log_sink_;
   size_t log_batch_ = 4096;
 };
+
+thread_local std::vector<NodeState*>* ExecutorImpl::t_deferred = nullptr;
 
 // ---- Context ---------------------------------------------------------------------------------
 

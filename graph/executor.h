@@ -51,6 +51,10 @@ struct ExecutorOptions {
   // allowed, and what an operator publishes goes to the taps only, never to its subscribers (each
   // operator reads the captured messages instead).
   bool isolated = false;
+  // Threaded mode: a cheap operator whose worker is idle may be run by the worker of the operator
+  // that published its input, right after that operator's invocation, instead of being woken
+  // (ExecutorImpl::Worker). Off: every operator only ever runs on its own thread.
+  bool run_to_completion = true;
 };
 
 // What drives an isolated executor: each operator's recorded invocations (graph/invocation_log.h).

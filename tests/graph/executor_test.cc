@@ -120,6 +120,44 @@ TEST(ExecutorThreaded, SlowConsumerWithBlockLosesNothing) {
   EXPECT_EQ(FindTopic(r, "frames")->drops, 0u);
 }
 
+// Run to completion: a cheap consumer whose worker is idle is run by its producer's worker right
+// after the producer's invocation (no futex wake: bench/hop_bench), and in order, each message
+// once, nothing dropped. Without it (run_to_completion off) it only ever runs on its own thread.
+TEST(ExecutorThreaded, RunsAnIdleCheapConsumerOnItsProducersThreadInOrder) {
+  for (bool rtc : {true, false}) {
+    SCOPED_TRACE(rtc ? "run to completion" : "woken");
+    TestRun run(LoadText(Pipeline(300, 0.3, 8, "block", 0)), /*threaded=*/true, rtc);
+    graph::RunReport r = run.Run();
+    const auto src = run.SeenBy("src"), sink = run.SeenBy("sink");
+    ASSERT_EQ(src.size(), 300u);
+    ASSERT_EQ(sink.size(), 300u);
+    EXPECT_EQ(FindTopic(r, "frames")->drops, 0u);
+    size_t on_producer = 0;
+    for (size_t i = 0; i < sink.size(); ++i) {
+      EXPECT_EQ(sink[i].frame_index, i);
+      if (sink[i].thread == src[i].thread) ++on_producer;
+    }
+    // The first message goes to the sink's own thread (its cost is not known yet); on a loaded
+    // machine the sink's worker may now and then be awake when the next one comes.
+    if (rtc)
+      EXPECT_GE(on_producer, 240u);
+    else
+      EXPECT_EQ(on_producer, 0u);
+  }
+}
+
+// A consumer that feeds a `block` queue keeps its own thread (a taken-over operator must never
+// wait on anyone), and a burst that fills a taken-over consumer's queue gives it back to its
+// worker: nothing is lost either way.
+TEST(ExecutorThreaded, ABurstIntoATakenOverConsumerLosesNothing) {
+  TestRun run(LoadText(Pipeline(400, 0.5, 4, "block", 0, /*burst=*/20)), /*threaded=*/true);
+  graph::RunReport r = run.Run();
+  const auto sink = run.SeenBy("sink");
+  ASSERT_EQ(sink.size(), 400u);
+  for (size_t i = 0; i < sink.size(); ++i) EXPECT_EQ(sink[i].frame_index, i);
+  EXPECT_EQ(FindTopic(r, "frames")->drops, 0u);
+}
+
 // A stop request ends a never-ending graph promptly, and every operator is closed.
 TEST(ExecutorThreaded, StopsCleanlyOnRequestAndClosesOperators) {
   TestRun run(LoadText(Pipeline(1'000'000'000, 1, 8, "keep_last", 0)), /*threaded=*/true);

@@ -78,8 +78,8 @@ class TestSource final : public graph::Operator {
         auto& fbb = ctx.builder(kOut);
         const uint8_t* last = fbb.GetCurrentBufferPointer() + fbb.GetSize() - 1;
         std::lock_guard<std::mutex> lk(TheRecorder().mu);
-        TheRecorder().seen[ctx.name()].push_back(
-            {last, static_cast<uint32_t>(index_), 0, ctx.NowNs(), last});
+        TheRecorder().seen[ctx.name()].push_back({last, static_cast<uint32_t>(index_), 0,
+                                                  ctx.NowNs(), last, std::this_thread::get_id()});
       }
       ctx.Emit(kOut, frame);
     }
@@ -144,9 +144,9 @@ class TestSink final : public graph::Operator {
     const msg::DepthFrame* f = ctx.Get(kIn);
     {
       std::lock_guard<std::mutex> lk(TheRecorder().mu);
-      TheRecorder().seen[ctx.name()].push_back({ctx.input()->data(), f->frame_index(),
-                                                f->header()->seq(), ctx.NowNs(),
-                                                ctx.input()->data() + ctx.input()->size() - 1});
+      TheRecorder().seen[ctx.name()].push_back(
+          {ctx.input()->data(), f->frame_index(), f->header()->seq(), ctx.NowNs(),
+           ctx.input()->data() + ctx.input()->size() - 1, std::this_thread::get_id()});
     }
     Work(work_ms_);
     return OkStatus();

@@ -5,6 +5,7 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "graph/clock.h"
@@ -19,6 +20,7 @@ struct Seen {
   int64_t at_ns;  // clock when handed over
   const uint8_t* last =
       nullptr;  // its last byte (a builder builds from the end: where the producer started)
+  std::thread::id thread{};  // the thread the operator was invoked on
 };
 
 // What the sinks saw, by sink name; and, by source name, where each frame was built (`last`: the

@@ -45,9 +45,11 @@ inline std::vector<graph::ProfileError> LoadErrors(const std::string& path) {
 
 // A run of `spec` on a virtual clock (single mode) or the steady clock (threaded).
 struct TestRun {
-  explicit TestRun(const graph::GraphSpec& s, bool threaded = false) : spec(s) {
+  explicit TestRun(const graph::GraphSpec& s, bool threaded = false, bool run_to_completion = true)
+      : spec(s) {
     graph::ExecutorOptions opt;
     opt.quiet = true;
+    opt.run_to_completion = run_to_completion;
     if (threaded) {
       opt.mode = graph::ExecutorOptions::Mode::kThreaded;
       opt.clock = &steady;
