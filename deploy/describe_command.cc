@@ -2,8 +2,10 @@
 #include "deploy/describe_command.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cstdio>
+#include <fstream>
 #include <string>
 
 #include "deploy/cli_support.h"
@@ -56,9 +58,60 @@ nlohmann::json ContractJson(const Contract& c) {
   return j;
 }
 
+// The operators' reference (docs/operators.md), written from the contracts themselves so that it
+// cannot drift from the code: operator_doc_test compares the file with this output.
+std::string ContractsMarkdown(const std::vector<const Contract*>& all) {
+  auto cell = [](std::string v) {
+    for (size_t i = 0; (i = v.find('|', i)) != std::string::npos; i += 2) v.replace(i, 1, "\\|");
+    return v;
+  };
+  std::string md =
+      "# The operators and their parameters\n\n"
+      "Written by `deixis describe --markdown docs/operators.md` from the operators' contracts "
+      "(the\ncode's own declarations; `ctest -R operators_doc_test` fails when this file "
+      "differs).\nA profile's `params:` are checked against these types and ranges before "
+      "anything runs.\n";
+  for (const Contract* c : all) {
+    md += fmt::format("\n## {}\n\n{}\n\n", c->type, c->doc);
+    if (!c->inputs.empty() || !c->outputs.empty()) {
+      md += "| port | | message | |\n|---|---|---|---|\n";
+      for (const auto& p : c->inputs)
+        md += fmt::format("| `{}` | in{} | {} | {} |\n", p.name, p.optional ? " (optional)" : "",
+                          p.type, cell(p.doc));
+      for (const auto& p : c->outputs)
+        md += fmt::format("| `{}` | out | {} | {} |\n", p.name, p.type, cell(p.doc));
+      md += "\n";
+    }
+    if (c->params.empty()) {
+      md += "No parameters.\n";
+    } else {
+      md += "| parameter | type | default | range | unit | |\n|---|---|---|---|---|---|\n";
+      for (const auto& p : c->params) {
+        std::string range;
+        if (p.type == graph::ParamType::kInt || p.type == graph::ParamType::kDouble)
+          range = fmt::format("{:g} to {:g}", p.min, p.max);
+        if (!p.choices.empty()) range = fmt::format("{}", fmt::join(p.choices, ", "));
+        const std::string def = graph::ParamValueToString(p.default_value);
+        md +=
+            fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", p.name, graph::ParamTypeName(p.type),
+                        def.empty() ? "(none)" : "`" + def + "`", cell(range), p.unit, cell(p.doc));
+      }
+    }
+    if (c->type == "dialogue") {
+      md +=
+          "\nStates and transitions (the table the code runs on):\n\n"
+          "| from | event | to | does |\n|---|---|---|---|\n";
+      for (const auto& t : dialogue::kTransitions)
+        md += fmt::format("| {} | {} | {} | {} |\n", dialogue::StateName(t.from), cell(t.event),
+                          dialogue::StateName(t.to), cell(t.does));
+    }
+  }
+  return md;
+}
+
 }  // namespace
 
-int Describe(const std::string& json_path) {
+int Describe(const std::string& json_path, const std::string& markdown_path) {
   nlohmann::json all = nlohmann::json::array();
   for (const Contract* c : Registry::Global().All()) {
     all.push_back(ContractJson(*c));
@@ -88,6 +141,14 @@ int Describe(const std::string& json_path) {
     std::printf("\n");
   }
   if (!json_path.empty() && !WriteJson(json_path, all)) return 1;
+  if (!markdown_path.empty()) {
+    std::ofstream f(markdown_path);
+    if (f) f << ContractsMarkdown(Registry::Global().All());
+    if (!f) {
+      std::fprintf(stderr, "deixis: cannot write %s\n", markdown_path.c_str());
+      return 1;
+    }
+  }
   return 0;
 }
 

@@ -7,6 +7,7 @@
 namespace deixis::cli {
 
 int Check(const std::string& path);
-int Describe(const std::string& json_path);
+// --markdown: the operators' reference, docs/operators.md.
+int Describe(const std::string& json_path, const std::string& markdown_path = "");
 
 }  // namespace deixis::cli

@@ -44,6 +44,9 @@ int Main(int argc, char** argv) {
 
   auto* describe = app.add_subcommand("describe", "every registered operator with its contract");
   describe->add_option("--json", json, "also write the contracts as JSON");
+  std::string describe_md;
+  describe->add_option("--markdown", describe_md,
+                       "also write the operators' reference (docs/operators.md) as Markdown");
 
   auto* run = app.add_subcommand("run", "run the graph (or one process of it)");
   run->add_option("PROFILE", profile, "profile YAML")->required();
@@ -264,7 +267,7 @@ int Main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   if (*check) return deixis::cli::Check(profile);
-  if (*describe) return deixis::cli::Describe(json);
+  if (*describe) return deixis::cli::Describe(json, describe_md);
   if (*run) return deixis::cli::Run(profile, process, fast, report, duration, quiet);
   if (*record) {
     std::vector<std::string> topics;

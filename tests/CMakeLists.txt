@@ -28,6 +28,10 @@ add_test(NAME layout_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout/layout_test
 add_test(NAME format_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format_test PROPERTIES SKIP_RETURN_CODE 77)
 
+# The operators' reference is written from their contracts and kept so.
+add_test(NAME operators_doc_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/operators_doc_test.sh
+         $<TARGET_FILE:deixis> ${PROJECT_SOURCE_DIR})
+
 add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:deixis>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_test PROPERTIES SKIP_RETURN_CODE 77)
