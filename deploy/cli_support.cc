@@ -1,5 +1,6 @@
 #include "deploy/cli_support.h"
 
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -24,14 +25,18 @@ bool LoadProfile(const std::string& path, graph::GraphSpec* spec) {
   return false;
 }
 
-bool WriteJson(const std::string& path, const nlohmann::json& j) {
+bool WriteText(const std::string& path, const std::string& text) {
   std::ofstream f(path);
-  if (f) f << j.dump(2) << "\n";
+  if (f) f << text;
   if (!f) {
     std::fprintf(stderr, "deixis: cannot write %s\n", path.c_str());
     return false;
   }
   return true;
+}
+
+bool WriteJson(const std::string& path, const nlohmann::json& j) {
+  return WriteText(path, j.dump(2) + "\n");
 }
 
 graph::ExecutorOptions RunOptions(const graph::GraphSpec& spec, bool fast, RunClocks* clocks) {

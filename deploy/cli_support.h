@@ -14,7 +14,9 @@ namespace deixis::cli {
 // Loads and validates a profile; on failure prints each error as FILE:LINE: message and a count.
 bool LoadProfile(const std::string& path, graph::GraphSpec* spec);
 
-// Writes `j` (indented) to `path`; on failure says so on stderr.
+// Writes `text` to `path`; on failure says so on stderr ("deixis: cannot write PATH").
+bool WriteText(const std::string& path, const std::string& text);
+// Writes `j` (indented) to `path`, as WriteText.
 bool WriteJson(const std::string& path, const nlohmann::json& j);
 
 // A run's executor: the profile's mode on the steady clock, or with `fast` one thread on the

@@ -141,14 +141,9 @@ int Describe(const std::string& json_path, const std::string& markdown_path) {
     std::printf("\n");
   }
   if (!json_path.empty() && !WriteJson(json_path, all)) return 1;
-  if (!markdown_path.empty()) {
-    std::ofstream f(markdown_path);
-    if (f) f << ContractsMarkdown(Registry::Global().All());
-    if (!f) {
-      std::fprintf(stderr, "deixis: cannot write %s\n", markdown_path.c_str());
-      return 1;
-    }
-  }
+  if (!markdown_path.empty() &&
+      !WriteText(markdown_path, ContractsMarkdown(Registry::Global().All())))
+    return 1;
   return 0;
 }
 

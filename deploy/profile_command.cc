@@ -111,10 +111,8 @@ int Profile(const ProfileOptions& o) {
                  ec.message().c_str());
     return 1;
   }
-  graph::SteadyClock clock;
-  graph::ExecutorOptions opt;
-  opt.mode = spec.executor.mode;
-  opt.clock = &clock;
+  RunClocks clocks;
+  graph::ExecutorOptions opt = RunOptions(spec, /*fast=*/false, &clocks);
   opt.process = o.process;
   opt.duration_s = o.duration_s;
   opt.quiet = true;
@@ -139,11 +137,11 @@ int Profile(const ProfileOptions& o) {
   std::vector<Gesture> gestures;
   std::vector<std::pair<int64_t, uint32_t>> commands;  // publication, id
   std::map<uint32_t, int64_t> started;                 // command id -> the robot started it
-  const int64_t t0 = clock.NowNs();
+  const int64_t t0 = clocks.steady.NowNs();
   for (size_t ti = 0; ti < spec.topics.size(); ++ti) {
     const auto& t = spec.topics[ti];
     (void)exec->Tap(t.name, [&, ti, type = t.type](const graph::MessagePtr& m) {
-      const int64_t now = clock.NowNs();
+      const int64_t now = clocks.steady.NowNs();
       const msg::Header* h = msg::HeaderOf(m->data());
       std::lock_guard<std::mutex> lk(mu);
       if (h != nullptr && h->trace() != nullptr && h->trace()->size() > 0) {

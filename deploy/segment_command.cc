@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "deploy/cli_support.h"
 #include "deploy/evaluation/segmentation_eval.h"
 #include "operators/cloud_io/cloud_io.h"
 #include "operators/cluster_segmenter/segment.h"
@@ -142,12 +143,7 @@ int Segment(const SegmentArgs& a) {
                                {"indices", r.clusters[i]}});
     }
     if (opt.target) j["target"] = V(*opt.target);
-    std::ofstream f(a.json);
-    f << j.dump(2) << "\n";
-    if (!f) {
-      std::fprintf(stderr, "deixis: cannot write %s\n", a.json.c_str());
-      return 1;
-    }
+    if (!WriteJson(a.json, j)) return 1;
   }
   return 0;
 }
@@ -254,12 +250,7 @@ int SegmentScore(const SegmentScoreArgs& a) {
     out["methods"][seg::MethodName(m)] = jm;
   }
   if (!a.json.empty()) {
-    std::ofstream f(a.json);
-    f << out.dump(2) << "\n";
-    if (!f) {
-      std::fprintf(stderr, "deixis: cannot write %s\n", a.json.c_str());
-      return 1;
-    }
+    if (!WriteJson(a.json, out)) return 1;
   }
   return 0;
 }

@@ -14,6 +14,7 @@
 #include <random>
 #include <thread>
 
+#include "deploy/cli_support.h"
 #include "graph/registry.h"
 #include "messages/messages.h"
 #include "operators/simulator/sim_body.h"
@@ -393,12 +394,7 @@ int Simulate(const SimulateOptions& o) {
     j["false_gestures"] = false_gestures;
     j["false_gestures_by_kind"] = false_by_kind;
     j["failures"] = failures;
-    std::ofstream f(o.json);
-    f << j.dump(2) << "\n";
-    if (!f) {
-      std::fprintf(stderr, "deixis simulate: cannot write %s\n", o.json.c_str());
-      return 1;
-    }
+    if (!WriteJson(o.json, j)) return 1;
   }
   return failed_runs ? 1 : 0;
 }

@@ -741,12 +741,8 @@ class ExecutorImpl {
       }
       int port = BestInput(n);
       if (port >= 0) {
-        Delivery d = n->inputs[port]->q.Pop();
         n->running = true;
-        lk.unlock();
-        n->space_cv.notify_all();
-        Invoke(n, port, std::move(d.msg), d.index, clock_->NowNs());
-        work_.fetch_sub(1, std::memory_order_acq_rel);
+        InvokeFrom(n, port, lk);
         RunDeferred(&deferred);
         lk.lock();
         n->running = false;
@@ -776,6 +772,16 @@ class ExecutorImpl {
     t_deferred = nullptr;
   }
 
+  // Pops the next message of input `port` (with `lk`, n->mu, held) and invokes the operator on it
+  // with the lock released; returns with it released.
+  void InvokeFrom(NodeState* n, int port, std::unique_lock<std::mutex>& lk) {
+    Delivery d = n->inputs[port]->q.Pop();
+    lk.unlock();
+    n->space_cv.notify_all();
+    Invoke(n, port, std::move(d.msg), d.index, clock_->NowNs());
+    work_.fetch_sub(1, std::memory_order_acq_rel);
+  }
+
   // The operators this worker took over from Enqueue: each runs here until its queues are empty
   // (which may take over more), then goes back to its own worker.
   void RunDeferred(std::vector<NodeState*>* deferred) {
@@ -787,11 +793,7 @@ class ExecutorImpl {
       for (;;) {
         const int port = stopping_.load(std::memory_order_acquire) ? -1 : BestInput(c);
         if (port < 0) break;
-        Delivery d = c->inputs[port]->q.Pop();
-        lk.unlock();
-        c->space_cv.notify_all();
-        Invoke(c, port, std::move(d.msg), d.index, clock_->NowNs());
-        work_.fetch_sub(1, std::memory_order_acq_rel);
+        InvokeFrom(c, port, lk);
         lk.lock();
       }
       c->running = false;

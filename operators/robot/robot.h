@@ -25,8 +25,6 @@ struct Command {
   Eigen::Vector3f goal{0, 0, 0};  // kDriveTo, kWalkTo, kShowObject
 };
 
-const char* KindName(Command::Kind k);
-
 struct Status {
   enum class State { kAccepted, kProgress, kCompleted, kRefused, kFailed } state;
   uint32_t command_id;

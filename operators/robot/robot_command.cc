@@ -4,26 +4,6 @@ namespace deixis::robot {
 
 using Kind = Command::Kind;
 
-const char* KindName(Kind k) {
-  switch (k) {
-    case Kind::kSay:
-      return "say";
-    case Kind::kWaveBack:
-      return "wave_back";
-    case Kind::kDriveTo:
-      return "drive_to";
-    case Kind::kGetOff:
-      return "get_off";
-    case Kind::kWalkTo:
-      return "walk_to";
-    case Kind::kShowObject:
-      return "show_object";
-    case Kind::kStop:
-      return "stop";
-  }
-  return "?";
-}
-
 bool FromMessage(msg::RobotAction a, Kind* out) {
   switch (a) {
     case msg::RobotAction::Say:
