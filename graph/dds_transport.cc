@@ -63,6 +63,13 @@ dds_qos_t* MessageQos(const TopicQos& t, bool network_only = false) {
   return q;
 }
 
+int Matched(dds_entity_t w) {
+  dds_publication_matched_status_t st{};
+  return dds_get_publication_matched_status(w, &st) == DDS_RETCODE_OK
+             ? static_cast<int>(st.current_count)
+             : 0;
+}
+
 class DdsWriter final : public Writer {
  public:
   DdsWriter(dds_entity_t w, int cls, std::string topic)
@@ -72,6 +79,7 @@ class DdsWriter final : public Writer {
   }
   ~DdsWriter() override { dds_delete(w_); }
   bool zero_copy() const override { return zero_copy_; }
+  int MatchedReaders() const override { return Matched(w_); }
   Status Loan(uint8_t** data, size_t* capacity) override {
     if (loaned_ != nullptr) {  // not yet published: the same one
       *data = loaned_->data;
@@ -141,6 +149,7 @@ class DdsVariableWriter final : public Writer {
       : w_(w), capacity_(kSizeClasses[cls]), topic_(std::move(topic)), heap_(capacity_) {}
   ~DdsVariableWriter() override { dds_delete(w_); }
   bool zero_copy() const override { return false; }
+  int MatchedReaders() const override { return Matched(w_); }
   Status Loan(uint8_t** data, size_t* capacity) override {
     *data = heap_.data();
     *capacity = capacity_;

@@ -100,6 +100,8 @@ class Writer {
   // Copies `size` bytes into a sample and writes it.
   virtual Status Write(const uint8_t* data, size_t size) = 0;
   virtual bool zero_copy() const = 0;  // loans come from shared memory
+  // How many readers the writer is matched with now (DDS discovery).
+  virtual int MatchedReaders() const = 0;
 };
 
 // A message received: its bytes, read in place (in shared memory: the chunk the writer built it

@@ -66,15 +66,16 @@ Status ExecutorImpl::Init(const Registry& reg) {
       const InputSpec& in = n->spec->inputs[k];
       int t = spec_.TopicIndex(in.topic);
       const TopicSpec& ts = spec_.topics[t];
-      if (ts.producer >= 0 && node_of[ts.producer] < 0) {
+      if ((ts.producer >= 0 && node_of[ts.producer] < 0) || ts.external()) {
         if (opt_.isolated) {
           // Driven by a capture: the topic's messages come from it, not from DDS.
         } else if (!threaded_)
           return FailedPrecondition(fmt::format(
-              "input '{}.{}' reads topic '{}' from process '{}': a process fed by others needs "
-              "the threaded "
-              "executor (`executor: {{mode: threaded}}`, not --fast)",
-              n->spec->name, in.port, in.topic, spec_.operators[ts.producer].process));
+              "input '{}.{}' reads topic '{}' from {}: a process fed by others needs the "
+              "threaded executor (`executor: {{mode: threaded}}`, not --fast)",
+              n->spec->name, in.port, in.topic,
+              ts.external() ? std::string("a program outside deixis (`external:`)")
+                            : "process '" + spec_.operators[ts.producer].process + "'"));
         if (std::find(remote_in_.begin(), remote_in_.end(), t) == remote_in_.end())
           remote_in_.push_back(t);
       }
@@ -106,6 +107,10 @@ Status ExecutorImpl::Init(const Registry& reg) {
     topics_[spec_.TopicIndex(e.to)].e2e_to.push_back(static_cast<int>(i));
   }
   return OkStatus();
+}
+
+std::string ExecutorImpl::ProducerHost(const TopicSpec& t) const {
+  return t.external() ? t.external_host : HostOf(spec_.operators[t.producer].process);
 }
 
 std::string ExecutorImpl::HostOf(const std::string& process) const {
@@ -158,6 +163,7 @@ Status ExecutorImpl::Run() {
   FlushLogs();
   clock_end_ = clock_->NowNs();
   wall_end_ = SteadyNs();
+  if (!readers_status_.ok()) return readers_status_;
   return first;
 }
 

@@ -217,11 +217,13 @@ class ExecutorImpl {
   Status Init(const Registry& reg);
 
   std::string HostOf(const std::string& process) const;
+  std::string ProducerHost(const TopicSpec& t) const;  // the host its writer is on
 
   // Cyclone DDS for the topics that cross processes: a writer (a tap) for each made here and read
   // elsewhere, a reader feeding the local subscribers for each made elsewhere. Shared memory
   // between processes of one host when RouDi runs, else UDP; what each topic took is in the report.
   Status StartTransport();
+  Status StartReaders();  // in Run, once every operator is open and running
 
   Status Tap(std::string_view topic, std::function<void(const MessagePtr&)> fn);
 
@@ -343,6 +345,7 @@ class ExecutorImpl {
   std::vector<std::unique_ptr<NodeState>> nodes_;  // topological order
   std::vector<TopicState> topics_;
   std::vector<EndToEndState> e2e_;
+  Status readers_status_ = OkStatus();       // StartReaders' outcome: Run fails with it
   std::vector<int> remote_in_, remote_out_;  // topics crossing to or from other processes
   std::unique_ptr<dds::Participant> participant_;
   std::vector<std::unique_ptr<dds::Writer>> writers_;

@@ -81,7 +81,12 @@ void ExecutorImpl::RunThreaded() {
         if (sub->inputs[port]->spec->policy == QueuePolicy::kBlock) n->inline_ok = false;
   }
   for (auto& n : nodes_) n->thread = std::thread([this, p = n.get()] { Worker(p); });
+  readers_status_ = StartReaders();
   for (;;) {
+    if (!readers_status_.ok()) {
+      stop_reason_ = fmt::format("error: {}", readers_status_.message());
+      break;
+    }
     if (stop_requested_.load(std::memory_order_relaxed)) {
       stop_reason_ = "stop requested";
       break;

@@ -57,6 +57,15 @@ Status ExecutorImpl::StartTransport() {
                                              : "dds udp";
     topics_[t].qos = QosText(qos);
   }
+  return OkStatus();
+}
+
+// The readers of topics from other processes (and from programs outside the graph), made once the
+// operators are open and their threads run: a writer that waits for its readers (the tracker
+// bridge does) starts only when deixis is ready, and nothing is handed to an operator before its
+// Open or piles up in a queue nobody serves yet.
+Status ExecutorImpl::StartReaders() {
+  const std::string host = HostOf(process_);
   for (int t : remote_in_) {
     const TopicSpec& ts = spec_.topics[t];
     std::unique_ptr<dds::Reader> r;
@@ -99,10 +108,9 @@ Status ExecutorImpl::StartTransport() {
                   "topic {}: its writer in another process is lost (DDS liveliness, 2 s lease)",
                   name));
         },
-        qos, !may_block, HostOf(spec_.operators[ts.producer].process) != host));
-    topics_[t].transport = r->zero_copy() && HostOf(spec_.operators[ts.producer].process) == host
-                               ? "dds shared memory"
-                               : "dds udp";
+        qos, !may_block, ProducerHost(ts) != host));
+    topics_[t].transport =
+        r->zero_copy() && ProducerHost(ts) == host ? "dds shared memory" : "dds udp";
     topics_[t].qos = QosText(qos);
     readers_.push_back(std::move(r));
   }

@@ -63,6 +63,9 @@ struct RawInput {
   Src topic;  // scalar
   std::optional<Src> queue, policy, period_ms, back_edge;
   Loc loc;
+  // Added by a deployment profile: allowed only from an `external:` topic (checked once all
+  // files are read).
+  bool added_by_deployment = false;
 };
 struct RawOperator {
   std::string name;
@@ -78,7 +81,7 @@ struct RawProfile {
   std::string name;
   std::map<std::string, RawOperator> operators;
   std::vector<Src> end_to_end;
-  std::map<std::string, Src> hosts, processes;
+  std::map<std::string, Src> hosts, processes, external;
   std::optional<Src> default_process;
   std::optional<Src> executor;
   std::optional<Src> record;
@@ -251,7 +254,7 @@ class Loader {
     const bool deployment = static_cast<bool>(root["extends"]);
     CheckKeys(top,
               {"extends", "name", "description", "operators", "deadlines", "hosts", "processes",
-               "placement", "executor", "record", "transport"},
+               "placement", "external", "executor", "record", "transport"},
               "a profile");
     if (deployment) {
       Src ext{root["extends"], path};
@@ -288,6 +291,10 @@ class Loader {
     if (auto p = Child(top, "processes")) {
       if (IsMap(*p, "`processes`"))
         for (const Entry& e : Entries(*p, "`processes`")) raw->processes[e.key] = e.value;
+    }
+    if (auto x = Child(top, "external")) {
+      if (IsMap(*x, "`external`"))
+        for (const Entry& e : Entries(*x, "`external`")) raw->external[e.key] = e.value;
     }
     if (auto pl = Child(top, "placement")) {
       if (IsMap(*pl, "`placement`")) {
@@ -356,13 +363,7 @@ class Loader {
       RawInput* in = nullptr;
       for (auto& existing : op->inputs)
         if (existing.port == port) in = &existing;
-      if (deployment) {
-        if (in == nullptr) {
-          Error(loc, fmt::format("input '{}.{}' is not in the base profile: a deployment profile "
-                                 "never adds an edge",
-                                 op->name, port));
-          continue;
-        }
+      if (deployment && in != nullptr) {
         if (!v.node.IsMap()) {
           Error(loc, fmt::format("input '{}.{}': a deployment profile may only set queue, policy "
                                  "and period_ms here, not the topic",
@@ -372,10 +373,20 @@ class Loader {
         CheckKeys(v, {"queue", "policy", "period_ms"},
                   fmt::format("input '{}.{}' of a deployment profile", op->name, port));
       } else {
+        // A deployment adds no edge between operators; it may connect an input to a topic that a
+        // program outside the graph writes (`external:`, checked in ReadOperator).
+        if (deployment && !(v.node.IsMap() && v.node["topic"])) {
+          Error(loc, fmt::format("input '{}.{}' is not in the base profile: a deployment profile "
+                                 "never adds an edge (it may connect an input to an `external:` "
+                                 "topic, with `topic:`)",
+                                 op->name, port));
+          continue;
+        }
         op->inputs.push_back({});
         in = &op->inputs.back();
         in->port = port;
         in->loc = loc;
+        in->added_by_deployment = deployment;
         if (v.node.IsScalar()) {
           in->topic = v;
           continue;
@@ -492,10 +503,11 @@ class Loader {
     g->file = raw.file;
     g->name = raw.name.empty() ? fs::path(raw.file).stem().string() : raw.name;
     const std::string default_process = ReadPlacement(raw, g);
+    for (const auto& [topic, src] : raw.external) external_.insert(topic);
     // Operators, sorted by name (std::map order).
     for (const auto& [name, r] : raw.operators) ReadOperator(name, r, default_process, g);
     if (!ok()) return;
-    BuildTopics(g);
+    BuildTopics(raw, g);
     if (!ok()) return;
     Order(g);
     ReadEndToEnd(raw, g);
@@ -647,6 +659,11 @@ class Loader {
       in.loc = ri->loc;
       in.topic = Scalar<std::string>(
           ri->topic, fmt::format("topic of input '{}.{}'", name, port.name), "a topic name", "");
+      if (ri->added_by_deployment && !external_.count(in.topic))
+        Error(ri->loc, fmt::format("input '{}.{}' is not in the base profile: a deployment "
+                                   "profile may add an input only from an `external:` topic, and "
+                                   "'{}' is none",
+                                   name, port.name, in.topic));
       if (ri->queue) {
         int64_t q = Scalar<int64_t>(*ri->queue, "queue", "an integer", 8);
         if (q < 1 || q > 4096)
@@ -847,11 +864,72 @@ class Loader {
     }
   }
 
-  void BuildTopics(GraphSpec* g) {
+  // `external: {TOPIC: {type: T, host: H}}`: topics that a program outside the graph writes.
+  // The host may be left out when the profile has one.
+  void ReadExternal(const RawProfile& raw, const GraphSpec& g,
+                    std::map<std::string, TopicSpec>* topics, std::map<std::string, Loc>* locs) {
+    for (const auto& [name, s] : raw.external) {
+      const std::string what = fmt::format("external topic '{}'", name);
+      if (!s.node.IsMap() || !s.node["type"]) {
+        Error(s.loc(),
+              fmt::format("{} must be a mapping like {{type: BodyFrame, host: local}}", what));
+        continue;
+      }
+      CheckKeys(s, {"type", "host"}, what);
+      TopicSpec t;
+      t.name = name;
+      t.type = Scalar<std::string>({s.node["type"], s.file}, "type", "a message type name", "");
+      if (msg::FindMessageType(t.type) == nullptr) {
+        size_t n = 0;
+        const msg::MessageTypeInfo* all = msg::AllMessageTypes(&n);
+        std::vector<std::string> names;
+        for (size_t i = 0; i < n; ++i) names.emplace_back(all[i].name);
+        Error(s.loc(), fmt::format("{}: '{}' is no message type ({})", what, t.type,
+                                   fmt::join(names, ", ")));
+        continue;
+      }
+      if (s.node["host"]) {
+        t.external_host = Scalar<std::string>({s.node["host"], s.file}, "host", "a string", "");
+        bool found = false;
+        for (const auto& h : g.hosts) found |= h.name == t.external_host;
+        if (!found) {
+          Error(s.loc(), fmt::format("{} is written from host '{}', which is not declared under "
+                                     "`hosts:`",
+                                     what, t.external_host));
+          continue;
+        }
+      } else if (g.hosts.size() == 1) {
+        t.external_host = g.hosts[0].name;
+      } else {
+        Error(s.loc(),
+              fmt::format("{} must say the host it is written from: {{host: NAME}}", what));
+        continue;
+      }
+      if (name == kDeadlineTopic || name == kHealthTopic) {
+        Error(s.loc(), fmt::format("{} is the runtime's own topic", what));
+        continue;
+      }
+      (*locs)[name] = s.loc();
+      (*topics)[name] = std::move(t);
+    }
+  }
+
+  // Who writes a topic, for error messages.
+  std::string ProducerName(const GraphSpec& g, const TopicSpec& t, const Loc& loc) const {
+    if (t.external())
+      return fmt::format("a program outside deixis (`external:` at {}:{})", loc.file, loc.line);
+    if (t.producer < 0) return "the runtime";
+    return fmt::format("'{}.{}' at {}:{}", g.operators[t.producer].name,
+                       g.operators[t.producer].outputs[t.producer_port].port, loc.file, loc.line);
+  }
+
+  void BuildTopics(const RawProfile& raw, GraphSpec* g) {
     std::map<std::string, TopicSpec> topics;
-    topics[std::string(kDeadlineTopic)] = {std::string(kDeadlineTopic), "DeadlineMiss", -1, -1, {}};
-    topics[std::string(kHealthTopic)] = {std::string(kHealthTopic), "HealthEvent", -1, -1, {}};
+    topics[std::string(kDeadlineTopic)] = {
+        std::string(kDeadlineTopic), "DeadlineMiss", -1, -1, {}, {}};
+    topics[std::string(kHealthTopic)] = {std::string(kHealthTopic), "HealthEvent", -1, -1, {}, {}};
     std::map<std::string, Loc> producer_loc;
+    ReadExternal(raw, *g, &topics, &producer_loc);
     for (size_t i = 0; i < g->operators.size(); ++i) {
       const OperatorSpec& op = g->operators[i];
       const Contract* c = reg_.Find(op.type);
@@ -859,20 +937,14 @@ class Loader {
         const OutputSpec& out = op.outputs[k];
         auto it = topics.find(out.topic);
         if (it != topics.end()) {
-          std::string other =
-              it->second.producer < 0
-                  ? "the runtime"
-                  : fmt::format(
-                        "'{}.{}' at {}:{}", g->operators[it->second.producer].name,
-                        g->operators[it->second.producer].outputs[it->second.producer_port].port,
-                        producer_loc[out.topic].file, producer_loc[out.topic].line);
+          const std::string other = ProducerName(*g, it->second, producer_loc[out.topic]);
           Error(out.loc, fmt::format("topic '{}' has two producers: '{}.{}' and {}; give one of "
                                      "them another topic",
                                      out.topic, op.name, out.port, other));
           continue;
         }
         topics[out.topic] = {
-            out.topic, c->outputs[k].type, static_cast<int>(i), static_cast<int>(k), {}};
+            out.topic, c->outputs[k].type, static_cast<int>(i), static_cast<int>(k), {}, {}};
         producer_loc[out.topic] = out.loc;
       }
     }
@@ -900,7 +972,7 @@ class Loader {
                                     op.name, in.port, in.topic, listed));
           continue;
         }
-        if (it->second.producer < 0 && in.policy == QueuePolicy::kBlock) {
+        if (it->second.producer < 0 && !it->second.external() && in.policy == QueuePolicy::kBlock) {
           // The runtime publishes health from every thread while holding one lock: a blocking
           // reader of it could stall (or, if it reports trouble itself, deadlock) the graph.
           Error(in.loc,
@@ -911,13 +983,7 @@ class Loader {
         }
         const std::string& want = c->inputs[c->InputIndex(in.port)].type;
         if (it->second.type != want) {
-          std::string who =
-              it->second.producer < 0
-                  ? "the runtime"
-                  : fmt::format(
-                        "'{}.{}' at {}:{}", g->operators[it->second.producer].name,
-                        g->operators[it->second.producer].outputs[it->second.producer_port].port,
-                        producer_loc[in.topic].file, producer_loc[in.topic].line);
+          const std::string who = ProducerName(*g, it->second, producer_loc[in.topic]);
           Error(in.loc, fmt::format("message-type mismatch: input '{}.{}' expects {} but topic "
                                     "'{}' carries {} (produced by {})",
                                     op.name, in.port, want, in.topic, it->second.type, who));
@@ -991,6 +1057,7 @@ class Loader {
 
  private:
   const Registry& reg_;
+  std::set<std::string> external_;  // the topics of `external:`
   std::vector<ProfileError>* errors_;
   size_t suppressed_ = 0;
 };

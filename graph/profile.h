@@ -139,13 +139,18 @@ struct RecordSpec {
 struct TopicSpec {
   std::string name;
   std::string type;
-  int producer = -1;  // operator index; -1 for the runtime's own topics (health.*)
+  int producer =
+      -1;  // operator index; -1 for the runtime's own topics (health.*) and external ones
   int producer_port = -1;
   struct Consumer {
     int op;
     int port;
   };
   std::vector<Consumer> consumers;
+  // A topic written by a program outside the graph (`external:`, e.g. a body tracker through
+  // deploy/tracker): the host it writes from; empty for every other topic.
+  std::string external_host;
+  bool external() const { return !external_host.empty(); }
 };
 
 // The runtime's own topics.

@@ -90,3 +90,4 @@ deixis_test(NAME adapters_test
        operators/dialogue/adapter_test.cc operators/actuation/adapter_test.cc
        operators/depth_ingest/adapter_test.cc operators/speech_input/adapter_test.cc
   DEPS deixis_graph_testing deixis_operators deixis_simulator deixis_segmentation deixis_speech Eigen3::Eigen)
+add_subdirectory(live)

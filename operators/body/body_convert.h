@@ -40,7 +40,8 @@ inline FaceAngles FaceFromMessage(const msg::BodyFrame& m) {
 // joints in Kinect v2 order with their tracking states.
 inline flatbuffers::Offset<msg::BodyFrame> BodyFrameToMessage(
     flatbuffers::FlatBufferBuilder& fbb, flatbuffers::Offset<msg::Header> header,
-    uint32_t frame_index, uint64_t body_id, const Skeleton& s, const FaceAngles& face) {
+    uint32_t frame_index, uint64_t body_id, const Skeleton& s, const FaceAngles& face,
+    int64_t sensor_time_ns = -1) {
   std::array<msg::Joint, kJointCount> joints;
   for (int j = 0; j < kJointCount; ++j)
     joints[j] = msg::Joint(s.joint[j].x(), s.joint[j].y(), s.joint[j].z(),
@@ -55,6 +56,7 @@ inline flatbuffers::Offset<msg::BodyFrame> BodyFrameToMessage(
   b.add_joints(jv);
   b.add_face_tracked(face.tracked);
   b.add_face(&f);
+  b.add_sensor_time_ns(sensor_time_ns);
   return b.Finish();
 }
 

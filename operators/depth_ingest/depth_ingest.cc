@@ -11,6 +11,7 @@
 #include "graph/options.h"
 #include "graph/registry.h"
 #include "operators/body/body_convert.h"
+#include "operators/datasets/kinect_v1_readers.h"
 #include "operators/simulator/sim_render.h"
 
 namespace deixis::ops {
@@ -20,8 +21,12 @@ using Options = DepthIngest::Options;
 const graph::OptionsSpec<Options>& Spec() {
   static const auto* s =
       &(new graph::OptionsSpec<Options>())
-           ->String("source", &Options::source, {"recording", "sim"}, "where frames come from")
+           ->String("source", &Options::source, {"recording", "sim", "external"},
+                    "where frames come from (external: a tracker through deploy/tracker)")
            .Path("path", &Options::path, "recording file (relative: from the profile's folder)")
+           .String("format", &Options::format, {"auto", "hr2i", "utkinect"},
+                   "the recording's format (auto: UTKinect's joints_sSS_eEE.txt by its name, else "
+                   "a Kinect v2 CSV of hr2i)")
            .Path("scenario", &Options::scenario, "scenario file (source sim)")
            .Path("truth", &Options::truth,
                  "write the ground truth here as JSON at the end (source sim; empty: do not)")
@@ -30,7 +35,11 @@ const graph::OptionsSpec<Options>& Spec() {
            .Double("depth_rate_hz", &Options::depth_rate_hz, 0.1, 30.0, "Hz",
                    "depth frames per second (source sim)")
            .Double("rate_hz", &Options::rate_hz, 0.1, 1000.0, "Hz", "frame rate of the stream")
-           .Bool("loop", &Options::loop, "play the recording again at its end");
+           .Bool("loop", &Options::loop, "play the recording again at its end")
+           .Double("max_gap_ms", &Options::max_gap_ms, 1.0, 600000.0, "ms",
+                   "source external: no interpolation across a longer pause of the tracker")
+           .Double("lost_after_ms", &Options::lost_after_ms, 10.0, 600000.0, "ms",
+                   "source external: no tracker frame for this long is a sensor lost");
   return *s;
 }
 }  // namespace
@@ -41,6 +50,8 @@ graph::Contract DepthIngest::GetContract() {
       .InOptional(kCommands)
       .InOptional(kStatus)
       .InOptional(kDecisions)
+      .InOptional(kTrackerBody)
+      .InOptional(kTrackerDepth)
       .Out(kBody)
       .Out(kDepth)
       .Out(kAudio)
@@ -59,7 +70,13 @@ DepthIngest::DepthIngest(const Options& o)
       render_person_(o.render_person),
       rate_hz_(o.rate_hz),
       depth_rate_hz_(o.depth_rate_hz),
-      loop_(o.loop) {}
+      loop_(o.loop),
+      format_(o.format),
+      lost_after_ns_(static_cast<int64_t>(o.lost_after_ms * 1e6)) {
+  if (source_ == "external")
+    resampler_ =
+        std::make_unique<ingest::BodyResampler>(rate_hz_, static_cast<int64_t>(o.max_gap_ms * 1e6));
+}
 
 namespace {
 constexpr int kW = 512, kH = 424;
@@ -85,10 +102,25 @@ msg::GestureKind KindOf(sim::Action a) {
 Status DepthIngest::Open(graph::Context& ctx) {
   t0_ = ctx.NowNs();
   if (source_ == "sim") return OpenSim(ctx);
-  if (path_.empty()) return InvalidArgument("source `recording` needs `path`");
-  DEIXIS_RETURN_IF_ERROR(ingest::ReadHr2iRecording(path_, &rec_));
+  if (source_ == "external") {
+    // Waits for the tracker; the watch says when it is silent (from the start, too).
+    last_frame_ns_ = t0_;
+    ctx.ScheduleAt(t0_ + lost_after_ns_);
+    return OkStatus();
+  }
+  DEIXIS_RETURN_IF_ERROR(OpenRecording());
   ctx.ScheduleAt(t0_);
   return OkStatus();
+}
+
+Status DepthIngest::OpenRecording() {
+  if (path_.empty()) return InvalidArgument("source `recording` needs `path`");
+  const std::string name = std::filesystem::path(path_).filename().string();
+  const bool utkinect =
+      format_ == "utkinect" || (format_ == "auto" && name.rfind("joints_s", 0) == 0);
+  if (!utkinect) return ingest::ReadHr2iRecording(path_, &rec_);
+  int first_frame = 0;  // UTKinect's rows at 7-15 Hz, read onto every frame number: 30 Hz
+  return ingest::ReadUtKinectJoints(path_, &rec_, &first_frame);
 }
 
 Status DepthIngest::OpenSim(graph::Context& ctx) {
@@ -123,6 +155,10 @@ Status DepthIngest::OpenSim(graph::Context& ctx) {
 }
 
 Status DepthIngest::Process(graph::Context& ctx) {
+  if (resampler_ != nullptr) {
+    if (const msg::BodyFrame* b = ctx.Get(kTrackerBody)) return OnTrackerBody(ctx, *b);
+    if (const msg::DepthFrame* d = ctx.Get(kTrackerDepth)) return OnTrackerDepth(ctx, *d);
+  }
   if (user_ == nullptr) return OkStatus();  // a recording does not listen
   const double now = Seconds(ctx.NowNs());
   if (const msg::Question* q = ctx.Get(kQuestions)) {
@@ -145,6 +181,7 @@ Status DepthIngest::Process(graph::Context& ctx) {
 
 Status DepthIngest::OnTimer(graph::Context& ctx) {
   const int64_t now = ctx.NowNs();
+  if (resampler_ != nullptr) return WatchTracker(ctx, now);
   if (body_ != nullptr) {
     DEIXIS_RETURN_IF_ERROR(TickSim(ctx, now));
   } else {
@@ -209,6 +246,85 @@ void DepthIngest::EmitDepth(graph::Context& ctx, int64_t now) {
   const msg::Intrinsics k(kKinect.fx, kKinect.fy, kKinect.cx, kKinect.cy);
   auto hdr = ctx.MakeHeader(kDepth, now);
   ctx.Emit(kDepth, msg::CreateDepthFrame(fbb, hdr, frame_index_, kW, kH, &k, data));
+}
+
+// A tracker's body: resampled onto rate_hz by its sensor time, each grid frame published now
+// (the header's origin stays the tracker's, so latency is measured from its publish).
+Status DepthIngest::OnTrackerBody(graph::Context& ctx, const msg::BodyFrame& b) {
+  const int64_t now = ctx.NowNs();
+  if (lost_)
+    ctx.Report(msg::Severity::Info,
+               fmt::format("sensor back: a tracker frame after {:.0f} ms without",
+                           (now - last_frame_ns_) / 1e6));
+  lost_ = false;
+  seen_ = true;
+  last_frame_ns_ = now;
+  const int64_t t =
+      b.sensor_time_ns() >= 0 ? b.sensor_time_ns() : (b.header() ? b.header()->stamp_ns() : now);
+  ingest::BodySample s;
+  s.skeleton = kinect::SkeletonFromMessage(b);
+  // What crossed a process boundary is checked again: a non-finite or absurd joint is not seen.
+  for (int j = 0; j < kinect::kJointCount; ++j)
+    if (!s.skeleton.joint[j].allFinite() ||
+        s.skeleton.joint[j].cwiseAbs().maxCoeff() > kinect::kMaxJointM) {
+      s.skeleton.joint[j].setConstant(std::numeric_limits<float>::quiet_NaN());
+      s.skeleton.tracking[j] = kinect::Tracking::kNotTracked;
+    }
+  s.face = kinect::FaceFromMessage(b);
+  if (s.face.tracked &&
+      !(std::isfinite(s.face.pitch) && std::isfinite(s.face.yaw) && std::isfinite(s.face.roll)))
+    s.face = {};
+  s.body_id = b.body_id();
+  resampled_.clear();
+  switch (resampler_->Add(t, s, &resampled_)) {
+    case ingest::BodyResampler::Fed::kBackwards:
+      return InvalidArgument(fmt::format(
+          "tracker frame {} goes back in time (sensor time {} ns): dropped", b.frame_index(), t));
+    case ingest::BodyResampler::Fed::kRepeated:
+      return OkStatus();  // the same time as the frame before, already given
+    case ingest::BodyResampler::Fed::kRestarted:
+    case ingest::BodyResampler::Fed::kOk:
+      break;
+  }
+  for (const auto& f : resampled_) {
+    EmitBody(ctx, f, now);
+    ++frame_index_;
+  }
+  return OkStatus();
+}
+
+Status DepthIngest::OnTrackerDepth(graph::Context& ctx, const msg::DepthFrame& d) {
+  const size_t n = static_cast<size_t>(d.width()) * d.height();
+  const msg::Intrinsics* k = d.intrinsics();
+  if (n == 0 || d.depth_mm() == nullptr || d.depth_mm()->size() != n)
+    return InvalidArgument(fmt::format("tracker depth image {}: {}x{} with {} values: dropped",
+                                       d.frame_index(), d.width(), d.height(),
+                                       d.depth_mm() ? d.depth_mm()->size() : 0));
+  if (k == nullptr || !(k->fx() > 0 && k->fy() > 0 && std::isfinite(k->fx()) &&
+                        std::isfinite(k->fy()) && std::isfinite(k->cx()) && std::isfinite(k->cy())))
+    return InvalidArgument(fmt::format(
+        "tracker depth image {}: no usable intrinsics (focal lengths positive and finite): dropped",
+        d.frame_index()));
+  auto& fbb = ctx.builder(kDepth);
+  auto data = fbb.CreateVector(d.depth_mm()->data(), n);
+  auto hdr = ctx.MakeHeader(kDepth, ctx.NowNs());
+  ctx.Emit(kDepth, msg::CreateDepthFrame(fbb, hdr, depth_index_++, d.width(), d.height(), k, data));
+  return OkStatus();
+}
+
+// Says once when the tracker falls silent for lost_after_ms (or never started), then checks on.
+Status DepthIngest::WatchTracker(graph::Context& ctx, int64_t now) {
+  const int64_t silent = now - last_frame_ns_;
+  if (!lost_ && silent >= lost_after_ns_) {
+    lost_ = true;
+    ctx.Report(msg::Severity::Warning,
+               seen_ ? fmt::format("sensor lost: no tracker frame for {:.0f} ms", silent / 1e6)
+                     : fmt::format("sensor lost: no tracker frame yet, {:.0f} ms after the start",
+                                   silent / 1e6));
+  }
+  const int64_t next = lost_ ? now + lost_after_ns_ : last_frame_ns_ + lost_after_ns_;
+  ctx.ScheduleAt(std::max(next, now + lost_after_ns_ / 4));
+  return OkStatus();
 }
 
 void DepthIngest::EmitBody(graph::Context& ctx, const ingest::BodySample& s, int64_t now) {

@@ -10,12 +10,19 @@
 // questions (optional inputs, wired in profiles/sim.yaml), answers them with a nod, a head shake
 // or by voice (an espeak-ng utterance on `audio`), and goes on with its screenplay when the robot
 // is done. What the user did and meant is published on `truth` and written to the `truth` file.
+// `external` waits for a body tracker outside deixis, fed through the tracker bridge
+// (deploy/tracker/deixis_tracker.h, docs/tracker.md) on the topics wired to `tracker_body` and
+// `tracker_depth`: its bodies resampled onto `rate_hz` by the tracker's own time stamps
+// (body_resampler.h), its depth images checked and passed on; no frame for `lost_after_ms` is a
+// "sensor lost" health event (and its return another).
 //
 // Inputs (all optional; only the simulated user listens)
 //   questions  Question      the robot's questions
 //   commands   RobotCommand  what the robot was told (the user hears its Says)
 //   status     RobotStatus   when the robot has finished
 //   decisions  Decision      the end of the robot's task
+//   tracker_body   BodyFrame   a tracker's bodies (source external), its sensor_time_ns set
+//   tracker_depth  DepthFrame  a tracker's depth images (source external)
 // Outputs
 //   body   BodyFrame   one body per frame, joints in Kinect v2 order, face angles in degrees
 //   depth  DepthFrame  512x424 depth images in millimetres (when the source has them)
@@ -35,6 +42,7 @@
 #include "graph/file_lock.h"
 #include "graph/operator.h"
 #include "operators/datasets/hr2i_reader.h"
+#include "operators/depth_ingest/body_resampler.h"
 #include "operators/simulator/scenario.h"
 #include "operators/simulator/sim_user.h"
 #include "operators/speech/speech.h"
@@ -51,6 +59,10 @@ class DepthIngest final : public graph::Operator {
                                                           "robot progress (simulated user)"};
   static constexpr graph::Input<msg::Decision> kDecisions{"decisions",
                                                           "the robot's decisions (simulated user)"};
+  static constexpr graph::Input<msg::BodyFrame> kTrackerBody{
+      "tracker_body", "a body tracker's frames (source external)"};
+  static constexpr graph::Input<msg::DepthFrame> kTrackerDepth{
+      "tracker_depth", "a tracker's depth images (source external)"};
   static constexpr graph::Output<msg::BodyFrame> kBody{"body", "tracked body, one per frame"};
   static constexpr graph::Output<msg::DepthFrame> kDepth{"depth", "depth image, millimetres"};
   static constexpr graph::Output<msg::AudioFrame> kAudio{"audio", "spoken answers (source sim)"};
@@ -64,6 +76,9 @@ class DepthIngest final : public graph::Operator {
     double depth_rate_hz = 5.0;
     double rate_hz = 30.0;
     bool loop = false;
+    std::string format = "auto";
+    double max_gap_ms = 1000.0;
+    double lost_after_ms = 500.0;
   };
   static graph::Contract GetContract();
 
@@ -88,6 +103,10 @@ class DepthIngest final : public graph::Operator {
     bool published = false;
   };
   Status OpenSim(graph::Context& ctx);
+  Status OpenRecording();
+  Status OnTrackerBody(graph::Context& ctx, const msg::BodyFrame& b);
+  Status OnTrackerDepth(graph::Context& ctx, const msg::DepthFrame& d);
+  Status WatchTracker(graph::Context& ctx, int64_t now);
   Status TickSim(graph::Context& ctx, int64_t now);
   void EmitBody(graph::Context& ctx, const ingest::BodySample& s, int64_t now);
   void EmitDepth(graph::Context& ctx, int64_t now);
@@ -110,6 +129,13 @@ class DepthIngest final : public graph::Operator {
   std::vector<uint16_t> scene_, noisy_;
   uint64_t noise_state_ = 0x9E3779B97F4A7C15ull;
   bool loop_;
+  std::string format_;
+  // source external
+  std::unique_ptr<ingest::BodyResampler> resampler_;
+  std::vector<ingest::BodySample> resampled_;
+  int64_t lost_after_ns_ = 0, last_frame_ns_ = 0;
+  bool lost_ = false, seen_ = false;
+  uint32_t depth_index_ = 0;
   ingest::Recording rec_;
   size_t next_ = 0;
   uint32_t frame_index_ = 0;

@@ -1,0 +1,16 @@
+# The live path with real processes standing in for the hardware (ctest -R live_).
+
+# A body tracker outside deixis: C, linked with the tracker bridge alone.
+add_executable(replay_tracker replay_tracker.c)
+target_link_libraries(replay_tracker PRIVATE deixis_tracker)
+foreach(rec
+    "hupba;${DEIXIS_DATA_DIR}/hr2i_hupba/HuPBA_seqs10.csv;61"
+    "utkinect;${DEIXIS_DATA_DIR}/utkinect_action3d/joints_s04_e01.txt;62")
+  list(GET rec 0 format)
+  list(GET rec 1 file)
+  list(GET rec 2 domain)
+  add_test(NAME live_bridge_${format}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_bridge_test.sh $<TARGET_FILE:deixis>
+                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE:replay_tracker> ${format} ${file} ${domain})
+  set_tests_properties(live_bridge_${format} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
+endforeach()
