@@ -120,6 +120,45 @@ INSTANTIATE_TEST_SUITE_P(Fixtures, BrokenProfile, ::testing::ValuesIn(BrokenFixt
                            return n;
                          });
 
+// A topic written from outside the graph (the tracker bridge): a deployment may wire an input to
+// it, and the topic knows the host it comes from.
+TEST(Profiles, ADeploymentMayReadATopicWrittenOutsideTheGraph) {
+  const fs::path dir = fs::temp_directory_path() / "deixis_external_profile";
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir / "base.yaml") << R"(
+operators:
+  ingest: {type: depth_ingest, outputs: {body: body}}
+  features: {type: skeleton_features, inputs: {body: body}, outputs: {features: features}}
+)";
+    std::ofstream(dir / "live.yaml") << R"(
+extends: base.yaml
+hosts: {robot: {address: 10.0.0.2}}
+processes: {main: {host: robot}}
+external:
+  tracker.body: {type: BodyFrame}
+operators:
+  ingest:
+    params: {source: external}
+    inputs:
+      tracker_body: {topic: tracker.body, period_ms: 300}
+)";
+  }
+  graph::GraphSpec spec;
+  std::vector<graph::ProfileError> errors;
+  ASSERT_TRUE(graph::LoadProfile((dir / "live.yaml").string(), graph::Registry::Global(), &spec,
+                                 &errors))
+      << (errors.empty() ? "" : errors[0].ToString());
+  const graph::TopicSpec& t = spec.topics[spec.TopicIndex("tracker.body")];
+  EXPECT_TRUE(t.external());
+  EXPECT_EQ(t.external_host, "robot");  // the profile's only host
+  EXPECT_EQ(t.producer, -1);
+  ASSERT_EQ(t.consumers.size(), 1u);
+  EXPECT_EQ(spec.operators[t.consumers[0].op].name, "ingest");
+  EXPECT_FALSE(spec.topics[spec.TopicIndex("body")].external());
+  fs::remove_all(dir);
+}
+
 // A declared back edge closes a loop legally and does not count in the topological order.
 TEST(Profiles, BackEdgeMakesALoopLegal) {
   graph::GraphSpec spec = LoadText(R"(

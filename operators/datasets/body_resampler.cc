@@ -1,4 +1,4 @@
-#include "operators/depth_ingest/body_resampler.h"
+#include "operators/datasets/body_resampler.h"
 
 #include <algorithm>
 #include <cmath>
