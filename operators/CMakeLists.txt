@@ -9,6 +9,7 @@ add_subdirectory(simulator)
 add_subdirectory(cloud_io)
 add_subdirectory(speech)
 add_subdirectory(robot)
+add_subdirectory(ros2)
 
 add_subdirectory(depth_ingest)
 add_subdirectory(skeleton_features)

@@ -16,7 +16,7 @@ deixis_test(NAME operators_test
        operators/robot/robot_test.cc operators/simulator/sim_body_test.cc
        operators/simulator/sim_world_test.cc operators/cluster_segmenter/organized_test.cc
        operators/gestures/wave_swings_test.cc operators/body/joint_layouts_test.cc
-       operators/datasets/body_resampler_test.cc
+       operators/datasets/body_resampler_test.cc operators/actuation/ros2_robot_test.cc
   DEPS deixis_gestures deixis_datasets deixis_simulator deixis_segmentation deixis_eval deixis_pointing deixis_dialogue deixis_actuation_logic)
 
 deixis_test(NAME clouds_test

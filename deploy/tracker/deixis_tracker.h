@@ -42,8 +42,8 @@ extern "C" {
 #define DEIXIS_TRACKER_API_VERSION 1
 
 typedef enum deixis_layout {
-  DEIXIS_LAYOUT_KINECT_V1 = 0,    /* 20 joints, Kinect SDK 1.x order (HipCenter 0 ... FootRight 19) */
-  DEIXIS_LAYOUT_KINECT_V2 = 1,    /* 25 joints, Kinect v2 JointType order */
+  DEIXIS_LAYOUT_KINECT_V1 = 0, /* 20 joints, Kinect SDK 1.x order (HipCenter 0 ... FootRight 19) */
+  DEIXIS_LAYOUT_KINECT_V2 = 1, /* 25 joints, Kinect v2 JointType order */
   DEIXIS_LAYOUT_AZURE_KINECT = 2, /* 32 joints, k4abt_joint_id_t (also Orbbec body tracking) */
   DEIXIS_LAYOUT_COCO17 = 3,       /* 17 COCO keypoints lifted to 3D */
   DEIXIS_LAYOUT_MEDIAPIPE33 = 4   /* 33 MediaPipe Pose landmarks, in the camera's frame */

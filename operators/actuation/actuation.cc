@@ -6,6 +6,7 @@
 
 #include "graph/options.h"
 #include "graph/registry.h"
+#include "operators/actuation/ros2_robot.h"
 #include "operators/speech/speech.h"
 
 namespace deixis::ops {
@@ -15,7 +16,8 @@ using Options = Actuation::Options;
 const graph::OptionsSpec<Options>& Spec() {
   static const auto* s =
       &(new graph::OptionsSpec<Options>())
-           ->String("backend", &Options::backend, {"sim"}, "the robot backend")
+           ->String("backend", &Options::backend, {"sim", "ros2"},
+                    "the robot backend (ros2: a base on cmd_vel and odom, the humanoid simulated)")
            .Double("max_goal_distance_m", &Options::max_goal_distance_m, 0.1, 50.0, "m",
                    "goals further than this are refused")
            .Double("max_base_speed_m_s", &Options::max_base_speed_m_s, 0.05, 2.0, "m/s",
@@ -23,7 +25,22 @@ const graph::OptionsSpec<Options>& Spec() {
            .String("speech_out", &Options::speech_out, {"auto", "device", "wav", "none"},
                    "where the robot's Says are spoken")
            .Path("speech_dir", &Options::speech_dir,
-                 "the WAV files of the Says (speech_out wav, or auto without a sound card)");
+                 "the WAV files of the Says (speech_out wav, or auto without a sound card)")
+           .Int("ros2_domain", &Options::ros2_domain, 0, 232, "", "backend ros2: ROS_DOMAIN_ID")
+           .String("ros2_cmd_vel", &Options::ros2_cmd_vel, {},
+                   "backend ros2: the base's geometry_msgs/Twist topic (rt/ is added)")
+           .String("ros2_odom", &Options::ros2_odom, {},
+                   "backend ros2: the base's nav_msgs/Odometry topic")
+           .String("ros2_speech", &Options::ros2_speech, {},
+                   "backend ros2: the humanoid's text-to-speech std_msgs/String topic")
+           .Double("base_accel_m_s2", &Options::base_accel_m_s2, 0.05, 5.0, "m/s²",
+                   "backend ros2: the base's speed changes no faster")
+           .Double("max_turn_rad_s", &Options::max_turn_rad_s, 0.05, 5.0, "rad/s",
+                   "backend ros2: the base never turns faster")
+           .Double("goal_tolerance_m", &Options::goal_tolerance_m, 0.005, 1.0, "m",
+                   "backend ros2: a drive is done this near its goal")
+           .Double("odom_timeout_ms", &Options::odom_timeout_ms, 10.0, 5000.0, "ms",
+                   "backend ros2: older odometry stops the base (zero twist)");
   return *s;
 }
 }  // namespace
@@ -44,10 +61,34 @@ Actuation::Actuation(const Options& o) : speech_out_(o.speech_out), speech_dir_(
   robot::Limits l;
   l.max_goal_distance_m = static_cast<float>(o.max_goal_distance_m);
   l.max_base_speed_m_s = static_cast<float>(o.max_base_speed_m_s);
-  backend_ = std::make_unique<robot::SimRobot>(l);
+  options_ = o;
+  if (o.backend == "sim") backend_ = std::make_unique<robot::SimRobot>(l);
   robot::GuardLimits g;
   g.workspace_m = l.max_goal_distance_m;
   guard_ = robot::CommandGuard(g);
+}
+
+// The ROS 2 backend joins its DDS domain at Open, where a failure is a clear error at start.
+Status Actuation::Open(graph::Context&) {
+  if (backend_ != nullptr) return OkStatus();
+  robot::Ros2LinkConfig c;
+  c.domain = static_cast<uint32_t>(options_.ros2_domain);
+  c.cmd_vel = options_.ros2_cmd_vel;
+  c.odom = options_.ros2_odom;
+  c.speech = options_.ros2_speech;
+  std::unique_ptr<robot::BaseLink> link;
+  DEIXIS_RETURN_IF_ERROR(robot::OpenRos2Link(c, &link));
+  robot::Ros2Limits r;
+  r.max_speed_m_s = options_.max_base_speed_m_s;
+  r.accel_m_s2 = options_.base_accel_m_s2;
+  r.max_turn_rad_s = options_.max_turn_rad_s;
+  r.goal_tolerance_m = options_.goal_tolerance_m;
+  r.odom_timeout_s = options_.odom_timeout_ms / 1e3;
+  robot::Limits l;
+  l.max_goal_distance_m = static_cast<float>(options_.max_goal_distance_m);
+  l.max_base_speed_m_s = static_cast<float>(options_.max_base_speed_m_s);
+  backend_ = std::make_unique<robot::Ros2Robot>(std::move(link), r, l);
+  return OkStatus();
 }
 
 void Actuation::Publish(graph::Context& ctx) {

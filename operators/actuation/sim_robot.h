@@ -37,6 +37,12 @@ class SimRobot final : public Backend {
   int64_t NextEventNs() const override;
   Eigen::Vector3f Position() const override { return base_; }
 
+  // The base is at `p` (camera frame of its start), as a real base's odometry says; the humanoid
+  // with it while it is on board.
+  void SetBase(const Eigen::Vector3f& p) {
+    base_ = {p.x(), base_.y(), p.z()};
+    if (on_base_) humanoid_ = base_;
+  }
   const Eigen::Vector3f& base() const { return base_; }  // base position, camera frame of its start
   bool humanoid_on_base() const { return on_base_; }
 

@@ -41,8 +41,8 @@
 
 #include "graph/file_lock.h"
 #include "graph/operator.h"
-#include "operators/datasets/hr2i_reader.h"
 #include "operators/datasets/body_resampler.h"
+#include "operators/datasets/hr2i_reader.h"
 #include "operators/simulator/scenario.h"
 #include "operators/simulator/sim_user.h"
 #include "operators/speech/speech.h"

@@ -146,8 +146,8 @@ operators:
   }
   graph::GraphSpec spec;
   std::vector<graph::ProfileError> errors;
-  ASSERT_TRUE(graph::LoadProfile((dir / "live.yaml").string(), graph::Registry::Global(), &spec,
-                                 &errors))
+  ASSERT_TRUE(
+      graph::LoadProfile((dir / "live.yaml").string(), graph::Registry::Global(), &spec, &errors))
       << (errors.empty() ? "" : errors[0].ToString());
   const graph::TopicSpec& t = spec.topics[spec.TopicIndex("tracker.body")];
   EXPECT_TRUE(t.external());

@@ -14,3 +14,18 @@ foreach(rec
                    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:replay_tracker> ${format} ${file} ${domain})
   set_tests_properties(live_bridge_${format} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
 endforeach()
+
+# A wheeled base driven the ROS 2 way: the stand-in speaks ROS 2's types on the wire.
+add_executable(ros2_base ros2_base.cc)
+target_link_libraries(ros2_base PRIVATE deixis_ros2)
+foreach(mode drive dropout)
+  if(mode STREQUAL drive)
+    set(domain 71)
+  else()
+    set(domain 72)
+  endif()
+  add_test(NAME live_ros2_${mode}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_ros2_test.sh $<TARGET_FILE:deixis>
+                   ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ros2_base> ${mode} ${domain})
+  set_tests_properties(live_ros2_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
+endforeach()

@@ -191,13 +191,20 @@ int main(int argc, char** argv) {
   double speed = 1.0;
   int wait_ms = 20000;
   for (int i = 1; i < argc; ++i) {
-    if (!strcmp(argv[i], "--format") && i + 1 < argc) format = argv[++i];
-    else if (!strcmp(argv[i], "--domain") && i + 1 < argc) domain = (unsigned)atoi(argv[++i]);
-    else if (!strcmp(argv[i], "--system") && i + 1 < argc) system = argv[++i];
-    else if (!strcmp(argv[i], "--speed") && i + 1 < argc) speed = atof(argv[++i]);
-    else if (!strcmp(argv[i], "--wait-ms") && i + 1 < argc) wait_ms = atoi(argv[++i]);
-    else if (argv[i][0] != '-' && !file) file = argv[i];
-    else return usage();
+    if (!strcmp(argv[i], "--format") && i + 1 < argc)
+      format = argv[++i];
+    else if (!strcmp(argv[i], "--domain") && i + 1 < argc)
+      domain = (unsigned)atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--system") && i + 1 < argc)
+      system = argv[++i];
+    else if (!strcmp(argv[i], "--speed") && i + 1 < argc)
+      speed = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--wait-ms") && i + 1 < argc)
+      wait_ms = atoi(argv[++i]);
+    else if (argv[i][0] != '-' && !file)
+      file = argv[i];
+    else
+      return usage();
   }
   if (!format || !file || !(speed > 0)) return usage();
   int rc = !strcmp(format, "hupba")      ? read_hupba(file)
@@ -230,8 +237,15 @@ int main(int argc, char** argv) {
   for (size_t i = 0; i < nframes; ++i) {
     const frame* fr = &frames[i];
     sleep_until(start + (int64_t)((double)(fr->t_ns - t0) / speed));
-    deixis_body b = {fr->t_ns,         fr->id,     fr->tracked,     layout, DEIXIS_AXES_KINECT,
-                     1.0f,             fr->joints, fr->joint_count, fr->has_face ? &fr->face : NULL};
+    deixis_body b = {fr->t_ns,
+                     fr->id,
+                     fr->tracked,
+                     layout,
+                     DEIXIS_AXES_KINECT,
+                     1.0f,
+                     fr->joints,
+                     fr->joint_count,
+                     fr->has_face ? &fr->face : NULL};
     if (deixis_tracker_publish_body(t, &b, error, sizeof error) != 0) {
       fprintf(stderr, "replay_tracker: frame %zu: %s\n", i, error);
       deixis_tracker_close(t);
