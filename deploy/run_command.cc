@@ -69,6 +69,11 @@ int Run(const std::string& path, const std::string& process, bool fast, const st
                       s->action() != msg::RobotAction::Say)
                     std::printf("  %8.3f s  robot: %s done\n", (s->header()->stamp_ns() - t0) / 1e9,
                                 msg::EnumNameRobotAction(s->action()));
+                  if (s != nullptr && s->state() == msg::RobotState::Failed)
+                    std::printf("  %8.3f s  robot: %s failed: %s\n",
+                                (s->header()->stamp_ns() - t0) / 1e9,
+                                msg::EnumNameRobotAction(s->action()),
+                                s->detail() ? s->detail()->c_str() : "");
                   if (s == nullptr || s->state() != msg::RobotState::Refused) return;
                   std::printf("  %8.3f s  robot refused command %u: %s\n",
                               (s->header()->stamp_ns() - t0) / 1e9, s->command_id(),

@@ -159,6 +159,32 @@ operators:
   fs::remove_all(dir);
 }
 
+// The robot's two-laptop deployment runs the operators as robot.yaml sets them, only placed.
+TEST(Profiles, TheRobotsTwoLaptopsRunItsOneProcessProfileSplit) {
+  graph::GraphSpec one, two;
+  std::vector<graph::ProfileError> errors;
+  ASSERT_TRUE(graph::LoadProfile((kSource / "profiles/robot.yaml").string(),
+                                 graph::Registry::Global(), &one, &errors));
+  ASSERT_TRUE(graph::LoadProfile((kSource / "profiles/robot-laptops.yaml").string(),
+                                 graph::Registry::Global(), &two, &errors));
+  ASSERT_EQ(one.operators.size(), two.operators.size());
+  for (size_t i = 0; i < one.operators.size(); ++i) {
+    const auto &a = one.operators[i], &b = two.operators[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.params.values(), b.params.values()) << a.name;
+    ASSERT_EQ(a.inputs.size(), b.inputs.size()) << a.name;
+    for (size_t k = 0; k < a.inputs.size(); ++k) {
+      EXPECT_EQ(a.inputs[k].topic, b.inputs[k].topic) << a.name;
+      EXPECT_EQ(a.inputs[k].queue, b.inputs[k].queue) << a.name;
+      EXPECT_EQ(a.inputs[k].policy, b.inputs[k].policy) << a.name;
+      EXPECT_EQ(a.inputs[k].period_ns, b.inputs[k].period_ns) << a.name;
+    }
+  }
+  EXPECT_EQ(two.topics[two.TopicIndex("tracker.body")].external_host, "kinect-laptop");
+  EXPECT_EQ(two.operators[two.OperatorIndex("actuation")].process, "robot");
+  EXPECT_EQ(two.operators[two.OperatorIndex("ingest")].process, "kinect");
+}
+
 // A declared back edge closes a loop legally and does not count in the topological order.
 TEST(Profiles, BackEdgeMakesALoopLegal) {
   graph::GraphSpec spec = LoadText(R"(

@@ -29,3 +29,12 @@ foreach(mode drive dropout)
                    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ros2_base> ${mode} ${domain})
   set_tests_properties(live_ros2_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
 endforeach()
+
+# profiles/robot.yaml with both stand-ins: the tracker and the ROS 2 base.
+add_test(NAME live_robot_profile
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_robot_test.sh $<TARGET_FILE:deixis>
+                 ${PROJECT_SOURCE_DIR} $<TARGET_FILE:replay_tracker> $<TARGET_FILE:ros2_base> 75)
+set_tests_properties(live_robot_profile PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
+# The live tests time real processes against each other: one at a time, never beside the suite.
+set_tests_properties(live_bridge_hupba live_bridge_utkinect live_ros2_drive live_ros2_dropout
+                     live_robot_profile PROPERTIES RUN_SERIAL TRUE)

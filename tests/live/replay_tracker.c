@@ -4,7 +4,10 @@
  *
  *   replay_tracker --format hupba FILE.csv    Kinect v2 (25 joints) and its _faces.csv, 30 Hz rows
  *   replay_tracker --format utkinect FILE.txt Kinect v1 (20 joints), rows at their frame numbers
- *                  [--domain N] [--system S] [--speed X] [--wait-ms T]
+ *                  [--domain N] [--system S] [--speed X] [--wait-ms T] [--floor-depth H]
+ *
+ * --floor-depth H: also a 512x424 depth image (Kinect v2 intrinsics) of a level, empty floor H m
+ * under the sensor, every sixth body frame (5 Hz): the recordings have no depth images.
  *
  * UTKinect's rows come at 7-15 Hz on a 30 Hz frame numbering; a frame number given twice keeps
  * its last row (a tracker never gives two frames one time stamp; the dataset reader does the
@@ -181,14 +184,14 @@ static void sleep_until(int64_t t) {
 static int usage(void) {
   fprintf(stderr,
           "usage: replay_tracker --format hupba|utkinect FILE [--domain N] [--system S] "
-          "[--speed X] [--wait-ms T]\n");
+          "[--speed X] [--wait-ms T] [--floor-depth H]\n");
   return 2;
 }
 
 int main(int argc, char** argv) {
   const char *format = NULL, *file = NULL, *system = "deixis";
   unsigned domain = 0;
-  double speed = 1.0;
+  double speed = 1.0, floor_depth = 0;
   int wait_ms = 20000;
   for (int i = 1; i < argc; ++i) {
     if (!strcmp(argv[i], "--format") && i + 1 < argc)
@@ -201,6 +204,8 @@ int main(int argc, char** argv) {
       speed = atof(argv[++i]);
     else if (!strcmp(argv[i], "--wait-ms") && i + 1 < argc)
       wait_ms = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--floor-depth") && i + 1 < argc)
+      floor_depth = atof(argv[++i]);
     else if (argv[i][0] != '-' && !file)
       file = argv[i];
     else
@@ -233,6 +238,14 @@ int main(int argc, char** argv) {
   }
   const deixis_layout layout =
       frames[0].joint_count == 25 ? DEIXIS_LAYOUT_KINECT_V2 : DEIXIS_LAYOUT_KINECT_V1;
+  enum { W = 512, H = 424 };
+  const float fx = 365.0f, fy = 365.0f, cx = 256.0f, cy = 212.0f;
+  static uint16_t floor_image[W * H];
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const double z = v > cy ? floor_depth * fy / (v - cy) : 0; /* y = (cy - v) z / fy = -H */
+      floor_image[v * W + u] = z >= 0.5 && z <= 4.5 ? (uint16_t)(z * 1000 + 0.5) : 0;
+    }
   const int64_t start = now_ns(), t0 = frames[0].t_ns;
   for (size_t i = 0; i < nframes; ++i) {
     const frame* fr = &frames[i];
@@ -246,6 +259,13 @@ int main(int argc, char** argv) {
                      fr->joints,
                      fr->joint_count,
                      fr->has_face ? &fr->face : NULL};
+    if (floor_depth > 0 && i % 6 == 0 &&
+        deixis_tracker_publish_depth(t, fr->t_ns, W, H, fx, fy, cx, cy, floor_image, error,
+                                     sizeof error) != 0) {
+      fprintf(stderr, "replay_tracker: depth %zu: %s\n", i, error);
+      deixis_tracker_close(t);
+      return 1;
+    }
     if (deixis_tracker_publish_body(t, &b, error, sizeof error) != 0) {
       fprintf(stderr, "replay_tracker: frame %zu: %s\n", i, error);
       deixis_tracker_close(t);
