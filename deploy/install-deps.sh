@@ -13,6 +13,7 @@ packages=(
   libflatbuffers-dev flatbuffers-compiler
   libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libtiff-dev
   espeak-ng libespeak-ng-dev pocketsphinx libpocketsphinx-dev pocketsphinx-en-us
+  libpulse-dev pulseaudio pulseaudio-utils  # the microphone; its test starts a sound server
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev  # the fuzz targets (libFuzzer) and their sanitizers: tests/fuzz
   clang-format  # tests/layout/check_format.sh (format_test)

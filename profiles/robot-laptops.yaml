@@ -24,6 +24,9 @@ operators:
       rate_hz: 30
       max_gap_ms: 1000
       lost_after_ms: 500
+      microphone: default          # the sound server's default source (the Kinect's array); `pactl list short sources`
+      voice_start_db: 12           # dB over the room's noise floor is voice
+      voice_hangover_ms: 200       # ms without voice ends an utterance
     inputs:
       tracker_body: {topic: tracker.body, period_ms: 300, queue: 64, policy: keep_last}
       tracker_depth: {topic: tracker.depth, queue: 2, policy: keep_last}
@@ -52,6 +55,12 @@ operators:
       goal_tolerance_m: 0.05       # m
       odom_timeout_ms: 100         # ms; older odometry stops the base
       speech_out: none             # the humanoid speaks; the laptop stays silent
+deadlines:
+  end_to_end:   # hri.yaml's, and the microphone's: the end of the voice to its answer
+    - {name: gesture_to_response, from: gestures, to: robot.commands, budget_ms: 300}
+    - {name: point_to_response, from: pointing.target, to: robot.commands, budget_ms: 300}
+    - {name: spoken_answer_to_response, from: dialogue.answers, to: robot.commands, budget_ms: 300}
+    - {name: voice_end_to_answer, from: audio, to: dialogue.answers, budget_ms: 300}
 transport:
   domain: 9
   system: deixis

@@ -1,8 +1,9 @@
 # The robot, live: skeletons (and depth images) from the body tracker the robot has, fed through
 # the tracker bridge (docs/tracker.md); a wheeled base driven the ROS 2 way (geometry_msgs/Twist on
 # cmd_vel, closed loop on nav_msgs/Odometry from odom) and the humanoid's text-to-speech on
-# `speech` (docs/robot.md). One process; profiles/robot-laptops.yaml splits it over the two.
-# Not yet here: a microphone (issue #16); spoken answers need one, nods and shakes do not.
+# `speech` (docs/robot.md); spoken answers from the microphone through the sound server (PulseAudio
+# or PipeWire's Pulse service), not heard while the robot itself speaks. One process;
+# profiles/robot-laptops.yaml splits it over the two.
 #   deixis run profiles/robot.yaml           # then start the tracker, and the base's ROS 2 driver
 extends: hri.yaml
 name: robot
@@ -21,6 +22,9 @@ operators:
       rate_hz: 30
       max_gap_ms: 1000
       lost_after_ms: 500
+      microphone: default          # the sound server's default source (the Kinect's array); `pactl list short sources`
+      voice_start_db: 12           # dB over the room's noise floor is voice
+      voice_hangover_ms: 200       # ms without voice ends an utterance
     inputs:
       tracker_body: {topic: tracker.body, period_ms: 300, queue: 64, policy: keep_last}
       tracker_depth: {topic: tracker.depth, queue: 2, policy: keep_last}
@@ -46,6 +50,12 @@ operators:
       goal_tolerance_m: 0.05       # m
       odom_timeout_ms: 100         # ms; older odometry stops the base
       speech_out: none             # the humanoid speaks; the laptop stays silent
+deadlines:
+  end_to_end:   # hri.yaml's, and the microphone's: the end of the voice to its answer
+    - {name: gesture_to_response, from: gestures, to: robot.commands, budget_ms: 300}
+    - {name: point_to_response, from: pointing.target, to: robot.commands, budget_ms: 300}
+    - {name: spoken_answer_to_response, from: dialogue.answers, to: robot.commands, budget_ms: 300}
+    - {name: voice_end_to_answer, from: audio, to: dialogue.answers, budget_ms: 300}
 transport:
   domain: 9
   system: deixis

@@ -23,7 +23,8 @@ deixis_test(NAME clouds_test
   SRCS operators/cluster_segmenter/real_clouds_test.cc
   DEPS deixis_segmentation deixis_cloud_io deixis_seg_eval)
 
-deixis_test(NAME speech_test SRCS operators/speech/speech_test.cc DEPS deixis_speech)
+deixis_test(NAME speech_test SRCS operators/speech/speech_test.cc operators/speech/voice_activity_test.cc
+            DEPS deixis_speech)
 
 # The house's layout rule (operators never include each other; libraries never the runtime).
 add_test(NAME layout_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout/layout_test.sh ${PROJECT_SOURCE_DIR})

@@ -39,7 +39,14 @@ const graph::OptionsSpec<Options>& Spec() {
            .Double("max_gap_ms", &Options::max_gap_ms, 1.0, 600000.0, "ms",
                    "source external: no interpolation across a longer pause of the tracker")
            .Double("lost_after_ms", &Options::lost_after_ms, 10.0, 600000.0, "ms",
-                   "source external: no tracker frame for this long is a sensor lost");
+                   "source external: no tracker frame for this long is a sensor lost")
+           .String("microphone", &Options::microphone, {},
+                   "source external: the sound server's source to listen to (default: its "
+                   "default; empty: none)")
+           .Double("voice_start_db", &Options::voice_start_db, 3.0, 40.0, "dB",
+                   "microphone: a frame this far above the noise floor is voice")
+           .Double("voice_hangover_ms", &Options::voice_hangover_ms, 60.0, 2000.0, "ms",
+                   "microphone: an utterance ends after this long without voice");
   return *s;
 }
 }  // namespace
@@ -72,7 +79,10 @@ DepthIngest::DepthIngest(const Options& o)
       depth_rate_hz_(o.depth_rate_hz),
       loop_(o.loop),
       format_(o.format),
-      lost_after_ns_(static_cast<int64_t>(o.lost_after_ms * 1e6)) {
+      lost_after_ns_(static_cast<int64_t>(o.lost_after_ms * 1e6)),
+      mic_device_(o.microphone) {
+  vad_options_.start_db = o.voice_start_db;
+  vad_options_.hangover_ms = o.voice_hangover_ms;
   if (source_ == "external")
     resampler_ =
         std::make_unique<ingest::BodyResampler>(rate_hz_, static_cast<int64_t>(o.max_gap_ms * 1e6));
@@ -105,7 +115,15 @@ Status DepthIngest::Open(graph::Context& ctx) {
   if (source_ == "external") {
     // Waits for the tracker; the watch says when it is silent (from the start, too).
     last_frame_ns_ = t0_;
-    ctx.ScheduleAt(t0_ + lost_after_ns_);
+    next_watch_ = t0_ + lost_after_ns_;
+    ctx.ScheduleAt(next_watch_);
+    if (!mic_device_.empty()) {
+      DEIXIS_RETURN_IF_ERROR(speech::OpenMicrophone(mic_device_ == "default" ? "" : mic_device_,
+                                                    vad_options_.rate, &mic_));
+      vad_ = std::make_unique<speech::VoiceActivity>(vad_options_);
+      next_poll_ = t0_ + 20'000'000;
+      ctx.ScheduleAt(next_poll_);
+    }
     return OkStatus();
   }
   DEIXIS_RETURN_IF_ERROR(OpenRecording());
@@ -158,6 +176,17 @@ Status DepthIngest::Process(graph::Context& ctx) {
   if (resampler_ != nullptr) {
     if (const msg::BodyFrame* b = ctx.Get(kTrackerBody)) return OnTrackerBody(ctx, *b);
     if (const msg::DepthFrame* d = ctx.Get(kTrackerDepth)) return OnTrackerDepth(ctx, *d);
+    // The robot speaking: its own voice must not be taken for an answer (half duplex). The
+    // microphone is deaf from the Say for as long as the NAO takes to say it (0.3 s + 0.06 s a
+    // character, SimRobot's estimate) and 0.3 s more.
+    if (const msg::RobotCommand* c = ctx.Get(kCommands);
+        c != nullptr && vad_ != nullptr && c->action() == msg::RobotAction::Say) {
+      const size_t chars = c->text() ? c->text()->size() : 0;
+      const int64_t now = ctx.NowNs();
+      if (deaf_until_ <= now) deaf_from_ = now;
+      deaf_until_ = std::max(deaf_until_, now) + static_cast<int64_t>((0.6 + 0.06 * chars) * 1e9);
+    }
+    return OkStatus();
   }
   if (user_ == nullptr) return OkStatus();  // a recording does not listen
   const double now = Seconds(ctx.NowNs());
@@ -181,7 +210,15 @@ Status DepthIngest::Process(graph::Context& ctx) {
 
 Status DepthIngest::OnTimer(graph::Context& ctx) {
   const int64_t now = ctx.NowNs();
-  if (resampler_ != nullptr) return WatchTracker(ctx, now);
+  if (resampler_ != nullptr) {
+    if (vad_ != nullptr && now >= next_poll_) {
+      PollMicrophone(ctx, now);
+      next_poll_ = now + 20'000'000;
+      ctx.ScheduleAt(next_poll_);
+    }
+    if (now >= next_watch_) return WatchTracker(ctx, now);
+    return OkStatus();
+  }
   if (body_ != nullptr) {
     DEIXIS_RETURN_IF_ERROR(TickSim(ctx, now));
   } else {
@@ -323,8 +360,45 @@ Status DepthIngest::WatchTracker(graph::Context& ctx, int64_t now) {
                                    silent / 1e6));
   }
   const int64_t next = lost_ ? now + lost_after_ns_ : last_frame_ns_ + lost_after_ns_;
-  ctx.ScheduleAt(std::max(next, now + lost_after_ns_ / 4));
+  next_watch_ = std::max(next, now + lost_after_ns_ / 4);
+  ctx.ScheduleAt(next_watch_);
   return OkStatus();
+}
+
+// What the microphone recorded since the last poll, through the voice detector: each utterance
+// ends on `audio`, stamped with the end of its voice (what came after it is still in the buffer).
+void DepthIngest::PollMicrophone(graph::Context& ctx, int64_t now) {
+  if (mic_ == nullptr) {
+    if (now < next_reopen_) return;
+    next_reopen_ = now + 1'000'000'000;
+    if (!speech::OpenMicrophone(mic_device_ == "default" ? "" : mic_device_, vad_options_.rate,
+                                &mic_)
+             .ok())
+      return;
+    ctx.Report(msg::Severity::Info, fmt::format("microphone '{}' is back", mic_device_));
+  }
+  mic_samples_.clear();
+  if (Status st = mic_->Read(&mic_samples_); !st.ok()) {
+    ctx.Report(msg::Severity::Warning, st.message() + "; trying it again every second");
+    mic_.reset();
+    next_reopen_ = now + 1'000'000'000;
+    return;
+  }
+  std::vector<speech::VoiceActivity::Utterance> done;
+  vad_->Feed(mic_samples_.data(), mic_samples_.size(), &done);
+  mic_position_ += static_cast<int64_t>(mic_samples_.size());
+  for (const auto& u : done) {
+    const int64_t after = mic_position_ - u.voice_end;  // samples recorded since its voice ended
+    const int64_t end_ns = now - after * 1'000'000'000 / vad_options_.rate;
+    const int64_t begin_ns =
+        now - (mic_position_ - u.first_sample) * 1'000'000'000 / vad_options_.rate;
+    if (begin_ns < deaf_until_ && end_ns > deaf_from_) continue;  // the robot's own voice
+    auto& fbb = ctx.builder(kAudio);
+    auto samples = fbb.CreateVector(u.samples);
+    auto hdr = ctx.MakeHeader(kAudio, end_ns);
+    ctx.Emit(kAudio,
+             msg::CreateAudioFrame(fbb, hdr, static_cast<uint32_t>(vad_options_.rate), samples));
+  }
 }
 
 void DepthIngest::EmitBody(graph::Context& ctx, const ingest::BodySample& s, int64_t now) {

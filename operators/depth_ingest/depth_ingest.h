@@ -14,7 +14,12 @@
 // (deploy/tracker/deixis_tracker.h, docs/tracker.md) on the topics wired to `tracker_body` and
 // `tracker_depth`: its bodies resampled onto `rate_hz` by the tracker's own time stamps
 // (body_resampler.h), its depth images checked and passed on; no frame for `lost_after_ms` is a
-// "sensor lost" health event (and its return another).
+// "sensor lost" health event (and its return another). With `microphone` (a sound server's source,
+// "default" for its default), the sensor side also listens: utterances cut by an energy detector
+// (operators/speech/voice_activity.h) go out on `audio`, stamped with the end of the voice; a
+// missing device is an error at start, one that goes away a health event (and it is tried again
+// every second). While the robot says something (a Say on `commands`), what the microphone hears
+// is its own voice, not an answer: dropped.
 //
 // Inputs (all optional; only the simulated user listens)
 //   questions  Question      the robot's questions
@@ -45,7 +50,9 @@
 #include "operators/datasets/hr2i_reader.h"
 #include "operators/simulator/scenario.h"
 #include "operators/simulator/sim_user.h"
+#include "operators/speech/microphone.h"
 #include "operators/speech/speech.h"
+#include "operators/speech/voice_activity.h"
 
 namespace deixis::ops {
 
@@ -79,6 +86,9 @@ class DepthIngest final : public graph::Operator {
     std::string format = "auto";
     double max_gap_ms = 1000.0;
     double lost_after_ms = 500.0;
+    std::string microphone;  // source external: a sound server's source ("default"), or none
+    double voice_start_db = 12.0;
+    double voice_hangover_ms = 200.0;
   };
   static graph::Contract GetContract();
 
@@ -107,6 +117,7 @@ class DepthIngest final : public graph::Operator {
   Status OnTrackerBody(graph::Context& ctx, const msg::BodyFrame& b);
   Status OnTrackerDepth(graph::Context& ctx, const msg::DepthFrame& d);
   Status WatchTracker(graph::Context& ctx, int64_t now);
+  void PollMicrophone(graph::Context& ctx, int64_t now);
   Status TickSim(graph::Context& ctx, int64_t now);
   void EmitBody(graph::Context& ctx, const ingest::BodySample& s, int64_t now);
   void EmitDepth(graph::Context& ctx, int64_t now);
@@ -136,6 +147,15 @@ class DepthIngest final : public graph::Operator {
   int64_t lost_after_ns_ = 0, last_frame_ns_ = 0;
   bool lost_ = false, seen_ = false;
   uint32_t depth_index_ = 0;
+  int64_t next_watch_ = 0;
+  // The microphone (source external, `microphone` set): polled every 20 ms, utterances cut.
+  std::string mic_device_;
+  std::unique_ptr<speech::Microphone> mic_;
+  std::unique_ptr<speech::VoiceActivity> vad_;
+  speech::VadOptions vad_options_;
+  std::vector<int16_t> mic_samples_;
+  int64_t mic_position_ = 0, next_poll_ = 0, next_reopen_ = 0;
+  int64_t deaf_from_ = 0, deaf_until_ = 0;  // the robot speaks: its voice is not an answer
   ingest::Recording rec_;
   size_t next_ = 0;
   uint32_t frame_index_ = 0;

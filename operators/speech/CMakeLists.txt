@@ -8,8 +8,9 @@ find_path(SPHINXBASE_INCLUDE cmd_ln.h PATHS /usr/include/${CMAKE_LIBRARY_ARCHITE
 find_library(POCKETSPHINX_LIB pocketsphinx REQUIRED)
 find_library(SPHINXBASE_LIB sphinxbase REQUIRED)
 
-add_library(deixis_speech STATIC speech.cc)
+find_library(PULSE_LIB pulse REQUIRED)  # libpulse-dev: the microphone (microphone.h)
+add_library(deixis_speech STATIC speech.cc voice_activity.cc microphone.cc)
 target_include_directories(deixis_speech PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(deixis_speech SYSTEM PRIVATE ${POCKETSPHINX_INCLUDE} ${SPHINXBASE_INCLUDE}
                            ${SPHINXBASE_INCLUDE}/..)
-target_link_libraries(deixis_speech PUBLIC fmt::fmt PRIVATE ${POCKETSPHINX_LIB} ${SPHINXBASE_LIB})
+target_link_libraries(deixis_speech PUBLIC fmt::fmt PRIVATE ${POCKETSPHINX_LIB} ${SPHINXBASE_LIB} ${PULSE_LIB})

@@ -38,3 +38,9 @@ set_tests_properties(live_robot_profile PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 2
 # The live tests time real processes against each other: one at a time, never beside the suite.
 set_tests_properties(live_bridge_hupba live_bridge_utkinect live_ros2_drive live_ros2_dropout
                      live_robot_profile PROPERTIES RUN_SERIAL TRUE)
+
+# The microphone through a real sound server (PulseAudio, started by the test).
+add_test(NAME live_microphone
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_microphone_test.sh $<TARGET_FILE:deixis>
+                 ${PROJECT_SOURCE_DIR} 77)
+set_tests_properties(live_microphone PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE)

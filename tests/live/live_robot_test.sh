@@ -33,6 +33,8 @@ cat >"$work/robot.yaml" <<YAML
 extends: $src/profiles/robot.yaml
 name: live_robot
 operators:
+  ingest:
+    params: {microphone: ""}   # no sound server here (live_microphone tests that path)
   actuation:
     params: {ros2_domain: $ros2_domain}
 transport: {domain: $domain, system: $system, shared_memory: false}

@@ -1,6 +1,8 @@
 // depth_ingest through its contract alone: the simulated scenario as a sensor stream.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "tests/operators/adapter_util.h"
 
 namespace deixis::adapters {
@@ -138,6 +140,18 @@ TEST(DepthIngestAdapter, ATrackerThatGoesBackInTimeOrSendsABrokenImageIsToldAndD
   EXPECT_EQ(r->Outputs("body").size(), 1u);
   ASSERT_EQ(r->Outputs("depth").size(), 1u);
   EXPECT_EQ(r->Outputs("depth")[0].message->As<msg::DepthFrame>()->depth_mm()->size(), 100u);
+}
+
+TEST(DepthIngestAdapter, AMicrophoneWithoutASoundServerIsAClearErrorAtOpen) {
+  ::setenv("PULSE_SERVER", "unix:/nonexistent/deixis-test.sock", 1);
+  std::unique_ptr<OperatorRunner> r;
+  ASSERT_TRUE(OperatorRunner::Create(
+                  "type: depth_ingest\nparams: {source: external, microphone: default}", &r)
+                  .ok());
+  const Status st = r->Run(100'000'000);
+  ::unsetenv("PULSE_SERVER");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("microphone"), std::string::npos) << st.message();
 }
 
 }  // namespace
