@@ -33,6 +33,9 @@ const graph::OptionsSpec<Options>& Spec() {
                    "backend ros2: the base's nav_msgs/Odometry topic")
            .String("ros2_speech", &Options::ros2_speech, {},
                    "backend ros2: the humanoid's text-to-speech std_msgs/String topic")
+           .String("ros2_walk_goal", &Options::ros2_walk_goal, {},
+                   "backend ros2: the humanoid's walk goal geometry_msgs/PoseStamped topic "
+                   "(empty: none)")
            .Double("base_accel_m_s2", &Options::base_accel_m_s2, 0.05, 5.0, "m/s²",
                    "backend ros2: the base's speed changes no faster")
            .Double("max_turn_rad_s", &Options::max_turn_rad_s, 0.05, 5.0, "rad/s",
@@ -76,6 +79,7 @@ Status Actuation::Open(graph::Context&) {
   c.cmd_vel = options_.ros2_cmd_vel;
   c.odom = options_.ros2_odom;
   c.speech = options_.ros2_speech;
+  c.walk_goal = options_.ros2_walk_goal;
   std::unique_ptr<robot::BaseLink> link;
   DEIXIS_RETURN_IF_ERROR(robot::OpenRos2Link(c, &link));
   robot::Ros2Limits r;

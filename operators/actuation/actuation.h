@@ -39,6 +39,7 @@ class Actuation final : public graph::Operator {
     // backend ros2 (ros2_robot.h)
     int64_t ros2_domain = 0;
     std::string ros2_cmd_vel = "cmd_vel", ros2_odom = "odom", ros2_speech = "speech";
+    std::string ros2_walk_goal = "move_base_simple/goal";
     double base_accel_m_s2 = 0.5;
     double max_turn_rad_s = 1.0;
     double goal_tolerance_m = 0.05;

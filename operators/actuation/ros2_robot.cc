@@ -89,6 +89,13 @@ void Ros2Robot::StartHead(int64_t now, std::vector<Status>* out) {
       Tick(now, out);
       return;
     }
+    // The humanoid's walk goes to its driver too, relative to where it stands (it got off
+    // facing the way the base faced at the start: +z of the goals' frame); SimRobot times it.
+    if (j.cmd.kind == Kind::kWalkTo) {
+      const Eigen::Vector3f d = j.cmd.goal - humanoid_.humanoid();
+      if (::deixis::Status st = link_->SendWalkGoal(d.z(), d.x()); !st.ok())
+        out->push_back({Status::State::kProgress, j.id, j.cmd.kind, 0, st.message(), now});
+    }
     // The humanoid's: SimRobot accepts it again, which was said already.
     std::vector<Status> s;
     humanoid_.Submit(j.id, j.cmd, now, &s);

@@ -1,9 +1,10 @@
 // The robot backend of a base driven the ROS 2 way (robot::Backend over a BaseLink,
 // operators/ros2/ros2_link.h): DriveTo closed-loop on the base's odometry, twist on cmd_vel; the
-// humanoid's Says also go to its text-to-speech topic (std_msgs/String: naoqi_driver's `speech`).
-// NAO's ROS 2 driver offers no topic for waving back, getting off a base or showing an object, so
-// the humanoid's motions stay simulated (SimRobot, with its NAO timings) here, after the base's
-// real drive; its walk starts where the base really stopped.
+// humanoid's Says also go to its text-to-speech topic (std_msgs/String: naoqi_driver2's `speech`)
+// and its walks to `move_base_simple/goal` (geometry_msgs/PoseStamped, relative to it). NAO's ROS 2
+// driver offers no topic for waving back, getting off a base or showing an object, and no status
+// when a walk ends, so the humanoid's motions are timed by SimRobot (the NAO's timings) here,
+// after the base's real drive; its walk starts where the base really stopped.
 //
 // Frames: goals are in the camera frame of the robot's start (+x the sensor's left, +z forward:
 // SimRobot's); the base's odometry frame is REP 103's (x forward, y left). The first odometry

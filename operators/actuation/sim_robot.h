@@ -45,6 +45,7 @@ class SimRobot final : public Backend {
   }
   const Eigen::Vector3f& base() const { return base_; }  // base position, camera frame of its start
   bool humanoid_on_base() const { return on_base_; }
+  const Eigen::Vector3f& humanoid() const { return humanoid_; }  // camera frame of its start
 
  private:
   struct Job {

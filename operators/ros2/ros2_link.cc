@@ -41,11 +41,14 @@ class Ros2Link final : public BaseLink {
     const dds_entity_t tw = topic(c.cmd_vel, &geometry_msgs_msg_dds__Twist__desc);
     const dds_entity_t od = topic(c.odom, &nav_msgs_msg_dds__Odometry__desc);
     const dds_entity_t sp = topic(c.speech, &std_msgs_msg_dds__String__desc);
+    const dds_entity_t wg =
+        c.walk_goal.empty() ? 0 : topic(c.walk_goal, &geometry_msgs_msg_dds__PoseStamped__desc);
     if (st.ok()) {
       twist_ = dds_create_writer(participant_, tw, reliable, nullptr);
       speech_ = dds_create_writer(participant_, sp, reliable, nullptr);
       odom_ = dds_create_reader(participant_, od, best_effort, nullptr);
-      for (dds_entity_t e : {twist_, speech_, odom_})
+      if (wg > 0) walk_ = dds_create_writer(participant_, wg, reliable, nullptr);
+      for (dds_entity_t e : {twist_, speech_, odom_, walk_})
         if (e < 0 && st.ok()) st = DdsFailed("creating a reader or writer", e);
     }
     dds_delete_qos(reliable);
@@ -85,6 +88,18 @@ class Ros2Link final : public BaseLink {
     return any;
   }
 
+  Status SendWalkGoal(double forward, double left) override {
+    if (walk_ == 0) return OkStatus();
+    geometry_msgs_msg_dds__PoseStamped_ g{};
+    g.header.frame_id = const_cast<char*>("base_footprint");
+    g.pose.position.x = forward;
+    g.pose.position.y = left;
+    g.pose.orientation.w = 1;
+    if (dds_return_t rc = dds_write(walk_, &g); rc != DDS_RETCODE_OK)
+      return DdsFailed("writing the walk goal", rc);
+    return OkStatus();
+  }
+
   Status SendSpeech(const std::string& text) override {
     std_msgs_msg_dds__String_ s{};
     s.data = const_cast<char*>(text.c_str());
@@ -94,7 +109,7 @@ class Ros2Link final : public BaseLink {
   }
 
  private:
-  dds_entity_t participant_ = 0, twist_ = 0, speech_ = 0, odom_ = 0;
+  dds_entity_t participant_ = 0, twist_ = 0, speech_ = 0, odom_ = 0, walk_ = 0;
 };
 
 }  // namespace

@@ -1,7 +1,8 @@
 // The wire to a robot driven the ROS 2 way: geometry_msgs/Twist on `cmd_vel`, nav_msgs/Odometry
-// from `odom`, std_msgs/String to the humanoid's text-to-speech, over Cyclone DDS as ROS 2's
-// rmw_cyclonedds_cpp puts them on it (topic names with the `rt/` prefix, the DDS type names ROS 2
-// looks for: messages/ros2.idl). The only code that sees these types; the base's control is
+// from `odom`, std_msgs/String to the humanoid's text-to-speech and geometry_msgs/PoseStamped to
+// its walk (naoqi_driver2's `speech` and `move_base_simple/goal` subscribers), over Cyclone DDS as
+// ROS 2's rmw_cyclonedds_cpp puts them on it (topic names with the `rt/` prefix, the DDS type names
+// ROS 2 looks for: messages/ros2.idl). The only code that sees these types; the base's control is
 // ros2_robot.h's, on a BaseLink, so that it is tested without DDS too.
 //
 // QoS as ROS 2's defaults for the publishers (reliable, volatile, keep last 10); the odometry is
@@ -31,11 +32,16 @@ class BaseLink {
   // The newest odometry received since the last call: false when none came.
   virtual bool TakeOdometry(Pose2* latest) = 0;
   virtual ::deixis::Status SendSpeech(const std::string& text) = 0;
+  // A goal for the humanoid to walk to (geometry_msgs/PoseStamped, naoqi_driver's
+  // `move_base_simple/goal`), relative to where it stands: frame `base_footprint`, x forward,
+  // y left (m). Nothing is sent when the link has no such topic.
+  virtual ::deixis::Status SendWalkGoal(double forward_m, double left_m) = 0;
 };
 
 struct Ros2LinkConfig {
   uint32_t domain = 0;                                                // ROS_DOMAIN_ID
   std::string cmd_vel = "cmd_vel", odom = "odom", speech = "speech";  // ROS names, no rt/
+  std::string walk_goal = "move_base_simple/goal";                    // empty: none
 };
 
 ::deixis::Status OpenRos2Link(const Ros2LinkConfig& c, std::unique_ptr<BaseLink>* out);

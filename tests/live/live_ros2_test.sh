@@ -77,6 +77,18 @@ if mode == "drive" and b["max_accel"] > 1.0:
     fails.append(f"the speed changed at {b['max_accel']:.2f} m/s2 (limit 0.5)")
 if b["said"] == 0:
     fails.append("no Say reached rt/speech")
+# The humanoid's walk to the object, relative to where it got off (the base's stop).
+walks = re.findall(r"robot: WalkTo to \(([-\d.]+), ([-\d.]+), ([-\d.]+)\)", run)
+if not walks or b["walks"] == 0:
+    fails.append("no walk goal reached rt/move_base_simple/goal")
+else:
+    wx, _, wz = map(float, walks[-1])
+    want = (wz - b["x"], wx - b["y"])  # the camera frame's (z, x) from where the base stopped
+    got = b["walk"]
+    print(f"walk goal on rt/move_base_simple/goal ({b['walk_frame']}): forward {got[0]:.3f} m, "
+          f"left {got[1]:.3f} m; the object from the base's stop: {want[0]:.3f}, {want[1]:.3f}")
+    if b["walk_frame"] != "base_footprint" or math.hypot(got[0] - want[0], got[1] - want[1]) > 0.1:
+        fails.append("the walk goal is not the object relative to the humanoid")
 if mode == "dropout":
     z = b["zero_twist_after_dropout_s"]
     print(f"odometry drop-out: zero twist received {z * 1000:.0f} ms after it began")

@@ -1,7 +1,8 @@
 // A stand-in for a ROS 2 wheeled base: what a base driver node does on the wire, with no ROS. It
 // reads geometry_msgs/Twist on rt/cmd_vel, integrates it (a unicycle, 200 Hz), and publishes
 // nav_msgs/Odometry on rt/odom at 50 Hz; like a real driver it stops by itself when no twist came
-// for 0.5 s. It also hears std_msgs/String on rt/speech (the humanoid's text-to-speech).
+// for 0.5 s. It also hears what the humanoid's driver (naoqi_driver2) would: std_msgs/String on
+// rt/speech (text to speech) and geometry_msgs/PoseStamped on rt/move_base_simple/goal (a walk).
 //
 //   ros2_base --domain N --out SUMMARY.json [--dropout-after S --dropout-for D]
 //
@@ -76,8 +77,11 @@ int main(int argc, char** argv) {
       dds_create_topic(p, &nav_msgs_msg_dds__Odometry__desc, "rt/odom", nullptr, nullptr);
   const dds_entity_t sp =
       dds_create_topic(p, &std_msgs_msg_dds__String__desc, "rt/speech", nullptr, nullptr);
+  const dds_entity_t wg = dds_create_topic(p, &geometry_msgs_msg_dds__PoseStamped__desc,
+                                           "rt/move_base_simple/goal", nullptr, nullptr);
   const dds_entity_t twist_r = dds_create_reader(p, tw, q, nullptr);
   const dds_entity_t speech_r = dds_create_reader(p, sp, q, nullptr);
+  const dds_entity_t walk_r = dds_create_reader(p, wg, q, nullptr);
   const dds_entity_t odom_w = dds_create_writer(p, od, q, nullptr);
   dds_delete_qos(q);
   if (twist_r < 0 || speech_r < 0 || odom_w < 0) {
@@ -90,6 +94,9 @@ int main(int argc, char** argv) {
   double dropout_start = -1, zero_after = -1;
   long twists = 0, odoms = 0;
   std::vector<std::string> said;
+  long walks = 0;
+  double walk_fwd = 0, walk_left = 0;
+  std::string walk_frame;
   const double dt = 1.0 / 200;
   double next = Now(), next_odom = next;
   while (!g_stop.load()) {
@@ -123,6 +130,19 @@ int main(int argc, char** argv) {
       if (info[0].valid_data)
         said.emplace_back(static_cast<std_msgs_msg_dds__String_*>(s[0])->data);
       dds_return_loan(speech_r, s, 1);
+    }
+    for (;;) {
+      void* s[1] = {nullptr};
+      dds_sample_info_t info[1];
+      if (dds_take(walk_r, s, info, 1, 1) <= 0) break;
+      if (info[0].valid_data) {
+        const auto* g = static_cast<geometry_msgs_msg_dds__PoseStamped_*>(s[0]);
+        walk_fwd = g->pose.position.x;
+        walk_left = g->pose.position.y;
+        walk_frame = g->header.frame_id;
+        ++walks;
+      }
+      dds_return_loan(walk_r, s, 1);
     }
     if (last_twist >= 0 && t - last_twist > 0.5) v = w = 0;  // the driver's own watchdog
     x += v * std::cos(yaw) * dt;
@@ -161,9 +181,11 @@ int main(int argc, char** argv) {
   std::fprintf(f,
                "{\"x\": %.4f, \"y\": %.4f, \"yaw\": %.4f, \"twists\": %ld, \"odometry\": %ld, "
                "\"max_speed\": %.4f, \"max_turn\": %.4f, \"max_accel\": %.4f, "
-               "\"dropout_started\": %s, \"zero_twist_after_dropout_s\": %.4f, \"said\": %zu}\n",
+               "\"dropout_started\": %s, \"zero_twist_after_dropout_s\": %.4f, \"said\": %zu, "
+               "\"walks\": %ld, \"walk\": [%.4f, %.4f], \"walk_frame\": \"%s\"}\n",
                x, y, yaw, twists, odoms, max_v, max_w, max_accel,
-               dropout_start >= 0 ? "true" : "false", zero_after, said.size());
+               dropout_start >= 0 ? "true" : "false", zero_after, said.size(), walks, walk_fwd,
+               walk_left, walk_frame.c_str());
   std::fclose(f);
   dds_delete(p);
   return 0;

@@ -31,6 +31,11 @@ struct FakeBase final : BaseLink {
     said.push_back(t);
     return OkStatus();
   }
+  std::vector<std::pair<double, double>> walks;
+  ::deixis::Status SendWalkGoal(double fwd, double left) override {
+    walks.push_back({fwd, left});
+    return OkStatus();
+  }
   void Integrate(double dt) {
     pose.x += v * std::cos(pose.yaw) * dt;
     pose.y += v * std::sin(pose.yaw) * dt;
@@ -120,6 +125,12 @@ TEST(Ros2Robot, TheHumanoidWaitsForTheDriveAndSaysGoToItsSpeechTopic) {
   int accepted = 0;
   for (const auto& s : r.out) accepted += s.command_id == 2 && s.state == Status::State::kAccepted;
   EXPECT_EQ(accepted, 1);
+  // Off the base where it really stopped, the humanoid walks to the object: the goal goes to its
+  // driver relative to where it stands (x forward, y left).
+  r.robot.Submit(4, {Command::Kind::kWalkTo, "", {0.3f, 0.0f, 1.5f}}, r.now, &r.out);
+  ASSERT_EQ(r.base->walks.size(), 1u);
+  EXPECT_NEAR(r.base->walks[0].first, 0.5, 0.06);
+  EXPECT_NEAR(r.base->walks[0].second, 0.3, 0.06);
 }
 
 TEST(Ros2Robot, StopHaltsTheBaseAndDropsWhatWaits) {
