@@ -94,7 +94,7 @@ class Builder {
     s.p = Eigen::Vector3f(j.x, j.y, j.z) * unit_;
     if (axes_ == Axes::kOptical) s.p = Eigen::Vector3f(-s.p.x(), -s.p.y(), s.p.z());
     s.state = StateOf(j.confidence);
-    if (!s.p.allFinite() || s.p.cwiseAbs().maxCoeff() > kMaxJointM) s.state = Tracking::kNotTracked;
+    if (!Measurable(s.p)) s.state = Tracking::kNotTracked;
     return s;
   }
   // The mean of tracker joints: Inferred when all were seen (it is made, not measured).

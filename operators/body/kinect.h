@@ -38,6 +38,10 @@ inline constexpr int kJointCount = 25;
 // A joint further than this from the sensor in any axis is not a measurement (a depth sensor sees
 // a few metres): readers mark it not tracked.
 inline constexpr float kMaxJointM = 100.0f;
+// A position a sensor can have measured: finite and within kMaxJointM in every axis.
+inline bool Measurable(const Eigen::Vector3f& p) {
+  return p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxJointM;
+}
 
 enum class Tracking : uint8_t { kNotTracked = 0, kInferred = 1, kTracked = 2 };
 

@@ -108,8 +108,7 @@ Status ReadSkeleton(const std::string& path, Recording* out) {
       s.skeleton.tracking[j] = static_cast<kinect::Tracking>(state);
       // NaN, infinite or absurd coordinates (from_chars reads "nan" and "inf") are a joint the
       // sensor did not see, not a position: every consumer skips untracked joints.
-      if (!s.skeleton.joint[j].allFinite() ||
-          s.skeleton.joint[j].cwiseAbs().maxCoeff() > kinect::kMaxJointM) {
+      if (!kinect::Measurable(s.skeleton.joint[j])) {
         s.skeleton.joint[j].setConstant(std::numeric_limits<float>::quiet_NaN());
         s.skeleton.tracking[j] = kinect::Tracking::kNotTracked;
       }

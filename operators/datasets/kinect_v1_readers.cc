@@ -36,7 +36,7 @@ BodySample FromV1(const std::array<Eigen::Vector3f, 20>& j, const std::array<int
   }
   for (int k = 0; k < 20; ++k) {
     // An absurd or non-finite coordinate is a joint not seen (as the v2 reader does).
-    if (!j[k].allFinite() || j[k].cwiseAbs().maxCoeff() > kinect::kMaxJointM) continue;
+    if (!kinect::Measurable(j[k])) continue;
     s.skeleton.joint[map[k]] = j[k];
     s.skeleton.tracking[map[k]] = kinect::Tracking::kTracked;
   }

@@ -302,8 +302,7 @@ Status DepthIngest::OnTrackerBody(graph::Context& ctx, const msg::BodyFrame& b) 
   s.skeleton = kinect::SkeletonFromMessage(b);
   // What crossed a process boundary is checked again: a non-finite or absurd joint is not seen.
   for (int j = 0; j < kinect::kJointCount; ++j)
-    if (!s.skeleton.joint[j].allFinite() ||
-        s.skeleton.joint[j].cwiseAbs().maxCoeff() > kinect::kMaxJointM) {
+    if (!kinect::Measurable(s.skeleton.joint[j])) {
       s.skeleton.joint[j].setConstant(std::numeric_limits<float>::quiet_NaN());
       s.skeleton.tracking[j] = kinect::Tracking::kNotTracked;
     }
