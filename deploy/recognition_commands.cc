@@ -77,7 +77,8 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
                       {"forward_dominance", p.wave.swings.forward_dominance},
                       {"arc_dominance", p.wave.swings.arc_dominance},
                       {"sweep_min_height_m", p.wave.swings.sweep_min_height_m},
-                      {"sweep_dominance", p.wave.swings.sweep_dominance}};
+                      {"sweep_dominance", p.wave.swings.sweep_dominance},
+                      {"odd_swings", p.wave.swings.odd_swings}};
   return {{"wave", wave},
           {"face",
            {{"method", p.face.method},

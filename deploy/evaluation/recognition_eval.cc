@@ -25,6 +25,7 @@ PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave) {
   p.frames = static_cast<int>(s.recording.frames.size());
   features::ArmFeatureOptions opt;  // the paper's features
   opt.normalize_wave_distance = normalize_wave;
+  features::BodyAxesMedian axes;  // as skeleton_features computes them
   for (const auto& f : s.recording.frames) {
     for (auto [side, dst] :
          {std::pair{features::Side::kLeft, &p.left}, std::pair{features::Side::kRight, &p.right}}) {
@@ -37,7 +38,7 @@ PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave) {
     float hp = 0, ht = 0;
     gestures::HeadAngles(f.skeleton, &hv, &hp, &ht);
     p.head.push_back({hv ? 1.0f : 0.0f, hp, ht});
-    p.body.push_back(features::ComputeBodyAxes(f.skeleton));
+    p.body.push_back(axes.Push(features::ComputeBodyAxes(f.skeleton)));
   }
   for (const auto& o : s.other_activity) p.other_activity.push_back({o.begin, o.end});
   for (const auto& iv : s.labels)
@@ -242,6 +243,7 @@ Grid PaperGrid() {
   g.wave_arc_dominance = {0.0f, 1.0f, 1.2f};
   g.wave_sweep_dominance = {0.0f, 3.0f};  // 0: no sweeps (then the height is not varied)
   g.wave_sweep_min_height_m = {-0.35f, -0.45f};
+  g.wave_odd_swings = {1};
   return g;
 }
 
@@ -328,6 +330,8 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     g->wave_sweep_dominance = values;
   else if (name == "wave_sweep_min_height_m")
     g->wave_sweep_min_height_m = values;
+  else if (name == "wave_odd_swings")
+    g->wave_odd_swings = ints();
   else
     return InvalidArgument(
         fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, "
@@ -354,7 +358,8 @@ size_t GridSize(const Grid& g) {
              (g.swing_median.size() + g.nod_signal.size() * g.nod_swing_median.size()) +
          g.wave_amplitude_m.size() * g.wave_min_swings.size() * g.wave_max_swing_frames.size() *
              g.wave_min_height_m.size() * g.wave_dominance.size() * g.wave_arc_min_height_m.size() *
-             g.wave_forward_dominance.size() * g.wave_arc_dominance.size() * sweeps +
+             g.wave_forward_dominance.size() * g.wave_arc_dominance.size() * sweeps *
+             g.wave_odd_swings.size() +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size();
 }
 
@@ -702,7 +707,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   const std::vector<size_t> hand_dims{
       g.wave_amplitude_m.size(),       g.wave_min_swings.size(),    g.wave_max_swing_frames.size(),
       g.wave_min_height_m.size(),      g.wave_dominance.size(),     g.wave_arc_min_height_m.size(),
-      g.wave_forward_dominance.size(), g.wave_arc_dominance.size(), sweeps.size()};
+      g.wave_forward_dominance.size(), g.wave_arc_dominance.size(), sweeps.size(),
+      g.wave_odd_swings.size()};
   if (opt.wave_method != "dtw") {
     for (float a : g.wave_amplitude_m)
       for (int n : g.wave_min_swings)
@@ -713,7 +719,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
                 for (float fd : g.wave_forward_dominance)
                   for (float ad : g.wave_arc_dominance)
                     for (auto [sd, sh] : sweeps)
-                      hand.push_back({a, n, mf, h, dom, mh, fd, ad, sh, sd});
+                      for (int odd : g.wave_odd_swings)
+                        hand.push_back({a, n, mf, h, dom, mh, fd, ad, sh, sd, odd});
     say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(),
                     seqs.size()));
     hand_t = Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {

@@ -34,6 +34,43 @@ BodyAxes ComputeBodyAxes(const kinect::Skeleton& s, kinect::Tracking min_trackin
   return b;
 }
 
+void BodyAxesMedian::Reset() {
+  ring_.clear();
+  for (auto& v : sorted_) v.clear();
+  next_ = 0;
+  missing_ = 0;
+}
+
+BodyAxes BodyAxesMedian::Push(const BodyAxes& a) {
+  if (frames_ <= 1) return a;
+  if (!a.valid || !a.lateral.allFinite() || !a.up.allFinite()) {
+    if (++missing_ >= frames_) Reset();
+    return a;
+  }
+  missing_ = 0;
+  // One removal and one insertion a frame in each sorted component.
+  const size_t n = static_cast<size_t>(frames_);
+  const bool full = ring_.size() == n;
+  const Eigen::Vector3f old = full ? ring_[next_] : Eigen::Vector3f::Zero();
+  if (full) {
+    ring_[next_] = a.lateral;
+    next_ = (next_ + 1) % n;
+  } else {
+    ring_.push_back(a.lateral);
+  }
+  Eigen::Vector3f m;
+  for (int c = 0; c < 3; ++c) {
+    std::vector<float>& v = sorted_[c];
+    if (full) v.erase(std::lower_bound(v.begin(), v.end(), old[c]));
+    v.insert(std::upper_bound(v.begin(), v.end(), a.lateral[c]), a.lateral[c]);
+    m[c] = v[v.size() / 2];
+  }
+  m -= m.dot(a.up) * a.up;
+  BodyAxes out = a;
+  if (m.norm() > 1e-3f) out.lateral = m.normalized();
+  return out;
+}
+
 ArmFeatures ComputeArm(const kinect::Skeleton& s, Side side, const ArmFeatureOptions& opt) {
   const bool left = side == Side::kLeft;
   const int shoulder = left ? Joint::kShoulderLeft : Joint::kShoulderRight;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 #include "operators/body/kinect.h"
 
@@ -38,6 +39,31 @@ struct BodyAxes {
 };
 BodyAxes ComputeBodyAxes(const kinect::Skeleton& s,
                          kinect::Tracking min_tracking = kinect::Tracking::kInferred);
+
+// The body's axes over the last `frames` frames: the median of their lateral axes, component by
+// component, made perpendicular to up again (our departure; the paper has no body axes). A Kinect
+// v1-era tracker turns the whole torso with an arm swept across it: in MSR Action3D's horizontal
+// arm waves (a02_s02_e01) the shoulder and hip lines yaw from -13 degrees at rest to between -24
+// and -57 in step with the hand, 0.4 s a swing, so that in each frame's own axes the
+// outstretched hand seemed to go forward and back by 0.7 m while it went 0.85 m sideways (the
+// sensor saw 0.2 m forward), and the wave recogniser took it for a punch. A person turns to face
+// someone in a second or more: the median of a second keeps a person who stands at an angle at
+// that angle and ignores a swing's twist. Frames without axes are skipped; `frames` of them in a
+// row empty the window. frames <= 1: each frame's own axes.
+inline constexpr int kBodyAxesMedianFrames = 30;
+class BodyAxesMedian {
+ public:
+  explicit BodyAxesMedian(int frames = kBodyAxesMedianFrames) : frames_(frames) {}
+  BodyAxes Push(const BodyAxes& a);
+  void Reset();
+
+ private:
+  int frames_;
+  int missing_ = 0;
+  std::vector<Eigen::Vector3f> ring_;
+  size_t next_ = 0;
+  std::vector<float> sorted_[3];  // each component of ring_, sorted
+};
 
 // The angle at `b` between b→a and b→c, radians; NaN when a leg has zero length.
 float JointAngle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c);

@@ -8,12 +8,13 @@ namespace deixis::gestures {
 
 void WaveSwings::EndRun(std::vector<Event>* out) {
   if (recognized_) {
-    int64_t end = last_turn_;
-    if (raised_until_ > end) end = std::min(raised_until_, last_turn_ + p_.max_swing_frames);
+    int64_t end = last_good_turn_;
+    if (raised_until_ > end) end = std::min(raised_until_, last_good_turn_ + p_.max_swing_frames);
     out->push_back({Event::Type::kEnded, begin_, end, confidence_});
   }
   recognized_ = false;
   swings_ = 0;
+  odd_ = 0;
   travel_sum_ = 0;
 }
 
@@ -107,7 +108,7 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
     }
     buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(first));
     extreme_ = buf_.size() - 1;
-    last_turn_ = run_begin_ = buf_[0].index;
+    last_turn_ = last_good_turn_ = run_begin_ = buf_[0].index;
     return;
   }
 
@@ -125,7 +126,8 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
       }
       ++swings_;
       travel_sum_ += travel;
-      last_turn_ = buf_[extreme_].index;
+      last_turn_ = last_good_turn_ = buf_[extreme_].index;
+      odd_ = 0;
       confidence_ =
           std::clamp(1.0f - p_.amplitude_m * static_cast<float>(swings_) / travel_sum_, 0.0f, 1.0f);
       if (!recognized_ && swings_ >= p_.min_swings) {
@@ -135,6 +137,12 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
           begin_ = std::max(raised_since_, run_begin_ - p_.max_swing_frames);
         out->push_back({Event::Type::kRecognized, begin_, index, confidence_});
       }
+    } else if (recognized_ && odd_ < p_.odd_swings) {
+      // A wave already announced goes on through an odd swing (too far forward, too low, too
+      // slow): people's swings are not all alike. One ended the first wave of hr2i_extras'
+      // TestSequence1 at frame 136 of the 180 labelled.
+      ++odd_;
+      last_turn_ = buf_[extreme_].index;
     } else {
       EndRun(out);
     }

@@ -8,9 +8,11 @@
 // head, MSR Action3D has high, horizontal and two-handed waves). What every wave shares is the
 // hand going left and right, several times, while raised.
 //
-// How, per hand and per frame, in the person's own axes (features::BodyAxes: up along the spine,
-// lateral across the shoulders, forward out of the chest), so that a person facing the sensor at an
-// angle waves the same: the hand about its shoulder gives x (lateral), h (up) and z (forward).
+// How, per hand and per frame, in the person's own axes (features::BodyAxes: up the sensor's
+// vertical, lateral across the shoulders, forward out of the chest; their median over a second,
+// features::BodyAxesMedian, as skeleton_features publishes them), so that a person facing the
+// sensor at an angle waves the same: the hand about its shoulder gives x (lateral), h (up) and z
+// (forward).
 //  - Turning points of x with hysteresis: an extreme becomes a turning point when x comes back from
 //    it by `amplitude_m`.
 //  - A swing (one turning point to the next) counts when it lasts at most `max_swing_frames` and
@@ -40,6 +42,8 @@
 //    When the other hand mirrors the swing (moves the other way sideways, at least half as far),
 //    only an arc counts: two arms swinging in and out together are a two-handed wave when the
 //    hands go up over the head and a clap when they stay in front of the chest or the shoulders.
+//  - Once the wave is announced, up to `odd_swings` swings in a row that do not count do not end
+//    it (they do not count either, and the wave reported ends at the last swing that did).
 //  - `min_swings` counting swings in a row are a wave, announced at once: at the end of the
 //    second swing by default, the first moment a back-and-forth is certain. A swing that does not
 //    count, a pause longer than `max_swing_frames` or lost tracking ends it. The wave reported
@@ -67,6 +71,7 @@ struct WaveSwingParams {
   float arc_dominance = 0.0f;  // 0: any arc counts (the recogniser before it existed)
   float sweep_min_height_m = -0.35f;
   float sweep_dominance = 0.0f;  // 0: no sweeps
+  int odd_swings = 0;  // once recognised, this many odd swings in a row do not end the wave
 };
 
 class WaveSwings {
@@ -105,8 +110,10 @@ class WaveSwings {
   int swings_ = 0;
   float travel_sum_ = 0;
   int64_t run_begin_ = 0, last_turn_ = 0;
-  int64_t raised_since_ = -1;  // first frame of the current stretch with the hand raised
-  int64_t raised_until_ = -1;  // last frame with the hand raised
+  int64_t last_good_turn_ = 0;  // the last turning point of a swing that counted
+  int odd_ = 0;                 // odd swings since it
+  int64_t raised_since_ = -1;   // first frame of the current stretch with the hand raised
+  int64_t raised_until_ = -1;   // last frame with the hand raised
   bool recognized_ = false;
   int64_t begin_ = 0;  // of the wave recognised
   float confidence_ = 0;

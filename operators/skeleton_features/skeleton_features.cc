@@ -63,6 +63,7 @@ Status SkeletonFeatures::Process(graph::Context& ctx) {
   // A new person (or the same one re-acquired) starts a new face sequence.
   if (body->body_id() != body_id_) {
     face_.Reset();
+    axes_.Reset();
     body_id_ = body->body_id();
   }
   const kinect::Skeleton s = kinect::SkeletonFromMessage(*body);
@@ -87,7 +88,7 @@ Status SkeletonFeatures::Process(graph::Context& ctx) {
   const msg::HeadAngles head(angles.tracked, angles.pitch, angles.yaw, angles.roll, head_valid,
                              head_pitch, head_tilt);
   b.add_head(&head);
-  const features::BodyAxes ax = features::ComputeBodyAxes(s, arm_opt_.min_tracking);
+  const features::BodyAxes ax = axes_.Push(features::ComputeBodyAxes(s, arm_opt_.min_tracking));
   const msg::BodyAxes axes(ax.valid, msg::Vec3(ax.up.x(), ax.up.y(), ax.up.z()),
                            msg::Vec3(ax.lateral.x(), ax.lateral.y(), ax.lateral.z()));
   b.add_body(&axes);

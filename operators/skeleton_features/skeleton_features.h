@@ -45,6 +45,7 @@ class SkeletonFeatures final : public graph::Operator {
   std::string gestures_path_;
   features::ArmFeatureOptions arm_opt_;
   features::FaceFeatureSampler face_{1, 10.0f};
+  features::BodyAxesMedian axes_;  // the body axes published: their median over a second
   uint64_t body_id_ = 0;
 };
 

@@ -11,6 +11,7 @@
 
 #include "deploy/evaluation/recognition_eval.h"
 #include "operators/datasets/datasets.h"
+#include "operators/gestures/features.h"
 #include "tests/operators/data_dir.h"
 
 namespace deixis {
@@ -248,6 +249,93 @@ TEST(WaveSwings, ASwingGoingForwardAlmostAsFarAsSidewaysIsNotAWave) {
   EXPECT_TRUE(Recognised(Waves(p, swing(0.4f, 0.4f), Rest(), 200))) << "wave, forward 1.5";
 }
 
+// MSR Action3D's tracker turns the whole torso with an arm swept across it (a02_s02_e01: the
+// shoulder line at -13 degrees at rest, then between -24 and -57 in step with the hand, 0.4 s a
+// swing). In each frame's own axes the outstretched hand then seems to go forward and back
+// almost as far as sideways; in their median over a second (features::BodyAxesMedian, what
+// skeleton_features publishes) it goes sideways.
+std::vector<WaveSwings::Event> TwistedSweep(const WaveSwingParams& p, int median_frames) {
+  WaveSwings rec(p);
+  features::BodyAxesMedian median(median_frames);
+  std::vector<WaveSwings::Event> ev;
+  const Eigen::Vector3f shoulder(0.18f, 0.45f, 2.5f);
+  for (int i = 0; i < 150; ++i) {
+    const bool waving = i >= 30 && i < 126;
+    const float c = waving ? std::sin(2 * kPi * (i - 30) / 24.0f) : 0.0f;
+    const float yaw = waving ? -0.7f - 0.3f * c : -0.23f;
+    features::BodyAxes axes;
+    axes.valid = true;
+    axes.lateral = Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitY()) * Eigen::Vector3f::UnitX();
+    WaveSwings::Sample s;
+    s.valid = true;
+    s.shoulder = shoulder;
+    s.hand = shoulder +
+             (waving ? Eigen::Vector3f(0.42f * c, 0.05f, -0.5f) : Eigen::Vector3f(0, -0.6f, 0));
+    s.lateral = median.Push(axes).lateral;
+    rec.Push(i, s, &ev);
+  }
+  rec.Flush(&ev);
+  return ev;
+}
+
+TEST(WaveSwings, ATorsoTwistedByTheTrackerInStepWithTheArmDoesNotHideAWave) {
+  WaveSwingParams p = Params();
+  p.forward_dominance = 1.5f;
+  EXPECT_FALSE(Recognised(TwistedSweep(p, 1))) << "each frame's own axes";
+  EXPECT_TRUE(Recognised(TwistedSweep(p, features::kBodyAxesMedianFrames)))
+      << "the median axes of a second";
+}
+
+TEST(BodyAxesMedian, KeepsAPersonsOwnAngleAndIgnoresAOneFrameTwist) {
+  features::BodyAxesMedian median(30);
+  auto at = [](float yaw) {
+    features::BodyAxes a;
+    a.valid = true;
+    a.lateral = Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitY()) * Eigen::Vector3f::UnitX();
+    return a;
+  };
+  features::BodyAxes out;
+  for (int i = 0; i < 40; ++i) out = median.Push(at(0.7f));  // standing 40 degrees to the sensor
+  EXPECT_NEAR(out.lateral.dot(at(0.7f).lateral), 1.0f, 1e-5f);
+  out = median.Push(at(-0.3f));  // one frame's twist
+  EXPECT_NEAR(out.lateral.dot(at(0.7f).lateral), 1.0f, 1e-5f);
+  EXPECT_NEAR(out.lateral.norm(), 1.0f, 1e-5f);
+  // Turned for good: followed within the window.
+  for (int i = 0; i < 20; ++i) out = median.Push(at(-0.3f));
+  EXPECT_NEAR(out.lateral.dot(at(-0.3f).lateral), 1.0f, 1e-3f);
+  // Frames without axes pass through as they are; a window of them empties it.
+  features::BodyAxes none;
+  EXPECT_FALSE(median.Push(none).valid);
+  for (int i = 0; i < 30; ++i) median.Push(none);
+  EXPECT_NEAR(median.Push(at(1.2f)).lateral.dot(at(1.2f).lateral), 1.0f, 1e-5f);
+}
+
+TEST(WaveSwings, AnAnnouncedWaveGoesOnThroughOneOddSwing) {
+  // Three swings, one too far forward (a 60 cm reach towards the sensor), three more.
+  auto path = [](int i) {
+    if (i < 30 || i >= 30 + 7 * 15) return Eigen::Vector3f(0, -0.6f, 0);
+    const int k = (i - 30) / 15;
+    const float c = std::sin(kPi * ((i - 30) % 30) / 15.0f - 0.5f * kPi);
+    const float t = std::sin(kPi * ((i - 30) % 15) / 15.0f);
+    return Eigen::Vector3f(0.15f + 0.2f * c, 0.25f, -0.1f - (k == 3 ? 0.6f * t : 0.0f));
+  };
+  WaveSwingParams p = Params();
+  p.forward_dominance = 1.0f;
+  auto ended = [&](const WaveSwingParams& q) {
+    std::vector<WaveSwings::Event> out;
+    for (const auto& e : Waves(q, path, Rest(), 200))
+      if (e.type == WaveSwings::Event::Type::kEnded) out.push_back(e);
+    return out;
+  };
+  p.odd_swings = 0;
+  const auto cut = ended(p);
+  p.odd_swings = 1;
+  const auto whole = ended(p);
+  ASSERT_EQ(whole.size(), 1u);
+  EXPECT_GE(whole[0].end, 30 + 6 * 15) << "through the odd swing to the last";
+  EXPECT_EQ(cut.size(), 2u) << "without: the odd swing cuts it in two";
+}
+
 TEST(WaveSwings, AnnouncedWithinTwoSwingsAndReportsTheWholeWaving) {
   const auto ev = Waves(Params(), BentElbow(0.15f, 30, 30, 150), Rest(), 200);
   ASSERT_EQ(ev.size(), 2u);
@@ -320,14 +408,14 @@ TEST(WaveSwingsOnRecordings, MsrActionWavesOfEveryStyleAndNotClapsOrThrows) {
       WavesIn(dir, [](const auto& s) { return Action(s, "a06_") || Action(s, "a20_"); });
   ASSERT_EQ(high.total, 21);
   ASSERT_EQ(two.total, 21);
-  // The shipped parameters reach 17 / 5 / 21 of 21 and fire on 0 claps and 2 throws
+  // The shipped parameters reach 19 / 19 / 21 of 21 and fire on 0 claps and 2 throws
   // (docs/results.md); the floors leave a margin of about one clip so that a regression shows. The
-  // horizontal arm wave (an outstretched arm sweeping at or below shoulder height) is the style
-  // found least.
-  EXPECT_GE(high.hit, 15) << "high arm wave (straight arm)";
-  EXPECT_GE(horizontal.hit, 4) << "horizontal arm wave";
+  // horizontal arm wave (an outstretched arm sweeping at or below shoulder height) was found in
+  // 4 of 21 in each frame's own body axes, before their median (features::BodyAxesMedian).
+  EXPECT_GE(high.hit, 17) << "high arm wave (straight arm)";
+  EXPECT_GE(horizontal.hit, 17) << "horizontal arm wave";
   EXPECT_GE(two.hit, 19) << "two hand wave";
-  EXPECT_LE(clap.hit, 2) << "hand clap, of " << clap.total;
+  EXPECT_LE(clap.hit, 1) << "hand clap, of " << clap.total;
   EXPECT_LE(throws.hit, 4) << "high throw, pick up & throw, of " << throws.total;
 }
 
@@ -353,8 +441,10 @@ TEST(WaveSwingsOnRecordings, UtKinectTwoHandedWavesAndNotItsClapsOrThrows) {
     false_alarms += fa[0];
     other += static_cast<int>(s.other_activity.size());
   }
-  // The shipped parameters find 14 of 14 (at overlap 0.4) and fire during none of the others.
-  EXPECT_GE(found, 12) << "of 14 waveHands";
+  // The shipped parameters find 11 of 14 (at overlap 0.4; 14 with the parameters before the
+  // median body axes, which missed 17 of MSR Action3D's 21 horizontal waves) and fire during one
+  // of the others.
+  EXPECT_GE(found, 10) << "of 14 waveHands";
   EXPECT_LE(false_alarms, 2) << "waves among " << other << " other actions";
 }
 
