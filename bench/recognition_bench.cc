@@ -1,5 +1,6 @@
 // Per-frame cost of the recognisers (Google Benchmark), side by side in one run:
-//   BM_Features        both arms' features and eq. 1 for one body
+//   BM_Features        both arms' features and eq. 1 for one body, and its axes (their median over
+//                      a second, what skeleton_features publishes)
 //   BM_DtwBank/m       the whole bank (wave with both arms, nod, negate) with models of m frames,
 //                      streaming (O(m) per frame per gesture)
 //   BM_WindowedDtw/m   the same four gestures the way the paper's description implies: each new
@@ -76,7 +77,12 @@ void BM_Features(benchmark::State& state) {
   }
   features::FaceFeatureSampler face(4, 10);
   kinect::FaceAngles angles{true, 3, 4, 5};
+  features::BodyAxesMedian median;
   for (auto _ : state) {
+    // The shoulders move a little every frame, as a tracker's do.
+    s.joint[kinect::kShoulderRight].z() += u(rng) * 0.01f;
+    auto axes = median.Push(features::ComputeBodyAxes(s));
+    benchmark::DoNotOptimize(axes);
     auto l = features::ComputeArm(s, features::Side::kLeft, {});
     auto r = features::ComputeArm(s, features::Side::kRight, {});
     angles.pitch += 0.5f;

@@ -119,6 +119,9 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
                   2 * std::asin(std::min(1.0, PeakToPeak(lx[arm]) / 2 / r)));
           } else {
             add("bent_swing_p2p_rad", PeakToPeak(elbow[arm]));
+            // How far the hand goes sideways: people rock the upper arm too, so the hand goes
+            // further than a forearm turning about a still elbow would take it.
+            add("bent_hand_p2p_m", PeakToPeak(lx[arm]));
           }
           break;
         }
@@ -178,6 +181,7 @@ sim::Population PopulationFrom(const GestureStats& st, const std::string& proven
   p.wave_s = get("wave", "duration_s");
   p.wave_hz = get("wave", "frequency_hz");
   p.bent_swing_rad = get("wave", "bent_swing_p2p_rad");
+  p.bent_hand_m = get("wave", "bent_hand_p2p_m");
   p.straight_swing_rad = get("wave", "straight_swing_p2p_rad");
   p.straight_centre_rad = get("wave", "arm_centre_rad");
   p.straight_arm_share = get("wave", "straight_arm_share").mean;

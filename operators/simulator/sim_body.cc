@@ -60,6 +60,8 @@ Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
   d.point_hold_s = draw(pop.point_hold_s, 0.7, 3.0);
   d.point_elbow_rad = static_cast<float>(draw(pop.point_elbow_rad, 2.4, 3.1));
   d.point_hand_hip_m = static_cast<float>(draw(pop.point_hand_hip_m, 0.2, 0.8));
+  // Drawn last, so that the draws before it give the people they gave before it existed.
+  d.wave_hand_m = draw(pop.bent_hand_m, 0.2, 0.9);
   return d;
 }
 
@@ -77,7 +79,8 @@ const char* const kSpreads[] = {"wave_s",
                                 "shake_face_deg",
                                 "point_hold_s",
                                 "point_elbow_rad",
-                                "point_hand_hip_m"};
+                                "point_hand_hip_m",
+                                "bent_hand_m"};
 Population::Spread* SpreadOf(Population& p, const std::string& k) {
   Population::Spread* all[] = {&p.wave_s,
                                &p.wave_hz,
@@ -92,7 +95,8 @@ Population::Spread* SpreadOf(Population& p, const std::string& k) {
                                &p.shake_face_deg,
                                &p.point_hold_s,
                                &p.point_elbow_rad,
-                               &p.point_hand_hip_m};
+                               &p.point_hand_hip_m,
+                               &p.bent_hand_m};
   for (size_t i = 0; i < std::size(kSpreads); ++i)
     if (k == kSpreads[i]) return all[i];
   return nullptr;
@@ -160,8 +164,50 @@ Status WritePopulation(const std::string& path, const Population& p) {
   return OkStatus();
 }
 
+namespace {
+// A bent-elbow wave's upper arm and forearm directions (`out` +1 for the right arm, -1 for the
+// left) at `swing` radians of the forearm from its centre, the whole arm turned about the forward
+// axis by `rock` radians per radian of the forearm's swing, in the same direction.
+void BentElbowArm(float out, float swing, float rock, Eigen::Vector3f* u, Eigen::Vector3f* f) {
+  // Upper arm out to the side and a little forward; the forearm up, swinging sideways.
+  const Eigen::AngleAxisf turn(-rock * swing, Eigen::Vector3f::UnitZ());
+  const float phi = 0.1f * out + swing;
+  *u = turn * Eigen::Vector3f(out, 0.05f, -0.25f).normalized();
+  *f = turn * Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.15f).normalized();
+}
+
+// The rock that takes the hand `hand_m` sideways, peak to peak, at a forearm swing of ±`swing`:
+// the recordings' people rock the upper arm with the forearm (HuPBA's hands go 0.51 m sideways
+// where a forearm turning about a still elbow by their elbow angle's swing goes about 0.43 m).
+float RockFor(float upper, float reach, float swing, double hand_m) {
+  if (!(hand_m > 0) || !(swing > 0.05f)) return 0;
+  auto p2p = [&](float rock) {
+    Eigen::Vector3f u, f;
+    BentElbowArm(1, swing, rock, &u, &f);
+    const float right = (upper * u + reach * f).x();
+    BentElbowArm(1, -swing, rock, &u, &f);
+    return right - (upper * u + reach * f).x();
+  };
+  // The hand's travel grows with the rock while the whole arm turns by less than a right angle.
+  float lo = 0, hi = std::max(0.0f, static_cast<float>(kPi / 2) / swing - 1);
+  if (p2p(lo) >= hand_m) return 0;
+  if (p2p(hi) <= hand_m) return hi;
+  for (int i = 0; i < 30; ++i) {
+    const float mid = 0.5f * (lo + hi);
+    (p2p(mid) < hand_m ? lo : hi) = mid;
+  }
+  return 0.5f * (lo + hi);
+}
+}  // namespace
+
 BodySim::BodySim(const Person& p, std::vector<Gesture> screenplay, uint64_t seed, const Defaults& d)
     : p_(p), d_(d), rng_(seed), style_rng_(seed ^ 0x5DEECE66Dull) {
+  // The same proportions as At()'s.
+  const float H = p_.height_m;
+  rock_ =
+      d_.wave_style == WaveStyle::kBentElbow
+          ? RockFor(0.186f * H, 0.196f * H, static_cast<float>(d_.wave_swing_rad), d_.wave_hand_m)
+          : 0.0f;
   for (auto& n : noise_) n.setZero();  // Eigen does not initialise
   for (auto& n : truth_) n.setZero();
   for (auto& g : screenplay) play_.push_back(Instantiate(g));
@@ -264,11 +310,8 @@ ingest::BodySample BodySim::At(double t) {
         const double amp = g.amplitude > 0 ? g.amplitude : d_.wave_swing_rad;
         const double swing = amp * std::sin(2 * kPi * hz * x);
         if (d_.wave_style == WaveStyle::kBentElbow) {
-          // Upper arm out to the side and a little forward; the forearm up, swinging sideways.
-          const Eigen::Vector3f u = Eigen::Vector3f(out, 0.05f, -0.25f).normalized();
-          const float phi = static_cast<float>(0.1 * out + swing);
-          const Eigen::Vector3f f =
-              Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.15f).normalized();
+          Eigen::Vector3f u, f;
+          BentElbowArm(out, static_cast<float>(swing), rock_, &u, &f);
           upper_dir[s] = ((1 - w) * upper_dir[s] + w * u).normalized();
           fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
           break;

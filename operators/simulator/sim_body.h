@@ -62,6 +62,9 @@ const char* WaveStyleName(WaveStyle w);
 struct Defaults {
   double wave_s = 2.2, wave_hz = 1.0, wave_swing_rad = 0.7;
   double wave_centre_rad = 0.88;  // straight arm and two hands: the swing's centre from upright
+  // Bent elbow: how far the hand goes sideways, peak to peak (m); the upper arm rocks with the
+  // forearm to take it there. 0: the forearm alone turns, about a still elbow.
+  double wave_hand_m = 0;
   WaveStyle wave_style = WaveStyle::kBentElbow;
   double nod_s = 3.1, nod_hz = 0.73, nod_face_deg = 17.5;
   double shake_s = 3.0, shake_hz = 1.08, shake_face_deg = 37.5;
@@ -87,6 +90,7 @@ struct Population {
   // Peak-to-peak swings: of the elbow angle for bent-elbow waves, of the arm about the shoulder
   // for straight-arm ones (radians).
   Spread wave_s, wave_hz, bent_swing_rad, straight_swing_rad;
+  Spread bent_hand_m;  // bent-elbow waves: the hand's sideways travel, peak to peak (m)
   // Where straight-arm and two-handed swings are centred: the arm's angle from upright in the
   // frontal plane, outwards positive (radians).
   Spread straight_centre_rad;
@@ -129,6 +133,7 @@ class BodySim {
   Person p_;
   std::vector<Gesture> play_;
   Defaults d_;
+  float rock_ = 0;  // bent-elbow waves: the whole arm's turn per radian of the forearm's
   std::mt19937_64 rng_, style_rng_;
   std::array<Eigen::Vector3f, kinect::kJointCount> noise_{}, truth_{};
   double last_t_ = -1, lost_until_ = -1;

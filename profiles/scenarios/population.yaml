@@ -15,5 +15,6 @@ shake_face_deg: {mean: 74.7580, sd: 7.5973}
 point_hold_s: {mean: 1.4819, sd: 0.6362}
 point_elbow_rad: {mean: 2.6987, sd: 0.2474}
 point_hand_hip_m: {mean: 0.4721, sd: 0.1814}
+bent_hand_m: {mean: 0.5915, sd: 0.1933}
 straight_arm_share: 0.1289
 two_handed_share: 0.3778

@@ -613,7 +613,8 @@ TEST(GestureStats, TheCommittedPopulationIsTheRecordingsOwn) {
       {&now.shake_face_deg, &committed.shake_face_deg},
       {&now.point_hold_s, &committed.point_hold_s},
       {&now.point_elbow_rad, &committed.point_elbow_rad},
-      {&now.point_hand_hip_m, &committed.point_hand_hip_m}};
+      {&now.point_hand_hip_m, &committed.point_hand_hip_m},
+      {&now.bent_hand_m, &committed.bent_hand_m}};
   int k = 0;
   for (const auto& [a, b] : pairs) {
     ASSERT_TRUE(std::isfinite(a->mean)) << "figure " << k;

@@ -164,6 +164,42 @@ TEST(SimBody, ASimulatedWaveLooksLikeTheMeasuredOnes) {
   EXPECT_NEAR(angle_sum / n, 1.70f, 0.25f);
 }
 
+// A bent-elbow wave takes the hand the person's own distance sideways (Defaults::wave_hand_m, drawn
+// from the recordings' bent_hand_m): the upper arm rocks with the forearm, the elbow's swing stays
+// what it was; without it, the forearm alone turns about a still elbow.
+TEST(SimBody, ABentElbowWaveTakesTheHandThePersonsOwnDistance) {
+  auto travel = [](double hand_m, float* elbow_p2p) {
+    Person quiet;
+    quiet.joint_noise_m = 0;
+    quiet.dropout_probability = 0;
+    Defaults d;
+    d.wave_swing_rad = 0.6;
+    d.wave_hz = 1.0;
+    d.wave_hand_m = hand_m;
+    BodySim body(quiet, {{Action::kWave, 0.0, 3.0}}, 1, d);
+    float lo = 1e9, hi = -1e9, elo = 1e9, ehi = -1e9;
+    for (int i = 15; i < 75; ++i) {  // past the raise, before the lowering
+      const auto s = body.At(i / 30.0).skeleton;
+      const auto a = features::ComputeArm(s, features::Side::kRight, {});
+      lo = std::min(lo, a.hand.x() - s.joint[kinect::kShoulderRight].x());
+      hi = std::max(hi, a.hand.x() - s.joint[kinect::kShoulderRight].x());
+      elo = std::min(elo, a.elbow_angle);
+      ehi = std::max(ehi, a.elbow_angle);
+    }
+    *elbow_p2p = ehi - elo;
+    return hi - lo;
+  };
+  float elbow_still = 0, elbow_rocked = 0, elbow_far = 0;
+  const float still = travel(0, &elbow_still);
+  EXPECT_LT(still, 0.5f);
+  EXPECT_NEAR(travel(0.6, &elbow_rocked), 0.6f, 0.04f);
+  EXPECT_NEAR(travel(0.75, &elbow_far), 0.75f, 0.05f);
+  EXPECT_NEAR(elbow_rocked, elbow_still, 0.05f);
+  // Asked for less than the forearm alone gives: the forearm alone.
+  float e = 0;
+  EXPECT_NEAR(travel(0.2, &e), still, 1e-4f);
+}
+
 // A simulated point holds the person's own hand-to-hip distance (the elbow swivels about the
 // pointing ray), and the forearm still aims at the object whatever that distance.
 TEST(SimBody, APointHoldsThePersonsHandToHipDistance) {
