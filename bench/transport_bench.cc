@@ -266,7 +266,7 @@ int main(int argc, char** argv) {
   struct Row {
     std::string path;
     size_t size;
-    Stats b2b, paced;
+    Stats b2b{}, paced{};
     bool zero_copy = false;
   };
   std::vector<Row> rows;

@@ -77,8 +77,8 @@ int Deploy(const std::string& profile, const std::string& host, bool print,
   o.shared_memory = spec.transport.shared_memory;
   o.address = h->address;
   for (const auto& x : spec.hosts) o.peers.push_back(x.address);
-  const std::string roudi_toml =
-      graph::dds::RouDiConfig(std::vector<size_t>(classes.begin(), classes.end()), 32);
+  const std::string roudi_toml = graph::dds::RouDiConfig(
+      std::vector<size_t>(classes.begin(), classes.end()), 32, graph::dds::OwnGroup());
   // With DDS Security every topic goes over the network path (dds_transport.h): no RouDi to start.
   const bool want_roudi =
       spec.transport.shared_memory && spec.transport.security.empty() && !classes.empty();

@@ -6,11 +6,13 @@
 #include <dds/ddsi/ddsi_serdata.h>
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <grp.h>
 #include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <mutex>
@@ -581,8 +583,19 @@ std::string CycloneConfig(const Options& o, bool shared_memory) {
       o.address, o.multicast ? "true" : "false", peers, shared_memory ? "true" : "false");
 }
 
-std::string RouDiConfig(const std::vector<size_t>& payload_classes, int chunks_per_class) {
-  std::string toml = "[general]\nversion = 1\n\n[[segment]]\n\n";
+std::string OwnGroup() {
+  const struct group* g = ::getgrgid(::getegid());
+  return g != nullptr && g->gr_name != nullptr ? g->gr_name : "";
+}
+
+std::string RouDiConfig(const std::vector<size_t>& payload_classes, int chunks_per_class,
+                        const std::string& group) {
+  for (char c : group)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      return "";
+  std::string toml = "[general]\nversion = 1\n\n[[segment]]\n";
+  if (!group.empty()) toml += fmt::format("reader = \"{}\"\nwriter = \"{}\"\n", group, group);
+  toml += "\n";
   for (size_t p : payload_classes)
     toml += fmt::format("[[segment.mempool]]\nsize = {}\ncount = {}\n\n",
                         (p + kHeader + kChunkOverhead + 63) / 64 * 64, chunks_per_class);

@@ -86,7 +86,15 @@ std::string CycloneConfig(const Options& o, bool shared_memory);
 
 // The iceoryx RouDi configuration (TOML) with memory pools for these payload classes: each chunk
 // needs payload + 104 bytes (the chunk header and the envelope's offset and size), with headroom.
-std::string RouDiConfig(const std::vector<size_t>& payload_classes, int chunks_per_class);
+// Within one host shared memory is guarded by file permissions alone (DDS Security does not
+// cover it): the payload segment's reader and writer group is `group` (iceoryx names the segment
+// /dev/shm/<group> and gives it mode 0660 and that group's ACL entries; its management segment
+// and socket are its user's and group's, 0660). Empty: RouDi's own group, iceoryx's default. A
+// name that is not a plain group name is refused (empty string returned).
+std::string RouDiConfig(const std::vector<size_t>& payload_classes, int chunks_per_class,
+                        const std::string& group = "");
+// The name of this process's effective group ("" when it has none).
+std::string OwnGroup();
 
 class Writer {
  public:

@@ -7,11 +7,14 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
 namespace deixis::fuzz {
 
+// Removed when the process exits (libFuzzer ends a run with exit()); a crash leaves it, with the
+// input that crashed in it.
 inline std::string Dir() {
   static const std::string dir = [] {
     const std::filesystem::path base =
@@ -20,6 +23,14 @@ inline std::string Dir() {
     std::filesystem::create_directories(d);
     return d.string();
   }();
+  static const bool removed_at_exit = [] {
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    });
+    return true;
+  }();
+  (void)removed_at_exit;
   return dir;
 }
 

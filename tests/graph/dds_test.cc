@@ -208,6 +208,21 @@ TEST(Dds, OversizedMessagesAreRefusedWithTheirSizes) {
       << st.message();
 }
 
+// Within one host shared memory is guarded by file permissions: the RouDi configuration deploy
+// writes gives the payload segment to one group (the deploying user's), and takes no name that
+// could be anything but a group's.
+TEST(Dds, TheRouDiConfigurationGivesThePayloadSegmentToOneGroup) {
+  const std::string toml = RouDiConfig({4096}, 8, "robot-ops");
+  EXPECT_NE(toml.find("[[segment]]\nreader = \"robot-ops\"\nwriter = \"robot-ops\"\n"),
+            std::string::npos)
+      << toml;
+  EXPECT_NE(toml.find("[[segment.mempool]]"), std::string::npos);
+  EXPECT_EQ(RouDiConfig({4096}, 8).find("reader"), std::string::npos);  // RouDi's own group
+  EXPECT_EQ(RouDiConfig({4096}, 8, "x\"\nwriter = \"other"), "");
+  EXPECT_EQ(RouDiConfig({4096}, 8, "a b"), "");
+  EXPECT_FALSE(OwnGroup().empty());
+}
+
 TEST(Dds, WithoutRouDiSharedMemoryFallsBackToTheNetworkAtOnce) {
   if (RouDiRunning()) GTEST_SKIP() << "a RouDi runs on this host";
   Options o;

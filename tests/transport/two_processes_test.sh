@@ -107,9 +107,30 @@ if command -v iox-roudi >/dev/null; then
     sleep 0.1
   done
   sleep 0.5
+  # Within one host the shared memory is guarded by file permissions alone: the segments must be
+  # this user's and group's, with nothing for others.
+  group=$(id -gn)
+  others() { echo $(( 0$(stat -c %a "$1" 2>/dev/null || echo 7) & 7 )); }
+  check "the RouDi configuration deploy writes gives the payload segment to this user's group" \
+    'grep -q "^reader = \"$group\"" "$tmp/roudi.toml" && grep -q "^writer = \"$group\"" "$tmp/roudi.toml"'
+  check "and the segments are this user's and group's alone (0660, nothing for others)" \
+    '[ "$(stat -c %G "/dev/shm/$group")" = "$group" ] && [ "$(others "/dev/shm/$group")" -eq 0 ] && [ "$(others /dev/shm/iceoryx_mgmt)" -eq 0 ]' \
+    || ls -l /dev/shm
+  # And a process of another user (nobody, outside the group) can neither map them nor reach RouDi.
+  if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
+    as_nobody() { setpriv --reuid=65534 --regid=65534 --clear-groups "$@" 2>/dev/null; }
+    # (as_nobody reading /etc/passwd: the check itself runs as nobody, and fails for the segments)
+    check "a process of another user cannot read the segments or reach RouDi's socket" \
+      'as_nobody test -r /etc/passwd && ! as_nobody head -c 1 "/dev/shm/$group" >/dev/null && ! as_nobody head -c 1 /dev/shm/iceoryx_mgmt >/dev/null && ! as_nobody test -w /tmp/roudi'
+  else
+    echo "skip: another user's access (needs root and setpriv to run a check as nobody)"
+  fi
   run_pair shm
   check "over shared memory too" 'diff "$tmp/one.events" "$tmp/shm.events"' || { diff "$tmp/one.events" "$tmp/shm.events"; tail -4 "$tmp/shm_robot.txt"; grep -i -E "warn|error|health" "$tmp/shm_robot.txt" "$tmp/shm_kinect.txt" | head; }
   check "the report says the crossing topics went by shared memory" 'grep -q "\"transport\": \"dds shared memory\"" "$tmp/shm_kinect.json"'
+else
+  echo "skip: iox-roudi is not installed (Debian's iceoryx): the shared-memory half did not run"
+  [ $fail -eq 0 ] && exit 77
 fi
 [ $fail -eq 0 ] || { echo "--- one process"; cat "$tmp/one.events"; echo "--- robot side (udp)"; cat "$tmp/udp.events"; tail -5 "$tmp/udp_robot.txt"; }
 exit $fail
