@@ -119,9 +119,10 @@ if command -v iox-roudi >/dev/null; then
   # And a process of another user (nobody, outside the group) can neither map them nor reach RouDi.
   if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
     as_nobody() { setpriv --reuid=65534 --regid=65534 --clear-groups "$@" 2>/dev/null; }
-    # (as_nobody reading /etc/passwd: the check itself runs as nobody, and fails for the segments)
+    # (the segments and the socket exist, and nobody can read /etc/passwd: the check runs as nobody
+    # and fails for the segments themselves)
     check "a process of another user cannot read the segments or reach RouDi's socket" \
-      'as_nobody test -r /etc/passwd && ! as_nobody head -c 1 "/dev/shm/$group" >/dev/null && ! as_nobody head -c 1 /dev/shm/iceoryx_mgmt >/dev/null && ! as_nobody test -w /tmp/roudi'
+      '[ -e "/dev/shm/$group" ] && [ -S /tmp/roudi ] && as_nobody test -r /etc/passwd && ! as_nobody head -c 1 "/dev/shm/$group" >/dev/null && ! as_nobody head -c 1 /dev/shm/iceoryx_mgmt >/dev/null && ! as_nobody test -w /tmp/roudi'
   else
     echo "skip: another user's access (needs root and setpriv to run a check as nobody)"
   fi
