@@ -165,6 +165,9 @@ Status WritePopulation(const std::string& path, const Population& p) {
 }
 
 namespace {
+// The arm's segments as fractions of the stature (Drillis & Contini).
+constexpr float kUpperArm = 0.186f, kForearm = 0.146f, kHand = 0.05f;
+
 // A bent-elbow wave's upper arm and forearm directions (`out` +1 for the right arm, -1 for the
 // left) at `swing` radians of the forearm from its centre, the whole arm turned about the forward
 // axis by `rock` radians per radian of the forearm's swing, in the same direction.
@@ -202,12 +205,11 @@ float RockFor(float upper, float reach, float swing, double hand_m) {
 
 BodySim::BodySim(const Person& p, std::vector<Gesture> screenplay, uint64_t seed, const Defaults& d)
     : p_(p), d_(d), rng_(seed), style_rng_(seed ^ 0x5DEECE66Dull) {
-  // The same proportions as At()'s.
   const float H = p_.height_m;
-  rock_ =
-      d_.wave_style == WaveStyle::kBentElbow
-          ? RockFor(0.186f * H, 0.196f * H, static_cast<float>(d_.wave_swing_rad), d_.wave_hand_m)
-          : 0.0f;
+  rock_ = d_.wave_style == WaveStyle::kBentElbow
+              ? RockFor(kUpperArm * H, (kForearm + kHand) * H,
+                        static_cast<float>(d_.wave_swing_rad), d_.wave_hand_m)
+              : 0.0f;
   for (auto& n : noise_) n.setZero();  // Eigen does not initialise
   for (auto& n : truth_) n.setZero();
   for (auto& g : screenplay) play_.push_back(Instantiate(g));
@@ -290,7 +292,7 @@ ingest::BodySample BodySim::At(double t) {
   const Eigen::Vector3f shoulder[2] = {at(-0.13f * H, 0.818f * H), at(0.13f * H, 0.818f * H)};
   j[Joint::kShoulderLeft] = shoulder[0];
   j[Joint::kShoulderRight] = shoulder[1];
-  const float upper = 0.186f * H, fore = 0.146f * H, hand_len = 0.05f * H;
+  const float upper = kUpperArm * H, fore = kForearm * H, hand_len = kHand * H;
 
   // Arms at rest, hanging slightly outwards; gestures blend in.
   Eigen::Vector3f upper_dir[2] = {Eigen::Vector3f(-0.1f, -1, 0).normalized(),
