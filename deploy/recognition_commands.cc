@@ -78,7 +78,8 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
                       {"arc_dominance", p.wave.swings.arc_dominance},
                       {"sweep_min_height_m", p.wave.swings.sweep_min_height_m},
                       {"sweep_dominance", p.wave.swings.sweep_dominance},
-                      {"odd_swings", p.wave.swings.odd_swings}};
+                      {"odd_swings", p.wave.swings.odd_swings},
+                      {"retrace", p.wave.swings.retrace}};
   return {{"wave", wave},
           {"face",
            {{"method", p.face.method},
@@ -182,6 +183,22 @@ nlohmann::json DatasetsJson(const eval::EvalReport& r) {
                           {"per_minute", Num(d.FalseAlarmsPerMinute())}};
     j[d.dataset] = dj;
   }
+  return j;
+}
+
+// The sequences with false alarms in them, each with its minutes of other activity: where a
+// recogniser fires on something else (for train, the LOSOCV folds' detections).
+nlohmann::json FalseAlarmSequencesJson(const eval::EvalReport& r) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const eval::FalseAlarmRow& row : r.false_alarms)
+    if (row.count[0] + row.count[1] + row.count[2] > 0)
+      j.push_back({{"dataset", row.dataset},
+                   {"subject", row.subject},
+                   {"sequence", row.sequence},
+                   {"minutes", row.minutes},
+                   {"wave", row.count[0]},
+                   {"nod", row.count[1]},
+                   {"negate", row.count[2]}});
   return j;
 }
 
@@ -339,6 +356,7 @@ int Train(const TrainArgs& a) {
     if (!res.folds.empty()) {
       j["gestures"] = ReportJson(res.losocv);
       j["datasets"] = DatasetsJson(res.losocv);
+      j["false_alarm_sequences"] = FalseAlarmSequencesJson(res.losocv);
     }
     if (!WriteJson(a.json, j)) return 1;
   }
@@ -372,9 +390,13 @@ int Eval(const EvalArgs& a) {
   PrintReport(r, fmt::format("eval of {} on {} sequences:", a.params, seqs.size()).c_str());
   if (!a.plots.empty() && !WritePlots(a.plots, r, "eval")) return 1;
   if (!a.json.empty()) {
-    nlohmann::json j{{"command", "eval"},           {"data", a.data},
-                     {"params", a.params},          {"gestures", ReportJson(r)},
-                     {"datasets", DatasetsJson(r)}, {"events", events},
+    nlohmann::json j{{"command", "eval"},
+                     {"data", a.data},
+                     {"params", a.params},
+                     {"gestures", ReportJson(r)},
+                     {"datasets", DatasetsJson(r)},
+                     {"events", events},
+                     {"false_alarm_sequences", FalseAlarmSequencesJson(r)},
                      {"warnings", warnings}};
     if (!WriteJson(a.json, j)) return 1;
   }

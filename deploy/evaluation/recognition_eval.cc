@@ -231,7 +231,9 @@ Grid PaperGrid() {
   // 1.5, forward dominance 0, swings of 30 frames).
   g.wave_amplitude_m = Range(0.08f, 0.28f, 0.04f);
   g.wave_min_swings = {2};
-  g.wave_max_swing_frames = {45, 60, 75, 90};
+  // 75 and 90 frames were chosen by no fold of 25 (2026-12-16 to 18) and were dropped for the
+  // retrace test's range: the slow whole-arm circles they were meant for are lost either way.
+  g.wave_max_swing_frames = {45, 60};
   g.wave_min_height_m = Range(-0.2f, 0.0f, 0.1f);
   g.wave_dominance = {0.5f, 1.0f};
   g.wave_arc_min_height_m = {0.3f};
@@ -244,6 +246,10 @@ Grid PaperGrid() {
   g.wave_sweep_dominance = {0.0f, 3.0f};  // 0: no sweeps (then the height is not varied)
   g.wave_sweep_min_height_m = {-0.35f, -0.45f};
   g.wave_odd_swings = {1};
+  // The retrace test (wave_swings.h): a drawn X, a catch or a throw goes out along one path and
+  // back along another, 0.15-0.3 of its sideways travel from it on average in MSR Action3D; a
+  // wave's swings retrace each other within about 0.1. 0 (no test) stays selectable (--grid).
+  g.wave_retrace = {0.15f, 0.2f, 0.25f};
   return g;
 }
 
@@ -332,6 +338,8 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     g->wave_sweep_min_height_m = values;
   else if (name == "wave_odd_swings")
     g->wave_odd_swings = ints();
+  else if (name == "wave_retrace")
+    g->wave_retrace = values;
   else
     return InvalidArgument(
         fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, "
@@ -359,7 +367,7 @@ size_t GridSize(const Grid& g) {
          g.wave_amplitude_m.size() * g.wave_min_swings.size() * g.wave_max_swing_frames.size() *
              g.wave_min_height_m.size() * g.wave_dominance.size() * g.wave_arc_min_height_m.size() *
              g.wave_forward_dominance.size() * g.wave_arc_dominance.size() * sweeps *
-             g.wave_odd_swings.size() +
+             g.wave_odd_swings.size() * g.wave_retrace.size() +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size();
 }
 
@@ -708,7 +716,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       g.wave_amplitude_m.size(),       g.wave_min_swings.size(),    g.wave_max_swing_frames.size(),
       g.wave_min_height_m.size(),      g.wave_dominance.size(),     g.wave_arc_min_height_m.size(),
       g.wave_forward_dominance.size(), g.wave_arc_dominance.size(), sweeps.size(),
-      g.wave_odd_swings.size()};
+      g.wave_odd_swings.size(),        g.wave_retrace.size()};
   if (opt.wave_method != "dtw") {
     for (float a : g.wave_amplitude_m)
       for (int n : g.wave_min_swings)
@@ -720,7 +728,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
                   for (float ad : g.wave_arc_dominance)
                     for (auto [sd, sh] : sweeps)
                       for (int odd : g.wave_odd_swings)
-                        hand.push_back({a, n, mf, h, dom, mh, fd, ad, sh, sd, odd});
+                        for (float rt : g.wave_retrace)
+                          hand.push_back({a, n, mf, h, dom, mh, fd, ad, sh, sd, odd, rt});
     say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(),
                     seqs.size()));
     hand_t = Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {

@@ -14,6 +14,7 @@ void WaveSwings::EndRun(std::vector<Event>* out) {
   }
   recognized_ = false;
   swings_ = 0;
+  path_.clear();
   odd_ = 0;
   travel_sum_ = 0;
 }
@@ -53,6 +54,42 @@ bool WaveSwings::SwingCounts(size_t from, size_t to, float* travel) const {
   if (hmean >= p_.min_height_m && *travel >= p_.dominance * rise) return true;  // held up
   return p_.sweep_dominance > 0 && hmin >= p_.sweep_min_height_m &&
          *travel >= p_.sweep_dominance * rise;  // a sweep
+}
+
+// buf_[0..extreme_] is a swing that counts: one more in the current run (the first of a new one
+// when none runs), announced as a wave at the min_swings-th.
+void WaveSwings::CountSwing(float travel, int64_t index, std::vector<Event>* out) {
+  if (swings_ == 0) {
+    run_begin_ = buf_[0].index;
+    travel_sum_ = 0;
+  }
+  ++swings_;
+  travel_sum_ += travel;
+  last_turn_ = last_good_turn_ = buf_[extreme_].index;
+  odd_ = 0;
+  path_.clear();
+  for (size_t k = 0; k <= extreme_; ++k) path_.emplace_back(buf_[k].x, buf_[k].h);
+  confidence_ =
+      std::clamp(1.0f - p_.amplitude_m * static_cast<float>(swings_) / travel_sum_, 0.0f, 1.0f);
+  if (!recognized_ && swings_ >= p_.min_swings) {
+    recognized_ = true;
+    begin_ = run_begin_;
+    if (raised_since_ >= 0 && raised_since_ < begin_)
+      begin_ = std::max(raised_since_, run_begin_ - p_.max_swing_frames);
+    out->push_back({Event::Type::kRecognized, begin_, index, confidence_});
+  }
+}
+
+float WaveSwings::PathDistance(size_t from, size_t to) const {
+  if (path_.empty()) return 0;
+  double sum = 0;
+  for (size_t k = from; k <= to; ++k) {
+    const Eigen::Vector2f p(buf_[k].x, buf_[k].h);
+    float best = std::numeric_limits<float>::infinity();
+    for (const Eigen::Vector2f& q : path_) best = std::min(best, (p - q).squaredNorm());
+    sum += std::sqrt(best);
+  }
+  return static_cast<float>(sum / static_cast<double>(to - from + 1));
 }
 
 void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
@@ -119,24 +156,13 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
   } else if (std::fabs(pt.x - buf_[extreme_].x) >= p_.amplitude_m) {
     // Came back by the amplitude: the extreme was a turning point, ending one swing.
     float travel = 0;
-    if (SwingCounts(0, extreme_, &travel)) {
-      if (swings_ == 0) {
-        run_begin_ = buf_[0].index;
-        travel_sum_ = 0;
-      }
-      ++swings_;
-      travel_sum_ += travel;
-      last_turn_ = last_good_turn_ = buf_[extreme_].index;
-      odd_ = 0;
-      confidence_ =
-          std::clamp(1.0f - p_.amplitude_m * static_cast<float>(swings_) / travel_sum_, 0.0f, 1.0f);
-      if (!recognized_ && swings_ >= p_.min_swings) {
-        recognized_ = true;
-        begin_ = run_begin_;
-        if (raised_since_ >= 0 && raised_since_ < begin_)
-          begin_ = std::max(raised_since_, run_begin_ - p_.max_swing_frames);
-        out->push_back({Event::Type::kRecognized, begin_, index, confidence_});
-      }
+    bool counts = SwingCounts(0, extreme_, &travel);
+    // A swing that does not go back along the last one's path starts a new run of its own.
+    const bool restart =
+        counts && swings_ > 0 && p_.retrace > 0 && PathDistance(0, extreme_) > p_.retrace * travel;
+    if (restart) counts = false;
+    if (counts) {
+      CountSwing(travel, index, out);
     } else if (recognized_ && odd_ < p_.odd_swings) {
       // A wave already announced goes on through an odd swing (too far forward, too low, too
       // slow): people's swings are not all alike. One ended the first wave of hr2i_extras'
@@ -145,6 +171,7 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
       last_turn_ = buf_[extreme_].index;
     } else {
       EndRun(out);
+      if (restart) CountSwing(travel, index, out);
     }
     buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(extreme_));
     extreme_ = buf_.size() - 1;

@@ -42,6 +42,12 @@
 //    When the other hand mirrors the swing (moves the other way sideways, at least half as far),
 //    only an arc counts: two arms swinging in and out together are a two-handed wave when the
 //    hands go up over the head and a clap when they stay in front of the chest or the shoulders.
+//  - Each swing after the first of a run must go back along the path of the swing before it (the
+//    last that counted): the mean distance of its frames from that path at most `retrace` times
+//    its sideways travel (0: no such test). A wave is an oscillation, the hand going to and fro
+//    along one arc; the strokes of a drawn X or tick, a catch and the back-swing of a throw or a
+//    tennis swing go one way along one path and come back along another. A swing that fails this
+//    test and passes the others starts a new run: it may be the first swing of a wave.
 //  - Once the wave is announced, up to `odd_swings` swings in a row that do not count do not end
 //    it (they do not count either, and the wave reported ends at the last swing that did).
 //  - `min_swings` counting swings in a row are a wave, announced at once: at the end of the
@@ -71,7 +77,8 @@ struct WaveSwingParams {
   float arc_dominance = 0.0f;  // 0: any arc counts (the recogniser before it existed)
   float sweep_min_height_m = -0.35f;
   float sweep_dominance = 0.0f;  // 0: no sweeps
-  int odd_swings = 0;  // once recognised, this many odd swings in a row do not end the wave
+  int odd_swings = 0;    // once recognised, this many odd swings in a row do not end the wave
+  float retrace = 0.0f;  // 0: off; else the largest mean path distance / sideways travel
 };
 
 class WaveSwings {
@@ -100,6 +107,9 @@ class WaveSwings {
   };
   void EndRun(std::vector<Event>* out);
   bool SwingCounts(size_t from, size_t to, float* travel) const;
+  float PathDistance(size_t from, size_t to) const;
+  void CountSwing(float travel, int64_t index,
+                  std::vector<Event>* out);  // mean distance from path_ of buf_[from..to]
   WaveSwingParams p_;
   int64_t last_index_ = -1;
   int direction_ = 0;       // +1 x rising, -1 falling, 0 before the first turning point
@@ -110,10 +120,11 @@ class WaveSwings {
   int swings_ = 0;
   float travel_sum_ = 0;
   int64_t run_begin_ = 0, last_turn_ = 0;
-  int64_t last_good_turn_ = 0;  // the last turning point of a swing that counted
-  int odd_ = 0;                 // odd swings since it
-  int64_t raised_since_ = -1;   // first frame of the current stretch with the hand raised
-  int64_t raised_until_ = -1;   // last frame with the hand raised
+  int64_t last_good_turn_ = 0;         // the last turning point of a swing that counted
+  std::vector<Eigen::Vector2f> path_;  // the hand's path (x, h) over that swing
+  int odd_ = 0;                        // odd swings since it
+  int64_t raised_since_ = -1;          // first frame of the current stretch with the hand raised
+  int64_t raised_until_ = -1;          // last frame with the hand raised
   bool recognized_ = false;
   int64_t begin_ = 0;  // of the wave recognised
   float confidence_ = 0;

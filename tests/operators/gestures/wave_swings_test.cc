@@ -8,6 +8,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
+#include <memory>
+#include <random>
 
 #include "deploy/evaluation/recognition_eval.h"
 #include "operators/datasets/datasets.h"
@@ -190,6 +192,61 @@ TEST(WaveSwings, AnArcMustGoSidewaysMoreThanUpAndDown) {
   EXPECT_TRUE(Recognised(Waves(p, StraightArm(36, 30, 150), Rest(), 200))) << "straight arm";
   EXPECT_TRUE(Recognised(Waves(p, Arc(1, 60, 30, 210), Arc(-1, 60, 30, 210), 260)))
       << "two-handed arcs";
+}
+
+// A wide X drawn in the air, as MSR Action3D's a07 s02 e02 draws it: 0.9 m from side to side and
+// 0.45 m up and down, so that each stroke passes the arc's dominance test. One swing goes up on
+// the left and down the diagonal to the lower right, the next up on the right and down the other
+// diagonal: two paths, crossing in the middle.
+HandPath WideX(int stroke, int from, int to) {
+  return [=](int i) {
+    if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
+    const int k = (i - from) % (4 * stroke);
+    const float t = static_cast<float>(k % stroke) / stroke;
+    const Eigen::Vector3f tl(-0.45f, 0.45f, -0.3f), br(0.45f, 0.0f, -0.3f), tr(0.45f, 0.45f, -0.3f),
+        bl(-0.45f, 0.0f, -0.3f);
+    if (k < stroke) return Eigen::Vector3f(tl + t * (br - tl));
+    if (k < 2 * stroke) return Eigen::Vector3f(br + t * (tr - br));
+    if (k < 3 * stroke) return Eigen::Vector3f(tr + t * (bl - tr));
+    return Eigen::Vector3f(bl + t * (tl - bl));
+  };
+}
+
+// The same hand path with the jitter of a Kinect joint (±2 cm, uniform, per frame and axis).
+HandPath Jittered(HandPath path, unsigned seed) {
+  auto rng = std::make_shared<std::mt19937>(seed);
+  auto noise = std::make_shared<std::vector<Eigen::Vector3f>>();
+  return [=](int i) {
+    std::uniform_real_distribution<float> u(-0.02f, 0.02f);
+    while (static_cast<int>(noise->size()) <= i) noise->emplace_back(u(*rng), u(*rng), u(*rng));
+    return Eigen::Vector3f(path(i) + (*noise)[i]);
+  };
+}
+
+TEST(WaveSwings, ASwingMustGoBackAlongThePathOfTheOneBefore) {
+  WaveSwingParams p = Params();
+  p.amplitude_m = 0.2f;
+  p.max_swing_frames = 60;
+  p.arc_dominance = 1.0f;
+  EXPECT_TRUE(Recognised(Waves(p, WideX(10, 30, 230), Rest(), 280)))
+      << "a wide X's strokes pass every test of their shape";
+  p.retrace = 0.15f;
+  EXPECT_FALSE(Recognised(Waves(p, WideX(10, 30, 230), Rest(), 280)))
+      << "and do not go back along each other's path";
+  // Every style of wave goes to and fro along one path, jitter and all.
+  p.amplitude_m = 0.12f;
+  p.arc_dominance = 0.0f;
+  for (unsigned seed : {1u, 2u, 3u}) {
+    EXPECT_TRUE(Recognised(Waves(p, Jittered(BentElbow(0.15f, 30, 30, 150), seed), Rest(), 200)))
+        << "bent elbow, seed " << seed;
+    EXPECT_TRUE(Recognised(Waves(p, Jittered(StraightArm(36, 30, 150), seed), Rest(), 200)))
+        << "straight arm, seed " << seed;
+    EXPECT_TRUE(Recognised(Waves(p, Jittered(Arc(1, 60, 30, 210), seed),
+                                 Jittered(Arc(-1, 60, 30, 210), seed + 10), 260)))
+        << "two-handed arcs, seed " << seed;
+    EXPECT_TRUE(Recognised(Waves(p, Jittered(BentElbow(0.15f, 80, 30, 300), seed), Rest(), 350)))
+        << "slow, seed " << seed;
+  }
 }
 
 TEST(WaveSwings, ASweepAcrossTheChestCountsOnlyWhenSweepsAreOn) {
@@ -404,19 +461,26 @@ TEST(WaveSwingsOnRecordings, MsrActionWavesOfEveryStyleAndNotClapsOrThrows) {
   const Hits horizontal = WavesIn(dir, [](const auto& s) { return Action(s, "a02_"); });
   const Hits two = WavesIn(dir, [](const auto& s) { return Action(s, "a11_"); });
   const Hits clap = WavesIn(dir, [](const auto& s) { return Action(s, "a10_"); });
+  const Hits drawn = WavesIn(dir, [](const auto& s) {
+    return Action(s, "a07_") || Action(s, "a08_") || Action(s, "a09_");
+  });
+  const Hits catches = WavesIn(dir, [](const auto& s) { return Action(s, "a04_"); });
   const Hits throws =
       WavesIn(dir, [](const auto& s) { return Action(s, "a06_") || Action(s, "a20_"); });
   ASSERT_EQ(high.total, 21);
   ASSERT_EQ(two.total, 21);
-  // The shipped parameters reach 19 / 19 / 21 of 21 and fire on 0 claps and 2 throws
-  // (docs/results.md); the floors leave a margin of about one clip so that a regression shows. The
+  // The shipped parameters reach 19 / 19 / 21 of 21 and fire on 0 claps, 1 throw, no drawn X,
+  // tick or circle and no catch (docs/results.md; 2 throws, 6 drawings and 2 catches before the
+  // retrace test); the floors leave a margin of about one clip so that a regression shows. The
   // horizontal arm wave (an outstretched arm sweeping at or below shoulder height) was found in
   // 4 of 21 in each frame's own body axes, before their median (features::BodyAxesMedian).
   EXPECT_GE(high.hit, 17) << "high arm wave (straight arm)";
   EXPECT_GE(horizontal.hit, 17) << "horizontal arm wave";
   EXPECT_GE(two.hit, 19) << "two hand wave";
   EXPECT_LE(clap.hit, 1) << "hand clap, of " << clap.total;
-  EXPECT_LE(throws.hit, 4) << "high throw, pick up & throw, of " << throws.total;
+  EXPECT_LE(throws.hit, 2) << "high throw, pick up & throw, of " << throws.total;
+  EXPECT_LE(drawn.hit, 1) << "draw x, draw tick, draw circle, of " << drawn.total;
+  EXPECT_LE(catches.hit, 1) << "hand catch, of " << catches.total;
 }
 
 TEST(WaveSwingsOnRecordings, UtKinectTwoHandedWavesAndNotItsClapsOrThrows) {
