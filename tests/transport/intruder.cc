@@ -1,7 +1,8 @@
 // A stranger on the robot's DDS domain (security_test.sh): a plain participant, no credentials,
 // that knows the system's name and topic and commands the robot to drive to (1.23, 0, 1.77) every
 // 100 ms, in both envelopes (the fixed one of one host, the variable one between hosts).
-//   intruder DOMAIN SYSTEM ADDRESS SECONDS
+//   intruder DOMAIN SYSTEM ADDRESS SECONDS [PEER...]
+// ADDRESS is its own interface's; it looks for the system at the PEERs (default: ADDRESS).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -12,8 +13,8 @@
 #include "messages/messages.h"
 
 int main(int argc, char** argv) {
-  if (argc != 5) {
-    std::fprintf(stderr, "usage: intruder DOMAIN SYSTEM ADDRESS SECONDS\n");
+  if (argc < 5) {
+    std::fprintf(stderr, "usage: intruder DOMAIN SYSTEM ADDRESS SECONDS [PEER...]\n");
     return 2;
   }
   namespace dds = deixis::graph::dds;
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   o.system = argv[2];
   o.address = argv[3];
   o.peers = {argv[3]};
+  for (int k = 5; k < argc; ++k) o.peers.push_back(argv[k]);
   o.shared_memory = false;
   std::unique_ptr<dds::Participant> p;
   if (auto st = dds::Participant::Create(o, &p, nullptr); !st.ok()) {

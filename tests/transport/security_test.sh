@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# DDS Security (ctest -R security): a robot no stranger can drive. The short simulated user test
-# on two "hosts" of this machine (kinect-laptop and robot-laptop, both on loopback), with the keys
-# `deixis keys` makes; the robot laptop runs the dialogue in one process and the actuation in
-# another (`base`), so that robot.commands crosses DDS. A stranger's plain DDS participant on the
-# same domain, which knows the system's name and topic, commands DriveTo (1.23, 0, 1.77) every
+# DDS Security (ctest -R security, as root): a robot no stranger can drive. The short simulated
+# user test on two hosts: two network namespaces joined by a veth pair (kinect-laptop 10.78.0.1,
+# robot-laptop 10.78.0.2, as in the two-host test), with the keys `deixis keys` makes; the robot
+# laptop runs the dialogue in one process and the actuation in another (`base`), so that
+# robot.commands crosses DDS on that host too. A stranger's plain DDS participant on the kinect
+# laptop's network, which knows the system's name and topic, commands DriveTo (1.23, 0, 1.77) every
 # 100 ms:
 #  - without security the robot side executes it (so the stranger is real: the check below would
 #    otherwise compare nothing);
@@ -20,14 +21,30 @@ check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
 command -v openssl >/dev/null || { echo "skip: needs the openssl command (Debian: openssl)"; exit 77; }
 ls /usr/lib/*/libddsc0debian/libdds_security_auth.so >/dev/null 2>&1 \
   || { echo "skip: Cyclone DDS's security plugins are not installed (Debian: libddsc0debian)"; exit 77; }
+command -v ip >/dev/null || { echo "skip: needs ip (iproute2)"; exit 77; }
+n="s$$"
+A=10.78.0.1; B=10.78.0.2
+netns_cleanup() { ip netns del "a$n" 2>/dev/null; ip netns del "b$n" 2>/dev/null; }
+if ! { ip netns add "a$n" && ip netns add "b$n" && ip link add "va$n" type veth peer name "vb$n" &&
+       ip link set "va$n" netns "a$n" && ip link set "vb$n" netns "b$n" &&
+       ip -n "a$n" addr add $A/24 dev "va$n" && ip -n "b$n" addr add $B/24 dev "vb$n" &&
+       ip -n "a$n" link set "va$n" up && ip -n "b$n" link set "vb$n" up &&
+       ip -n "a$n" link set lo up && ip -n "b$n" link set lo up; } 2>"$tmp/ns.err"; then
+  netns_cleanup
+  echo "skip: cannot make network namespaces here: $(cat "$tmp/ns.err")"
+  exit 77
+fi
+cleanup() { jobs -p | xargs -r kill 2>/dev/null; wait 2>/dev/null; netns_cleanup; rm -rf "$tmp"; }
+on_a() { ip netns exec "a$n" "$@"; }  # the kinect laptop (and the stranger on its network)
+on_b() { ip netns exec "b$n" "$@"; }  # the robot laptop
 
-profile() {  # name security-folder: the two-process short test on two hosts of this machine
+profile() {  # name security-folder: the two-process short test on the two hosts
   cat >"$tmp/$1.yaml" <<EOF
 extends: $src/tests/transport/two_short.yaml
 name: $1
 hosts:
-  kinect-laptop: {address: 127.0.0.1}
-  robot-laptop: {address: 127.0.0.1}
+  kinect-laptop: {address: $A}
+  robot-laptop: {address: $B}
 processes:
   kinect: {host: kinect-laptop}
   robot: {host: robot-laptop}
@@ -61,22 +78,22 @@ check "only the process that owns the dialogue may write robot.commands" \
 events "$tmp/one.txt" >"$tmp/one.events"
 
 # Without security: the stranger drives the robot.
-"$deixis" run "$tmp/open.yaml" --process base --duration 12 >"$tmp/open_base.txt" 2>&1 &
+on_b "$deixis" run "$tmp/open.yaml" --process base --duration 12 >"$tmp/open_base.txt" 2>&1 &
 bp=$!
 sleep 1
-"$intruder" 37 secure_short 127.0.0.1 9 >"$tmp/open_intruder.txt" 2>&1
+on_a "$intruder" 37 secure_short $A 9 $B >"$tmp/open_intruder.txt" 2>&1
 wait $bp
 check "without security a stranger's DriveTo reaches the robot" 'grep -q "robot: DriveTo to (1.23, 0.00, 1.77)" "$tmp/open_base.txt"'
 
 # With security: the stranger is not heard, the system's own processes are.
-"$deixis" run "$tmp/secure.yaml" --process base --duration 42 >"$tmp/base.txt" 2>&1 &
+on_b "$deixis" run "$tmp/secure.yaml" --process base --duration 42 >"$tmp/base.txt" 2>&1 &
 bp=$!
-"$deixis" run "$tmp/secure.yaml" --process robot --duration 40 >"$tmp/robot.txt" 2>&1 &
+on_b "$deixis" run "$tmp/secure.yaml" --process robot --duration 40 >"$tmp/robot.txt" 2>&1 &
 rp=$!
 sleep 1
-"$intruder" 37 secure_short 127.0.0.1 30 >"$tmp/intruder.txt" 2>&1 &
+on_a "$intruder" 37 secure_short $A 30 $B >"$tmp/intruder.txt" 2>&1 &
 ip=$!
-"$deixis" run "$tmp/secure.yaml" --process kinect --duration 30 >"$tmp/kinect.txt" 2>&1
+on_a "$deixis" run "$tmp/secure.yaml" --process kinect --duration 30 >"$tmp/kinect.txt" 2>&1
 wait $rp; wait $ip; wait $bp
 # The robot's commands as the base executed them, and the dialogue's decisions.
 { grep -E "robot: [A-Za-z]+" "$tmp/base.txt"; grep -E "decision:" "$tmp/robot.txt"; } | grep -v " done$" \
@@ -92,7 +109,7 @@ check "every process says its topics are authenticated and encrypted" \
 cp -r "$tmp/keys" "$tmp/bad"
 sed -i 's|<default>DENY</default>|<default>ALLOW</default>|' "$tmp/bad/permissions.p7s"
 profile tampered "$tmp/bad"
-timeout 30 "$deixis" run "$tmp/tampered.yaml" --process kinect --duration 10 >"$tmp/tampered.txt" 2>&1; rc=$?
+on_a timeout 30 "$deixis" run "$tmp/tampered.yaml" --process kinect --duration 10 >"$tmp/tampered.txt" 2>&1; rc=$?
 check "a tampered permissions file is refused at start with a clear error" \
   '[ $rc -eq 1 ] && grep -q "DDS Security refused this participant" "$tmp/tampered.txt"'
 cat "$tmp/tampered.txt" | head -3
