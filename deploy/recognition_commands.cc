@@ -79,7 +79,8 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
                       {"sweep_min_height_m", p.wave.swings.sweep_min_height_m},
                       {"sweep_dominance", p.wave.swings.sweep_dominance},
                       {"odd_swings", p.wave.swings.odd_swings},
-                      {"retrace", p.wave.swings.retrace}};
+                      {"retrace", p.wave.swings.retrace},
+                      {"continue_factor", p.wave.swings.continue_factor}};
   return {{"wave", wave},
           {"face",
            {{"method", p.face.method},

@@ -244,12 +244,18 @@ Grid PaperGrid() {
   g.wave_forward_dominance = {1.0f, 1.5f};
   g.wave_arc_dominance = {0.0f, 1.0f, 1.2f};
   g.wave_sweep_dominance = {0.0f, 3.0f};  // 0: no sweeps (then the height is not varied)
-  g.wave_sweep_min_height_m = {-0.35f, -0.45f};
+  // -0.45 was chosen by no fold of 25 (2026-12-16 to 18) and was dropped for the continuation's
+  // range.
+  g.wave_sweep_min_height_m = {-0.35f};
   g.wave_odd_swings = {1};
   // The retrace test (wave_swings.h): a drawn X, a catch or a throw goes out along one path and
   // back along another, 0.15-0.3 of its sideways travel from it on average in MSR Action3D; a
   // wave's swings retrace each other within about 0.1. 0 (no test) stays selectable (--grid).
-  g.wave_retrace = {0.15f, 0.2f, 0.25f};
+  // 0.25 was chosen by no fold (2026-12-18, with and without the continuation) and was dropped.
+  g.wave_retrace = {0.15f, 0.2f};
+  // A slower swing going on with a wave already announced (wave_swings.h): the same limit, or
+  // half as long again.
+  g.wave_continue_factor = {1.0f, 1.5f};
   return g;
 }
 
@@ -340,6 +346,8 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     g->wave_odd_swings = ints();
   else if (name == "wave_retrace")
     g->wave_retrace = values;
+  else if (name == "wave_continue_factor")
+    g->wave_continue_factor = values;
   else
     return InvalidArgument(
         fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, "
@@ -367,7 +375,7 @@ size_t GridSize(const Grid& g) {
          g.wave_amplitude_m.size() * g.wave_min_swings.size() * g.wave_max_swing_frames.size() *
              g.wave_min_height_m.size() * g.wave_dominance.size() * g.wave_arc_min_height_m.size() *
              g.wave_forward_dominance.size() * g.wave_arc_dominance.size() * sweeps *
-             g.wave_odd_swings.size() * g.wave_retrace.size() +
+             g.wave_odd_swings.size() * g.wave_retrace.size() * g.wave_continue_factor.size() +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size();
 }
 
@@ -716,7 +724,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       g.wave_amplitude_m.size(),       g.wave_min_swings.size(),    g.wave_max_swing_frames.size(),
       g.wave_min_height_m.size(),      g.wave_dominance.size(),     g.wave_arc_min_height_m.size(),
       g.wave_forward_dominance.size(), g.wave_arc_dominance.size(), sweeps.size(),
-      g.wave_odd_swings.size(),        g.wave_retrace.size()};
+      g.wave_odd_swings.size(),        g.wave_retrace.size(),       g.wave_continue_factor.size()};
   if (opt.wave_method != "dtw") {
     for (float a : g.wave_amplitude_m)
       for (int n : g.wave_min_swings)
@@ -729,7 +737,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
                     for (auto [sd, sh] : sweeps)
                       for (int odd : g.wave_odd_swings)
                         for (float rt : g.wave_retrace)
-                          hand.push_back({a, n, mf, h, dom, mh, fd, ad, sh, sd, odd, rt});
+                          for (float cf : g.wave_continue_factor)
+                            hand.push_back({a, n, mf, h, dom, mh, fd, ad, sh, sd, odd, rt, cf});
     say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(),
                     seqs.size()));
     hand_t = Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {

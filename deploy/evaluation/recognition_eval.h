@@ -70,7 +70,7 @@ struct Grid {
   // wave method "swings" (wave_swings.h)
   std::vector<float> wave_amplitude_m, wave_min_height_m, wave_dominance, wave_arc_min_height_m,
       wave_forward_dominance, wave_arc_dominance, wave_sweep_min_height_m, wave_sweep_dominance,
-      wave_retrace;
+      wave_retrace, wave_continue_factor;
   std::vector<int> wave_min_swings, wave_max_swing_frames, wave_odd_swings;
 };
 // The ranges of paper 3.1.1 (T_d: its "step 0.5" is read as 0.05; F_p, not given, 5..30 step 5),

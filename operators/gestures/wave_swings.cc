@@ -30,7 +30,7 @@ void WaveSwings::Flush(std::vector<Event>* out) {
 bool WaveSwings::SwingCounts(size_t from, size_t to, float* travel) const {
   const Point &a = buf_[from], &b = buf_[to];
   *travel = std::fabs(b.x - a.x);
-  if (b.index - a.index > p_.max_swing_frames) return false;
+  if (b.index - a.index > Limit()) return false;
   float hmin = a.h, hmax = a.h, zmin = a.z, zmax = a.z, hsum = 0;
   for (size_t k = from; k <= to; ++k) {
     hsum += buf_[k].h;
@@ -118,8 +118,8 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
   // than max_swing_frames from the last turning point), or nothing has turned for twice that (the
   // hand held still). Not at max_swing_frames itself: a turning point is only known some frames
   // after it, when the hand has come back by the amplitude.
-  if (swings_ > 0 && (index - last_turn_ > 2 * p_.max_swing_frames ||
-                      (direction_ != 0 && buf_[extreme_].index - last_turn_ > p_.max_swing_frames)))
+  if (swings_ > 0 && (index - last_turn_ > 2 * Limit() ||
+                      (direction_ != 0 && buf_[extreme_].index - last_turn_ > Limit())))
     EndRun(out);
 
   if (direction_ == 0) {
@@ -179,7 +179,7 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
   }
   // A swing still going after twice the longest: start looking for a first turning point afresh
   // (bounds the buffer).
-  if (index - buf_[0].index > 2 * p_.max_swing_frames) {
+  if (index - buf_[0].index > 2 * Limit()) {
     EndRun(out);
     direction_ = 0;
   }

@@ -48,6 +48,9 @@
 //    along one arc; the strokes of a drawn X or tick, a catch and the back-swing of a throw or a
 //    tennis swing go one way along one path and come back along another. A swing that fails this
 //    test and passes the others starts a new run: it may be the first swing of a wave.
+//  - Once the wave is announced, a swing may last `continue_factor` times `max_swing_frames`:
+//    people slow down as they go on waving (UTKinect's whole-arm waves: 1.5-2.3 s a half swing
+//    after the first two), and the announcement is the only decision that false alarms depend on.
 //  - Once the wave is announced, up to `odd_swings` swings in a row that do not count do not end
 //    it (they do not count either, and the wave reported ends at the last swing that did).
 //  - `min_swings` counting swings in a row are a wave, announced at once: at the end of the
@@ -61,6 +64,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -79,6 +83,7 @@ struct WaveSwingParams {
   float sweep_dominance = 0.0f;  // 0: no sweeps
   int odd_swings = 0;    // once recognised, this many odd swings in a row do not end the wave
   float retrace = 0.0f;  // 0: off; else the largest mean path distance / sideways travel
+  float continue_factor = 1.0f;  // once announced, swings up to this times max_swing_frames count
 };
 
 class WaveSwings {
@@ -106,6 +111,12 @@ class WaveSwings {
     float ox;  // the other hand's x (NaN when not tracked)
   };
   void EndRun(std::vector<Event>* out);
+  // The longest swing that counts: max_swing_frames, and continue_factor times that once the wave
+  // is announced.
+  int Limit() const {
+    return recognized_ ? static_cast<int>(std::lround(p_.max_swing_frames * p_.continue_factor))
+                       : p_.max_swing_frames;
+  }
   bool SwingCounts(size_t from, size_t to, float* travel) const;
   float PathDistance(size_t from, size_t to) const;
   void CountSwing(float travel, int64_t index,

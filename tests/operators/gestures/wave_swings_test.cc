@@ -393,6 +393,34 @@ TEST(WaveSwings, AnAnnouncedWaveGoesOnThroughOneOddSwing) {
   EXPECT_EQ(cut.size(), 2u) << "without: the odd swing cuts it in two";
 }
 
+TEST(WaveSwings, AnAnnouncedWaveGoesOnAtTheWaversSlowerPace) {
+  // Two brisk swings of 20 frames, then five slow ones of 55: longer than the 45 frames a swing
+  // may last before the wave is announced (UTKinect's whole-arm waves slow down as they go on).
+  auto path = [](int i) {
+    constexpr int kBrisk = 20, kSlow = 55, kStart = 30, kSlowFrom = kStart + 2 * kBrisk;
+    if (i < kStart || i >= kSlowFrom + 5 * kSlow) return Eigen::Vector3f(0, -0.6f, 0);
+    // Turning points at the ends of each swing: x = 0.15 -/+ 0.2.
+    const float phase = i < kSlowFrom ? static_cast<float>(i - kStart) / kBrisk
+                                      : 2.0f + static_cast<float>(i - kSlowFrom) / kSlow;
+    return Eigen::Vector3f(0.15f - 0.2f * std::cos(kPi * phase), 0.25f, -0.1f);
+  };
+  WaveSwingParams p = Params();
+  auto ended = [&](const WaveSwingParams& q) {
+    std::vector<WaveSwings::Event> out;
+    for (const auto& e : Waves(q, path, Rest(), 450))
+      if (e.type == WaveSwings::Event::Type::kEnded) out.push_back(e);
+    return out;
+  };
+  const auto cut = ended(p);
+  p.continue_factor = 1.5f;
+  const auto whole = ended(p);
+  ASSERT_EQ(cut.size(), 1u);
+  ASSERT_EQ(whole.size(), 1u);
+  EXPECT_LT(cut[0].end, 30 + 2 * 20 + 2 * 55) << "the same limit: cut after the brisk swings";
+  EXPECT_GE(whole[0].end, 30 + 2 * 20 + 4 * 55) << "half as long again: the whole waving";
+  EXPECT_EQ(whole[0].begin, cut[0].begin);
+}
+
 TEST(WaveSwings, AnnouncedWithinTwoSwingsAndReportsTheWholeWaving) {
   const auto ev = Waves(Params(), BentElbow(0.15f, 30, 30, 150), Rest(), 200);
   ASSERT_EQ(ev.size(), 2u);
@@ -505,10 +533,10 @@ TEST(WaveSwingsOnRecordings, UtKinectTwoHandedWavesAndNotItsClapsOrThrows) {
     false_alarms += fa[0];
     other += static_cast<int>(s.other_activity.size());
   }
-  // The shipped parameters find 11 of 14 (at overlap 0.4; 14 with the parameters before the
-  // median body axes, which missed 17 of MSR Action3D's 21 horizontal waves) and fire during one
-  // of the others.
-  EXPECT_GE(found, 10) << "of 14 waveHands";
+  // The shipped parameters find 13 of 14 (at overlap 0.4; 11 before a wave went on at the
+  // waver's slower pace, continue_factor: it was cut after its first two or three swings) and
+  // fire during none of the others.
+  EXPECT_GE(found, 12) << "of 14 waveHands";
   EXPECT_LE(false_alarms, 2) << "waves among " << other << " other actions";
 }
 

@@ -1,0 +1,22 @@
+# deixis gesture parameters and reference models, written by `deixis train`
+provenance: deixis train --data ../shared/data/hr2i_hupba ../shared/data/utkinect_action3d ../shared/data/msr_action3d ../shared/data/hr2i_extras/TestSequence (453 sequences), models from ../shared/data/hr2i_extras
+max_gap_frames: 15
+merge_gap_frames: 10
+wave:
+  mu: 3
+  alpha: 0.5
+  normalize: false
+  method: swings
+  swings: {amplitude_m: 0.279999971, min_swings: 2, max_swing_frames: 90, min_height_m: 0, dominance: 1, arc_min_height_m: 0.300000012, forward_dominance: 1, arc_dominance: 0, sweep_min_height_m: -0.349999994, sweep_dominance: 3, odd_swings: 1, retrace: 0.150000006}
+  source: {path: ../../../shared/data/hr2i_extras/HelloModel/HelloModel.csv, begin: 0, end: 0}
+face: {method: swings, every_f: 4, threshold_deg: 10}
+nod:
+  mu: 7
+  swings: {amplitude_deg: 2, min_swings: 2, max_swing_frames: 45, dominance: 3, median: 1}
+  signal: head
+  source: {path: ../../../shared/data/hr2i_extras/YesFacialModel/YesFacialModel.csv, begin: 0, end: 0}
+negate:
+  mu: 7
+  swings: {amplitude_deg: 24, min_swings: 2, max_swing_frames: 40, dominance: 3, median: 3}
+  source: {path: ../../../shared/data/hr2i_extras/NoFacialModel/NoFacialModel.csv, begin: 0, end: 0}
+point: {min_hand_hip_m: 0.349999994, min_elbow_rad: 2.29999995, frames: 15, max_rise_deg: 20, max_hand_step_m: 0.0399999991}
