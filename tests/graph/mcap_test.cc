@@ -11,6 +11,17 @@
 #include <filesystem>
 #include <fstream>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define DEIXIS_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DEIXIS_ASAN 1
+#endif
+#endif
+#ifdef DEIXIS_ASAN
+#include <sanitizer/lsan_interface.h>
+#endif
+
 #include "graph/message_text.h"
 #include "messages/schemas.h"
 
@@ -115,6 +126,15 @@ std::string TempPath(const std::string& name) {
   return (dir / (std::to_string(::getpid()) + "-" + name)).string();
 }
 
+// A writer left open on purpose is not a leak to report (LeakSanitizer, the sanitizer leg).
+void IgnoreLeak(const void* p) {
+#ifdef DEIXIS_ASAN
+  __lsan_ignore_object(p);
+#else
+  (void)p;
+#endif
+}
+
 // 300 messages on two channels, 10 ms apart, in chunks of at most 4 KiB.
 std::string WriteSample(const std::string& name, bool close = true) {
   const std::string path = TempPath(name);
@@ -132,7 +152,7 @@ std::string WriteSample(const std::string& name, bool close = true) {
   if (close)
     EXPECT_TRUE(w->Close().ok());
   else
-    w.release();  // never closed: as if the power went (its chunks were flushed as they closed)
+    IgnoreLeak(w.release());  // never closed: as if the power went (its chunks were flushed)
   return path;
 }
 
