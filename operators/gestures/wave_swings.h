@@ -118,9 +118,10 @@ class WaveSwings {
                        : p_.max_swing_frames;
   }
   bool SwingCounts(size_t from, size_t to, float* travel) const;
+  // The mean distance of buf_[from..to] (x, h) from path_, the last counted swing's.
   float PathDistance(size_t from, size_t to) const;
-  void CountSwing(float travel, int64_t index,
-                  std::vector<Event>* out);  // mean distance from path_ of buf_[from..to]
+  // buf_[0..extreme_] counts: one more swing of the run, announced at the min_swings-th.
+  void CountSwing(float travel, int64_t index, std::vector<Event>* out);
   WaveSwingParams p_;
   int64_t last_index_ = -1;
   int direction_ = 0;       // +1 x rising, -1 falling, 0 before the first turning point
