@@ -24,17 +24,13 @@ ls /usr/lib/*/libddsc0debian/libdds_security_auth.so >/dev/null 2>&1 \
 command -v ip >/dev/null || { echo "skip: needs ip (iproute2)"; exit 77; }
 n="s$$"
 A=10.78.0.1; B=10.78.0.2
-netns_cleanup() { ip netns del "a$n" 2>/dev/null; ip netns del "b$n" 2>/dev/null; }
-if ! { ip netns add "a$n" && ip netns add "b$n" && ip link add "va$n" type veth peer name "vb$n" &&
-       ip link set "va$n" netns "a$n" && ip link set "vb$n" netns "b$n" &&
-       ip -n "a$n" addr add $A/24 dev "va$n" && ip -n "b$n" addr add $B/24 dev "vb$n" &&
-       ip -n "a$n" link set "va$n" up && ip -n "b$n" link set "vb$n" up &&
-       ip -n "a$n" link set lo up && ip -n "b$n" link set lo up; } 2>"$tmp/ns.err"; then
-  netns_cleanup
+. "$src/tests/transport/two_netns.sh"
+if ! two_netns_make "$n" $A $B 2>"$tmp/ns.err"; then
+  two_netns_del "$n"
   echo "skip: cannot make network namespaces here: $(cat "$tmp/ns.err")"
   exit 77
 fi
-cleanup() { jobs -p | xargs -r kill 2>/dev/null; wait 2>/dev/null; netns_cleanup; rm -rf "$tmp"; }
+cleanup() { jobs -p | xargs -r kill 2>/dev/null; wait 2>/dev/null; two_netns_del "$n"; rm -rf "$tmp"; }
 on_a() { ip netns exec "a$n" "$@"; }  # the kinect laptop (and the stranger on its network)
 on_b() { ip netns exec "b$n" "$@"; }  # the robot laptop
 

@@ -27,13 +27,10 @@ for p in "$deixis" "$src" "$work"; do
              private_tmp="$private_tmp && mkdir -p '/tmp/$top' && mount --bind '$old/$top' '/tmp/$top'" ;;
   esac
 done
-cleanup() { ip netns del "a$n" 2>/dev/null; ip netns del "b$n" 2>/dev/null; wait 2>/dev/null; rm -rf "$out"; rmdir "$old" 2>/dev/null; }
+. "$src/tests/transport/two_netns.sh"
+cleanup() { two_netns_del "$n"; wait 2>/dev/null; rm -rf "$out"; rmdir "$old" 2>/dev/null; }
 trap cleanup EXIT
-if ! { ip netns add "a$n" && ip netns add "b$n" && ip link add "va$n" type veth peer name "vb$n" &&
-       ip link set "va$n" netns "a$n" && ip link set "vb$n" netns "b$n" &&
-       ip -n "a$n" addr add 10.77.0.1/24 dev "va$n" && ip -n "b$n" addr add 10.77.0.2/24 dev "vb$n" &&
-       ip -n "a$n" link set "va$n" up && ip -n "b$n" link set "vb$n" up &&
-       ip -n "a$n" link set lo up && ip -n "b$n" link set lo up; } 2>"$out/ns.err"; then
+if ! two_netns_make "$n" 10.77.0.1 10.77.0.2 2>"$out/ns.err"; then
   echo "skip: cannot make network namespaces here: $(cat "$out/ns.err")"
   exit 77
 fi
