@@ -146,7 +146,10 @@ Status DialogueOp::Process(graph::Context& ctx) {
         if (k->centroid() != nullptr)
           c.push_back(
               {{k->centroid()->x(), k->centroid()->y(), k->centroid()->z()}, k->hull_area()});
-    Emit(ctx, d_.OnCandidates(c, now), now);
+    std::optional<Eigen::Vector3f> searched;
+    if (o->target() != nullptr)
+      searched = Eigen::Vector3f(o->target()->x(), o->target()->y(), o->target()->z());
+    Emit(ctx, d_.OnCandidates(c, now, searched), now);
   } else if (const msg::Answer* a = ctx.Get(kAnswers)) {
     if (a->value() != msg::AnswerValue::Unknown)
       Emit(ctx, d_.OnAnswer(a->value() == msg::AnswerValue::Yes, now), now);

@@ -4,6 +4,12 @@
 
 namespace deixis::dialogue {
 
+namespace {
+// Candidates searched around a target this close to the pointed one are its (m): the segmenter
+// copies the target it was given.
+constexpr float kSameTargetM = 0.01f;
+}  // namespace
+
 const char* StateName(State s) {
   switch (s) {
     case State::kIdle:
@@ -40,6 +46,7 @@ const std::vector<Transition> kTransitions = {
 };
 
 Output Dialogue::OnSensorRestart() {
+  early_.reset();  // the old stream's
   if (state_ != State::kSearching && state_ != State::kAsking) return {};
   Output o;
   o.decision = Decision{Decision::Outcome::kGaveUp};
@@ -77,6 +84,17 @@ Output Dialogue::OnPoint(const std::optional<Eigen::Vector3f>& target, const Eig
   o.commands.push_back({Command::Kind::kDriveTo, "", goal});
   state_ = State::kSearching;
   searched_at_ = now_ns;
+  target_ = *target;
+  if (early_ && (early_->target - *target).norm() < kSameTargetM &&
+      now_ns - early_->at <= p_.search_timeout_ns) {
+    const std::vector<Candidate> c = std::move(early_->candidates);
+    early_.reset();
+    Output then = OnCandidates(c, now_ns);
+    o.commands.insert(o.commands.end(), then.commands.begin(), then.commands.end());
+    o.question = then.question;
+    o.decision = then.decision;
+  }
+  early_.reset();
   return o;
 }
 
@@ -92,9 +110,15 @@ Output Dialogue::Choose(int c) {
   return o;
 }
 
-Output Dialogue::OnCandidates(const std::vector<Candidate>& c, int64_t now_ns) {
+Output Dialogue::OnCandidates(const std::vector<Candidate>& c, int64_t now_ns,
+                              const std::optional<Eigen::Vector3f>& searched) {
   Output o;
+  if (state_ == State::kIdle && searched) {
+    early_ = Early{*searched, c, now_ns};
+    return o;
+  }
   if (state_ != State::kSearching) return o;
+  if (searched && target_ && (*searched - *target_).norm() >= kSameTargetM) return o;
   cand_ = c;
   alive_.assign(c.size(), true);
   if (c.empty()) {

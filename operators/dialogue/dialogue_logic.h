@@ -94,7 +94,13 @@ class Dialogue {
   // A point_at with its floor target (nullopt: no target could be computed).
   Output OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot,
                  int64_t now_ns = 0);
-  Output OnCandidates(const std::vector<Candidate>& c, int64_t now_ns);
+  // The objects found around `searched` (nullopt: unknown, taken as the current search's). The
+  // candidates and the target travel on two topics, and nothing orders two topics (across
+  // processes or hosts, or an operator run inline by the one that published the target): when
+  // they come while idle they are kept, and a point at the same target within the search timeout
+  // uses them at once. Candidates for another target than the one searched are ignored.
+  Output OnCandidates(const std::vector<Candidate>& c, int64_t now_ns,
+                      const std::optional<Eigen::Vector3f>& searched = std::nullopt);
   Output OnAnswer(bool yes, int64_t now_ns);
   // The robot has finished saying the question (it may have been busy driving): the user's time to
   // answer starts now. Until then the timeout waits (at most four times as long, for a robot that
@@ -119,6 +125,13 @@ class Dialogue {
   std::optional<Question> asking_;
   int64_t asked_at_ = 0, searched_at_ = 0;
   bool spoken_ = false;
+  std::optional<Eigen::Vector3f> target_;  // of the search under way
+  struct Early {
+    Eigen::Vector3f target;
+    std::vector<Candidate> candidates;
+    int64_t at;
+  };
+  std::optional<Early> early_;  // candidates that came before their target
 };
 
 }  // namespace deixis::dialogue

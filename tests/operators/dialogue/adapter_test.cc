@@ -21,7 +21,8 @@ MessagePtr Target(float x, float z, int64_t t) {
                                                &hand, &dir, &target, t));
 }
 
-MessagePtr Candidates(std::vector<Eigen::Vector3f> at, int64_t t) {
+// Objects found around the target (tx, -0.75, tz), as the segmenter reports them.
+MessagePtr Candidates(std::vector<Eigen::Vector3f> at, int64_t t, float tx, float tz) {
   flatbuffers::FlatBufferBuilder fbb;
   std::vector<flatbuffers::Offset<msg::ObjectCandidate>> cs;
   for (const auto& p : at) {
@@ -31,7 +32,7 @@ MessagePtr Candidates(std::vector<Eigen::Vector3f> at, int64_t t) {
   }
   auto cv = fbb.CreateVector(cs);
   auto hdr = msg::CreateHeader(fbb, 0, t, t);
-  const msg::Vec3 target(0, -0.75f, 3);
+  const msg::Vec3 target(tx, -0.75f, tz);
   return Finish(fbb, msg::CreateObjectCandidates(fbb, hdr, &target, 0.55f, cv));
 }
 
@@ -55,12 +56,29 @@ TEST(DialogueAdapter, AWaveIsWavedBackAndGreeted) {
   EXPECT_TRUE(r->Outputs("decisions").empty());
 }
 
+// The segmenter's objects may come before the target they were searched around (two topics: no
+// order between them): the point still finds them, at once.
+TEST(DialogueAdapter, ObjectsThatComeBeforeTheirTargetAreUsed) {
+  std::unique_ptr<OperatorRunner> r;
+  ASSERT_TRUE(OperatorRunner::Create("type: dialogue", &r).ok());
+  ASSERT_TRUE(r->Feed("objects", 1'000'000'000,
+                      Candidates({{0.32f, -0.65f, 3.02f}}, 1'000'000'000, 0.3f, 3.0f))
+                  .ok());
+  ASSERT_TRUE(r->Feed("targets", 1'000'100'000, Target(0.3f, 3.0f, 1'000'000'000)).ok());
+  ASSERT_TRUE(r->Run(3'000'000'000).ok());
+  ASSERT_EQ(r->Outputs("decisions").size(), 1u);
+  const auto* d = r->Outputs("decisions")[0].message->As<msg::Decision>();
+  EXPECT_EQ(d->outcome(), msg::DecisionOutcome::Chosen);
+  EXPECT_EQ(r->Outputs("decisions")[0].t_ns, 1'000'100'000);
+}
+
 TEST(DialogueAdapter, ThePointedObjectIsChosenWhenItIsTheOnlyCandidate) {
   std::unique_ptr<OperatorRunner> r;
   ASSERT_TRUE(OperatorRunner::Create("type: dialogue", &r).ok());
   ASSERT_TRUE(r->Feed("targets", 1'000'000'000, Target(0.3f, 3.0f, 1'000'000'000)).ok());
-  ASSERT_TRUE(
-      r->Feed("objects", 1'200'000'000, Candidates({{0.32f, -0.65f, 3.02f}}, 1'200'000'000)).ok());
+  ASSERT_TRUE(r->Feed("objects", 1'200'000'000,
+                      Candidates({{0.32f, -0.65f, 3.02f}}, 1'200'000'000, 0.3f, 3.0f))
+                  .ok());
   ASSERT_TRUE(r->Run(3'000'000'000).ok());
   ASSERT_EQ(r->Outputs("decisions").size(), 1u);
   const auto* d = r->Outputs("decisions")[0].message->As<msg::Decision>();
@@ -88,7 +106,8 @@ TEST(DialogueAdapter, TwoCandidatesAreAskedAboutAndAYesChoosesTheOneAsked) {
   ASSERT_TRUE(OperatorRunner::Create("type: dialogue", &r).ok());
   ASSERT_TRUE(r->Feed("targets", 1'000'000'000, Target(0.0f, 3.0f, 1'000'000'000)).ok());
   ASSERT_TRUE(r->Feed("objects", 1'200'000'000,
-                      Candidates({{0.25f, -0.65f, 3.0f}, {-0.25f, -0.65f, 3.0f}}, 1'200'000'000))
+                      Candidates({{0.25f, -0.65f, 3.0f}, {-0.25f, -0.65f, 3.0f}}, 1'200'000'000,
+                                 0.0f, 3.0f))
                   .ok());
   ASSERT_TRUE(
       r->Feed("gestures", 4'000'000'000, Gesture(msg::GestureKind::Nod, 4'000'000'000)).ok());

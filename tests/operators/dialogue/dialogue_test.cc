@@ -148,6 +148,52 @@ TEST(Dialogue, ASearchThatNeverReturnsCandidatesEndsWithNoObject) {
   EXPECT_FALSE(d.OnPoint(kTarget, kRobot, 2000).commands.empty());  // a new point is heard again
 }
 
+// The candidates and the target come on two topics that nothing orders (other processes, other
+// hosts, or the segmenter run inline by the operator that published the target): candidates
+// that come first are kept and used by the point at their target, which then needs no timeout.
+// Before this, the search waited out its timeout: "Sorry, I cannot see anything there."
+TEST(Dialogue, CandidatesThatComeBeforeTheirTargetAreUsedByIt) {
+  Params p;
+  p.search_timeout_ns = 1000;
+  Dialogue d(p);
+  std::vector<Candidate> c = {C(0, 0.01f)};
+  EXPECT_TRUE(d.OnCandidates(c, 100, kTarget).commands.empty());
+  EXPECT_EQ(d.state(), State::kIdle);
+  Output o = d.OnPoint(kTarget, kRobot, 150);
+  EXPECT_EQ(o.commands.front().text, "Let me see.");
+  EXPECT_TRUE(Shows(o, 0, c));
+  EXPECT_EQ(d.state(), State::kDelivering);
+}
+
+TEST(Dialogue, EarlyCandidatesOfAnotherTargetOrTooOldAreNotUsed) {
+  Params p;
+  p.search_timeout_ns = 1000;
+  const Eigen::Vector3f elsewhere = kTarget + Eigen::Vector3f(0.5f, 0, 0);
+  std::vector<Candidate> c = {C(0, 0.01f)};
+  {
+    Dialogue d(p);
+    d.OnCandidates(c, 100, elsewhere);
+    EXPECT_FALSE(d.OnPoint(kTarget, kRobot, 150).decision);
+    EXPECT_EQ(d.state(), State::kSearching);
+    // ... nor do candidates for another target end the search under way.
+    EXPECT_FALSE(d.OnCandidates(c, 200, elsewhere).decision);
+    EXPECT_EQ(d.state(), State::kSearching);
+    EXPECT_TRUE(d.OnCandidates(c, 300, kTarget).decision);
+  }
+  {
+    Dialogue d(p);
+    d.OnCandidates(c, 100, kTarget);
+    EXPECT_FALSE(d.OnPoint(kTarget, kRobot, 1101 + 100).decision);  // older than the timeout
+    EXPECT_EQ(d.state(), State::kSearching);
+  }
+  {
+    Dialogue d(p);
+    d.OnCandidates(c, 100, kTarget);
+    d.OnSensorRestart();  // the new stream's point is not the old stream's
+    EXPECT_FALSE(d.OnPoint(kTarget, kRobot, 150).decision);
+  }
+}
+
 // A restarted sensor side ends a question or a search (a yes from the new stream must not answer
 // the old question); a delivery under way, and an idle robot, are left as they are.
 TEST(Dialogue, ASensorRestartGivesUpTheQuestionOrSearchUnderWayAndNothingElse) {
