@@ -80,9 +80,10 @@ int Main(int argc, char** argv) {
       ->check(CLI::IsMember({"dtw", "swings", "both"}));
   train
       ->add_option("--select", train_args.select,
-                   "best (the paper: the best configuration) or plateau (the best mean over it and "
-                   "its grid neighbours)")
-      ->check(CLI::IsMember({"best", "plateau"}));
+                   "best (the paper: the best configuration), plateau (the best mean over it and "
+                   "its grid neighbours) or nested (per gesture, the one of the two that an inner "
+                   "leave-one-subject-out prefers)")
+      ->check(CLI::IsMember({"best", "plateau", "nested"}));
   train->add_flag("--normalize-wave", train_args.normalize_wave, "divide δw by the arm length");
   train->add_option("--json", train_args.json, "write the figures as JSON");
   train->add_option("--plots", train_args.plots,

@@ -91,7 +91,11 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
           {"point",
            {{"min_hand_hip_m", p.point.min_hand_hip_m},
             {"min_elbow_rad", p.point.min_elbow_rad},
-            {"frames", p.point.frames}}}};
+            {"frames", p.point.frames},
+            {"min_elevation_deg", p.point.min_elevation_deg},
+            {"hold_radius_m", p.point.hold_radius_m},
+            {"gap_frames", p.point.gap_frames},
+            {"one_arm", p.point.one_arm}}}};
 }
 
 nlohmann::json ReportJson(const eval::EvalReport& r) {

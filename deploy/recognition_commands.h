@@ -13,7 +13,7 @@ struct TrainArgs {
   std::vector<std::string> grid;
   std::string face_method = "paper";
   std::string wave_method = "dtw";
-  std::string select = "best";
+  std::string select = "nested";
   bool normalize_wave = false;
   bool no_cv = false;
 };

@@ -206,6 +206,14 @@ Grid PaperGrid() {
   g.min_hand_hip_m = Range(0.1f, 0.45f, 0.05f);
   g.min_elbow_rad = Range(2.0f, 2.55f, 0.05f);
   g.point_frames = IntRange(5, 30, 5);
+  // PointParams' additions to eq. 8 (gesture_params.h), each with 0 (off: eq. 8 with the step
+  // test) in its range. An arm 30° out from the trunk is no longer hanging (5-15°); a held hand
+  // jitters by 1-3 cm (Kinect v2), so 5 cm is still and 10 cm the loosest still; a break of up to
+  // a sixth or a third of a second inside a recognised hold.
+  g.point_elevation_deg = {0.0f, 30.0f};
+  g.point_hold_radius_m = {0.0f, 0.05f, 0.1f};
+  g.point_gap_frames = {0, 5, 10};
+  g.point_one_arm = {0, 1};
   // Up to 30 degrees: head shakes swing the face yaw by 40-60 (HuPBA), and 20 was chosen at the
   // edge of a 1-20 range.
   g.swing_amplitude_deg = Range(2, 30, 2);
@@ -310,6 +318,14 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     g->min_elbow_rad = values;
   else if (name == "point_frames" || name == "F_p")
     g->point_frames = ints();
+  else if (name == "point_elevation_deg")
+    g->point_elevation_deg = values;
+  else if (name == "point_hold_radius_m")
+    g->point_hold_radius_m = values;
+  else if (name == "point_gap_frames")
+    g->point_gap_frames = ints();
+  else if (name == "point_one_arm")
+    g->point_one_arm = ints();
   else if (name == "swing_amplitude_deg")
     g->swing_amplitude_deg = values;
   else if (name == "swing_min")
@@ -351,7 +367,7 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
   else
     return InvalidArgument(
         fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, "
-                    "F_p, swing_*, wave_*)",
+                    "F_p, point_*, swing_*, wave_*)",
                     spec));
   return OkStatus();
 }
@@ -376,7 +392,9 @@ size_t GridSize(const Grid& g) {
              g.wave_min_height_m.size() * g.wave_dominance.size() * g.wave_arc_min_height_m.size() *
              g.wave_forward_dominance.size() * g.wave_arc_dominance.size() * sweeps *
              g.wave_odd_swings.size() * g.wave_retrace.size() * g.wave_continue_factor.size() +
-         g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size();
+         g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size() *
+             g.point_elevation_deg.size() * g.point_hold_radius_m.size() *
+             g.point_gap_frames.size() * g.point_one_arm.size();
 }
 
 Summary MeanStd(const std::vector<double>& v) {
@@ -604,15 +622,25 @@ std::vector<gestures::SwingParams> SwingGrid(const std::vector<float>& amplitude
 // neighbours also do well depends less on the people it was tuned on. It is not the default: on
 // the four populations it raised negate (0.72 -> 0.89) and lost nods (0.94 -> 0.69: the subtle
 // nodder's 2 degrees are the edge of the range, and their neighbours at 4 miss them).
+// `also_out`: a second subject left out (the inner folds of ChooseNested).
 size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
               const std::string& left_out, int group_first, int gestures,
-              const std::vector<size_t>& dims = {}) {
+              const std::vector<size_t>& dims = {}, const std::string& also_out = "") {
   std::vector<std::string> datasets;
   std::vector<int> ds_of(seqs.size());
   for (size_t s = 0; s < seqs.size(); ++s) {
     auto it = std::find(datasets.begin(), datasets.end(), seqs[s].dataset);
     if (it == datasets.end()) it = datasets.insert(datasets.end(), seqs[s].dataset);
     ds_of[s] = static_cast<int>(it - datasets.begin());
+  }
+  // The sequences that count (not left out, scoring one of the group's gestures), found once:
+  // the loop below visits every configuration.
+  std::vector<size_t> use;
+  for (size_t s = 0; s < seqs.size(); ++s) {
+    if (seqs[s].subject == left_out || seqs[s].subject == also_out) continue;
+    bool scored = false;
+    for (int g = 0; g < gestures; ++g) scored = scored || !seqs[s].unscored[group_first + g];
+    if (scored) use.push_back(s);
   }
   std::vector<double> f1s(t.size()), js(t.size());
   std::vector<std::array<Counts, 2>> pooled(datasets.size());
@@ -622,8 +650,7 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
     std::fill(any.begin(), any.end(), std::array<bool, 2>{});
     double jsum = 0;
     int jn = 0;
-    for (size_t s = 0; s < seqs.size(); ++s) {
-      if (seqs[s].subject == left_out) continue;
+    for (size_t s : use) {
       for (int g = 0; g < gestures; ++g) {
         if (seqs[s].unscored[group_first + g]) continue;
         pooled[ds_of[s]][g] += t[c][s].c[g];
@@ -673,12 +700,62 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
   return best;
 }
 
+// F1 at overlap 0.4 of configuration `c` on one subject's sequences, pooled, averaged over the
+// group's gestures; NaN when the subject has none of them labelled.
+double SubjectF1(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
+                 size_t c, const std::string& subject, int group_first, int gestures) {
+  double sum = 0;
+  int n = 0;
+  for (int g = 0; g < gestures; ++g) {
+    Counts pooled;
+    bool any = false;
+    for (size_t s = 0; s < seqs.size(); ++s) {
+      if (seqs[s].subject != subject || seqs[s].unscored[group_first + g]) continue;
+      pooled += t[c][s].c[g];
+      any = true;
+    }
+    if (any) sum += pooled.F1(), ++n;
+  }
+  return n ? sum / n : std::nan("");
+}
+
+// TrainOptions::select "nested": the rule ("best" or "plateau") that a leave-one-subject-out
+// inside the fold's own subjects prefers, then that rule on all of them. Which rule generalises
+// depends on the gesture and its grid (a 6-range pointing grid has many near-ties, where the
+// plateau is safer; a subtle nodder sits at the edge of the nod's amplitude range, where it is
+// not), and the inner folds decide it without the subject left out. "best" on a tie.
+size_t ChooseNested(const std::vector<std::vector<Cell>>& t,
+                    const std::vector<PreparedSequence>& seqs, const std::string& left_out,
+                    int group_first, int gestures, const std::vector<size_t>& dims) {
+  std::vector<std::string> inner;  // the fold's subjects with one of the group's gestures labelled
+  for (const auto& s : seqs) {
+    bool scored = false;
+    for (int g = 0; g < gestures; ++g) scored = scored || !s.unscored[group_first + g];
+    if (scored && s.subject != left_out &&
+        std::find(inner.begin(), inner.end(), s.subject) == inner.end())
+      inner.push_back(s.subject);
+  }
+  double score[2] = {0, 0};
+  for (int rule = 0; rule < 2; ++rule) {
+    int n = 0;
+    for (const auto& sub : inner) {
+      const size_t c = Choose(t, seqs, left_out, group_first, gestures,
+                              rule ? dims : std::vector<size_t>{}, sub);
+      const double f1 = SubjectF1(t, seqs, c, sub, group_first, gestures);
+      if (!std::isnan(f1)) score[rule] += f1, ++n;
+    }
+    if (n) score[rule] /= n;
+  }
+  return Choose(t, seqs, left_out, group_first, gestures,
+                score[1] > score[0] + 1e-12 ? dims : std::vector<size_t>{});
+}
+
 }  // namespace
 
 Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& models,
              const TrainOptions& opt, TrainResult* out) {
-  if (opt.select != "best" && opt.select != "plateau")
-    return InvalidArgument(fmt::format("selection '{}': use best or plateau", opt.select));
+  if (opt.select != "best" && opt.select != "plateau" && opt.select != "nested")
+    return InvalidArgument(fmt::format("selection '{}': use best, plateau or nested", opt.select));
   const auto t0 = std::chrono::steady_clock::now();
   const Grid& g = opt.grid;
   auto say = [&](const std::string& s) {
@@ -817,21 +894,35 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     });
   }
 
-  // Pointing: T_d × T_ea × F_p.
+  // Pointing: T_d × T_ea × F_p × the additions to eq. 8.
   struct PointCfg {
     float td, tea;
     int fp;
+    float elevation, radius;
+    int gap, one_arm;
   };
   std::vector<PointCfg> point;
   for (float td : g.min_hand_hip_m)
     for (float tea : g.min_elbow_rad)
-      for (int fp : g.point_frames) point.push_back({td, tea, fp});
+      for (int fp : g.point_frames)
+        for (float el : g.point_elevation_deg)
+          for (float r : g.point_hold_radius_m)
+            for (int gap : g.point_gap_frames)
+              for (int one : g.point_one_arm) point.push_back({td, tea, fp, el, r, gap, one});
+  auto set_point = [&](const PointCfg& c, gestures::PointParams* pp) {
+    pp->min_hand_hip_m = c.td;
+    pp->min_elbow_rad = c.tea;
+    pp->frames = c.fp;
+    pp->min_elevation_deg = c.elevation;
+    pp->hold_radius_m = c.radius;
+    pp->gap_frames = c.gap;
+    pp->one_arm = c.one_arm != 0;
+  };
   say(fmt::format("point_at: {} configurations x {} sequences", point.size(), seqs.size()));
   auto point_t = Table(point.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+    if (s.unscored[3]) return Cell{};  // no pointing labelled (UTKinect, MSR Action3D)
     GestureParams p = base;
-    p.point.min_hand_hip_m = point[c].td;
-    p.point.min_elbow_rad = point[c].tea;
-    p.point.frames = point[c].fp;
+    set_point(point[c], &p.point);
     return Evaluate(frames[seq_index(s)], s, p, {3});
   });
 
@@ -842,23 +933,27 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
                                      g.swing_min.size(),       g.swing_max_frames.size(),
                                      g.swing_dominance.size(), g.nod_swing_median.size()};
   const bool plateau = opt.select == "plateau";
-  auto dims = [&](std::vector<size_t> d) { return plateau ? d : std::vector<size_t>{}; };
+  auto pick = [&](const std::vector<std::vector<Cell>>& t, const std::string& left_out,
+                  int group_first, int gestures, std::vector<size_t> d) {
+    if (opt.select == "nested") return ChooseNested(t, seqs, left_out, group_first, gestures, d);
+    return Choose(t, seqs, left_out, group_first, gestures, plateau ? d : std::vector<size_t>{});
+  };
   auto params_for = [&](const std::string& left_out) {
     GestureParams p = base;
     const WaveCfg& w =
-        wave[Choose(wave_t, seqs, left_out, 0, 1, dims({g.mu_wave.size(), g.alpha.size()}))];
+        wave[pick(wave_t, left_out, 0, 1, (std::vector<size_t>{g.mu_wave.size(), g.alpha.size()}))];
     p.wave.mu = w.mu;
     p.wave.alpha = w.alpha;
     if (opt.wave_method == "swings") {
       p.wave.method = "swings";
-      p.wave.swings = hand[Choose(hand_t, seqs, left_out, 0, 1, dims(hand_dims))];
+      p.wave.swings = hand[pick(hand_t, left_out, 0, 1, hand_dims)];
     } else if (opt.wave_method == "both") {
       p.wave.method = "both";
-      p.wave.swings = hand[Choose(hand_t, seqs, left_out, 0, 1, dims(hand_dims))];
+      p.wave.swings = hand[pick(hand_t, left_out, 0, 1, hand_dims)];
     }
-    const FaceCfg& f =
-        face[Choose(face_t, seqs, left_out, 1, 2,
-                    dims({g.every_f.size(), g.threshold_deg.size(), g.mu_face.size()}))];
+    const FaceCfg& f = face[pick(
+        face_t, left_out, 1, 2,
+        (std::vector<size_t>{g.every_f.size(), g.threshold_deg.size(), g.mu_face.size()}))];
     p.face.every_f = f.f;
     p.face.threshold_deg = f.d;
     p.nod.mu = p.negate.mu = f.mu;
@@ -866,17 +961,17 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     p.negate.model = face_models.at({f.f, f.d}).second;
     if (opt.face_method == "swings") {
       p.face.method = "swings";
-      const size_t nc = Choose(nod_t, seqs, left_out, 1, 1, dims(nod_dims));
+      const size_t nc = pick(nod_t, left_out, 1, 1, nod_dims);
       p.nod.swings = nod_swings[nc % nod_swings.size()];
       p.nod.signal = nod_signals[nc / nod_swings.size()];
-      p.negate.swings = swings[Choose(negate_t, seqs, left_out, 2, 1, dims(swing_dims))];
+      p.negate.swings = swings[pick(negate_t, left_out, 2, 1, swing_dims)];
     }
-    const PointCfg& pc = point[Choose(
-        point_t, seqs, left_out, 3, 1,
-        dims({g.min_hand_hip_m.size(), g.min_elbow_rad.size(), g.point_frames.size()}))];
-    p.point.min_hand_hip_m = pc.td;
-    p.point.min_elbow_rad = pc.tea;
-    p.point.frames = pc.fp;
+    const PointCfg& pc = point[pick(
+        point_t, left_out, 3, 1,
+        (std::vector<size_t>{g.min_hand_hip_m.size(), g.min_elbow_rad.size(), g.point_frames.size(),
+                             g.point_elevation_deg.size(), g.point_hold_radius_m.size(),
+                             g.point_gap_frames.size(), g.point_one_arm.size()}))];
+    set_point(pc, &p.point);
     return p;
   };
 
@@ -887,7 +982,16 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end())
       subjects.push_back(s.subject);
   if (opt.cross_validate && subjects.size() > 1) {
-    for (const auto& sub : subjects) out->folds.push_back({sub, params_for(sub)});
+    // The folds on all cores: each only reads the tables.
+    out->folds.resize(subjects.size());
+    const unsigned n = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> pool;
+    for (unsigned w = 0; w < n; ++w)
+      pool.emplace_back([&, w] {
+        for (size_t i = w; i < subjects.size(); i += n)
+          out->folds[i] = {subjects[i], params_for(subjects[i])};
+      });
+    for (auto& th : pool) th.join();
     std::map<std::string, const GestureParams*> by_subject;
     for (const auto& f : out->folds) by_subject[f.left_out] = &f.params;
     out->losocv = Score(

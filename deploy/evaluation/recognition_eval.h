@@ -63,6 +63,9 @@ struct Grid {
   std::vector<int> every_f;
   std::vector<float> min_hand_hip_m, min_elbow_rad;
   std::vector<int> point_frames;
+  // PointParams' additions to eq. 8 (0: off): min_elevation_deg, hold_radius_m, gap_frames
+  std::vector<float> point_elevation_deg, point_hold_radius_m;
+  std::vector<int> point_gap_frames, point_one_arm;
   // face method "swings" (nod and negate chosen separately)
   std::vector<float> swing_amplitude_deg, swing_dominance;
   std::vector<std::string> nod_signal;  // HeadParams::signal values tried for the nod
@@ -152,8 +155,10 @@ struct TrainOptions {
   bool normalize_wave = false;        // the sequences must have been prepared the same way
   std::string wave_method = "dtw";    // or "swings"
   bool cross_validate = true;
-  // How a fold picks its configuration: "best" (the paper) or "plateau" (the best mean F1 over the
-  // configuration and its neighbours in the grid; see Choose in the .cc).
+  // How a fold picks its configuration: "best" (the paper), "plateau" (the best mean F1 over the
+  // configuration and its neighbours in the grid; see Choose in the .cc) or "nested" (per gesture,
+  // whichever of the two an inner leave-one-subject-out on the fold's own subjects prefers;
+  // ChooseNested). `deixis train` uses "nested".
   std::string select = "best";
   std::function<void(const std::string&)> progress;  // one line at a time
 };

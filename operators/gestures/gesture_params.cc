@@ -205,6 +205,17 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     p.point.frames = pt["frames"].as<int>();
     p.point.max_hand_step_m = pt["max_hand_step_m"].as<float>();
     if (pt["max_rise_deg"]) p.point.max_rise_deg = pt["max_rise_deg"].as<float>();
+    if (pt["min_elevation_deg"]) p.point.min_elevation_deg = pt["min_elevation_deg"].as<float>();
+    if (pt["hold_radius_m"]) p.point.hold_radius_m = pt["hold_radius_m"].as<float>();
+    if (pt["gap_frames"]) p.point.gap_frames = pt["gap_frames"].as<int>();
+    if (pt["one_arm"]) p.point.one_arm = pt["one_arm"].as<bool>();
+    if (!(p.point.min_elevation_deg >= 0 && p.point.min_elevation_deg <= 180) ||
+        !(p.point.hold_radius_m >= 0 && p.point.hold_radius_m <= 1) || p.point.gap_frames < 0 ||
+        p.point.gap_frames > 300 || !std::isfinite(p.point.max_rise_deg))
+      return InvalidArgument(fmt::format(
+          "{}: point: min_elevation_deg in [0, 180], hold_radius_m in [0, 1] (m), gap_frames in "
+          "[0, 300], max_rise_deg finite",
+          path));
     if (root["max_gap_frames"]) p.max_gap_frames = root["max_gap_frames"].as<int>();
     if (root["merge_gap_frames"]) p.merge_gap_frames = root["merge_gap_frames"].as<int>();
     if (root["provenance"]) p.provenance = root["provenance"].as<std::string>();
@@ -310,6 +321,10 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::Key << "min_elbow_rad" << YAML::Value << p.point.min_elbow_rad;
   e << YAML::Key << "frames" << YAML::Value << p.point.frames;
   e << YAML::Key << "max_rise_deg" << YAML::Value << p.point.max_rise_deg;
+  e << YAML::Key << "min_elevation_deg" << YAML::Value << p.point.min_elevation_deg;
+  e << YAML::Key << "hold_radius_m" << YAML::Value << p.point.hold_radius_m;
+  e << YAML::Key << "gap_frames" << YAML::Value << p.point.gap_frames;
+  e << YAML::Key << "one_arm" << YAML::Value << p.point.one_arm;
   e << YAML::Key << "max_hand_step_m" << YAML::Value << p.point.max_hand_step_m << YAML::EndMap;
   e << YAML::EndMap;
   std::ofstream f(path);

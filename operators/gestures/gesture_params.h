@@ -68,6 +68,25 @@ struct PointParams {
   // horizontal); an arm held up in a straight-arm or two-handed wave is straight, far from the hip
   // and still at the top of each swing, which eq. 8 alone takes for a point.
   float max_rise_deg = 20.0f;
+  // Not in eq. 8 either (0 switches each off, the detector then is eq. 8 with the step test):
+  // - min_elevation_deg: the arm (shoulder to hand) raised at least this far from the trunk's
+  //   downward axis is far enough from the body, as an alternative to T_d. A short person, or
+  //   anyone pointing steeply at something near their feet, holds the hand 0.28-0.33 m from the
+  //   hip (hr2i TestSequence 3) with the arm 30-35° out; a hanging arm is 5-15° out.
+  // - hold_radius_m: still is the hand within this distance of the mean of the hold's last F_p
+  //   frames, instead of a step test from one frame to the next: an arm lowered or raised slowly
+  //   (1-2 cm a frame) passes the step test for half a second and is not a point; it also starts
+  //   the hold when the hand has arrived, not while it is still moving there.
+  // - gap_frames: a recognised hold goes on through up to this many frames that break the pose
+  //   or the stillness (a jolt of the tracked hand, an elbow angle that flickers under T_ea): the
+  //   one point is not reported as two.
+  // - one_arm: a hold is not recognised while the other arm is in the pose too. A point is one
+  //   arm's; both arms held out alike (stretching, "stop", HuPBA's other gestures) point at no
+  //   one place. A hold already recognised is not taken back.
+  float min_elevation_deg = 0.0f;
+  float hold_radius_m = 0.0f;
+  int gap_frames = 0;
+  bool one_arm = false;
 };
 
 struct GestureParams {

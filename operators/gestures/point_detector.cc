@@ -1,50 +1,134 @@
 #include "operators/gestures/point_detector.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
 namespace deixis::gestures {
 
-void PointDetector::Step(Hold& h, Side side, const ArmInput& a, int64_t index,
-                         std::vector<Event>* out) {
-  constexpr int64_t kMaxLostFrames = 2;
-  auto end_hold = [&] {
-    if (h.recognized) out->push_back({Event::Type::kEnded, side, h.begin, h.last});
-    h = Hold{};
-  };
-  if (!a.valid) {
-    if (h.count > 0 && index - h.last > kMaxLostFrames) end_hold();
-    return;
-  }
+namespace {
+constexpr int64_t kMaxLostFrames = 2;
+constexpr float kDeg = static_cast<float>(M_PI) / 180.0f;
+}  // namespace
+
+Eigen::Vector3f PointDetector::Mean(const std::vector<Sample>& w) {
+  Eigen::Vector3f m = Eigen::Vector3f::Zero();
+  for (const Sample& s : w) m += s.hand;
+  return m / static_cast<float>(w.size());
+}
+
+float PointDetector::Spread(const std::vector<Sample>& w) {
+  const Eigen::Vector3f m = Mean(w);
+  float r = 0;
+  for (const Sample& s : w) r = std::max(r, (s.hand - m).norm());
+  return r;
+}
+
+float ArmElevationDeg(const ArmInput& a, const Eigen::Vector3f& up) {
+  const Eigen::Vector3f arm = a.hand - a.shoulder;
+  const float n = arm.norm() * up.norm();
+  if (!(n > 1e-6f)) return 0.0f;
+  return std::acos(std::clamp(-arm.dot(up) / n, -1.0f, 1.0f)) / kDeg;
+}
+
+PointDetector::PointDetector(const PointParams& p) : p_(p) {
+  Reset(left_);
+  Reset(right_);
+}
+
+void PointDetector::Reset(Hold& h) const {
+  std::vector<Sample> w = std::move(h.window);
+  w.clear();
+  if (p_.hold_radius_m > 0) w.reserve(static_cast<size_t>(std::max(p_.frames, 1)) + 1);
+  h = Hold{};
+  h.window = std::move(w);
+}
+
+bool PointDetector::Pose(const ArmInput& a, const Eigen::Vector3f& up) const {
   const Eigen::Vector3f forearm = a.hand - a.elbow;
   const float n = forearm.norm();
-  const bool aims_down =
-      n > 1e-3f && forearm.y() / n <= std::sin(p_.max_rise_deg * static_cast<float>(M_PI) / 180.0f);
-  const bool pose = a.hip_hand > p_.min_hand_hip_m && a.elbow_angle > p_.min_elbow_rad && aims_down;
-  const bool still = h.count == 0 || (a.hand - h.hand).norm() <= p_.max_hand_step_m;
-  if (!pose || !still || (h.count > 0 && index - h.last > kMaxLostFrames + 1)) {
-    end_hold();
-    if (!pose) return;
+  const bool aims_down = n > 1e-3f && forearm.y() / n <= std::sin(p_.max_rise_deg * kDeg);
+  const bool far = a.hip_hand > p_.min_hand_hip_m ||
+                   (p_.min_elevation_deg > 0 && ArmElevationDeg(a, up) >= p_.min_elevation_deg);
+  return far && a.elbow_angle > p_.min_elbow_rad && aims_down;
+}
+
+void PointDetector::Step(Hold& h, Side side, const ArmInput& a, bool pose, bool other_pose,
+                         int64_t index, std::vector<Event>* out) {
+  // Frames a hold may miss in a row (lost tracking, or, once recognised, frames that break it).
+  const int64_t tolerance =
+      h.recognized ? std::max<int64_t>(kMaxLostFrames, p_.gap_frames) : kMaxLostFrames;
+  auto end_hold = [&] {
+    if (h.recognized) out->push_back({Event::Type::kEnded, side, h.begin, h.last});
+    Reset(h);
+  };
+  if (!a.valid) {
+    if (h.count > 0 && index - h.last > tolerance) end_hold();
+    return;
   }
-  if (h.count == 0) h.begin = index;
-  ++h.count;
+  if (h.count > 0 && index - h.last - 1 > tolerance) end_hold();
+  const bool radius = p_.hold_radius_m > 0;
+  if (radius && !h.recognized) {
+    // Not yet recognised: the hold is the run of frames, up to this one, whose hands lie within
+    // the radius of their mean. While the hand is still arriving the oldest frames drop out, so
+    // the hold begins where the hand came to rest.
+    if (!pose) {
+      end_hold();
+      return;
+    }
+    h.window.push_back({index, a.hand});
+    bool trimmed = false;
+    while (h.window.size() > 1 && Spread(h.window) > p_.hold_radius_m) {
+      h.window.erase(h.window.begin());
+      trimmed = true;
+    }
+    if (trimmed || h.count == 0) {
+      h.begin = h.window.front().index;
+      h.count = static_cast<int>(h.window.size());
+    } else {
+      ++h.count;
+    }
+    if (h.window.size() > static_cast<size_t>(p_.frames)) h.window.erase(h.window.begin());
+  } else {
+    bool still = true;
+    if (h.count > 0) {
+      still = radius ? (a.hand - Mean(h.window)).norm() <= p_.hold_radius_m
+                     : (a.hand - h.hand).norm() <= p_.max_hand_step_m;
+    }
+    if (!pose || !still) {
+      // A recognised hold skips a frame that breaks it while the gap allows; the frame then
+      // counts as missed (and does not move the window).
+      if (h.recognized && p_.gap_frames > 0 && index - h.last <= p_.gap_frames) return;
+      end_hold();
+      if (!pose) return;  // else a new hold starts at this frame
+      if (radius) h.window.push_back({index, a.hand});
+    } else if (radius) {
+      h.window.push_back({index, a.hand});
+      if (h.window.size() > static_cast<size_t>(p_.frames)) h.window.erase(h.window.begin());
+    }
+    if (h.count == 0) h.begin = index;
+    ++h.count;
+  }
   h.last = index;
   h.hand = a.hand;
-  if (!h.recognized && h.count >= p_.frames) {
+  if (!h.recognized && h.count >= p_.frames && !(p_.one_arm && other_pose)) {
     h.recognized = true;
     out->push_back({Event::Type::kRecognized, side, h.begin, index});
   }
 }
 
 void PointDetector::Push(const FrameInput& f, std::vector<Event>* out) {
-  Step(left_, Side::kLeft, f.left, f.index, out);
-  Step(right_, Side::kRight, f.right, f.index, out);
+  const Eigen::Vector3f up = f.body_valid ? f.up : Eigen::Vector3f(0, 1, 0);
+  const bool left = f.left.valid && Pose(f.left, up);
+  const bool right = f.right.valid && Pose(f.right, up);
+  Step(left_, Side::kLeft, f.left, left, right, f.index, out);
+  Step(right_, Side::kRight, f.right, right, left, f.index, out);
 }
 
 void PointDetector::Flush(int64_t, std::vector<Event>* out) {
   for (auto [h, side] : {std::pair{&left_, Side::kLeft}, std::pair{&right_, Side::kRight}}) {
     if (h->recognized) out->push_back({Event::Type::kEnded, side, h->begin, h->last});
-    *h = Hold{};
+    Reset(*h);
   }
 }
 

@@ -12,9 +12,13 @@
 namespace deixis::gestures {
 
 // Eq. 8: pointing is recognised when for F_p consecutive frames δp > T_d, θp > T_ea and the hand
-// moves less than `max_hand_step_m` from one frame to the next. Up to two frames of lost tracking
-// inside a hold are tolerated (the Kinect drops joints for a frame now and then); a longer loss or
-// a frame that breaks the conditions ends the hold.
+// is still. Up to two frames of lost tracking inside a hold are tolerated (the Kinect drops joints
+// for a frame now and then); a longer loss or a frame that breaks the conditions ends the hold.
+// What "still" is and what else may stand in for δp > T_d are PointParams' (gesture_params.h):
+// with its defaults the hand moves less than `max_hand_step_m` from one frame to the next; with
+// `hold_radius_m` it stays near the mean of the hold's last F_p frames, with `min_elevation_deg`
+// an arm raised from the side is far enough from the body, and with `gap_frames` a recognised
+// hold outlasts a few frames that break it, and with `one_arm` both arms held out are no point.
 class PointDetector {
  public:
   struct Event {
@@ -22,20 +26,34 @@ class PointDetector {
     Side arm;
     int64_t begin, end;  // kRecognized: the F_p frames so far; kEnded: the whole hold
   };
-  explicit PointDetector(const PointParams& p) : p_(p) {}
+  explicit PointDetector(const PointParams& p);
   void Push(const FrameInput& f, std::vector<Event>* out);
   void Flush(int64_t last_index, std::vector<Event>* out);
 
  private:
+  struct Sample {
+    int64_t index;
+    Eigen::Vector3f hand;
+  };
   struct Hold {
     int count = 0;
-    int64_t begin = 0, last = -1;
+    int64_t begin = 0, last = -1;  // first and last frame that kept the hold
     Eigen::Vector3f hand{0, 0, 0};
     bool recognized = false;
+    std::vector<Sample> window;  // hold_radius_m: the hold's last F_p frames (capacity reserved)
   };
-  void Step(Hold& h, Side side, const ArmInput& a, int64_t index, std::vector<Event>* out);
+  void Step(Hold& h, Side side, const ArmInput& a, bool pose, bool other_pose, int64_t index,
+            std::vector<Event>* out);
+  static Eigen::Vector3f Mean(const std::vector<Sample>& w);
+  static float Spread(const std::vector<Sample>& w);  // the largest distance from the mean
+  bool Pose(const ArmInput& a, const Eigen::Vector3f& up) const;
+  void Reset(Hold& h) const;
   PointParams p_;
   Hold left_, right_;
 };
+
+// The angle between the arm (shoulder to hand) and the trunk's downward axis (degrees): 0 for an
+// arm hanging at the side, 90 for one held out horizontally.
+float ArmElevationDeg(const ArmInput& a, const Eigen::Vector3f& up);
 
 }  // namespace deixis::gestures

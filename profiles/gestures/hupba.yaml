@@ -17,6 +17,6 @@ nod:
   source: {path: ../../../shared/data/hr2i_extras/YesFacialModel/YesFacialModel.csv, begin: 0, end: 0}
 negate:
   mu: 7
-  swings: {amplitude_deg: 24, min_swings: 2, max_swing_frames: 40, dominance: 3, median: 3}
+  swings: {amplitude_deg: 28, min_swings: 2, max_swing_frames: 45, dominance: 3, median: 3}
   source: {path: ../../../shared/data/hr2i_extras/NoFacialModel/NoFacialModel.csv, begin: 0, end: 0}
-point: {min_hand_hip_m: 0.400000006, min_elbow_rad: 2.1500001, frames: 25, max_rise_deg: 20, max_hand_step_m: 0.0399999991}
+point: {min_hand_hip_m: 0.300000012, min_elbow_rad: 2.0999999, frames: 20, max_rise_deg: 20, min_elevation_deg: 0, hold_radius_m: 0.100000001, gap_frames: 5, one_arm: true, max_hand_step_m: 0.0399999991}

@@ -192,6 +192,107 @@ TEST(PointDetector, ToleratesTwoLostFramesButNotThree) {
   }
 }
 
+// An arm lowered slowly (1.5 cm a frame) passes the step test for many frames: with the hold
+// radius it is no point, and a real hold that follows it begins where the hand came to rest.
+TEST(PointDetector, WithAHoldRadiusASlowlyMovingArmIsNotPointing) {
+  gestures::PointParams p;
+  p.frames = 10;
+  auto run = [&](float radius) {
+    p.hold_radius_m = radius;
+    gestures::PointDetector d(p);
+    std::vector<gestures::PointDetector::Event> ev;
+    for (int i = 0; i < 20; ++i) d.Push(Pointing(i, true, 0.4f + 0.015f * i), &ev);
+    for (int i = 20; i < 40; ++i) d.Push(Pointing(i, true, 0.4f + 0.015f * 20), &ev);
+    d.Flush(40, &ev);
+    return ev;
+  };
+  const auto step = run(0);
+  ASSERT_FALSE(step.empty());
+  EXPECT_EQ(step[0].begin, 0);  // the step test takes the moving arm for a point
+  const auto held = run(0.05f);
+  ASSERT_EQ(held.size(), 2u);
+  EXPECT_GE(held[0].begin, 15);  // the hold starts when the hand is (nearly) at rest
+  EXPECT_LE(held[0].begin, 20);
+  EXPECT_EQ(held[1].end, 39);
+}
+
+// A flicker of the pose (an elbow angle under T_ea for three frames) inside a recognised hold:
+// one point with gap_frames, two without.
+TEST(PointDetector, AGapKeepsOnePointOneAndTwoWithout) {
+  gestures::PointParams p;
+  p.frames = 10;
+  for (int gap : {0, 5}) {
+    p.gap_frames = gap;
+    gestures::PointDetector d(p);
+    std::vector<gestures::PointDetector::Event> ev;
+    for (int i = 0; i < 60; ++i) d.Push(Pointing(i, i < 20 || i >= 23), &ev);
+    d.Flush(60, &ev);
+    int ended = 0;
+    for (const auto& e : ev) ended += e.type == gestures::PointDetector::Event::Type::kEnded;
+    EXPECT_EQ(ended, gap ? 1 : 2) << "gap " << gap;
+    if (gap) {
+      EXPECT_EQ(ev.back().begin, 0);
+      EXPECT_EQ(ev.back().end, 59);
+    }
+  }
+}
+
+// A steep point near the feet: the hand 0.3 m from the hip (under T_d = 0.35), the arm 35° out
+// from the trunk. Recognised with min_elevation_deg 30, not by eq. 8 alone; a hanging arm (10°
+// out) is not, either way.
+TEST(PointDetector, AnArmRaisedFromTheSideMayStandInForTheHandToHipDistance) {
+  gestures::PointParams p;
+  p.frames = 10;
+  p.min_hand_hip_m = 0.35f;
+  auto run = [&](float elevation_deg, float arm_out_deg) {
+    p.min_elevation_deg = elevation_deg;
+    gestures::PointDetector d(p);
+    std::vector<gestures::PointDetector::Event> ev;
+    const float a = arm_out_deg * static_cast<float>(M_PI) / 180;
+    for (int i = 0; i < 30; ++i) {
+      gestures::FrameInput f = Pointing(i, true);
+      f.body_valid = true;
+      f.up = {0, 1, 0};
+      f.right.hip_hand = 0.3f;
+      f.right.shoulder = {0.2f, 1.4f, 2.0f};
+      f.right.hand = f.right.shoulder + 0.6f * Eigen::Vector3f(0, -std::cos(a), -std::sin(a));
+      f.right.elbow = f.right.shoulder + 0.3f * Eigen::Vector3f(0, -std::cos(a), -std::sin(a));
+      d.Push(f, &ev);
+    }
+    return ev.size();
+  };
+  EXPECT_EQ(run(0, 35), 0u);
+  EXPECT_EQ(run(30, 35), 1u);
+  EXPECT_EQ(run(30, 10), 0u);
+}
+
+// Both arms held out alike (stretching, "stop", HuPBA's other gestures) point at no one place.
+TEST(PointDetector, OneArmOnlyTakesNoPointWhileBothArmsAreHeldOut) {
+  gestures::PointParams p;
+  p.frames = 10;
+  for (bool one_arm : {false, true}) {
+    p.one_arm = one_arm;
+    gestures::PointDetector d(p);
+    std::vector<gestures::PointDetector::Event> ev;
+    for (int i = 0; i < 30; ++i) {
+      gestures::FrameInput f = Pointing(i, true);
+      f.left = f.right;
+      f.left.hand.x() = -f.right.hand.x();
+      f.left.elbow.x() = -f.right.elbow.x();
+      d.Push(f, &ev);
+    }
+    for (int i = 30; i < 60; ++i) d.Push(Pointing(i, true), &ev);  // then the right arm alone
+    d.Flush(60, &ev);
+    ASSERT_FALSE(ev.empty());
+    if (one_arm) {
+      for (const auto& e : ev) EXPECT_EQ(e.arm, gestures::Side::kRight);
+      EXPECT_EQ(ev[0].end, 30);  // recognised on the first frame the left arm is down
+    } else {
+      EXPECT_EQ(ev[0].end, 9);
+    }
+  }
+}
+
 // ---- head swings ----
 
 std::vector<gestures::HeadSwings::Event> Swing(float amp_value, float amp_other, int period,
@@ -483,6 +584,7 @@ TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
   ASSERT_NO_FATAL_FAILURE(PrepareHupba(dir, extras, &seqs, &models));
   eval::TrainOptions opt;
   opt.face_method = "swings";
+  opt.select = "nested";  // as `deixis train`: with "best" the 6-range pointing grid overfits
   eval::TrainResult res;
   ASSERT_TRUE(eval::Train(seqs, models, opt, &res).ok());
   ASSERT_EQ(res.folds.size(), 4u);
@@ -508,10 +610,13 @@ TEST(Losocv, AnUnknownWayOfChoosingIsAnError) {
   eval::TrainResult r;
   const Status st = eval::Train({}, {}, opt, &r);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("use best or plateau"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("use best, plateau or nested"), std::string::npos) << st.message();
 }
 
-TEST(Losocv, AFoldNeverSeesTheSubjectItScores) {
+class LosocvFolds : public ::testing::TestWithParam<const char*> {};
+
+// For each way of choosing (nested: its inner folds too must leave the fold's subject out).
+TEST_P(LosocvFolds, AFoldNeverSeesTheSubjectItScores) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
   std::vector<eval::PreparedSequence> seqs;
@@ -520,6 +625,7 @@ TEST(Losocv, AFoldNeverSeesTheSubjectItScores) {
   eval::TrainOptions opt;
   opt.face_method = "swings";
   opt.wave_method = "swings";
+  opt.select = GetParam();
   // A small grid, so that the test is quick; its ranges still let the folds disagree.
   for (const char* g :
        {"mu_face=7", "F=4", "D=10", "mu_wave=3", "alpha=0.5", "T_ea=2.3", "F_p=15",
@@ -551,6 +657,7 @@ TEST(Losocv, AFoldNeverSeesTheSubjectItScores) {
   EXPECT_GT(differs, 0)
       << "every fold chose what all subjects choose: the check above compared nothing";
 }
+INSTANTIATE_TEST_SUITE_P(Select, LosocvFolds, ::testing::Values("best", "nested"));
 
 }  // namespace
 }  // namespace deixis
