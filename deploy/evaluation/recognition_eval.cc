@@ -758,8 +758,9 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     return InvalidArgument(fmt::format("selection '{}': use best, plateau or nested", opt.select));
   const auto t0 = std::chrono::steady_clock::now();
   const Grid& g = opt.grid;
-  auto say = [&](const std::string& s) {
-    if (opt.progress) opt.progress(s);
+  auto say = [&](const std::string& s) {  // each line with the time since the start
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (opt.progress) opt.progress(fmt::format("[{:5.1f} s] {}", t, s));
   };
   if (seqs.empty()) return InvalidArgument("no sequences to train on");
   GestureParams base;
@@ -773,14 +774,19 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   struct WaveCfg {
     float mu, alpha;
   };
+  // With the swing recogniser alone (--wave-method swings) the DTW's μ and α decide nothing: they
+  // are not searched (13 s of the 2026-12-18 training) and keep their defaults in the file.
+  const bool dtw_wave = opt.wave_method != "swings";
   std::vector<WaveCfg> wave;
-  for (float mu : g.mu_wave)
-    for (float a : g.alpha) wave.push_back({mu, a});
+  for (float mu : dtw_wave ? g.mu_wave : std::vector<float>{base.wave.mu})
+    for (float a : dtw_wave ? g.alpha : std::vector<float>{base.wave.alpha})
+      wave.push_back({mu, a});
   std::vector<std::vector<gestures::FrameInput>> frames;
   for (const auto& s : seqs) frames.push_back(Frames(s));
   auto seq_index = [&](const PreparedSequence& s) { return static_cast<size_t>(&s - seqs.data()); };
   say(fmt::format("wave: {} configurations x {} sequences", wave.size(), seqs.size()));
   auto wave_t = Table(wave.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+    if (!dtw_wave) return Cell{};
     GestureParams p = base;
     p.wave.mu = wave[c].mu;
     p.wave.alpha = wave[c].alpha;
@@ -831,16 +837,23 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     int f;
     float d, mu;
   };
+  // Likewise F, D and μ with the head-swing recognisers (--face-method swings), which read the
+  // raw angles, not eq. 1's samples.
+  const bool dtw_face = opt.face_method != "swings";
+  const std::vector<int> every_f = dtw_face ? g.every_f : std::vector<int>{base.face.every_f};
+  const std::vector<float> threshold_deg =
+      dtw_face ? g.threshold_deg : std::vector<float>{base.face.threshold_deg};
   std::vector<FaceCfg> face;
-  for (int f : g.every_f)
-    for (float d : g.threshold_deg)
-      for (float mu : g.mu_face) face.push_back({f, d, mu});
+  for (int f : every_f)
+    for (float d : threshold_deg)
+      for (float mu : dtw_face ? g.mu_face : std::vector<float>{base.nod.mu})
+        face.push_back({f, d, mu});
   say(fmt::format("nod/negate: {} configurations x {} sequences", face.size(), seqs.size()));
   std::map<std::pair<int, float>, std::vector<std::vector<gestures::FrameInput>>> face_frames;
   std::map<std::pair<int, float>, std::pair<std::vector<dtw::Feature>, std::vector<dtw::Feature>>>
       face_models;
-  for (int f : g.every_f)
-    for (float d : g.threshold_deg) {
+  for (int f : every_f)
+    for (float d : threshold_deg) {
       gestures::FaceParams fp;
       fp.every_f = f;
       fp.threshold_deg = d;
@@ -855,6 +868,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
                              gestures::FaceModel(models.negate, fp)};
     }
   auto face_t = Table(face.size(), seqs, [&](size_t c, const PreparedSequence& s) {
+    if (!dtw_face) return Cell{};
     GestureParams p = base;
     p.face.every_f = face[c].f;
     p.face.threshold_deg = face[c].d;
@@ -975,6 +989,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     return p;
   };
 
+  say("choosing: every subject, then each fold");
   out->params = params_for("");  // no subject left out: every sequence
   out->folds.clear();
   std::vector<std::string> subjects;
@@ -994,6 +1009,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     for (auto& th : pool) th.join();
     std::map<std::string, const GestureParams*> by_subject;
     for (const auto& f : out->folds) by_subject[f.left_out] = &f.params;
+    say("scoring each subject with its fold's parameters");
     out->losocv = Score(
         seqs, [&](const std::string& s) -> const GestureParams& { return *by_subject.at(s); });
   }

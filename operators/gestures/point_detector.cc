@@ -31,7 +31,10 @@ float ArmElevationDeg(const ArmInput& a, const Eigen::Vector3f& up) {
   return std::acos(std::clamp(-arm.dot(up) / n, -1.0f, 1.0f)) / kDeg;
 }
 
-PointDetector::PointDetector(const PointParams& p) : p_(p) {
+PointDetector::PointDetector(const PointParams& p)
+    : p_(p),
+      sin_rise_(std::sin(p.max_rise_deg * kDeg)),
+      cos_elevation_(std::cos(p.min_elevation_deg * kDeg)) {
   Reset(left_);
   Reset(right_);
 }
@@ -47,9 +50,15 @@ void PointDetector::Reset(Hold& h) const {
 bool PointDetector::Pose(const ArmInput& a, const Eigen::Vector3f& up) const {
   const Eigen::Vector3f forearm = a.hand - a.elbow;
   const float n = forearm.norm();
-  const bool aims_down = n > 1e-3f && forearm.y() / n <= std::sin(p_.max_rise_deg * kDeg);
-  const bool far = a.hip_hand > p_.min_hand_hip_m ||
-                   (p_.min_elevation_deg > 0 && ArmElevationDeg(a, up) >= p_.min_elevation_deg);
+  const bool aims_down = n > 1e-3f && forearm.y() <= sin_rise_ * n;
+  // ArmElevationDeg(a, up) >= min_elevation_deg, without the arc cosine: the angle from the
+  // downward axis is at least E when its cosine is at most cos E.
+  auto raised = [&] {
+    const Eigen::Vector3f arm = a.hand - a.shoulder;
+    const float len = arm.norm() * up.norm();
+    return len > 1e-6f && -arm.dot(up) <= cos_elevation_ * len;
+  };
+  const bool far = a.hip_hand > p_.min_hand_hip_m || (p_.min_elevation_deg > 0 && raised());
   return far && a.elbow_angle > p_.min_elbow_rad && aims_down;
 }
 

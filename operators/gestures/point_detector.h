@@ -49,6 +49,7 @@ class PointDetector {
   bool Pose(const ArmInput& a, const Eigen::Vector3f& up) const;
   void Reset(Hold& h) const;
   PointParams p_;
+  float sin_rise_, cos_elevation_;  // of max_rise_deg and min_elevation_deg
   Hold left_, right_;
 };
 
