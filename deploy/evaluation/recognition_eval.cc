@@ -622,6 +622,13 @@ std::vector<gestures::SwingParams> SwingGrid(const std::vector<float>& amplitude
 // neighbours also do well depends less on the people it was tuned on. It is not the default: on
 // the four populations it raised negate (0.72 -> 0.89) and lost nods (0.94 -> 0.69: the subtle
 // nodder's 2 degrees are the edge of the range, and their neighbours at 4 miss them).
+// Whether a sequence labels one of the gestures group_first .. group_first + gestures - 1.
+bool ScoresGroup(const PreparedSequence& s, int group_first, int gestures) {
+  for (int g = 0; g < gestures; ++g)
+    if (!s.unscored[group_first + g]) return true;
+  return false;
+}
+
 // `also_out`: a second subject left out (the inner folds of ChooseNested).
 size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
               const std::string& left_out, int group_first, int gestures,
@@ -638,9 +645,7 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
   std::vector<size_t> use;
   for (size_t s = 0; s < seqs.size(); ++s) {
     if (seqs[s].subject == left_out || seqs[s].subject == also_out) continue;
-    bool scored = false;
-    for (int g = 0; g < gestures; ++g) scored = scored || !seqs[s].unscored[group_first + g];
-    if (scored) use.push_back(s);
+    if (ScoresGroup(seqs[s], group_first, gestures)) use.push_back(s);
   }
   std::vector<double> f1s(t.size()), js(t.size());
   std::vector<std::array<Counts, 2>> pooled(datasets.size());
@@ -728,13 +733,10 @@ size_t ChooseNested(const std::vector<std::vector<Cell>>& t,
                     const std::vector<PreparedSequence>& seqs, const std::string& left_out,
                     int group_first, int gestures, const std::vector<size_t>& dims) {
   std::vector<std::string> inner;  // the fold's subjects with one of the group's gestures labelled
-  for (const auto& s : seqs) {
-    bool scored = false;
-    for (int g = 0; g < gestures; ++g) scored = scored || !s.unscored[group_first + g];
-    if (scored && s.subject != left_out &&
+  for (const auto& s : seqs)
+    if (ScoresGroup(s, group_first, gestures) && s.subject != left_out &&
         std::find(inner.begin(), inner.end(), s.subject) == inner.end())
       inner.push_back(s.subject);
-  }
   double score[2] = {0, 0};
   for (int rule = 0; rule < 2; ++rule) {
     int n = 0;

@@ -24,13 +24,6 @@ float PointDetector::Spread(const std::vector<Sample>& w) {
   return r;
 }
 
-float ArmElevationDeg(const ArmInput& a, const Eigen::Vector3f& up) {
-  const Eigen::Vector3f arm = a.hand - a.shoulder;
-  const float n = arm.norm() * up.norm();
-  if (!(n > 1e-6f)) return 0.0f;
-  return std::acos(std::clamp(-arm.dot(up) / n, -1.0f, 1.0f)) / kDeg;
-}
-
 PointDetector::PointDetector(const PointParams& p)
     : p_(p),
       sin_rise_(std::sin(p.max_rise_deg * kDeg)),
@@ -51,8 +44,8 @@ bool PointDetector::Pose(const ArmInput& a, const Eigen::Vector3f& up) const {
   const Eigen::Vector3f forearm = a.hand - a.elbow;
   const float n = forearm.norm();
   const bool aims_down = n > 1e-3f && forearm.y() <= sin_rise_ * n;
-  // ArmElevationDeg(a, up) >= min_elevation_deg, without the arc cosine: the angle from the
-  // downward axis is at least E when its cosine is at most cos E.
+  // The arm (shoulder to hand) at least min_elevation_deg from the trunk's downward axis, without
+  // the arc cosine: the angle is at least E when its cosine is at most cos E.
   auto raised = [&] {
     const Eigen::Vector3f arm = a.hand - a.shoulder;
     const float len = arm.norm() * up.norm();

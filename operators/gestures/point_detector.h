@@ -53,8 +53,4 @@ class PointDetector {
   Hold left_, right_;
 };
 
-// The angle between the arm (shoulder to hand) and the trunk's downward axis (degrees): 0 for an
-// arm hanging at the side, 90 for one held out horizontally.
-float ArmElevationDeg(const ArmInput& a, const Eigen::Vector3f& up);
-
 }  // namespace deixis::gestures
