@@ -5,6 +5,7 @@ target_include_directories(hop_bench PRIVATE ${PROJECT_SOURCE_DIR})
 add_executable(recognition_bench recognition_bench.cc)
 target_link_libraries(recognition_bench PRIVATE deixis_gestures benchmark::benchmark)
 target_include_directories(recognition_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(recognition_bench PRIVATE DEIXIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # PCL's segmentation headers stay in this one translation unit.
 add_executable(segmentation_bench segmentation_bench.cc)

@@ -11,6 +11,10 @@
 //                      frames)
 //   BM_ShippedBank     the recognisers profiles/gestures/people.yaml runs: wave swings with both
 //                      hands, nod and negate by head swings, on the same stream
+//   BM_ShippedRecognisers  what the shipped profile runs per frame, read from
+//                      profiles/gestures/people.yaml itself: that bank and the pointing detector
+//                      (pointing_estimator's eq. 8 with its hold window), on the same stream with
+//                      the left arm pointing at the floor for three seconds in every six
 // The counter `core_share_at_30Hz` is the fraction of one core a 30 Hz stream costs.
 #include <benchmark/benchmark.h>
 
@@ -20,6 +24,7 @@
 
 #include "operators/gestures/features.h"
 #include "operators/gestures/gesture_bank.h"
+#include "operators/gestures/point_detector.h"
 
 namespace {
 
@@ -162,6 +167,58 @@ void BM_ShippedBank(benchmark::State& state) {
   RunBank(state, p, WavingStream(4096));
 }
 BENCHMARK(BM_ShippedBank);
+
+// WavingStream with the left arm held out towards the floor for 90 frames in every 180, the hand
+// still within a few millimetres.
+std::vector<gestures::FrameInput> PointingStream(size_t n) {
+  std::vector<gestures::FrameInput> s = WavingStream(n);
+  std::mt19937 rng(9);
+  std::normal_distribution<float> noise(0, 0.003f);
+  for (size_t i = 0; i < n; ++i) {
+    if (i % 180 >= 90) continue;
+    auto& a = s[i].left;
+    a.elbow = {-0.45f, 0.25f, 2.25f};
+    a.hand = {-0.65f + noise(rng), 0.05f + noise(rng), 2.0f + noise(rng)};
+    a.elbow_angle = 2.9f;
+    a.hip_hand = 0.55f;
+  }
+  return s;
+}
+
+void BM_ShippedRecognisers(benchmark::State& state) {
+  gestures::GestureParams p;
+  const Status st =
+      gestures::ReadGestureParams(DEIXIS_SOURCE_DIR "/profiles/gestures/people.yaml", &p);
+  if (!st.ok()) {
+    state.SkipWithError(st.message().c_str());
+    return;
+  }
+  const auto stream = PointingStream(4096);
+  gestures::DtwBank bank(p);
+  gestures::PointDetector point(p.point);
+  std::vector<gestures::Detection> out;
+  std::vector<gestures::PointDetector::Event> points;
+  size_t i = 0, detections = 0, pointed = 0;
+  int64_t index = 0;
+  for (auto _ : state) {
+    gestures::FrameInput f = stream[i];
+    f.index = index++;
+    out.clear();
+    points.clear();
+    bank.Push(f, &out);
+    point.Push(f, &points);
+    detections += out.size();
+    pointed += points.size();
+    benchmark::DoNotOptimize(out.data());
+    benchmark::DoNotOptimize(points.data());
+    i = (i + 1) % stream.size();
+  }
+  state.counters["detections"] = static_cast<double>(detections);
+  state.counters["point_events"] = static_cast<double>(pointed);  // > 0: the holds were seen
+  state.counters["core_share_at_30Hz"] = benchmark::Counter(
+      state.iterations() / 30.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ShippedRecognisers);
 
 // Full DTW of the model against a window (no subsequence freedom inside the window but its start).
 float WindowDtw(const std::vector<dtw::Feature>& r, const std::deque<dtw::Feature>& w,

@@ -23,6 +23,7 @@ void WaveSwings::Flush(std::vector<Event>* out) {
   EndRun(out);
   buf_.clear();
   direction_ = 0;
+  window_ready_ = false;
   last_index_ = -1;
   raised_since_ = raised_until_ = -1;
 }
@@ -106,6 +107,8 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
                  s.other_valid && s.other_hand.allFinite()
                      ? (s.other_hand - s.shoulder).dot(s.lateral)
                      : std::numeric_limits<float>::quiet_NaN()};
+  // Finite joints far out of range can still give inf - inf: such a frame is no sample.
+  if (!std::isfinite(pt.x) || !std::isfinite(pt.h) || !std::isfinite(pt.z)) return;
   if (pt.h >= p_.min_height_m) {
     if (raised_since_ < 0) raised_since_ = index;
     raised_until_ = index;
@@ -125,25 +128,36 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
   if (direction_ == 0) {
     // Before the first turning point: the lowest and highest x of the last max_swing_frames frames;
     // the first move of the amplitude away from one of them makes it the first turning point.
-    size_t drop = 0;
-    while (drop < buf_.size() && buf_[drop].index < index - p_.max_swing_frames) ++drop;
-    buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(drop));
-    lo_ = hi_ = 0;
-    for (size_t k = 1; k < buf_.size(); ++k) {
-      if (buf_[k].x <= buf_[lo_].x) lo_ = k;
-      if (buf_[k].x >= buf_[hi_].x) hi_ = k;
+    const int64_t oldest = index - p_.max_swing_frames;
+    while (!buf_.empty() && buf_.front().index < oldest) buf_.pop_front();
+    auto add = [this](const Point& q) {
+      while (!lo_q_.empty() && lo_q_.back().x >= q.x) lo_q_.pop_back();
+      lo_q_.push_back({q.index, q.x});
+      while (!hi_q_.empty() && hi_q_.back().x <= q.x) hi_q_.pop_back();
+      hi_q_.push_back({q.index, q.x});
+    };
+    if (!window_ready_) {
+      lo_q_.clear();
+      hi_q_.clear();
+      for (const Point& q : buf_) add(q);
+      window_ready_ = true;
+    } else {
+      add(pt);
+      while (lo_q_.front().index < oldest) lo_q_.pop_front();
+      while (hi_q_.front().index < oldest) hi_q_.pop_front();
     }
-    size_t first;
-    if (pt.x - buf_[lo_].x >= p_.amplitude_m) {
-      first = lo_;
+    int64_t first;
+    if (pt.x - lo_q_.front().x >= p_.amplitude_m) {
+      first = lo_q_.front().index;
       direction_ = 1;
-    } else if (buf_[hi_].x - pt.x >= p_.amplitude_m) {
-      first = hi_;
+    } else if (hi_q_.front().x - pt.x >= p_.amplitude_m) {
+      first = hi_q_.front().index;
       direction_ = -1;
     } else {
       return;
     }
-    buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(first));
+    window_ready_ = false;
+    while (buf_.front().index < first) buf_.pop_front();
     extreme_ = buf_.size() - 1;
     last_turn_ = last_good_turn_ = run_begin_ = buf_[0].index;
     return;
@@ -173,7 +187,7 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
       EndRun(out);
       if (restart) CountSwing(travel, index, out);
     }
-    buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(extreme_));
+    buf_.drop_front(extreme_);
     extreme_ = buf_.size() - 1;
     direction_ = -direction_;
   }

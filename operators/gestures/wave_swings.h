@@ -65,6 +65,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -84,6 +85,43 @@ struct WaveSwingParams {
   int odd_swings = 0;    // once recognised, this many odd swings in a row do not end the wave
   float retrace = 0.0f;  // 0: off; else the largest mean path distance / sideways travel
   float continue_factor = 1.0f;  // once announced, swings up to this times max_swing_frames count
+};
+
+// A queue in a vector: pushed at the back, dropped from the front by moving a head that is
+// compacted now and then; indexed from the head. Cheaper than std::deque for the few dozen
+// frames a swing holds, which a training walks through for every configuration.
+template <typename T>
+class FrameQueue {
+ public:
+  size_t size() const { return v_.size() - head_; }
+  bool empty() const { return v_.size() == head_; }
+  const T& operator[](size_t k) const { return v_[head_ + k]; }
+  const T& front() const { return v_[head_]; }
+  const T& back() const { return v_.back(); }
+  typename std::vector<T>::const_iterator begin() const {
+    return v_.begin() + static_cast<std::ptrdiff_t>(head_);
+  }
+  typename std::vector<T>::const_iterator end() const { return v_.end(); }
+  void push_back(const T& t) { v_.push_back(t); }
+  void pop_back() { v_.pop_back(); }
+  void pop_front() { drop_front(1); }
+  void drop_front(size_t n) {
+    head_ += n;
+    if (head_ == v_.size()) {
+      clear();
+    } else if (head_ >= 64 && head_ * 2 >= v_.size()) {
+      v_.erase(v_.begin(), v_.begin() + static_cast<std::ptrdiff_t>(head_));
+      head_ = 0;
+    }
+  }
+  void clear() {
+    v_.clear();
+    head_ = 0;
+  }
+
+ private:
+  std::vector<T> v_;
+  size_t head_ = 0;
 };
 
 class WaveSwings {
@@ -124,10 +162,20 @@ class WaveSwings {
   void CountSwing(float travel, int64_t index, std::vector<Event>* out);
   WaveSwingParams p_;
   int64_t last_index_ = -1;
-  int direction_ = 0;       // +1 x rising, -1 falling, 0 before the first turning point
-  std::vector<Point> buf_;  // frames since the last turning point (it is buf_[0] once known)
-  size_t extreme_ = 0;      // index into buf_ of the running extreme
-  size_t lo_ = 0, hi_ = 0;  // before the first turning point: the recent extremes
+  int direction_ = 0;      // +1 x rising, -1 falling, 0 before the first turning point
+  FrameQueue<Point> buf_;  // frames since the last turning point (it is buf_[0] once known)
+  size_t extreme_ = 0;     // index into buf_ of the running extreme
+  // Before the first turning point: the candidates for the lowest and the highest x of the last
+  // max_swing_frames frames, as monotonic queues of (index, x): the front is the extreme (the
+  // latest of equal ones), found in constant time per frame and not by a scan of the window,
+  // which was most of a training's time (the hand is at rest in most frames). Rebuilt from buf_
+  // when the search starts afresh (window_ready_ false).
+  struct Candidate {
+    int64_t index;
+    float x;
+  };
+  FrameQueue<Candidate> lo_q_, hi_q_;
+  bool window_ready_ = false;
   // The current run of counting swings.
   int swings_ = 0;
   float travel_sum_ = 0;

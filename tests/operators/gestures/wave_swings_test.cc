@@ -343,6 +343,29 @@ TEST(WaveSwings, ATorsoTwistedByTheTrackerInStepWithTheArmDoesNotHideAWave) {
       << "the median axes of a second";
 }
 
+TEST(FrameQueue, KeepsItsOrderThroughDropsAndCompaction) {
+  gestures::FrameQueue<int> q;
+  int next = 0, first = 0;
+  std::mt19937 rng(7);
+  for (int round = 0; round < 2000; ++round) {
+    for (int k = static_cast<int>(rng() % 5); k > 0; --k) q.push_back(next++);
+    const size_t drop = q.empty() ? 0 : rng() % (q.size() + 1) / 2;
+    q.drop_front(drop);
+    first += static_cast<int>(drop);
+    ASSERT_EQ(q.size(), static_cast<size_t>(next - first));
+    for (size_t k = 0; k < q.size(); ++k) ASSERT_EQ(q[k], first + static_cast<int>(k));
+    if (!q.empty()) {
+      EXPECT_EQ(q.front(), first);
+      EXPECT_EQ(q.back(), next - 1);
+      EXPECT_EQ(*q.begin(), first);
+      EXPECT_EQ(q.end() - q.begin(), static_cast<std::ptrdiff_t>(q.size()));
+    }
+  }
+  EXPECT_GT(next, 1000);
+  q.clear();
+  EXPECT_TRUE(q.empty());
+}
+
 TEST(BodyAxesMedian, KeepsAPersonsOwnAngleAndIgnoresAOneFrameTwist) {
   features::BodyAxesMedian median(30);
   auto at = [](float yaw) {
