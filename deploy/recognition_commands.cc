@@ -80,7 +80,8 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
                       {"sweep_dominance", p.wave.swings.sweep_dominance},
                       {"odd_swings", p.wave.swings.odd_swings},
                       {"retrace", p.wave.swings.retrace},
-                      {"continue_factor", p.wave.swings.continue_factor}};
+                      {"continue_factor", p.wave.swings.continue_factor},
+                      {"lowered_ends", p.wave.swings.lowered_ends}};
   return {{"wave", wave},
           {"face",
            {{"method", p.face.method},

@@ -50,8 +50,8 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
       };
       const double seconds = (iv.end - iv.begin + 1) / kFps;
       add("duration_s", seconds);
-      std::vector<double> lx[2], ly[2], elbow[2], hip[2], elev[2], reach[2], arm_angle[2], pitch,
-          yaw, fpitch;
+      std::vector<double> lx[2], ly[2], elbow[2], hip[2], elev[2], reach[2], arm_angle[2],
+          out_raised[2], pitch, yaw, fpitch;
       int faces = 0;
       for (int i = iv.begin; i <= iv.end; ++i) {
         const auto& sk = s.recording.frames[i].skeleton;
@@ -69,6 +69,7 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
           // Only while the hand is above its shoulder: MSR Action3D labels the whole clip, the hand
           // at rest by the hip included.
           const float out = side ? a.hand.x() - a.shoulder.x() : a.shoulder.x() - a.hand.x();
+          if (a.hand.y() > a.shoulder.y() - 0.15f) out_raised[side].push_back(out);
           if (a.hand.y() > a.shoulder.y())
             arm_angle[side].push_back(std::atan2(out, a.hand.y() - a.shoulder.y()));
           const Eigen::Vector3f d = (a.hand - a.elbow).normalized();
@@ -101,6 +102,30 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
           // (HuPBA's bent-elbow waves average 1.6-2.2, MSR's high arm waves 2.7-3.0). Two hands:
           // the other hand sweeps sideways at least half as far.
           // The three are disjoint: a two-handed wave is not also counted as a straight-arm one.
+          // Which way the raised hand first goes: out to its side of the body or in across it.
+          // The extremes are the 5th and 95th percentiles of the hand's outward offset from its
+          // shoulder over the frames with the hand raised (above the shoulder less 0.15 m: a
+          // bent-elbow wave dips at its outer end); the first of them the raised hand comes
+          // within a quarter of the range of decides. People raise the hand to one side or the
+          // other before they swing it, and the simulator must not choose for them.
+          {
+            std::vector<double> raised;
+            for (double v : out_raised[arm])
+              if (std::isfinite(v)) raised.push_back(v);
+            const double outer = Quantile(raised, 0.95), inner = Quantile(raised, 0.05);
+            const double band = 0.25 * (outer - inner);
+            if (raised.size() >= 10 && band > 0.01)
+              for (double v : raised) {
+                if (v >= outer - band) {
+                  add("outward_first_share", 1.0);
+                  break;
+                }
+                if (v <= inner + band) {
+                  add("outward_first_share", 0.0);
+                  break;
+                }
+              }
+          }
           const bool straight = Mean(elbow[arm]) >= 2.5;
           const bool two = PeakToPeak(lx[1 - arm]) >= 0.5 * PeakToPeak(lx[arm]);
           add("two_handed_share", two ? 1.0 : 0.0);

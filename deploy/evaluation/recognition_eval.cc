@@ -264,6 +264,12 @@ Grid PaperGrid() {
   // A slower swing going on with a wave already announced (wave_swings.h): the same limit, or
   // half as long again.
   g.wave_continue_factor = {1.0f, 1.5f};
+  // A held-up swing ends where the hand is lowered (wave_swings.h). Off only: with {0, 1} (and the
+  // amplitudes from 0.16, to keep the grid's size) one fold of 25 chose it, msr/s02's, and it gave
+  // that subject a false wave on a hand catch (MSR 0.94 and 0.19 false alarms a minute against
+  // 0.95 and 0.12; every other figure the same, 2026-12-18). `--grid wave_lowered_ends=0:1:1`
+  // tries it.
+  g.wave_lowered_ends = {0};
   return g;
 }
 
@@ -364,6 +370,8 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     g->wave_retrace = values;
   else if (name == "wave_continue_factor")
     g->wave_continue_factor = values;
+  else if (name == "wave_lowered_ends")
+    g->wave_lowered_ends = ints();
   else
     return InvalidArgument(
         fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, "
@@ -391,7 +399,8 @@ size_t GridSize(const Grid& g) {
          g.wave_amplitude_m.size() * g.wave_min_swings.size() * g.wave_max_swing_frames.size() *
              g.wave_min_height_m.size() * g.wave_dominance.size() * g.wave_arc_min_height_m.size() *
              g.wave_forward_dominance.size() * g.wave_arc_dominance.size() * sweeps *
-             g.wave_odd_swings.size() * g.wave_retrace.size() * g.wave_continue_factor.size() +
+             g.wave_odd_swings.size() * g.wave_retrace.size() * g.wave_continue_factor.size() *
+             g.wave_lowered_ends.size() +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size() *
              g.point_elevation_deg.size() * g.point_hold_radius_m.size() *
              g.point_gap_frames.size() * g.point_one_arm.size();
@@ -809,7 +818,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       g.wave_amplitude_m.size(),       g.wave_min_swings.size(),    g.wave_max_swing_frames.size(),
       g.wave_min_height_m.size(),      g.wave_dominance.size(),     g.wave_arc_min_height_m.size(),
       g.wave_forward_dominance.size(), g.wave_arc_dominance.size(), sweeps.size(),
-      g.wave_odd_swings.size(),        g.wave_retrace.size(),       g.wave_continue_factor.size()};
+      g.wave_odd_swings.size(),        g.wave_retrace.size(),       g.wave_continue_factor.size(),
+      g.wave_lowered_ends.size()};
   if (opt.wave_method != "dtw") {
     for (float a : g.wave_amplitude_m)
       for (int n : g.wave_min_swings)
@@ -823,7 +833,9 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
                       for (int odd : g.wave_odd_swings)
                         for (float rt : g.wave_retrace)
                           for (float cf : g.wave_continue_factor)
-                            hand.push_back({a, n, mf, h, dom, mh, fd, ad, sh, sd, odd, rt, cf});
+                            for (int le : g.wave_lowered_ends)
+                              hand.push_back(
+                                  {a, n, mf, h, dom, mh, fd, ad, sh, sd, odd, rt, cf, le});
     say(fmt::format("wave (hand swings): {} configurations x {} sequences", hand.size(),
                     seqs.size()));
     hand_t = Table(hand.size(), seqs, [&](size_t c, const PreparedSequence& s) {

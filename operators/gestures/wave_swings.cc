@@ -165,9 +165,15 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
 
   // buf_[0] is the last turning point.
   const bool extends = direction_ > 0 ? pt.x >= buf_[extreme_].x : pt.x <= buf_[extreme_].x;
-  if (extends) {
+  if (p_.lowered_ends && LoweredAfterHeldUpSwing()) {
+    // The hand comes down from a held-up swing: the swing ends at its extreme (below).
+  } else if (extends) {
     extreme_ = buf_.size() - 1;
-  } else if (std::fabs(pt.x - buf_[extreme_].x) >= p_.amplitude_m) {
+    return EndIfTooLong(index, out);
+  } else if (std::fabs(pt.x - buf_[extreme_].x) < p_.amplitude_m) {
+    return EndIfTooLong(index, out);
+  }
+  {
     // Came back by the amplitude: the extreme was a turning point, ending one swing.
     float travel = 0;
     bool counts = SwingCounts(0, extreme_, &travel);
@@ -191,12 +197,30 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
     extreme_ = buf_.size() - 1;
     direction_ = -direction_;
   }
-  // A swing still going after twice the longest: start looking for a first turning point afresh
-  // (bounds the buffer).
+  EndIfTooLong(index, out);
+}
+
+// A swing still going after twice the longest: start looking for a first turning point afresh
+// (bounds the buffer).
+void WaveSwings::EndIfTooLong(int64_t index, std::vector<Event>* out) {
   if (index - buf_[0].index > 2 * Limit()) {
     EndRun(out);
     direction_ = 0;
   }
+}
+
+// The newest frame is the first with the hand lowered (below min_height_m) after a swing since the
+// last turning point in which every frame held it up, and whose extreme is the amplitude sideways
+// from that turning point.
+bool WaveSwings::LoweredAfterHeldUpSwing() const {
+  const size_t n = buf_.size();
+  if (n < 3 || buf_[n - 1].h >= p_.min_height_m || buf_[n - 2].h < p_.min_height_m ||
+      extreme_ == 0 || extreme_ == n - 1 ||
+      std::fabs(buf_[extreme_].x - buf_[0].x) < p_.amplitude_m)
+    return false;
+  for (size_t k = 0; k + 1 < n; ++k)
+    if (buf_[k].h < p_.min_height_m) return false;
+  return true;
 }
 
 }  // namespace deixis::gestures

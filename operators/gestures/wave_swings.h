@@ -58,6 +58,15 @@
 //    count, a pause longer than `max_swing_frames` or lost tracking ends it. The wave reported
 //    runs from when the hand was raised before its first turning point to when it came down
 //    after the last (each at most `max_swing_frames` away), as the datasets label a waving.
+//  - With `lowered_ends` 1, a swing whose frames all held the hand up (at least `min_height_m`)
+//    also ends where the hand is first lowered below that, if it went the amplitude sideways: the
+//    last raised extreme is its turning point. Otherwise a wave's last swing is known only when
+//    the hand comes back sideways by the amplitude, and a hand lowered from the inner end of a
+//    bent-elbow wave goes down in front of the body, on sideways in the same direction, and never
+//    comes back: a wave of one back-and-forth (two swings) was then one swing short. Most
+//    bent-elbow wavers raise the hand in front of the body and swing it out first
+//    (`gesture-stats`' outward_first_share: 0.35 in HuPBA, 0 in the TestSequences), so this is
+//    how their waves end when they wave briefly. 0 (off) stays selectable; the folds choose.
 //  - Confidence: 1 − amplitude_m / (the mean sideways travel of its swings): 0 for a wave that
 //    just reaches the threshold, 0.5 for swings twice as wide, towards 1 for wide ones.
 #pragma once
@@ -85,6 +94,7 @@ struct WaveSwingParams {
   int odd_swings = 0;    // once recognised, this many odd swings in a row do not end the wave
   float retrace = 0.0f;  // 0: off; else the largest mean path distance / sideways travel
   float continue_factor = 1.0f;  // once announced, swings up to this times max_swing_frames count
+  int lowered_ends = 0;          // 1: a held-up swing ends where the hand is lowered (see above)
 };
 
 // A queue in a vector: pushed at the back, dropped from the front by moving a head that is
@@ -156,6 +166,8 @@ class WaveSwings {
                        : p_.max_swing_frames;
   }
   bool SwingCounts(size_t from, size_t to, float* travel) const;
+  bool LoweredAfterHeldUpSwing() const;
+  void EndIfTooLong(int64_t index, std::vector<Event>* out);
   // The mean distance of buf_[from..to] (x, h) from path_, the last counted swing's.
   float PathDistance(size_t from, size_t to) const;
   // buf_[0..extreme_] counts: one more swing of the run, announced at the min_swings-th.

@@ -343,6 +343,44 @@ TEST(WaveSwings, ATorsoTwistedByTheTrackerInStepWithTheArmDoesNotHideAWave) {
       << "the median axes of a second";
 }
 
+// A brief bent-elbow wave as most people make it: the hand raised in front of the body (the inner
+// end), one swing out and one back, then lowered in front, drifting on inwards.
+HandPath BriefWaveFromTheFront(int from, bool back) {
+  return [=](int i) {
+    const int raise = 8, swing = 25, lower = 8;
+    const int k = i - from;
+    if (k < 0) return Eigen::Vector3f(0, -0.6f, 0);
+    if (k < raise) return Eigen::Vector3f(0, -0.6f + 0.85f * k / raise, -0.1f);
+    const float out = 0.35f;
+    if (k < raise + swing) return Eigen::Vector3f(out * (k - raise) / swing, 0.25f, -0.1f);
+    const int turns = back ? 2 : 1;
+    if (k < raise + turns * swing)
+      return Eigen::Vector3f(out * (1.0f - static_cast<float>(k - raise - swing) / swing), 0.25f,
+                             -0.1f);
+    const float x0 = back ? 0.0f : out;
+    const int l = k - raise - turns * swing;
+    if (l < lower) return Eigen::Vector3f(x0 - 0.08f * l / lower, 0.25f - 0.85f * l / lower, -0.1f);
+    return Eigen::Vector3f(x0 - 0.08f, -0.6f, -0.1f);
+  };
+}
+
+TEST(WaveSwings, ABriefWaveEndsWhereTheHandIsLoweredWhenLoweredEndsIsOn) {
+  WaveSwingParams p = Params();
+  // One swing out and one back, lowered from the inner end: the hand never comes back sideways.
+  p.lowered_ends = 0;
+  EXPECT_FALSE(Recognised(Waves(p, BriefWaveFromTheFront(20, true), Rest(), 150)))
+      << "the second swing is never confirmed without the rule";
+  p.lowered_ends = 1;
+  EXPECT_TRUE(Recognised(Waves(p, BriefWaveFromTheFront(20, true), Rest(), 150)));
+  // One swing out only, lowered from the outer end: one swing is no wave, with the rule or not.
+  EXPECT_FALSE(Recognised(Waves(p, BriefWaveFromTheFront(20, false), Rest(), 150)));
+  // A hand raised, held still and lowered is no wave either.
+  auto held = [](int i) {
+    return i >= 20 && i < 80 ? Eigen::Vector3f(0.1f, 0.25f, -0.1f) : Eigen::Vector3f(0, -0.6f, 0);
+  };
+  EXPECT_FALSE(Recognised(Waves(p, held, Rest(), 150)));
+}
+
 TEST(FrameQueue, KeepsItsOrderThroughDropsAndCompaction) {
   gestures::FrameQueue<int> q;
   int next = 0, first = 0;
