@@ -102,33 +102,31 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
           // (HuPBA's bent-elbow waves average 1.6-2.2, MSR's high arm waves 2.7-3.0). Two hands:
           // the other hand sweeps sideways at least half as far.
           // The three are disjoint: a two-handed wave is not also counted as a straight-arm one.
-          // Which way the raised hand first goes: out to its side of the body or in across it.
-          // The extremes are the 5th and 95th percentiles of the hand's outward offset from its
-          // shoulder over the frames with the hand raised (above the shoulder less 0.15 m: a
+          // Which way the raised hand first goes: out to its side of the body (1) or in across it
+          // (0). The extremes are the 5th and 95th percentiles of the hand's outward offset from
+          // its shoulder over the frames with the hand raised (above the shoulder less 0.15 m: a
           // bent-elbow wave dips at its outer end); the first of them the raised hand comes
           // within a quarter of the range of decides. People raise the hand to one side or the
-          // other before they swing it, and the simulator must not choose for them.
+          // other before they swing it (bent-elbow wavers mostly in front of the body, whole-arm
+          // wavers out to the side), and the simulator must not choose for them.
+          double first = std::nan("");
           {
-            std::vector<double> raised;
-            for (double v : out_raised[arm])
-              if (std::isfinite(v)) raised.push_back(v);
+            const std::vector<double>& raised = out_raised[arm];
             const double outer = Quantile(raised, 0.95), inner = Quantile(raised, 0.05);
             const double band = 0.25 * (outer - inner);
             if (raised.size() >= 10 && band > 0.01)
               for (double v : raised) {
-                if (v >= outer - band) {
-                  add("outward_first_share", 1.0);
-                  break;
-                }
-                if (v <= inner + band) {
-                  add("outward_first_share", 0.0);
+                if (v >= outer - band || v <= inner + band) {
+                  first = v >= outer - band ? 1.0 : 0.0;
                   break;
                 }
               }
           }
+          add("outward_first_share", first);
           const bool straight = Mean(elbow[arm]) >= 2.5;
           const bool two = PeakToPeak(lx[1 - arm]) >= 0.5 * PeakToPeak(lx[arm]);
           add("two_handed_share", two ? 1.0 : 0.0);
+          add(straight || two ? "straight_outward_first_share" : "bent_outward_first_share", first);
           add("straight_arm_share", straight && !two ? 1.0 : 0.0);
           if (straight || two) {
             // Where the sweep of an arm swinging about its shoulder is centred (the middle of its
@@ -211,6 +209,8 @@ sim::Population PopulationFrom(const GestureStats& st, const std::string& proven
   p.straight_centre_rad = get("wave", "arm_centre_rad");
   p.straight_arm_share = get("wave", "straight_arm_share").mean;
   p.two_handed_share = get("wave", "two_handed_share").mean;
+  p.bent_outward_first_share = get("wave", "bent_outward_first_share").mean;
+  p.straight_outward_first_share = get("wave", "straight_outward_first_share").mean;
   p.nod_s = get("nod", "duration_s");
   p.nod_hz = get("nod", "frequency_hz");
   p.nod_face_deg = get("nod", "face_pitch_p2p_deg");

@@ -146,6 +146,14 @@ Status ReadScenario(const std::string& path, Scenario* out) {
             continue;
           }
           const double v = kv.second.as<double>();
+          if (k == "wave_outward_first") {
+            if (v != 0 && v != 1)
+              return InvalidArgument(fmt::format(
+                  "{}:{}: wave_outward_first is 1 (the raised hand swings out first) or 0 (in)",
+                  path, line(kv.second)));
+            s.style.wave_outward_first = v == 1;
+            continue;
+          }
           double* f = k == "wave_s"            ? &s.style.wave_s
                       : k == "wave_hz"         ? &s.style.wave_hz
                       : k == "wave_swing_rad"  ? &s.style.wave_swing_rad

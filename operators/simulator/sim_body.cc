@@ -62,6 +62,9 @@ Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
   d.point_hand_hip_m = static_cast<float>(draw(pop.point_hand_hip_m, 0.2, 0.8));
   // Drawn last, so that the draws before it give the people they gave before it existed.
   d.wave_hand_m = draw(pop.bent_hand_m, 0.2, 0.9);
+  d.wave_outward_first = std::uniform_real_distribution<double>(0, 1)(rng) <
+                         (d.wave_style == WaveStyle::kBentElbow ? pop.bent_outward_first_share
+                                                                : pop.straight_outward_first_share);
   return d;
 }
 
@@ -119,11 +122,17 @@ Status ReadPopulation(const std::string& path, Population* out) {
       if (!std::isfinite(sp->mean) || !(sp->sd >= 0))
         return DataLoss(fmt::format("{}: `{}` needs a finite mean and sd >= 0", path, k));
     }
-    for (const char* k : {"straight_arm_share", "two_handed_share"})
+    for (const char* k : {"straight_arm_share", "two_handed_share", "bent_outward_first_share",
+                          "straight_outward_first_share"})
       if (!root[k] || !root[k].IsScalar())
         return DataLoss(fmt::format("{}: `{}: SHARE` missing", path, k));
     p.straight_arm_share = root["straight_arm_share"].as<double>();
     p.two_handed_share = root["two_handed_share"].as<double>();
+    p.bent_outward_first_share = root["bent_outward_first_share"].as<double>();
+    p.straight_outward_first_share = root["straight_outward_first_share"].as<double>();
+    for (double v : {p.bent_outward_first_share, p.straight_outward_first_share})
+      if (!(v >= 0 && v <= 1))
+        return DataLoss(fmt::format("{}: the outward-first shares must be in [0, 1]", path));
     if (!(p.straight_arm_share >= 0 && p.two_handed_share >= 0 &&
           p.straight_arm_share + p.two_handed_share <= 1))
       return DataLoss(
@@ -147,7 +156,8 @@ Status WritePopulation(const std::string& path, const Population& p) {
                       "wave style: hr2i_hupba for the head and the point, utkinect_action3d or "
                       "msr_action3d for straight-arm waves)",
                       path, k));
-  if (!std::isfinite(p.straight_arm_share) || !std::isfinite(p.two_handed_share))
+  if (!std::isfinite(p.straight_arm_share) || !std::isfinite(p.two_handed_share) ||
+      !std::isfinite(p.bent_outward_first_share) || !std::isfinite(p.straight_outward_first_share))
     return InvalidArgument(fmt::format("{}: the data measure no wave styles", path));
   std::ofstream f(path);
   f << "# The simulated users' population, written by `deixis gesture-stats --population`; a test\n"
@@ -160,6 +170,8 @@ Status WritePopulation(const std::string& path, const Population& p) {
   }
   f << fmt::format("straight_arm_share: {:.4f}\ntwo_handed_share: {:.4f}\n", p.straight_arm_share,
                    p.two_handed_share);
+  f << fmt::format("bent_outward_first_share: {:.4f}\nstraight_outward_first_share: {:.4f}\n",
+                   p.bent_outward_first_share, p.straight_outward_first_share);
   if (!f) return Internal(fmt::format("{}: cannot write", path));
   return OkStatus();
 }
@@ -310,10 +322,13 @@ ingest::BodySample BodySim::At(double t) {
         const float w = std::min(Smooth(x / 0.4), Smooth((dur - x) / 0.4));
         const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.wave_hz;
         const double amp = g.amplitude > 0 ? g.amplitude : d_.wave_swing_rad;
+        // Positive swings go towards the person's right: out first for the right arm, in first
+        // for the left one, unless the person swings the other way first.
+        const double first = d_.wave_outward_first ? 1.0 : -1.0;
         const double swing = amp * std::sin(2 * kPi * hz * x);
         if (d_.wave_style == WaveStyle::kBentElbow) {
           Eigen::Vector3f u, f;
-          BentElbowArm(out, static_cast<float>(swing), rock_, &u, &f);
+          BentElbowArm(out, static_cast<float>(swing * first * out), rock_, &u, &f);
           upper_dir[s] = ((1 - w) * upper_dir[s] + w * u).normalized();
           fore_dir[s] = ((1 - w) * fore_dir[s] + w * f).normalized();
           break;
@@ -324,7 +339,8 @@ ingest::BodySample BodySim::At(double t) {
         for (int a : {s, 1 - s}) {
           if (a != s && d_.wave_style != WaveStyle::kTwoHanded) continue;
           const float o = a == 1 ? 1.0f : -1.0f;
-          const float phi = static_cast<float>(o * (d_.wave_centre_rad + swing));  // 0: straight up
+          const float phi =
+              static_cast<float>(o * (d_.wave_centre_rad + first * swing));  // 0: straight up
           const Eigen::Vector3f dir =
               Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.1f).normalized();
           upper_dir[a] = ((1 - w) * upper_dir[a] + w * dir).normalized();

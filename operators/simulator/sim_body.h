@@ -66,6 +66,8 @@ struct Defaults {
   // forearm to take it there. 0: the forearm alone turns, about a still elbow.
   double wave_hand_m = 0;
   WaveStyle wave_style = WaveStyle::kBentElbow;
+  // The raised hand swings out to its side first (else in across the body first).
+  bool wave_outward_first = true;
   double nod_s = 3.1, nod_hz = 0.73, nod_face_deg = 17.5;
   double shake_s = 3.0, shake_hz = 1.08, shake_face_deg = 37.5;
   double point_hold_s = 1.6, point_raise_s = 0.5;
@@ -95,6 +97,9 @@ struct Population {
   // frontal plane, outwards positive (radians).
   Spread straight_centre_rad;
   double straight_arm_share = 0, two_handed_share = 0;  // of people's waves
+  // Of bent-elbow and of straight-arm or two-handed wavers, the share who swing the raised hand
+  // out to its side first (the others swing it in across the body first).
+  double bent_outward_first_share = 1, straight_outward_first_share = 1;
   Spread nod_s, nod_hz, nod_face_deg, shake_s, shake_hz, shake_face_deg, point_hold_s,
       point_elbow_rad, point_hand_hip_m;
   std::string provenance;

@@ -18,3 +18,5 @@ point_hand_hip_m: {mean: 0.4721, sd: 0.1814}
 bent_hand_m: {mean: 0.5915, sd: 0.1933}
 straight_arm_share: 0.1289
 two_handed_share: 0.3778
+bent_outward_first_share: 0.2933
+straight_outward_first_share: 0.8440

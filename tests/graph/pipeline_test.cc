@@ -104,10 +104,18 @@ namespace {
 // shows the cookie box. (The recognisers run with the parameters trained on the real recordings.)
 TEST(Pipeline, TheSimulatedUserTestEndsWithTheCookieBoxShown) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");  // the gesture models are rebuilt from it
+  // sim.yaml as shipped, but writing no ground truth or speech into the checkout's out/ folder:
+  // a run of sim.yaml there holds that folder (OutputLock), and the suite's other runs of it (the
+  // CLI test's) would otherwise refuse this one, or this one them, when ctest runs them at once.
+  const std::string profile = WriteTemp(
+      "cookie.yaml",
+      fmt::format("extends: {}/profiles/sim.yaml\nname: cookie\noperators:\n  ingest:\n    "
+                  "params:\n      truth: \"\"\n  actuation:\n    params:\n      speech_out: none\n",
+                  DEIXIS_SOURCE_DIR));
   graph::GraphSpec spec;
   std::vector<graph::ProfileError> errors;
-  ASSERT_TRUE(graph::LoadProfile(std::string(DEIXIS_SOURCE_DIR) + "/profiles/sim.yaml",
-                                 graph::Registry::Global(), &spec, &errors));
+  ASSERT_TRUE(graph::LoadProfile(profile, graph::Registry::Global(), &spec, &errors))
+      << errors[0].ToString();
   TestRun run(spec);
   std::vector<std::pair<msg::DecisionOutcome, Eigen::Vector3f>> decisions;
   std::vector<msg::RobotAction> actions;

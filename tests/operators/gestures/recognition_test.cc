@@ -732,6 +732,8 @@ TEST(GestureStats, TheCommittedPopulationIsTheRecordingsOwn) {
   }
   EXPECT_NEAR(now.straight_arm_share, committed.straight_arm_share, 1e-4);
   EXPECT_NEAR(now.two_handed_share, committed.two_handed_share, 1e-4);
+  EXPECT_NEAR(now.bent_outward_first_share, committed.bent_outward_first_share, 1e-4);
+  EXPECT_NEAR(now.straight_outward_first_share, committed.straight_outward_first_share, 1e-4);
   EXPECT_GT(committed.straight_arm_share + committed.two_handed_share, 0.2);
 }
 

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "operators/gestures/features.h"
 #include "operators/gestures/gesture_bank.h"
 #include "operators/gestures/point_detector.h"
@@ -108,26 +110,81 @@ TEST(SimBody, StraightArmAndTwoHandedWavesAreWaves) {
   ASSERT_TRUE(
       ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop)
           .ok());
-  for (WaveStyle style : {WaveStyle::kBentElbow, WaveStyle::kStraightArm, WaveStyle::kTwoHanded}) {
-    Defaults d;
-    d.wave_style = style;
-    d.wave_s = 3.0;
-    d.wave_hz = 0.8;
-    // The population's mean person: half the measured mean peak-to-peak swings, about the measured
-    // centre.
-    d.wave_swing_rad =
-        (style == WaveStyle::kBentElbow ? pop.bent_swing_rad.mean : pop.straight_swing_rad.mean) /
-        2;
-    d.wave_centre_rad = pop.straight_centre_rad.mean;
-    Person person;
-    person.feet = {-1.3f, -0.7f, 2.3f};
-    BodySim body(person, {{Action::kWave, 1.0}}, 42, d);
-    const Found f = Recognise(body, 6.0, p);
-    int waves = 0;
-    for (const auto& det : f.dynamic)
-      waves += det.kind == gestures::Kind::kWave && !det.continuation;
-    EXPECT_EQ(waves, 1) << WaveStyleName(style);
-  }
+  for (WaveStyle style : {WaveStyle::kBentElbow, WaveStyle::kStraightArm, WaveStyle::kTwoHanded})
+    for (bool outward_first : {true, false}) {
+      Defaults d;
+      d.wave_style = style;
+      d.wave_outward_first = outward_first;
+      d.wave_s = 3.0;
+      d.wave_hz = 0.8;
+      // The population's mean person: half the measured mean peak-to-peak swings, about the
+      // measured centre.
+      d.wave_swing_rad =
+          (style == WaveStyle::kBentElbow ? pop.bent_swing_rad.mean : pop.straight_swing_rad.mean) /
+          2;
+      d.wave_centre_rad = pop.straight_centre_rad.mean;
+      Person person;
+      person.feet = {-1.3f, -0.7f, 2.3f};
+      BodySim body(person, {{Action::kWave, 1.0}}, 42, d);
+      const Found f = Recognise(body, 6.0, p);
+      int waves = 0;
+      for (const auto& det : f.dynamic)
+        waves += det.kind == gestures::Kind::kWave && !det.continuation;
+      EXPECT_EQ(waves, 1) << WaveStyleName(style) << (outward_first ? " out first" : " in first");
+    }
+}
+
+// A left-arm wave is the mirror image of the same person's right-arm wave: the hand's offset out
+// from its shoulder is the same at every moment, whichever way the person swings first (the
+// simulator once started every left-arm wave inwards and every right-arm one outwards).
+TEST(SimBody, ALeftArmWaveMirrorsTheRightArmOne) {
+  Person quiet;
+  quiet.joint_noise_m = 0;
+  quiet.dropout_probability = 0;
+  quiet.body_losses_per_min = 0;
+  quiet.feet = {0, -0.7f, 2.3f};
+  for (WaveStyle style : {WaveStyle::kBentElbow, WaveStyle::kStraightArm})
+    for (bool outward_first : {true, false}) {
+      Defaults d;
+      d.wave_style = style;
+      d.wave_outward_first = outward_first;
+      d.wave_hand_m = 0.5;
+      Gesture left{Action::kWave, 0.5};
+      left.arm = Side::kLeft;
+      BodySim r(quiet, {{Action::kWave, 0.5}}, 3, d), l(quiet, {left}, 3, d);
+      std::vector<float> raised;  // the right hand's offset out, while raised
+      for (int i = 0; i < 90; ++i) {
+        const auto& a = r.At(i / 30.0).skeleton;
+        const auto& b = l.At(i / 30.0).skeleton;
+        const Eigen::Vector3f lat =
+            (a.joint[kinect::kShoulderRight] - a.joint[kinect::kShoulderLeft]).normalized();
+        const float out_r =
+            (a.joint[kinect::kHandRight] - a.joint[kinect::kShoulderRight]).dot(lat);
+        const float out_l = -(b.joint[kinect::kHandLeft] - b.joint[kinect::kShoulderLeft]).dot(lat);
+        EXPECT_NEAR(out_r, out_l, 2e-3f) << "frame " << i << " " << WaveStyleName(style);
+        if (a.joint[kinect::kHandRight].y() > a.joint[kinect::kShoulderRight].y() - 0.15f)
+          raised.push_back(out_r);
+      }
+      // Which end of its swing the raised hand reaches first, as gesture-stats measures it on
+      // the recordings (outward_first_share).
+      ASSERT_GE(raised.size(), 10u);
+      std::vector<float> sorted = raised;
+      std::sort(sorted.begin(), sorted.end());
+      const float inner = sorted[sorted.size() / 20], outer = sorted[sorted.size() * 19 / 20];
+      const float band = 0.25f * (outer - inner);
+      int first = -1;
+      for (float v : raised)
+        if (v >= outer - band || v <= inner + band) {
+          first = v >= outer - band ? 1 : 0;
+          break;
+        }
+      // A straight arm is raised through the side, so its hand comes from the outer end whichever
+      // way it then swings (the recordings' whole-arm waves: 0.84 outward first).
+      if (style == WaveStyle::kBentElbow)
+        EXPECT_EQ(first, outward_first ? 1 : 0) << "the first end the raised hand reaches";
+      else
+        EXPECT_EQ(first, 1) << "a straight arm raised through the side";
+    }
 }
 
 TEST(SimBody, TheSameSeedGivesTheSameFrames) {

@@ -146,6 +146,7 @@ TEST(Scenario, NumbersOutsideWhatARoomCanBeAreErrors) {
       {"user: {reaction_s: .nan}\n", ":1: reaction_s .nan is not in"},
       {"user: {aim_deg: {elevation: 400}}\n", ":1: aim elevation 400 is not in"},
       {"user: {style: {nod_s: .inf}}\n", "must be positive"},
+      {"user: {style: {wave_outward_first: 0.5}}\n", ":1: wave_outward_first is 1"},
       {"objects:\n  - {kind: box, x: 0, z: 3}\nscreenplay:\n  - {at_s: .nan, do: wave}\n",
        ":4: at_s .nan is not in"},
   };
@@ -171,15 +172,29 @@ TEST(Population, ABrokenPopulationFileIsAClearError) {
   st = ReadPopulation(Write("p1.yaml", all), &pop);
   EXPECT_NE(st.message().find("`straight_arm_share: SHARE` missing"), std::string::npos)
       << st.message();
-  st = ReadPopulation(Write("p2.yaml", all + "straight_arm_share: 0.7\ntwo_handed_share: 0.6\n"),
-                      &pop);
+  const std::string outward = "bent_outward_first_share: 0.3\nstraight_outward_first_share: 0.8\n";
+  st = ReadPopulation(
+      Write("p2.yaml", all + "straight_arm_share: 0.7\ntwo_handed_share: 0.6\n" + outward), &pop);
   EXPECT_NE(st.message().find("add up to at most 1"), std::string::npos) << st.message();
+  st = ReadPopulation(Write("p2b.yaml", all + "straight_arm_share: 0.2\ntwo_handed_share: 0.3\n"),
+                      &pop);
+  EXPECT_NE(st.message().find("`bent_outward_first_share: SHARE` missing"), std::string::npos)
+      << st.message();
+  st = ReadPopulation(Write("p2c.yaml", all + "straight_arm_share: 0.2\ntwo_handed_share: 0.3\n"
+                                              "bent_outward_first_share: 1.5\n"
+                                              "straight_outward_first_share: 0.8\n"),
+                      &pop);
+  EXPECT_NE(st.message().find("outward-first shares must be in [0, 1]"), std::string::npos)
+      << st.message();
   st = ReadPopulation(Write("p3.yaml", "[1, 2"), &pop);
   EXPECT_FALSE(st.ok());
-  EXPECT_TRUE(ReadPopulation(
-                  Write("p4.yaml", all + "straight_arm_share: 0.2\ntwo_handed_share: 0.3\n"), &pop)
-                  .ok());
+  EXPECT_TRUE(
+      ReadPopulation(
+          Write("p4.yaml", all + "straight_arm_share: 0.2\ntwo_handed_share: 0.3\n" + outward),
+          &pop)
+          .ok());
   EXPECT_EQ(pop.two_handed_share, 0.3);
+  EXPECT_EQ(pop.bent_outward_first_share, 0.3);
   // A population the data do not fully measure is not written.
   Population partial = pop;
   partial.straight_swing_rad.mean = std::nan("");
