@@ -66,7 +66,8 @@
 //    comes back: a wave of one back-and-forth (two swings) was then one swing short. Most
 //    bent-elbow wavers raise the hand in front of the body and swing it out first
 //    (`gesture-stats`' outward_first_share: 0.35 in HuPBA, 0 in the TestSequences), so this is
-//    how their waves end when they wave briefly. 0 (off) stays selectable; the folds choose.
+//    how their waves end when they wave briefly. Off in the shipped grid: on the recordings the
+//    folds gained nothing by it (recognition_eval.cc says what it cost); `--grid` can try it.
 //  - Confidence: 1 − amplitude_m / (the mean sideways travel of its swings): 0 for a wave that
 //    just reaches the threshold, 0.5 for swings twice as wide, towards 1 for wide ones.
 #pragma once
