@@ -38,6 +38,15 @@ double Frequency(const std::vector<double>& v, double seconds) {
 
 }  // namespace
 
+double OutwardFirst(const std::vector<double>& raised) {
+  const double outer = Quantile(raised, 0.95), inner = Quantile(raised, 0.05);
+  const double band = 0.25 * (outer - inner);
+  if (raised.size() < 10 || !(band > 0.01)) return std::nan("");
+  for (double v : raised)
+    if (v >= outer - band || v <= inner + band) return v >= outer - band ? 1.0 : 0.0;
+  return std::nan("");
+}
+
 GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
   // [gesture][figure][subject] -> values
   std::map<std::string, std::map<std::string, std::map<std::string, std::vector<double>>>> raw;
@@ -103,25 +112,11 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
           // the other hand sweeps sideways at least half as far.
           // The three are disjoint: a two-handed wave is not also counted as a straight-arm one.
           // Which way the raised hand first goes: out to its side of the body (1) or in across it
-          // (0). The extremes are the 5th and 95th percentiles of the hand's outward offset from
-          // its shoulder over the frames with the hand raised (above the shoulder less 0.15 m: a
-          // bent-elbow wave dips at its outer end); the first of them the raised hand comes
-          // within a quarter of the range of decides. People raise the hand to one side or the
+          // (0), over the frames with the hand raised (above the shoulder less 0.15 m: a
+          // bent-elbow wave dips at its outer end). People raise the hand to one side or the
           // other before they swing it (bent-elbow wavers mostly in front of the body, whole-arm
           // wavers out to the side), and the simulator must not choose for them.
-          double first = std::nan("");
-          {
-            const std::vector<double>& raised = out_raised[arm];
-            const double outer = Quantile(raised, 0.95), inner = Quantile(raised, 0.05);
-            const double band = 0.25 * (outer - inner);
-            if (raised.size() >= 10 && band > 0.01)
-              for (double v : raised) {
-                if (v >= outer - band || v <= inner + band) {
-                  first = v >= outer - band ? 1.0 : 0.0;
-                  break;
-                }
-              }
-          }
+          const double first = OutwardFirst(out_raised[arm]);
           add("outward_first_share", first);
           const bool straight = Mean(elbow[arm]) >= 2.5;
           const bool two = PeakToPeak(lx[1 - arm]) >= 0.5 * PeakToPeak(lx[arm]);

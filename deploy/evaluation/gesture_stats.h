@@ -25,6 +25,12 @@ struct GestureStats {
 
 GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs);
 
+// Which end of its swing a raised hand reaches first, from its outward offsets from the shoulder
+// over the frames it is raised, in order: 1 the outer end, 0 the inner one, NaN when there are
+// too few frames or no swing. The ends are the 5th and 95th percentiles; the first frame within a
+// quarter of the range of one of them decides (gesture-stats' outward_first_share).
+double OutwardFirst(const std::vector<double>& raised_offsets);
+
 // The simulator's population from these figures (NaN where the data do not measure one).
 sim::Population PopulationFrom(const GestureStats& st, const std::string& provenance);
 

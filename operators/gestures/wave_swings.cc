@@ -165,13 +165,12 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
 
   // buf_[0] is the last turning point.
   const bool extends = direction_ > 0 ? pt.x >= buf_[extreme_].x : pt.x <= buf_[extreme_].x;
-  if (p_.lowered_ends && LoweredAfterHeldUpSwing()) {
-    // The hand comes down from a held-up swing: the swing ends at its extreme (below).
-  } else if (extends) {
-    extreme_ = buf_.size() - 1;
-    return EndIfTooLong(index, out);
-  } else if (std::fabs(pt.x - buf_[extreme_].x) < p_.amplitude_m) {
-    return EndIfTooLong(index, out);
+  // The swing ends at its extreme when the hand comes back from it by the amplitude, or (with
+  // lowered_ends) comes down from a held-up swing.
+  if (!(p_.lowered_ends && LoweredAfterHeldUpSwing())) {
+    if (extends) extreme_ = buf_.size() - 1;
+    if (extends || std::fabs(pt.x - buf_[extreme_].x) < p_.amplitude_m)
+      return EndIfTooLong(index, out);
   }
   {
     // Came back by the amplitude: the extreme was a turning point, ending one swing.

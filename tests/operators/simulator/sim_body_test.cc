@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
+#include "deploy/evaluation/gesture_stats.h"
 #include "operators/gestures/features.h"
 #include "operators/gestures/gesture_bank.h"
 #include "operators/gestures/point_detector.h"
@@ -152,7 +154,7 @@ TEST(SimBody, ALeftArmWaveMirrorsTheRightArmOne) {
       Gesture left{Action::kWave, 0.5};
       left.arm = Side::kLeft;
       BodySim r(quiet, {{Action::kWave, 0.5}}, 3, d), l(quiet, {left}, 3, d);
-      std::vector<float> raised;  // the right hand's offset out, while raised
+      std::vector<double> raised;  // the right hand's offset out, while raised
       for (int i = 0; i < 90; ++i) {
         const auto& a = r.At(i / 30.0).skeleton;
         const auto& b = l.At(i / 30.0).skeleton;
@@ -167,23 +169,14 @@ TEST(SimBody, ALeftArmWaveMirrorsTheRightArmOne) {
       }
       // Which end of its swing the raised hand reaches first, as gesture-stats measures it on
       // the recordings (outward_first_share).
-      ASSERT_GE(raised.size(), 10u);
-      std::vector<float> sorted = raised;
-      std::sort(sorted.begin(), sorted.end());
-      const float inner = sorted[sorted.size() / 20], outer = sorted[sorted.size() * 19 / 20];
-      const float band = 0.25f * (outer - inner);
-      int first = -1;
-      for (float v : raised)
-        if (v >= outer - band || v <= inner + band) {
-          first = v >= outer - band ? 1 : 0;
-          break;
-        }
+      const double first = eval::OutwardFirst(raised);
+      ASSERT_TRUE(std::isfinite(first)) << WaveStyleName(style);
       // A straight arm is raised through the side, so its hand comes from the outer end whichever
       // way it then swings (the recordings' whole-arm waves: 0.84 outward first).
       if (style == WaveStyle::kBentElbow)
-        EXPECT_EQ(first, outward_first ? 1 : 0) << "the first end the raised hand reaches";
+        EXPECT_EQ(first, outward_first ? 1.0 : 0.0) << "the first end the raised hand reaches";
       else
-        EXPECT_EQ(first, 1) << "a straight arm raised through the side";
+        EXPECT_EQ(first, 1.0) << "a straight arm raised through the side";
     }
 }
 
