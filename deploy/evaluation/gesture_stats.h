@@ -25,6 +25,11 @@ struct GestureStats {
 
 GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs);
 
+// How many times a signal crosses its mean, with a dead band of a tenth of its range (the 5th
+// to 95th percentile) on either side so that noise does not count: a wave's half swings from the
+// hand's sideways offsets (gesture-stats' half_swings). NaN for fewer than 4 samples.
+double HalfSwings(const std::vector<double>& v);
+
 // Which end of its swing a raised hand reaches first, from its outward offsets from the shoulder
 // over the frames it is raised, in order: 1 the outer end, 0 the inner one, NaN when there are
 // too few frames or no swing. The ends are the 5th and 95th percentiles; the first frame within a

@@ -39,10 +39,15 @@ Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
   };
   Defaults d;
   d.wave_hz = draw(pop.wave_hz, 0.5, 2.0);
-  // A wave is at least one back-and-forth of the hand, beside the 0.4 s raise and lowering: the
-  // duration and the frequency are drawn apart (their spreads across people are measured apart),
-  // and a 1.2 s wave at 0.5 Hz, half a swing, is not one anybody makes.
-  d.wave_s = draw(pop.wave_s, std::max(1.2, 0.8 + 1.0 / d.wave_hz), 4.0);
+  // How many half swings, and from them and the frequency the duration: over the recordings' 115
+  // waves the count and the frequency are nearly independent (r = 0.11) and the duration is not
+  // (r = -0.68 with the frequency). Drawing the duration and the frequency apart, as before
+  // 2026-12-18, made slow waves short (a 2.8 s wave at 0.5 Hz has 2-3 half swings): 10 % of the
+  // simulated waves had fewer than 3 half swings, 7 % of the recorded ones do, 6 % now. The count
+  // is at least one back-and-forth (two half swings: the fewest any recorded wave has); the
+  // simulator's waves have 2 * wave_hz * wave_s half swings by gesture-stats' own count
+  // (sim_body_test).
+  d.wave_s = draw(pop.wave_half_swings, 2.0, 10.0) / (2 * d.wave_hz);
   const double u = std::uniform_real_distribution<double>(0, 1)(rng);
   d.wave_style = u < pop.two_handed_share                            ? WaveStyle::kTwoHanded
                  : u < pop.two_handed_share + pop.straight_arm_share ? WaveStyle::kStraightArm
@@ -71,6 +76,7 @@ Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
 namespace {
 const char* const kSpreads[] = {"wave_s",
                                 "wave_hz",
+                                "wave_half_swings",
                                 "bent_swing_rad",
                                 "straight_swing_rad",
                                 "straight_centre_rad",
@@ -87,6 +93,7 @@ const char* const kSpreads[] = {"wave_s",
 Population::Spread* SpreadOf(Population& p, const std::string& k) {
   Population::Spread* all[] = {&p.wave_s,
                                &p.wave_hz,
+                               &p.wave_half_swings,
                                &p.bent_swing_rad,
                                &p.straight_swing_rad,
                                &p.straight_centre_rad,

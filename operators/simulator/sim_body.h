@@ -91,7 +91,11 @@ struct Population {
   };
   // Peak-to-peak swings: of the elbow angle for bent-elbow waves, of the arm about the shoulder
   // for straight-arm ones (radians).
-  Spread wave_s, wave_hz, bent_swing_rad, straight_swing_rad;
+  // A wave's duration (labelled, from the raise to the lowering) and frequency, and how many half
+  // swings it has (gesture-stats' half_swings). The simulator draws the count and the frequency,
+  // which are nearly independent across people's waves, and derives the duration from them;
+  // wave_s is the measured duration, for comparison.
+  Spread wave_s, wave_hz, wave_half_swings, bent_swing_rad, straight_swing_rad;
   Spread bent_hand_m;  // bent-elbow waves: the hand's sideways travel, peak to peak (m)
   // Where straight-arm and two-handed swings are centred: the arm's angle from upright in the
   // frontal plane, outwards positive (radians).

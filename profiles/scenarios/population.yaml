@@ -3,6 +3,7 @@
 provenance: "deixis gesture-stats over hr2i_hupba, utkinect_action3d, msr_action3d, TestSequence (453 sequences)"
 wave_s: {mean: 3.8873, sd: 2.6545}
 wave_hz: {mean: 0.7928, sd: 0.3000}
+wave_half_swings: {mean: 4.8253, sd: 1.1176}
 bent_swing_rad: {mean: 1.3944, sd: 0.3758}
 straight_swing_rad: {mean: 1.4651, sd: 0.3991}
 straight_centre_rad: {mean: 0.3251, sd: 0.2039}

@@ -180,6 +180,51 @@ TEST(SimBody, ALeftArmWaveMirrorsTheRightArmOne) {
     }
 }
 
+// The simulated people wave as many half swings as the recorded ones, counted as gesture-stats
+// counts them (HalfSwings over the labelled stretch): the count is what the simulator draws, and
+// the duration follows from it and the frequency.
+TEST(SimBody, ItsWavesHaveTheRecordingsNumberOfHalfSwings) {
+  Population pop;
+  ASSERT_TRUE(
+      ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop)
+          .ok());
+  std::mt19937_64 rng(11);
+  Person quiet;
+  quiet.joint_noise_m = 0;
+  quiet.dropout_probability = 0;
+  quiet.body_losses_per_min = 0;
+  double drawn = 0, counted = 0, off = 0;
+  int short_waves = 0;
+  constexpr int kPeople = 60;
+  for (int i = 0; i < kPeople; ++i) {
+    const Defaults d = DrawStyle(rng, pop);
+    BodySim body(quiet, {{Action::kWave, 1.0}}, 100 + i, d);
+    const Gesture& g = body.gestures()[0];
+    std::vector<double> lateral;
+    for (int k = 30; k <= 30 + static_cast<int>(g.duration_s * 30); ++k) {
+      const auto& s = body.At(k / 30.0).skeleton;
+      lateral.push_back(s.joint[kinect::kHandRight].x() - s.joint[kinect::kShoulderRight].x());
+    }
+    const double n = eval::HalfSwings(lateral), want = 2 * g.frequency_hz * g.duration_s;
+    ASSERT_TRUE(std::isfinite(n));
+    drawn += want;
+    counted += n;
+    off += std::fabs(n - want);
+    short_waves += n < 3;
+  }
+  drawn /= kPeople;
+  counted /= kPeople;
+  // Each wave within about one half swing of what was drawn (the raise and the lowering add or
+  // take one at the ends), and the people's mean that of the recordings.
+  EXPECT_LT(off / kPeople, 1.0);
+  EXPECT_NEAR(counted, drawn, 0.6);
+  EXPECT_NEAR(counted, pop.wave_half_swings.mean, 0.8);
+  // Brief waves of one back-and-forth are as rare as in the recordings (8 of 115 there).
+  EXPECT_LE(short_waves, kPeople / 5);
+  printf("half swings: drawn %.2f, counted %.2f, mean |counted - drawn| %.2f, under 3: %d of %d\n",
+         drawn, counted, off / kPeople, short_waves, kPeople);
+}
+
 TEST(SimBody, TheSameSeedGivesTheSameFrames) {
   BodySim a(Person{}, {{Action::kWave, 0.5}}, 7), b(Person{}, {{Action::kWave, 0.5}}, 7),
       c(Person{}, {{Action::kWave, 0.5}}, 8);
