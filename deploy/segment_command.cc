@@ -114,8 +114,9 @@ int Segment(const SegmentArgs& a) {
               opt.target ? " near the target" : "", seg::MethodName(method));
   for (const auto& c : r.stats)
     std::printf(
-        "  %6d points  centroid (%.3f, %.3f, %.3f)  hull %.4f m²  size %.2f x %.2f x %.2f m\n",
-        c.points, c.centroid.x(), c.centroid.y(), c.centroid.z(), c.hull_area,
+        "  %6d points  centroid (%.3f, %.3f, %.3f)  hull %.4f m²  silhouette %.4f m²  size %.2f x "
+        "%.2f x %.2f m\n",
+        c.points, c.centroid.x(), c.centroid.y(), c.centroid.z(), c.hull_area, c.view_area,
         c.bbox_max.x() - c.bbox_min.x(), c.bbox_max.y() - c.bbox_min.y(),
         c.bbox_max.z() - c.bbox_min.z());
   std::printf("time: plane %.1f ms, clusters %.1f ms, total with loading %.1f ms\n", r.plane_ms,
@@ -137,6 +138,7 @@ int Segment(const SegmentArgs& a) {
       const auto& c = r.stats[i];
       j["clusters"].push_back({{"centroid", V(c.centroid)},
                                {"hull_area_m2", c.hull_area},
+                               {"view_area_m2", c.view_area},
                                {"bbox_min", V(c.bbox_min)},
                                {"bbox_max", V(c.bbox_max)},
                                {"points", c.points},

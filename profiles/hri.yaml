@@ -86,7 +86,7 @@ operators:
   dialogue:
     type: dialogue
     params:
-      biggest_ratio: 1.5       # "the biggest?" when hull areas differ by this much
+      biggest_ratio: 1.5       # "the biggest?" when silhouette areas differ by this much
       answer_timeout_s: 8      # s from the end of the question; asked again once, then given up
       search_timeout_s: 10     # s; no candidates by then: "I cannot see anything there"
       approach_m: 0.6          # m; the base stops this far short of the pointed location

@@ -218,7 +218,7 @@ Status ClusterSegmenter::OnTarget(graph::Context& ctx, const msg::PointingTarget
         hi(c.bbox_max.x(), c.bbox_max.y(), c.bbox_max.z());
     cands.push_back(msg::CreateObjectCandidate(fbb, &centroid, c.hull_area, &lo, &hi,
                                                static_cast<uint32_t>(c.points),
-                                               fbb.CreateVectorOfStructs(hull)));
+                                               fbb.CreateVectorOfStructs(hull), c.view_area));
   }
   auto vec = fbb.CreateVector(cands);
   auto hdr = ctx.MakeHeader(kObjects, stamp);

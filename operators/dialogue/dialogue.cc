@@ -13,7 +13,7 @@ const graph::OptionsSpec<Options>& Spec() {
   static const auto* s =
       &(new graph::OptionsSpec<Options>())
            ->Double("biggest_ratio", &Options::biggest_ratio, 1.0, 10.0, "",
-                    "ask about the biggest when hull areas differ by this ratio")
+                    "ask about the biggest when the silhouettes (view_area) differ by this ratio")
            .Double("answer_timeout_s", &Options::answer_timeout_s, 0.5, 120.0, "s",
                    "repeat the question after this, once, then give up")
            .Double("search_timeout_s", &Options::search_timeout_s, 0.5, 120.0, "s",
@@ -144,8 +144,9 @@ Status DialogueOp::Process(graph::Context& ctx) {
     if (o->candidates() != nullptr)
       for (const auto* k : *o->candidates())
         if (k->centroid() != nullptr)
-          c.push_back(
-              {{k->centroid()->x(), k->centroid()->y(), k->centroid()->z()}, k->hull_area()});
+          // The silhouette; the floor hull in captures made before it existed (view_area 0).
+          c.push_back({{k->centroid()->x(), k->centroid()->y(), k->centroid()->z()},
+                       k->view_area() > 0 ? k->view_area() : k->hull_area()});
     std::optional<Eigen::Vector3f> searched;
     if (o->target() != nullptr)
       searched = Eigen::Vector3f(o->target()->x(), o->target()->y(), o->target()->z());

@@ -142,9 +142,9 @@ Output Dialogue::Ask(int attempt, int64_t now_ns) {
     q.attempt = attempt;
   } else {
     std::sort(live.begin(), live.end(),
-              [&](int a, int b) { return cand_[a].hull_area > cand_[b].hull_area; });
-    const bool clear = live.size() >= 2 && cand_[live[1]].hull_area > 0 &&
-                       cand_[live[0]].hull_area >= p_.biggest_ratio * cand_[live[1]].hull_area;
+              [&](int a, int b) { return cand_[a].size > cand_[b].size; });
+    const bool clear = live.size() >= 2 && cand_[live[1]].size > 0 &&
+                       cand_[live[0]].size >= p_.biggest_ratio * cand_[live[1]].size;
     if (clear) {
       q = {Question::Kind::kBiggest, live[0], attempt, "Is it the biggest one?"};
     } else {

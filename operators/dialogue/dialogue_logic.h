@@ -21,9 +21,9 @@
 // A restarted sensor process (its streams begin again: the person, the scene, even the room may be
 // others) ends a search or a question: a yes or no from the new stream must not answer the old
 // question. A delivery under way goes on: the object was chosen and the robot knows where it is.
-// A question is "is it the biggest one?" when the largest hull area exceeds every other by
-// `biggest_ratio`, otherwise about the position as the user sees it ("is it the one on your
-// right?": the user faces the sensor, so their right is the sensor's +x).
+// A question is "is it the biggest one?" when the largest silhouette (Candidate::size) exceeds
+// every other by `biggest_ratio`, otherwise about the position as the user sees it ("is it the one
+// on your right?": the user faces the sensor, so their right is the sensor's +x).
 #pragma once
 
 #include <Eigen/Core>
@@ -41,7 +41,7 @@ const char* StateName(State s);
 
 struct Candidate {
   Eigen::Vector3f centroid{0, 0, 0};
-  float hull_area = 0;
+  float size = 0;  // m², what "the biggest?" compares: the silhouette (ObjectCandidate.view_area)
 };
 
 // The commands it issues are the robot's (operators/robot/robot.h).
@@ -68,7 +68,7 @@ struct Output {
 };
 
 struct Params {
-  float biggest_ratio = 1.5f;  // hull areas "clearly differ" beyond this ratio
+  float biggest_ratio = 1.5f;  // sizes "clearly differ" beyond this ratio
   int64_t answer_timeout_ns = 8'000'000'000;
   int64_t search_timeout_ns =
       10'000'000'000;               // no candidates this long after a point: nothing seen

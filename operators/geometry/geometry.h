@@ -78,6 +78,12 @@ struct ClusterStats {
   Eigen::Vector3f bbox_min{0, 0, 0}, bbox_max{0, 0, 0};
   float hull_area = 0;                // m², of the points projected on the floor plane
   std::vector<Eigen::Vector3f> hull;  // hull vertices, on the floor plane
+  // m², the convex hull of the points projected on the upright plane facing the sensor (through
+  // the sensor's origin, the points' frame): the object's silhouette, its size as the sensor and a
+  // person beside it see it. A Kinect sees only the front of an object, so that the floor hull of
+  // a box seen face on from 3 m is a strip a few centimetres deep, hardly larger than a bottle's
+  // (the paper computes "each cluster's convex hull ... its area" without saying on what).
+  float view_area = 0;
   int points = 0;
 };
 ClusterStats Describe(const Points& pts, const std::vector<int>& idx, const Plane& floor);

@@ -241,8 +241,13 @@ Gesture BodySim::Instantiate(Gesture g) {
   auto around = [&](double v) { return v * std::clamp(vary(style_rng_), 0.7, 1.3); };
   switch (g.action) {
     case Action::kWave:
-      if (g.duration_s <= 0) g.duration_s = around(d_.wave_s);
-      if (g.frequency_hz <= 0) g.frequency_hz = around(d_.wave_hz);
+      // The person's number of swings, varied; at this repetition's speed it gives the duration.
+      {
+        const bool timed = g.duration_s > 0;
+        const double cycles = timed ? 0 : around(d_.wave_s * d_.wave_hz);
+        if (g.frequency_hz <= 0) g.frequency_hz = around(d_.wave_hz);
+        if (!timed) g.duration_s = cycles / g.frequency_hz;
+      }
       if (g.amplitude <= 0) g.amplitude = around(d_.wave_swing_rad);
       break;
     case Action::kNod:

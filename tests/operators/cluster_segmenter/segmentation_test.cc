@@ -147,6 +147,28 @@ TEST(Objects, FindsTheTwoBottlesAndTheBoxOfThePapersScene) {
     for (const auto& h : s.hull) EXPECT_NEAR(kFloor.Distance(h), 0.0f, 1e-4);  // hull on the floor
 }
 
+// Seen from 3 m at 0.7 m height the floor hulls are slivers, but the silhouettes are the faces the
+// sensor sees: the box (20 cm wide, 30 cm tall) is clearly the biggest, as the user sees it.
+TEST(Objects, TheBoxHasTheBiggestSilhouetteSeenFromAfar) {
+  auto depth = Render(0.7f, PaperScene(0.7f));
+  seg::Points all, crop;
+  seg::DepthToPoints(depth.data(), kW, kH, kK, 1, 8000, &all);
+  seg::CropAboveFloor(all, {0.0f, -0.7f, 3.0f}, 0.55f, kFloor, 0.015f, &crop);
+  auto clusters = seg::EuclideanClusters(crop, 0.03f, 30, 100000);
+  ASSERT_EQ(clusters.size(), 3u);
+  std::vector<seg::ClusterStats> stats;
+  for (const auto& c : clusters) stats.push_back(seg::Describe(crop, c, kFloor));
+  std::sort(stats.begin(), stats.end(),
+            [](const auto& a, const auto& b) { return a.centroid.x() < b.centroid.x(); });
+  EXPECT_GT(stats[2].view_area, 2.0f * stats[0].view_area);
+  EXPECT_GT(stats[2].view_area, 2.0f * stats[1].view_area);
+  // What the sensor sees of the box's face: 20 cm wide, up from the crop's 1.5 cm above the floor
+  // to its 30 cm top.
+  EXPECT_NEAR(stats[2].view_area, 0.20f * 0.285f, 0.008f);
+  // A sliver on the floor, by contrast.
+  EXPECT_LT(stats[2].hull_area, 0.5f * stats[2].view_area);
+}
+
 // Seen from 3 m at 0.7 m height the tops are one pixel row: the floor-projected hulls are slivers.
 // After the robot has driven up (1.2 m away) the tops show, and the box is clearly the biggest.
 TEST(Objects, TheBoxIsTheBiggestSeenFromNearby) {
