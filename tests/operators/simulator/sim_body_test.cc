@@ -195,6 +195,7 @@ TEST(SimBody, ItsWavesHaveTheRecordingsNumberOfHalfSwings) {
   quiet.body_losses_per_min = 0;
   double drawn = 0, counted = 0, off = 0;
   int short_waves = 0;
+  std::vector<double> counts, rates;
   constexpr int kPeople = 60;
   for (int i = 0; i < kPeople; ++i) {
     const Defaults d = DrawStyle(rng, pop);
@@ -211,7 +212,25 @@ TEST(SimBody, ItsWavesHaveTheRecordingsNumberOfHalfSwings) {
     counted += n;
     off += std::fabs(n - want);
     short_waves += n < 3;
+    counts.push_back(n);
+    rates.push_back(g.frequency_hz);
   }
+  // The count does not grow with the speed: r = 0.11 over the recordings' waves. Drawing the
+  // duration and the frequency apart gave r = 0.6 here (slow waves short, fast ones long).
+  auto mean = [](const std::vector<double>& v) {
+    double m = 0;
+    for (double x : v) m += x;
+    return m / static_cast<double>(v.size());
+  };
+  const double mc = mean(counts), mr = mean(rates);
+  double sxy = 0, sxx = 0, syy = 0;
+  for (size_t i = 0; i < counts.size(); ++i) {
+    sxy += (counts[i] - mc) * (rates[i] - mr);
+    sxx += (counts[i] - mc) * (counts[i] - mc);
+    syy += (rates[i] - mr) * (rates[i] - mr);
+  }
+  const double r = sxy / std::sqrt(sxx * syy);
+  EXPECT_LT(std::fabs(r), 0.35) << "correlation of the half swings with the frequency";
   drawn /= kPeople;
   counted /= kPeople;
   // Each wave within about one half swing of what was drawn (the raise and the lowering add or
@@ -221,8 +240,10 @@ TEST(SimBody, ItsWavesHaveTheRecordingsNumberOfHalfSwings) {
   EXPECT_NEAR(counted, pop.wave_half_swings.mean, 0.8);
   // Brief waves of one back-and-forth are as rare as in the recordings (8 of 115 there).
   EXPECT_LE(short_waves, kPeople / 5);
-  printf("half swings: drawn %.2f, counted %.2f, mean |counted - drawn| %.2f, under 3: %d of %d\n",
-         drawn, counted, off / kPeople, short_waves, kPeople);
+  printf(
+      "half swings: drawn %.2f, counted %.2f, mean |counted - drawn| %.2f, under 3: %d of %d, "
+      "r with the frequency %.2f\n",
+      drawn, counted, off / kPeople, short_waves, kPeople, r);
 }
 
 TEST(SimBody, TheSameSeedGivesTheSameFrames) {
