@@ -329,22 +329,21 @@ ClusterStats Describe(const Points& pts, const std::vector<int>& idx, const Plan
     flat.emplace_back(p.dot(e1), p.dot(e2));
   }
   s.centroid = (sum / static_cast<double>(idx.size())).cast<float>();
+  std::vector<Eigen::Vector2f> hull;
+  s.hull_area = ConvexHullArea(std::move(flat), &hull);
   // The silhouette: across the line of sight (horizontal, at right angles to the sensor's ray to
   // the centroid) and up the floor's normal. A centroid straight below the sensor has no such
   // line: its footprint stands in.
   const Eigen::Vector3f ray = s.centroid - n * n.dot(s.centroid);
-  const bool beside = ray.norm() > 1e-3f;
-  if (beside) {
+  if (ray.norm() > 1e-3f) {
     const Eigen::Vector3f across = n.cross(ray.normalized());
-    std::vector<Eigen::Vector2f> front;
+    std::vector<Eigen::Vector2f> front, unused;
     front.reserve(idx.size());
     for (int i : idx) front.emplace_back(pts[i].dot(across), pts[i].dot(n));
-    std::vector<Eigen::Vector2f> unused;
     s.view_area = ConvexHullArea(std::move(front), &unused);
+  } else {
+    s.view_area = s.hull_area;
   }
-  std::vector<Eigen::Vector2f> hull;
-  s.hull_area = ConvexHullArea(std::move(flat), &hull);
-  if (!beside) s.view_area = s.hull_area;
   // Back on the plane: a·e1 + b·e2 is orthogonal to n, so −d·n puts it on n·p + d = 0.
   for (const auto& h : hull) s.hull.push_back(h.x() * e1 + h.y() * e2 - floor.d * n);
   return s;

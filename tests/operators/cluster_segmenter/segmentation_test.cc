@@ -126,18 +126,26 @@ TEST(Pointing, AveragesTheLastFramesOfTheArm) {
   EXPECT_EQ(a.size(), 3u);
 }
 
-// The paper's scene: around the middle bottle, within 0.55 m, three objects of the right size.
-TEST(Objects, FindsTheTwoBottlesAndTheBoxOfThePapersScene) {
-  auto depth = Render(0.7f, PaperScene(0.7f));
+// The objects of a rendered scene within 0.55 m of `near` (the paper's crop), by Euclidean
+// clustering at `tolerance`, described and sorted left to right.
+std::vector<seg::ClusterStats> ObjectsLeftToRight(const std::vector<Box>& scene,
+                                                  const Eigen::Vector3f& near, float tolerance) {
+  auto depth = Render(0.7f, scene);
   seg::Points all, crop;
   seg::DepthToPoints(depth.data(), kW, kH, kK, 1, 8000, &all);
-  seg::CropAboveFloor(all, {0.0f, -0.7f, 3.0f}, 0.55f, kFloor, 0.015f, &crop);
-  auto clusters = seg::EuclideanClusters(crop, 0.03f, 30, 100000);
-  ASSERT_EQ(clusters.size(), 3u);
+  seg::CropAboveFloor(all, near, 0.55f, kFloor, 0.015f, &crop);
   std::vector<seg::ClusterStats> stats;
-  for (const auto& c : clusters) stats.push_back(seg::Describe(crop, c, kFloor));
+  for (const auto& c : seg::EuclideanClusters(crop, tolerance, 30, 1000000))
+    stats.push_back(seg::Describe(crop, c, kFloor));
   std::sort(stats.begin(), stats.end(),
             [](const auto& a, const auto& b) { return a.centroid.x() < b.centroid.x(); });
+  return stats;
+}
+
+// The paper's scene: around the middle bottle, within 0.55 m, three objects of the right size.
+TEST(Objects, FindsTheTwoBottlesAndTheBoxOfThePapersScene) {
+  const auto stats = ObjectsLeftToRight(PaperScene(0.7f), {0.0f, -0.7f, 3.0f}, 0.03f);
+  ASSERT_EQ(stats.size(), 3u);
   EXPECT_NEAR(stats[0].centroid.x(), -0.25f, 0.03);
   EXPECT_NEAR(stats[1].centroid.x(), 0.0f, 0.03);
   EXPECT_NEAR(stats[2].centroid.x(), 0.28f, 0.03);
@@ -150,16 +158,8 @@ TEST(Objects, FindsTheTwoBottlesAndTheBoxOfThePapersScene) {
 // Seen from 3 m at 0.7 m height the floor hulls are slivers, but the silhouettes are the faces the
 // sensor sees: the box (20 cm wide, 30 cm tall) is clearly the biggest, as the user sees it.
 TEST(Objects, TheBoxHasTheBiggestSilhouetteSeenFromAfar) {
-  auto depth = Render(0.7f, PaperScene(0.7f));
-  seg::Points all, crop;
-  seg::DepthToPoints(depth.data(), kW, kH, kK, 1, 8000, &all);
-  seg::CropAboveFloor(all, {0.0f, -0.7f, 3.0f}, 0.55f, kFloor, 0.015f, &crop);
-  auto clusters = seg::EuclideanClusters(crop, 0.03f, 30, 100000);
-  ASSERT_EQ(clusters.size(), 3u);
-  std::vector<seg::ClusterStats> stats;
-  for (const auto& c : clusters) stats.push_back(seg::Describe(crop, c, kFloor));
-  std::sort(stats.begin(), stats.end(),
-            [](const auto& a, const auto& b) { return a.centroid.x() < b.centroid.x(); });
+  const auto stats = ObjectsLeftToRight(PaperScene(0.7f), {0.0f, -0.7f, 3.0f}, 0.03f);
+  ASSERT_EQ(stats.size(), 3u);
   EXPECT_GT(stats[2].view_area, 2.0f * stats[0].view_area);
   EXPECT_GT(stats[2].view_area, 2.0f * stats[1].view_area);
   // What the sensor sees of the box's face: 20 cm wide, up from the crop's 1.5 cm above the floor
@@ -175,16 +175,8 @@ TEST(Objects, TheBoxIsTheBiggestSeenFromNearby) {
   std::vector<Box> scene = {OnFloor(-0.2f, 1.2f, 0.08f, 0.08f, 0.25f, 0.7f),
                             OnFloor(0.0f, 1.25f, 0.08f, 0.08f, 0.25f, 0.7f),
                             OnFloor(0.22f, 1.2f, 0.20f, 0.06f, 0.30f, 0.7f)};
-  auto depth = Render(0.7f, scene);
-  seg::Points all, crop;
-  seg::DepthToPoints(depth.data(), kW, kH, kK, 1, 8000, &all);
-  seg::CropAboveFloor(all, {0.0f, -0.7f, 1.25f}, 0.55f, kFloor, 0.015f, &crop);
-  auto clusters = seg::EuclideanClusters(crop, 0.02f, 30, 1000000);
-  ASSERT_EQ(clusters.size(), 3u);
-  std::vector<seg::ClusterStats> stats;
-  for (const auto& c : clusters) stats.push_back(seg::Describe(crop, c, kFloor));
-  std::sort(stats.begin(), stats.end(),
-            [](const auto& a, const auto& b) { return a.centroid.x() < b.centroid.x(); });
+  const auto stats = ObjectsLeftToRight(scene, {0.0f, -0.7f, 1.25f}, 0.02f);
+  ASSERT_EQ(stats.size(), 3u);
   EXPECT_GT(stats[2].hull_area, 1.5f * stats[0].hull_area);
   EXPECT_GT(stats[2].hull_area, 1.5f * stats[1].hull_area);
   EXPECT_NEAR(stats[2].hull_area, 0.20f * 0.06f, 0.004);  // the box's top, 20 x 6 cm
