@@ -84,6 +84,11 @@ int Main(int argc, char** argv) {
                    "its grid neighbours) or nested (per gesture, the one of the two that an inner "
                    "leave-one-subject-out prefers)")
       ->check(CLI::IsMember({"best", "plateau", "nested"}));
+  train
+      ->add_option("--tie", train_args.tie,
+                   "how a tie of the best F1 is broken: centre (the configuration furthest inside "
+                   "the tied region of the grid) or jaccard (the best mean Jaccard)")
+      ->check(CLI::IsMember({"centre", "jaccard"}));
   train->add_flag("--normalize-wave", train_args.normalize_wave, "divide δw by the arm length");
   train->add_option("--json", train_args.json, "write the figures as JSON");
   train->add_option("--plots", train_args.plots,

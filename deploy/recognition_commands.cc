@@ -316,6 +316,7 @@ int Train(const TrainArgs& a) {
   opt.normalize_wave = a.normalize_wave;
   opt.wave_method = a.wave_method;
   opt.select = a.select;
+  opt.tie = a.tie;
   opt.progress = [](const std::string& s) {
     std::printf("  %s\n", s.c_str());
     std::fflush(stdout);
@@ -355,6 +356,7 @@ int Train(const TrainArgs& a) {
                      {"configurations", res.configurations},
                      {"chosen", ParamsJson(res.params)},
                      {"select", a.select},
+                     {"tie", a.tie},
                      {"warnings", warnings}};
     j["folds"] = nlohmann::json::array();
     for (const auto& f : res.folds)

@@ -14,6 +14,7 @@ struct TrainArgs {
   std::string face_method = "paper";
   std::string wave_method = "dtw";
   std::string select = "nested";
+  std::string tie = "centre";
   bool normalize_wave = false;
   bool no_cv = false;
 };

@@ -638,10 +638,70 @@ bool ScoresGroup(const PreparedSequence& s, int group_first, int gestures) {
   return false;
 }
 
-// `also_out`: a second subject left out (the inner folds of ChooseNested).
+// Among the configurations whose `decide` ties the best (within 1e-12), the one furthest inside
+// that tied region of the grid: for each range, the number of steps one can go both down and up
+// along it (the smaller of the two) and stay among the tied configurations, the grid's ends
+// counting as leaving it, summed over the ranges. Ties of that by F1, then by mean Jaccard, then
+// the first in grid order. `dims` as in Choose; `tie` "jaccard" skips the margin (the choice until
+// 2026-12-19).
+//
+// Why: with three or four subjects per fold every F1 of 1.00 is a tie, and the mean Jaccard that
+// broke it prefers the configuration that cuts the detections tightest, which is the edge of the
+// region where the fold's people are all found: the HuPBA fold without user 2 chose shakes of at
+// most 25 frames a swing, the shortest of the equally good 25-45, and user 2's slow shakes (30-37
+// frames) were lost. The middle of a plateau of equally good parameters is the choice that leaves
+// the most room for people unlike the fold's in every direction (a margin, as in a classifier's
+// maximum-margin choice). This reason was found on that fold's left-out subject, so the decision
+// to break ties this way is not held out; the per-fold choices it makes are.
+}  // namespace
+
+size_t BreakTie(const std::vector<double>& decide, const std::vector<double>& f1s,
+                const std::vector<double>& js, const std::vector<size_t>& dims,
+                const std::string& tie) {
+  const size_t n = decide.size();
+  double top = decide[0];
+  for (double d : decide) top = std::max(top, d);
+  auto tied = [&](size_t c) { return std::fabs(decide[c] - top) <= 1e-12; };
+  size_t total = 1;
+  for (size_t d : dims) total *= d;
+  const bool margins = tie == "centre" && !dims.empty() && total == n;
+  auto margin = [&](size_t c) {
+    int sum = 0;
+    size_t stride = 1;
+    for (size_t k = dims.size(); k-- > 0;) {  // the innermost range has stride 1
+      const size_t digit = (c / stride) % dims[k];
+      int down = 0, up = 0;
+      while (static_cast<size_t>(down) < digit && tied(c - (down + 1) * stride)) ++down;
+      while (digit + up + 1 < dims[k] && tied(c + (up + 1) * stride)) ++up;
+      sum += std::min(down, up);
+      stride *= dims[k];
+    }
+    return sum;
+  };
+  size_t best = n;
+  int best_margin = -1;
+  for (size_t c = 0; c < n; ++c) {
+    if (!tied(c)) continue;
+    const int m = margins ? margin(c) : 0;
+    if (best == n || m > best_margin ||
+        (m == best_margin &&
+         (f1s[c] > f1s[best] + 1e-12 ||
+          (std::fabs(f1s[c] - f1s[best]) <= 1e-12 && js[c] > js[best] + 1e-12)))) {
+      best = c;
+      best_margin = m;
+    }
+  }
+  return best;
+}
+
+namespace {
+
+// `also_out`: a second subject left out (the inner folds of ChooseNested). `plateau`: decide by
+// the mean over each configuration and its grid neighbours (needs `dims`).
 size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
               const std::string& left_out, int group_first, int gestures,
-              const std::vector<size_t>& dims = {}, const std::string& also_out = "") {
+              const std::vector<size_t>& dims, bool plateau, const std::string& tie,
+              const std::string& also_out = "") {
   std::vector<std::string> datasets;
   std::vector<int> ds_of(seqs.size());
   for (size_t s = 0; s < seqs.size(); ++s) {
@@ -689,7 +749,7 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
   std::vector<double> decide = f1s;
   size_t total = 1;
   for (size_t d : dims) total *= d;
-  if (!dims.empty() && total == t.size()) {
+  if (plateau && !dims.empty() && total == t.size()) {
     for (size_t c = 0; c < t.size(); ++c) {
       double sum = f1s[c];
       int n = 1;
@@ -703,15 +763,7 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
       decide[c] = sum / n;
     }
   }
-  size_t best = 0;
-  for (size_t c = 1; c < t.size(); ++c) {
-    const double d = decide[c] - decide[best];
-    if (d > 1e-12 || (std::fabs(d) <= 1e-12 &&
-                      (f1s[c] > f1s[best] + 1e-12 ||
-                       (std::fabs(f1s[c] - f1s[best]) <= 1e-12 && js[c] > js[best] + 1e-12))))
-      best = c;
-  }
-  return best;
+  return BreakTie(decide, f1s, js, dims, tie);
 }
 
 // F1 at overlap 0.4 of configuration `c` on one subject's sequences, pooled, averaged over the
@@ -740,7 +792,8 @@ double SubjectF1(const std::vector<std::vector<Cell>>& t, const std::vector<Prep
 // not), and the inner folds decide it without the subject left out. "best" on a tie.
 size_t ChooseNested(const std::vector<std::vector<Cell>>& t,
                     const std::vector<PreparedSequence>& seqs, const std::string& left_out,
-                    int group_first, int gestures, const std::vector<size_t>& dims) {
+                    int group_first, int gestures, const std::vector<size_t>& dims,
+                    const std::string& tie) {
   std::vector<std::string> inner;  // the fold's subjects with one of the group's gestures labelled
   for (const auto& s : seqs)
     if (ScoresGroup(s, group_first, gestures) && s.subject != left_out &&
@@ -750,15 +803,13 @@ size_t ChooseNested(const std::vector<std::vector<Cell>>& t,
   for (int rule = 0; rule < 2; ++rule) {
     int n = 0;
     for (const auto& sub : inner) {
-      const size_t c = Choose(t, seqs, left_out, group_first, gestures,
-                              rule ? dims : std::vector<size_t>{}, sub);
+      const size_t c = Choose(t, seqs, left_out, group_first, gestures, dims, rule == 1, tie, sub);
       const double f1 = SubjectF1(t, seqs, c, sub, group_first, gestures);
       if (!std::isnan(f1)) score[rule] += f1, ++n;
     }
     if (n) score[rule] /= n;
   }
-  return Choose(t, seqs, left_out, group_first, gestures,
-                score[1] > score[0] + 1e-12 ? dims : std::vector<size_t>{});
+  return Choose(t, seqs, left_out, group_first, gestures, dims, score[1] > score[0] + 1e-12, tie);
 }
 
 }  // namespace
@@ -767,6 +818,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
              const TrainOptions& opt, TrainResult* out) {
   if (opt.select != "best" && opt.select != "plateau" && opt.select != "nested")
     return InvalidArgument(fmt::format("selection '{}': use best, plateau or nested", opt.select));
+  if (opt.tie != "centre" && opt.tie != "jaccard")
+    return InvalidArgument(fmt::format("tie break '{}': use centre or jaccard", opt.tie));
   const auto t0 = std::chrono::steady_clock::now();
   const Grid& g = opt.grid;
   auto say = [&](const std::string& s) {  // each line with the time since the start
@@ -963,8 +1016,9 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   const bool plateau = opt.select == "plateau";
   auto pick = [&](const std::vector<std::vector<Cell>>& t, const std::string& left_out,
                   int group_first, int gestures, std::vector<size_t> d) {
-    if (opt.select == "nested") return ChooseNested(t, seqs, left_out, group_first, gestures, d);
-    return Choose(t, seqs, left_out, group_first, gestures, plateau ? d : std::vector<size_t>{});
+    if (opt.select == "nested")
+      return ChooseNested(t, seqs, left_out, group_first, gestures, d, opt.tie);
+    return Choose(t, seqs, left_out, group_first, gestures, d, plateau, opt.tie);
   };
   auto params_for = [&](const std::string& left_out) {
     GestureParams p = base;

@@ -160,6 +160,10 @@ struct TrainOptions {
   // whichever of the two an inner leave-one-subject-out on the fold's own subjects prefers;
   // ChooseNested). `deixis train` uses "nested".
   std::string select = "best";
+  // How a tie of the best F1 is broken: "centre" (the configuration furthest inside the region of
+  // the grid that ties; BreakTie in the .cc) or "jaccard" (the best mean Jaccard; until
+  // 2026-12-19).
+  std::string tie = "centre";
   std::function<void(const std::string&)> progress;  // one line at a time
 };
 
@@ -175,6 +179,15 @@ struct TrainResult {
   double seconds = 0;
   size_t configurations = 0;
 };
+
+// A fold's choice among configurations c of a grid with ranges `dims` (outermost first, the
+// innermost varying fastest), given each one's deciding score, F1 and mean Jaccard: the best
+// `decide`; on a tie, with `tie` "centre", the configuration furthest inside the tied region (the
+// sum over ranges of the steps it can go both ways staying tied), then the best F1, then the best
+// Jaccard, then the first; with "jaccard" (or `dims` not matching) the margin is skipped.
+size_t BreakTie(const std::vector<double>& decide, const std::vector<double>& f1s,
+                const std::vector<double>& js, const std::vector<size_t>& dims,
+                const std::string& tie);
 
 Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& models,
              const TrainOptions& opt, TrainResult* out);

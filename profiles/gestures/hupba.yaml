@@ -7,7 +7,7 @@ wave:
   alpha: 0.300000012
   normalize: false
   method: swings
-  swings: {amplitude_m: 0.199999988, min_swings: 2, max_swing_frames: 45, min_height_m: 0, dominance: 1, arc_min_height_m: 0.300000012, forward_dominance: 1, arc_dominance: 1, sweep_min_height_m: -0.349999994, sweep_dominance: 0, odd_swings: 1, retrace: 0.150000006, continue_factor: 1}
+  swings: {amplitude_m: 0.199999988, min_swings: 2, max_swing_frames: 45, min_height_m: 0, dominance: 1, arc_min_height_m: 0.300000012, forward_dominance: 1, arc_dominance: 1, sweep_min_height_m: -0.349999994, sweep_dominance: 0, odd_swings: 1, retrace: 0.150000006, continue_factor: 1, lowered_ends: 0}
   source: {path: ../../../shared/data/hr2i_extras/HelloModel/HelloModel.csv, begin: 0, end: 0}
 face: {method: swings, every_f: 1, threshold_deg: 10}
 nod:
@@ -17,6 +17,6 @@ nod:
   source: {path: ../../../shared/data/hr2i_extras/YesFacialModel/YesFacialModel.csv, begin: 0, end: 0}
 negate:
   mu: 8
-  swings: {amplitude_deg: 28, min_swings: 2, max_swing_frames: 45, dominance: 3, median: 3}
+  swings: {amplitude_deg: 24, min_swings: 2, max_swing_frames: 45, dominance: 3, median: 3}
   source: {path: ../../../shared/data/hr2i_extras/NoFacialModel/NoFacialModel.csv, begin: 0, end: 0}
-point: {min_hand_hip_m: 0.300000012, min_elbow_rad: 2.0999999, frames: 20, max_rise_deg: 20, min_elevation_deg: 0, hold_radius_m: 0.100000001, gap_frames: 5, one_arm: true, max_hand_step_m: 0.0399999991}
+point: {min_hand_hip_m: 0.349999994, min_elbow_rad: 2.25, frames: 15, max_rise_deg: 20, min_elevation_deg: 30, hold_radius_m: 0.0500000007, gap_frames: 5, one_arm: true, max_hand_step_m: 0.0399999991}

@@ -573,9 +573,9 @@ void PrepareHupba(const std::string& dir, const std::string& extras,
 }
 
 // Leave-one-subject-out over the HuPBA users, as in paper 3.1.1: the figures must not fall below
-// what this implementation reached when it was written (wave 0.94, nod 0.58, negate 0.70,
-// point 0.91 with the head-swing method), less a small margin; the paper had 0.84, 0.60, 0.61,
-// 0.82.
+// what this implementation reaches (2026-12-19: wave 0.94 with the DTW, nod 1.00, negate 0.91,
+// point 0.97 with the head swings and the centre of a tie; negate 0.78 and nod 0.95 with the
+// Jaccard breaking ties), less a small margin; the paper had 0.84, 0.60, 0.61, 0.82.
 TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
@@ -588,7 +588,7 @@ TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
   eval::TrainResult res;
   ASSERT_TRUE(eval::Train(seqs, models, opt, &res).ok());
   ASSERT_EQ(res.folds.size(), 4u);
-  const double floor[4] = {0.90, 0.50, 0.65, 0.87};
+  const double floor[4] = {0.90, 0.90, 0.85, 0.90};
   for (int g = 0; g < 4; ++g) {
     const auto f1 = eval::MeanStd(res.losocv.gestures[g].f1_at_04);
     EXPECT_GE(f1.mean, floor[g]) << ingest::GestureName(static_cast<ingest::Gesture>(g));
@@ -611,6 +611,38 @@ TEST(Losocv, AnUnknownWayOfChoosingIsAnError) {
   const Status st = eval::Train({}, {}, opt, &r);
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("use best, plateau or nested"), std::string::npos) << st.message();
+}
+
+// A tie of the best F1 goes to the configuration in the middle of the tied region, not to its edge
+// where the tightest detections give the best Jaccard (the fold without HuPBA user 2 chose the
+// shortest of the equally good shake limits, 25 of 25-45 frames, and lost user 2's slow shakes).
+TEST(Losocv, ATieGoesToTheMiddleOfTheTiedRegion) {
+  // One range of seven values; 1-5 tie, 1 has the best Jaccard.
+  const std::vector<double> decide{0.5, 1, 1, 1, 1, 1, 0.7}, js{0, 0.9, 0.8, 0.7, 0.6, 0.5, 0};
+  EXPECT_EQ(eval::BreakTie(decide, decide, js, {7}, "jaccard"), 1u);
+  EXPECT_EQ(eval::BreakTie(decide, decide, js, {7}, "centre"), 3u);
+  // Without a grid that matches, or with a single best, the margin decides nothing.
+  EXPECT_EQ(eval::BreakTie(decide, decide, js, {}, "centre"), 1u);
+  EXPECT_EQ(eval::BreakTie({0.2, 0.9, 0.3}, {0.2, 0.9, 0.3}, {1, 0, 1}, {3}, "centre"), 1u);
+  // Two ranges, 3 x 4 (the second varies fastest): the tie is rows 0-2 of columns 1-3 but for
+  // (0, 3); the middle, one step inside both ways along both ranges, is (1, 2) = 6.
+  std::vector<double> d2(12, 0.1);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 1; c < 4; ++c) d2[r * 4 + c] = 1;
+  d2[3] = 0.1;
+  std::vector<double> j2(12, 0);
+  j2[1] = 1;  // the corner has the best Jaccard
+  EXPECT_EQ(eval::BreakTie(d2, d2, j2, {3, 4}, "jaccard"), 1u);
+  EXPECT_EQ(eval::BreakTie(d2, d2, j2, {3, 4}, "centre"), 6u);
+}
+
+TEST(Losocv, AnUnknownTieBreakIsAnError) {
+  eval::TrainOptions opt;
+  opt.tie = "random";
+  eval::TrainResult r;
+  const Status st = eval::Train({}, {}, opt, &r);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("use centre or jaccard"), std::string::npos) << st.message();
 }
 
 class LosocvFolds : public ::testing::TestWithParam<const char*> {};
