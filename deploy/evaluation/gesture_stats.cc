@@ -101,9 +101,17 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
         }
       }
       add("face_tracked_fraction", static_cast<double>(faces) / (iv.end - iv.begin + 1));
-      // The arm that moves (or is raised) most is the gesturing one.
+      // The arm that moves (or is raised) most is the gesturing one; for a point, the arm held
+      // out: the hand further from its hip (eq. 8's T_d). A point is labelled over the hold, when
+      // the pointing arm is still, and until 2026-12-19 the moving-arm rule took the other arm's
+      // small motions in 8 of the 47 recorded points (its hand hanging 0.12-0.20 m from the hip):
+      // the simulated people pointed with hands nearer the hip than anyone recorded.
       const int arm =
-          PeakToPeak(lx[1]) + PeakToPeak(ly[1]) >= PeakToPeak(lx[0]) + PeakToPeak(ly[0]) ? 1 : 0;
+          iv.gesture == ingest::Gesture::kPointAt
+              ? (hip[0].empty() || Quantile(hip[1], 0.5) >= Quantile(hip[0], 0.5) ? 1 : 0)
+              : (PeakToPeak(lx[1]) + PeakToPeak(ly[1]) >= PeakToPeak(lx[0]) + PeakToPeak(ly[0])
+                     ? 1
+                     : 0);
       switch (iv.gesture) {
         case ingest::Gesture::kWave: {
           add("hand_lateral_p2p_m", PeakToPeak(lx[arm]));

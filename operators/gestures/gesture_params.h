@@ -64,7 +64,7 @@ struct PointParams {
   float max_hand_step_m =
       0.04f;  // "d_E(ρ_i, ρ_{i−1}) ≈ 0": the largest hand step that is still (m)
   // Not in eq. 8: the forearm (elbow to hand) may rise at most this far above the horizontal
-  // (degrees). A point at something on the floor aims downwards (HuPBA: 25 ± 21° below the
+  // (degrees). A point at something on the floor aims downwards (HuPBA: 18 ± 13° below the
   // horizontal); an arm held up in a straight-arm or two-handed wave is straight, far from the hip
   // and still at the top of each swing, which eq. 8 alone takes for a point.
   float max_rise_deg = 20.0f;

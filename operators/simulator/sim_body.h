@@ -73,10 +73,10 @@ struct Defaults {
   double point_hold_s = 1.6, point_raise_s = 0.5;
   float point_elbow_rad = 2.86f;
   // How far the pointing hand is from the hip on its side (m; features.h's δp): real people raise
-  // the whole arm to point (HuPBA and TestSequence: 0.47 ± 0.18 m across people), which the
+  // the whole arm to point (HuPBA and TestSequence: 0.58 ± 0.12 m across people), which the
   // elbow's bend and the forearm's aim alone do not say. The elbow swivels about the pointing ray
   // until the hand is that far from the hip (as near as the arm allows).
-  float point_hand_hip_m = 0.47f;
+  float point_hand_hip_m = 0.58f;
   // The spread of one person's repetitions around their own style (relative std of duration,
   // frequency and amplitude), from the same recordings: within a subject about 10%.
   double repeat_spread = 0.10;

@@ -14,8 +14,8 @@ shake_s: {mean: 3.0167, sd: 0.3478}
 shake_hz: {mean: 1.0791, sd: 0.1916}
 shake_face_deg: {mean: 74.7580, sd: 7.5973}
 point_hold_s: {mean: 1.4819, sd: 0.6362}
-point_elbow_rad: {mean: 2.6987, sd: 0.2474}
-point_hand_hip_m: {mean: 0.4721, sd: 0.1814}
+point_elbow_rad: {mean: 2.8006, sd: 0.1234}
+point_hand_hip_m: {mean: 0.5770, sd: 0.1220}
 bent_hand_m: {mean: 0.5915, sd: 0.1933}
 straight_arm_share: 0.1289
 two_handed_share: 0.3778

@@ -720,6 +720,46 @@ TEST(GestureStats, HupbaFiguresAreThoseOfPeople) {
             20);  // 21 less seq 28's broken row
 }
 
+// A point is measured on the arm held out, not on the one that moves most: a point is labelled over
+// the hold, when the pointing arm is still and the other hand may fidget by the hip (8 of the 47
+// recorded points; the moving-arm rule measured those hands, 0.12-0.20 m from the hip).
+TEST(GestureStats, APointIsMeasuredOnTheArmHeldOut) {
+  ingest::Sequence s;
+  s.dataset = "hupba";
+  s.name = "synthetic";
+  s.subject = "hupba/9";
+  using kinect::Joint;
+  for (int i = 0; i < 60; ++i) {
+    ingest::BodySample b;
+    b.skeleton.tracked = true;
+    b.skeleton.tracking.fill(kinect::Tracking::kTracked);
+    for (auto& j : b.skeleton.joint) j = Eigen::Vector3f(0, 1.0f, 2.5f);
+    auto& j = b.skeleton.joint;
+    j[Joint::kHead] = {0, 1.6f, 2.5f};
+    j[Joint::kNeck] = {0, 1.45f, 2.5f};
+    j[Joint::kShoulderRight] = {-0.2f, 1.4f, 2.5f};
+    j[Joint::kShoulderLeft] = {0.2f, 1.4f, 2.5f};
+    j[Joint::kHipRight] = {-0.1f, 0.95f, 2.5f};
+    j[Joint::kHipLeft] = {0.1f, 0.95f, 2.5f};
+    // The right arm held out, still: down and forward at the floor, the hand 0.55 m from the hip.
+    j[Joint::kElbowRight] = {-0.25f, 1.15f, 2.35f};
+    j[Joint::kHandRight] = {-0.3f, 0.95f, 1.95f};
+    // The left hand hangs by the hip and fidgets sideways and up and down by 5 cm.
+    const float wiggle = 0.05f * static_cast<float>(std::sin(i * 0.5));
+    j[Joint::kElbowLeft] = {0.22f, 1.12f, 2.5f};
+    j[Joint::kHandLeft] = {0.2f + wiggle, 0.9f + wiggle, 2.45f};
+    s.recording.frames.push_back(b);
+  }
+  s.labels.push_back({ingest::Gesture::kPointAt, 5, 54});
+  const eval::GestureStats st = eval::MeasureGestures({s});
+  const auto& point = st.by_gesture.at("point_at");
+  const double right =
+      (Eigen::Vector3f(-0.3f, 0.95f, 1.95f) - Eigen::Vector3f(-0.1f, 0.95f, 2.5f)).norm();
+  EXPECT_NEAR(point.at("hand_hip_m").mean, right, 1e-3);
+  // The pointing forearm's 26.4 degrees below the horizontal, not the hanging one's 85.
+  EXPECT_NEAR(point.at("forearm_below_horizontal_deg").mean, 26.39, 0.1);
+}
+
 // The simulator's population (profiles/scenarios/population.yaml) is what gesture-stats measures on
 // the four populations today: re-derived here, figure by figure, from the recordings.
 TEST(GestureStats, TheCommittedPopulationIsTheRecordingsOwn) {

@@ -344,5 +344,39 @@ TEST(SimBody, APointHoldsThePersonsHandToHipDistance) {
   EXPECT_GT(reached[1] - reached[0], 0.1f);
 }
 
+// The simulated people point as the recorded ones do: drawn from the committed population and
+// pointing at one of the nearest objects of the generated scenes, few hold the arm nearer the
+// trunk than any of the 47 recorded points does (the shoulder-to-hand line 32 degrees from the
+// downward vertical at the middle of the hold, TestSequence 3's steep points; the others 35-98).
+// Until 2026-12-19 gesture-stats measured some points on the hanging arm, and the people drawn
+// from it wanted their hand nearer the hip, which the simulator reached by letting the arm hang.
+TEST(SimBody, ThePopulationHoldsThePointingArmOutAsPeopleDo) {
+  Population pop;
+  ASSERT_TRUE(
+      ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop)
+          .ok());
+  std::mt19937_64 rng(7);
+  Person person;
+  person.feet = {-1.3f, -0.7f, 2.3f};
+  person.joint_noise_m = 0;
+  person.dropout_probability = 0;
+  const Eigen::Vector3f object(-0.2f, -0.7f, 2.8f);  // 1.2 m away
+  const int n = 200;
+  int hanging = 0;
+  for (int i = 0; i < n; ++i) {
+    Defaults style = DrawStyle(rng, pop);
+    style.point_hold_s = 2.0;
+    BodySim body(person, {{Action::kPoint, 0.0, 0, Side::kRight, object}}, i, style);
+    const auto sk = body.At(1.2).skeleton;  // in the hold: 0.5 s raise, 2 s still
+    const Eigen::Vector3f arm =
+        sk.joint[kinect::Joint::kHandRight] - sk.joint[kinect::Joint::kShoulderRight];
+    const float from_down =
+        std::acos(std::clamp(-arm.normalized().y(), -1.0f, 1.0f)) * 180 / 3.14159265f;
+    hanging += from_down < 32;
+  }
+  EXPECT_LE(hanging, n / 20) << hanging << " of " << n
+                             << " simulated points hold the arm under 32 degrees from the trunk";
+}
+
 }  // namespace
 }  // namespace deixis::sim
