@@ -618,25 +618,14 @@ std::vector<gestures::SwingParams> SwingGrid(const std::vector<float>& amplitude
   return out;
 }
 
-// The configuration with the best F1 at overlap 0.4 over the sequences not of `left_out`, then the
-// best mean Jaccard; the first in grid order on a tie. The F1 is pooled within each dataset and
-// averaged over the datasets (and over its gestures): each population counts the same, however
-// many clips it has (MSR Action3D has 30 times as many sequences as UTKinect).
-//
-// `dims` (the grid's ranges, outermost first, as the configurations were enumerated; empty for the
-// paper's choice, TrainOptions::select "best"): the F1 that decides is the mean over the
-// configuration and its neighbours in the grid (one step along one range), "plateau". With three
-// HuPBA subjects in a fold several configurations nearly tie, and the one picked was often an
-// isolated peak that failed on the subject left out (negate: 0.29 for HuPBA user 2); one whose
-// neighbours also do well depends less on the people it was tuned on. It is not the default: on
-// the four populations it raised negate (0.72 -> 0.89) and lost nods (0.94 -> 0.69: the subtle
-// nodder's 2 degrees are the edge of the range, and their neighbours at 4 miss them).
 // Whether a sequence labels one of the gestures group_first .. group_first + gestures - 1.
 bool ScoresGroup(const PreparedSequence& s, int group_first, int gestures) {
   for (int g = 0; g < gestures; ++g)
     if (!s.unscored[group_first + g]) return true;
   return false;
 }
+
+}  // namespace
 
 // Among the configurations whose `decide` ties the best (within 1e-12), the one furthest inside
 // that tied region of the grid: for each range, the number of steps one can go both down and up
@@ -653,12 +642,11 @@ bool ScoresGroup(const PreparedSequence& s, int group_first, int gestures) {
 // the most room for people unlike the fold's in every direction (a margin, as in a classifier's
 // maximum-margin choice). This reason was found on that fold's left-out subject, so the decision
 // to break ties this way is not held out; the per-fold choices it makes are.
-}  // namespace
-
 size_t BreakTie(const std::vector<double>& decide, const std::vector<double>& f1s,
                 const std::vector<double>& js, const std::vector<size_t>& dims,
                 const std::string& tie) {
   const size_t n = decide.size();
+  if (n == 0) return 0;
   double top = decide[0];
   for (double d : decide) top = std::max(top, d);
   auto tied = [&](size_t c) { return std::fabs(decide[c] - top) <= 1e-12; };
@@ -696,8 +684,19 @@ size_t BreakTie(const std::vector<double>& decide, const std::vector<double>& f1
 
 namespace {
 
-// `also_out`: a second subject left out (the inner folds of ChooseNested). `plateau`: decide by
-// the mean over each configuration and its grid neighbours (needs `dims`).
+// The configuration with the best F1 at overlap 0.4 over the sequences not of `left_out` (nor of
+// `also_out`, the inner folds of ChooseNested); a tie goes to BreakTie. The F1 is pooled within
+// each dataset and averaged over the datasets (and over its gestures): each population counts the
+// same, however many clips it has (MSR Action3D has 30 times as many sequences as UTKinect).
+//
+// `dims`: the grid's ranges, outermost first, as the configurations were enumerated. `plateau`
+// (TrainOptions::select "plateau"): the F1 that decides is the mean over the configuration and its
+// neighbours in the grid (one step along one range). With three HuPBA subjects in a fold several
+// configurations nearly tie, and the one picked was often an isolated peak that failed on the
+// subject left out (negate: 0.29 for HuPBA user 2); one whose neighbours also do well depends less
+// on the people it was tuned on. It is not the default: on the four populations it raised negate
+// (0.72 -> 0.89) and lost nods (0.94 -> 0.69: the subtle nodder's 2 degrees are the edge of the
+// range, and their neighbours at 4 miss them).
 size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
               const std::string& left_out, int group_first, int gestures,
               const std::vector<size_t>& dims, bool plateau, const std::string& tie,
