@@ -600,17 +600,22 @@ TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
   EXPECT_EQ(again.params.nod.swings.amplitude_deg, res.params.nod.swings.amplitude_deg);
 }
 
-// Leave-one-subject-out must not let a subject's data choose the parameters it is scored with:
-// each fold's choice is exactly what training on the other subjects alone chooses. Not vacuous: at
-// least one fold's choice differs from the choice on every subject (so a fold that peeked at the
-// left-out subject would be seen).
+// An unknown way of choosing a fold's configuration, or of breaking its ties, is an error that
+// names the known ones.
 TEST(Losocv, AnUnknownWayOfChoosingIsAnError) {
-  eval::TrainOptions opt;
-  opt.select = "median";
-  eval::TrainResult r;
-  const Status st = eval::Train({}, {}, opt, &r);
-  ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("use best, plateau or nested"), std::string::npos) << st.message();
+  const struct {
+    std::string eval::TrainOptions::*option;
+    const char *value, *want;
+  } cases[] = {{&eval::TrainOptions::select, "median", "use best, plateau or nested"},
+               {&eval::TrainOptions::tie, "random", "use centre or jaccard"}};
+  for (const auto& c : cases) {
+    eval::TrainOptions opt;
+    opt.*c.option = c.value;
+    eval::TrainResult r;
+    const Status st = eval::Train({}, {}, opt, &r);
+    ASSERT_FALSE(st.ok()) << c.value;
+    EXPECT_NE(st.message().find(c.want), std::string::npos) << st.message();
+  }
 }
 
 // A tie of the best F1 goes to the configuration in the middle of the tied region, not to its edge
@@ -636,18 +641,13 @@ TEST(Losocv, ATieGoesToTheMiddleOfTheTiedRegion) {
   EXPECT_EQ(eval::BreakTie(d2, d2, j2, {3, 4}, "centre"), 6u);
 }
 
-TEST(Losocv, AnUnknownTieBreakIsAnError) {
-  eval::TrainOptions opt;
-  opt.tie = "random";
-  eval::TrainResult r;
-  const Status st = eval::Train({}, {}, opt, &r);
-  ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.message().find("use centre or jaccard"), std::string::npos) << st.message();
-}
-
 class LosocvFolds : public ::testing::TestWithParam<const char*> {};
 
-// For each way of choosing (nested: its inner folds too must leave the fold's subject out).
+// Leave-one-subject-out must not let a subject's data choose the parameters it is scored with:
+// each fold's choice is exactly what training on the other subjects alone chooses. Not vacuous: at
+// least one fold's choice differs from the choice on every subject (so a fold that peeked at the
+// left-out subject would be seen). For each way of choosing (nested: its inner folds too must
+// leave the fold's subject out).
 TEST_P(LosocvFolds, AFoldNeverSeesTheSubjectItScores) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");

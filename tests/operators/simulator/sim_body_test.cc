@@ -71,6 +71,13 @@ gestures::GestureParams Shipped() {
   return p;
 }
 
+// The simulated population as committed (profiles/scenarios/population.yaml).
+void ReadCommittedPopulation(Population* pop) {
+  const Status st =
+      ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", pop);
+  ASSERT_TRUE(st.ok()) << st.message();
+}
+
 // The paper's screenplay for one user: wave, point at an object, nod, shake.
 TEST(SimBody, ItsGesturesAreRecognisedWithTheParametersTrainedOnRealPeople) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");  // the reference models
@@ -109,9 +116,7 @@ TEST(SimBody, StraightArmAndTwoHandedWavesAreWaves) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");
   const gestures::GestureParams p = Shipped();
   Population pop;
-  ASSERT_TRUE(
-      ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop)
-          .ok());
+  ASSERT_NO_FATAL_FAILURE(ReadCommittedPopulation(&pop));
   for (WaveStyle style : {WaveStyle::kBentElbow, WaveStyle::kStraightArm, WaveStyle::kTwoHanded})
     for (bool outward_first : {true, false}) {
       Defaults d;
@@ -185,9 +190,7 @@ TEST(SimBody, ALeftArmWaveMirrorsTheRightArmOne) {
 // the duration follows from it and the frequency.
 TEST(SimBody, ItsWavesHaveTheRecordingsNumberOfHalfSwings) {
   Population pop;
-  ASSERT_TRUE(
-      ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop)
-          .ok());
+  ASSERT_NO_FATAL_FAILURE(ReadCommittedPopulation(&pop));
   std::mt19937_64 rng(11);
   Person quiet;
   quiet.joint_noise_m = 0;
@@ -352,9 +355,7 @@ TEST(SimBody, APointHoldsThePersonsHandToHipDistance) {
 // from it wanted their hand nearer the hip, which the simulator reached by letting the arm hang.
 TEST(SimBody, ThePopulationHoldsThePointingArmOutAsPeopleDo) {
   Population pop;
-  ASSERT_TRUE(
-      ReadPopulation(std::string(DEIXIS_SOURCE_DIR) + "/profiles/scenarios/population.yaml", &pop)
-          .ok());
+  ASSERT_NO_FATAL_FAILURE(ReadCommittedPopulation(&pop));
   std::mt19937_64 rng(7);
   Person person;
   person.feet = {-1.3f, -0.7f, 2.3f};
