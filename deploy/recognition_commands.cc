@@ -81,7 +81,8 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
                       {"odd_swings", p.wave.swings.odd_swings},
                       {"retrace", p.wave.swings.retrace},
                       {"continue_factor", p.wave.swings.continue_factor},
-                      {"lowered_ends", p.wave.swings.lowered_ends}};
+                      {"lowered_ends", p.wave.swings.lowered_ends},
+                      {"motion_bounds", p.wave.swings.motion_bounds}};
   return {{"wave", wave},
           {"face",
            {{"method", p.face.method},

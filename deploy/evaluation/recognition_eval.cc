@@ -270,6 +270,9 @@ Grid PaperGrid() {
   // 0.95 and 0.12; every other figure the same, 2026-12-18). `--grid wave_lowered_ends=0:1:1`
   // tries it.
   g.wave_lowered_ends = {0};
+  // Where a wave reported begins and ends (wave_swings.h): from the raise to the lowering of the
+  // arm (0), or the swinging alone (1). Chosen after the rest of the wave's parameters (Train).
+  g.wave_motion_bounds = {0, 1};
   return g;
 }
 
@@ -370,9 +373,13 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     g->wave_retrace = values;
   else if (name == "wave_continue_factor")
     g->wave_continue_factor = values;
-  else if (name == "wave_lowered_ends")
-    g->wave_lowered_ends = ints();
-  else
+  else if (name == "wave_lowered_ends" || name == "wave_motion_bounds") {
+    // Switches: 0 or 1 (wave_swings.h).
+    for (int v : ints())
+      if (v != 0 && v != 1)
+        return InvalidArgument(fmt::format("grid override '{}': {} is 0 or 1", spec, name));
+    (name == "wave_lowered_ends" ? g->wave_lowered_ends : g->wave_motion_bounds) = ints();
+  } else
     return InvalidArgument(
         fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, "
                     "F_p, point_*, swing_*, wave_*)",
@@ -401,6 +408,7 @@ size_t GridSize(const Grid& g) {
              g.wave_forward_dominance.size() * g.wave_arc_dominance.size() * sweeps *
              g.wave_odd_swings.size() * g.wave_retrace.size() * g.wave_continue_factor.size() *
              g.wave_lowered_ends.size() +
+         g.wave_motion_bounds.size() +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size() *
              g.point_elevation_deg.size() * g.point_hold_radius_m.size() *
              g.point_gap_frames.size() * g.point_one_arm.size();
@@ -1019,18 +1027,33 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       return ChooseNested(t, seqs, left_out, group_first, gestures, d, opt.tie);
     return Choose(t, seqs, left_out, group_first, gestures, d, plateau, opt.tie);
   };
+  // The wave's bounds change no detection, only where each begins and ends, and so the F1 at
+  // overlap 0.4 a little and the Jaccard more. Searched with the rest of the wave's ranges they
+  // moved the detection's own choice (the Jaccard breaking its ties differently: smaller
+  // amplitudes, more false alarms on MSR Action3D); so they are chosen after it, for the
+  // parameters chosen, on the same training sequences: the F1, then the Jaccard.
+  auto choose_bounds = [&](const std::string& left_out, GestureParams* p) {
+    const std::vector<int>& mb = g.wave_motion_bounds;
+    if (mb.empty()) return;
+    std::vector<std::vector<Cell>> t(mb.size(), std::vector<Cell>(seqs.size()));
+    for (size_t c = 0; c < mb.size(); ++c) {
+      GestureParams q = *p;
+      q.wave.swings.motion_bounds = mb[c];
+      for (size_t s = 0; s < seqs.size(); ++s)
+        if (seqs[s].subject != left_out) t[c][s] = Evaluate(frames[s], seqs[s], q, {0});
+    }
+    p->wave.swings.motion_bounds = mb[Choose(t, seqs, left_out, 0, 1, {mb.size()}, false, opt.tie)];
+  };
   auto params_for = [&](const std::string& left_out) {
     GestureParams p = base;
     const WaveCfg& w =
         wave[pick(wave_t, left_out, 0, 1, (std::vector<size_t>{g.mu_wave.size(), g.alpha.size()}))];
     p.wave.mu = w.mu;
     p.wave.alpha = w.alpha;
-    if (opt.wave_method == "swings") {
-      p.wave.method = "swings";
+    if (opt.wave_method != "dtw") {
+      p.wave.method = opt.wave_method;
       p.wave.swings = hand[pick(hand_t, left_out, 0, 1, hand_dims)];
-    } else if (opt.wave_method == "both") {
-      p.wave.method = "both";
-      p.wave.swings = hand[pick(hand_t, left_out, 0, 1, hand_dims)];
+      choose_bounds(left_out, &p);
     }
     const FaceCfg& f = face[pick(
         face_t, left_out, 1, 2,

@@ -74,7 +74,8 @@ struct Grid {
   std::vector<float> wave_amplitude_m, wave_min_height_m, wave_dominance, wave_arc_min_height_m,
       wave_forward_dominance, wave_arc_dominance, wave_sweep_min_height_m, wave_sweep_dominance,
       wave_retrace, wave_continue_factor;
-  std::vector<int> wave_min_swings, wave_max_swing_frames, wave_odd_swings, wave_lowered_ends;
+  std::vector<int> wave_min_swings, wave_max_swing_frames, wave_odd_swings, wave_lowered_ends,
+      wave_motion_bounds;
 };
 // The ranges of paper 3.1.1 (T_d: its "step 0.5" is read as 0.05; F_p, not given, 5..30 step 5),
 // with the two μ ranges extended downwards (see the .cc), plus the ranges of the head-swing method.

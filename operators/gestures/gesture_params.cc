@@ -148,6 +148,7 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
       if (sw["retrace"]) ws.retrace = sw["retrace"].as<float>();
       if (sw["continue_factor"]) ws.continue_factor = sw["continue_factor"].as<float>();
       if (sw["lowered_ends"]) ws.lowered_ends = sw["lowered_ends"].as<int>();
+      if (sw["motion_bounds"]) ws.motion_bounds = sw["motion_bounds"].as<int>();
       if (!(ws.amplitude_m > 0) || ws.min_swings < 1 || ws.max_swing_frames < 2 ||
           !std::isfinite(ws.min_height_m) || !(ws.dominance >= 0) || !(ws.forward_dominance >= 0) ||
           !std::isfinite(ws.arc_min_height_m) || !(ws.arc_dominance >= 0) ||
@@ -155,12 +156,13 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
           !std::isfinite(ws.sweep_dominance) || !std::isfinite(ws.sweep_min_height_m) ||
           ws.odd_swings < 0 || ws.odd_swings > 10 || !(ws.retrace >= 0) ||
           !std::isfinite(ws.retrace) || !(ws.continue_factor >= 1 && ws.continue_factor <= 4) ||
-          (ws.lowered_ends != 0 && ws.lowered_ends != 1))
+          (ws.lowered_ends != 0 && ws.lowered_ends != 1) ||
+          (ws.motion_bounds != 0 && ws.motion_bounds != 1))
         return InvalidArgument(
             fmt::format("{}: wave.swings: amplitude_m > 0, min_swings >= 1, max_swing_frames >= 2, "
                         "dominance, forward_dominance, arc_dominance and sweep_dominance >= 0, "
                         "heights finite, odd_swings 0-10, retrace >= 0, continue_factor 1-4, "
-                        "lowered_ends 0 or 1",
+                        "lowered_ends and motion_bounds 0 or 1",
                         path));
     }
     if (w["source"]) {
@@ -293,7 +295,8 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::Key << "odd_swings" << YAML::Value << p.wave.swings.odd_swings;
   e << YAML::Key << "retrace" << YAML::Value << p.wave.swings.retrace;
   e << YAML::Key << "continue_factor" << YAML::Value << p.wave.swings.continue_factor;
-  e << YAML::Key << "lowered_ends" << YAML::Value << p.wave.swings.lowered_ends << YAML::EndMap;
+  e << YAML::Key << "lowered_ends" << YAML::Value << p.wave.swings.lowered_ends;
+  e << YAML::Key << "motion_bounds" << YAML::Value << p.wave.swings.motion_bounds << YAML::EndMap;
   if (!p.wave.source.empty())
     WriteSource(e, p.wave.source, path);
   else

@@ -6,10 +6,74 @@
 
 namespace deixis::gestures {
 
+int64_t WaveSwings::MotionBegin() const {
+  const Point& t = buf_[0];
+  const float still_m = 0.1f * p_.amplitude_m;
+  // Back over the frames before the turning point, while the hand was raised, within the longest
+  // swing, until it stood still (5 frames within a tenth of the amplitude, as in MotionEnd): the
+  // furthest from the turning point sideways, if the hand came from far enough.
+  const Point* far = nullptr;
+  int still = 0;
+  for (size_t k = hist_.size(); k-- > 0 && still < 5;) {
+    const Point& q = hist_[k];
+    if (q.index >= t.index) continue;
+    if (q.index < t.index - p_.max_swing_frames || q.h < p_.min_height_m) break;
+    const float from = far ? far->x : t.x;
+    if (!far || std::fabs(q.x - t.x) > std::fabs(from - t.x) + still_m) {
+      far = &q;
+      still = 0;
+    } else if (std::fabs(q.x - from) <= still_m) {
+      ++still;
+    }
+  }
+  if (far && std::fabs(far->x - t.x) >= 0.5f * p_.amplitude_m) {
+    // The hand came from there: it set off at the last frame it was still near it.
+    const float tol = 0.1f * std::fabs(far->x - t.x);
+    int64_t begin = far->index;
+    for (const Point& q : hist_)
+      if (q.index > far->index && q.index < t.index && std::fabs(q.x - far->x) <= tol)
+        begin = q.index;
+    return begin;
+  }
+  // The hand was at rest at the turning point: the swing set off at the last of its frames near it.
+  const float tol = 0.1f * std::fabs(buf_[extreme_].x - t.x);
+  size_t k = 0;
+  while (k < extreme_ && std::fabs(buf_[k + 1].x - t.x) <= tol) ++k;
+  return buf_[k].index;
+}
+
+int64_t WaveSwings::MotionEnd() const {
+  // The swing in progress after the last that counted: how far it went back towards rest, while
+  // the hand stayed raised, within the longest swing, until the hand stood still (5 frames within
+  // a tenth of the amplitude: a hand that pauses before it is lowered).
+  if (direction_ == 0 || buf_.empty() || buf_[0].index != last_good_turn_) return last_good_turn_;
+  const float x0 = buf_[0].x, still_m = 0.1f * p_.amplitude_m;
+  size_t far = 0;
+  int still = 0;
+  for (size_t k = 1; k < buf_.size() && still < 5; ++k) {
+    if (buf_[k].h < p_.min_height_m || buf_[k].index - last_good_turn_ > Limit()) break;
+    if (direction_ * (buf_[k].x - buf_[far].x) > still_m) {
+      far = k;
+      still = 0;
+    } else if (std::fabs(buf_[k].x - buf_[far].x) <= still_m) {
+      ++still;
+    }
+  }
+  const float dist = std::fabs(buf_[far].x - x0);
+  if (dist < 0.5f * p_.amplitude_m) return last_good_turn_;
+  size_t k = far;
+  while (k > 0 && std::fabs(buf_[k - 1].x - buf_[far].x) <= 0.1f * dist) --k;
+  return buf_[k].index;
+}
+
 void WaveSwings::EndRun(std::vector<Event>* out) {
   if (recognized_) {
     int64_t end = last_good_turn_;
-    if (raised_until_ > end) end = std::min(raised_until_, last_good_turn_ + p_.max_swing_frames);
+    if (p_.motion_bounds) {
+      end = MotionEnd();
+    } else if (raised_until_ > end) {
+      end = std::min(raised_until_, last_good_turn_ + p_.max_swing_frames);
+    }
     out->push_back({Event::Type::kEnded, begin_, end, confidence_});
   }
   recognized_ = false;
@@ -22,6 +86,7 @@ void WaveSwings::EndRun(std::vector<Event>* out) {
 void WaveSwings::Flush(std::vector<Event>* out) {
   EndRun(out);
   buf_.clear();
+  hist_.clear();
   direction_ = 0;
   window_ready_ = false;
   last_index_ = -1;
@@ -62,6 +127,7 @@ bool WaveSwings::SwingCounts(size_t from, size_t to, float* travel) const {
 void WaveSwings::CountSwing(float travel, int64_t index, std::vector<Event>* out) {
   if (swings_ == 0) {
     run_begin_ = buf_[0].index;
+    if (p_.motion_bounds) motion_begin_ = MotionBegin();
     travel_sum_ = 0;
   }
   ++swings_;
@@ -74,8 +140,8 @@ void WaveSwings::CountSwing(float travel, int64_t index, std::vector<Event>* out
       std::clamp(1.0f - p_.amplitude_m * static_cast<float>(swings_) / travel_sum_, 0.0f, 1.0f);
   if (!recognized_ && swings_ >= p_.min_swings) {
     recognized_ = true;
-    begin_ = run_begin_;
-    if (raised_since_ >= 0 && raised_since_ < begin_)
+    begin_ = p_.motion_bounds ? motion_begin_ : run_begin_;
+    if (!p_.motion_bounds && raised_since_ >= 0 && raised_since_ < begin_)
       begin_ = std::max(raised_since_, run_begin_ - p_.max_swing_frames);
     out->push_back({Event::Type::kRecognized, begin_, index, confidence_});
   }
@@ -116,6 +182,14 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
     raised_since_ = -1;
   }
   buf_.push_back(pt);
+  if (p_.motion_bounds) {
+    hist_.push_back(pt);
+    const int64_t keep =
+        4 * static_cast<int64_t>(std::lround(p_.max_swing_frames * p_.continue_factor));
+    size_t n = 0;
+    while (n < hist_.size() && hist_[n].index < index - keep) ++n;
+    hist_.drop_front(n);
+  }
 
   // A run is over when the swing in progress can no longer count (its extreme is already further
   // than max_swing_frames from the last turning point), or nothing has turned for twice that (the

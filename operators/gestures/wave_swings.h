@@ -68,6 +68,15 @@
 //    (`gesture-stats`' outward_first_share: 0.35 in HuPBA, 0 in the TestSequences), so this is
 //    how their waves end when they wave briefly. Off in the shipped grid: on the recordings the
 //    folds gained nothing by it (recognition_eval.cc says what it cost); `--grid` can try it.
+//  - With `motion_bounds` 1 the wave reported is the swinging itself: from the last frame at
+//    which the hand was still where its first swing set off (back over the frames before that
+//    swing's turning point while the hand was raised, until it stood still: 5 frames within a
+//    tenth of the amplitude) to where it came to the end of the swing after the last that counted
+//    (forward the same way, no further than the hand stayed raised or one longest swing). HuPBA's
+//    and the TestSequences' labels are drawn so: the waving, not the raising and lowering of the
+//    arm or the holds between (HuPBA sequence 12: the hand raised at frame 51, swinging from 92
+//    to 180, lowered at 200; labelled 92-182). Off, the wave runs from the raise to the lowering,
+//    as UTKinect labels it. No detection or announcement changes with it.
 //  - Confidence: 1 − amplitude_m / (the mean sideways travel of its swings): 0 for a wave that
 //    just reaches the threshold, 0.5 for swings twice as wide, towards 1 for wide ones.
 #pragma once
@@ -96,6 +105,7 @@ struct WaveSwingParams {
   float retrace = 0.0f;  // 0: off; else the largest mean path distance / sideways travel
   float continue_factor = 1.0f;  // once announced, swings up to this times max_swing_frames count
   int lowered_ends = 0;          // 1: a held-up swing ends where the hand is lowered (see above)
+  int motion_bounds = 0;         // 1: the wave reported is the swinging itself (see above)
 };
 
 // A queue in a vector: pushed at the back, dropped from the front by moving a head that is
@@ -160,6 +170,10 @@ class WaveSwings {
     float ox;  // the other hand's x (NaN when not tracked)
   };
   void EndRun(std::vector<Event>* out);
+  // motion_bounds: where the run's first swing (buf_[0..extreme_]) set off, and where the hand
+  // came to rest after the run's last swing.
+  int64_t MotionBegin() const;
+  int64_t MotionEnd() const;
   // The longest swing that counts: max_swing_frames, and continue_factor times that once the wave
   // is announced.
   int Limit() const {
@@ -175,9 +189,10 @@ class WaveSwings {
   void CountSwing(float travel, int64_t index, std::vector<Event>* out);
   WaveSwingParams p_;
   int64_t last_index_ = -1;
-  int direction_ = 0;      // +1 x rising, -1 falling, 0 before the first turning point
-  FrameQueue<Point> buf_;  // frames since the last turning point (it is buf_[0] once known)
-  size_t extreme_ = 0;     // index into buf_ of the running extreme
+  int direction_ = 0;       // +1 x rising, -1 falling, 0 before the first turning point
+  FrameQueue<Point> buf_;   // frames since the last turning point (it is buf_[0] once known)
+  FrameQueue<Point> hist_;  // motion_bounds: the last 4 longest swings' frames
+  size_t extreme_ = 0;      // index into buf_ of the running extreme
   // Before the first turning point: the candidates for the lowest and the highest x of the last
   // max_swing_frames frames, as monotonic queues of (index, x): the front is the extreme (the
   // latest of equal ones), found in constant time per frame and not by a scan of the window,
@@ -193,6 +208,7 @@ class WaveSwings {
   int swings_ = 0;
   float travel_sum_ = 0;
   int64_t run_begin_ = 0, last_turn_ = 0;
+  int64_t motion_begin_ = 0;           // motion_bounds: where the run's first swing set off
   int64_t last_good_turn_ = 0;         // the last turning point of a swing that counted
   std::vector<Eigen::Vector2f> path_;  // the hand's path (x, h) over that swing
   int odd_ = 0;                        // odd swings since it

@@ -573,9 +573,10 @@ void PrepareHupba(const std::string& dir, const std::string& extras,
 }
 
 // Leave-one-subject-out over the HuPBA users, as in paper 3.1.1: the figures must not fall below
-// what this implementation reaches (2026-12-19: wave 0.94 with the DTW, nod 1.00, negate 0.91,
-// point 0.97 with the head swings and the centre of a tie; negate 0.78 and nod 0.95 with the
-// Jaccard breaking ties), less a small margin; the paper had 0.84, 0.60, 0.61, 0.82.
+// what this implementation reaches (2026-12-20: wave 1.00 with the hand swings, 0.94 with the DTW;
+// nod 1.00, negate 0.91, point 0.97 with the head swings and the centre of a tie; negate 0.78 and
+// nod 0.95 with the Jaccard breaking ties), less a small margin; the paper had 0.84, 0.60, 0.61,
+// 0.82.
 TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
@@ -584,7 +585,8 @@ TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
   ASSERT_NO_FATAL_FAILURE(PrepareHupba(dir, extras, &seqs, &models));
   eval::TrainOptions opt;
   opt.face_method = "swings";
-  opt.select = "nested";  // as `deixis train`: with "best" the 6-range pointing grid overfits
+  opt.wave_method = "swings";  // as hupba.yaml is trained
+  opt.select = "nested";       // as `deixis train`: with "best" the 6-range pointing grid overfits
   eval::TrainResult res;
   ASSERT_TRUE(eval::Train(seqs, models, opt, &res).ok());
   ASSERT_EQ(res.folds.size(), 4u);
@@ -593,11 +595,57 @@ TEST(Losocv, HupbaScoresStayAtTheirMeasuredLevel) {
     const auto f1 = eval::MeanStd(res.losocv.gestures[g].f1_at_04);
     EXPECT_GE(f1.mean, floor[g]) << ingest::GestureName(static_cast<ingest::Gesture>(g));
   }
-  // Deterministic: the same data gives the same choice.
-  eval::TrainResult again;
-  ASSERT_TRUE(eval::Train(seqs, models, opt, &again).ok());
-  EXPECT_EQ(again.params.wave.mu, res.params.wave.mu);
-  EXPECT_EQ(again.params.nod.swings.amplitude_deg, res.params.nod.swings.amplitude_deg);
+  // Each fold bounds its waves as HuPBA labels them, the swinging alone (motion_bounds; 2026-12-20:
+  // wave Jaccard 0.82 against 0.72 from the raise to the lowering).
+  EXPECT_GE(eval::MeanStd(res.losocv.gestures[0].jaccard_at_7).mean, 0.78);
+  for (const auto& f : res.folds) EXPECT_EQ(f.params.wave.swings.motion_bounds, 1) << f.left_out;
+  // Deterministic: the same data gives the same choices and scores (the tables are filled and the
+  // folds chosen on all cores). On a grid of at most two values a range: the property does not
+  // depend on the grid's size, and the whole grid twice was most of this test's 500 s under
+  // AddressSanitizer in CI.
+  eval::TrainOptions small = opt;
+  eval::Grid& g = small.grid;
+  auto two = [](auto& v) {
+    if (v.size() > 2) v.resize(2);
+  };
+  for (auto* v : {&g.mu_wave,
+                  &g.alpha,
+                  &g.mu_face,
+                  &g.threshold_deg,
+                  &g.min_hand_hip_m,
+                  &g.min_elbow_rad,
+                  &g.point_elevation_deg,
+                  &g.point_hold_radius_m,
+                  &g.swing_amplitude_deg,
+                  &g.swing_dominance,
+                  &g.wave_amplitude_m,
+                  &g.wave_min_height_m,
+                  &g.wave_dominance,
+                  &g.wave_arc_min_height_m,
+                  &g.wave_forward_dominance,
+                  &g.wave_arc_dominance,
+                  &g.wave_sweep_min_height_m,
+                  &g.wave_sweep_dominance,
+                  &g.wave_retrace,
+                  &g.wave_continue_factor})
+    two(*v);
+  for (auto* v :
+       {&g.every_f, &g.point_frames, &g.point_gap_frames, &g.point_one_arm, &g.swing_min,
+        &g.swing_max_frames, &g.swing_median, &g.nod_swing_median, &g.wave_min_swings,
+        &g.wave_max_swing_frames, &g.wave_odd_swings, &g.wave_lowered_ends, &g.wave_motion_bounds})
+    two(*v);
+  ASSERT_LT(eval::GridSize(g), eval::GridSize(opt.grid) / 20);
+  eval::TrainResult once, again;
+  ASSERT_TRUE(eval::Train(seqs, models, small, &once).ok());
+  ASSERT_TRUE(eval::Train(seqs, models, small, &again).ok());
+  EXPECT_EQ(again.params.wave.swings.amplitude_m, once.params.wave.swings.amplitude_m);
+  EXPECT_EQ(again.params.wave.swings.motion_bounds, once.params.wave.swings.motion_bounds);
+  EXPECT_EQ(again.params.nod.swings.amplitude_deg, once.params.nod.swings.amplitude_deg);
+  EXPECT_EQ(again.params.negate.swings.max_swing_frames,
+            once.params.negate.swings.max_swing_frames);
+  EXPECT_EQ(again.params.point.min_hand_hip_m, once.params.point.min_hand_hip_m);
+  for (int k = 0; k < 4; ++k)
+    EXPECT_EQ(again.losocv.gestures[k].f1_at_04, once.losocv.gestures[k].f1_at_04);
 }
 
 // An unknown way of choosing a fold's configuration, or of breaking its ties, is an error that
@@ -616,6 +664,22 @@ TEST(Losocv, AnUnknownWayOfChoosingIsAnError) {
     ASSERT_FALSE(st.ok()) << c.value;
     EXPECT_NE(st.message().find(c.want), std::string::npos) << st.message();
   }
+}
+
+// A grid override names a range and gives values it can take; the wave's switches are 0 or 1.
+TEST(Losocv, AGridOverrideIsCheckedBeforeTraining) {
+  eval::Grid g = eval::PaperGrid();
+  EXPECT_TRUE(eval::OverrideGrid("wave_motion_bounds=0:1:1", &g).ok());
+  EXPECT_EQ(g.wave_motion_bounds, (std::vector<int>{0, 1}));
+  EXPECT_TRUE(eval::OverrideGrid("wave_lowered_ends=1", &g).ok());
+  EXPECT_EQ(g.wave_lowered_ends, (std::vector<int>{1}));
+  for (const char* bad :
+       {"wave_motion_bounds=0:2:1", "wave_lowered_ends=3", "no_such_range=1", "wave_amplitude_m"}) {
+    const Status st = eval::OverrideGrid(bad, &g);
+    EXPECT_FALSE(st.ok()) << bad;
+    EXPECT_NE(st.message().find(bad), std::string::npos) << st.message();
+  }
+  EXPECT_EQ(g.wave_motion_bounds, (std::vector<int>{0, 1})) << "a refused override changes nothing";
 }
 
 // A tie of the best F1 goes to the configuration in the middle of the tied region, not to its edge

@@ -497,6 +497,49 @@ TEST(WaveSwings, AnnouncedWithinTwoSwingsAndReportsTheWholeWaving) {
   EXPECT_LE(ev[1].confidence, 1.0f);
 }
 
+// A bent-elbow wave as HuPBA's people make it: the hand raised (frames 20-30) and held (to 50),
+// two and a half back-and-forths about the centre (50-125, the last swing back to the centre),
+// held there (to 150) and lowered (to 160), drifting on in the direction of the last swing.
+HandPath RaisedHeldWaveHeldLowered() {
+  return [](int i) {
+    const float cx = 0.15f, up = 0.25f;
+    if (i < 20) return Eigen::Vector3f(0, -0.6f, -0.1f);
+    if (i < 30) return Eigen::Vector3f(cx * (i - 20) / 10, -0.6f + 0.85f * (i - 20) / 10, -0.1f);
+    if (i < 50) return Eigen::Vector3f(cx, up, -0.1f);
+    if (i < 125) return Eigen::Vector3f(cx + 0.15f * std::sin(2 * kPi * (i - 50) / 30), up, -0.1f);
+    if (i < 150) return Eigen::Vector3f(cx, up, -0.1f);
+    if (i < 160)
+      return Eigen::Vector3f(cx - 0.1f * (i - 150) / 10, up - 0.85f * (i - 150) / 10, -0.1f);
+    return Eigen::Vector3f(cx - 0.1f, -0.6f, -0.1f);
+  };
+}
+
+TEST(WaveSwings, MotionBoundsReportTheSwingingAloneAsHuPBALabelsIt) {
+  WaveSwingParams p = Params();
+  auto ended = [&](int motion_bounds) {
+    p.motion_bounds = motion_bounds;
+    for (const auto& e : Waves(p, RaisedHeldWaveHeldLowered(), Rest(), 220))
+      if (e.type == WaveSwings::Event::Type::kEnded) return e;
+    ADD_FAILURE() << "no wave with motion_bounds " << motion_bounds;
+    return WaveSwings::Event{};
+  };
+  const WaveSwings::Event raised = ended(0), motion = ended(1);
+  // From the raise to the lowering: the hand is above min_height_m from frame 28 to 152.
+  EXPECT_LE(raised.begin, 30);
+  EXPECT_GE(raised.end, 140);
+  // The swinging alone: from frame 50, where the hand set off, to 125, where it came back to the
+  // centre; not the hold after it nor the lowering that drifts on the same way.
+  EXPECT_NEAR(motion.begin, 50, 2);
+  EXPECT_NEAR(motion.end, 125, 3);
+  // The same detection otherwise: announced at the same frame.
+  p.motion_bounds = 0;
+  const auto a = Waves(p, RaisedHeldWaveHeldLowered(), Rest(), 220);
+  p.motion_bounds = 1;
+  const auto b = Waves(p, RaisedHeldWaveHeldLowered(), Rest(), 220);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a[0].end, b[0].end) << "the announcement's frame";
+}
+
 TEST(WaveSwings, LostTrackingAndNaNsEndAWaveWithoutCrashing) {
   WaveSwings rec(Params());
   std::vector<WaveSwings::Event> ev;
