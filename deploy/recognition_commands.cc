@@ -429,12 +429,11 @@ int GestureStats(const StatsArgs& a) {
   for (const auto& [g, figures] : st.by_gesture) {
     std::printf("  %s\n", g.c_str());
     for (const auto& [name, sp] : figures) {
-      std::printf("    %-30s %8.3f ± %-8.3f (%d subjects, %d instances)\n", name.c_str(), sp.mean,
-                  sp.std, sp.subjects, sp.instances);
-      j["gestures"][g][name] = {{"mean", Num(sp.mean)},
-                                {"std", Num(sp.std)},
-                                {"subjects", sp.subjects},
-                                {"instances", sp.instances}};
+      std::printf("    %-30s %8.3f ± %-8.3f (%d subjects, %d instances, %.3f to %.3f)\n",
+                  name.c_str(), sp.mean, sp.std, sp.subjects, sp.instances, sp.min, sp.max);
+      j["gestures"][g][name] = {{"mean", Num(sp.mean)},    {"std", Num(sp.std)},
+                                {"subjects", sp.subjects}, {"instances", sp.instances},
+                                {"min", Num(sp.min)},      {"max", Num(sp.max)}};
     }
   }
   if (!a.json.empty() && !WriteJson(a.json, j)) return 1;

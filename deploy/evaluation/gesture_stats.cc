@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "operators/gestures/features.h"
@@ -187,11 +188,14 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
     for (const auto& [name, subjects] : figures) {
       std::vector<double> means;
       int n = 0;
+      Spread sp;
+      sp.min = std::numeric_limits<double>::infinity();
+      sp.max = -sp.min;
       for (const auto& [sub, v] : subjects) {
         means.push_back(Mean(v));
         n += static_cast<int>(v.size());
+        for (double x : v) sp.min = std::min(sp.min, x), sp.max = std::max(sp.max, x);
       }
-      Spread sp;
       sp.mean = Mean(means);
       double ss = 0;
       for (double m : means) ss += (m - sp.mean) * (m - sp.mean);

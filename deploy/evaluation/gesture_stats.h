@@ -16,6 +16,7 @@ namespace deixis::eval {
 struct Spread {
   double mean = 0, std = 0;
   int subjects = 0, instances = 0;
+  double min = 0, max = 0;  // over the instances themselves
 };
 
 struct GestureStats {

@@ -1031,7 +1031,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   // overlap 0.4 a little and the Jaccard more. Searched with the rest of the wave's ranges they
   // moved the detection's own choice (the Jaccard breaking its ties differently: smaller
   // amplitudes, more false alarms on MSR Action3D); so they are chosen after it, for the
-  // parameters chosen, on the same training sequences: the F1, then the Jaccard.
+  // parameters chosen, on the same training sequences: the F1, then the Jaccard. (The same for
+  // nods and shakes was tried, 2026-12-20: the folds took it for 3 shakes of 4 and no nod, and
+  // the held-out Jaccard went 0.64 -> 0.63 for shakes; HuPBA's annotators start a shake at the
+  // face's first extreme for users 2 and 3 and where it sets off for users 4 and 5.)
   auto choose_bounds = [&](const std::string& left_out, GestureParams* p) {
     const std::vector<int>& mb = g.wave_motion_bounds;
     if (mb.empty()) return;
@@ -1040,7 +1043,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       GestureParams q = *p;
       q.wave.swings.motion_bounds = mb[c];
       for (size_t s = 0; s < seqs.size(); ++s)
-        if (seqs[s].subject != left_out) t[c][s] = Evaluate(frames[s], seqs[s], q, {0});
+        if (seqs[s].subject != left_out && !seqs[s].unscored[0])
+          t[c][s] = Evaluate(frames[s], seqs[s], q, {0});
     }
     p->wave.swings.motion_bounds = mb[Choose(t, seqs, left_out, 0, 1, {mb.size()}, false, opt.tie)];
   };

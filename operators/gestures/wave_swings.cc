@@ -35,10 +35,12 @@ int64_t WaveSwings::MotionBegin() const {
         begin = q.index;
     return begin;
   }
-  // The hand was at rest at the turning point: the swing set off at the last of its frames near it.
+  // The hand was at rest at the turning point: the swing set off at the last of its frames near it
+  // (the last, not the end of the first stretch near it: the hand at rest jitters).
   const float tol = 0.1f * std::fabs(buf_[extreme_].x - t.x);
   size_t k = 0;
-  while (k < extreme_ && std::fabs(buf_[k + 1].x - t.x) <= tol) ++k;
+  for (size_t j = 1; j <= extreme_; ++j)
+    if (std::fabs(buf_[j].x - t.x) <= tol) k = j;
   return buf_[k].index;
 }
 
@@ -61,8 +63,9 @@ int64_t WaveSwings::MotionEnd() const {
   }
   const float dist = std::fabs(buf_[far].x - x0);
   if (dist < 0.5f * p_.amplitude_m) return last_good_turn_;
-  size_t k = far;
-  while (k > 0 && std::fabs(buf_[k - 1].x - buf_[far].x) <= 0.1f * dist) --k;
+  // The first of its frames near the furthest: where the hand got there.
+  size_t k = 1;
+  while (k < far && std::fabs(buf_[k].x - buf_[far].x) > 0.1f * dist) ++k;
   return buf_[k].index;
 }
 

@@ -782,6 +782,16 @@ TEST(GestureStats, HupbaFiguresAreThoseOfPeople) {
   EXPECT_GT(st.by_gesture.at("point_at").at("elbow_angle_rad").mean, 2.5);  // an outstretched arm
   EXPECT_EQ(st.by_gesture.at("point_at").at("duration_s").instances,
             20);  // 21 less seq 28's broken row
+  // The range is the instances' own, which the subjects' means lie within; HuPBA's waves last
+  // 1.3 to 3.6 s (labelled).
+  for (const auto& [g, figures] : st.by_gesture)
+    for (const auto& [name, sp] : figures) {
+      EXPECT_LE(sp.min, sp.mean + 1e-9) << g << " " << name;
+      EXPECT_GE(sp.max, sp.mean - 1e-9) << g << " " << name;
+    }
+  EXPECT_GT(wave.at("duration_s").min, 1.0);
+  EXPECT_LT(wave.at("duration_s").max, 5.0);
+  EXPECT_LT(wave.at("duration_s").min + 0.5, wave.at("duration_s").max);
 }
 
 // A point is measured on the arm held out, not on the one that moves most: a point is labelled over
