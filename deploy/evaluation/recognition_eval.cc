@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "operators/gestures/features.h"
 
@@ -375,10 +376,11 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     g->wave_continue_factor = values;
   else if (name == "wave_lowered_ends" || name == "wave_motion_bounds") {
     // Switches: 0 or 1 (wave_swings.h).
-    for (int v : ints())
-      if (v != 0 && v != 1)
+    std::vector<int> v = ints();
+    for (int x : v)
+      if (x != 0 && x != 1)
         return InvalidArgument(fmt::format("grid override '{}': {} is 0 or 1", spec, name));
-    (name == "wave_lowered_ends" ? g->wave_lowered_ends : g->wave_motion_bounds) = ints();
+    (name == "wave_lowered_ends" ? g->wave_lowered_ends : g->wave_motion_bounds) = std::move(v);
   } else
     return InvalidArgument(
         fmt::format("grid override '{}': unknown range (mu_wave, alpha, mu_face, D, F, T_d, T_ea, "
