@@ -23,6 +23,7 @@ PreparedSequence Prepare(const ingest::Sequence& s, bool normalize_wave) {
   p.dataset = s.dataset;
   p.name = s.name;
   p.subject = s.subject;
+  p.fold = s.fold;
   p.frames = static_cast<int>(s.recording.frames.size());
   features::ArmFeatureOptions opt;  // the paper's features
   opt.normalize_wave_distance = normalize_wave;
@@ -517,7 +518,7 @@ EvalReport Score(const std::vector<PreparedSequence>& seqs,
   }
   for (const auto& s : seqs) {
     std::array<std::vector<int>, kGestures> announced;
-    const auto det = Detect(s, params(s.subject), &announced);
+    const auto det = Detect(s, params(FoldOf(s)), &announced);
     // How soon each labelled gesture found was announced: from its labelled start to the frame the
     // recogniser knew it (the detection overlapping it most, at overlap 0.4 at least).
     for (int g = 0; g < kGestures && !s.clip; ++g) {
@@ -722,7 +723,7 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
   // the loop below visits every configuration.
   std::vector<size_t> use;
   for (size_t s = 0; s < seqs.size(); ++s) {
-    if (seqs[s].subject == left_out || seqs[s].subject == also_out) continue;
+    if (FoldOf(seqs[s]) == left_out || FoldOf(seqs[s]) == also_out) continue;
     if (ScoresGroup(seqs[s], group_first, gestures)) use.push_back(s);
   }
   std::vector<double> f1s(t.size()), js(t.size());
@@ -775,17 +776,17 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
   return BreakTie(decide, f1s, js, dims, tie);
 }
 
-// F1 at overlap 0.4 of configuration `c` on one subject's sequences, pooled, averaged over the
-// group's gestures; NaN when the subject has none of them labelled.
+// F1 at overlap 0.4 of configuration `c` on one fold's sequences, pooled, averaged over the
+// group's gestures; NaN when the fold has none of them labelled.
 double SubjectF1(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
-                 size_t c, const std::string& subject, int group_first, int gestures) {
+                 size_t c, const std::string& fold, int group_first, int gestures) {
   double sum = 0;
   int n = 0;
   for (int g = 0; g < gestures; ++g) {
     Counts pooled;
     bool any = false;
     for (size_t s = 0; s < seqs.size(); ++s) {
-      if (seqs[s].subject != subject || seqs[s].unscored[group_first + g]) continue;
+      if (FoldOf(seqs[s]) != fold || seqs[s].unscored[group_first + g]) continue;
       pooled += t[c][s].c[g];
       any = true;
     }
@@ -805,9 +806,9 @@ size_t ChooseNested(const std::vector<std::vector<Cell>>& t,
                     const std::string& tie) {
   std::vector<std::string> inner;  // the fold's subjects with one of the group's gestures labelled
   for (const auto& s : seqs)
-    if (ScoresGroup(s, group_first, gestures) && s.subject != left_out &&
-        std::find(inner.begin(), inner.end(), s.subject) == inner.end())
-      inner.push_back(s.subject);
+    if (ScoresGroup(s, group_first, gestures) && FoldOf(s) != left_out &&
+        std::find(inner.begin(), inner.end(), FoldOf(s)) == inner.end())
+      inner.push_back(FoldOf(s));
   double score[2] = {0, 0};
   for (int rule = 0; rule < 2; ++rule) {
     int n = 0;
@@ -1045,7 +1046,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       GestureParams q = *p;
       q.wave.swings.motion_bounds = mb[c];
       for (size_t s = 0; s < seqs.size(); ++s)
-        if (seqs[s].subject != left_out && !seqs[s].unscored[0])
+        if (FoldOf(seqs[s]) != left_out && !seqs[s].unscored[0])
           t[c][s] = Evaluate(frames[s], seqs[s], q, {0});
     }
     p->wave.swings.motion_bounds = mb[Choose(t, seqs, left_out, 0, 1, {mb.size()}, false, opt.tie)];
@@ -1088,10 +1089,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   say("choosing: every subject, then each fold");
   out->params = params_for("");  // no subject left out: every sequence
   out->folds.clear();
-  std::vector<std::string> subjects;
+  std::vector<std::string> subjects;  // the folds: a subject, or the recordings of unnamed users
   for (const auto& s : seqs)
-    if (std::find(subjects.begin(), subjects.end(), s.subject) == subjects.end())
-      subjects.push_back(s.subject);
+    if (std::find(subjects.begin(), subjects.end(), FoldOf(s)) == subjects.end())
+      subjects.push_back(FoldOf(s));
   if (opt.cross_validate && subjects.size() > 1) {
     // The folds on all cores: each only reads the tables.
     out->folds.resize(subjects.size());

@@ -22,6 +22,7 @@ inline constexpr int kGestures = 4;  // wave, nod, negate, point_at (ingest::Ges
 // A sequence with its per-frame features computed once.
 struct PreparedSequence {
   std::string dataset, name, subject;
+  std::string fold;  // ingest::Sequence::fold; empty: the subject
   int frames = 0;
   std::vector<gestures::ArmInput> left, right;
   std::vector<kinect::FaceAngles> face;
@@ -144,8 +145,13 @@ std::vector<DatasetSummary> ByDataset(const EvalReport& r);
 std::array<int, 3> FalseAlarms(const PreparedSequence& s,
                                const std::array<std::vector<Span>, kGestures>& detected);
 
-// Scores fixed parameters on `seqs` (each sequence scored with `params[subject]` when given per
-// subject, as in LOSOCV, else with `params[""]`).
+// What leave-one-subject-out leaves out with `s`: its fold, else its subject.
+inline const std::string& FoldOf(const PreparedSequence& s) {
+  return s.fold.empty() ? s.subject : s.fold;
+}
+
+// Scores fixed parameters on `seqs` (each sequence scored with `params(FoldOf(sequence))`, the
+// parameters chosen without its fold in LOSOCV; eval gives one set for all).
 EvalReport Score(
     const std::vector<PreparedSequence>& seqs,
     const std::function<const gestures::GestureParams&(const std::string& subject)>& params);

@@ -205,7 +205,11 @@ Status LoadTestSequences(const std::string& dir, Dataset* out) {
     Sequence s;
     s.dataset = "hr2i_test";
     s.name = f.stem().string();
-    s.subject = "hr2i_test/" + s.name;  // unknown users
+    s.subject = "hr2i_test/" + s.name;
+    // The thesis (§5.1): "7 skeletal sequences of 3 different users", not saying which. Their
+    // bone lengths pair them up (median hip width 22 cm in sequences 2 and 3, 15 cm in 4-6), so a
+    // fold that left out one sequence would keep its user's others: they are left out together.
+    s.fold = "hr2i_test";
     DEIXIS_RETURN_IF_ERROR(ReadHr2iRecording(f.string(), &s.recording));
     const std::string gt = (fs::path(dir) / fmt::format("gt_testseq{}.csv", num)).string();
     std::ifstream in(gt);

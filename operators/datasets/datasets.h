@@ -9,9 +9,11 @@
 //                actions are `other_activity`
 //   hr2i_extras/TestSequence  TestSequenceN.csv and gt_testseqN.csv (GestureType, FirstFrame,
 //                LastFrame; 1-based; 0 WAVE, 1 POINT_AT); the users are not known, so each sequence
-//                is its own subject; wave labels there mark each oscillation, so labels of one
-//                gesture that touch (at most 10 frames apart) are merged into one instance, as
-//                HuPBA labels a whole waving; nod and negate are not scored
+//                is scored as its own subject, and all seven are one LOSOCV fold (three users
+//                recorded them, so a sequence's user is in the others); wave labels there mark each
+//                oscillation, so labels of one gesture that touch (at most 10 frames apart) are
+//                merged into one instance, as HuPBA labels a whole waving; nod and negate are not
+//                scored
 //   msr_action3d aAA_sSS_eEE_skeleton3D.txt clips: a01 high arm wave, a02 horizontal arm wave and
 //                a11 two hand wave are waves; scored per clip, waves only
 #pragma once
@@ -43,7 +45,11 @@ struct FrameSpan {
 struct Sequence {
   std::string dataset;  // hupba, hr2i_test, utkinect or msr
   std::string name;     // e.g. HuPBA_seqs10
-  std::string subject;  // who performed it (LOSOCV folds), prefixed with the dataset: hupba/2
+  std::string subject;  // who performed it (scored per subject), prefixed with the dataset: hupba/2
+  // What leave-one-subject-out leaves out together: the subject, or, where the recordings do not
+  // say who is who, every recording that may be the same person (hr2i_test: the seven sequences of
+  // three unnamed users). Empty: the subject.
+  std::string fold;
   Recording recording;
   std::vector<Interval> labels;  // the four gestures; "other" (-1) segments are not kept
   // Where the person does something that is none of the gestures (false alarms are counted there):

@@ -755,6 +755,52 @@ TEST_P(LosocvFolds, AFoldNeverSeesTheSubjectItScores) {
 }
 INSTANTIATE_TEST_SUITE_P(Select, LosocvFolds, ::testing::Values("best", "nested"));
 
+// The TestSequences are seven recordings of three users who are not named: a fold that left out
+// one sequence would keep its user's other sequences. They are one fold, chosen without any of
+// them, and still scored one sequence at a time.
+TEST(Losocv, TheTestSequencesUnnamedUsersAreLeftOutTogether) {
+  DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
+  DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
+  std::vector<eval::PreparedSequence> hupba, seqs;
+  eval::ModelSources models;
+  ASSERT_NO_FATAL_FAILURE(PrepareHupba(dir, extras, &hupba, &models));
+  ingest::Dataset ts;
+  ASSERT_TRUE(ingest::LoadDataset(extras + "/TestSequence", &ts).ok());
+  ASSERT_EQ(ts.sequences.size(), 7u);
+  seqs = hupba;
+  for (const auto& s : ts.sequences) {
+    EXPECT_EQ(s.fold, "hr2i_test") << s.name;
+    seqs.push_back(eval::Prepare(s));
+  }
+  eval::TrainOptions opt;
+  opt.face_method = "swings";
+  opt.wave_method = "swings";
+  for (const char* g :
+       {"mu_face=7", "F=4", "D=10", "mu_wave=3", "alpha=0.5", "T_ea=2.3", "F_p=15",
+        "swing_dominance=3", "swing_max_frames=45", "wave_max_swing_frames=45", "wave_dominance=1",
+        "wave_forward_dominance=1", "wave_arc_min_height_m=0.3", "min_hand_hip_m=0.3:0.5:0.05"})
+    ASSERT_TRUE(eval::OverrideGrid(g, &opt.grid).ok()) << g;
+  eval::TrainResult all;
+  ASSERT_TRUE(eval::Train(seqs, models, opt, &all).ok());
+  std::vector<std::string> folds;
+  for (const auto& f : all.folds) folds.push_back(f.left_out);
+  EXPECT_EQ(folds,
+            (std::vector<std::string>{"hupba/2", "hupba/3", "hupba/4", "hupba/5", "hr2i_test"}));
+  eval::TrainOptions alone = opt;
+  alone.cross_validate = false;
+  eval::TrainResult without;
+  ASSERT_TRUE(eval::Train(hupba, models, alone, &without).ok());
+  for (const auto& f : all.folds)
+    if (f.left_out == "hr2i_test") {
+      EXPECT_EQ(f.params.point.min_hand_hip_m, without.params.point.min_hand_hip_m);
+      EXPECT_EQ(f.params.wave.swings.amplitude_m, without.params.wave.swings.amplitude_m);
+      EXPECT_EQ(f.params.nod.swings.amplitude_deg, without.params.nod.swings.amplitude_deg);
+    }
+  int scored = 0;
+  for (const auto& sub : all.losocv.gestures[0].subjects) scored += sub.rfind("hr2i_test/", 0) == 0;
+  EXPECT_EQ(scored, 7) << "each TestSequence is still scored on its own";
+}
+
 }  // namespace
 }  // namespace deixis
 
