@@ -82,7 +82,8 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
                       {"retrace", p.wave.swings.retrace},
                       {"continue_factor", p.wave.swings.continue_factor},
                       {"lowered_ends", p.wave.swings.lowered_ends},
-                      {"motion_bounds", p.wave.swings.motion_bounds}};
+                      {"motion_bounds", p.wave.swings.motion_bounds},
+                      {"mirror_min_height_m", p.wave.swings.mirror_min_height_m}};
   return {{"wave", wave},
           {"face",
            {{"method", p.face.method},

@@ -275,6 +275,9 @@ Grid PaperGrid() {
   // Where a wave reported begins and ends (wave_swings.h): from the raise to the lowering of the
   // arm (0), or the swinging alone (1). Chosen after the rest of the wave's parameters (Train).
   g.wave_motion_bounds = {0, 1};
+  // Mirrored swings held above the shoulders (wave_swings.h): never (1 m), or the hand 20 or 10 cm
+  // above its shoulder throughout. Chosen after the detection's other parameters (Train).
+  g.wave_mirror_min_height_m = {1.0f, 0.2f, 0.1f};
   return g;
 }
 
@@ -375,6 +378,8 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     g->wave_retrace = values;
   else if (name == "wave_continue_factor")
     g->wave_continue_factor = values;
+  else if (name == "wave_mirror_min_height_m")
+    g->wave_mirror_min_height_m = values;
   else if (name == "wave_lowered_ends" || name == "wave_motion_bounds") {
     // Switches: 0 or 1 (wave_swings.h).
     std::vector<int> v = ints();
@@ -411,7 +416,7 @@ size_t GridSize(const Grid& g) {
              g.wave_forward_dominance.size() * g.wave_arc_dominance.size() * sweeps *
              g.wave_odd_swings.size() * g.wave_retrace.size() * g.wave_continue_factor.size() *
              g.wave_lowered_ends.size() +
-         g.wave_motion_bounds.size() +
+         g.wave_motion_bounds.size() + g.wave_mirror_min_height_m.size() +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size() *
              g.point_elevation_deg.size() * g.point_hold_radius_m.size() *
              g.point_gap_frames.size() * g.point_one_arm.size();
@@ -1051,6 +1056,26 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     }
     p->wave.swings.motion_bounds = mb[Choose(t, seqs, left_out, 0, 1, {mb.size()}, false, opt.tie)];
   };
+  // Mirrored swings held above the shoulders (wave_swings.h) change detections, but on the
+  // recordings only where someone waves both hands across just over the head, as UTKinect s05
+  // does: a range of its own in the search would triple it for that. So it is chosen after the
+  // rest of the wave's parameters, for them, on the same training sequences: the F1, then the
+  // Jaccard, and on a full tie the first value (1 m: off), so that a fold with no such waver
+  // among its people keeps the mirror test as it was.
+  auto choose_mirror = [&](const std::string& left_out, GestureParams* p) {
+    const std::vector<float>& mh = g.wave_mirror_min_height_m;
+    if (mh.empty()) return;
+    std::vector<std::vector<Cell>> t(mh.size(), std::vector<Cell>(seqs.size()));
+    for (size_t c = 0; c < mh.size(); ++c) {
+      GestureParams q = *p;
+      q.wave.swings.mirror_min_height_m = mh[c];
+      for (size_t s = 0; s < seqs.size(); ++s)
+        if (FoldOf(seqs[s]) != left_out && !seqs[s].unscored[0])
+          t[c][s] = Evaluate(frames[s], seqs[s], q, {0});
+    }
+    p->wave.swings.mirror_min_height_m =
+        mh[Choose(t, seqs, left_out, 0, 1, {mh.size()}, false, "jaccard")];
+  };
   auto params_for = [&](const std::string& left_out) {
     GestureParams p = base;
     const WaveCfg& w =
@@ -1060,6 +1085,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     if (opt.wave_method != "dtw") {
       p.wave.method = opt.wave_method;
       p.wave.swings = hand[pick(hand_t, left_out, 0, 1, hand_dims)];
+      choose_mirror(left_out, &p);
       choose_bounds(left_out, &p);
     }
     const FaceCfg& f = face[pick(

@@ -149,6 +149,7 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
       if (sw["continue_factor"]) ws.continue_factor = sw["continue_factor"].as<float>();
       if (sw["lowered_ends"]) ws.lowered_ends = sw["lowered_ends"].as<int>();
       if (sw["motion_bounds"]) ws.motion_bounds = sw["motion_bounds"].as<int>();
+      if (sw["mirror_min_height_m"]) ws.mirror_min_height_m = sw["mirror_min_height_m"].as<float>();
       if (!(ws.amplitude_m > 0) || ws.min_swings < 1 || ws.max_swing_frames < 2 ||
           !std::isfinite(ws.min_height_m) || !(ws.dominance >= 0) || !(ws.forward_dominance >= 0) ||
           !std::isfinite(ws.arc_min_height_m) || !(ws.arc_dominance >= 0) ||
@@ -157,7 +158,8 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
           ws.odd_swings < 0 || ws.odd_swings > 10 || !(ws.retrace >= 0) ||
           !std::isfinite(ws.retrace) || !(ws.continue_factor >= 1 && ws.continue_factor <= 4) ||
           (ws.lowered_ends != 0 && ws.lowered_ends != 1) ||
-          (ws.motion_bounds != 0 && ws.motion_bounds != 1))
+          (ws.motion_bounds != 0 && ws.motion_bounds != 1) ||
+          !std::isfinite(ws.mirror_min_height_m))
         return InvalidArgument(
             fmt::format("{}: wave.swings: amplitude_m > 0, min_swings >= 1, max_swing_frames >= 2, "
                         "dominance, forward_dominance, arc_dominance and sweep_dominance >= 0, "
@@ -296,7 +298,9 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::Key << "retrace" << YAML::Value << p.wave.swings.retrace;
   e << YAML::Key << "continue_factor" << YAML::Value << p.wave.swings.continue_factor;
   e << YAML::Key << "lowered_ends" << YAML::Value << p.wave.swings.lowered_ends;
-  e << YAML::Key << "motion_bounds" << YAML::Value << p.wave.swings.motion_bounds << YAML::EndMap;
+  e << YAML::Key << "motion_bounds" << YAML::Value << p.wave.swings.motion_bounds;
+  e << YAML::Key << "mirror_min_height_m" << YAML::Value << p.wave.swings.mirror_min_height_m
+    << YAML::EndMap;
   if (!p.wave.source.empty())
     WriteSource(e, p.wave.source, path);
   else

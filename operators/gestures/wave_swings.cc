@@ -114,8 +114,8 @@ bool WaveSwings::SwingCounts(size_t from, size_t to, float* travel) const {
   if (*travel < p_.forward_dominance * (zmax - zmin)) return false;
   const float rise = hmax - hmin;
   if (hmax >= p_.arc_min_height_m)
-    return *travel >= p_.arc_dominance * rise;  // an arc, not a stroke
-  if (mirrored) return false;                   // a clap
+    return *travel >= p_.arc_dominance * rise;                  // an arc, not a stroke
+  if (mirrored && hmin < p_.mirror_min_height_m) return false;  // a clap
   // Held up on average, not at every frame: a bent-elbow wave's hand turns about the elbow and
   // dips below the shoulder at the outer end of each swing (HuPBA's test sequences, MSR Action3D's
   // horizontal waves at shoulder height), and the lowest frame alone ended those waves.

@@ -42,6 +42,11 @@
 //    When the other hand mirrors the swing (moves the other way sideways, at least half as far),
 //    only an arc counts: two arms swinging in and out together are a two-handed wave when the
 //    hands go up over the head and a clap when they stay in front of the chest or the shoulders.
+//    Also, with `mirror_min_height_m` below 1 m, a mirrored swing whose hand stays that far above
+//    its shoulder throughout, held up as above: two hands crossing over the head, a little above
+//    it, not an arc (UTKinect s05 waves so, 12-29 cm above the shoulders, and the mirror test took
+//    it for a clap and ended the wave; the claps of UTKinect and MSR Action3D never stay above
+//    the shoulder over a swing). Chosen per fold after the rest (recognition_eval.cc); 1: off.
 //  - Each swing after the first of a run must go back along the path of the swing before it (the
 //    last that counted): the mean distance of its frames from that path at most `retrace` times
 //    its sideways travel (0: no such test). A wave is an oscillation, the hand going to and fro
@@ -106,6 +111,7 @@ struct WaveSwingParams {
   float continue_factor = 1.0f;  // once announced, swings up to this times max_swing_frames count
   int lowered_ends = 0;          // 1: a held-up swing ends where the hand is lowered (see above)
   int motion_bounds = 0;         // 1: the wave reported is the swinging itself (see above)
+  float mirror_min_height_m = 1.0f;  // a mirrored swing held this high counts (see above); 1: off
 };
 
 // A queue in a vector: pushed at the back, dropped from the front by moving a head that is

@@ -557,6 +557,32 @@ TEST(WaveSwings, LostTrackingAndNaNsEndAWaveWithoutCrashing) {
   for (const auto& e : ev) recognised += e.type == WaveSwings::Event::Type::kRecognized;
   EXPECT_EQ(recognised, 2);  // the loss split it into two waves
 }
+// Both hands crossing in and out just above the head, 15-25 cm over the shoulders, never high
+// enough for an arc (UTKinect s05's two-handed wave): `side` +1 right, -1 left (mirrored).
+HandPath CrossingOverTheHead(float side, float period, int from, int to) {
+  return [=](int i) {
+    if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
+    const float c = std::cos(2 * kPi * (i - from) / period);
+    return Eigen::Vector3f(side * (0.1f + 0.3f * c), 0.2f + 0.05f * c * c, -0.3f);
+  };
+}
+
+TEST(WaveSwings, HandsCrossingOverTheHeadAreAWaveWhenMirroredSwingsMayBeHeldUp) {
+  WaveSwingParams p = Params();
+  const auto crossing = [&] {
+    return Waves(p, CrossingOverTheHead(1, 40, 30, 230), CrossingOverTheHead(-1, 40, 30, 230), 280);
+  };
+  const auto clap = [&] { return Waves(p, Clap(1, 20, 30, 150), Clap(-1, 20, 30, 150), 200); };
+  EXPECT_EQ(p.mirror_min_height_m, 1.0f) << "off unless chosen";
+  EXPECT_FALSE(Recognised(crossing())) << "the mirror test takes it for a clap";
+  for (float h : {0.1f, 0.0f}) {
+    p.mirror_min_height_m = h;
+    EXPECT_TRUE(Recognised(crossing())) << h;
+    EXPECT_FALSE(Recognised(clap())) << "a clap in front of the chest, " << h;
+  }
+  p.mirror_min_height_m = 0.3f;  // higher than the hands go
+  EXPECT_FALSE(Recognised(crossing()));
+}
 
 // ---- on the recordings, with the shipped parameters ----
 
