@@ -166,8 +166,12 @@ void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {
   if (!s.valid || !s.hand.allFinite() || !s.shoulder.allFinite() || !s.up.allFinite() ||
       !s.lateral.allFinite())
     return;
-  // Tracking lost for longer than half a swing: what came before does not go on after it.
-  if (last_index_ >= 0 && index - last_index_ > p_.max_swing_frames / 2 + 1) Flush(out);
+  // Tracking lost for longer than the longest swing: what came before does not go on after it.
+  // Shorter, it is a pause in the waving, and the swing over it is judged by its frames as any
+  // other (until 2026-12-20 half a swing ended it: a Kinect loses a body for 0.2-1 s now and then,
+  // and a waver it lost for 0.9 s in the middle of the waving got no answer in the simulated
+  // user test; the recordings' figures are the same either way).
+  if (last_index_ >= 0 && index - last_index_ > p_.max_swing_frames) Flush(out);
   last_index_ = index;
 
   const Eigen::Vector3f forward = s.up.cross(s.lateral);

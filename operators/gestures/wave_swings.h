@@ -60,9 +60,10 @@
 //    it (they do not count either, and the wave reported ends at the last swing that did).
 //  - `min_swings` counting swings in a row are a wave, announced at once: at the end of the
 //    second swing by default, the first moment a back-and-forth is certain. A swing that does not
-//    count, a pause longer than `max_swing_frames` or lost tracking ends it. The wave reported
-//    runs from when the hand was raised before its first turning point to when it came down
-//    after the last (each at most `max_swing_frames` away), as the datasets label a waving.
+//    count, a pause longer than `max_swing_frames` or tracking lost for longer than that ends
+//    it. The wave reported runs from when the hand was raised before its first turning point to
+//    when it came down after the last (each at most `max_swing_frames` away), as UTKinect labels
+//    a waving.
 //  - With `lowered_ends` 1, a swing whose frames all held the hand up (at least `min_height_m`)
 //    also ends where the hand is first lowered below that, if it went the amplitude sideways: the
 //    last raised extreme is its turning point. Otherwise a wave's last swing is known only when

@@ -540,22 +540,29 @@ TEST(WaveSwings, MotionBoundsReportTheSwingingAloneAsHuPBALabelsIt) {
   EXPECT_EQ(a[0].end, b[0].end) << "the announcement's frame";
 }
 
+// A body lost for up to a longest swing (a Kinect drops a body for 0.2-1 s now and then; the
+// simulator does so half a time a minute) is a pause in the waving; lost for longer, what came
+// before does not go on after it. A NaN hand is a frame not seen.
 TEST(WaveSwings, LostTrackingAndNaNsEndAWaveWithoutCrashing) {
-  WaveSwings rec(Params());
-  std::vector<WaveSwings::Event> ev;
-  const HandPath wave = BentElbow(0.15f, 30, 0, 1000);
-  for (int i = 0; i < 300; ++i) {
-    WaveSwings::Sample s;
-    s.valid = !(i >= 120 && i < 160);  // 40 frames lost
-    s.shoulder = {0.18f, 0.45f, 2.5f};
-    s.hand = s.shoulder + wave(i);
-    if (i == 200) s.hand.x() = std::nanf("");
-    rec.Push(i, s, &ev);
-  }
-  rec.Flush(&ev);
-  int recognised = 0;
-  for (const auto& e : ev) recognised += e.type == WaveSwings::Event::Type::kRecognized;
-  EXPECT_EQ(recognised, 2);  // the loss split it into two waves
+  const auto waves = [](int lost) {
+    WaveSwings rec(Params());  // max_swing_frames 45
+    std::vector<WaveSwings::Event> ev;
+    const HandPath wave = BentElbow(0.15f, 30, 0, 1000);
+    for (int i = 0; i < 300; ++i) {
+      WaveSwings::Sample s;
+      s.valid = !(i >= 120 && i < 120 + lost);
+      s.shoulder = {0.18f, 0.45f, 2.5f};
+      s.hand = s.shoulder + wave(i);
+      if (i == 200) s.hand.x() = std::nanf("");
+      rec.Push(i, s, &ev);
+    }
+    rec.Flush(&ev);
+    int recognised = 0;
+    for (const auto& e : ev) recognised += e.type == WaveSwings::Event::Type::kRecognized;
+    return recognised;
+  };
+  EXPECT_EQ(waves(30), 1) << "one wave through a second without the body";
+  EXPECT_EQ(waves(60), 2) << "two seconds lost split it into two waves";
 }
 // Both hands crossing in and out just above the head, 15-25 cm over the shoulders, never high
 // enough for an arc (UTKinect s05's two-handed wave): `side` +1 right, -1 left (mirrored).
