@@ -264,6 +264,9 @@ int Main(int argc, char** argv) {
   segscore->add_option("--concave-deg", score_args.concave_deg,
                        "organized: crease angle, deg (default 25)");
   segscore->add_flag("--scenes", score_args.per_scene, "also print every scene");
+  segscore->add_flag("--held-out", score_args.held_out,
+                     "also score the organized method with its crease angle and smallest region "
+                     "chosen without each scene, and without each scene's category");
   segscore->add_option("--json", score_args.json, "write the figures as JSON");
 
   try {

@@ -150,6 +150,95 @@ int Segment(const SegmentArgs& a) {
   return 0;
 }
 
+namespace {
+
+// segment-score --held-out: the organized method's two checked parameters chosen without the
+// scenes they are scored on (eval::HeldOutOrganized), printed per category beside the defaults.
+bool HeldOut(const std::vector<std::string>& scenes,
+             const std::map<std::string, std::string>& categories, nlohmann::json* out) {
+  eval::HeldOutGrid grid;
+  eval::HeldOutResult r;
+  if (Status st = eval::HeldOutOrganized(scenes, categories, grid, &r); !st.ok()) {
+    std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
+    return false;
+  }
+  size_t def = 0;  // the defaults' configuration
+  for (size_t k = 0; k < r.configs.size(); ++k)
+    if (r.configs[k] ==
+        std::pair<float, float>{grid.default_concave_deg, grid.default_min_region_cm2})
+      def = k;
+  struct Row {
+    int scenes = 0, parts = 0, defaults = 0, on_all = 0, scene_out = 0, category_out = 0;
+    int extra_scene_out = 0, extra_category_out = 0;
+  };
+  std::map<std::string, Row> rows;
+  nlohmann::json per_scene = nlohmann::json::array();
+  auto cfg = [&](size_t k) {
+    return nlohmann::json{{"concave_deg", r.configs[k].first},
+                          {"min_region_cm2", r.configs[k].second}};
+  };
+  for (size_t s = 0; s < scenes.size(); ++s) {
+    const eval::SceneScore& d = r.table[def][s];
+    const eval::SceneScore& so = r.table[r.without_scene[s]][s];
+    const eval::SceneScore& co = r.table[r.without_category[s]][s];
+    for (const std::string& key : {d.category, std::string("all")}) {
+      Row& w = rows[key];
+      ++w.scenes;
+      w.parts += static_cast<int>(d.parts.size());
+      w.defaults += d.Count(eval::PartResult::kFound);
+      w.on_all += r.table[r.on_all][s].Count(eval::PartResult::kFound);
+      w.scene_out += so.Count(eval::PartResult::kFound);
+      w.category_out += co.Count(eval::PartResult::kFound);
+      w.extra_scene_out += so.extra;
+      w.extra_category_out += co.extra;
+    }
+    per_scene.push_back({{"scene", d.scene},
+                         {"category", d.category},
+                         {"parts", d.parts.size()},
+                         {"found_defaults", d.Count(eval::PartResult::kFound)},
+                         {"found_without_scene", so.Count(eval::PartResult::kFound)},
+                         {"found_without_category", co.Count(eval::PartResult::kFound)},
+                         {"chosen_without_scene", cfg(r.without_scene[s])},
+                         {"chosen_without_category", cfg(r.without_category[s])}});
+  }
+  std::printf(
+      "organized, held out: the crease angle (%zu values, %.0f-%.0f deg) and the smallest region "
+      "(%zu values, %.0f-%.0f cm2) chosen without the scene scored, and without its category; "
+      "chosen on all: %.0f deg, %.0f cm2\n",
+      grid.concave_deg.size(), grid.concave_deg.front(), grid.concave_deg.back(),
+      grid.min_region_cm2.size(), grid.min_region_cm2.front(), grid.min_region_cm2.back(),
+      r.configs[r.on_all].first, r.configs[r.on_all].second);
+  std::printf("  %-20s %6s %6s %10s %10s %14s %17s\n", "category", "scenes", "parts", "defaults",
+              "on all", "without scene", "without category");
+  nlohmann::json cats = nlohmann::json::object();
+  auto print = [&](const std::string& name, const Row& w) {
+    std::printf("  %-20s %6d %6d %10d %10d %8d (%3.0f%%) %11d (%3.0f%%)\n", name.c_str(), w.scenes,
+                w.parts, w.defaults, w.on_all, w.scene_out,
+                100.0 * w.scene_out / std::max(1, w.parts), w.category_out,
+                100.0 * w.category_out / std::max(1, w.parts));
+    cats[name] = {{"scenes", w.scenes},
+                  {"parts", w.parts},
+                  {"found_defaults", w.defaults},
+                  {"found_on_all", w.on_all},
+                  {"found_without_scene", w.scene_out},
+                  {"found_without_category", w.category_out},
+                  {"extra_without_scene", w.extra_scene_out},
+                  {"extra_without_category", w.extra_category_out}};
+  };
+  for (const auto& [name, w] : rows)
+    if (name != "all") print(name, w);
+  print("all", rows["all"]);
+  (*out)["held_out"] = {
+      {"method", "organized"},
+      {"grid", {{"concave_deg", grid.concave_deg}, {"min_region_cm2", grid.min_region_cm2}}},
+      {"chosen_on_all", cfg(r.on_all)},
+      {"categories", cats},
+      {"scenes", per_scene}};
+  return true;
+}
+
+}  // namespace
+
 int SegmentScore(const SegmentScoreArgs& a) {
   std::vector<seg::Method> methods;
   if (a.method == "both")
@@ -251,6 +340,7 @@ int SegmentScore(const SegmentScoreArgs& a) {
     jm["cluster_ms_median"] = ms[ms.size() / 2];
     out["methods"][seg::MethodName(m)] = jm;
   }
+  if (a.held_out && !HeldOut(scenes, categories, &out)) return 1;
   if (!a.json.empty()) {
     if (!WriteJson(a.json, out)) return 1;
   }

@@ -18,6 +18,7 @@ struct SegmentScoreArgs {
   std::string dir, method = "both", categories, json;
   double concave_deg = 25;
   bool per_scene = false;
+  bool held_out = false;  // also the organized method with its parameters chosen without each scene
 };
 int SegmentScore(const SegmentScoreArgs& a);
 

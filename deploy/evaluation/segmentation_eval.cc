@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include "operators/cloud_io/cloud_io.h"
 
@@ -133,6 +136,87 @@ Status ScoreScene(const std::string& pcd, const seg::SegmentOptions& opt, SceneS
   out->scene = std::filesystem::path(pcd).stem().string();
   out->plane_ms = r.plane_ms;
   out->cluster_ms = r.cluster_ms;
+  return OkStatus();
+}
+
+size_t ChooseHeldOut(const std::vector<std::vector<int>>& found,
+                     const std::vector<std::vector<int>>& extra,
+                     const std::vector<std::pair<size_t, size_t>>& configs,
+                     const std::pair<size_t, size_t>& defaults, const std::vector<bool>& use) {
+  size_t best = 0;
+  std::tuple<int, int, long> best_key{-1, 0, 0};
+  for (size_t c = 0; c < configs.size(); ++c) {
+    int f = 0, x = 0;
+    for (size_t s = 0; s < use.size(); ++s)
+      if (use[s]) f += found[c][s], x += extra[c][s];
+    const long steps =
+        std::labs(static_cast<long>(configs[c].first) - static_cast<long>(defaults.first)) +
+        std::labs(static_cast<long>(configs[c].second) - static_cast<long>(defaults.second));
+    const std::tuple<int, int, long> key{f, -x, -steps};
+    if (key > best_key) best_key = key, best = c;
+  }
+  return best;
+}
+
+Status HeldOutOrganized(const std::vector<std::string>& scenes,
+                        const std::map<std::string, std::string>& categories,
+                        const HeldOutGrid& grid, HeldOutResult* out) {
+  *out = {};
+  std::vector<std::pair<size_t, size_t>> idx;
+  for (size_t i = 0; i < grid.concave_deg.size(); ++i)
+    for (size_t j = 0; j < grid.min_region_cm2.size(); ++j) {
+      idx.push_back({i, j});
+      out->configs.push_back({grid.concave_deg[i], grid.min_region_cm2[j]});
+    }
+  auto nearest = [](const std::vector<float>& v, float x) {
+    size_t k = 0;
+    for (size_t i = 1; i < v.size(); ++i)
+      if (std::fabs(v[i] - x) < std::fabs(v[k] - x)) k = i;
+    return k;
+  };
+  if (idx.empty() || scenes.empty())
+    return InvalidArgument("held-out choice: no scenes or no grid");
+  const std::pair<size_t, size_t> defaults{
+      nearest(grid.concave_deg, grid.default_concave_deg),
+      nearest(grid.min_region_cm2, grid.default_min_region_cm2)};
+  out->table.assign(idx.size(), std::vector<SceneScore>(scenes.size()));
+  std::vector<std::vector<int>> found(idx.size(), std::vector<int>(scenes.size()));
+  std::vector<std::vector<int>> extra = found;
+  std::vector<std::string> cat(scenes.size());
+  for (size_t s = 0; s < scenes.size(); ++s) {
+    ingest::Cloud c;  // read once, segmented with every configuration
+    if (Status st = ingest::LoadPcd(scenes[s], &c); !st.ok()) return st;
+    if (c.labels.size() != c.points.size())
+      return InvalidArgument(fmt::format("{}: no `label` field", scenes[s]));
+    const std::string stem = std::filesystem::path(scenes[s]).stem().string();
+    auto it = categories.find(stem);
+    cat[s] = it == categories.end() ? "uncategorised" : it->second;
+    for (size_t k = 0; k < idx.size(); ++k) {
+      seg::SegmentOptions opt = MosdOptions(seg::Method::kOrganized);
+      opt.organized.concave_deg = out->configs[k].first;
+      opt.organized.min_region_m2 = out->configs[k].second * 1e-4f;
+      std::mt19937 rng(1);
+      seg::SegmentResult r;
+      if (Status st = seg::SegmentGrid(c.points, c.width, c.height, opt, rng, &r); !st.ok())
+        return Status(st.code(), fmt::format("{}: {}", scenes[s], st.message()));
+      SceneScore& sc = out->table[k][s];
+      sc = ScoreClusters(c.labels, r.clusters);
+      sc.scene = stem;
+      sc.category = cat[s];
+      found[k][s] = sc.Count(PartResult::kFound);
+      extra[k][s] = sc.extra;
+    }
+  }
+  out->on_all = ChooseHeldOut(found, extra, idx, defaults, std::vector<bool>(scenes.size(), true));
+  for (size_t s = 0; s < scenes.size(); ++s) {
+    std::vector<bool> others(scenes.size()), other_kinds(scenes.size());
+    for (size_t t = 0; t < scenes.size(); ++t) {
+      others[t] = t != s;
+      other_kinds[t] = cat[t] != cat[s];
+    }
+    out->without_scene.push_back(ChooseHeldOut(found, extra, idx, defaults, others));
+    out->without_category.push_back(ChooseHeldOut(found, extra, idx, defaults, other_kinds));
+  }
   return OkStatus();
 }
 

@@ -66,4 +66,33 @@ Status ScoreScene(const std::string& pcd, const seg::SegmentOptions& opt, SceneS
 // Every `*.pcd` of `dir`, in name order (learn2 before learn10).
 std::vector<std::string> ListScenes(const std::string& dir);
 
+// The organized method's two parameters that were checked on the development scenes
+// (results.md), chosen without the scenes they are scored on: `concave_deg` and `min_region_m2`
+// (OrganizedOptions) over a grid, each scene scored with the pair chosen on the other scenes
+// (leave-one-scene-out) and with the pair chosen on the other categories' scenes
+// (leave-one-category-out: a kind of scene never seen).
+struct HeldOutGrid {
+  std::vector<float> concave_deg{15, 20, 25, 30, 35, 40};
+  std::vector<float> min_region_cm2{2, 3, 4, 5, 6, 8};
+  float default_concave_deg = 25, default_min_region_cm2 = 4;
+};
+// The choice on the scenes `use` selects, from `found[c][s]` and `extra[c][s]` (configuration c,
+// scene s): the most parts found, then the fewest extra clusters, then the configuration nearest
+// the defaults (in grid steps): what the parameters were set to from the sensor before any scene
+// was scored. `configs` lists (concave index, min region index) per configuration.
+size_t ChooseHeldOut(const std::vector<std::vector<int>>& found,
+                     const std::vector<std::vector<int>>& extra,
+                     const std::vector<std::pair<size_t, size_t>>& configs,
+                     const std::pair<size_t, size_t>& defaults, const std::vector<bool>& use);
+struct HeldOutResult {
+  std::vector<std::pair<float, float>> configs;         // (concave_deg, min_region_cm2)
+  std::vector<std::vector<SceneScore>> table;           // [configuration][scene]
+  std::vector<size_t> without_scene, without_category;  // per scene: the configuration chosen
+  size_t on_all = 0;                                    // chosen on every scene
+};
+// `scenes`: PCD paths; `categories`: scene stem -> category (ReadCategories).
+Status HeldOutOrganized(const std::vector<std::string>& scenes,
+                        const std::map<std::string, std::string>& categories,
+                        const HeldOutGrid& grid, HeldOutResult* out);
+
 }  // namespace deixis::eval

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "deploy/evaluation/segmentation_eval.h"
 #include "operators/cloud_io/cloud_io.h"
@@ -270,6 +271,56 @@ TEST(MosdScoring, CountsFoundMergedSplitAndExtraAsDefined) {
   EXPECT_EQ(split.extra, 2);  // the second half of part 20, and the table piece
   auto none = eval::ScoreClusters(labels, {});
   EXPECT_EQ(none.Count(eval::PartResult::kLost), 2);
+}
+
+// The held-out choice of the organized method's checked parameters: a scene never helps choose
+// the configuration it is scored with. Scene 2 alone prefers configuration 2; without it the
+// others' best (0) is chosen; on a tie of parts found the fewer extra clusters decide, then the
+// nearer to the defaults.
+TEST(MosdHeldOut, AChoiceNeverSeesTheSceneItScores) {
+  const std::vector<std::pair<size_t, size_t>> configs = {{0, 0}, {1, 0}, {2, 0}};
+  const std::pair<size_t, size_t> defaults{1, 0};
+  // found[c][s], extra[c][s]
+  const std::vector<std::vector<int>> found = {{3, 3, 0}, {2, 2, 1}, {1, 1, 9}};
+  const std::vector<std::vector<int>> extra = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  EXPECT_EQ(eval::ChooseHeldOut(found, extra, configs, defaults, {true, true, true}), 2u);
+  EXPECT_EQ(eval::ChooseHeldOut(found, extra, configs, defaults, {true, true, false}), 0u);
+  const std::vector<std::vector<int>> tied = {{2, 2, 2}, {2, 2, 2}, {2, 2, 2}};
+  EXPECT_EQ(eval::ChooseHeldOut(tied, {{1, 0, 0}, {1, 0, 0}, {0, 0, 0}}, configs, defaults,
+                                {true, true, true}),
+            2u)
+      << "fewer extra clusters";
+  EXPECT_EQ(eval::ChooseHeldOut(tied, extra, configs, defaults, {true, true, true}), 1u)
+      << "the defaults on a full tie";
+}
+
+// On the development scenes, each scored with the crease angle and smallest region chosen
+// without its own category (a kind of scene never seen): no part fewer than with the defaults
+// (47 of 51 when this was written, 2026-12-20; deixis segment-score --held-out). A smaller grid
+// than the command's, to keep the test quick.
+TEST(MosdHeldOut, TheDevelopmentScenesScoreAsWellWithParametersChosenWithoutTheirCategory) {
+  DEIXIS_REQUIRE_DATA(dir, "mosd_tabletop");
+  eval::HeldOutGrid grid;
+  grid.concave_deg = {20, 25, 30};
+  grid.min_region_cm2 = {3, 4, 5};
+  eval::HeldOutResult r;
+  const auto scenes = eval::ListScenes(dir);
+  ASSERT_EQ(scenes.size(), 15u);
+  ASSERT_TRUE(
+      eval::HeldOutOrganized(scenes, eval::ReadCategories(dir + "/PROVENANCE.md"), grid, &r).ok());
+  int found = 0, parts = 0, extra = 0;
+  std::set<std::string> categories;
+  for (size_t s = 0; s < scenes.size(); ++s) {
+    const eval::SceneScore& sc = r.table[r.without_category[s]][s];
+    categories.insert(sc.category);
+    found += sc.Count(eval::PartResult::kFound);
+    parts += static_cast<int>(sc.parts.size());
+    extra += sc.extra;
+  }
+  EXPECT_EQ(categories.size(), 4u) << "the four learn categories, each left out in turn";
+  EXPECT_EQ(parts, 51);
+  EXPECT_GE(found, 47);
+  EXPECT_LE(extra, 2);
 }
 
 TEST(CloudIo, ABrokenFileIsAClearError) {
