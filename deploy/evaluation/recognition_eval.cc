@@ -1061,7 +1061,13 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   // does: a range of its own in the search would triple it for that. So it is chosen after the
   // rest of the wave's parameters, for them, on the same training sequences: the F1, then the
   // Jaccard, and on a full tie the first value (1 m: off), so that a fold with no such waver
-  // among its people keeps the mirror test as it was.
+  // among its people keeps the mirror test as it was. (Tried beside it, 2026-12-20: a weaker arc
+  // test for mirrored swings, 0.75 or 0.5 times the sideways travel against the rise, for
+  // UTKinect s10's two arms going up over the head and down, 0.6-0.7. The folds without s07 and
+  // without s10 kept it off, so no held-out figure moved (wave Jaccard 0.63 -> 0.64); the others
+  // took 0.75, and the file trained on all found s10_e02's wave and a new one in an unlabelled
+  // stretch of s09_e02 where both arms go up and down. Both arms raised from the sides over the
+  // head is also an arm-raise exercise, which no recording here scores as other activity: dropped.)
   auto choose_mirror = [&](const std::string& left_out, GestureParams* p) {
     const std::vector<float>& mh = g.wave_mirror_min_height_m;
     if (mh.empty()) return;

@@ -97,6 +97,13 @@ if [ -d "$src/../shared/data/mosd_tabletop" ]; then
   check "segment with an unknown method is a usage error" '[ $rc -eq 2 ] && grep -q "euclidean or organized" "$tmp/segerr"'
   "$deixis" segment-score "$src/../shared/data/mosd_tabletop" --json "$tmp/score.json" >"$tmp/score.txt"; rc=$?
   check "segment-score scores both methods per category" '[ $rc -eq 0 ] && grep -q "^euclidean" "$tmp/score.txt" && grep -q "^organized" "$tmp/score.txt" && grep -q "stacked boxes" "$tmp/score.txt" && grep -q "\"found\"" "$tmp/score.json"'
+  # --held-out on one scene of each category (the whole folder takes 10 s, more under ASan).
+  mkdir -p "$tmp/mosd4"
+  for s in learn5 learn20 learn30 learn40; do ln -s "$src/../shared/data/mosd_tabletop/$s.pcd" "$tmp/mosd4/"; done
+  ln -s "$src/../shared/data/mosd_tabletop/PROVENANCE.md" "$tmp/mosd4/"
+  "$deixis" segment-score "$tmp/mosd4" --method organized --held-out --json "$tmp/held.json" >"$tmp/held.txt"; rc=$?
+  check "segment-score --held-out chooses the organized parameters without each scene and category" \
+    '[ $rc -eq 0 ] && grep -q "without category" "$tmp/held.txt" && node -e "const h=JSON.parse(require(\"fs\").readFileSync(process.argv[1])).held_out;if(h.scenes.length!==4||new Set(h.scenes.map(s=>s.category)).size!==4)process.exit(1);for(const s of h.scenes)if(s.found_without_category>s.parts||!(s.chosen_without_category.concave_deg>0))process.exit(1)" "$tmp/held.json"'
   "$deixis" segment /nonexistent.pcd 2>"$tmp/segerr"; rc=$?
   check "segment of a missing file exits 1 with a message" '[ $rc -eq 1 ] && grep -q "nonexistent.pcd" "$tmp/segerr"'
 else
