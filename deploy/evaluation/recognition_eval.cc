@@ -1035,6 +1035,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       return ChooseNested(t, seqs, left_out, group_first, gestures, d, opt.tie);
     return Choose(t, seqs, left_out, group_first, gestures, d, plateau, opt.tie);
   };
+  // A wave parameter chosen after the others, for the parameters chosen, on the fold's training
+  // sequences: `values` tried in turn for the WaveSwingParams member `field`, the F1 deciding,
+  // then `tie`. Two are:
+  //
   // The wave's bounds change no detection, only where each begins and ends, and so the F1 at
   // overlap 0.4 a little and the Jaccard more. Searched with the rest of the wave's ranges they
   // moved the detection's own choice (the Jaccard breaking its ties differently: smaller
@@ -1043,18 +1047,20 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   // nods and shakes was tried, 2026-12-20: the folds took it for 3 shakes of 4 and no nod, and
   // the held-out Jaccard went 0.64 -> 0.63 for shakes; HuPBA's annotators start a shake at the
   // face's first extreme for users 2 and 3 and where it sets off for users 4 and 5.)
-  auto choose_bounds = [&](const std::string& left_out, GestureParams* p) {
-    const std::vector<int>& mb = g.wave_motion_bounds;
-    if (mb.empty()) return;
-    std::vector<std::vector<Cell>> t(mb.size(), std::vector<Cell>(seqs.size()));
-    for (size_t c = 0; c < mb.size(); ++c) {
+  //
+  // The other, mirrored swings held above the shoulders: the paragraph after this lambda.
+  auto choose_after = [&](const std::string& left_out, GestureParams* p, const auto& values,
+                          auto field, const std::string& tie) {
+    if (values.empty()) return;
+    std::vector<std::vector<Cell>> t(values.size(), std::vector<Cell>(seqs.size()));
+    for (size_t c = 0; c < values.size(); ++c) {
       GestureParams q = *p;
-      q.wave.swings.motion_bounds = mb[c];
+      q.wave.swings.*field = values[c];
       for (size_t s = 0; s < seqs.size(); ++s)
         if (FoldOf(seqs[s]) != left_out && !seqs[s].unscored[0])
           t[c][s] = Evaluate(frames[s], seqs[s], q, {0});
     }
-    p->wave.swings.motion_bounds = mb[Choose(t, seqs, left_out, 0, 1, {mb.size()}, false, opt.tie)];
+    p->wave.swings.*field = values[Choose(t, seqs, left_out, 0, 1, {values.size()}, false, tie)];
   };
   // Mirrored swings held above the shoulders (wave_swings.h) change detections, but on the
   // recordings only where someone waves both hands across just over the head, as UTKinect s05
@@ -1068,20 +1074,6 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   // took 0.75, and the file trained on all found s10_e02's wave and a new one in an unlabelled
   // stretch of s09_e02 where both arms go up and down. Both arms raised from the sides over the
   // head is also an arm-raise exercise, which no recording here scores as other activity: dropped.)
-  auto choose_mirror = [&](const std::string& left_out, GestureParams* p) {
-    const std::vector<float>& mh = g.wave_mirror_min_height_m;
-    if (mh.empty()) return;
-    std::vector<std::vector<Cell>> t(mh.size(), std::vector<Cell>(seqs.size()));
-    for (size_t c = 0; c < mh.size(); ++c) {
-      GestureParams q = *p;
-      q.wave.swings.mirror_min_height_m = mh[c];
-      for (size_t s = 0; s < seqs.size(); ++s)
-        if (FoldOf(seqs[s]) != left_out && !seqs[s].unscored[0])
-          t[c][s] = Evaluate(frames[s], seqs[s], q, {0});
-    }
-    p->wave.swings.mirror_min_height_m =
-        mh[Choose(t, seqs, left_out, 0, 1, {mh.size()}, false, "jaccard")];
-  };
   auto params_for = [&](const std::string& left_out) {
     GestureParams p = base;
     const WaveCfg& w =
@@ -1091,8 +1083,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
     if (opt.wave_method != "dtw") {
       p.wave.method = opt.wave_method;
       p.wave.swings = hand[pick(hand_t, left_out, 0, 1, hand_dims)];
-      choose_mirror(left_out, &p);
-      choose_bounds(left_out, &p);
+      choose_after(left_out, &p, g.wave_mirror_min_height_m,
+                   &gestures::WaveSwingParams::mirror_min_height_m, "jaccard");
+      choose_after(left_out, &p, g.wave_motion_bounds, &gestures::WaveSwingParams::motion_bounds,
+                   opt.tie);
     }
     const FaceCfg& f = face[pick(
         face_t, left_out, 1, 2,
