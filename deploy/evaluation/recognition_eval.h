@@ -192,9 +192,10 @@ struct TrainResult {
 // `decide`; on a tie, with `tie` "centre", the configuration furthest inside the tied region (the
 // sum over ranges of the steps it can go both ways staying tied), then the best F1, then the best
 // Jaccard, then the first; with "jaccard" (or `dims` not matching) the margin is skipped.
+// `low_first` >= 0: before all that, the lowest tied value of that range (the nod's amplitude).
 size_t BreakTie(const std::vector<double>& decide, const std::vector<double>& f1s,
                 const std::vector<double>& js, const std::vector<size_t>& dims,
-                const std::string& tie);
+                const std::string& tie, int low_first = -1);
 
 Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& models,
              const TrainOptions& opt, TrainResult* out);

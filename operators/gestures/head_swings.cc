@@ -68,6 +68,7 @@ void HeadSwings::Process(int64_t index, float v, float other, std::vector<Event>
   last_index_ = index;
   if (!have_extreme_) {
     lo_ = hi_ = extreme_ = {index, v};
+    lo_set_off_ = hi_set_off_ = index;
     have_extreme_ = true;
     direction_ = 0;
     return;
@@ -84,14 +85,26 @@ void HeadSwings::Process(int64_t index, float v, float other, std::vector<Event>
     EndGesture(out);
   }
   if (direction_ == 0) {
-    // Waiting for the first move of the amplitude away from the lowest or highest recent angle,
-    // which becomes the first turning point. Stale extremes follow slow drift.
-    if (index - lo_.index > p_.max_swing_frames || v <= lo_.value) lo_ = {index, v};
-    if (index - hi_.index > p_.max_swing_frames || v >= hi_.value) hi_ = {index, v};
+    // Waiting for the first move of the amplitude away from the lowest or highest recent angle.
+    // Stale extremes follow slow drift. The first turning point is where the head set off from
+    // that extreme: the last frame still within a quarter of the amplitude of it, with the
+    // extreme's angle. Not the extreme's own frame, a noise peak anywhere in the stillness before:
+    // HuPBA user 3's face yaw, still at -4 +- 2 degrees, peaked at -1.2 thirty frames before the
+    // shake set off; the shake was reported from there, and its first swing, timed from there,
+    // could be longer than max_swing_frames and lost.
+    const float near = 0.25f * p_.amplitude_deg;
+    if (index - lo_.index > p_.max_swing_frames || v <= lo_.value)
+      lo_ = {index, v}, lo_set_off_ = index;
+    else if (v <= lo_.value + near)
+      lo_set_off_ = index;
+    if (index - hi_.index > p_.max_swing_frames || v >= hi_.value)
+      hi_ = {index, v}, hi_set_off_ = index;
+    else if (v >= hi_.value - near)
+      hi_set_off_ = index;
     if (v - lo_.value >= p_.amplitude_deg || hi_.value - v >= p_.amplitude_deg) {
       const bool rising = v - lo_.value >= p_.amplitude_deg;
       direction_ = rising ? 1 : -1;
-      turns_ = {rising ? lo_ : hi_};
+      turns_ = {rising ? Turn{lo_set_off_, lo_.value} : Turn{hi_set_off_, hi_.value}};
       other_min_ = other_max_ = other;
       extreme_ = {index, v};
     }

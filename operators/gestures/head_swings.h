@@ -72,11 +72,12 @@ class HeadSwings {
   SwingParams p_;
   int64_t last_index_ = -1;
   bool have_extreme_ = false;
-  int direction_ = 0;                    // +1 rising, -1 falling, 0 not yet known
-  Turn extreme_{0, 0};                   // running extreme since the last turning point
-  Turn lo_{0, 0}, hi_{0, 0};             // before the first swing: the recent lowest and highest
-  std::vector<Turn> turns_;              // turning points of the current run of swings
-  float other_min_ = 0, other_max_ = 0;  // the other axis since the last turning point
+  int direction_ = 0;         // +1 rising, -1 falling, 0 not yet known
+  Turn extreme_{0, 0};        // running extreme since the last turning point
+  Turn lo_{0, 0}, hi_{0, 0};  // before the first swing: the recent lowest and highest
+  int64_t lo_set_off_ = 0, hi_set_off_ = 0;  // the last frame near each (Process)
+  std::vector<Turn> turns_;                  // turning points of the current run of swings
+  float other_min_ = 0, other_max_ = 0;      // the other axis since the last turning point
   bool recognized_ = false;
 };
 

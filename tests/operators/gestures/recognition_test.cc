@@ -319,6 +319,29 @@ TEST(HeadSwings, RecognisesAnOscillationAndItsExtent) {
   EXPECT_LE(ev[1].end, 80);
 }
 
+// The first turning point is where the head set off, not the highest noise peak of the stillness
+// before it: the face yaw rests at -4 +- 1 degrees, peaks at -1.2 27 frames before the shake sets
+// off at frame 60 (HuPBA user 3), then swings +-40 degrees. The shake begins at 59, not at the
+// peak (33). Timed from the peak, its first swing was 31 frames long, over the 30-frame limit, and
+// the shake was reported from its second turning point (64).
+TEST(HeadSwings, AShakeBeginsWhereTheHeadSetsOffNotAtANoisePeakBefore) {
+  gestures::SwingParams p{24.0f, 2, 30, 3.0f};
+  gestures::HeadSwings h(p);
+  std::vector<gestures::HeadSwings::Event> ev;
+  int i = 0;
+  for (; i < 60; ++i) h.Push(i, true, i == 33 ? -1.2f : -4.0f + ((i % 3) - 1), 0, &ev);
+  for (int k = 1; k <= 5; ++k, ++i) h.Push(i, true, -4 - 36 * k / 5.0f, 0, &ev);  // to -40
+  for (int half = 0; half < 4; ++half)
+    for (int k = 1; k <= 10; ++k, ++i)  // -40 -> +40 -> -40 ...
+      h.Push(i, true, (half % 2 == 0 ? 1 : -1) * (-40 + 80 * k / 10.0f), 0, &ev);
+  for (int k = 0; k < 80; ++k, ++i) h.Push(i, true, -4, 0, &ev);
+  h.Flush(&ev);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[1].type, gestures::HeadSwings::Event::Type::kEnded);
+  EXPECT_EQ(ev[1].begin, 59);
+  EXPECT_EQ(ev[1].end, 104);  // the last turning point
+}
+
 TEST(HeadSwings, IgnoresSmallSwingsAndSwingsOfTheOtherAxis) {
   gestures::SwingParams p{6.0f, 2, 20, 1.5f};
   EXPECT_TRUE(Swing(2, 0, 24, 48, p).empty());    // below the amplitude
@@ -703,6 +726,22 @@ TEST(Losocv, ATieGoesToTheMiddleOfTheTiedRegion) {
   j2[1] = 1;  // the corner has the best Jaccard
   EXPECT_EQ(eval::BreakTie(d2, d2, j2, {3, 4}, "jaccard"), 1u);
   EXPECT_EQ(eval::BreakTie(d2, d2, j2, {3, 4}, "centre"), 6u);
+}
+
+// The nod's amplitude: the smallest value that ties goes first, then the middle along the other
+// ranges. Amplitudes 0-3 (first range) x 5 values of another: amplitude 0 ties at one value of the
+// other range only, amplitude 2 over all five. The centre takes (2, 2); amplitude first (0, 4).
+TEST(Losocv, TheNodsAmplitudeTakesTheSmallestThatTies) {
+  std::vector<double> d(20, 0.5), js(20, 0);
+  d[0 * 5 + 4] = 1;
+  for (int o = 0; o < 5; ++o) d[2 * 5 + o] = 1;
+  EXPECT_EQ(eval::BreakTie(d, d, js, {4, 5}, "centre"), 12u);
+  EXPECT_EQ(eval::BreakTie(d, d, js, {4, 5}, "centre", 0), 4u);
+  // The first range is the other one: within amplitude 2, the lowest of the other range.
+  EXPECT_EQ(eval::BreakTie(d, d, js, {4, 5}, "centre", 1), 10u);
+  // Ties broken as before within the smallest amplitude: the middle of its run.
+  for (int o = 1; o < 4; ++o) d[0 * 5 + o] = 1;
+  EXPECT_EQ(eval::BreakTie(d, d, js, {4, 5}, "centre", 0), 2u);
 }
 
 class LosocvFolds : public ::testing::TestWithParam<const char*> {};
