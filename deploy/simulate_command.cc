@@ -160,15 +160,15 @@ std::string DrawScenario(uint64_t seed, int user, double voice_share, const sim:
       "{:.3f}, nod_s: {:.3f}, nod_hz: {:.3f}, "
       "nod_face_deg: {:.3f}, shake_s: {:.3f}, shake_hz: {:.3f}, shake_face_deg: {:.3f}, "
       "point_hold_s: {:.3f}, "
-      "point_elbow_rad: {:.3f}, point_hand_hip_m: {:.3f}, wave_hand_m: {:.3f}, wave_style: {}, "
-      "wave_outward_first: {}}}\n",
+      "point_elbow_rad: {:.3f}, point_hand_hip_m: {:.3f}, wave_hand_m: {:.3f}, wave_rise: {:.3f}, "
+      "wave_style: {}, wave_outward_first: {}}}\n",
       voice ? "voice" : "gesture", normal(0.8, 0.3, 0.3, 2.0), static_cast<int>(uni(20, 80)),
       static_cast<int>(uni(130, 190)), normal(0, 2.0, -6, 6), normal(0, 2.0, -6, 6),
       normal(0.10, 0.08, -0.1, 0.35), style.wave_s, style.wave_hz, style.wave_swing_rad,
       style.wave_centre_rad, style.nod_s, style.nod_hz, style.nod_face_deg, style.shake_s,
       style.shake_hz, style.shake_face_deg, style.point_hold_s, style.point_elbow_rad,
-      style.point_hand_hip_m, style.wave_hand_m, sim::WaveStyleName(style.wave_style),
-      style.wave_outward_first ? 1 : 0);
+      style.point_hand_hip_m, style.wave_hand_m, style.wave_rise,
+      sim::WaveStyleName(style.wave_style), style.wave_outward_first ? 1 : 0);
   y += fmt::format(
       "screenplay:\n  - {{at_s: {:.3f}, do: wave, arm: {}}}\n  - {{at_s: {:.3f}, do: point, "
       "object: {}, arm: {}}}\n"

@@ -43,6 +43,47 @@ double HalfSwings(const std::vector<double>& v) {
   return crossings;
 }
 
+namespace {
+// The frames of v's extremes, one per stretch beyond HalfSwings' dead band, alternating sides.
+std::vector<size_t> SwingExtremes(const std::vector<double>& v) {
+  std::vector<size_t> at;
+  if (v.size() < 4) return at;
+  const double m = Mean(v), band = 0.2 * PeakToPeak(v) / 2;
+  int side = 0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const int s = v[i] > m + band ? 1 : v[i] < m - band ? -1 : 0;
+    if (s == 0) continue;
+    if (s != side) {
+      at.push_back(i);
+      side = s;
+    } else if (s > 0 ? v[i] > v[at.back()] : v[i] < v[at.back()]) {
+      at.back() = i;
+    }
+  }
+  return at;
+}
+}  // namespace
+
+double SwingTravel(const std::vector<double>& v) {
+  const std::vector<size_t> at = SwingExtremes(v);
+  if (at.size() < 2) return std::nan("");
+  std::vector<double> travel;
+  for (size_t k = 1; k < at.size(); ++k) travel.push_back(std::fabs(v[at[k]] - v[at[k - 1]]));
+  return Quantile(travel, 0.5);
+}
+
+double SwingRise(const std::vector<double>& x, const std::vector<double>& h) {
+  const std::vector<size_t> at = SwingExtremes(x);
+  if (at.size() < 2 || h.size() != x.size()) return std::nan("");
+  std::vector<double> ratio;
+  for (size_t k = 1; k < at.size(); ++k) {
+    const auto [lo, hi] = std::minmax_element(h.begin() + at[k - 1], h.begin() + at[k] + 1);
+    const double travel = std::fabs(x[at[k]] - x[at[k - 1]]);
+    if (travel > 0) ratio.push_back((*hi - *lo) / travel);
+  }
+  return ratio.empty() ? std::nan("") : Quantile(ratio, 0.5);
+}
+
 double OutwardFirst(const std::vector<double>& raised) {
   const double outer = Quantile(raised, 0.95), inner = Quantile(raised, 0.05);
   const double band = 0.25 * (outer - inner);
@@ -65,7 +106,7 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
       const double seconds = (iv.end - iv.begin + 1) / kFps;
       add("duration_s", seconds);
       std::vector<double> lx[2], ly[2], elbow[2], hip[2], elev[2], reach[2], arm_angle[2],
-          out_raised[2], pitch, yaw, fpitch;
+          out_raised[2], lx_raised[2], ly_raised[2], elbow_raised[2], pitch, yaw, fpitch;
       int faces = 0;
       for (int i = iv.begin; i <= iv.end; ++i) {
         const auto& sk = s.recording.frames[i].skeleton;
@@ -83,7 +124,12 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
           // Only while the hand is above its shoulder: MSR Action3D labels the whole clip, the hand
           // at rest by the hip included.
           const float out = side ? a.hand.x() - a.shoulder.x() : a.shoulder.x() - a.hand.x();
-          if (a.hand.y() > a.shoulder.y() - 0.15f) out_raised[side].push_back(out);
+          if (a.hand.y() > a.shoulder.y() - 0.15f) {
+            out_raised[side].push_back(out);
+            lx_raised[side].push_back(a.hand.x() - a.shoulder.x());
+            ly_raised[side].push_back(a.hand.y() - a.shoulder.y());
+            elbow_raised[side].push_back(a.elbow_angle);
+          }
           if (a.hand.y() > a.shoulder.y())
             arm_angle[side].push_back(std::atan2(out, a.hand.y() - a.shoulder.y()));
           const Eigen::Vector3f d = (a.hand - a.elbow).normalized();
@@ -154,10 +200,20 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
               add("straight_swing_p2p_rad",
                   2 * std::asin(std::min(1.0, PeakToPeak(lx[arm]) / 2 / r)));
           } else {
-            add("bent_swing_p2p_rad", PeakToPeak(elbow[arm]));
-            // How far the hand goes sideways: people rock the upper arm too, so the hand goes
-            // further than a forearm turning about a still elbow would take it.
-            add("bent_hand_p2p_m", PeakToPeak(lx[arm]));
+            // The elbow's swing and how far the hand goes sideways (people rock the upper arm
+            // too, so the hand goes further than a forearm turning about a still elbow would take
+            // it), over the frames with the hand raised, as for outward_first: the swinging, what
+            // the simulator's bent-elbow wave does once the arm is up (until 2026-12-20 over the
+            // whole label, which UTKinect and MSR Action3D draw from the raise to the lowering:
+            // elbow 1.39 rad peak to peak then, 1.36 now). The population's travel is a swing's,
+            // extreme to extreme (bent_hand_swing_m; the peak to peak also counts a drifting
+            // centre), and how far the hand rises and falls over it per metre sideways
+            // (bent_rise_per_travel, 0.33-0.36 in each dataset), which the simulator's wave
+            // reproduces (sim_body.cc, FitBentWave).
+            add("bent_swing_p2p_rad", PeakToPeak(elbow_raised[arm]));
+            add("bent_hand_p2p_m", PeakToPeak(lx_raised[arm]));
+            add("bent_hand_swing_m", SwingTravel(lx_raised[arm]));
+            add("bent_rise_per_travel", SwingRise(lx_raised[arm], ly_raised[arm]));
           }
           break;
         }
@@ -221,7 +277,8 @@ sim::Population PopulationFrom(const GestureStats& st, const std::string& proven
   p.wave_half_swings = get("wave", "half_swings");
   p.wave_hz = get("wave", "frequency_hz");
   p.bent_swing_rad = get("wave", "bent_swing_p2p_rad");
-  p.bent_hand_m = get("wave", "bent_hand_p2p_m");
+  p.bent_hand_m = get("wave", "bent_hand_swing_m");
+  p.bent_rise = get("wave", "bent_rise_per_travel");
   p.straight_swing_rad = get("wave", "straight_swing_p2p_rad");
   p.straight_centre_rad = get("wave", "arm_centre_rad");
   p.straight_arm_share = get("wave", "straight_arm_share").mean;

@@ -31,6 +31,14 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs);
 // hand's sideways offsets (gesture-stats' half_swings). NaN for fewer than 4 samples.
 double HalfSwings(const std::vector<double>& v);
 
+// The median sideways travel of a swing, extreme to extreme, over a signal's half swings as
+// HalfSwings finds them (the extreme of each stretch beyond the dead band, the travel between
+// consecutive ones); NaN with fewer than two such stretches.
+double SwingTravel(const std::vector<double>& v);
+// The median over those swings of how far a second signal `h` (the hand's height) ranges during
+// each, over the swing's travel in `x`; NaN without two extremes or with h not matching x.
+double SwingRise(const std::vector<double>& x, const std::vector<double>& h);
+
 // Which end of its swing a raised hand reaches first, from its outward offsets from the shoulder
 // over the frames it is raised, in order: 1 the outer end, 0 the inner one, NaN when there are
 // too few frames or no swing. The ends are the 5th and 95th percentiles; the first frame within a

@@ -159,6 +159,7 @@ Status ReadScenario(const std::string& path, Scenario* out) {
                       : k == "wave_swing_rad"  ? &s.style.wave_swing_rad
                       : k == "wave_centre_rad" ? &s.style.wave_centre_rad
                       : k == "wave_hand_m"     ? &s.style.wave_hand_m
+                      : k == "wave_rise"       ? &s.style.wave_rise
                       : k == "nod_s"           ? &s.style.nod_s
                       : k == "nod_hz"          ? &s.style.nod_hz
                       : k == "nod_face_deg"    ? &s.style.nod_face_deg

@@ -70,6 +70,11 @@ Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
   d.wave_outward_first = std::uniform_real_distribution<double>(0, 1)(rng) <
                          (d.wave_style == WaveStyle::kBentElbow ? pop.bent_outward_first_share
                                                                 : pop.straight_outward_first_share);
+  // From a stream of its own, so that every draw after it (here and in `deixis simulate`) gives
+  // the people it gave before it existed.
+  std::mt19937_64 peek = rng, own(peek() ^ 0x9E3779B97F4A7C15ull);
+  d.wave_rise = std::clamp(
+      std::normal_distribution<double>(pop.bent_rise.mean, pop.bent_rise.sd)(own), 0.1, 0.9);
   return d;
 }
 
@@ -89,7 +94,8 @@ const char* const kSpreads[] = {"wave_s",
                                 "point_hold_s",
                                 "point_elbow_rad",
                                 "point_hand_hip_m",
-                                "bent_hand_m"};
+                                "bent_hand_m",
+                                "bent_rise"};
 Population::Spread* SpreadOf(Population& p, const std::string& k) {
   Population::Spread* all[] = {&p.wave_s,
                                &p.wave_hz,
@@ -106,7 +112,8 @@ Population::Spread* SpreadOf(Population& p, const std::string& k) {
                                &p.point_hold_s,
                                &p.point_elbow_rad,
                                &p.point_hand_hip_m,
-                               &p.bent_hand_m};
+                               &p.bent_hand_m,
+                               &p.bent_rise};
   for (size_t i = 0; i < std::size(kSpreads); ++i)
     if (k == kSpreads[i]) return all[i];
   return nullptr;
@@ -220,15 +227,68 @@ float RockFor(float upper, float reach, float swing, double hand_m) {
   }
   return 0.5f * (lo + hi);
 }
+
+// The forearm's swing and the rock (as RockFor's) that take the hand `hand_m` sideways over a
+// swing while it rises and falls `rise` times that (Defaults::wave_rise). The rock alone cannot:
+// it turns the whole arm about the shoulder, and the further it takes the hand sideways, the
+// further the elbow goes up and down with it (RockFor's wavers at 0.7-0.9 m rose and fell 0.9-1.1
+// times as far as they went sideways, where the recordings' bent-elbow waves do 0.33-0.36 times,
+// median of each dataset's people, and the widest ones, UTKinect's 0.73 m, 0.36). A forearm
+// turning further about the elbow rises and falls less per metre (the hand is lower at both
+// ends by 1 - cos of the swing). Over a grid of forearm swings (0.1-1.5 rad) and rocks, the pair
+// nearest both, 5 cm of travel weighing as 0.05 of rise per metre: not every pair can be had (a
+// 1.72 m person's raised hand goes at most about 0.69 m sideways, and the further, the more it
+// rises: at 0.5 m at least 0.28 times that), and then the person gets what their arm allows.
+void FitBentWave(float upper, float reach, double hand_m, double rise, double* swing, float* rock) {
+  auto measure = [&](float a, float r, float* travel, float* up) {
+    float hlo = 1e9f, hhi = -1e9f, x0 = 0, x1 = 0;
+    constexpr int kSteps = 24;
+    for (int k = 0; k <= kSteps; ++k) {
+      const float s = a * static_cast<float>(std::sin(-kPi / 2 + kPi * k / kSteps));
+      Eigen::Vector3f u, f;
+      BentElbowArm(1, s, r, &u, &f);
+      const Eigen::Vector3f hand = upper * u + reach * f;
+      hlo = std::min(hlo, hand.y());
+      hhi = std::max(hhi, hand.y());
+      if (k == 0) x0 = hand.x();
+      if (k == kSteps) x1 = hand.x();
+    }
+    *travel = x1 - x0;
+    *up = hhi - hlo;
+  };
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 5; i <= 75; ++i) {
+    const float a = i / 50.0f, top = std::max(0.0f, static_cast<float>(kPi / 2) / a - 1);
+    for (int k = 0; k <= 60; ++k) {
+      const float r = top * k / 60;
+      float t = 0, h = 0;
+      measure(a, r, &t, &h);
+      if (!(t > 0.05f)) continue;
+      const double cost = std::pow((t - hand_m) / 0.05, 2) + std::pow((h / t - rise) / 0.05, 2);
+      if (cost < best) best = cost, *swing = a, *rock = r;
+    }
+  }
+}
 }  // namespace
 
 BodySim::BodySim(const Person& p, std::vector<Gesture> screenplay, uint64_t seed, const Defaults& d)
     : p_(p), d_(d), rng_(seed), style_rng_(seed ^ 0x5DEECE66Dull) {
   const float H = p_.height_m;
-  rock_ = d_.wave_style == WaveStyle::kBentElbow
-              ? RockFor(kUpperArm * H, (kForearm + kHand) * H,
-                        static_cast<float>(d_.wave_swing_rad), d_.wave_hand_m)
-              : 0.0f;
+  wave_swing_ = d_.wave_swing_rad;
+  if (d_.wave_style == WaveStyle::kBentElbow && d_.wave_hand_m > 0 && d_.wave_rise > 0) {
+    // Asked for less travel than the forearm alone gives at the person's elbow swing: that much,
+    // as RockFor does (no recorded bent-elbow wave goes less than 0.32 m sideways; the draws'
+    // normal spread reaches 0.2).
+    Eigen::Vector3f u, f;
+    BentElbowArm(1, static_cast<float>(d_.wave_swing_rad), 0, &u, &f);
+    const float right = (kUpperArm * u + (kForearm + kHand) * f).x() * H;
+    BentElbowArm(1, -static_cast<float>(d_.wave_swing_rad), 0, &u, &f);
+    const float alone = right - (kUpperArm * u + (kForearm + kHand) * f).x() * H;
+    FitBentWave(kUpperArm * H, (kForearm + kHand) * H, std::max<double>(d_.wave_hand_m, alone),
+                d_.wave_rise, &wave_swing_, &rock_);
+  } else if (d_.wave_style == WaveStyle::kBentElbow)
+    rock_ = RockFor(kUpperArm * H, (kForearm + kHand) * H, static_cast<float>(d_.wave_swing_rad),
+                    d_.wave_hand_m);
   for (auto& n : noise_) n.setZero();  // Eigen does not initialise
   for (auto& n : truth_) n.setZero();
   for (auto& g : screenplay) play_.push_back(Instantiate(g));
@@ -248,7 +308,7 @@ Gesture BodySim::Instantiate(Gesture g) {
         if (g.frequency_hz <= 0) g.frequency_hz = around(d_.wave_hz);
         if (!timed) g.duration_s = cycles / g.frequency_hz;
       }
-      if (g.amplitude <= 0) g.amplitude = around(d_.wave_swing_rad);
+      if (g.amplitude <= 0) g.amplitude = around(wave_swing_);
       break;
     case Action::kNod:
       if (g.duration_s <= 0) g.duration_s = around(d_.nod_s);
@@ -333,7 +393,7 @@ ingest::BodySample BodySim::At(double t) {
       case Action::kWave: {
         const float w = std::min(Smooth(x / 0.4), Smooth((dur - x) / 0.4));
         const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.wave_hz;
-        const double amp = g.amplitude > 0 ? g.amplitude : d_.wave_swing_rad;
+        const double amp = g.amplitude > 0 ? g.amplitude : wave_swing_;
         // Positive swings go towards the person's right: out first for the right arm, in first
         // for the left one, unless the person swings the other way first.
         const double first = d_.wave_outward_first ? 1.0 : -1.0;

@@ -65,6 +65,10 @@ struct Defaults {
   // Bent elbow: how far the hand goes sideways, peak to peak (m); the upper arm rocks with the
   // forearm to take it there. 0: the forearm alone turns, about a still elbow.
   double wave_hand_m = 0;
+  // Bent elbow, with wave_hand_m: how far the hand rises and falls over a swing, per metre it goes
+  // sideways (gesture-stats' bent_rise_per_travel). The forearm's swing and the rock are then
+  // those that give both (wave_swing_rad is not used); 0: wave_swing_rad and the rock alone.
+  double wave_rise = 0;
   WaveStyle wave_style = WaveStyle::kBentElbow;
   // The raised hand swings out to its side first (else in across the body first).
   bool wave_outward_first = true;
@@ -97,6 +101,7 @@ struct Population {
   // wave_s is the measured duration, for comparison.
   Spread wave_s, wave_hz, wave_half_swings, bent_swing_rad, straight_swing_rad;
   Spread bent_hand_m;  // bent-elbow waves: the hand's sideways travel, peak to peak (m)
+  Spread bent_rise;    // bent-elbow waves: the hand's rise and fall over a swing per its travel
   // Where straight-arm and two-handed swings are centred: the arm's angle from upright in the
   // frontal plane, outwards positive (radians).
   Spread straight_centre_rad;
@@ -142,7 +147,8 @@ class BodySim {
   Person p_;
   std::vector<Gesture> play_;
   Defaults d_;
-  float rock_ = 0;  // bent-elbow waves: the whole arm's turn per radian of the forearm's
+  float rock_ = 0;         // bent-elbow waves: the whole arm's turn per radian of the forearm's
+  double wave_swing_ = 0;  // the forearm's (or arm's) swing: d_.wave_swing_rad, or fitted
   std::mt19937_64 rng_, style_rng_;
   std::array<Eigen::Vector3f, kinect::kJointCount> noise_{}, truth_{};
   double last_t_ = -1, lost_until_ = -1;

@@ -4,7 +4,7 @@ provenance: "deixis gesture-stats over hr2i_hupba, utkinect_action3d, msr_action
 wave_s: {mean: 3.8873, sd: 2.6545}
 wave_hz: {mean: 0.7928, sd: 0.3000}
 wave_half_swings: {mean: 4.8253, sd: 1.1176}
-bent_swing_rad: {mean: 1.3944, sd: 0.3758}
+bent_swing_rad: {mean: 1.3624, sd: 0.3690}
 straight_swing_rad: {mean: 1.4651, sd: 0.3991}
 straight_centre_rad: {mean: 0.3251, sd: 0.2039}
 nod_s: {mean: 3.0883, sd: 0.7269}
@@ -16,7 +16,8 @@ shake_face_deg: {mean: 74.7580, sd: 7.5973}
 point_hold_s: {mean: 1.4819, sd: 0.6362}
 point_elbow_rad: {mean: 2.8006, sd: 0.1234}
 point_hand_hip_m: {mean: 0.5770, sd: 0.1220}
-bent_hand_m: {mean: 0.5915, sd: 0.1933}
+bent_hand_m: {mean: 0.5480, sd: 0.1785}
+bent_rise: {mean: 0.3458, sd: 0.1903}
 straight_arm_share: 0.1289
 two_handed_share: 0.3778
 bent_outward_first_share: 0.2933

@@ -319,6 +319,77 @@ TEST(SimBody, ABentElbowWaveTakesTheHandThePersonsOwnDistance) {
   EXPECT_NEAR(travel(0.2, &e), still, 1e-4f);
 }
 
+// gesture-stats' per-swing figures on a known swing: x = 0.3 sin, three periods with a slow drift
+// of 0.2 m (peak to peak counts it: 0.8; a swing only its share, 0.033); h = 0.1 sin^2, highest at
+// the ends of each swing: it ranges 0.1 over every swing of 0.6.
+TEST(GestureStats, ASwingsTravelAndRiseAreMeasuredExtremeToExtreme) {
+  std::vector<double> x, h;
+  for (int i = 0; i <= 270; ++i) {
+    const double ph = 2 * M_PI * i / 90;
+    x.push_back(0.3 * std::sin(ph) + 0.2 * i / 270);
+    h.push_back(0.1 * std::sin(ph) * std::sin(ph));
+  }
+  EXPECT_NEAR(eval::SwingTravel(x), 0.6, 0.04);  // each swing 0.6 +- the drift of 0.033
+  EXPECT_NEAR(eval::SwingRise(x, h), 0.1 / 0.6, 0.02);
+  EXPECT_TRUE(std::isnan(eval::SwingTravel({0, 1, 2})));
+  EXPECT_TRUE(std::isnan(eval::SwingRise(x, {0.1, 0.2})));  // not matching
+}
+
+// With the person's rise (Defaults::wave_rise, drawn from the recordings' bent_rise_per_travel),
+// a bent-elbow wave takes the hand their distance sideways and up and down by their share of it,
+// measured as gesture-stats measures the recordings (SwingTravel, SwingRise over the frames the
+// hand is raised). Without it, the rock alone took the widest wavers' hands as far up and down
+// as sideways (0.9-1.1 times at 0.7-0.9 m), where the recordings' people do a third of that.
+TEST(SimBody, ABentElbowWaveRisesAndFallsByThePersonsShareOfItsTravel) {
+  auto measure = [](double hand_m, double rise, double* travel, double* up,
+                    double elbow_swing = 0.3) {
+    Person quiet;
+    quiet.joint_noise_m = 0;
+    quiet.dropout_probability = 0;
+    Defaults d;
+    d.wave_hz = 1.0;
+    d.wave_swing_rad = elbow_swing;  // the forearm alone at 0.3: 0.18 m
+    d.wave_hand_m = hand_m;
+    d.wave_rise = rise;
+    BodySim body(quiet, {{Action::kWave, 0.0, 4.0}}, 1, d);
+    std::vector<double> x, h;
+    for (int i = 0; i < 120; ++i) {
+      const auto s = body.At(i / 30.0).skeleton;
+      const auto a = features::ComputeArm(s, features::Side::kRight, {});
+      if (a.hand.y() > a.shoulder.y() - 0.15f) {
+        x.push_back(a.hand.x() - a.shoulder.x());
+        h.push_back(a.hand.y() - a.shoulder.y());
+      }
+    }
+    *travel = eval::SwingTravel(x);
+    *up = eval::SwingRise(x, h);
+  };
+  // What a 1.72 m person's arm can do: both as asked.
+  for (auto [hand_m, rise] :
+       {std::pair{0.35, 0.2}, {0.35, 0.35}, {0.35, 0.5}, {0.5, 0.35}, {0.5, 0.5}, {0.6, 0.45}}) {
+    double travel = 0, up = 0;
+    measure(hand_m, rise, &travel, &up);
+    EXPECT_NEAR(travel, hand_m, 0.05) << hand_m << " m, rise " << rise;
+    EXPECT_NEAR(up, rise, 0.06) << hand_m << " m, rise " << rise;
+  }
+  // Further than it goes, or less rise than such a travel takes: near both, nothing like the
+  // rock's rise.
+  for (auto [hand_m, rise] : {std::pair{0.5, 0.2}, {0.75, 0.35}, {0.9, 0.35}}) {
+    double travel = 0, up = 0;
+    measure(hand_m, rise, &travel, &up);
+    EXPECT_NEAR(travel, std::min(hand_m, 0.69), 0.12) << hand_m << " m, rise " << rise;
+    EXPECT_NEAR(up, rise, 0.15) << hand_m << " m, rise " << rise;
+  }
+  // Without a rise, the rock alone: wide waves go up and down about as far as sideways.
+  double travel = 0, up = 0;
+  measure(0.75, 0, &travel, &up, 0.7);
+  EXPECT_GT(up, 0.7);
+  // Less than the forearm alone gives at the person's elbow swing (0.7 rad: 0.41 m): that.
+  measure(0.2, 0.35, &travel, &up, 0.7);
+  EXPECT_NEAR(travel, 0.41, 0.05);
+  EXPECT_NEAR(up, 0.35, 0.08);
+}
+
 // A simulated point holds the person's own hand-to-hip distance (the elbow swivels about the
 // pointing ray), and the forearm still aims at the object whatever that distance.
 TEST(SimBody, APointHoldsThePersonsHandToHipDistance) {
