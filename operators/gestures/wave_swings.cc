@@ -111,6 +111,12 @@ bool WaveSwings::SwingCounts(size_t from, size_t to, float* travel) const {
   const float dx = b.x - a.x, dox = b.ox - a.ox;  // NaN when the other hand was not tracked
   const bool mirrored =
       std::isfinite(dox) && dx * dox < 0 && std::fabs(dox) >= 0.5f * std::fabs(dx);
+  // Tried 2026-12-20 (session 21) and not kept: for a mirrored swing, the change in the two
+  // hands' separation (both travels) against the forward range. Arms crossing over the head come
+  // forward to pass in front of the face (UTKinect s07: each hand 0.74 m sideways, 0.80 m forward
+  // and back). Held out, UTKinect 0.72 -> 0.81 and false alarms 0.11 -> 0.04 a minute, but MSR
+  // Action3D 0.95 -> 0.90, and the folds moved as a whole to other wave parameters and bounds
+  // (HuPBA's Jaccard 0.84 -> 0.69); results.md.
   if (*travel < p_.forward_dominance * (zmax - zmin)) return false;
   const float rise = hmax - hmin;
   if (hmax >= p_.arc_min_height_m)
