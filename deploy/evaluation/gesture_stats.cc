@@ -29,22 +29,8 @@ double Frequency(const std::vector<double>& v, double seconds) {
   return HalfSwings(v) / 2.0 / seconds;
 }
 
-}  // namespace
-
-double HalfSwings(const std::vector<double>& v) {
-  if (v.size() < 4) return std::nan("");
-  const double m = Mean(v), band = 0.2 * PeakToPeak(v) / 2;
-  int side = 0, crossings = 0;
-  for (double x : v) {
-    const int s = x > m + band ? 1 : x < m - band ? -1 : 0;
-    if (s != 0 && side != 0 && s != side) ++crossings;
-    if (s != 0) side = s;
-  }
-  return crossings;
-}
-
-namespace {
-// The frames of v's extremes, one per stretch beyond HalfSwings' dead band, alternating sides.
+// The frames of v's extremes, one per stretch beyond a dead band of a tenth of its range either
+// side of its mean, alternating sides (empty for fewer than 4 samples).
 std::vector<size_t> SwingExtremes(const std::vector<double>& v) {
   std::vector<size_t> at;
   if (v.size() < 4) return at;
@@ -63,6 +49,12 @@ std::vector<size_t> SwingExtremes(const std::vector<double>& v) {
   return at;
 }
 }  // namespace
+
+double HalfSwings(const std::vector<double>& v) {
+  if (v.size() < 4) return std::nan("");
+  const size_t stretches = SwingExtremes(v).size();  // crossings of the band: one fewer
+  return stretches > 0 ? static_cast<double>(stretches - 1) : 0.0;
+}
 
 double SwingTravel(const std::vector<double>& v) {
   const std::vector<size_t> at = SwingExtremes(v);

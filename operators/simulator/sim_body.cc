@@ -205,18 +205,22 @@ void BentElbowArm(float out, float swing, float rock, Eigen::Vector3f* u, Eigen:
   *f = turn * Eigen::Vector3f(std::sin(phi), std::cos(phi), -0.15f).normalized();
 }
 
+// How far a bent-elbow wave takes the hand sideways, peak to peak (the arm's segments `upper` and
+// `reach` long, the forearm swinging ±`swing`, the arm rocked by `rock`).
+float HandTravel(float upper, float reach, float swing, float rock) {
+  Eigen::Vector3f u, f;
+  BentElbowArm(1, swing, rock, &u, &f);
+  const float right = (upper * u + reach * f).x();
+  BentElbowArm(1, -swing, rock, &u, &f);
+  return right - (upper * u + reach * f).x();
+}
+
 // The rock that takes the hand `hand_m` sideways, peak to peak, at a forearm swing of ±`swing`:
 // the recordings' people rock the upper arm with the forearm (HuPBA's hands go 0.51 m sideways
 // where a forearm turning about a still elbow by their elbow angle's swing goes about 0.43 m).
 float RockFor(float upper, float reach, float swing, double hand_m) {
   if (!(hand_m > 0) || !(swing > 0.05f)) return 0;
-  auto p2p = [&](float rock) {
-    Eigen::Vector3f u, f;
-    BentElbowArm(1, swing, rock, &u, &f);
-    const float right = (upper * u + reach * f).x();
-    BentElbowArm(1, -swing, rock, &u, &f);
-    return right - (upper * u + reach * f).x();
-  };
+  auto p2p = [&](float rock) { return HandTravel(upper, reach, swing, rock); };
   // The hand's travel grows with the rock while the whole arm turns by less than a right angle.
   float lo = 0, hi = std::max(0.0f, static_cast<float>(kPi / 2) / swing - 1);
   if (p2p(lo) >= hand_m) return 0;
@@ -239,21 +243,24 @@ float RockFor(float upper, float reach, float swing, double hand_m) {
 // nearest both, 5 cm of travel weighing as 0.05 of rise per metre: not every pair can be had (a
 // 1.72 m person's raised hand goes at most about 0.69 m sideways, and the further, the more it
 // rises: at 0.5 m at least 0.28 times that), and then the person gets what their arm allows.
-void FitBentWave(float upper, float reach, double hand_m, double rise, double* swing, float* rock) {
+// Asked for less travel than the forearm alone gives at the person's elbow swing `elbow_swing`:
+// that much, as RockFor does (no recorded bent-elbow wave goes less than 0.32 m sideways; the
+// draws' normal spread reaches 0.2).
+void FitBentWave(float upper, float reach, double hand_m, double rise, float elbow_swing,
+                 double* swing, float* rock) {
+  hand_m = std::max<double>(hand_m, HandTravel(upper, reach, elbow_swing, 0));
   auto measure = [&](float a, float r, float* travel, float* up) {
-    float hlo = 1e9f, hhi = -1e9f, x0 = 0, x1 = 0;
+    float hlo = 1e9f, hhi = -1e9f;
     constexpr int kSteps = 24;
     for (int k = 0; k <= kSteps; ++k) {
       const float s = a * static_cast<float>(std::sin(-kPi / 2 + kPi * k / kSteps));
       Eigen::Vector3f u, f;
       BentElbowArm(1, s, r, &u, &f);
-      const Eigen::Vector3f hand = upper * u + reach * f;
-      hlo = std::min(hlo, hand.y());
-      hhi = std::max(hhi, hand.y());
-      if (k == 0) x0 = hand.x();
-      if (k == kSteps) x1 = hand.x();
+      const float h = (upper * u + reach * f).y();
+      hlo = std::min(hlo, h);
+      hhi = std::max(hhi, h);
     }
-    *travel = x1 - x0;
+    *travel = HandTravel(upper, reach, a, r);
     *up = hhi - hlo;
   };
   double best = std::numeric_limits<double>::infinity();
@@ -275,18 +282,10 @@ BodySim::BodySim(const Person& p, std::vector<Gesture> screenplay, uint64_t seed
     : p_(p), d_(d), rng_(seed), style_rng_(seed ^ 0x5DEECE66Dull) {
   const float H = p_.height_m;
   wave_swing_ = d_.wave_swing_rad;
-  if (d_.wave_style == WaveStyle::kBentElbow && d_.wave_hand_m > 0 && d_.wave_rise > 0) {
-    // Asked for less travel than the forearm alone gives at the person's elbow swing: that much,
-    // as RockFor does (no recorded bent-elbow wave goes less than 0.32 m sideways; the draws'
-    // normal spread reaches 0.2).
-    Eigen::Vector3f u, f;
-    BentElbowArm(1, static_cast<float>(d_.wave_swing_rad), 0, &u, &f);
-    const float right = (kUpperArm * u + (kForearm + kHand) * f).x() * H;
-    BentElbowArm(1, -static_cast<float>(d_.wave_swing_rad), 0, &u, &f);
-    const float alone = right - (kUpperArm * u + (kForearm + kHand) * f).x() * H;
-    FitBentWave(kUpperArm * H, (kForearm + kHand) * H, std::max<double>(d_.wave_hand_m, alone),
-                d_.wave_rise, &wave_swing_, &rock_);
-  } else if (d_.wave_style == WaveStyle::kBentElbow)
+  if (d_.wave_style == WaveStyle::kBentElbow && d_.wave_hand_m > 0 && d_.wave_rise > 0)
+    FitBentWave(kUpperArm * H, (kForearm + kHand) * H, d_.wave_hand_m, d_.wave_rise,
+                static_cast<float>(d_.wave_swing_rad), &wave_swing_, &rock_);
+  else if (d_.wave_style == WaveStyle::kBentElbow)
     rock_ = RockFor(kUpperArm * H, (kForearm + kHand) * H, static_cast<float>(d_.wave_swing_rad),
                     d_.wave_hand_m);
   for (auto& n : noise_) n.setZero();  // Eigen does not initialise
