@@ -83,7 +83,8 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
                       {"continue_factor", p.wave.swings.continue_factor},
                       {"lowered_ends", p.wave.swings.lowered_ends},
                       {"motion_bounds", p.wave.swings.motion_bounds},
-                      {"mirror_min_height_m", p.wave.swings.mirror_min_height_m}};
+                      {"mirror_min_height_m", p.wave.swings.mirror_min_height_m},
+                      {"other_hand_max", p.wave.swings.other_hand_max}};
   return {{"wave", wave},
           {"face",
            {{"method", p.face.method},

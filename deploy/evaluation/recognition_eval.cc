@@ -278,6 +278,9 @@ Grid PaperGrid() {
   // Mirrored swings held above the shoulders (wave_swings.h): never (1 m), or the hand 20 or 10 cm
   // above its shoulder throughout. Chosen after the detection's other parameters (Train).
   g.wave_mirror_min_height_m = {1.0f, 0.2f, 0.1f};
+  // A swing that is no arc with the other hand moving sideways too (wave_swings.h): no test (0),
+  // or at most a quarter of the swing's travel. Chosen after the detection's other parameters.
+  g.wave_other_hand_max = {0.0f, 0.25f};
   return g;
 }
 
@@ -380,6 +383,8 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     g->wave_continue_factor = values;
   else if (name == "wave_mirror_min_height_m")
     g->wave_mirror_min_height_m = values;
+  else if (name == "wave_other_hand_max")
+    g->wave_other_hand_max = values;
   else if (name == "wave_lowered_ends" || name == "wave_motion_bounds") {
     // Switches: 0 or 1 (wave_swings.h).
     std::vector<int> v = ints();
@@ -417,6 +422,7 @@ size_t GridSize(const Grid& g) {
              g.wave_odd_swings.size() * g.wave_retrace.size() * g.wave_continue_factor.size() *
              g.wave_lowered_ends.size() +
          g.wave_motion_bounds.size() + g.wave_mirror_min_height_m.size() +
+         g.wave_other_hand_max.size() +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size() *
              g.point_elevation_deg.size() * g.point_hold_radius_m.size() *
              g.point_gap_frames.size() * g.point_one_arm.size();
@@ -1099,6 +1105,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       p.wave.swings = hand[pick(hand_t, left_out, 0, 1, hand_dims)];
       choose_after(left_out, &p, g.wave_mirror_min_height_m,
                    &gestures::WaveSwingParams::mirror_min_height_m, "jaccard");
+      choose_after(left_out, &p, g.wave_other_hand_max, &gestures::WaveSwingParams::other_hand_max,
+                   "jaccard");
       choose_after(left_out, &p, g.wave_motion_bounds, &gestures::WaveSwingParams::motion_bounds,
                    opt.tie);
     }

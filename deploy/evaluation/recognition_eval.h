@@ -74,7 +74,7 @@ struct Grid {
   // wave method "swings" (wave_swings.h)
   std::vector<float> wave_amplitude_m, wave_min_height_m, wave_dominance, wave_arc_min_height_m,
       wave_forward_dominance, wave_arc_dominance, wave_sweep_min_height_m, wave_sweep_dominance,
-      wave_retrace, wave_continue_factor, wave_mirror_min_height_m;
+      wave_retrace, wave_continue_factor, wave_mirror_min_height_m, wave_other_hand_max;
   std::vector<int> wave_min_swings, wave_max_swing_frames, wave_odd_swings, wave_lowered_ends,
       wave_motion_bounds;
 };

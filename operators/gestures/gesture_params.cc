@@ -150,6 +150,7 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
       if (sw["lowered_ends"]) ws.lowered_ends = sw["lowered_ends"].as<int>();
       if (sw["motion_bounds"]) ws.motion_bounds = sw["motion_bounds"].as<int>();
       if (sw["mirror_min_height_m"]) ws.mirror_min_height_m = sw["mirror_min_height_m"].as<float>();
+      if (sw["other_hand_max"]) ws.other_hand_max = sw["other_hand_max"].as<float>();
       if (!(ws.amplitude_m > 0) || ws.min_swings < 1 || ws.max_swing_frames < 2 ||
           !std::isfinite(ws.min_height_m) || !(ws.dominance >= 0) || !(ws.forward_dominance >= 0) ||
           !std::isfinite(ws.arc_min_height_m) || !(ws.arc_dominance >= 0) ||
@@ -159,12 +160,13 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
           !std::isfinite(ws.retrace) || !(ws.continue_factor >= 1 && ws.continue_factor <= 4) ||
           (ws.lowered_ends != 0 && ws.lowered_ends != 1) ||
           (ws.motion_bounds != 0 && ws.motion_bounds != 1) ||
-          !std::isfinite(ws.mirror_min_height_m))
+          !std::isfinite(ws.mirror_min_height_m) || !(ws.other_hand_max >= 0) ||
+          !std::isfinite(ws.other_hand_max))
         return InvalidArgument(
             fmt::format("{}: wave.swings: amplitude_m > 0, min_swings >= 1, max_swing_frames >= 2, "
                         "dominance, forward_dominance, arc_dominance and sweep_dominance >= 0, "
                         "heights finite, odd_swings 0-10, retrace >= 0, continue_factor 1-4, "
-                        "lowered_ends and motion_bounds 0 or 1",
+                        "lowered_ends and motion_bounds 0 or 1, other_hand_max >= 0",
                         path));
     }
     if (w["source"]) {
@@ -299,8 +301,8 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::Key << "continue_factor" << YAML::Value << p.wave.swings.continue_factor;
   e << YAML::Key << "lowered_ends" << YAML::Value << p.wave.swings.lowered_ends;
   e << YAML::Key << "motion_bounds" << YAML::Value << p.wave.swings.motion_bounds;
-  e << YAML::Key << "mirror_min_height_m" << YAML::Value << p.wave.swings.mirror_min_height_m
-    << YAML::EndMap;
+  e << YAML::Key << "mirror_min_height_m" << YAML::Value << p.wave.swings.mirror_min_height_m;
+  e << YAML::Key << "other_hand_max" << YAML::Value << p.wave.swings.other_hand_max << YAML::EndMap;
   if (!p.wave.source.empty())
     WriteSource(e, p.wave.source, path);
   else

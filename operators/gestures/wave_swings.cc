@@ -122,6 +122,14 @@ bool WaveSwings::SwingCounts(size_t from, size_t to, float* travel) const {
   if (hmax >= p_.arc_min_height_m)
     return *travel >= p_.arc_dominance * rise;                  // an arc, not a stroke
   if (mirrored && hmin < p_.mirror_min_height_m) return false;  // a clap
+  // The other hand moving sideways with it, either way, more than other_hand_max times as far
+  // (and not as a mirrored swing held up, above): the body turning (MSR Action3D's side-boxing:
+  // both fists 0.4-0.5 m the same way), or the hands meeting in a clap with one hand doing most
+  // of the travel (UTKinect s09, 0.35-0.5 of it); in a one-handed wave the other hand hangs still
+  // (95 % of the swings that are no arcs: under 0.12 of the waving hand's travel).
+  if (!mirrored && p_.other_hand_max > 0 && std::isfinite(dox) &&
+      std::fabs(dox) > p_.other_hand_max * *travel)
+    return false;
   // Held up on average, not at every frame: a bent-elbow wave's hand turns about the elbow and
   // dips below the shoulder at the outer end of each swing (HuPBA's test sequences, MSR Action3D's
   // horizontal waves at shoulder height), and the lowest frame alone ended those waves.

@@ -47,6 +47,10 @@
 //    it, not an arc (UTKinect s05 waves so, 12-29 cm above the shoulders, and the mirror test took
 //    it for a clap and ended the wave; the claps of UTKinect and MSR Action3D never stay above
 //    the shoulder over a swing). Chosen per fold after the rest (recognition_eval.cc); 1: off.
+//    With `other_hand_max` above 0, a swing that is neither an arc nor such a mirrored swing
+//    held up does not count when the other hand goes sideways too, either way, more than that
+//    share of its travel: the body turning with both fists (side-boxing), or a clap in which one
+//    hand does most of the travel. In a one-handed wave the other hand hangs still. 0: off.
 //  - Each swing after the first of a run must go back along the path of the swing before it (the
 //    last that counted): the mean distance of its frames from that path at most `retrace` times
 //    its sideways travel (0: no such test). A wave is an oscillation, the hand going to and fro
@@ -113,6 +117,7 @@ struct WaveSwingParams {
   int lowered_ends = 0;          // 1: a held-up swing ends where the hand is lowered (see above)
   int motion_bounds = 0;         // 1: the wave reported is the swinging itself (see above)
   float mirror_min_height_m = 1.0f;  // a mirrored swing held this high counts (see above); 1: off
+  float other_hand_max = 0.0f;       // a swing that is no arc: the other hand's share of it; 0: off
 };
 
 // A queue in a vector: pushed at the back, dropped from the front by moving a head that is

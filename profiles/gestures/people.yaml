@@ -7,7 +7,7 @@ wave:
   alpha: 0.300000012
   normalize: false
   method: swings
-  swings: {amplitude_m: 0.279999971, min_swings: 2, max_swing_frames: 45, min_height_m: 0, dominance: 1, arc_min_height_m: 0.300000012, forward_dominance: 1, arc_dominance: 1, sweep_min_height_m: -0.349999994, sweep_dominance: 3, odd_swings: 1, retrace: 0.150000006, continue_factor: 1.5, lowered_ends: 0, motion_bounds: 1, mirror_min_height_m: 0.200000003}
+  swings: {amplitude_m: 0.279999971, min_swings: 2, max_swing_frames: 45, min_height_m: 0, dominance: 1, arc_min_height_m: 0.300000012, forward_dominance: 1, arc_dominance: 1, sweep_min_height_m: -0.349999994, sweep_dominance: 3, odd_swings: 1, retrace: 0.150000006, continue_factor: 1.5, lowered_ends: 0, motion_bounds: 1, mirror_min_height_m: 0.200000003, other_hand_max: 0.25}
   source: {path: ../../../shared/data/hr2i_extras/HelloModel/HelloModel.csv, begin: 0, end: 0}
 face: {method: swings, every_f: 1, threshold_deg: 10}
 nod:

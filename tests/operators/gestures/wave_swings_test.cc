@@ -591,6 +591,51 @@ TEST(WaveSwings, HandsCrossingOverTheHeadAreAWaveWhenMirroredSwingsMayBeHeldUp) 
   EXPECT_FALSE(Recognised(crossing()));
 }
 
+// Both fists swinging sideways together at shoulder height, the body turning with them (MSR
+// Action3D's side-boxing): `share` of the right hand's travel for the left, the same way.
+HandPath Turning(float share, float period, int from, int to) {
+  return [=](int i) {
+    if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
+    return Eigen::Vector3f(share * 0.3f * std::sin(2 * kPi * (i - from) / period), -0.05f, -0.3f);
+  };
+}
+// A clap in which one hand does most of the travel: the other comes `share` of the way.
+HandPath ShortClap(float side, float share, float period, int from, int to) {
+  return [=](int i) {
+    if (i < from || i >= to) return Eigen::Vector3f(0, -0.6f, 0);
+    const float out = 0.5f * (1 + std::cos(2 * kPi * (i - from) / period));
+    return Eigen::Vector3f(side * share * (0.35f * out - 0.17f), -0.25f, -0.35f);
+  };
+}
+
+TEST(WaveSwings, ASwingTheOtherHandGoesAlongWithIsNoWaveWhenThatIsTested) {
+  WaveSwingParams p = Params();
+  p.sweep_dominance = 3.0f;  // the horizontal arm wave across the chest counts
+  p.sweep_min_height_m = -0.35f;
+  const auto boxing = [&] {
+    return Waves(p, Turning(1, 30, 30, 150), Turning(0.8f, 30, 30, 150), 200);
+  };
+  const auto clap = [&] {
+    return Waves(p, ShortClap(1, 1, 24, 30, 150), ShortClap(-1, 0.4f, 24, 30, 150), 200);
+  };
+  EXPECT_EQ(p.other_hand_max, 0.0f) << "off unless chosen";
+  EXPECT_TRUE(Recognised(boxing())) << "without the test the turning fists are a held-up wave";
+  EXPECT_TRUE(Recognised(clap())) << "and the uneven clap a sweep (the other hand under half)";
+  p.other_hand_max = 0.25f;
+  EXPECT_FALSE(Recognised(boxing()));
+  EXPECT_FALSE(Recognised(clap()));
+  // The other hand at rest, or jittering by a few centimetres, changes nothing for a wave.
+  EXPECT_TRUE(Recognised(Waves(p, BentElbow(0.15f, 30, 30, 150), Rest(), 200)));
+  EXPECT_TRUE(Recognised(Waves(p, BentElbow(0.15f, 30, 30, 150), Turning(0.1f, 23, 0, 200), 200)));
+  EXPECT_TRUE(Recognised(Waves(p, Sweep(40, 30, 200), Rest(), 250)));
+  // Arcs are not tested so (both arms go up and over together in a two-handed wave), nor are
+  // mirrored swings held up over the head.
+  EXPECT_TRUE(Recognised(Waves(p, Arc(1, 50, 30, 230), Arc(-1, 50, 30, 230), 280)));
+  p.mirror_min_height_m = 0.1f;
+  EXPECT_TRUE(Recognised(
+      Waves(p, CrossingOverTheHead(1, 40, 30, 230), CrossingOverTheHead(-1, 40, 30, 230), 280)));
+}
+
 // ---- on the recordings, with the shipped parameters ----
 
 struct Hits {
@@ -632,6 +677,7 @@ TEST(WaveSwingsOnRecordings, MsrActionWavesOfEveryStyleAndNotClapsOrThrows) {
   const Hits catches = WavesIn(dir, [](const auto& s) { return Action(s, "a04_"); });
   const Hits throws =
       WavesIn(dir, [](const auto& s) { return Action(s, "a06_") || Action(s, "a20_"); });
+  const Hits boxing = WavesIn(dir, [](const auto& s) { return Action(s, "a12_"); });
   ASSERT_EQ(high.total, 21);
   ASSERT_EQ(two.total, 21);
   // The shipped parameters reach 19 / 19 / 21 of 21 and fire on 0 claps, 1 throw, no drawn X,
@@ -646,6 +692,9 @@ TEST(WaveSwingsOnRecordings, MsrActionWavesOfEveryStyleAndNotClapsOrThrows) {
   EXPECT_LE(throws.hit, 2) << "high throw, pick up & throw, of " << throws.total;
   EXPECT_LE(drawn.hit, 1) << "draw x, draw tick, draw circle, of " << drawn.total;
   EXPECT_LE(catches.hit, 1) << "hand catch, of " << catches.total;
+  // Side-boxing turns the body with both fists: one clip was a wave until the other hand's test
+  // (other_hand_max, 2026-12-22).
+  EXPECT_EQ(boxing.hit, 0) << "side-boxing, of " << boxing.total;
 }
 
 TEST(WaveSwingsOnRecordings, UtKinectTwoHandedWavesAndNotItsClapsOrThrows) {
