@@ -213,10 +213,12 @@ GestureStats MeasureGestures(const std::vector<ingest::Sequence>& seqs) {
           add("head_pitch_p2p_deg", PeakToPeak(pitch));
           add("face_pitch_p2p_deg", PeakToPeak(fpitch));
           add("frequency_hz", Frequency(pitch, seconds));
+          add("half_swings", HalfSwings(pitch));  // what the simulator draws, as for waves
           break;
         case ingest::Gesture::kNegate:
           add("face_yaw_p2p_deg", PeakToPeak(yaw));
           add("frequency_hz", Frequency(yaw, seconds));
+          add("half_swings", HalfSwings(yaw));
           break;
         case ingest::Gesture::kPointAt: {
           add("elbow_angle_rad", Quantile(elbow[arm], 0.5));
@@ -279,9 +281,11 @@ sim::Population PopulationFrom(const GestureStats& st, const std::string& proven
   p.straight_outward_first_share = get("wave", "straight_outward_first_share").mean;
   p.nod_s = get("nod", "duration_s");
   p.nod_hz = get("nod", "frequency_hz");
+  p.nod_half_swings = get("nod", "half_swings");
   p.nod_face_deg = get("nod", "face_pitch_p2p_deg");
   p.shake_s = get("negate", "duration_s");
   p.shake_hz = get("negate", "frequency_hz");
+  p.shake_half_swings = get("negate", "half_swings");
   p.shake_face_deg = get("negate", "face_yaw_p2p_deg");
   p.point_hold_s = get("point_at", "duration_s");
   p.point_elbow_rad = get("point_at", "elbow_angle_rad");

@@ -56,11 +56,20 @@ Defaults DrawStyle(std::mt19937_64& rng, const Population& pop) {
                          ? draw(pop.bent_swing_rad, 0.5, 2.2) / 2
                          : draw(pop.straight_swing_rad, 0.3, 2.4) / 2;
   d.wave_centre_rad = draw(pop.straight_centre_rad, -0.3, 1.4);
-  d.nod_s = draw(pop.nod_s, 1.5, 5.0);
+  // Nods and shakes as waves (since 2026-12-22): the count of half swings and the frequency
+  // drawn, the duration derived. Drawn apart, the duration and the frequency gave slow nods that
+  // were short: under 3 half swings, a single down and up, in 9 of 60 simulated nods, while
+  // every recorded nod has at least 3 (4.2 +- 0.6 across HuPBA's users; shakes 6.3 +- 1.2, at
+  // least 3). The same two draws as before, in the other order, so that every later draw gives
+  // what it gave.
   d.nod_hz = draw(pop.nod_hz, 0.4, 1.5);
+  d.nod_s = draw(pop.nod_half_swings, 2.0, 12.0) / (2 * d.nod_hz);
   d.nod_face_deg = draw(pop.nod_face_deg, 12.0, 60.0) / 2;
-  d.shake_s = draw(pop.shake_s, 1.5, 5.0);
   d.shake_hz = draw(pop.shake_hz, 0.6, 1.8);
+  // gesture-stats counts the times a signal crosses its middle: a nod (down and back, from rest
+  // at one end) crosses it twice a cycle, a shake (from the middle out to one side) once less in
+  // all, as a recorded one does; so a shake of N counted half swings lasts N + 1 of them.
+  d.shake_s = (draw(pop.shake_half_swings, 2.0, 16.0) + 1) / (2 * d.shake_hz);
   d.shake_face_deg = draw(pop.shake_face_deg, 40.0, 100.0) / 2;
   d.point_hold_s = draw(pop.point_hold_s, 0.7, 3.0);
   d.point_elbow_rad = static_cast<float>(draw(pop.point_elbow_rad, 2.4, 3.1));
@@ -95,7 +104,9 @@ const char* const kSpreads[] = {"wave_s",
                                 "point_elbow_rad",
                                 "point_hand_hip_m",
                                 "bent_hand_m",
-                                "bent_rise"};
+                                "bent_rise",
+                                "nod_half_swings",
+                                "shake_half_swings"};
 Population::Spread* SpreadOf(Population& p, const std::string& k) {
   Population::Spread* all[] = {&p.wave_s,
                                &p.wave_hz,
@@ -113,7 +124,9 @@ Population::Spread* SpreadOf(Population& p, const std::string& k) {
                                &p.point_elbow_rad,
                                &p.point_hand_hip_m,
                                &p.bent_hand_m,
-                               &p.bent_rise};
+                               &p.bent_rise,
+                               &p.nod_half_swings,
+                               &p.shake_half_swings};
   for (size_t i = 0; i < std::size(kSpreads); ++i)
     if (k == kSpreads[i]) return all[i];
   return nullptr;

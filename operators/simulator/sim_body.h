@@ -109,8 +109,11 @@ struct Population {
   // Of bent-elbow and of straight-arm or two-handed wavers, the share who swing the raised hand
   // out to its side first (the others swing it in across the body first).
   double bent_outward_first_share = 1, straight_outward_first_share = 1;
+  // Nods and shakes likewise: the count of half swings and the frequency are drawn, the duration
+  // derived (nod_s and shake_s are the measured durations, for comparison).
   Spread nod_s, nod_hz, nod_face_deg, shake_s, shake_hz, shake_face_deg, point_hold_s,
       point_elbow_rad, point_hand_hip_m;
+  Spread nod_half_swings, shake_half_swings;
   std::string provenance;
 };
 Status ReadPopulation(const std::string& path, Population* out);

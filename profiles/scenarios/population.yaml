@@ -18,6 +18,8 @@ point_elbow_rad: {mean: 2.8006, sd: 0.1234}
 point_hand_hip_m: {mean: 0.5770, sd: 0.1220}
 bent_hand_m: {mean: 0.5480, sd: 0.1785}
 bent_rise: {mean: 0.3458, sd: 0.1903}
+nod_half_swings: {mean: 4.1500, sd: 0.5508}
+shake_half_swings: {mean: 6.3000, sd: 1.1832}
 straight_arm_share: 0.1289
 two_handed_share: 0.3778
 bent_outward_first_share: 0.2933

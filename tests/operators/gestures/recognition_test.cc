@@ -954,7 +954,9 @@ TEST(GestureStats, TheCommittedPopulationIsTheRecordingsOwn) {
       {&now.point_hand_hip_m, &committed.point_hand_hip_m},
       {&now.bent_hand_m, &committed.bent_hand_m},
       {&now.bent_rise, &committed.bent_rise},
-      {&now.wave_half_swings, &committed.wave_half_swings}};
+      {&now.wave_half_swings, &committed.wave_half_swings},
+      {&now.nod_half_swings, &committed.nod_half_swings},
+      {&now.shake_half_swings, &committed.shake_half_swings}};
   int k = 0;
   for (const auto& [a, b] : pairs) {
     ASSERT_TRUE(std::isfinite(a->mean)) << "figure " << k;

@@ -249,6 +249,57 @@ TEST(SimBody, ItsWavesHaveTheRecordingsNumberOfHalfSwings) {
       drawn, counted, off / kPeople, short_waves, kPeople, r);
 }
 
+// Nods and shakes likewise: as many half swings as the recorded ones, counted as gesture-stats
+// counts them (the head joint's pitch about the neck for a nod, the face's yaw for a shake), and
+// no single down-and-up nod where no recording has one (every recorded nod has at least 3 half
+// swings; drawing the duration and the frequency apart gave 2-3 in one nod of eight).
+TEST(SimBody, ItsNodsAndShakesHaveTheRecordingsNumberOfHalfSwings) {
+  Population pop;
+  ASSERT_NO_FATAL_FAILURE(ReadCommittedPopulation(&pop));
+  std::mt19937_64 rng(12);
+  Person quiet;
+  quiet.joint_noise_m = 0;
+  quiet.dropout_probability = 0;
+  quiet.body_losses_per_min = 0;
+  constexpr int kPeople = 60;
+  for (Action a : {Action::kNod, Action::kShake}) {
+    double drawn = 0, counted = 0;
+    int under3 = 0;
+    for (int i = 0; i < kPeople; ++i) {
+      const Defaults d = DrawStyle(rng, pop);
+      BodySim body(quiet, {{a, 1.0}}, 300 + i, d);
+      const Gesture& g = body.gestures()[0];
+      std::vector<double> angle;
+      for (int k = 30; k <= 30 + static_cast<int>(g.duration_s * 30); ++k) {
+        const ingest::BodySample b = body.At(k / 30.0);
+        if (a == Action::kShake) {
+          ASSERT_TRUE(b.face.tracked);
+          angle.push_back(b.face.yaw);
+        } else {
+          bool valid = false;
+          float pitch = 0, tilt = 0;
+          gestures::HeadAngles(b.skeleton, &valid, &pitch, &tilt);
+          ASSERT_TRUE(valid);
+          angle.push_back(pitch);
+        }
+      }
+      const double n = eval::HalfSwings(angle);
+      ASSERT_TRUE(std::isfinite(n));
+      // The count drawn (sim_body.cc: a shake starts and ends in the middle, one crossing less).
+      drawn += 2 * g.frequency_hz * g.duration_s - (a == Action::kShake ? 1 : 0);
+      counted += n;
+      under3 += n < 3;
+    }
+    const Population::Spread& rec = a == Action::kNod ? pop.nod_half_swings : pop.shake_half_swings;
+    const char* what = a == Action::kNod ? "nods" : "shakes";
+    EXPECT_NEAR(counted / kPeople, drawn / kPeople, 0.6) << what;
+    EXPECT_NEAR(counted / kPeople, rec.mean, 0.8) << what;
+    EXPECT_LE(under3, kPeople / 15) << what << " of a single down and up (or side and back)";
+    printf("%s: half swings drawn %.2f, counted %.2f (recordings %.2f), under 3: %d of %d\n", what,
+           drawn / kPeople, counted / kPeople, rec.mean, under3, kPeople);
+  }
+}
+
 TEST(SimBody, TheSameSeedGivesTheSameFrames) {
   BodySim a(Person{}, {{Action::kWave, 0.5}}, 7), b(Person{}, {{Action::kWave, 0.5}}, 7),
       c(Person{}, {{Action::kWave, 0.5}}, 8);

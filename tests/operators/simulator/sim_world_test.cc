@@ -164,10 +164,11 @@ TEST(Population, ABrokenPopulationFileIsAClearError) {
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("`wave_hz: {mean, sd}` missing"), std::string::npos) << st.message();
   std::string all;
-  for (const char* k : {"wave_s", "wave_hz", "wave_half_swings", "bent_swing_rad",
-                        "straight_swing_rad", "straight_centre_rad", "nod_s", "nod_hz",
-                        "nod_face_deg", "shake_s", "shake_hz", "shake_face_deg", "point_hold_s",
-                        "point_elbow_rad", "point_hand_hip_m", "bent_hand_m", "bent_rise"})
+  for (const char* k :
+       {"wave_s", "wave_hz", "wave_half_swings", "bent_swing_rad", "straight_swing_rad",
+        "straight_centre_rad", "nod_s", "nod_hz", "nod_face_deg", "shake_s", "shake_hz",
+        "shake_face_deg", "point_hold_s", "point_elbow_rad", "point_hand_hip_m", "bent_hand_m",
+        "bent_rise", "nod_half_swings", "shake_half_swings"})
     all += std::string(k) + ": {mean: 1, sd: 0.1}\n";
   st = ReadPopulation(Write("p1.yaml", all), &pop);
   EXPECT_NE(st.message().find("`straight_arm_share: SHARE` missing"), std::string::npos)
