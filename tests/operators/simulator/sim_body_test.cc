@@ -252,7 +252,7 @@ TEST(SimBody, ItsWavesHaveTheRecordingsNumberOfHalfSwings) {
 // Nods and shakes likewise: as many half swings as the recorded ones, counted as gesture-stats
 // counts them (the head joint's pitch about the neck for a nod, the face's yaw for a shake), and
 // no single down-and-up nod where no recording has one (every recorded nod has at least 3 half
-// swings; drawing the duration and the frequency apart gave 2-3 in one nod of eight).
+// swings; drawing the duration and the frequency apart gave fewer in 9 nods of 60).
 TEST(SimBody, ItsNodsAndShakesHaveTheRecordingsNumberOfHalfSwings) {
   Population pop;
   ASSERT_NO_FATAL_FAILURE(ReadCommittedPopulation(&pop));
