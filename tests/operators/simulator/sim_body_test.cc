@@ -78,6 +78,15 @@ void ReadCommittedPopulation(Population* pop) {
   ASSERT_TRUE(st.ok()) << st.message();
 }
 
+// A person whose joints the simulator draws exactly: no noise, no dropouts, never lost.
+Person Quiet() {
+  Person p;
+  p.joint_noise_m = 0;
+  p.dropout_probability = 0;
+  p.body_losses_per_min = 0;
+  return p;
+}
+
 // The paper's screenplay for one user: wave, point at an object, nod, shake.
 TEST(SimBody, ItsGesturesAreRecognisedWithTheParametersTrainedOnRealPeople) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_extras");  // the reference models
@@ -145,10 +154,7 @@ TEST(SimBody, StraightArmAndTwoHandedWavesAreWaves) {
 // from its shoulder is the same at every moment, whichever way the person swings first (the
 // simulator once started every left-arm wave inwards and every right-arm one outwards).
 TEST(SimBody, ALeftArmWaveMirrorsTheRightArmOne) {
-  Person quiet;
-  quiet.joint_noise_m = 0;
-  quiet.dropout_probability = 0;
-  quiet.body_losses_per_min = 0;
+  Person quiet = Quiet();
   quiet.feet = {0, -0.7f, 2.3f};
   for (WaveStyle style : {WaveStyle::kBentElbow, WaveStyle::kStraightArm})
     for (bool outward_first : {true, false}) {
@@ -192,10 +198,7 @@ TEST(SimBody, ItsWavesHaveTheRecordingsNumberOfHalfSwings) {
   Population pop;
   ASSERT_NO_FATAL_FAILURE(ReadCommittedPopulation(&pop));
   std::mt19937_64 rng(11);
-  Person quiet;
-  quiet.joint_noise_m = 0;
-  quiet.dropout_probability = 0;
-  quiet.body_losses_per_min = 0;
+  Person quiet = Quiet();
   double drawn = 0, counted = 0, off = 0;
   int short_waves = 0;
   std::vector<double> counts, rates;
@@ -257,10 +260,7 @@ TEST(SimBody, ItsNodsAndShakesHaveTheRecordingsNumberOfHalfSwings) {
   Population pop;
   ASSERT_NO_FATAL_FAILURE(ReadCommittedPopulation(&pop));
   std::mt19937_64 rng(12);
-  Person quiet;
-  quiet.joint_noise_m = 0;
-  quiet.dropout_probability = 0;
-  quiet.body_losses_per_min = 0;
+  Person quiet = Quiet();
   constexpr int kPeople = 60;
   for (Action a : {Action::kNod, Action::kShake}) {
     double drawn = 0, counted = 0;
