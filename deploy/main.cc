@@ -258,7 +258,9 @@ int Main(int argc, char** argv) {
       "score both segmentation methods on a folder of labelled mOSD scenes, per category");
   segscore->add_option("DIR", score_args.dir, "a folder of labelled .pcd scenes (mOSD layout)")
       ->required();
-  segscore->add_option("--method", score_args.method, "euclidean, organized or both (default)");
+  segscore->add_option("--method", score_args.method,
+                       "euclidean, organized, both (default), lccp (PCL's supervoxels + LCCP, a "
+                       "baseline) or all three");
   segscore->add_option("--categories", score_args.categories,
                        "scene<TAB>category lines (default: the folder's PROVENANCE.md table)");
   segscore->add_option("--concave-deg", score_args.concave_deg,

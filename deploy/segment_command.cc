@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -240,13 +241,18 @@ bool HeldOut(const std::vector<std::string>& scenes,
 }  // namespace
 
 int SegmentScore(const SegmentScoreArgs& a) {
-  std::vector<seg::Method> methods;
+  // "lccp" is PCL's supervoxels + LCCP (lccp_baseline.h), a baseline scored beside deixis's two;
+  // the default, "both", stays the two methods of the cluster_segmenter.
+  std::vector<std::string> methods;
   if (a.method == "both")
-    methods = {seg::Method::kEuclidean, seg::Method::kOrganized};
-  else if (seg::Method m; seg::ParseMethod(a.method, &m))
-    methods = {m};
+    methods = {"euclidean", "organized"};
+  else if (a.method == "all")
+    methods = {"euclidean", "organized", "lccp"};
+  else if (seg::Method m; a.method == "lccp" || seg::ParseMethod(a.method, &m))
+    methods = {a.method};
   else {
-    std::fprintf(stderr, "deixis: --method must be euclidean, organized or both, not '%s'\n",
+    std::fprintf(stderr,
+                 "deixis: --method must be euclidean, organized, lccp, both or all, not '%s'\n",
                  a.method.c_str());
     return 2;
   }
@@ -260,9 +266,13 @@ int SegmentScore(const SegmentScoreArgs& a) {
   nlohmann::json out{
       {"dir", a.dir}, {"scenes", scenes.size()}, {"part_min_points", 500}, {"fraction", 0.8}};
   out["methods"] = nlohmann::json::object();
-  for (seg::Method m : methods) {
+  for (const std::string& name : methods) {
+    const bool lccp = name == "lccp";
+    seg::Method m = seg::Method::kEuclidean;
+    if (!lccp) seg::ParseMethod(name, &m);
     seg::SegmentOptions opt = eval::MosdOptions(m);
     opt.organized.concave_deg = static_cast<float>(a.concave_deg);
+    const eval::LccpOptions lccp_opt;
     struct Row {
       int scenes = 0, parts = 0, found = 0, under = 0, over = 0, lost = 0, extra = 0;
     };
@@ -271,7 +281,7 @@ int SegmentScore(const SegmentScoreArgs& a) {
     nlohmann::json per_scene = nlohmann::json::array();
     for (const auto& path : scenes) {
       eval::SceneScore s;
-      if (Status st = eval::ScoreScene(path, opt, &s); !st.ok()) {
+      if (Status st = eval::ScoreScene(path, opt, &s, {}, lccp ? &lccp_opt : nullptr); !st.ok()) {
         std::fprintf(stderr, "deixis: %s\n", st.message().c_str());
         return 1;
       }
@@ -318,9 +328,10 @@ int SegmentScore(const SegmentScoreArgs& a) {
     std::printf(
         "%s (%s): labelled parts of >= 500 points found as one cluster (>= 80%% of the part in it, "
         ">= 80%% of it the part)\n",
-        seg::MethodName(m),
-        m == seg::Method::kOrganized ? "depth jumps and concave creases on the grid"
-                                     : "the paper's Euclidean clustering, d_th 0.02 m");
+        name.c_str(),
+        lccp ? "PCL's supervoxels and LCCP, sanity criterion, segments of >= 3 supervoxels"
+        : m == seg::Method::kOrganized ? "depth jumps and concave creases on the grid"
+                                       : "the paper's Euclidean clustering, d_th 0.02 m");
     std::printf("  %-20s %6s %14s %6s %6s %6s %14s\n", "category", "scenes", "found", "under",
                 "over", "lost", "extra/scene");
     nlohmann::json jm{{"categories", nlohmann::json::object()}, {"scenes", per_scene}};
@@ -338,7 +349,7 @@ int SegmentScore(const SegmentScoreArgs& a) {
     std::printf("  clustering time per scene (plane known): median %.1f ms, max %.1f ms\n",
                 ms[ms.size() / 2], ms.back());
     jm["cluster_ms_median"] = ms[ms.size() / 2];
-    out["methods"][seg::MethodName(m)] = jm;
+    out["methods"][name] = jm;
   }
   if (a.held_out && !HeldOut(scenes, categories, &out)) return 1;
   if (!a.json.empty()) {

@@ -123,14 +123,16 @@ seg::SegmentOptions MosdOptions(seg::Method method) {
 }
 
 Status ScoreScene(const std::string& pcd, const seg::SegmentOptions& opt, SceneScore* out,
-                  const SegScoreOptions& score) {
+                  const SegScoreOptions& score, const LccpOptions* lccp) {
   ingest::Cloud c;
   if (Status st = ingest::LoadPcd(pcd, &c); !st.ok()) return st;
   if (c.labels.size() != c.points.size())
     return InvalidArgument(fmt::format("{}: no `label` field", pcd));
   std::mt19937 rng(1);
   seg::SegmentResult r;
-  if (Status st = seg::SegmentGrid(c.points, c.width, c.height, opt, rng, &r); !st.ok())
+  if (Status st = lccp != nullptr ? LccpGrid(c.points, c.width, c.height, opt, *lccp, rng, &r)
+                                  : seg::SegmentGrid(c.points, c.width, c.height, opt, rng, &r);
+      !st.ok())
     return Status(st.code(), fmt::format("{}: {}", pcd, st.message()));
   *out = ScoreClusters(c.labels, r.clusters, score);
   out->scene = std::filesystem::path(pcd).stem().string();

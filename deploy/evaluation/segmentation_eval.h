@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "deploy/evaluation/lccp_baseline.h"
 #include "graph/status.h"
 #include "operators/cluster_segmenter/segment.h"
 
@@ -59,9 +60,10 @@ std::map<std::string, std::string> ReadCategories(const std::string& path);
 int64_t SteadyClockNs();
 seg::SegmentOptions MosdOptions(seg::Method method);
 
-// Segments and scores one labelled PCD file.
+// Segments and scores one labelled PCD file; with `lccp`, by PCL's supervoxels and LCCP on the
+// plane `opt` finds (lccp_baseline.h) instead of `opt.method`.
 Status ScoreScene(const std::string& pcd, const seg::SegmentOptions& opt, SceneScore* out,
-                  const SegScoreOptions& score = {});
+                  const SegScoreOptions& score = {}, const LccpOptions* lccp = nullptr);
 
 // Every `*.pcd` of `dir`, in name order (learn2 before learn10).
 std::vector<std::string> ListScenes(const std::string& dir);

@@ -248,6 +248,37 @@ TEST(Mosd, TheOrganizedSegmentationFindsTheLabelledPartsOfEveryDevelopmentScene)
   EXPECT_GT(found, euclidean_found + 10);  // what the method is for: touching and stacked objects
 }
 
+// PCL's supervoxels + LCCP (lccp_baseline.h), the baseline the organized method is scored beside,
+// on the same development scenes: it runs through PCL itself, and the figures are a floor (when
+// this was written: 44 of 51 found, 9 extra clusters). The organized method finds at least as
+// many with fewer extra clusters; were that to change, results.md's comparison would be wrong.
+TEST(Mosd, PclLccpIsScoredBesideTheOrganizedSegmentation) {
+  DEIXIS_REQUIRE_DATA(dir, "mosd_tabletop");
+  int found = 0, parts = 0, extra = 0, organized_found = 0, organized_extra = 0;
+  const eval::LccpOptions lccp;
+  for (const std::string& path : eval::ListScenes(dir)) {
+    eval::SceneScore s, o;
+    ASSERT_TRUE(
+        eval::ScoreScene(path, eval::MosdOptions(seg::Method::kEuclidean), &s, {}, &lccp).ok())
+        << path;
+    ASSERT_TRUE(eval::ScoreScene(path, eval::MosdOptions(seg::Method::kOrganized), &o).ok())
+        << path;
+    EXPECT_GT(s.clusters, 0) << path;
+    found += s.Count(eval::PartResult::kFound);
+    parts += static_cast<int>(s.parts.size());
+    extra += s.extra;
+    organized_found += o.Count(eval::PartResult::kFound);
+    organized_extra += o.extra;
+  }
+  std::printf("lccp: %d / %d parts found, %d extra clusters; organized: %d found, %d extra\n",
+              found, parts, extra, organized_found, organized_extra);
+  EXPECT_EQ(parts, 51);
+  EXPECT_GE(found, 44);
+  EXPECT_LE(extra, 12);
+  EXPECT_GE(organized_found, found);
+  EXPECT_LT(organized_extra, extra);
+}
+
 // The scoring itself: one cluster per part is found; two parts in one cluster are both
 // under-segmented; a part split in two is over-segmented; a cluster of table is extra.
 TEST(MosdScoring, CountsFoundMergedSplitAndExtraAsDefined) {
