@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 
 namespace deixis::eval {
 
@@ -34,7 +35,12 @@ Status LccpGrid(const seg::Points& grid, int width, int height,
   const double t0 = plane_opt.clock_ns != nullptr ? plane_opt.clock_ns() / 1e6 : 0.0;
 
   using PointT = pcl::PointXYZRGBA;
-  pcl::PointCloud<PointT>::Ptr cloud(new pcl::PointCloud<PointT>);
+  // make_shared, not `Ptr(new PointCloud)`: the latter would instantiate here the deleter of a
+  // shared_ptr<PointCloud> that PCL's library also uses for the clouds it allocates itself, and
+  // the executable's copy would then free them. Debian's PCL is C++14, where Eigen gives a
+  // PointCloud its own operator new (aligned_malloc); under this project's C++20 Eigen leaves it to
+  // the global operator, and AddressSanitizer reports the mismatch (malloc vs operator delete).
+  auto cloud = std::make_shared<pcl::PointCloud<PointT>>();
   cloud->width = static_cast<uint32_t>(width);
   cloud->height = static_cast<uint32_t>(height);
   cloud->is_dense = false;

@@ -93,6 +93,15 @@ if [ -d "$src/../shared/data/mosd_tabletop" ]; then
   check "segment --json has the plane and clusters" 'grep -q "\"coefficients\"" "$tmp/seg.json" && grep -q "\"hull_area_m2\"" "$tmp/seg.json"'
   check "segment --json says its frame and gives each cluster's point indices, one per point, within the file" \
     'node -e "const j=JSON.parse(require(\"fs\").readFileSync(process.argv[1]));if(!/y up/.test(j.frame))process.exit(1);for(const c of j.clusters){if(c.indices.length!==c.points)process.exit(1);if(c.indices.some(i=>i<0||i>=j.width*j.height))process.exit(1)}" "$tmp/seg.json"'
+  # The JSON's indices against the cloud's labels read independently of deixis (a node reader of
+  # the PCD): learn17's two stacked boxes, two parts for the organized method, one merged cluster
+  # (no part found) for the paper's Euclidean clustering, as segment-score counts them.
+  for m in organized euclidean; do
+    "$deixis" segment "$src/../shared/data/mosd_tabletop/learn17.pcd" --method $m --json "$tmp/seg17_$m.json" >/dev/null
+    node "$src/tests/cli/pcd_label_roundtrip.js" "$src/../shared/data/mosd_tabletop/learn17.pcd" "$tmp/seg17_$m.json" 0 >"$tmp/rt17_$m.txt" 2>&1
+  done
+  check "segment --json's point indices round-trip to learn17's labelled parts (organized 2/2, euclidean 0/2)" \
+    'grep -qx "2/2 parts found" "$tmp/rt17_organized.txt" && grep -qx "0/2 parts found" "$tmp/rt17_euclidean.txt"'
   "$deixis" segment "$src/../shared/data/mosd_tabletop/learn5.pcd" --method nonsense 2>"$tmp/segerr"; rc=$?
   check "segment with an unknown method is a usage error" '[ $rc -eq 2 ] && grep -q "euclidean or organized" "$tmp/segerr"'
   "$deixis" segment-score "$src/../shared/data/mosd_tabletop" --json "$tmp/score.json" >"$tmp/score.txt"; rc=$?

@@ -250,8 +250,9 @@ TEST(Mosd, TheOrganizedSegmentationFindsTheLabelledPartsOfEveryDevelopmentScene)
 
 // PCL's supervoxels + LCCP (lccp_baseline.h), the baseline the organized method is scored beside,
 // on the same development scenes: it runs through PCL itself, and the figures are a floor (when
-// this was written: 44 of 51 found, 9 extra clusters). The organized method finds at least as
-// many with fewer extra clusters; were that to change, results.md's comparison would be wrong.
+// this was written: 44 of 51 found and 9 extra clusters in the release build, 42 and 10 in CI's
+// ASan + UBSan build, Debug at -O1). The organized method finds at least as many with fewer
+// extra clusters; were that to change, results.md's comparison would be wrong.
 TEST(Mosd, PclLccpIsScoredBesideTheOrganizedSegmentation) {
   DEIXIS_REQUIRE_DATA(dir, "mosd_tabletop");
   int found = 0, parts = 0, extra = 0, organized_found = 0, organized_extra = 0;
@@ -273,7 +274,7 @@ TEST(Mosd, PclLccpIsScoredBesideTheOrganizedSegmentation) {
   std::printf("lccp: %d / %d parts found, %d extra clusters; organized: %d found, %d extra\n",
               found, parts, extra, organized_found, organized_extra);
   EXPECT_EQ(parts, 51);
-  EXPECT_GE(found, 44);
+  EXPECT_GE(found, 42);
   EXPECT_LE(extra, 12);
   EXPECT_GE(organized_found, found);
   EXPECT_LT(organized_extra, extra);
