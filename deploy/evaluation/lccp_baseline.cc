@@ -1,5 +1,5 @@
-// The one translation unit with PCL's supervoxels and LCCP (their instantiations come from
-// Debian's libpcl_segmentation; nothing here instantiates PCL templates).
+// The one translation unit with PCL's supervoxels and LCCP (the algorithms' templates come
+// instantiated from Debian's libpcl_segmentation; only the containers are instantiated here).
 #include "deploy/evaluation/lccp_baseline.h"
 
 #include <fmt/format.h>
