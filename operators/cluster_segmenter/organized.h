@@ -41,9 +41,10 @@
 // PCL's point types and normals filled for the whole image (IntegralImageNormalEstimation works on
 // the whole organized cloud), and supervoxels + LCCP build an adjacency graph of the whole cloud;
 // this pass works on the crop window only and does the normals, the boundaries and the regions in
-// a few linear sweeps, with a depth-scaled window and the fold cue. (PCL's
-// parts were not benchmarked against it: bench/segmentation_bench has deixis's step beside a PCL
-// baseline that does the same work the paper's way.)
+// a few linear sweeps, with a depth-scaled window and the fold cue. Scored beside it on mOSD's
+// development scenes (`deixis segment-score --method all`, results.md), PCL's supervoxels + LCCP
+// find 44 of the 51 parts with 9 extra clusters, this method 47 with 1; bench/segmentation_bench
+// has deixis's step beside a PCL baseline that does the same work the paper's way.
 //
 // Coordinates: camera space as in geometry.h (metres, y up, z forward).
 #pragma once
