@@ -213,9 +213,10 @@ TEST(FloorScenes, TheDepthImageGivesTheSameFloor) {
 // The organized segmentation on every development scene of mOSD, scored as PROVENANCE.md says (a
 // labelled part found when one cluster holds >= 80 % of it and is >= 80 % the part): a regression
 // floor, the figures when this was written (deixis segment-score ../shared/data/mosd_tabletop).
-// Of the 51 parts it misses four: three flat things lying on the table (under 2 cm: the floor's
-// height threshold takes them) and, in learn36, a small piece (892 points) of a cup joined to the
-// cup's other part.
+// Of the 51 parts it misses four: three parts of two plastic pots within the 1.5 cm height
+// threshold of the table (learn36's open pot's inside floor, learn40's upside-down pot's two
+// handles at its rim), which take them for the table; and learn36's pot's left handle (892
+// points), labelled apart and joined to the pot.
 TEST(Mosd, TheOrganizedSegmentationFindsTheLabelledPartsOfEveryDevelopmentScene) {
   DEIXIS_REQUIRE_DATA(dir, "mosd_tabletop");
   const std::map<std::string, int> floor = {
