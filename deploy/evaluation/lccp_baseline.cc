@@ -86,8 +86,7 @@ Status LccpGrid(const seg::Points& grid, int width, int height,
     return Internal(fmt::format("LCCP: {} labels for {} points", labelled->size(), grid.size()));
   std::map<uint32_t, std::vector<int>> by_label;
   for (size_t i = 0; i < labelled->size(); ++i)
-    if (const uint32_t l = (*labelled)[i].label;
-        l != 0 && grid[i].allFinite() && std::isfinite(cloud->points[i].z))
+    if (const uint32_t l = (*labelled)[i].label; l != 0 && std::isfinite(cloud->points[i].z))
       by_label[l].push_back(static_cast<int>(i));
   for (auto& [label, c] : by_label)
     if (static_cast<int>(c.size()) >= plane_opt.min_points) out->clusters.push_back(std::move(c));
