@@ -99,7 +99,10 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
             {"min_elevation_deg", p.point.min_elevation_deg},
             {"hold_radius_m", p.point.hold_radius_m},
             {"gap_frames", p.point.gap_frames},
-            {"one_arm", p.point.one_arm}}}};
+            {"one_arm", p.point.one_arm},
+            {"from_rest_frames", p.point.from_rest_frames},
+            {"other_rest_m", p.point.other_rest_m},
+            {"rest_m", p.point.rest_m}}}};
 }
 
 nlohmann::json ReportJson(const eval::EvalReport& r) {
@@ -141,9 +144,8 @@ nlohmann::json ReportJson(const eval::EvalReport& r) {
 
 void PrintReport(const eval::EvalReport& r, const char* title) {
   std::printf(
-      "%s\n  F1 at overlap 0.4 (Jaccard at 7 dnc), mean ± std over subjects; false alarms per "
-      "minute "
-      "of other activity\n  %-10s %4s",
+      "%s\n  F1 at overlap 0.4 (Jaccard at 7 dnc), mean ± std over subjects; false alarms (wave, "
+      "nod, negate) and false points per minute of other activity\n  %-10s %4s",
       title, "dataset", "subj");
   for (int g = 0; g < kGestures; ++g) std::printf("  %-20s", kNames[g]);
   std::printf("  %s\n", "false alarms");
@@ -158,8 +160,9 @@ void PrintReport(const eval::EvalReport& r, const char* title) {
                                    .c_str());
     }
     if (d.other_minutes > 0)
-      std::printf("  %.2f/min (%d wave, %d nod, %d negate in %.1f min)\n", d.FalseAlarmsPerMinute(),
-                  d.false_alarms[0], d.false_alarms[1], d.false_alarms[2], d.other_minutes);
+      std::printf("  %.2f/min (%d wave, %d nod, %d negate in %.1f min); points %.2f/min (%d)\n",
+                  d.FalseAlarmsPerMinute(), d.false_alarms[0], d.false_alarms[1], d.false_alarms[2],
+                  d.other_minutes, d.FalsePointsPerMinute(), d.false_alarms[3]);
     else
       std::printf("  -\n");
   }
@@ -189,7 +192,9 @@ nlohmann::json DatasetsJson(const eval::EvalReport& r) {
                           {"wave", d.false_alarms[0]},
                           {"nod", d.false_alarms[1]},
                           {"negate", d.false_alarms[2]},
-                          {"per_minute", Num(d.FalseAlarmsPerMinute())}};
+                          {"per_minute", Num(d.FalseAlarmsPerMinute())},
+                          {"point_at", d.false_alarms[3]},
+                          {"point_at_per_minute", Num(d.FalsePointsPerMinute())}};
     j[d.dataset] = dj;
   }
   return j;
@@ -200,14 +205,15 @@ nlohmann::json DatasetsJson(const eval::EvalReport& r) {
 nlohmann::json FalseAlarmSequencesJson(const eval::EvalReport& r) {
   nlohmann::json j = nlohmann::json::array();
   for (const eval::FalseAlarmRow& row : r.false_alarms)
-    if (row.count[0] + row.count[1] + row.count[2] > 0)
+    if (row.count[0] + row.count[1] + row.count[2] + row.count[3] > 0)
       j.push_back({{"dataset", row.dataset},
                    {"subject", row.subject},
                    {"sequence", row.sequence},
                    {"minutes", row.minutes},
                    {"wave", row.count[0]},
                    {"nod", row.count[1]},
-                   {"negate", row.count[2]}});
+                   {"negate", row.count[2]},
+                   {"point_at", row.count[3]}});
   return j;
 }
 

@@ -216,6 +216,14 @@ Grid PaperGrid() {
   g.point_hold_radius_m = {0.0f, 0.05f, 0.1f};
   g.point_gap_frames = {0, 5, 10};
   g.point_one_arm = {0, 1};
+  // The cues of a point made on purpose (gesture_params.h), each with 0 (off). The hand up from
+  // rest within 3 s or 6 s: long enough for a wave before the point, which passes by the side on
+  // its way down. The other hand within 0.25 m of its hip (hanging) or 0.35 m (bent a little).
+  // Round figures set beside what the prototype measured on all the recordings (docs/results.md,
+  // HuPBA's and the TestSequences' holds: 5-147 frames after a rest, the other hand 0.12-0.17 m
+  // from its hip), so the ranges are not held out; each fold's choice among them is.
+  g.point_from_rest_frames = {0, 90, 180};
+  g.point_other_rest_m = {0.0f, 0.25f, 0.35f};
   // Up to 30 degrees: head shakes swing the face yaw by 40-60 (HuPBA), and 20 was chosen at the
   // edge of a 1-20 range.
   g.swing_amplitude_deg = Range(2, 30, 2);
@@ -343,6 +351,10 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     g->point_gap_frames = ints();
   else if (name == "point_one_arm")
     g->point_one_arm = ints();
+  else if (name == "point_from_rest_frames")
+    g->point_from_rest_frames = ints();
+  else if (name == "point_other_rest_m")
+    g->point_other_rest_m = values;
   else if (name == "swing_amplitude_deg")
     g->swing_amplitude_deg = values;
   else if (name == "swing_min")
@@ -425,7 +437,8 @@ size_t GridSize(const Grid& g) {
          g.wave_other_hand_max.size() +
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size() *
              g.point_elevation_deg.size() * g.point_hold_radius_m.size() *
-             g.point_gap_frames.size() * g.point_one_arm.size();
+             g.point_gap_frames.size() * g.point_one_arm.size() +
+         g.point_from_rest_frames.size() * g.point_other_rest_m.size();
 }
 
 Summary MeanStd(const std::vector<double>& v) {
@@ -443,10 +456,10 @@ Summary MeanStd(const std::vector<double>& v) {
   return s;
 }
 
-std::array<int, 3> FalseAlarms(const PreparedSequence& s,
-                               const std::array<std::vector<Span>, kGestures>& detected) {
-  std::array<int, 3> n{};
-  for (int g = 0; g < 3; ++g)
+std::array<int, kGestures> FalseAlarms(const PreparedSequence& s,
+                                       const std::array<std::vector<Span>, kGestures>& detected) {
+  std::array<int, kGestures> n{};
+  for (int g = 0; g < kGestures; ++g)
     for (const Span& d : detected[g]) {
       const int mid = (d.begin + d.end) / 2;
       for (const Span& o : s.other_activity)
@@ -497,7 +510,7 @@ std::vector<DatasetSummary> ByDataset(const EvalReport& r) {
     for (const FalseAlarmRow& row : r.false_alarms)
       if (all || row.dataset == name) {
         d.other_minutes += row.minutes;
-        for (int g = 0; g < 3; ++g) d.false_alarms[g] += row.count[g];
+        for (int g = 0; g < kGestures; ++g) d.false_alarms[g] += row.count[g];
       }
     out.push_back(d);
   }
@@ -730,23 +743,36 @@ namespace {
 // on the people it was tuned on. It is not the default: on the four populations it raised negate
 // (0.72 -> 0.89) and lost nods (0.94 -> 0.69: the subtle nodder's 2 degrees are the edge of the
 // range, and their neighbours at 4 miss them).
+//
+// `count_other` (the point): the sequences that do not label the gesture but have other activity
+// count too, their cells holding only the false positives in that activity; and everything is
+// pooled into one F1, not averaged over datasets, so that a false point costs what a missed one
+// does (UTKinect and MSR Action3D label no pointing: as datasets of their own they would score
+// 0 or 1, and the average would trade every real point away for no false one).
 size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<PreparedSequence>& seqs,
               const std::string& left_out, int group_first, int gestures,
               const std::vector<size_t>& dims, bool plateau, const std::string& tie, int low_first,
-              const std::string& also_out = "") {
+              const std::string& also_out = "", bool count_other = false) {
   std::vector<std::string> datasets;
   std::vector<int> ds_of(seqs.size());
   for (size_t s = 0; s < seqs.size(); ++s) {
-    auto it = std::find(datasets.begin(), datasets.end(), seqs[s].dataset);
-    if (it == datasets.end()) it = datasets.insert(datasets.end(), seqs[s].dataset);
+    const std::string name = count_other ? std::string("all") : seqs[s].dataset;
+    auto it = std::find(datasets.begin(), datasets.end(), name);
+    if (it == datasets.end()) it = datasets.insert(datasets.end(), name);
     ds_of[s] = static_cast<int>(it - datasets.begin());
   }
   // The sequences that count (not left out, scoring one of the group's gestures), found once:
   // the loop below visits every configuration.
   std::vector<size_t> use;
+  std::vector<char> other_only(seqs.size(), 0);  // count_other: only its false positives count
   for (size_t s = 0; s < seqs.size(); ++s) {
     if (FoldOf(seqs[s]) == left_out || FoldOf(seqs[s]) == also_out) continue;
-    if (ScoresGroup(seqs[s], group_first, gestures)) use.push_back(s);
+    if (ScoresGroup(seqs[s], group_first, gestures)) {
+      use.push_back(s);
+    } else if (count_other && !seqs[s].other_activity.empty()) {
+      use.push_back(s);
+      other_only[s] = 1;
+    }
   }
   std::vector<double> f1s(t.size()), js(t.size());
   std::vector<std::array<Counts, 2>> pooled(datasets.size());
@@ -758,6 +784,10 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
     int jn = 0;
     for (size_t s : use) {
       for (int g = 0; g < gestures; ++g) {
+        if (other_only[s]) {
+          pooled[ds_of[s]][g] += t[c][s].c[g];
+          continue;
+        }
         if (seqs[s].unscored[group_first + g]) continue;
         pooled[ds_of[s]][g] += t[c][s].c[g];
         any[ds_of[s]][g] = true;
@@ -825,7 +855,7 @@ double SubjectF1(const std::vector<std::vector<Cell>>& t, const std::vector<Prep
 size_t ChooseNested(const std::vector<std::vector<Cell>>& t,
                     const std::vector<PreparedSequence>& seqs, const std::string& left_out,
                     int group_first, int gestures, const std::vector<size_t>& dims,
-                    const std::string& tie, int low_first) {
+                    const std::string& tie, int low_first, bool count_other = false) {
   std::vector<std::string> inner;  // the fold's subjects with one of the group's gestures labelled
   for (const auto& s : seqs)
     if (ScoresGroup(s, group_first, gestures) && FoldOf(s) != left_out &&
@@ -835,15 +865,15 @@ size_t ChooseNested(const std::vector<std::vector<Cell>>& t,
   for (int rule = 0; rule < 2; ++rule) {
     int n = 0;
     for (const auto& sub : inner) {
-      const size_t c =
-          Choose(t, seqs, left_out, group_first, gestures, dims, rule == 1, tie, low_first, sub);
+      const size_t c = Choose(t, seqs, left_out, group_first, gestures, dims, rule == 1, tie,
+                              low_first, sub, count_other);
       const double f1 = SubjectF1(t, seqs, c, sub, group_first, gestures);
       if (!std::isnan(f1)) score[rule] += f1, ++n;
     }
     if (n) score[rule] /= n;
   }
   return Choose(t, seqs, left_out, group_first, gestures, dims, score[1] > score[0] + 1e-12, tie,
-                low_first);
+                low_first, "", count_other);
 }
 
 }  // namespace
@@ -1049,10 +1079,13 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
                                      g.swing_dominance.size(), g.nod_swing_median.size()};
   const bool plateau = opt.select == "plateau";
   auto pick = [&](const std::vector<std::vector<Cell>>& t, const std::string& left_out,
-                  int group_first, int gestures, std::vector<size_t> d, int low_first = -1) {
+                  int group_first, int gestures, std::vector<size_t> d, int low_first = -1,
+                  bool count_other = false) {
     if (opt.select == "nested")
-      return ChooseNested(t, seqs, left_out, group_first, gestures, d, opt.tie, low_first);
-    return Choose(t, seqs, left_out, group_first, gestures, d, plateau, opt.tie, low_first);
+      return ChooseNested(t, seqs, left_out, group_first, gestures, d, opt.tie, low_first,
+                          count_other);
+    return Choose(t, seqs, left_out, group_first, gestures, d, plateau, opt.tie, low_first, "",
+                  count_other);
   };
   // A wave parameter chosen after the others, for the parameters chosen, on the fold's training
   // sequences: `values` tried in turn for the WaveSwingParams member `field`, the F1 deciding,
@@ -1094,6 +1127,44 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   // took 0.75, and the file trained on all found s10_e02's wave and a new one in an unlabelled
   // stretch of s09_e02 where both arms go up and down. Both arms raised from the sides over the
   // head is also an arm-raise exercise, which no recording here scores as other activity: dropped.)
+  // The cues of a point made on purpose (PointParams::from_rest_frames, other_rest_m) are chosen
+  // after the rest of the point's parameters, for them, on the fold's training sequences, and on
+  // a different score: the points found in the sequences that label them, and as false positives
+  // every point in the other activity of those that do not (UTKinect, MSR Action3D), pooled into
+  // one F1 (Choose's count_other: a false point costs what a missed one does). The thresholds of
+  // eq. 8 are tuned to find the labelled points; the cues to refuse the holds that are none. A
+  // full tie goes to the better Jaccard, then to the first (both off). Searched together with
+  // eq. 8's ranges (2026-12-22) the joint grid took 6 minutes, and the folds traded real points
+  // for fewer false ones by the thresholds (holds of 30 frames; point F1 0.93 -> 0.73, false
+  // points on UTKinect's other activity 13 -> 2.6 a minute).
+  auto choose_cues = [&](const std::string& left_out, GestureParams* p) {
+    std::vector<std::pair<int, float>> cues;
+    for (int fr : g.point_from_rest_frames)
+      for (float orest : g.point_other_rest_m) cues.push_back({fr, orest});
+    if (cues.empty()) return;
+    std::vector<std::vector<Cell>> t(cues.size(), std::vector<Cell>(seqs.size()));
+    for (size_t c = 0; c < cues.size(); ++c) {
+      GestureParams q = *p;
+      q.point.from_rest_frames = cues[c].first;
+      q.point.other_rest_m = cues[c].second;
+      for (size_t s = 0; s < seqs.size(); ++s) {
+        if (FoldOf(seqs[s]) == left_out) continue;
+        if (!seqs[s].unscored[3]) {
+          t[c][s] = Evaluate(frames[s], seqs[s], q, {3});
+        } else if (!seqs[s].other_activity.empty()) {
+          std::array<std::vector<Span>, kGestures> det;
+          RunPoint(frames[s], q, &det);
+          t[c][s].c[0].fp = FalseAlarms(seqs[s], det)[3];
+          t[c][s].j[0] = std::nan("");
+        }
+      }
+    }
+    const size_t c = Choose(t, seqs, left_out, 3, 1,
+                            {g.point_from_rest_frames.size(), g.point_other_rest_m.size()}, false,
+                            "jaccard", -1, "", /*count_other=*/true);
+    p->point.from_rest_frames = cues[c].first;
+    p->point.other_rest_m = cues[c].second;
+  };
   auto params_for = [&](const std::string& left_out) {
     GestureParams p = base;
     const WaveCfg& w =
@@ -1141,6 +1212,7 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
                              g.point_elevation_deg.size(), g.point_hold_radius_m.size(),
                              g.point_gap_frames.size(), g.point_one_arm.size()}))];
     set_point(pc, &p.point);
+    choose_cues(left_out, &p);
     return p;
   };
 
@@ -1169,7 +1241,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
         seqs, [&](const std::string& s) -> const GestureParams& { return *by_subject.at(s); });
   }
   out->configurations = wave.size() + hand.size() + face.size() + swings.size() +
-                        nod_swings.size() * nod_signals.size() + point.size();
+                        nod_swings.size() * nod_signals.size() + point.size() +
+                        g.point_from_rest_frames.size() * g.point_other_rest_m.size();
   out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return OkStatus();
 }

@@ -67,6 +67,9 @@ struct Grid {
   // PointParams' additions to eq. 8 (0: off): min_elevation_deg, hold_radius_m, gap_frames
   std::vector<float> point_elevation_deg, point_hold_radius_m;
   std::vector<int> point_gap_frames, point_one_arm;
+  // The cues of a point made on purpose (PointParams::from_rest_frames, other_rest_m; 0: off)
+  std::vector<int> point_from_rest_frames;
+  std::vector<float> point_other_rest_m;
   // face method "swings" (nod and negate chosen separately)
   std::vector<float> swing_amplitude_deg, swing_dominance;
   std::vector<std::string> nod_signal;  // HeadParams::signal values tried for the nod
@@ -100,12 +103,13 @@ struct Summary {
 };
 Summary MeanStd(const std::vector<double>& v);  // NaNs left out; sample std
 
-// False alarms: detections of wave, nod or negate whose middle frame lies in a stretch of other
-// activity (PreparedSequence::other_activity), per sequence.
+// False alarms: detections whose middle frame lies in a stretch of other activity
+// (PreparedSequence::other_activity), per sequence. Issue #12's false alarms are the waves, nods
+// and negates; the points are counted beside them (a false point sends the robot off).
 struct FalseAlarmRow {
   std::string dataset, subject, sequence;
-  double minutes = 0;          // of other activity (frames at 30 Hz)
-  std::array<int, 3> count{};  // wave, nod, negate
+  double minutes = 0;                  // of other activity (frames at 30 Hz)
+  std::array<int, kGestures> count{};  // wave, nod, negate, point_at
 };
 
 // A labelled gesture found in a stream: how long after its labelled start it was announced (the
@@ -129,7 +133,7 @@ struct DatasetSummary {
   int subjects = 0;
   std::array<Summary, kGestures> f1, jaccard;  // NaN mean: not labelled there
   double other_minutes = 0;
-  std::array<int, 3> false_alarms{};
+  std::array<int, kGestures> false_alarms{};  // wave, nod, negate, point_at
   std::array<double, kGestures> announced_median_s{std::nan(""), std::nan(""), std::nan(""),
                                                    std::nan("")};
   std::array<int, kGestures> announced_n{};
@@ -137,13 +141,16 @@ struct DatasetSummary {
     return other_minutes > 0 ? (false_alarms[0] + false_alarms[1] + false_alarms[2]) / other_minutes
                              : std::nan("");
   }
+  double FalsePointsPerMinute() const {
+    return other_minutes > 0 ? false_alarms[3] / other_minutes : std::nan("");
+  }
 };
 // The datasets in the order their subjects first appear (a subject's dataset is its prefix before
 // '/'), then "all" over every subject.
 std::vector<DatasetSummary> ByDataset(const EvalReport& r);
-// The false alarms of `s` (wave, nod, negate) among `detected`.
-std::array<int, 3> FalseAlarms(const PreparedSequence& s,
-                               const std::array<std::vector<Span>, kGestures>& detected);
+// The false alarms of `s` (wave, nod, negate, point_at) among `detected`.
+std::array<int, kGestures> FalseAlarms(const PreparedSequence& s,
+                                       const std::array<std::vector<Span>, kGestures>& detected);
 
 // What leave-one-subject-out leaves out with `s`: its fold, else its subject.
 inline const std::string& FoldOf(const PreparedSequence& s) {

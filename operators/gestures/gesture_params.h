@@ -83,10 +83,25 @@ struct PointParams {
   // - one_arm: a hold is not recognised while the other arm is in the pose too. A point is one
   //   arm's; both arms held out alike (stretching, "stop", HuPBA's other gestures) point at no
   //   one place. A hold already recognised is not taken back.
+  // - from_rest_frames: the pointing hand was at rest (within rest_m of its hip) at most this many
+  //   frames before the hold began. A point is a movement made for the robot: the arm comes up
+  //   from the side (or from a wave, which passes by the side on its way down) and holds. An arm
+  //   that arrives in eq. 8's pose from elsewhere (carrying, reaching, the follow-through of a
+  //   throw, a hand put out to sit down) did not set out to point.
+  // - other_rest_m: the hold is recognised only while the other hand rests within this distance
+  //   of its own hip (or is not tracked). Someone who points lets the other arm hang (HuPBA's
+  //   pointers: 0.12-0.17 m); carrying, pushing, pulling, picking up and sitting down keep both
+  //   hands busy. Stronger than one_arm, which only refuses both arms in the pose.
+  // - rest_m: what "at rest" is for both. A hanging arm puts the hand 0.1-0.2 m from the hip
+  //   joint (the Kinect hip is the top of the thigh; the wrist hangs about there), so 0.25 m
+  //   leaves room for a bent elbow or a hand on the thigh.
   float min_elevation_deg = 0.0f;
   float hold_radius_m = 0.0f;
   int gap_frames = 0;
   bool one_arm = false;
+  int from_rest_frames = 0;
+  float other_rest_m = 0.0f;
+  float rest_m = 0.25f;
 };
 
 struct GestureParams {

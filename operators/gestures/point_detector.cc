@@ -36,8 +36,10 @@ void PointDetector::Reset(Hold& h) const {
   std::vector<Sample> w = std::move(h.window);
   w.clear();
   if (p_.hold_radius_m > 0) w.reserve(static_cast<size_t>(std::max(p_.frames, 1)) + 1);
+  const int64_t rest = h.last_rest;  // the hand's history, not the hold's
   h = Hold{};
   h.window = std::move(w);
+  h.last_rest = rest;
 }
 
 bool PointDetector::Pose(const ArmInput& a, const Eigen::Vector3f& up) const {
@@ -56,7 +58,7 @@ bool PointDetector::Pose(const ArmInput& a, const Eigen::Vector3f& up) const {
 }
 
 void PointDetector::Step(Hold& h, Side side, const ArmInput& a, bool pose, bool other_pose,
-                         int64_t index, std::vector<Event>* out) {
+                         bool other_ok, int64_t index, std::vector<Event>* out) {
   // Frames a hold may miss in a row (lost tracking, or, once recognised, frames that break it).
   const int64_t tolerance =
       h.recognized ? std::max<int64_t>(kMaxLostFrames, p_.gap_frames) : kMaxLostFrames;
@@ -113,7 +115,13 @@ void PointDetector::Step(Hold& h, Side side, const ArmInput& a, bool pose, bool 
   }
   h.last = index;
   h.hand = a.hand;
-  if (!h.recognized && h.count >= p_.frames && !(p_.one_arm && other_pose)) {
+  // from_rest_frames: the hand rested at most that long before the hold began (a rest inside the
+  // hold, possible when T_d < rest_m, counts too). Checked on each frame from the F_p-th on, as
+  // other_ok is: a hold whose other hand is still coming down is recognised when it arrives.
+  const bool from_rest = p_.from_rest_frames <= 0 ||
+                         (h.last_rest >= 0 && h.begin - h.last_rest <= p_.from_rest_frames);
+  if (!h.recognized && h.count >= p_.frames && !(p_.one_arm && other_pose) && from_rest &&
+      other_ok) {
     h.recognized = true;
     out->push_back({Event::Type::kRecognized, side, h.begin, index});
   }
@@ -123,8 +131,16 @@ void PointDetector::Push(const FrameInput& f, std::vector<Event>* out) {
   const Eigen::Vector3f up = f.body_valid ? f.up : Eigen::Vector3f(0, 1, 0);
   const bool left = f.left.valid && Pose(f.left, up);
   const bool right = f.right.valid && Pose(f.right, up);
-  Step(left_, Side::kLeft, f.left, left, right, f.index, out);
-  Step(right_, Side::kRight, f.right, right, left, f.index, out);
+  // At rest: the hand within rest_m of its hip. NaN distances compare false: not at rest.
+  auto at_rest = [&](const ArmInput& a) { return a.valid && a.hip_hand < p_.rest_m; };
+  if (at_rest(f.left)) left_.last_rest = f.index;
+  if (at_rest(f.right)) right_.last_rest = f.index;
+  // other_rest_m: the other hand rests, or is not tracked (nothing seen against the point).
+  auto other_ok = [&](const ArmInput& o) {
+    return p_.other_rest_m <= 0 || !o.valid || o.hip_hand < p_.other_rest_m;
+  };
+  Step(left_, Side::kLeft, f.left, left, right, other_ok(f.right), f.index, out);
+  Step(right_, Side::kRight, f.right, right, left, other_ok(f.left), f.index, out);
 }
 
 void PointDetector::Flush(int64_t, std::vector<Event>* out) {

@@ -18,7 +18,9 @@ namespace deixis::gestures {
 // with its defaults the hand moves less than `max_hand_step_m` from one frame to the next; with
 // `hold_radius_m` it stays near the mean of the hold's last F_p frames, with `min_elevation_deg`
 // an arm raised from the side is far enough from the body, and with `gap_frames` a recognised
-// hold outlasts a few frames that break it, and with `one_arm` both arms held out are no point.
+// hold outlasts a few frames that break it, with `one_arm` both arms held out are no point, and
+// with `from_rest_frames` and `other_rest_m` a hold counts only as a point made on purpose (the
+// pointing hand came up from rest, the other hand rests).
 class PointDetector {
  public:
   struct Event {
@@ -41,9 +43,11 @@ class PointDetector {
     Eigen::Vector3f hand{0, 0, 0};
     bool recognized = false;
     std::vector<Sample> window;  // hold_radius_m: the hold's last F_p frames (capacity reserved)
+    int64_t last_rest = -1;      // the last frame this side's hand was at rest (rest_m)
   };
-  void Step(Hold& h, Side side, const ArmInput& a, bool pose, bool other_pose, int64_t index,
-            std::vector<Event>* out);
+  // other_ok: what from_rest_frames and other_rest_m ask of the other arm holds this frame.
+  void Step(Hold& h, Side side, const ArmInput& a, bool pose, bool other_pose, bool other_ok,
+            int64_t index, std::vector<Event>* out);
   static Eigen::Vector3f Mean(const std::vector<Sample>& w);
   static float Spread(const std::vector<Sample>& w);  // the largest distance from the mean
   bool Pose(const ArmInput& a, const Eigen::Vector3f& up) const;

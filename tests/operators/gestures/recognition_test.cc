@@ -293,6 +293,84 @@ TEST(PointDetector, OneArmOnlyTakesNoPointWhileBothArmsAreHeldOut) {
   }
 }
 
+// The arm busy (carrying, reaching: bent, away from the hip) or at rest by the side.
+gestures::ArmInput Busy(const gestures::ArmInput& a) {
+  gestures::ArmInput b = a;
+  b.hip_hand = 0.35f;
+  b.elbow_angle = 1.5f;
+  return b;
+}
+
+// A hold made on purpose sets out from the side; one that arrives from a busy arm (carrying,
+// picking up, a throw's follow-through) does not, unless the rest was recent enough.
+TEST(PointDetector, FromRestTakesOnlyAHoldThatSetOutFromTheSide) {
+  gestures::PointParams p;
+  p.frames = 10;
+  auto recognised = [&](int from_rest, int rest_frames, int busy_frames) {
+    p.from_rest_frames = from_rest;
+    gestures::PointDetector d(p);
+    std::vector<gestures::PointDetector::Event> ev;
+    int i = 0;
+    for (; i < rest_frames; ++i) d.Push(Pointing(i, false), &ev);  // hanging: 0.1 m from the hip
+    for (int k = 0; k < busy_frames; ++k, ++i) {
+      gestures::FrameInput f = Pointing(i, false);
+      f.right = Busy(f.right);
+      d.Push(f, &ev);
+    }
+    for (int k = 0; k < 30; ++k, ++i) d.Push(Pointing(i, true), &ev);
+    d.Flush(i, &ev);
+    return !ev.empty();
+  };
+  EXPECT_TRUE(recognised(0, 0, 40));    // off: eq. 8 takes it
+  EXPECT_FALSE(recognised(30, 0, 40));  // never at rest
+  EXPECT_TRUE(recognised(30, 10, 0));   // straight up from the side
+  EXPECT_TRUE(recognised(30, 10, 25));  // rested 26 frames before the hold
+  EXPECT_FALSE(recognised(30, 10, 40));
+  EXPECT_TRUE(recognised(60, 10, 40));
+}
+
+// While the other hand is busy (both hands on a box, pushing, sitting down) a hold is no point;
+// it is recognised when the other hand comes down, and an untracked other arm holds nothing up.
+TEST(PointDetector, OtherRestWaitsForTheOtherHandToHang) {
+  gestures::PointParams p;
+  p.frames = 10;
+  p.other_rest_m = 0.25f;
+  std::vector<gestures::PointDetector::Event> ev;
+  {
+    gestures::PointDetector d(p);
+    for (int i = 0; i < 60; ++i) {
+      gestures::FrameInput f = Pointing(i, true);
+      if (i < 30) f.left = Busy(f.left);
+      d.Push(f, &ev);
+    }
+  }
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev[0].type, gestures::PointDetector::Event::Type::kRecognized);
+  EXPECT_EQ(ev[0].begin, 0);
+  EXPECT_EQ(ev[0].end, 30);  // the first frame the left hand hangs
+  ev.clear();
+  {
+    gestures::PointDetector d(p);
+    for (int i = 0; i < 30; ++i) {
+      gestures::FrameInput f = Pointing(i, true);
+      f.left.valid = false;
+      d.Push(f, &ev);
+    }
+  }
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev[0].end, 9);
+  ev.clear();
+  {
+    gestures::PointDetector d(p);
+    for (int i = 0; i < 30; ++i) {
+      gestures::FrameInput f = Pointing(i, true);
+      f.left.hip_hand = std::nanf("");  // a broken distance is no rest
+      d.Push(f, &ev);
+    }
+  }
+  EXPECT_TRUE(ev.empty());
+}
+
 // ---- head swings ----
 
 std::vector<gestures::HeadSwings::Event> Swing(float amp_value, float amp_other, int period,
@@ -774,7 +852,8 @@ TEST_P(LosocvFolds, AFoldNeverSeesTheSubjectItScores) {
     return std::tuple(p.nod.swings.amplitude_deg, p.nod.swings.max_swing_frames,
                       p.nod.swings.dominance, p.negate.swings.amplitude_deg,
                       p.negate.swings.max_swing_frames, p.wave.swings.amplitude_m,
-                      p.wave.swings.min_height_m, p.point.min_hand_hip_m);
+                      p.wave.swings.min_height_m, p.point.min_hand_hip_m, p.point.from_rest_frames,
+                      p.point.other_rest_m);
   };
   int differs = 0;
   eval::TrainOptions alone = opt;
@@ -793,6 +872,79 @@ TEST_P(LosocvFolds, AFoldNeverSeesTheSubjectItScores) {
       << "every fold chose what all subjects choose: the check above compared nothing";
 }
 INSTANTIATE_TEST_SUITE_P(Select, LosocvFolds, ::testing::Values("best", "nested"));
+
+// A sequence of 180 frames: the right arm in `before` for 60, pointing for 60, in `before` again.
+eval::PreparedSequence PointSequence(const std::string& dataset, const std::string& subject,
+                                     bool busy_before, bool labelled) {
+  eval::PreparedSequence s;
+  s.dataset = dataset;
+  s.subject = dataset + "/" + subject;
+  s.name = subject;
+  s.frames = 180;
+  for (int i = 0; i < s.frames; ++i) {
+    const bool pose = i >= 60 && i < 120;
+    gestures::FrameInput f = Pointing(i, pose);
+    if (!pose && busy_before) f.right = Busy(f.right);
+    s.left.push_back(f.left);
+    s.right.push_back(f.right);
+  }
+  s.face.resize(s.frames);
+  s.head.assign(s.frames, {0, 0, 0});
+  s.body.resize(s.frames);
+  s.unscored = {false, true, true, !labelled};
+  if (labelled)
+    s.truth[3] = {{60, 119}};
+  else
+    s.other_activity = {{0, 179}};  // ingest: the labelled actions that are not waves
+  return s;
+}
+
+// A point in the other activity of a dataset that labels no pointing (UTKinect's carrying, MSR
+// Action3D's hammering) is a false positive when the cues of a point on purpose are chosen: here
+// they refuse it at no cost and are taken; with no such activity to train on they stay off.
+TEST(Losocv, FalsePointsInOtherActivityChooseTheCuesOfAPointOnPurpose) {
+  std::vector<eval::PreparedSequence> seqs = {
+      PointSequence("lab", "1", false, true), PointSequence("lab", "2", false, true),
+      PointSequence("other", "1", true, false), PointSequence("other", "2", true, false)};
+  eval::TrainOptions opt;
+  opt.face_method = "swings";
+  opt.wave_method = "swings";
+  for (const char* g :
+       {"T_d=0.3", "T_ea=2.4", "F_p=15", "point_elevation_deg=0", "point_hold_radius_m=0",
+        "point_gap_frames=0", "point_one_arm=0", "point_from_rest_frames=0:90:90",
+        "point_other_rest_m=0", "swing_amplitude_deg=10", "swing_max_frames=30",
+        "swing_dominance=1", "wave_amplitude_m=0.2", "wave_max_swing_frames=45"})
+    ASSERT_TRUE(eval::OverrideGrid(g, &opt.grid).ok()) << g;
+  eval::ModelSources models;
+  eval::TrainResult with_other;
+  ASSERT_TRUE(eval::Train(seqs, models, opt, &with_other).ok());
+  EXPECT_EQ(with_other.params.point.from_rest_frames, 90);
+  // Each fold chose without its subject, and still had the other dataset's second subject.
+  ASSERT_EQ(with_other.folds.size(), 4u);
+  for (const auto& f : with_other.folds)
+    EXPECT_EQ(f.params.point.from_rest_frames, 90) << f.left_out;
+  const auto by = eval::ByDataset(with_other.losocv);
+  ASSERT_EQ(by.size(), 3u);  // lab, other, all
+  EXPECT_EQ(by[1].dataset, "other");
+  EXPECT_EQ(by[1].false_alarms[3], 0);
+  EXPECT_EQ(by[0].f1[3].mean, 1.0);
+
+  seqs.resize(2);  // the labelled points alone: the cue gains nothing, the tie goes to off
+  eval::TrainResult alone;
+  ASSERT_TRUE(eval::Train(seqs, models, opt, &alone).ok());
+  EXPECT_EQ(alone.params.point.from_rest_frames, 0);
+
+  // And the count itself: with the cue off, each busy sequence's hold is one false point.
+  opt.grid.point_from_rest_frames = {0};
+  seqs = {PointSequence("lab", "1", false, true), PointSequence("lab", "2", false, true),
+          PointSequence("other", "1", true, false), PointSequence("other", "2", true, false)};
+  eval::TrainResult off;
+  ASSERT_TRUE(eval::Train(seqs, models, opt, &off).ok());
+  const auto by_off = eval::ByDataset(off.losocv);
+  ASSERT_EQ(by_off.size(), 3u);
+  EXPECT_EQ(by_off[1].false_alarms[3], 2);
+  EXPECT_NEAR(by_off[1].FalsePointsPerMinute(), 2 / (2 * 180 / 30.0 / 60.0), 1e-9);
+}
 
 // The TestSequences are seven recordings of three users who are not named: a fold that left out
 // one sequence would keep its user's other sequences. They are one fold, chosen without any of
