@@ -90,6 +90,7 @@ operators:
       answer_timeout_s: 8      # s from the end of the question; asked again once, then given up
       search_timeout_s: 10     # s; no candidates by then: "I cannot see anything there"
       approach_m: 0.6          # m; the base stops this far short of the pointed location
+      engaged_s: 30            # s after a wave or an exchange; a later point: "shall I look over there?"
     inputs:
       gestures: {topic: gestures, queue: 8, policy: keep_last}
       targets: {topic: pointing.target, queue: 4, policy: keep_last}

@@ -21,7 +21,10 @@ const graph::OptionsSpec<Options>& Spec() {
            .Double("approach_m", &Options::approach_m, 0.0, 3.0, "m",
                    "the base stops this far short of the pointed location")
            .Bool("acknowledge_unasked", &Options::acknowledge_unasked,
-                 "acknowledge a yes/no when nothing was asked");
+                 "acknowledge a yes/no when nothing was asked")
+           .Double("engaged_s", &Options::engaged_s, 0.0, 3600.0, "s",
+                   "a point later than this after a wave or an exchange is confirmed first "
+                   "('shall I look over there?'); 0: every point is acted on at once");
   return *s;
 }
 }  // namespace
@@ -50,6 +53,7 @@ dialogue::Params ToParams(const DialogueOp::Options& o) {
   d.approach_m = static_cast<float>(o.approach_m);
   d.search_timeout_ns = static_cast<int64_t>(o.search_timeout_s * 1e9);
   d.acknowledge_unasked = o.acknowledge_unasked;
+  d.engaged_ns = static_cast<int64_t>(o.engaged_s * 1e9);
   return d;
 }
 msg::Vec3 V(const Eigen::Vector3f& v) { return msg::Vec3(v.x(), v.y(), v.z()); }
@@ -123,7 +127,7 @@ Status DialogueOp::Process(graph::Context& ctx) {
   if (const msg::GestureEvent* g = ctx.Get(kGestures)) {
     switch (g->gesture()) {
       case msg::GestureKind::Wave:
-        Emit(ctx, d_.OnWave(), now);
+        Emit(ctx, d_.OnWave(now), now);
         break;
       case msg::GestureKind::Nod:
         Emit(ctx, d_.OnAnswer(true, now), now);
@@ -163,9 +167,9 @@ Status DialogueOp::Process(graph::Context& ctx) {
       Emit(ctx, {}, now);  // reschedules the answer timer
     }
     if (s->command_id() == show_id_ && s->state() == msg::RobotState::Completed)
-      Emit(ctx, d_.OnDelivered(), now);
+      Emit(ctx, d_.OnDelivered(now), now);
     if (s->command_id() == show_id_ && s->state() == msg::RobotState::Refused)
-      Emit(ctx, d_.OnDelivered(), now);
+      Emit(ctx, d_.OnDelivered(now), now);
   }
   return OkStatus();
 }

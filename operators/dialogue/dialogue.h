@@ -39,6 +39,7 @@ class DialogueOp final : public graph::Operator {
     double search_timeout_s = 10.0;
     double approach_m = 0.6;
     bool acknowledge_unasked = true;
+    double engaged_s = 0;
   };
   static graph::Contract GetContract();
 

@@ -28,6 +28,11 @@ const std::vector<Transition> kTransitions = {
     {State::kIdle, "wave", State::kIdle, "wave back, greet"},
     {State::kIdle, "point_at(target)", State::kSearching,
      "say 'let me see', drive towards the target"},
+    {State::kIdle, "point_at, not engaged", State::kAsking, "ask 'shall I look over there?'"},
+    {State::kAsking, "yes, to look there", State::kSearching,
+     "say 'let me see', drive towards the target"},
+    {State::kAsking, "no, to look there", State::kIdle, "say 'all right'"},
+    {State::kAsking, "timeout, not to look", State::kIdle, "nothing (the point was nobody's)"},
     {State::kSearching, "candidates: 0", State::kIdle, "say there is nothing there (NoObject)"},
     {State::kSearching, "candidates: 1", State::kDelivering,
      "get off, walk to it, show it (Chosen)"},
@@ -42,14 +47,17 @@ const std::vector<Transition> kTransitions = {
     {State::kDelivering, "done", State::kIdle, ""},
     {State::kIdle, "yes/no, not asked", State::kIdle, "acknowledge it"},
     {State::kSearching, "sensor restarted", State::kIdle, "say it lost sight of the user (GaveUp)"},
-    {State::kAsking, "sensor restarted", State::kIdle, "say it lost sight of the user (GaveUp)"},
+    {State::kAsking, "sensor restarted", State::kIdle,
+     "say it lost sight of the user (GaveUp, unless confirming a point)"},
 };
 
 Output Dialogue::OnSensorRestart() {
-  early_.reset();  // the old stream's
+  early_.reset();       // the old stream's
+  engaged_at_.reset();  // the person may be another
   if (state_ != State::kSearching && state_ != State::kAsking) return {};
   Output o;
-  o.decision = Decision{Decision::Outcome::kGaveUp};
+  const bool confirming = asking_ && asking_->kind == Question::Kind::kConfirm;
+  if (!confirming) o.decision = Decision{Decision::Outcome::kGaveUp};
   o.commands.push_back(
       {Command::Kind::kSay, "Sorry, I lost sight of you. Please show me again.", {}});
   state_ = State::kIdle;
@@ -59,7 +67,8 @@ Output Dialogue::OnSensorRestart() {
   return o;
 }
 
-Output Dialogue::OnWave() {
+Output Dialogue::OnWave(int64_t now_ns) {
+  engaged_at_ = now_ns;
   Output o;
   o.commands.push_back({Command::Kind::kWaveBack, "", {}});
   o.commands.push_back({Command::Kind::kSay, "Hello! Nice to see you.", {}});
@@ -70,12 +79,40 @@ Output Dialogue::OnPoint(const std::optional<Eigen::Vector3f>& target, const Eig
                          int64_t now_ns) {
   Output o;
   if (state_ != State::kIdle) return o;  // one request at a time
+  const bool engaged = Engaged(now_ns);
   if (!target) {
-    o.commands.push_back(
-        {Command::Kind::kSay, "Sorry, I could not tell where you are pointing.", {}});
+    if (engaged)  // else nobody may have been pointing: say nothing
+      o.commands.push_back(
+          {Command::Kind::kSay, "Sorry, I could not tell where you are pointing.", {}});
     return o;
   }
-  Eigen::Vector3f d = *target - robot;
+  if (!engaged) {
+    target_ = *target;
+    robot_ = robot;
+    return AskToLook(1, now_ns);
+  }
+  return Search(*target, robot, now_ns, false);
+}
+
+Output Dialogue::AskToLook(int attempt, int64_t now_ns) {
+  Question q{Question::Kind::kConfirm, -1, attempt, "Shall I look over there?", *target_};
+  Output o;
+  o.question = q;
+  o.commands.push_back(
+      {Command::Kind::kSay, attempt > 1 ? "Sorry, once more: " + q.text : q.text, {}});
+  asking_ = q;
+  asked_at_ = now_ns;
+  spoken_ = false;
+  state_ = State::kAsking;
+  return o;
+}
+
+// `any_age`: candidates kept while the point was being confirmed are the scene's as it is (the
+// robot has not moved), however long the answer took.
+Output Dialogue::Search(const Eigen::Vector3f& target, const Eigen::Vector3f& robot, int64_t now_ns,
+                        bool any_age) {
+  Output o;
+  Eigen::Vector3f d = target - robot;
   d.y() = 0;
   const float len = d.norm();
   const Eigen::Vector3f goal =
@@ -84,9 +121,9 @@ Output Dialogue::OnPoint(const std::optional<Eigen::Vector3f>& target, const Eig
   o.commands.push_back({Command::Kind::kDriveTo, "", goal});
   state_ = State::kSearching;
   searched_at_ = now_ns;
-  target_ = *target;
-  if (early_ && (early_->target - *target).norm() < kSameTargetM &&
-      now_ns - early_->at <= p_.search_timeout_ns) {
+  target_ = target;
+  if (early_ && (early_->target - target).norm() < kSameTargetM &&
+      (any_age || now_ns - early_->at <= p_.search_timeout_ns)) {
     const std::vector<Candidate> c = std::move(early_->candidates);
     early_.reset();
     Output then = OnCandidates(c, now_ns);
@@ -113,7 +150,9 @@ Output Dialogue::Choose(int c) {
 Output Dialogue::OnCandidates(const std::vector<Candidate>& c, int64_t now_ns,
                               const std::optional<Eigen::Vector3f>& searched) {
   Output o;
-  if (state_ == State::kIdle && searched) {
+  const bool confirming =
+      state_ == State::kAsking && asking_ && asking_->kind == Question::Kind::kConfirm;
+  if ((state_ == State::kIdle || confirming) && searched) {
     early_ = Early{*searched, c, now_ns};
     return o;
   }
@@ -125,6 +164,7 @@ Output Dialogue::OnCandidates(const std::vector<Candidate>& c, int64_t now_ns,
     o.decision = Decision{Decision::Outcome::kNoObject};
     o.commands.push_back({Command::Kind::kSay, "I do not see any object there.", {}});
     state_ = State::kIdle;
+    EndExchange(now_ns);
     return o;
   }
   if (c.size() == 1) return Choose(0);
@@ -174,6 +214,14 @@ Output Dialogue::OnAnswer(bool yes, int64_t now_ns) {
     return o;
   }
   if (state_ != State::kAsking || !asking_) return {};
+  if (asking_->kind == Question::Kind::kConfirm) {
+    asking_.reset();
+    if (yes) return Search(*target_, robot_, now_ns, true);
+    state_ = State::kIdle;
+    Output o;
+    o.commands.push_back({Command::Kind::kSay, "All right.", {}});
+    return o;
+  }
   const int c = asking_->candidate;
   if (yes) return Choose(c);
   alive_[c] = false;
@@ -196,21 +244,28 @@ Output Dialogue::OnTime(int64_t now_ns) {
     o.decision = Decision{Decision::Outcome::kNoObject};
     o.commands.push_back({Command::Kind::kSay, "Sorry, I cannot see anything there.", {}});
     state_ = State::kIdle;
+    EndExchange(now_ns);
     return o;
   }
   if (state_ != State::kAsking || !asking_ || now_ns < deadline_ns()) return {};
-  if (asking_->attempt < 2) return Ask(2, now_ns);
+  const bool confirming = asking_->kind == Question::Kind::kConfirm;
+  if (asking_->attempt < 2) return confirming ? AskToLook(2, now_ns) : Ask(2, now_ns);
+  state_ = State::kIdle;
+  asking_.reset();
+  if (confirming) return {};  // nobody answered: nobody was pointing at anything
   Output o;
   o.decision = Decision{Decision::Outcome::kGaveUp};
   o.commands.push_back(
       {Command::Kind::kSay, "Sorry, I did not understand. Let us try again later.", {}});
-  state_ = State::kIdle;
-  asking_.reset();
+  EndExchange(now_ns);
   return o;
 }
 
-Output Dialogue::OnDelivered() {
-  if (state_ == State::kDelivering) state_ = State::kIdle;
+Output Dialogue::OnDelivered(int64_t now_ns) {
+  if (state_ == State::kDelivering) {
+    state_ = State::kIdle;
+    EndExchange(now_ns);
+  }
   return {};
 }
 

@@ -4,6 +4,10 @@
 // States and transitions (deixis describe prints the same table from kTransitions):
 //  idle       --wave-->                 idle        wave back, greet
 //  idle       --point_at(target)-->     searching   "let me see", drive towards the target
+//  idle       --point_at, not engaged-> asking      "shall I look over there?" (engaged_ns)
+//  asking     --yes, to look there-->   searching   "let me see", drive towards the target
+//  asking     --no, to look there-->    idle        "all right"
+//  asking     --timeout, not to look--> idle        (nothing decided: the point was nobody's)
 //  searching  --candidates: 0-->        idle        "I see nothing there" (Decision NoObject)
 //  searching  --candidates: 1-->        delivering  get off, walk to it, show it (Decision Chosen)
 //  searching  --candidates: 2 or 3-->   asking      ask about one candidate
@@ -17,13 +21,22 @@
 //  delivering --done-->                 idle
 //  idle       --yes/no, not asked-->    idle        acknowledge ("Yes, understood.")
 //  searching  --sensor restarted-->     idle        "I lost sight of you" (Decision GaveUp)
-//  asking     --sensor restarted-->     idle        "I lost sight of you" (Decision GaveUp)
+//  asking     --sensor restarted-->     idle        "I lost sight of you" (GaveUp; not confirming)
 // A restarted sensor process (its streams begin again: the person, the scene, even the room may be
 // others) ends a search or a question: a yes or no from the new stream must not answer the old
 // question. A delivery under way goes on: the object was chosen and the robot knows where it is.
 // A question is "is it the biggest one?" when the largest silhouette (Candidate::size) exceeds
 // every other by `biggest_ratio`, otherwise about the position as the user sees it ("is it the one
 // on your right?": the user faces the sensor, so their right is the sensor's +x).
+//
+// Engaged (not in the paper, whose robot drives off at any point): the robot acts on a point at
+// once within `engaged_ns` of a wave it answered or of the end of the last exchange (an object
+// shown, nothing found, a question given up). A point made when nobody has the robot's attention
+// is first confirmed ("Shall I look over there?", answered by nod, shake or voice): a person who
+// carries, sits down or picks something up holds an arm out as a point does (docs/results.md:
+// 4.3 such points a minute of UTKinect's other activity with the shipped detector), and each
+// would otherwise send the robot across the room. A real point without a wave costs one nod.
+// `engaged_ns` 0: every point is acted on at once (the paper).
 #pragma once
 
 #include <Eigen/Core>
@@ -48,11 +61,11 @@ struct Candidate {
 using robot::Command;
 
 struct Question {
-  enum class Kind { kBiggest, kRelative } kind;
-  int candidate;  // index into the candidates
+  enum class Kind { kBiggest, kRelative, kConfirm } kind;
+  int candidate;  // index into the candidates (kConfirm: -1)
   int attempt;    // 1, then 2 when repeated after a timeout
   std::string text;
-  Eigen::Vector3f about{0, 0, 0};  // that candidate's centroid
+  Eigen::Vector3f about{0, 0, 0};  // that candidate's centroid (kConfirm: the pointed location)
 };
 
 struct Decision {
@@ -75,6 +88,7 @@ struct Params {
   float approach_m = 0.6f;          // the base stops this far short of the target
   bool acknowledge_unasked = true;  // a yes/no while idle is acknowledged (the paper's user test
                                     // timed the answer to nods and shakes made after the task)
+  int64_t engaged_ns = 0;  // a point later than this after a wave or an exchange is confirmed
 };
 
 struct Transition {
@@ -90,7 +104,7 @@ class Dialogue {
   explicit Dialogue(const Params& p) : p_(p) {}
   State state() const { return state_; }
 
-  Output OnWave();
+  Output OnWave(int64_t now_ns = 0);
   // A point_at with its floor target (nullopt: no target could be computed).
   Output OnPoint(const std::optional<Eigen::Vector3f>& target, const Eigen::Vector3f& robot,
                  int64_t now_ns = 0);
@@ -106,9 +120,9 @@ class Dialogue {
   // answer starts now. Until then the timeout waits (at most four times as long, for a robot that
   // never reports).
   void OnQuestionSpoken(int64_t now_ns);
-  Output OnTime(int64_t now_ns);  // handles the answer timeout
-  Output OnDelivered();           // the robot has shown the object
-  Output OnSensorRestart();       // the sensor side's streams began again
+  Output OnTime(int64_t now_ns);           // handles the answer timeout
+  Output OnDelivered(int64_t now_ns = 0);  // the robot has shown the object
+  Output OnSensorRestart();                // the sensor side's streams began again
   int64_t deadline_ns() const {
     if (state_ == State::kSearching) return searched_at_ + p_.search_timeout_ns;
     if (state_ != State::kAsking) return -1;
@@ -117,7 +131,14 @@ class Dialogue {
 
  private:
   Output Ask(int attempt, int64_t now_ns);
+  Output AskToLook(int attempt, int64_t now_ns);
+  Output Search(const Eigen::Vector3f& target, const Eigen::Vector3f& robot, int64_t now_ns,
+                bool any_age);
   Output Choose(int candidate);
+  void EndExchange(int64_t now_ns) { engaged_at_ = now_ns; }
+  bool Engaged(int64_t now_ns) const {
+    return p_.engaged_ns <= 0 || (engaged_at_ && now_ns - *engaged_at_ <= p_.engaged_ns);
+  }
   State state_ = State::kIdle;
   Params p_;
   std::vector<Candidate> cand_;
@@ -125,7 +146,9 @@ class Dialogue {
   std::optional<Question> asking_;
   int64_t asked_at_ = 0, searched_at_ = 0;
   bool spoken_ = false;
-  std::optional<Eigen::Vector3f> target_;  // of the search under way
+  std::optional<Eigen::Vector3f> target_;  // of the search under way, or of the point confirmed
+  Eigen::Vector3f robot_{0, 0, 0};         // where the robot was when the point came
+  std::optional<int64_t> engaged_at_;      // the last wave answered, or the end of an exchange
   struct Early {
     Eigen::Vector3f target;
     std::vector<Candidate> candidates;

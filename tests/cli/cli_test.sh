@@ -51,6 +51,17 @@ if [ -d "$src/../shared/data/hr2i_hupba" ]; then
   check "its timeline says what the user did" 'grep -q "user PointAt with the right arm" "$tmp/fast"'
   check "and the ground truth is written beside the run" 'grep -q "\"meant_object\": 2" "$src/out/ground_truth.json"'
 
+  # A point with no wave before it: the robot asks first, the user's nod sends it off.
+  sed -e '/do: wave/d' -e 's/at_s: 5.0, do: point/at_s: 2.0, do: point/' \
+    "$src/profiles/scenarios/default.yaml" >"$tmp/nowave.yaml"
+  printf 'extends: %s/profiles/sim.yaml\noperators:\n  ingest:\n    params: {scenario: %s, truth: %s}\n' \
+    "$src" "$tmp/nowave.yaml" "$tmp/nowave_truth.json" >"$tmp/nowave_profile.yaml"
+  "$deixis" run "$tmp/nowave_profile.yaml" --fast >"$tmp/nowave.txt"; rc=$?
+  check "a point nobody announced with a wave is confirmed first" \
+    '[ $rc -eq 0 ] && ! grep -q "user Wave" "$tmp/nowave.txt" && grep -q "robot: Say \"Shall I look over there?\"" "$tmp/nowave.txt"'
+  check "and after the nod that answers it the robot drives there and shows the object" \
+    'awk "/Shall I look over there/{q=1} q && /robot: DriveTo to/{d=1} d && /decision: Chosen/{c=1} END{exit !c}" "$tmp/nowave.txt" && grep -q "object    the right one shown" "$tmp/nowave.txt"'
+
   "$deixis" simulate --users 4 --seed 9 --out "$tmp/simu" --json "$tmp/simu.json" >"$tmp/simu.txt"; rc=$?
   check "simulate exits 0" '[ $rc -eq 0 ]'
   check "simulate prints Table 2 and Table 3" 'grep -q "^Table 2" "$tmp/simu.txt" && grep -q "^Table 3" "$tmp/simu.txt"'

@@ -37,6 +37,11 @@ operators:
     params: {microphone: ""}   # no sound server here (live_microphone tests that path)
   actuation:
     params: {ros2_domain: $ros2_domain}
+  # HuPBA's users point before they wave (the recordings are of gestures, not of an exchange): the
+  # dialogue would confirm the point first and take the head shake after it for its no. This test
+  # is of the live path, so every point is acted on at once (the paper's dialogue).
+  dialogue:
+    params: {engaged_s: 0}
 transport: {domain: $domain, system: $system, shared_memory: false}
 YAML
 "$base" --domain "$ros2_domain" --out "$work/base.json" &

@@ -239,5 +239,110 @@ TEST(Dialogue, AQuestionSaysWhereItsCandidateIs) {
   EXPECT_FLOAT_EQ(o.question->about.x(), 0.2f);  // the one on the user's right: sensor's +x
 }
 
+// ---- engaged: a point nobody announced is confirmed first ----
+
+constexpr int64_t kS = 1'000'000'000;
+
+Params Engaged() {
+  Params p;
+  p.engaged_ns = 30 * kS;
+  return p;
+}
+
+bool Drives(const Output& o) {
+  for (const auto& c : o.commands)
+    if (c.kind == Command::Kind::kDriveTo) return true;
+  return false;
+}
+
+TEST(Dialogue, APointSoonAfterAWaveIsActedOnAtOnceALaterOneIsConfirmedFirst) {
+  Dialogue d(Engaged());
+  d.OnWave(100 * kS);
+  Output o = d.OnPoint(kTarget, kRobot, 129 * kS);
+  EXPECT_TRUE(Drives(o));
+  EXPECT_EQ(d.state(), State::kSearching);
+
+  Dialogue late(Engaged());
+  late.OnWave(100 * kS);
+  o = late.OnPoint(kTarget, kRobot, 131 * kS);
+  EXPECT_FALSE(Drives(o));
+  ASSERT_TRUE(o.question);
+  EXPECT_EQ(o.question->kind, Question::Kind::kConfirm);
+  EXPECT_EQ(o.question->candidate, -1);
+  EXPECT_TRUE(o.question->about.isApprox(kTarget));
+  EXPECT_EQ(late.state(), State::kAsking);
+  ASSERT_FALSE(o.commands.empty());
+  EXPECT_EQ(o.commands.back().text, "Shall I look over there?");
+
+  Dialogue never(Engaged());  // no wave at all
+  EXPECT_TRUE(never.OnPoint(kTarget, kRobot, 5 * kS).question);
+
+  Dialogue paper({});  // engaged_ns 0: the paper's robot drives off at any point
+  EXPECT_TRUE(Drives(paper.OnPoint(kTarget, kRobot, 5 * kS)));
+}
+
+TEST(Dialogue, AYesToLookThereSearchesWithTheCandidatesSeenMeanwhile) {
+  Dialogue d(Engaged());
+  d.OnPoint(kTarget, kRobot, 5 * kS);
+  // The segmenter looked while the robot asked; the answer took longer than a search's timeout.
+  EXPECT_FALSE(d.OnCandidates({C(0, 0.01f)}, 6 * kS, kTarget).decision);
+  d.OnQuestionSpoken(7 * kS);
+  Output o = d.OnAnswer(true, 20 * kS);
+  EXPECT_TRUE(Drives(o));
+  std::vector<Candidate> c = {C(0, 0.01f)};
+  EXPECT_TRUE(Shows(o, 0, c));
+  EXPECT_EQ(d.state(), State::kDelivering);
+  // The exchange over, the person is engaged: the next point is acted on at once.
+  d.OnDelivered(40 * kS);
+  EXPECT_TRUE(Drives(d.OnPoint(kTarget, kRobot, 60 * kS)));
+}
+
+TEST(Dialogue, ANoOrNoAnswerToLookThereGoesBackToIdleWithoutADecision) {
+  Dialogue no(Engaged());
+  no.OnPoint(kTarget, kRobot, 5 * kS);
+  Output o = no.OnAnswer(false, 8 * kS);
+  EXPECT_FALSE(Drives(o));
+  EXPECT_FALSE(o.decision);
+  EXPECT_EQ(no.state(), State::kIdle);
+  ASSERT_EQ(o.commands.size(), 1u);
+  EXPECT_EQ(o.commands[0].text, "All right.");
+
+  Dialogue silent(Engaged());
+  silent.OnPoint(kTarget, kRobot, 5 * kS);
+  silent.OnQuestionSpoken(6 * kS);
+  o = silent.OnTime(6 * kS + Params{}.answer_timeout_ns);
+  ASSERT_TRUE(o.question);  // asked once more
+  EXPECT_EQ(o.question->kind, Question::Kind::kConfirm);
+  EXPECT_EQ(o.question->attempt, 2);
+  silent.OnQuestionSpoken(15 * kS);
+  o = silent.OnTime(15 * kS + Params{}.answer_timeout_ns);
+  EXPECT_FALSE(o.decision);
+  EXPECT_TRUE(o.commands.empty());
+  EXPECT_EQ(silent.state(), State::kIdle);
+
+  // A point without a floor target while nobody is engaged says nothing either.
+  Dialogue quiet(Engaged());
+  EXPECT_TRUE(quiet.OnPoint(std::nullopt, kRobot, 5 * kS).commands.empty());
+  EXPECT_EQ(quiet.state(), State::kIdle);
+}
+
+TEST(Dialogue, AnEndedExchangeEngagesASensorRestartDoesNot) {
+  Dialogue d(Engaged());
+  d.OnWave(0);
+  d.OnPoint(kTarget, kRobot, 10 * kS);
+  d.OnCandidates({}, 12 * kS);  // nothing there: the exchange ends at 12 s
+  EXPECT_EQ(d.state(), State::kIdle);
+  EXPECT_TRUE(Drives(d.OnPoint(kTarget, kRobot, 41 * kS)));  // 29 s after it
+
+  Dialogue r(Engaged());
+  r.OnWave(0);
+  r.OnSensorRestart();
+  EXPECT_FALSE(Drives(r.OnPoint(kTarget, kRobot, 1 * kS)));
+  // A restart while confirming is no given-up exchange.
+  Output o = r.OnSensorRestart();
+  EXPECT_FALSE(o.decision);
+  EXPECT_EQ(r.state(), State::kIdle);
+}
+
 }  // namespace
 }  // namespace deixis::dialogue
