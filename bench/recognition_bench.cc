@@ -169,13 +169,18 @@ void BM_ShippedBank(benchmark::State& state) {
 BENCHMARK(BM_ShippedBank);
 
 // WavingStream with the left arm held out towards the floor for 90 frames in every 180, the hand
-// still within a few millimetres.
+// still within a few millimetres, as a point made on purpose is (PointParams' cues): the left hand
+// rests by its hip in between, and the right hand rests while the left points.
 std::vector<gestures::FrameInput> PointingStream(size_t n) {
   std::vector<gestures::FrameInput> s = WavingStream(n);
   std::mt19937 rng(9);
   std::normal_distribution<float> noise(0, 0.003f);
   for (size_t i = 0; i < n; ++i) {
-    if (i % 180 >= 90) continue;
+    if (i % 180 >= 90) {
+      s[i].left.hip_hand = 0.15f;
+      continue;
+    }
+    s[i].right.hip_hand = 0.15f;
     auto& a = s[i].left;
     a.elbow = {-0.45f, 0.25f, 2.25f};
     a.hand = {-0.65f + noise(rng), 0.05f + noise(rng), 2.0f + noise(rng)};
@@ -213,6 +218,10 @@ void BM_ShippedRecognisers(benchmark::State& state) {
     benchmark::DoNotOptimize(points.data());
     i = (i + 1) % stream.size();
   }
+  // A pass over the whole stream holds 22 points: none recognised, the figure would time a
+  // detector that never gets past its cues.
+  if (state.iterations() >= static_cast<benchmark::IterationCount>(stream.size()) && pointed == 0)
+    state.SkipWithError("no point recognised in a whole pass over the stream");
   state.counters["detections"] = static_cast<double>(detections);
   state.counters["point_events"] = static_cast<double>(pointed);  // > 0: the holds were seen
   state.counters["core_share_at_30Hz"] = benchmark::Counter(
