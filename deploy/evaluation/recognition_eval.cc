@@ -784,12 +784,9 @@ size_t Choose(const std::vector<std::vector<Cell>>& t, const std::vector<Prepare
     int jn = 0;
     for (size_t s : use) {
       for (int g = 0; g < gestures; ++g) {
-        if (other_only[s]) {
-          pooled[ds_of[s]][g] += t[c][s].c[g];
-          continue;
-        }
-        if (seqs[s].unscored[group_first + g]) continue;
+        if (!other_only[s] && seqs[s].unscored[group_first + g]) continue;
         pooled[ds_of[s]][g] += t[c][s].c[g];
+        if (other_only[s]) continue;  // false positives alone: no F1 of their own, no Jaccard
         any[ds_of[s]][g] = true;
         if (!std::isnan(t[c][s].j[g])) {
           jsum += t[c][s].j[g];

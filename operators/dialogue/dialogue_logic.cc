@@ -56,8 +56,7 @@ Output Dialogue::OnSensorRestart() {
   engaged_at_.reset();  // the person may be another
   if (state_ != State::kSearching && state_ != State::kAsking) return {};
   Output o;
-  const bool confirming = asking_ && asking_->kind == Question::Kind::kConfirm;
-  if (!confirming) o.decision = Decision{Decision::Outcome::kGaveUp};
+  if (!Confirming()) o.decision = Decision{Decision::Outcome::kGaveUp};
   o.commands.push_back(
       {Command::Kind::kSay, "Sorry, I lost sight of you. Please show me again.", {}});
   state_ = State::kIdle;
@@ -95,11 +94,14 @@ Output Dialogue::OnPoint(const std::optional<Eigen::Vector3f>& target, const Eig
 }
 
 Output Dialogue::AskToLook(int attempt, int64_t now_ns) {
-  Question q{Question::Kind::kConfirm, -1, attempt, "Shall I look over there?", *target_};
+  return Put({Question::Kind::kConfirm, -1, attempt, "Shall I look over there?", *target_}, now_ns);
+}
+
+Output Dialogue::Put(const Question& q, int64_t now_ns) {
   Output o;
   o.question = q;
   o.commands.push_back(
-      {Command::Kind::kSay, attempt > 1 ? "Sorry, once more: " + q.text : q.text, {}});
+      {Command::Kind::kSay, q.attempt > 1 ? "Sorry, once more: " + q.text : q.text, {}});
   asking_ = q;
   asked_at_ = now_ns;
   spoken_ = false;
@@ -150,9 +152,7 @@ Output Dialogue::Choose(int c) {
 Output Dialogue::OnCandidates(const std::vector<Candidate>& c, int64_t now_ns,
                               const std::optional<Eigen::Vector3f>& searched) {
   Output o;
-  const bool confirming =
-      state_ == State::kAsking && asking_ && asking_->kind == Question::Kind::kConfirm;
-  if ((state_ == State::kIdle || confirming) && searched) {
+  if ((state_ == State::kIdle || Confirming()) && searched) {
     early_ = Early{*searched, c, now_ns};
     return o;
   }
@@ -196,15 +196,7 @@ Output Dialogue::Ask(int attempt, int64_t now_ns) {
     }
   }
   q.about = cand_[q.candidate].centroid;
-  Output o;
-  o.question = q;
-  o.commands.push_back(
-      {Command::Kind::kSay, attempt > 1 ? "Sorry, once more: " + q.text : q.text, {}});
-  asking_ = q;
-  asked_at_ = now_ns;
-  spoken_ = false;
-  state_ = State::kAsking;
-  return o;
+  return Put(q, now_ns);
 }
 
 Output Dialogue::OnAnswer(bool yes, int64_t now_ns) {
@@ -214,7 +206,7 @@ Output Dialogue::OnAnswer(bool yes, int64_t now_ns) {
     return o;
   }
   if (state_ != State::kAsking || !asking_) return {};
-  if (asking_->kind == Question::Kind::kConfirm) {
+  if (Confirming()) {
     asking_.reset();
     if (yes) return Search(*target_, robot_, now_ns, true);
     state_ = State::kIdle;
@@ -248,7 +240,7 @@ Output Dialogue::OnTime(int64_t now_ns) {
     return o;
   }
   if (state_ != State::kAsking || !asking_ || now_ns < deadline_ns()) return {};
-  const bool confirming = asking_->kind == Question::Kind::kConfirm;
+  const bool confirming = Confirming();
   if (asking_->attempt < 2) return confirming ? AskToLook(2, now_ns) : Ask(2, now_ns);
   state_ = State::kIdle;
   asking_.reset();

@@ -132,6 +132,10 @@ class Dialogue {
  private:
   Output Ask(int attempt, int64_t now_ns);
   Output AskToLook(int attempt, int64_t now_ns);
+  Output Put(const Question& q, int64_t now_ns);  // says it, and waits for the answer
+  bool Confirming() const {
+    return state_ == State::kAsking && asking_ && asking_->kind == Question::Kind::kConfirm;
+  }
   Output Search(const Eigen::Vector3f& target, const Eigen::Vector3f& robot, int64_t now_ns,
                 bool any_age);
   Output Choose(int candidate);
