@@ -102,6 +102,8 @@ nlohmann::json ParamsJson(const gestures::GestureParams& p) {
             {"one_arm", p.point.one_arm},
             {"from_rest_frames", p.point.from_rest_frames},
             {"other_rest_m", p.point.other_rest_m},
+            {"still_m", p.point.still_m},
+            {"still_frames", p.point.still_frames},
             {"rest_m", p.point.rest_m}}}};
 }
 

@@ -224,6 +224,12 @@ Grid PaperGrid() {
   // from its hip), so the ranges are not held out; each fold's choice among them is.
   g.point_from_rest_frames = {0, 90, 180};
   g.point_other_rest_m = {0.0f, 0.25f, 0.35f};
+  // The body still before the point (gesture_params.h): off, or the shoulders' midpoint within
+  // 0.1 m or 0.2 m over 2 s. Round figures set beside a measurement on all the recordings
+  // (2026-12-22: HuPBA's and the TestSequences' pointers moved at most 0.084 m over the 2 s before
+  // the hold, UTKinect's false points 0.35 m median), so again not held out; each fold's choice is.
+  g.point_still_m = {0.0f, 0.1f, 0.2f};
+  g.point_still_frames = {60};
   // Up to 30 degrees: head shakes swing the face yaw by 40-60 (HuPBA), and 20 was chosen at the
   // edge of a 1-20 range.
   g.swing_amplitude_deg = Range(2, 30, 2);
@@ -355,6 +361,10 @@ Status OverrideGrid(const std::string& spec, Grid* g) {
     g->point_from_rest_frames = ints();
   else if (name == "point_other_rest_m")
     g->point_other_rest_m = values;
+  else if (name == "point_still_m")
+    g->point_still_m = values;
+  else if (name == "point_still_frames")
+    g->point_still_frames = ints();
   else if (name == "swing_amplitude_deg")
     g->swing_amplitude_deg = values;
   else if (name == "swing_min")
@@ -438,7 +448,8 @@ size_t GridSize(const Grid& g) {
          g.min_hand_hip_m.size() * g.min_elbow_rad.size() * g.point_frames.size() *
              g.point_elevation_deg.size() * g.point_hold_radius_m.size() *
              g.point_gap_frames.size() * g.point_one_arm.size() +
-         g.point_from_rest_frames.size() * g.point_other_rest_m.size();
+         g.point_from_rest_frames.size() * g.point_other_rest_m.size() * g.point_still_m.size() *
+             g.point_still_frames.size();
 }
 
 Summary MeanStd(const std::vector<double>& v) {
@@ -1135,15 +1146,27 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   // for fewer false ones by the thresholds (holds of 30 frames; point F1 0.93 -> 0.73, false
   // points on UTKinect's other activity 13 -> 2.6 a minute).
   auto choose_cues = [&](const std::string& left_out, GestureParams* p) {
-    std::vector<std::pair<int, float>> cues;
+    struct Cue {
+      int from_rest;
+      float other_rest, still_m;
+      int still_frames;
+    };
+    std::vector<Cue> cues;
     for (int fr : g.point_from_rest_frames)
-      for (float orest : g.point_other_rest_m) cues.push_back({fr, orest});
+      for (float orest : g.point_other_rest_m)
+        for (float still : g.point_still_m)
+          for (int sf : g.point_still_frames) cues.push_back({fr, orest, still, sf});
     if (cues.empty()) return;
+    auto set = [](const Cue& c, GestureParams* q) {
+      q->point.from_rest_frames = c.from_rest;
+      q->point.other_rest_m = c.other_rest;
+      q->point.still_m = c.still_m;
+      q->point.still_frames = c.still_frames;
+    };
     std::vector<std::vector<Cell>> t(cues.size(), std::vector<Cell>(seqs.size()));
     for (size_t c = 0; c < cues.size(); ++c) {
       GestureParams q = *p;
-      q.point.from_rest_frames = cues[c].first;
-      q.point.other_rest_m = cues[c].second;
+      set(cues[c], &q);
       for (size_t s = 0; s < seqs.size(); ++s) {
         if (FoldOf(seqs[s]) == left_out) continue;
         if (!seqs[s].unscored[3]) {
@@ -1157,10 +1180,10 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
       }
     }
     const size_t c = Choose(t, seqs, left_out, 3, 1,
-                            {g.point_from_rest_frames.size(), g.point_other_rest_m.size()}, false,
-                            "jaccard", -1, "", /*count_other=*/true);
-    p->point.from_rest_frames = cues[c].first;
-    p->point.other_rest_m = cues[c].second;
+                            {g.point_from_rest_frames.size(), g.point_other_rest_m.size(),
+                             g.point_still_m.size(), g.point_still_frames.size()},
+                            false, "jaccard", -1, "", /*count_other=*/true);
+    set(cues[c], p);
   };
   auto params_for = [&](const std::string& left_out) {
     GestureParams p = base;
@@ -1239,7 +1262,8 @@ Status Train(const std::vector<PreparedSequence>& seqs, const ModelSources& mode
   }
   out->configurations = wave.size() + hand.size() + face.size() + swings.size() +
                         nod_swings.size() * nod_signals.size() + point.size() +
-                        g.point_from_rest_frames.size() * g.point_other_rest_m.size();
+                        g.point_from_rest_frames.size() * g.point_other_rest_m.size() *
+                            g.point_still_m.size() * g.point_still_frames.size();
   out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return OkStatus();
 }

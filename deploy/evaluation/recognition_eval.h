@@ -67,9 +67,10 @@ struct Grid {
   // PointParams' additions to eq. 8 (0: off): min_elevation_deg, hold_radius_m, gap_frames
   std::vector<float> point_elevation_deg, point_hold_radius_m;
   std::vector<int> point_gap_frames, point_one_arm;
-  // The cues of a point made on purpose (PointParams::from_rest_frames, other_rest_m; 0: off)
-  std::vector<int> point_from_rest_frames;
-  std::vector<float> point_other_rest_m;
+  // The cues of a point made on purpose (PointParams::from_rest_frames, other_rest_m, still_m;
+  // 0: off; still_frames goes with still_m)
+  std::vector<int> point_from_rest_frames, point_still_frames;
+  std::vector<float> point_other_rest_m, point_still_m;
   // face method "swings" (nod and negate chosen separately)
   std::vector<float> swing_amplitude_deg, swing_dominance;
   std::vector<std::string> nod_signal;  // HeadParams::signal values tried for the nod

@@ -221,16 +221,20 @@ Status ReadGestureParams(const std::string& path, GestureParams* out) {
     if (pt["from_rest_frames"]) p.point.from_rest_frames = pt["from_rest_frames"].as<int>();
     if (pt["other_rest_m"]) p.point.other_rest_m = pt["other_rest_m"].as<float>();
     if (pt["rest_m"]) p.point.rest_m = pt["rest_m"].as<float>();
+    if (pt["still_m"]) p.point.still_m = pt["still_m"].as<float>();
+    if (pt["still_frames"]) p.point.still_frames = pt["still_frames"].as<int>();
     if (!(p.point.min_elevation_deg >= 0 && p.point.min_elevation_deg <= 180) ||
         !(p.point.hold_radius_m >= 0 && p.point.hold_radius_m <= 1) || p.point.gap_frames < 0 ||
         p.point.gap_frames > 300 || !std::isfinite(p.point.max_rise_deg) ||
         p.point.from_rest_frames < 0 || p.point.from_rest_frames > 3000 ||
         !(p.point.other_rest_m >= 0 && p.point.other_rest_m <= 2) ||
-        !(p.point.rest_m >= 0 && p.point.rest_m <= 2))
+        !(p.point.rest_m >= 0 && p.point.rest_m <= 2) ||
+        !(p.point.still_m >= 0 && p.point.still_m <= 2) || p.point.still_frames < 1 ||
+        p.point.still_frames > 3000)
       return InvalidArgument(fmt::format(
           "{}: point: min_elevation_deg in [0, 180], hold_radius_m in [0, 1] (m), gap_frames in "
-          "[0, 300], max_rise_deg finite, from_rest_frames in [0, 3000], other_rest_m and rest_m "
-          "in [0, 2] (m)",
+          "[0, 300], max_rise_deg finite, from_rest_frames in [0, 3000], other_rest_m, rest_m and "
+          "still_m in [0, 2] (m), still_frames in [1, 3000]",
           path));
     if (root["max_gap_frames"]) p.max_gap_frames = root["max_gap_frames"].as<int>();
     if (root["merge_gap_frames"]) p.merge_gap_frames = root["merge_gap_frames"].as<int>();
@@ -347,6 +351,8 @@ Status WriteGestureParams(const std::string& path, const GestureParams& p) {
   e << YAML::Key << "from_rest_frames" << YAML::Value << p.point.from_rest_frames;
   e << YAML::Key << "other_rest_m" << YAML::Value << p.point.other_rest_m;
   e << YAML::Key << "rest_m" << YAML::Value << p.point.rest_m;
+  e << YAML::Key << "still_m" << YAML::Value << p.point.still_m;
+  e << YAML::Key << "still_frames" << YAML::Value << p.point.still_frames;
   e << YAML::Key << "max_hand_step_m" << YAML::Value << p.point.max_hand_step_m << YAML::EndMap;
   e << YAML::EndMap;
   std::ofstream f(path);

@@ -92,6 +92,14 @@ struct PointParams {
   //   of its own hip (or is not tracked). Someone who points lets the other arm hang (HuPBA's
   //   pointers: 0.12-0.17 m); carrying, pushing, pulling, picking up and sitting down keep both
   //   hands busy. Stronger than one_arm, which only refuses both arms in the pose.
+  // - still_m: the hold is recognised only once the body has stood still: the midpoint of the
+  //   shoulders moved at most this far across the floor (the sensor's x and z) over the last
+  //   still_frames frames, the hold's included. People stand still to point, and carrying,
+  //   walking, sitting down, standing up and picking up move the whole body (UTKinect's false
+  //   points: 0.35 m median over the 2 s before the hold; HuPBA's and the TestSequences'
+  //   pointers at most 0.084 m, median 0.015). A person who walks up and points is recognised
+  //   once still_frames have passed since they stopped, if they still hold the point. Frames
+  //   without both shoulders tracked give no sample (none at all: nothing seen against it).
   // - rest_m: what "at rest" is for both. A hanging arm puts the hand 0.1-0.2 m from the hip
   //   joint (the Kinect hip is the top of the thigh; the wrist hangs about there), so 0.25 m
   //   leaves room for a bent elbow or a hand on the thigh.
@@ -101,6 +109,8 @@ struct PointParams {
   bool one_arm = false;
   int from_rest_frames = 0;
   float other_rest_m = 0.0f;
+  float still_m = 0.0f;
+  int still_frames = 60;  // 2 s at the 30 Hz the readers and the sensor give
   float rest_m = 0.25f;
 };
 

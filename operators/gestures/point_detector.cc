@@ -121,14 +121,35 @@ void PointDetector::Step(Hold& h, Side side, const ArmInput& a, bool pose, bool 
   const bool from_rest = p_.from_rest_frames <= 0 ||
                          (h.last_rest >= 0 && h.begin - h.last_rest <= p_.from_rest_frames);
   if (!h.recognized && h.count >= p_.frames && !(p_.one_arm && other_pose) && from_rest &&
-      other_ok) {
+      other_ok && BodyStill(index)) {
     h.recognized = true;
     out->push_back({Event::Type::kRecognized, side, h.begin, index});
   }
 }
 
+bool PointDetector::BodyStill(int64_t index) {
+  if (p_.still_m <= 0) return true;
+  if (still_index_ == index) return still_;
+  still_index_ = index;
+  still_ = true;
+  if (torso_.empty()) return still_;  // nothing seen against it
+  const Eigen::Vector3f& now = torso_.back().at;
+  for (const Torso& t : torso_)
+    if ((t.at - now).norm() > p_.still_m) return still_ = false;
+  return still_;
+}
+
 void PointDetector::Push(const FrameInput& f, std::vector<Event>* out) {
   const Eigen::Vector3f up = f.body_valid ? f.up : Eigen::Vector3f(0, 1, 0);
+  if (p_.still_m > 0) {
+    while (!torso_.empty() && torso_.front().index <= f.index - p_.still_frames) torso_.pop_front();
+    if (f.left.valid && f.right.valid) {
+      // Across the floor: the sensor's vertical out, as features::ComputeBodyAxes' up (a level
+      // sensor; a body axis tilting from frame to frame would move a point 3 m away by cm).
+      const Eigen::Vector3f m = 0.5f * (f.left.shoulder + f.right.shoulder);
+      if (m.allFinite()) torso_.push_back({f.index, Eigen::Vector3f(m.x(), 0, m.z())});
+    }
+  }
   const bool left = f.left.valid && Pose(f.left, up);
   const bool right = f.right.valid && Pose(f.right, up);
   // At rest: the hand within rest_m of its hip. NaN distances compare false: not at rest.
@@ -144,6 +165,8 @@ void PointDetector::Push(const FrameInput& f, std::vector<Event>* out) {
 }
 
 void PointDetector::Flush(int64_t, std::vector<Event>* out) {
+  torso_.clear();
+  still_index_ = -1;
   for (auto [h, side] : {std::pair{&left_, Side::kLeft}, std::pair{&right_, Side::kRight}}) {
     if (h->recognized) out->push_back({Event::Type::kEnded, side, h->begin, h->last});
     Reset(*h);

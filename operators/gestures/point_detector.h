@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 #include "operators/gestures/frame_input.h"
@@ -20,7 +21,8 @@ namespace deixis::gestures {
 // an arm raised from the side is far enough from the body, and with `gap_frames` a recognised
 // hold outlasts a few frames that break it, with `one_arm` both arms held out are no point, and
 // with `from_rest_frames` and `other_rest_m` a hold counts only as a point made on purpose (the
-// pointing hand came up from rest, the other hand rests).
+// pointing hand came up from rest, the other hand rests), and with `still_m` only once the body
+// has stood still.
 class PointDetector {
  public:
   struct Event {
@@ -45,9 +47,12 @@ class PointDetector {
     std::vector<Sample> window;  // hold_radius_m: the hold's last F_p frames (capacity reserved)
     int64_t last_rest = -1;      // the last frame this side's hand was at rest (rest_m)
   };
-  // other_ok: what from_rest_frames and other_rest_m ask of the other arm holds this frame.
+  // other_ok: what other_rest_m asks of the other arm holds this frame.
   void Step(Hold& h, Side side, const ArmInput& a, bool pose, bool other_pose, bool other_ok,
             int64_t index, std::vector<Event>* out);
+  // still_m: the body stood still over the last still_frames frames (torso_). Evaluated only for
+  // a hold about to be recognised, once per frame.
+  bool BodyStill(int64_t index);
   static Eigen::Vector3f Mean(const std::vector<Sample>& w);
   static float Spread(const std::vector<Sample>& w);  // the largest distance from the mean
   bool Pose(const ArmInput& a, const Eigen::Vector3f& up) const;
@@ -55,6 +60,13 @@ class PointDetector {
   PointParams p_;
   float sin_rise_, cos_elevation_;  // of max_rise_deg and min_elevation_deg
   Hold left_, right_;
+  struct Torso {
+    int64_t index;
+    Eigen::Vector3f at;  // the shoulders' midpoint, its height (the sensor's y) set to 0
+  };
+  std::deque<Torso> torso_;   // still_m: the last still_frames frames with both shoulders
+  int64_t still_index_ = -1;  // the frame BodyStill last answered for, and its answer
+  bool still_ = true;
 };
 
 }  // namespace deixis::gestures

@@ -19,4 +19,4 @@ negate:
   mu: 8
   swings: {amplitude_deg: 24, min_swings: 2, max_swing_frames: 45, dominance: 3, median: 3}
   source: {path: ../../../shared/data/hr2i_extras/NoFacialModel/NoFacialModel.csv, begin: 0, end: 0}
-point: {min_hand_hip_m: 0.400000006, min_elbow_rad: 2.04999995, frames: 15, max_rise_deg: 20, min_elevation_deg: 30, hold_radius_m: 0.100000001, gap_frames: 10, one_arm: true, from_rest_frames: 180, other_rest_m: 0.25, rest_m: 0.25, max_hand_step_m: 0.0399999991}
+point: {min_hand_hip_m: 0.400000006, min_elbow_rad: 2.04999995, frames: 15, max_rise_deg: 20, min_elevation_deg: 30, hold_radius_m: 0.100000001, gap_frames: 10, one_arm: true, from_rest_frames: 180, other_rest_m: 0.25, rest_m: 0.25, still_m: 0.100000001, still_frames: 60, max_hand_step_m: 0.0399999991}

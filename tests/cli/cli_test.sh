@@ -52,14 +52,15 @@ if [ -d "$src/../shared/data/hr2i_hupba" ]; then
   check "and the ground truth is written beside the run" 'grep -q "\"meant_object\": 2" "$src/out/ground_truth.json"'
 
   # False points in other activity are printed and in the JSON; the shipped cues of a point made
-  # on purpose keep UTKinect's under 6 a minute (13 without them, docs/results.md).
+  # on purpose keep UTKinect's under 1.5 a minute (0.61 with them, 4.3 without the body still, 13
+  # without any, docs/results.md).
   if [ -d "$src/../shared/data/utkinect_action3d" ]; then
     "$deixis" eval --data "$src/../shared/data/utkinect_action3d" --params "$src/profiles/gestures/people.yaml" \
       --json "$tmp/utk.json" >"$tmp/utk.txt" 2>&1; rc=$?
     check "eval prints false points a minute beside the false alarms" \
       '[ $rc -eq 0 ] && grep -q "^  utkinect .*; points [0-9.]*/min ([0-9]*)" "$tmp/utk.txt"'
-    check "and the shipped parameters keep UTKinect's under 6 a minute of its other actions" \
-      'python3 -c "import json,sys; f=json.load(open(sys.argv[1]))[\"datasets\"][\"utkinect\"][\"false_alarms\"]; sys.exit(not (f[\"minutes\"] > 8 and f[\"point_at_per_minute\"] < 6))" "$tmp/utk.json"'
+    check "and the shipped parameters keep UTKinect's under 1.5 a minute of its other actions" \
+      'python3 -c "import json,sys; f=json.load(open(sys.argv[1]))[\"datasets\"][\"utkinect\"][\"false_alarms\"]; sys.exit(not (f[\"minutes\"] > 8 and f[\"point_at_per_minute\"] < 1.5))" "$tmp/utk.json"'
   fi
 
   # A point with no wave before it: the robot asks first, the user's nod sends it off.

@@ -371,6 +371,47 @@ TEST(PointDetector, OtherRestWaitsForTheOtherHandToHang) {
   EXPECT_TRUE(ev.empty());
 }
 
+// People stand still to point: someone who walks (carrying, on the way to sit down) with an arm
+// held out in eq. 8's pose is recognised only once the shoulders have stayed within still_m over
+// the last still_frames frames.
+TEST(PointDetector, StillWaitsForTheBodyToStandStill) {
+  gestures::PointParams p;
+  p.frames = 10;
+  p.max_hand_step_m = 0.04f;
+  auto first_recognised = [&](float still_m, bool left_tracked, bool nan_shoulder) {
+    p.still_m = still_m;
+    p.still_frames = 30;
+    gestures::PointDetector d(p);
+    std::vector<gestures::PointDetector::Event> ev;
+    for (int i = 0; i < 160; ++i) {
+      // Walking towards the sensor at 1 cm a frame (0.3 m/s) until frame 89, then standing; the
+      // arm hangs until frame 30, then is held out in the pose.
+      gestures::FrameInput f = Pointing(i, i >= 30);
+      const Eigen::Vector3f at(0, 0, -0.01f * static_cast<float>(std::min(i, 89)));
+      f.right.hand += at;
+      f.right.elbow += at;
+      f.right.shoulder = Eigen::Vector3f(0.2f, 1.4f, 2.0f) + at;
+      f.left.shoulder = Eigen::Vector3f(-0.2f, 1.4f, 2.0f) + at;
+      f.left.valid = left_tracked;
+      if (nan_shoulder && i % 7 == 0) f.left.shoulder.x() = std::nanf("");
+      d.Push(f, &ev);
+    }
+    d.Flush(160, &ev);
+    for (const auto& e : ev)
+      if (e.type == gestures::PointDetector::Event::Type::kRecognized) return e.end;
+    return int64_t{-1};
+  };
+  EXPECT_EQ(first_recognised(0, true, false), 39);  // off: eq. 8 takes it while walking
+  // Within 0.105 m over the last 30 frames (79-108) from frame 108, 19 frames after the last step
+  // (at 107 frame 78 is 0.11 m away).
+  EXPECT_EQ(first_recognised(0.105f, true, false), 108);
+  EXPECT_EQ(first_recognised(0.5f, true, false), 39);  // 0.29 m in 30 frames is within 0.5 m
+  // A frame with a broken shoulder gives no sample and changes nothing else.
+  EXPECT_EQ(first_recognised(0.105f, true, true), 108);
+  // Without both shoulders the body's motion is unknown: nothing is seen against the point.
+  EXPECT_EQ(first_recognised(0.1f, false, false), 39);
+}
+
 // ---- head swings ----
 
 std::vector<gestures::HeadSwings::Event> Swing(float amp_value, float amp_other, int period,
@@ -587,6 +628,8 @@ TEST(GestureParams, RoundTripsThroughItsFile) {
   p.nod.swings = {7, 3, 33, 2.5f};
   p.nod.signal = "either";
   p.point.frames = 17;
+  p.point.still_m = 0.15f;
+  p.point.still_frames = 45;
   const std::string path = Temp("params.yaml", "");
   ASSERT_TRUE(gestures::WriteGestureParams(path, p).ok());
   gestures::GestureParams q;
@@ -597,6 +640,8 @@ TEST(GestureParams, RoundTripsThroughItsFile) {
   EXPECT_EQ(q.nod.swings.max_swing_frames, 33);
   EXPECT_EQ(q.nod.signal, "either");
   EXPECT_EQ(q.point.frames, 17);
+  EXPECT_FLOAT_EQ(q.point.still_m, 0.15f);
+  EXPECT_EQ(q.point.still_frames, 45);
   ASSERT_EQ(q.wave.model.size(), 3u);
   EXPECT_FLOAT_EQ(q.wave.model[1][1], 2.0f);
 }
@@ -636,7 +681,8 @@ TEST(GestureParams, NaNThresholdsAreClearErrors) {
       {"min_hand_hip_m: ", "must be finite"},
       {"amplitude_deg: ", "swings: amplitude_deg in (0, 360)"},
       {"dominance: ", "dominance > 0 and finite"},
-      {"median: ", "median"}};
+      {"median: ", "median"},
+      {"still_m: ", "still_m in [0, 2]"}};
   for (const auto& [key, want] : edits) {
     std::string t = text;
     const size_t at =
@@ -853,7 +899,7 @@ TEST_P(LosocvFolds, AFoldNeverSeesTheSubjectItScores) {
                       p.nod.swings.dominance, p.negate.swings.amplitude_deg,
                       p.negate.swings.max_swing_frames, p.wave.swings.amplitude_m,
                       p.wave.swings.min_height_m, p.point.min_hand_hip_m, p.point.from_rest_frames,
-                      p.point.other_rest_m);
+                      p.point.other_rest_m, p.point.still_m);
   };
   int differs = 0;
   eval::TrainOptions alone = opt;
