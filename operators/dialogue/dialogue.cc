@@ -24,7 +24,10 @@ const graph::OptionsSpec<Options>& Spec() {
                  "acknowledge a yes/no when nothing was asked")
            .Double("engaged_s", &Options::engaged_s, 0.0, 3600.0, "s",
                    "a point later than this after a wave or an exchange is confirmed first "
-                   "('shall I look over there?'); 0: every point is acted on at once");
+                   "('shall I look over there?'); 0: every point is acted on at once")
+           .Double("answer_lead_s", &Options::answer_lead_s, 0.0, 60.0, "s",
+                   "a nod or shake that began more than this before the question was put is no "
+                   "answer to it (ignored, with a health event)");
   return *s;
 }
 }  // namespace
@@ -54,6 +57,7 @@ dialogue::Params ToParams(const DialogueOp::Options& o) {
   d.search_timeout_ns = static_cast<int64_t>(o.search_timeout_s * 1e9);
   d.acknowledge_unasked = o.acknowledge_unasked;
   d.engaged_ns = static_cast<int64_t>(o.engaged_s * 1e9);
+  d.answer_lead_ns = static_cast<int64_t>(o.answer_lead_s * 1e9);
   return d;
 }
 msg::Vec3 V(const Eigen::Vector3f& v) { return msg::Vec3(v.x(), v.y(), v.z()); }
@@ -130,11 +134,18 @@ Status DialogueOp::Process(graph::Context& ctx) {
         Emit(ctx, d_.OnWave(now), now);
         break;
       case msg::GestureKind::Nod:
-        Emit(ctx, d_.OnAnswer(true, now), now);
+      case msg::GestureKind::Negate: {
+        const bool yes = g->gesture() == msg::GestureKind::Nod;
+        // Its begin (the stamp of its first frame) against when the question was put.
+        Emit(ctx, d_.OnAnswer(yes, now, g->begin_ns() > 0 ? g->begin_ns() : -1), now);
+        if (d_.Ignored())
+          ctx.Report(msg::Severity::Info,
+                     fmt::format("a {} that began {:.2f} s ago, before the question was put, is no "
+                                 "answer to it: ignored",
+                                 yes ? "nod" : "head shake",
+                                 static_cast<double>(now - g->begin_ns()) * 1e-9));
         break;
-      case msg::GestureKind::Negate:
-        Emit(ctx, d_.OnAnswer(false, now), now);
-        break;
+      }
       case msg::GestureKind::PointAt:
         break;  // acted on with its target
     }

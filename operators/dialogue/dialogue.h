@@ -40,6 +40,7 @@ class DialogueOp final : public graph::Operator {
     double approach_m = 0.6;
     bool acknowledge_unasked = true;
     double engaged_s = 0;
+    double answer_lead_s = 0.5;
   };
   static graph::Contract GetContract();
 

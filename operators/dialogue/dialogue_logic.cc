@@ -44,6 +44,8 @@ const std::vector<Transition> kTransitions = {
     {State::kAsking, "question spoken", State::kAsking, "start the answer timeout"},
     {State::kAsking, "timeout, first", State::kAsking, "ask again"},
     {State::kAsking, "timeout, second", State::kIdle, "apologise (GaveUp)"},
+    {State::kAsking, "yes/no begun before", State::kAsking,
+     "ignore it (it answers something else)"},
     {State::kDelivering, "done", State::kIdle, ""},
     {State::kIdle, "yes/no, not asked", State::kIdle, "acknowledge it"},
     {State::kSearching, "sensor restarted", State::kIdle, "say it lost sight of the user (GaveUp)"},
@@ -104,6 +106,7 @@ Output Dialogue::Put(const Question& q, int64_t now_ns) {
       {Command::Kind::kSay, q.attempt > 1 ? "Sorry, once more: " + q.text : q.text, {}});
   asking_ = q;
   asked_at_ = now_ns;
+  if (q.attempt <= 1) put_at_ = now_ns;
   spoken_ = false;
   state_ = State::kAsking;
   return o;
@@ -199,7 +202,13 @@ Output Dialogue::Ask(int attempt, int64_t now_ns) {
   return Put(q, now_ns);
 }
 
-Output Dialogue::OnAnswer(bool yes, int64_t now_ns) {
+Output Dialogue::OnAnswer(bool yes, int64_t now_ns, int64_t begun_ns) {
+  ignored_ = false;
+  if (state_ == State::kAsking && asking_ && begun_ns >= 0 && p_.answer_lead_ns >= 0 &&
+      begun_ns < put_at_ - p_.answer_lead_ns) {
+    ignored_ = true;
+    return {};
+  }
   if (state_ == State::kIdle && p_.acknowledge_unasked) {
     Output o;
     o.commands.push_back({Command::Kind::kSay, yes ? "Yes, understood." : "No, understood.", {}});

@@ -18,6 +18,7 @@
 //  asking     --question spoken-->      asking      the answer timeout starts
 //  asking     --timeout, first time-->  asking      ask again
 //  asking     --timeout, second time--> idle        apologise (Decision GaveUp)
+//  asking     --yes/no begun before--> asking      ignored (begun before the question was put)
 //  delivering --done-->                 idle
 //  idle       --yes/no, not asked-->    idle        acknowledge ("Yes, understood.")
 //  searching  --sensor restarted-->     idle        "I lost sight of you" (Decision GaveUp)
@@ -34,9 +35,14 @@
 // shown, nothing found, a question given up). A point made when nobody has the robot's attention
 // is first confirmed ("Shall I look over there?", answered by nod, shake or voice): a person who
 // carries, sits down or picks something up holds an arm out as a point does (docs/results.md:
-// 4.3 such points a minute of UTKinect's other activity with the shipped detector), and each
-// would otherwise send the robot across the room. A real point without a wave costs one nod.
-// `engaged_ns` 0: every point is acted on at once (the paper).
+// 0.61 such points a minute of UTKinect's other activity with the shipped detector, held out),
+// and each would otherwise send the robot across the room. A real point without a wave costs one
+// nod. `engaged_ns` 0: every point is acted on at once (the paper).
+//
+// An answer begun before its question (not in the paper): a nod or shake whose first frame is
+// more than `answer_lead_ns` older than the question is ignored. In the simulated user test a
+// nod-like motion of the head during the point (frames 176-241, the question put at frame 211)
+// was announced after the question was put and answered it: the wrong object was shown.
 #pragma once
 
 #include <Eigen/Core>
@@ -89,6 +95,10 @@ struct Params {
   bool acknowledge_unasked = true;  // a yes/no while idle is acknowledged (the paper's user test
                                     // timed the answer to nods and shakes made after the task)
   int64_t engaged_ns = 0;  // a point later than this after a wave or an exchange is confirmed
+  // How long before the question was put an answer may have begun and still be its answer: the
+  // clocks of the sensor's host and the dialogue's may differ a little, and a recogniser's begin
+  // is where the motion set off, within a few frames. Negative: no test (every answer counts).
+  int64_t answer_lead_ns = 500'000'000;
 };
 
 struct Transition {
@@ -115,7 +125,13 @@ class Dialogue {
   // uses them at once. Candidates for another target than the one searched are ignored.
   Output OnCandidates(const std::vector<Candidate>& c, int64_t now_ns,
                       const std::optional<Eigen::Vector3f>& searched = std::nullopt);
-  Output OnAnswer(bool yes, int64_t now_ns);
+  // A yes or no. `begun_ns` (optional, -1: unknown) is when the answer began: a nod or shake that
+  // began before the question was put (less `answer_lead_ns`) answers something else, and is
+  // ignored (Ignored() says so): a person who looks down at the object and back while pointing,
+  // or whose shake answered the question before, has not answered this one.
+  Output OnAnswer(bool yes, int64_t now_ns, int64_t begun_ns = -1);
+  // Whether the last OnAnswer was ignored as begun before its question.
+  bool Ignored() const { return ignored_; }
   // The robot has finished saying the question (it may have been busy driving): the user's time to
   // answer starts now. Until then the timeout waits (at most four times as long, for a robot that
   // never reports).
@@ -149,6 +165,8 @@ class Dialogue {
   std::vector<bool> alive_;
   std::optional<Question> asking_;
   int64_t asked_at_ = 0, searched_at_ = 0;
+  int64_t put_at_ = 0;  // when the question under way was first put (its first attempt)
+  bool ignored_ = false;
   bool spoken_ = false;
   std::optional<Eigen::Vector3f> target_;  // of the search under way, or of the point confirmed
   Eigen::Vector3f robot_{0, 0, 0};         // where the robot was when the point came

@@ -91,6 +91,55 @@ TEST(Dialogue, ThreeCandidatesNarrowDownWithTwoQuestions) {
   EXPECT_TRUE(Shows(d.OnAnswer(false, 2), 0, c));
 }
 
+// An answer is to the question put before it: a nod or shake that began before the question (less
+// answer_lead_ns, 0.5 s) answers something else. A person who looks down at the object and back
+// while pointing makes a nod of sorts; the tail of a shake that answered "the biggest?" no must
+// not answer the next question too; the repeat of a question is the same question.
+TEST(Dialogue, AnAnswerBegunBeforeItsQuestionWasPutIsIgnored) {
+  constexpr int64_t kS = 1'000'000'000;
+  Dialogue d = Searching();
+  std::vector<Candidate> c = {C(-0.25f, 0.003f), C(0.0f, 0.0032f), C(0.28f, 0.012f)};
+  ASSERT_TRUE(d.OnCandidates(c, 10 * kS).question);  // "the biggest?" put at 10 s
+  Output o = d.OnAnswer(true, 11 * kS, 8 * kS);      // a nod from 8 s: before the question
+  EXPECT_TRUE(d.Ignored());
+  EXPECT_FALSE(o.decision);
+  EXPECT_TRUE(o.commands.empty());
+  EXPECT_EQ(d.state(), State::kAsking);
+  // A shake from 9.8 s, within the lead: the answer, and the next question is put at 12 s.
+  ASSERT_TRUE(d.OnAnswer(false, 12 * kS, 9'800'000'000).question);
+  EXPECT_FALSE(d.Ignored());
+  // The same shake going on, reported again from 9.8 s: not an answer to the new question.
+  d.OnAnswer(false, 12'500'000'000, 9'800'000'000);
+  EXPECT_TRUE(d.Ignored());
+  EXPECT_EQ(d.state(), State::kAsking);
+  // Spoken by 12 s and unanswered, it is repeated at 20 s: a nod begun at 15 s answers it.
+  d.OnQuestionSpoken(12 * kS);
+  Output again = d.OnTime(21 * kS);
+  ASSERT_TRUE(again.question);
+  EXPECT_EQ(again.question->attempt, 2);
+  EXPECT_TRUE(Shows(d.OnAnswer(true, 22 * kS, 15 * kS), again.question->candidate, c));
+  EXPECT_FALSE(d.Ignored());
+}
+
+// Where nobody says when the answer began (a spoken answer, a capture from before begin_ns, or
+// the test off), every answer counts, as before.
+TEST(Dialogue, AnAnswerOfUnknownBeginOrWithTheTestOffCounts) {
+  constexpr int64_t kS = 1'000'000'000;
+  {
+    Dialogue d = Searching();
+    std::vector<Candidate> c = {C(-0.2f, 0.004f), C(0.2f, 0.012f)};
+    ASSERT_TRUE(d.OnCandidates(c, 10 * kS).question);
+    EXPECT_TRUE(Shows(d.OnAnswer(true, 11 * kS), 1, c));
+  }
+  Params p;
+  p.answer_lead_ns = -1;
+  Dialogue d(p);
+  d.OnPoint(kTarget, kRobot);
+  std::vector<Candidate> c = {C(-0.2f, 0.004f), C(0.2f, 0.012f)};
+  ASSERT_TRUE(d.OnCandidates(c, 10 * kS).question);
+  EXPECT_TRUE(Shows(d.OnAnswer(true, 11 * kS, 1 * kS), 1, c));
+}
+
 TEST(Dialogue, ATimeoutRepeatsTheQuestionOnceThenGivesUpPolitely) {
   Params p;
   p.answer_timeout_ns = 1000;
