@@ -85,6 +85,17 @@ void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s,
 }
 
 void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
+  if (last_index_ >= 0 && f.index <= last_index_) {
+    Flush(out);
+    for (auto& r : rec_) {
+      r.dtw.Reset();
+      r.last = -1;
+    }
+    for (auto& k : last_end_)
+      for (auto& a : k) a = -1000000;
+    last_face_ = -1;
+  }
+  last_index_ = f.index;
   const bool wave = kinds_ & (1u << static_cast<int>(Kind::kWave));
   if (wave && wave_swings_) {
     HandSwing(left_swings_, Side::kLeft, f, out);

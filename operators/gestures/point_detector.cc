@@ -140,6 +140,11 @@ bool PointDetector::BodyStill(int64_t index) {
 }
 
 void PointDetector::Push(const FrameInput& f, std::vector<Event>* out) {
+  if (last_index_ >= 0 && f.index <= last_index_) {
+    Flush(last_index_, out);
+    left_.last_rest = right_.last_rest = -1;  // the new stream's person has not been seen yet
+  }
+  last_index_ = f.index;
   const Eigen::Vector3f up = f.body_valid ? f.up : Eigen::Vector3f(0, 1, 0);
   if (p_.still_m > 0) {
     while (!torso_.empty() && torso_.front().index <= f.index - p_.still_frames) torso_.pop_front();
@@ -167,6 +172,7 @@ void PointDetector::Push(const FrameInput& f, std::vector<Event>* out) {
 void PointDetector::Flush(int64_t, std::vector<Event>* out) {
   torso_.clear();
   still_index_ = -1;
+  last_index_ = -1;
   for (auto [h, side] : {std::pair{&left_, Side::kLeft}, std::pair{&right_, Side::kRight}}) {
     if (h->recognized) out->push_back({Event::Type::kEnded, side, h->begin, h->last});
     Reset(*h);

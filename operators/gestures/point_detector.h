@@ -31,6 +31,8 @@ class PointDetector {
     int64_t begin, end;  // kRecognized: the F_p frames so far; kEnded: the whole hold
   };
   explicit PointDetector(const PointParams& p);
+  // A frame index not after the last one is a new stream (the sensor side restarted): the holds
+  // and the body's history are flushed first, as at the end of a stream.
   void Push(const FrameInput& f, std::vector<Event>* out);
   void Flush(int64_t last_index, std::vector<Event>* out);
 
@@ -65,6 +67,7 @@ class PointDetector {
     Eigen::Vector3f at;  // the shoulders' midpoint, its height (the sensor's y) set to 0
   };
   std::deque<Torso> torso_;   // still_m: the last still_frames frames with both shoulders
+  int64_t last_index_ = -1;   // of the last frame pushed
   int64_t still_index_ = -1;  // the frame BodyStill last answered for, and its answer
   bool still_ = true;
 };

@@ -412,6 +412,38 @@ TEST(PointDetector, StillWaitsForTheBodyToStandStill) {
   EXPECT_EQ(first_recognised(0.1f, false, false), 39);
 }
 
+// A restarted sensor side counts from 0 again; the person may stand elsewhere. The detector
+// takes a frame index that does not grow as a new stream: the old hold is ended, the body's
+// history forgotten, and a hold of the new stream is recognised after F_p frames of its own.
+// Before, the shoulders of the old stream, a metre away, kept the body "moving" until the new
+// indices caught up with the old ones.
+TEST(PointDetector, AFrameIndexThatGoesBackIsANewStream) {
+  gestures::PointParams p;
+  p.frames = 10;
+  p.still_m = 0.1f;
+  p.still_frames = 60;
+  gestures::PointDetector d(p);
+  std::vector<gestures::PointDetector::Event> ev;
+  auto at = [](int64_t i, float x) {
+    gestures::FrameInput f = Pointing(i, true);
+    f.right.shoulder = {0.2f + x, 1.4f, 2.0f};
+    f.left.shoulder = {-0.2f + x, 1.4f, 2.0f};
+    f.right.hand.x() += x;
+    f.right.elbow.x() += x;
+    return f;
+  };
+  for (int64_t i = 5000; i < 5030; ++i) d.Push(at(i, 0), &ev);
+  ASSERT_EQ(ev.size(), 1u);  // recognised in the old stream
+  ev.clear();
+  for (int64_t i = 0; i < 30; ++i) d.Push(at(i, 1.0f), &ev);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].type, gestures::PointDetector::Event::Type::kEnded);
+  EXPECT_EQ(ev[0].end, 5029);
+  EXPECT_EQ(ev[1].type, gestures::PointDetector::Event::Type::kRecognized);
+  EXPECT_EQ(ev[1].begin, 0);
+  EXPECT_EQ(ev[1].end, 9);
+}
+
 // ---- head swings ----
 
 std::vector<gestures::HeadSwings::Event> Swing(float amp_value, float amp_other, int period,
@@ -593,6 +625,44 @@ gestures::GestureParams BankParams() {
 
 // Three oscillations in a row are one wave: announced once (when eq. 5 first holds), everything
 // after it (the final alignments, the next oscillations) continues it.
+// A sensor side that restarts counts its frames from 0 again. The bank takes a frame index that
+// does not grow as a new stream: the wave under way when the old stream stopped is ended, and a
+// wave in the new stream is recognised where it is, as by a new bank. Before, the wave
+// recogniser took the new frames for the old stream's past and recognised nothing.
+TEST(DtwBank, AFrameIndexThatGoesBackIsANewStream) {
+  gestures::GestureParams p;
+  p.wave.method = "swings";
+  p.face.method = "swings";
+  gestures::DtwBank bank(p, 1u);
+  std::vector<gestures::Detection> out;
+  auto frame = [](int64_t index, bool waving, int phase) {
+    gestures::FrameInput f;
+    f.index = index;
+    f.right.valid = true;
+    f.right.shoulder = {0.2f, 1.4f, 2.5f};
+    const float x = waving ? 0.15f * std::sin(2.0f * static_cast<float>(M_PI) * phase / 30) : 0;
+    f.right.hand = f.right.shoulder +
+                   (waving ? Eigen::Vector3f(x, 0.25f, -0.1f) : Eigen::Vector3f(0.05f, -0.6f, 0));
+    f.right.elbow = f.right.shoulder + Eigen::Vector3f(0.05f, waving ? 0 : -0.3f, 0);
+    f.body_valid = true;
+    return f;
+  };
+  for (int i = 0; i < 400; ++i) bank.Push(frame(1000 + i, i >= 300, i), &out);  // waving at the end
+  ASSERT_FALSE(out.empty());
+  EXPECT_GE(out[0].begin, 1290);
+  out.clear();
+  for (int i = 0; i < 300; ++i) bank.Push(frame(i, i >= 100 && i < 200, i), &out);
+  bank.Flush(&out);
+  int found = 0;
+  for (const auto& d : out) {
+    if (d.continuation || d.kind != gestures::Kind::kWave) continue;
+    EXPECT_GE(d.begin, 90);
+    EXPECT_LE(d.end, 210);
+    ++found;
+  }
+  EXPECT_EQ(found, 1) << "the new stream's wave, once";
+}
+
 TEST(DtwBank, ConsecutiveMatchesOfAWaveAreContinuations) {
   gestures::DtwBank bank(BankParams(), 1u);
   std::vector<gestures::Detection> out;
