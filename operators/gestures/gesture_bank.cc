@@ -85,7 +85,8 @@ void DtwBank::Feed(Recogniser& r, int64_t index, const dtw::Feature& s,
 }
 
 void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
-  if (last_index_ >= 0 && f.index <= last_index_) {
+  if (f.index == last_index_) return;  // the same frame again: nothing new
+  if (last_index_ >= 0 && f.index < last_index_) {
     Flush(out);
     for (auto& r : rec_) {
       r.dtw.Reset();

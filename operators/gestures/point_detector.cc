@@ -140,7 +140,8 @@ bool PointDetector::BodyStill(int64_t index) {
 }
 
 void PointDetector::Push(const FrameInput& f, std::vector<Event>* out) {
-  if (last_index_ >= 0 && f.index <= last_index_) {
+  if (f.index == last_index_) return;  // the same frame again: nothing new
+  if (last_index_ >= 0 && f.index < last_index_) {
     Flush(last_index_, out);
     left_.last_rest = right_.last_rest = -1;  // the new stream's person has not been seen yet
   }

@@ -31,8 +31,8 @@ class PointDetector {
     int64_t begin, end;  // kRecognized: the F_p frames so far; kEnded: the whole hold
   };
   explicit PointDetector(const PointParams& p);
-  // A frame index not after the last one is a new stream (the sensor side restarted): the holds
-  // and the body's history are flushed first, as at the end of a stream.
+  // The same frame index again is ignored; one before the last is a new stream (the sensor side
+  // restarted): the holds and the body's history are flushed first, as at the end of a stream.
   void Push(const FrameInput& f, std::vector<Event>* out);
   void Flush(int64_t last_index, std::vector<Event>* out);
 

@@ -413,7 +413,7 @@ TEST(PointDetector, StillWaitsForTheBodyToStandStill) {
 }
 
 // A restarted sensor side counts from 0 again; the person may stand elsewhere. The detector
-// takes a frame index that does not grow as a new stream: the old hold is ended, the body's
+// takes a frame index before the last as a new stream: the old hold is ended, the body's
 // history forgotten, and a hold of the new stream is recognised after F_p frames of its own.
 // Before, the shoulders of the old stream, a metre away, kept the body "moving" until the new
 // indices caught up with the old ones.
@@ -433,6 +433,7 @@ TEST(PointDetector, AFrameIndexThatGoesBackIsANewStream) {
     return f;
   };
   for (int64_t i = 5000; i < 5030; ++i) d.Push(at(i, 0), &ev);
+  d.Push(at(5029, 0), &ev);  // the last frame again: a duplicate, nothing new
   ASSERT_EQ(ev.size(), 1u);  // recognised in the old stream
   ev.clear();
   for (int64_t i = 0; i < 30; ++i) d.Push(at(i, 1.0f), &ev);
@@ -626,7 +627,7 @@ gestures::GestureParams BankParams() {
 // Three oscillations in a row are one wave: announced once (when eq. 5 first holds), everything
 // after it (the final alignments, the next oscillations) continues it.
 // A sensor side that restarts counts its frames from 0 again. The bank takes a frame index that
-// does not grow as a new stream: the wave under way when the old stream stopped is ended, and a
+// goes back as a new stream: the wave under way when the old stream stopped is ended, and a
 // wave in the new stream is recognised where it is, as by a new bank. Before, the wave
 // recogniser took the new frames for the old stream's past and recognised nothing.
 TEST(DtwBank, AFrameIndexThatGoesBackIsANewStream) {
