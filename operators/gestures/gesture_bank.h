@@ -42,12 +42,12 @@ class DtwBank {
  public:
   // `kinds`: bit k enables Kind k (the offline grid search runs one gesture at a time).
   explicit DtwBank(const GestureParams& p, unsigned kinds = 0x7);
-  void Push(const FrameInput& f, std::vector<Detection>* out);
-  void Flush(std::vector<Detection>* out);  // end of stream: report what is held
   // The same frame index again is ignored; one before the last is a new stream (the sensor side
   // restarted and counts from 0 again): what is held is flushed and every recogniser starts afresh,
   // as for a new DtwBank. Without it the recognisers took the new frames for the old stream's past,
   // and a wave recogniser's buffer grew until the new indices caught up with the old ones.
+  void Push(const FrameInput& f, std::vector<Detection>* out);
+  void Flush(std::vector<Detection>* out);  // end of stream: report what is held
 
  private:
   struct Recogniser {
