@@ -13,6 +13,13 @@ MessagePtr Gesture(msg::GestureKind kind, int64_t t) {
   return Finish(fbb, msg::CreateGestureEvent(fbb, hdr, kind, msg::Arm::Right, 0, 0, t - 1, t, 0));
 }
 
+// A nod or shake from `begin` to `t` (its first and last frames' stamps).
+MessagePtr GestureFrom(msg::GestureKind kind, int64_t begin, int64_t t) {
+  flatbuffers::FlatBufferBuilder fbb;
+  auto hdr = msg::CreateHeader(fbb, 0, t, t);
+  return Finish(fbb, msg::CreateGestureEvent(fbb, hdr, kind, msg::Arm::None, 0, 0, begin, t, 0));
+}
+
 MessagePtr Target(float x, float z, int64_t t) {
   flatbuffers::FlatBufferBuilder fbb;
   auto hdr = msg::CreateHeader(fbb, 0, t, t);
@@ -119,6 +126,38 @@ TEST(DialogueAdapter, TwoCandidatesAreAskedAboutAndAYesChoosesTheOneAsked) {
   EXPECT_EQ(d->outcome(), msg::DecisionOutcome::Chosen);
   EXPECT_EQ(d->object_index(), static_cast<int>(q->candidate()));
   EXPECT_EQ(r->Outputs("decisions")[0].t_ns, 4'000'000'000);
+}
+
+// A nod that began before the question was put (by more than answer_lead_s, 0.5 s) is no answer
+// to it: ignored, with a health event; the nod that follows the question answers it.
+TEST(DialogueAdapter, ANodBegunBeforeTheQuestionIsNoAnswerToIt) {
+  std::unique_ptr<OperatorRunner> r;
+  ASSERT_TRUE(OperatorRunner::Create("type: dialogue", &r).ok());
+  ASSERT_TRUE(r->Feed("targets", 1'000'000'000, Target(0.0f, 3.0f, 1'000'000'000)).ok());
+  ASSERT_TRUE(r->Feed("objects", 1'200'000'000,
+                      Candidates({{0.25f, -0.65f, 3.0f}, {-0.25f, -0.65f, 3.0f}}, 1'200'000'000,
+                                 0.0f, 3.0f))
+                  .ok());  // the question is put at 1.2 s
+  ASSERT_TRUE(r->Feed("gestures", 2'000'000'000,
+                      GestureFrom(msg::GestureKind::Nod, 500'000'000, 2'000'000'000))
+                  .ok());
+  ASSERT_TRUE(r->Feed("gestures", 4'000'000'000,
+                      GestureFrom(msg::GestureKind::Negate, 3'000'000'000, 4'000'000'000))
+                  .ok());
+  ASSERT_TRUE(r->Run(6'000'000'000).ok());
+  ASSERT_EQ(r->Outputs("decisions").size(), 1u);
+  EXPECT_EQ(r->Outputs("decisions")[0].t_ns, 4'000'000'000);  // decided by the shake, not the nod
+  const auto* q = r->Outputs("questions")[0].message->As<msg::Question>();
+  const auto* d = r->Outputs("decisions")[0].message->As<msg::Decision>();
+  EXPECT_NE(d->object_index(), static_cast<int>(q->candidate()));  // "no": the other one
+  int ignored = 0;
+  for (const auto& e : r->HealthEvents()) {
+    const auto* h = e.message->As<msg::HealthEvent>();
+    if (h->what() &&
+        std::string(h->what()->c_str()).find("before the question was put") != std::string::npos)
+      ++ignored;
+  }
+  EXPECT_EQ(ignored, 1);
 }
 
 }  // namespace
