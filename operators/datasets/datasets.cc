@@ -316,7 +316,16 @@ Status LoadDataset(const std::string& dir, Dataset* out) {
                         gt.string(), GestureName(iv.gesture), iv.end + 1, frames));
     // The unlabelled stretches: the user is in view doing something other than the four gestures
     // (standing, walking in, talking). A second either side of every label is left out, since the
-    // labels' boundaries are not that exact.
+    // labels' boundaries are not that exact. Not where a label was rejected as broken (the reader's
+    // `unscored`): that gesture's truth is unknown, and an unlabelled stretch may hold it.
+    // gt_HuPBA_seqs28's point, `468, 211`, is at 168-211 by the joints (the arm held out there,
+    // down after 211), and until 2026-12-22 the point found there counted as a false point.
+    const bool truth_unknown =
+        std::find(s.unscored.begin(), s.unscored.end(), true) != s.unscored.end();
+    if (truth_unknown) {
+      out->sequences.push_back(std::move(s));
+      continue;
+    }
     std::vector<Interval> sorted = s.labels;
     std::sort(sorted.begin(), sorted.end(),
               [](const Interval& a, const Interval& b) { return a.begin < b.begin; });

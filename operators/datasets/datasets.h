@@ -75,7 +75,8 @@ struct Dataset {
 //    rejected with a warning naming file and line; swapping would label 211-468, which the data
 //    contradicts (the arm is down after 211). Since that gesture's truth in that sequence is then
 //    unknown, the sequence is left out of that gesture's scores (`unscored`): neither a hit, a
-//    miss nor a false positive can be counted against an unknown label.
+//    miss nor a false positive can be counted against an unknown label. LoadDataset gives such
+//    a HuPBA sequence no other activity either (its unlabelled stretches may hold the gesture).
 // Anything else malformed is an error naming file and line.
 Status ReadHr2iGroundTruth(const std::string& path, std::string* subject,
                            std::vector<Interval>* labels, std::vector<std::string>* warnings,

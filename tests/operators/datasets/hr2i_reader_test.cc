@@ -143,6 +143,27 @@ TEST(Hr2iReader, ReadsEveryDevSequenceWithItsFaces) {
   EXPECT_LT(no_face, frames / 2);
 }
 
+// HuPBA's unlabelled stretches are the other activity false alarms are counted on, except in a
+// sequence whose labels have a broken row: gt_HuPBA_seqs28's point (`468, 211`) is unknown, and
+// the point the joints show at 168-211 counted as a false one.
+TEST(Hr2iReader, ASequenceWithARejectedLabelHasNoOtherActivity) {
+  DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
+  Dataset ds;
+  ASSERT_TRUE(LoadDataset(dir, &ds).ok());
+  int with = 0, seen28 = 0;
+  for (const auto& s : ds.sequences) {
+    if (s.name == "HuPBA_seqs28") {
+      ++seen28;
+      EXPECT_TRUE(s.unscored[static_cast<int>(Gesture::kPointAt)]);
+      EXPECT_TRUE(s.other_activity.empty());
+    } else {
+      with += !s.other_activity.empty();
+    }
+  }
+  EXPECT_EQ(seen28, 1);
+  EXPECT_GE(with, 15) << "the other sequences keep their unlabelled stretches";
+}
+
 }  // namespace
 }  // namespace deixis::ingest
 
