@@ -320,23 +320,21 @@ Status LoadDataset(const std::string& dir, Dataset* out) {
     // `unscored`): that gesture's truth is unknown, and an unlabelled stretch may hold it.
     // gt_HuPBA_seqs28's point, `468, 211`, is at 168-211 by the joints (the arm held out there,
     // down after 211), and until 2026-12-22 the point found there counted as a false point.
-    const bool truth_unknown =
-        std::find(s.unscored.begin(), s.unscored.end(), true) != s.unscored.end();
-    if (truth_unknown) {
-      out->sequences.push_back(std::move(s));
-      continue;
+    const bool truth_known =
+        std::find(s.unscored.begin(), s.unscored.end(), true) == s.unscored.end();
+    if (truth_known) {
+      std::vector<Interval> sorted = s.labels;
+      std::sort(sorted.begin(), sorted.end(),
+                [](const Interval& a, const Interval& b) { return a.begin < b.begin; });
+      int from = 0;
+      constexpr int kMargin = 30;
+      for (const Interval& iv : sorted) {
+        if (iv.begin - kMargin - 1 >= from + kMargin)
+          s.other_activity.push_back({from, iv.begin - kMargin - 1});
+        from = std::max(from, iv.end + kMargin + 1);
+      }
+      if (frames - 1 >= from) s.other_activity.push_back({from, frames - 1});
     }
-    std::vector<Interval> sorted = s.labels;
-    std::sort(sorted.begin(), sorted.end(),
-              [](const Interval& a, const Interval& b) { return a.begin < b.begin; });
-    int from = 0;
-    constexpr int kMargin = 30;
-    for (const Interval& iv : sorted) {
-      if (iv.begin - kMargin - 1 >= from + kMargin)
-        s.other_activity.push_back({from, iv.begin - kMargin - 1});
-      from = std::max(from, iv.end + kMargin + 1);
-    }
-    if (frames - 1 >= from) s.other_activity.push_back({from, frames - 1});
     out->sequences.push_back(std::move(s));
   }
   return OkStatus();

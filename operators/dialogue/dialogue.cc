@@ -137,8 +137,9 @@ Status DialogueOp::Process(graph::Context& ctx) {
       case msg::GestureKind::Negate: {
         const bool yes = g->gesture() == msg::GestureKind::Nod;
         // Its begin (the stamp of its first frame) against when the question was put.
-        Emit(ctx, d_.OnAnswer(yes, now, g->begin_ns() > 0 ? g->begin_ns() : -1), now);
-        if (d_.Ignored())
+        const dialogue::Output o = d_.OnAnswer(yes, now, g->begin_ns() > 0 ? g->begin_ns() : -1);
+        Emit(ctx, o, now);
+        if (o.ignored)
           ctx.Report(msg::Severity::Info,
                      fmt::format("a {} that began {:.2f} s ago, before the question was put, is no "
                                  "answer to it: ignored",

@@ -203,11 +203,11 @@ Output Dialogue::Ask(int attempt, int64_t now_ns) {
 }
 
 Output Dialogue::OnAnswer(bool yes, int64_t now_ns, int64_t begun_ns) {
-  ignored_ = false;
   if (state_ == State::kAsking && asking_ && begun_ns >= 0 && p_.answer_lead_ns >= 0 &&
       begun_ns < put_at_ - p_.answer_lead_ns) {
-    ignored_ = true;
-    return {};
+    Output o;
+    o.ignored = true;
+    return o;
   }
   if (state_ == State::kIdle && p_.acknowledge_unasked) {
     Output o;

@@ -84,6 +84,7 @@ struct Output {
   std::vector<Command> commands;
   std::optional<Question> question;
   std::optional<Decision> decision;
+  bool ignored = false;  // OnAnswer: the answer began before its question (nothing else done)
 };
 
 struct Params {
@@ -127,11 +128,9 @@ class Dialogue {
                       const std::optional<Eigen::Vector3f>& searched = std::nullopt);
   // A yes or no. `begun_ns` (optional, -1: unknown) is when the answer began: a nod or shake that
   // began before the question was put (less `answer_lead_ns`) answers something else, and is
-  // ignored (Ignored() says so): a person who looks down at the object and back while pointing,
+  // ignored (Output::ignored): a person who looks down at the object and back while pointing,
   // or whose shake answered the question before, has not answered this one.
   Output OnAnswer(bool yes, int64_t now_ns, int64_t begun_ns = -1);
-  // Whether the last OnAnswer was ignored as begun before its question.
-  bool Ignored() const { return ignored_; }
   // The robot has finished saying the question (it may have been busy driving): the user's time to
   // answer starts now. Until then the timeout waits (at most four times as long, for a robot that
   // never reports).
@@ -166,7 +165,6 @@ class Dialogue {
   std::optional<Question> asking_;
   int64_t asked_at_ = 0, searched_at_ = 0;
   int64_t put_at_ = 0;  // when the question under way was first put (its first attempt)
-  bool ignored_ = false;
   bool spoken_ = false;
   std::optional<Eigen::Vector3f> target_;  // of the search under way, or of the point confirmed
   Eigen::Vector3f robot_{0, 0, 0};         // where the robot was when the point came

@@ -40,8 +40,7 @@ DtwBank::DtwBank(const GestureParams& p, unsigned kinds)
       wave_merge_gap_(p.wave.method != "dtw"
                           ? std::max<int64_t>(p.merge_gap_frames, p.wave.swings.max_swing_frames)
                           : p.merge_gap_frames) {
-  for (auto& k : last_end_)
-    for (auto& a : k) a = -1000000;
+  ForgetLastEnds();
   const int64_t gap = p.max_gap_frames, face_gap = p.max_gap_frames + p.face.every_f;
   rec_.push_back({Kind::kWave, Side::kLeft,
                   dtw::StreamingDtw(p.wave.model, WaveDistance(p.wave.alpha), p.wave.mu), gap});
@@ -51,6 +50,11 @@ DtwBank::DtwBank(const GestureParams& p, unsigned kinds)
                   face_gap});
   rec_.push_back({Kind::kNegate, Side::kNone,
                   dtw::StreamingDtw(p.negate.model, HeadDistance(), p.negate.mu), face_gap});
+}
+
+void DtwBank::ForgetLastEnds() {
+  for (auto& k : last_end_)
+    for (auto& a : k) a = -1000000;
 }
 
 void DtwBank::Emit(Detection d, std::vector<Detection>* out) {
@@ -92,8 +96,7 @@ void DtwBank::Push(const FrameInput& f, std::vector<Detection>* out) {
       r.dtw.Reset();
       r.last = -1;
     }
-    for (auto& k : last_end_)
-      for (auto& a : k) a = -1000000;
+    ForgetLastEnds();
     last_face_ = -1;
   }
   last_index_ = f.index;

@@ -63,6 +63,7 @@ class DtwBank {
   // detection of the same gesture and arm, whichever recogniser made that one.
   void Emit(Detection d, std::vector<Detection>* out);
   int64_t last_end_[4][3];
+  void ForgetLastEnds();  // no detection before: the next is no continuation
   void Swings(HeadSwings& h, Kind kind, const std::vector<HeadSwings::Event>& ev,
               std::vector<Detection>* out);
   std::vector<Recogniser> rec_;

@@ -121,22 +121,17 @@ void PointDetector::Step(Hold& h, Side side, const ArmInput& a, bool pose, bool 
   const bool from_rest = p_.from_rest_frames <= 0 ||
                          (h.last_rest >= 0 && h.begin - h.last_rest <= p_.from_rest_frames);
   if (!h.recognized && h.count >= p_.frames && !(p_.one_arm && other_pose) && from_rest &&
-      other_ok && BodyStill(index)) {
+      other_ok && BodyStill()) {
     h.recognized = true;
     out->push_back({Event::Type::kRecognized, side, h.begin, index});
   }
 }
 
-bool PointDetector::BodyStill(int64_t index) {
-  if (p_.still_m <= 0) return true;
-  if (still_index_ == index) return still_;
-  still_index_ = index;
-  still_ = true;
-  if (torso_.empty()) return still_;  // nothing seen against it
+bool PointDetector::BodyStill() const {
+  if (p_.still_m <= 0 || torso_.empty()) return true;  // off, or nothing seen against it
   const Eigen::Vector3f& now = torso_.back().at;
-  for (const Torso& t : torso_)
-    if ((t.at - now).norm() > p_.still_m) return still_ = false;
-  return still_;
+  return std::all_of(torso_.begin(), torso_.end(),
+                     [&](const Torso& t) { return (t.at - now).norm() <= p_.still_m; });
 }
 
 void PointDetector::Push(const FrameInput& f, std::vector<Event>* out) {
@@ -172,7 +167,6 @@ void PointDetector::Push(const FrameInput& f, std::vector<Event>* out) {
 
 void PointDetector::Flush(int64_t, std::vector<Event>* out) {
   torso_.clear();
-  still_index_ = -1;
   last_index_ = -1;
   for (auto [h, side] : {std::pair{&left_, Side::kLeft}, std::pair{&right_, Side::kRight}}) {
     if (h->recognized) out->push_back({Event::Type::kEnded, side, h->begin, h->last});

@@ -53,8 +53,8 @@ class PointDetector {
   void Step(Hold& h, Side side, const ArmInput& a, bool pose, bool other_pose, bool other_ok,
             int64_t index, std::vector<Event>* out);
   // still_m: the body stood still over the last still_frames frames (torso_). Evaluated only for
-  // a hold about to be recognised, once per frame.
-  bool BodyStill(int64_t index);
+  // a hold about to be recognised.
+  bool BodyStill() const;
   static Eigen::Vector3f Mean(const std::vector<Sample>& w);
   static float Spread(const std::vector<Sample>& w);  // the largest distance from the mean
   bool Pose(const ArmInput& a, const Eigen::Vector3f& up) const;
@@ -66,10 +66,8 @@ class PointDetector {
     int64_t index;
     Eigen::Vector3f at;  // the shoulders' midpoint, its height (the sensor's y) set to 0
   };
-  std::deque<Torso> torso_;   // still_m: the last still_frames frames with both shoulders
-  int64_t last_index_ = -1;   // of the last frame pushed
-  int64_t still_index_ = -1;  // the frame BodyStill last answered for, and its answer
-  bool still_ = true;
+  std::deque<Torso> torso_;  // still_m: the last still_frames frames with both shoulders
+  int64_t last_index_ = -1;  // of the last frame pushed
 };
 
 }  // namespace deixis::gestures

@@ -7,17 +7,12 @@
 namespace deixis::adapters {
 namespace {
 
-MessagePtr Gesture(msg::GestureKind kind, int64_t t) {
+// A gesture from `begin` (default: just before) to `t`, its first and last frames' stamps.
+MessagePtr Gesture(msg::GestureKind kind, int64_t t, int64_t begin = -1) {
   flatbuffers::FlatBufferBuilder fbb;
   auto hdr = msg::CreateHeader(fbb, 0, t, t);
-  return Finish(fbb, msg::CreateGestureEvent(fbb, hdr, kind, msg::Arm::Right, 0, 0, t - 1, t, 0));
-}
-
-// A nod or shake from `begin` to `t` (its first and last frames' stamps).
-MessagePtr GestureFrom(msg::GestureKind kind, int64_t begin, int64_t t) {
-  flatbuffers::FlatBufferBuilder fbb;
-  auto hdr = msg::CreateHeader(fbb, 0, t, t);
-  return Finish(fbb, msg::CreateGestureEvent(fbb, hdr, kind, msg::Arm::None, 0, 0, begin, t, 0));
+  return Finish(fbb, msg::CreateGestureEvent(fbb, hdr, kind, msg::Arm::Right, 0, 0,
+                                             begin >= 0 ? begin : t - 1, t, 0));
 }
 
 MessagePtr Target(float x, float z, int64_t t) {
@@ -108,14 +103,19 @@ TEST(DialogueAdapter, APointAtNothingEndsOnItsOwnTimerAfterTheSearchTimeout) {
   EXPECT_EQ(r->Outputs("decisions")[0].t_ns, 3'000'000'000);  // 2 s after the point, not later
 }
 
-TEST(DialogueAdapter, TwoCandidatesAreAskedAboutAndAYesChoosesTheOneAsked) {
-  std::unique_ptr<OperatorRunner> r;
-  ASSERT_TRUE(OperatorRunner::Create("type: dialogue", &r).ok());
+// A point at (0, 3) at 1 s and two similar objects around it at 1.2 s: a question is put then.
+void AskAboutTwo(OperatorRunner* r) {
   ASSERT_TRUE(r->Feed("targets", 1'000'000'000, Target(0.0f, 3.0f, 1'000'000'000)).ok());
   ASSERT_TRUE(r->Feed("objects", 1'200'000'000,
                       Candidates({{0.25f, -0.65f, 3.0f}, {-0.25f, -0.65f, 3.0f}}, 1'200'000'000,
                                  0.0f, 3.0f))
                   .ok());
+}
+
+TEST(DialogueAdapter, TwoCandidatesAreAskedAboutAndAYesChoosesTheOneAsked) {
+  std::unique_ptr<OperatorRunner> r;
+  ASSERT_TRUE(OperatorRunner::Create("type: dialogue", &r).ok());
+  ASSERT_NO_FATAL_FAILURE(AskAboutTwo(r.get()));
   ASSERT_TRUE(
       r->Feed("gestures", 4'000'000'000, Gesture(msg::GestureKind::Nod, 4'000'000'000)).ok());
   ASSERT_TRUE(r->Run(6'000'000'000).ok());
@@ -133,16 +133,12 @@ TEST(DialogueAdapter, TwoCandidatesAreAskedAboutAndAYesChoosesTheOneAsked) {
 TEST(DialogueAdapter, ANodBegunBeforeTheQuestionIsNoAnswerToIt) {
   std::unique_ptr<OperatorRunner> r;
   ASSERT_TRUE(OperatorRunner::Create("type: dialogue", &r).ok());
-  ASSERT_TRUE(r->Feed("targets", 1'000'000'000, Target(0.0f, 3.0f, 1'000'000'000)).ok());
-  ASSERT_TRUE(r->Feed("objects", 1'200'000'000,
-                      Candidates({{0.25f, -0.65f, 3.0f}, {-0.25f, -0.65f, 3.0f}}, 1'200'000'000,
-                                 0.0f, 3.0f))
-                  .ok());  // the question is put at 1.2 s
-  ASSERT_TRUE(r->Feed("gestures", 2'000'000'000,
-                      GestureFrom(msg::GestureKind::Nod, 500'000'000, 2'000'000'000))
-                  .ok());
+  ASSERT_NO_FATAL_FAILURE(AskAboutTwo(r.get()));  // the question is put at 1.2 s
+  ASSERT_TRUE(
+      r->Feed("gestures", 2'000'000'000, Gesture(msg::GestureKind::Nod, 2'000'000'000, 500'000'000))
+          .ok());
   ASSERT_TRUE(r->Feed("gestures", 4'000'000'000,
-                      GestureFrom(msg::GestureKind::Negate, 3'000'000'000, 4'000'000'000))
+                      Gesture(msg::GestureKind::Negate, 4'000'000'000, 3'000'000'000))
                   .ok());
   ASSERT_TRUE(r->Run(6'000'000'000).ok());
   ASSERT_EQ(r->Outputs("decisions").size(), 1u);

@@ -101,24 +101,25 @@ TEST(Dialogue, AnAnswerBegunBeforeItsQuestionWasPutIsIgnored) {
   std::vector<Candidate> c = {C(-0.25f, 0.003f), C(0.0f, 0.0032f), C(0.28f, 0.012f)};
   ASSERT_TRUE(d.OnCandidates(c, 10 * kS).question);  // "the biggest?" put at 10 s
   Output o = d.OnAnswer(true, 11 * kS, 8 * kS);      // a nod from 8 s: before the question
-  EXPECT_TRUE(d.Ignored());
+  EXPECT_TRUE(o.ignored);
   EXPECT_FALSE(o.decision);
   EXPECT_TRUE(o.commands.empty());
   EXPECT_EQ(d.state(), State::kAsking);
   // A shake from 9.8 s, within the lead: the answer, and the next question is put at 12 s.
-  ASSERT_TRUE(d.OnAnswer(false, 12 * kS, 9'800'000'000).question);
-  EXPECT_FALSE(d.Ignored());
+  Output next = d.OnAnswer(false, 12 * kS, 9'800'000'000);
+  ASSERT_TRUE(next.question);
+  EXPECT_FALSE(next.ignored);
   // The same shake going on, reported again from 9.8 s: not an answer to the new question.
-  d.OnAnswer(false, 12'500'000'000, 9'800'000'000);
-  EXPECT_TRUE(d.Ignored());
+  EXPECT_TRUE(d.OnAnswer(false, 12'500'000'000, 9'800'000'000).ignored);
   EXPECT_EQ(d.state(), State::kAsking);
   // Spoken by 12 s and unanswered, it is repeated at 20 s: a nod begun at 15 s answers it.
   d.OnQuestionSpoken(12 * kS);
   Output again = d.OnTime(21 * kS);
   ASSERT_TRUE(again.question);
   EXPECT_EQ(again.question->attempt, 2);
-  EXPECT_TRUE(Shows(d.OnAnswer(true, 22 * kS, 15 * kS), again.question->candidate, c));
-  EXPECT_FALSE(d.Ignored());
+  Output yes = d.OnAnswer(true, 22 * kS, 15 * kS);
+  EXPECT_TRUE(Shows(yes, again.question->candidate, c));
+  EXPECT_FALSE(yes.ignored);
 }
 
 // Where nobody says when the answer began (a spoken answer, a capture from before begin_ns, or
