@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "operators/datasets/datasets.h"
@@ -162,6 +165,59 @@ TEST(Hr2iReader, ASequenceWithARejectedLabelHasNoOtherActivity) {
   }
   EXPECT_EQ(seen28, 1);
   EXPECT_GE(with, 15) << "the other sequences keep their unlabelled stretches";
+}
+
+// The TestSequences' three unnamed users, re-derived from the bodies: each fold's sequences
+// agree on the median head-to-lower-foot height within a centimetre and on the hip width within
+// two, and any two folds differ by more than that in one of them.
+TEST(Hr2iReader, TestSequencesAreGroupedByTheirUsersBodies) {
+  DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
+  Dataset ds;
+  ASSERT_TRUE(LoadDataset(extras + "/TestSequence", &ds).ok());
+  ASSERT_EQ(ds.sequences.size(), 7u);
+  auto median = [](std::vector<float> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  struct Body {
+    std::string fold;
+    float height, hips;
+  };
+  std::vector<Body> bodies;
+  for (const auto& s : ds.sequences) {
+    std::vector<float> height, hips;
+    for (const auto& f : s.recording.frames) {
+      const kinect::Skeleton& k = f.skeleton;
+      using kinect::Tracking;
+      if (k.Usable(kinect::kHead, Tracking::kTracked) &&
+          k.Usable(kinect::kFootLeft, Tracking::kTracked) &&
+          k.Usable(kinect::kFootRight, Tracking::kTracked))
+        height.push_back(k.joint[kinect::kHead].y() -
+                         std::min(k.joint[kinect::kFootLeft].y(), k.joint[kinect::kFootRight].y()));
+      if (k.Usable(kinect::kHipLeft, Tracking::kTracked) &&
+          k.Usable(kinect::kHipRight, Tracking::kTracked))
+        hips.push_back((k.joint[kinect::kHipLeft] - k.joint[kinect::kHipRight]).norm());
+    }
+    ASSERT_GT(height.size(), 300u) << s.name;
+    ASSERT_GT(hips.size(), 300u) << s.name;
+    bodies.push_back({s.fold, median(height), median(hips)});
+    EXPECT_EQ(s.subject, "hr2i_test/" + s.name) << "still scored one sequence at a time";
+  }
+  std::set<std::string> folds;
+  for (const Body& b : bodies) folds.insert(b.fold);
+  EXPECT_EQ(folds.size(), 3u) << "three users";
+  for (size_t i = 0; i < bodies.size(); ++i)
+    for (size_t j = i + 1; j < bodies.size(); ++j) {
+      const float dh = std::fabs(bodies[i].height - bodies[j].height),
+                  dw = std::fabs(bodies[i].hips - bodies[j].hips);
+      if (bodies[i].fold == bodies[j].fold) {
+        EXPECT_LT(dh, 0.01f) << ds.sequences[i].name << " " << ds.sequences[j].name;
+        EXPECT_LT(dw, 0.02f) << ds.sequences[i].name << " " << ds.sequences[j].name;
+      } else {
+        EXPECT_TRUE(dh > 0.02f || dw > 0.04f)
+            << ds.sequences[i].name << " " << ds.sequences[j].name << ": " << dh << " " << dw;
+      }
+    }
 }
 
 }  // namespace

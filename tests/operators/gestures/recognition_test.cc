@@ -1063,10 +1063,11 @@ TEST(Losocv, FalsePointsInOtherActivityChooseTheCuesOfAPointOnPurpose) {
   EXPECT_NEAR(by_off[1].FalsePointsPerMinute(), 2 / (2 * 180 / 30.0 / 60.0), 1e-9);
 }
 
-// The TestSequences are seven recordings of three users who are not named: a fold that left out
-// one sequence would keep its user's other sequences. They are one fold, chosen without any of
-// them, and still scored one sequence at a time.
-TEST(Losocv, TheTestSequencesUnnamedUsersAreLeftOutTogether) {
+// The TestSequences are seven recordings of three users who are not named; their bodies tell
+// them apart (hr2i_reader_test). A fold that left out one sequence would keep its user's other
+// sequences: a fold leaves out one user's sequences together, chosen on everything else (HuPBA and
+// the other two users), and they are still scored one sequence at a time.
+TEST(Losocv, TheTestSequencesUsersAreLeftOutTogether) {
   DEIXIS_REQUIRE_DATA(dir, "hr2i_hupba");
   DEIXIS_REQUIRE_DATA(extras, "hr2i_extras");
   std::vector<eval::PreparedSequence> hupba, seqs;
@@ -1076,10 +1077,7 @@ TEST(Losocv, TheTestSequencesUnnamedUsersAreLeftOutTogether) {
   ASSERT_TRUE(ingest::LoadDataset(extras + "/TestSequence", &ts).ok());
   ASSERT_EQ(ts.sequences.size(), 7u);
   seqs = hupba;
-  for (const auto& s : ts.sequences) {
-    EXPECT_EQ(s.fold, "hr2i_test") << s.name;
-    seqs.push_back(eval::Prepare(s));
-  }
+  for (const auto& s : ts.sequences) seqs.push_back(eval::Prepare(s));
   eval::TrainOptions opt;
   opt.face_method = "swings";
   opt.wave_method = "swings";
@@ -1093,17 +1091,28 @@ TEST(Losocv, TheTestSequencesUnnamedUsersAreLeftOutTogether) {
   std::vector<std::string> folds;
   for (const auto& f : all.folds) folds.push_back(f.left_out);
   EXPECT_EQ(folds,
-            (std::vector<std::string>{"hupba/2", "hupba/3", "hupba/4", "hupba/5", "hr2i_test"}));
+            (std::vector<std::string>{"hupba/2", "hupba/3", "hupba/4", "hupba/5",
+                                      "hr2i_test/user_a", "hr2i_test/user_b", "hr2i_test/user_c"}));
   eval::TrainOptions alone = opt;
   alone.cross_validate = false;
-  eval::TrainResult without;
-  ASSERT_TRUE(eval::Train(hupba, models, alone, &without).ok());
-  for (const auto& f : all.folds)
-    if (f.left_out == "hr2i_test") {
-      EXPECT_EQ(f.params.point.min_hand_hip_m, without.params.point.min_hand_hip_m);
-      EXPECT_EQ(f.params.wave.swings.amplitude_m, without.params.wave.swings.amplitude_m);
-      EXPECT_EQ(f.params.nod.swings.amplitude_deg, without.params.nod.swings.amplitude_deg);
-    }
+  int compared = 0;
+  for (const auto& f : all.folds) {
+    if (f.left_out.rfind("hr2i_test/", 0) != 0) continue;
+    std::vector<eval::PreparedSequence> rest;
+    for (const auto& s : seqs)
+      if (eval::FoldOf(s) != f.left_out) rest.push_back(s);
+    ASSERT_LT(rest.size(), seqs.size() - 1) << f.left_out << " holds more than one sequence";
+    eval::TrainResult without;
+    ASSERT_TRUE(eval::Train(rest, models, alone, &without).ok());
+    EXPECT_EQ(f.params.point.min_hand_hip_m, without.params.point.min_hand_hip_m) << f.left_out;
+    EXPECT_EQ(f.params.point.hold_radius_m, without.params.point.hold_radius_m) << f.left_out;
+    EXPECT_EQ(f.params.wave.swings.amplitude_m, without.params.wave.swings.amplitude_m)
+        << f.left_out;
+    EXPECT_EQ(f.params.nod.swings.amplitude_deg, without.params.nod.swings.amplitude_deg)
+        << f.left_out;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 3);
   int scored = 0;
   for (const auto& sub : all.losocv.gestures[0].subjects) scored += sub.rfind("hr2i_test/", 0) == 0;
   EXPECT_EQ(scored, 7) << "each TestSequence is still scored on its own";
