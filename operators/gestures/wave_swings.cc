@@ -164,16 +164,34 @@ void WaveSwings::CountSwing(float travel, int64_t index, std::vector<Event>* out
   }
 }
 
+// Over the frames within the sideways range of the last swing's path, when at least three are:
+// a swing that goes on beyond where the last one turned still went back along it (since
+// 2026-12-22; before, every frame counted). A wave's first swing often sets off from where the
+// raised hand arrived, near the middle, and the second goes on to the far side: over its whole
+// length the second swing's outer part lay up to 0.3 m from the first's path, and a simulated
+// bent-elbow wave of two back-and-forths started a new run there and was missed (the arm raised
+// to the middle, in, out, in). Held out (21 folds): wave UTKinect 0.74 -> 0.76, MSR Action3D 0.94
+// -> 0.96, false waves 3 -> 1 (MSR: the folds' choices move), HuPBA's Jaccard 0.84 -> 0.82; the
+// shipped parameters are the same. Strokes that go out along one path and back along another
+// (a drawn X, a catch) are as far apart where their ranges overlap.
 float WaveSwings::PathDistance(size_t from, size_t to) const {
   if (path_.empty()) return 0;
+  float lo = path_[0].x(), hi = lo;
+  for (const Eigen::Vector2f& q : path_) lo = std::min(lo, q.x()), hi = std::max(hi, q.x());
+  size_t inside = 0;
+  for (size_t k = from; k <= to; ++k) inside += buf_[k].x >= lo && buf_[k].x <= hi;
+  const bool overlap_only = inside >= 3;
   double sum = 0;
+  size_t n = 0;
   for (size_t k = from; k <= to; ++k) {
+    if (overlap_only && (buf_[k].x < lo || buf_[k].x > hi)) continue;
+    ++n;
     const Eigen::Vector2f p(buf_[k].x, buf_[k].h);
     float best = std::numeric_limits<float>::infinity();
     for (const Eigen::Vector2f& q : path_) best = std::min(best, (p - q).squaredNorm());
     sum += std::sqrt(best);
   }
-  return static_cast<float>(sum / static_cast<double>(to - from + 1));
+  return static_cast<float>(sum / static_cast<double>(n));
 }
 
 void WaveSwings::Push(int64_t index, const Sample& s, std::vector<Event>* out) {

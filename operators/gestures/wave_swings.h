@@ -53,10 +53,12 @@
 //    hand does most of the travel. In a one-handed wave the other hand hangs still. 0: off.
 //  - Each swing after the first of a run must go back along the path of the swing before it (the
 //    last that counted): the mean distance of its frames from that path at most `retrace` times
-//    its sideways travel (0: no such test). A wave is an oscillation, the hand going to and fro
-//    along one arc; the strokes of a drawn X or tick, a catch and the back-swing of a throw or a
-//    tennis swing go one way along one path and come back along another. A swing that fails this
-//    test and passes the others starts a new run: it may be the first swing of a wave.
+//    its sideways travel (0: no such test), over its frames within that path's sideways range
+//    (all of them when fewer than three are): a swing may go on beyond where the last turned. A
+//    wave is an oscillation, the hand going to and fro along one arc; the strokes of a drawn X or
+//    tick, a catch and the back-swing of a throw or a tennis swing go one way along one path and
+//    come back along another. A swing that fails this test and passes the others starts a new run:
+//    it may be the first swing of a wave.
 //  - Once the wave is announced, a swing may last `continue_factor` times `max_swing_frames`:
 //    people slow down as they go on waving (UTKinect's whole-arm waves: 1.5-2.3 s a half swing
 //    after the first two), and the announcement is the only decision that false alarms depend on.
@@ -195,7 +197,8 @@ class WaveSwings {
   bool SwingCounts(size_t from, size_t to, float* travel) const;
   bool LoweredAfterHeldUpSwing() const;
   void EndIfTooLong(int64_t index, std::vector<Event>* out);
-  // The mean distance of buf_[from..to] (x, h) from path_, the last counted swing's.
+  // The mean distance of buf_[from..to] (x, h) from path_, the last counted swing's, over the
+  // frames within path_'s sideways range when at least three are.
   float PathDistance(size_t from, size_t to) const;
   // buf_[0..extreme_] counts: one more swing of the run, announced at the min_swings-th.
   void CountSwing(float travel, int64_t index, std::vector<Event>* out);

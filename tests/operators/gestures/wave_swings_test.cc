@@ -249,6 +249,47 @@ TEST(WaveSwings, ASwingMustGoBackAlongThePathOfTheOneBefore) {
   }
 }
 
+// A brief bent-elbow wave as the raised hand makes it when it arrives in the middle of its swing:
+// in by half the swing, out the whole of it to the far side, back in, and down. The second swing
+// retraces the first where their ranges overlap and goes on beyond where the first set off; it
+// is still the same to and fro (until 2026-12-22 its outer half, away from the first's path, made
+// it a new run and the wave was one swing short).
+HandPath FromTheMiddle(int from) {
+  // Turning points (x, frame); the hand held at the shoulder's height, 10 cm in front.
+  struct Key {
+    float x;
+    int at;
+  };
+  const std::vector<Key> keys = {
+      {0.35f, from + 10}, {0.0f, from + 25}, {0.65f, from + 50}, {0.05f, from + 75}};
+  return [=](int i) {
+    if (i < from || i >= from + 85) return Eigen::Vector3f(0, -0.6f, 0);
+    if (i < keys[0].at) {  // the raise, from the hanging arm
+      const float t = static_cast<float>(i - from) / (keys[0].at - from);
+      return Eigen::Vector3f(t * keys[0].x, -0.6f + t * 0.85f, -0.1f * t);
+    }
+    for (size_t k = 0; k + 1 < keys.size(); ++k)
+      if (i < keys[k + 1].at) {
+        const float t = static_cast<float>(i - keys[k].at) / (keys[k + 1].at - keys[k].at);
+        const float e = 0.5f - 0.5f * std::cos(kPi * t);
+        return Eigen::Vector3f(keys[k].x + e * (keys[k + 1].x - keys[k].x), 0.25f, -0.1f);
+      }
+    const float t = static_cast<float>(i - keys.back().at) / 10.0f;  // the lowering
+    return Eigen::Vector3f(keys.back().x, 0.25f - t * 0.85f, -0.1f * (1 - t));
+  };
+}
+
+TEST(WaveSwings, ASwingMayGoOnBeyondWhereTheOneBeforeSetOff) {
+  WaveSwingParams p = Params();
+  p.amplitude_m = 0.28f;
+  p.min_height_m = 0.0f;
+  p.retrace = 0.15f;
+  EXPECT_TRUE(Recognised(Waves(p, FromTheMiddle(30), Rest(), 160)));
+  EXPECT_TRUE(Recognised(Waves(p, Jittered(FromTheMiddle(30), 4), Rest(), 160))) << "jittered";
+  p.retrace = 0.0f;
+  EXPECT_TRUE(Recognised(Waves(p, FromTheMiddle(30), Rest(), 160))) << "without the retrace test";
+}
+
 TEST(WaveSwings, ASweepAcrossTheChestCountsOnlyWhenSweepsAreOn) {
   WaveSwingParams p = Params();
   p.min_height_m = 0.0f;
