@@ -318,7 +318,7 @@ Gesture BodySim::Instantiate(Gesture g) {
         const bool timed = g.duration_s > 0;
         const double cycles = timed ? 0 : around(d_.wave_s * d_.wave_hz);
         if (g.frequency_hz <= 0) g.frequency_hz = around(d_.wave_hz);
-        if (!timed) g.duration_s = cycles / g.frequency_hz;
+        if (!timed) g.duration_s = cycles / g.frequency_hz + 2 * kWaveRaiseS;
       }
       if (g.amplitude <= 0) g.amplitude = around(wave_swing_);
       break;
@@ -348,7 +348,7 @@ double BodySim::DurationOf(const Gesture& g) const {
   if (g.duration_s > 0) return g.duration_s;
   switch (g.action) {
     case Action::kWave:
-      return d_.wave_s;
+      return d_.wave_s + 2 * kWaveRaiseS;
     case Action::kNod:
       return d_.nod_s;
     case Action::kShake:
@@ -403,13 +403,25 @@ ingest::BodySample BodySim::At(double t) {
     const float out = s == 1 ? 1.0f : -1.0f;  // the arm's outward x
     switch (g.action) {
       case Action::kWave: {
-        const float w = std::min(Smooth(x / 0.4), Smooth((dur - x) / 0.4));
+        // The arm is raised, swings, and is lowered: the swings begin once it is up and end
+        // before it comes down, as HuPBA and the TestSequences label the swinging and as
+        // gesture-stats counts its half swings (over UTKinect's and MSR Action3D's labels, which
+        // run from the raise to the lowering, the count is the same over the frames with the hand
+        // raised alone: the raise and the lowering add no swing). Until 2026-12-22 the swings ran
+        // from the gesture's first frame and the raise and the lowering blended into them: a
+        // simulated wave of 2-3 half swings showed one swing of the raised hand (the first went by
+        // while the arm came up, the last while it went down), where a recorded one shows its 2-3
+        // and the sideways moves of its raise and lowering besides: 6 of the 10 simulated waves
+        // under 3 half swings were missed, none of the 5 recorded ones (people.yaml).
+        const double raise = std::min(kWaveRaiseS, dur / 2);
+        const float w = std::min(Smooth(x / raise), Smooth((dur - x) / raise));
         const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.wave_hz;
         const double amp = g.amplitude > 0 ? g.amplitude : wave_swing_;
         // Positive swings go towards the person's right: out first for the right arm, in first
         // for the left one, unless the person swings the other way first.
         const double first = d_.wave_outward_first ? 1.0 : -1.0;
-        const double swing = amp * std::sin(2 * kPi * hz * x);
+        const double swung = std::clamp(x - raise, 0.0, dur - 2 * raise);
+        const double swing = amp * std::sin(2 * kPi * hz * swung);
         if (d_.wave_style == WaveStyle::kBentElbow) {
           Eigen::Vector3f u, f;
           BentElbowArm(out, static_cast<float>(swing * first * out), rock_, &u, &f);

@@ -59,7 +59,13 @@ const char* WaveStyleName(WaveStyle w);
 
 // How one person performs the gestures (their "style"). The defaults are only placeholders for a
 // scenario that gives no style; simulated users are drawn from a Population.
+// How long a wave's raise of the arm takes, before its swings, and its lowering, after them (s);
+// the blend from the hanging arm to the waving one and back that the simulator has always used
+// (HuPBA's and the TestSequences' wavers take 0.4-0.6 s from the hanging hand to the first swing).
+inline constexpr double kWaveRaiseS = 0.4;
+
 struct Defaults {
+  // wave_s: how long the swinging lasts, between the raise and the lowering (kWaveRaiseS each).
   double wave_s = 2.2, wave_hz = 1.0, wave_swing_rad = 0.7;
   double wave_centre_rad = 0.88;  // straight arm and two hands: the swing's centre from upright
   // Bent elbow: how far the hand goes sideways, peak to peak (m); the upper arm rocks with the

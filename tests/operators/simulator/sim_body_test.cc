@@ -192,8 +192,9 @@ TEST(SimBody, ALeftArmWaveMirrorsTheRightArmOne) {
 }
 
 // The simulated people wave as many half swings as the recorded ones, counted as gesture-stats
-// counts them (HalfSwings over the labelled stretch): the count is what the simulator draws, and
-// the duration follows from it and the frequency.
+// counts them (HalfSwings over the labelled stretch, the swinging as HuPBA labels it: after the
+// arm is raised, before it is lowered): the count is what the simulator draws, and the duration
+// follows from it and the frequency.
 TEST(SimBody, ItsWavesHaveTheRecordingsNumberOfHalfSwings) {
   Population pop;
   ASSERT_NO_FATAL_FAILURE(ReadCommittedPopulation(&pop));
@@ -208,11 +209,14 @@ TEST(SimBody, ItsWavesHaveTheRecordingsNumberOfHalfSwings) {
     BodySim body(quiet, {{Action::kWave, 1.0}}, 100 + i, d);
     const Gesture& g = body.gestures()[0];
     std::vector<double> lateral;
-    for (int k = 30; k <= 30 + static_cast<int>(g.duration_s * 30); ++k) {
+    const double swinging = g.duration_s - 2 * kWaveRaiseS;
+    ASSERT_GT(swinging, 0);
+    for (int k = static_cast<int>(std::ceil((1.0 + kWaveRaiseS) * 30));
+         k <= static_cast<int>((1.0 + kWaveRaiseS + swinging) * 30); ++k) {
       const auto& s = body.At(k / 30.0).skeleton;
       lateral.push_back(s.joint[kinect::kHandRight].x() - s.joint[kinect::kShoulderRight].x());
     }
-    const double n = eval::HalfSwings(lateral), want = 2 * g.frequency_hz * g.duration_s;
+    const double n = eval::HalfSwings(lateral), want = 2 * g.frequency_hz * swinging;
     ASSERT_TRUE(std::isfinite(n));
     drawn += want;
     counted += n;
