@@ -209,11 +209,12 @@ Status LoadTestSequences(const std::string& dir, Dataset* out) {
     // The thesis (§5.1): "7 skeletal sequences of 3 different users", not saying which. The
     // bodies say it: the median head-to-lower-foot height is 1.55 m in sequences 0 and 1 (1.548,
     // 1.551), 1.52 m in 2 and 3 (1.516 both), 1.59 m in 4-6 (1.595, 1.591, 1.592), and the hip
-    // width 15-16, 22 and 15 cm (datasets_test re-derives both from the recordings). Three
-    // groups for three users: a fold leaves out a user's sequences together, and its training
-    // keeps the other two users' (until 2026-12-22 the seven were one fold, sequences 0 and 1
-    // being less alike in their leg bones; their heights agree to 3 mm). A sequence beyond the
-    // seven is put with none of them: its own fold, with every unknown one.
+    // width 15-16, 22 and 15 cm (Hr2iReader.TestSequencesAreGroupedByTheirUsersBodies re-derives
+    // both from the recordings). Three groups for three users: a fold leaves out a user's
+    // sequences together, and its training keeps the other two users' (until 2026-12-22 the seven
+    // were one fold, sequences 0 and 1 being less alike in their leg bones; their heights agree to
+    // 3 mm). A sequence beyond the seven is put with none of them: its own fold, with every
+    // unknown one.
     static constexpr const char* kUser[] = {"a", "a", "b", "b", "c", "c", "c"};
     s.fold =
         num >= 0 && num < 7 ? std::string("hr2i_test/user_") + kUser[num] : "hr2i_test/unknown";

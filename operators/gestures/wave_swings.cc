@@ -168,9 +168,9 @@ void WaveSwings::CountSwing(float travel, int64_t index, std::vector<Event>* out
 // a swing that goes on beyond where the last one turned still went back along it (since
 // 2026-12-22; before, every frame counted). A wave's first swing often sets off from where the
 // raised hand arrived, near the middle, and the second goes on to the far side: over its whole
-// length the second swing's outer part lay up to 0.3 m from the first's path, and a simulated
-// bent-elbow wave of two back-and-forths started a new run there and was missed (the arm raised
-// to the middle, in, out, in). Held out (21 folds): wave UTKinect 0.74 -> 0.76, MSR Action3D 0.94
+// length the second swing's outer part lay up to 0.3 m from the first's path, and a brief
+// simulated bent-elbow wave (the arm raised to the middle, in, out, in) started a new run there.
+// Held out (21 folds): wave UTKinect 0.74 -> 0.76, MSR Action3D 0.94
 // -> 0.96, false waves 3 -> 1 (MSR: the folds' choices move), HuPBA's Jaccard 0.84 -> 0.82; the
 // shipped parameters are the same. Strokes that go out along one path and back along another
 // (a drawn X, a catch) are as far apart where their ranges overlap.

@@ -57,13 +57,16 @@ struct Person {
 enum class WaveStyle { kBentElbow = 0, kStraightArm = 1, kTwoHanded = 2 };
 const char* WaveStyleName(WaveStyle w);
 
-// How one person performs the gestures (their "style"). The defaults are only placeholders for a
-// scenario that gives no style; simulated users are drawn from a Population.
-// How long a wave's raise of the arm takes, before its swings, and its lowering, after them (s);
-// the blend from the hanging arm to the waving one and back that the simulator has always used
-// (HuPBA's and the TestSequences' wavers take 0.4-0.6 s from the hanging hand to the first swing).
+// How long a wave's raise of the arm takes, before its swings, and its lowering, after them (s):
+// the blend from the hanging arm to the waving one and back that the simulator has always used.
+// Over HuPBA's and the TestSequences' 38 waves, from the hand leaving its hip (0.25 m) to the
+// labelled swinging: median 0.58 s (quartiles 0.39-0.89); from the swinging's end back to the
+// hip 0.83 s (pauses included). Shorter than people's: the simulated wave's end, which the
+// response time is measured from, comes no later than a person's would.
 inline constexpr double kWaveRaiseS = 0.4;
 
+// How one person performs the gestures (their "style"). The defaults are only placeholders for a
+// scenario that gives no style; simulated users are drawn from a Population.
 struct Defaults {
   // wave_s: how long the swinging lasts, between the raise and the lowering (kWaveRaiseS each).
   double wave_s = 2.2, wave_hz = 1.0, wave_swing_rad = 0.7;
