@@ -417,11 +417,20 @@ ingest::BodySample BodySim::At(double t) {
         const float w = std::min(Smooth(x / raise), Smooth((dur - x) / raise));
         const double hz = g.frequency_hz > 0 ? g.frequency_hz : d_.wave_hz;
         const double amp = g.amplitude > 0 ? g.amplitude : wave_swing_;
-        // Positive swings go towards the person's right: out first for the right arm, in first
-        // for the left one, unless the person swings the other way first.
+        // Positive swings go towards the person's right (the right arm's outer end, the left
+        // arm's inner one); `first` turns them so that the end the hand reaches first is the
+        // outer one when the person reaches that first.
         const double first = d_.wave_outward_first ? 1.0 : -1.0;
         const double swung = std::clamp(x - raise, 0.0, dur - 2 * raise);
-        const double swing = amp * std::sin(2 * kPi * hz * swung);
+        // The raised hand arrives at one end of its swing, not at its middle: the outer end for
+        // a person who reaches it first (wave_outward_first, gesture-stats' outward_first: the
+        // first end the raised hand reaches), else the inner one, and swings to the other from
+        // there (until 2026-12-22 a sine from the middle, so a brief wave's first swing was half
+        // of one). People's does: the first frame with the hand raised lies in the outer or inner
+        // third of the raised frames' sideways range in 46 of the 52 labelled waves of HuPBA, the
+        // TestSequences and UTKinect (HuPBA's and the TestSequences' labels start at the inner
+        // end, UTKinect's, which take in the raise, at the outer end in 13 of 14).
+        const double swing = amp * std::cos(2 * kPi * hz * swung);
         if (d_.wave_style == WaveStyle::kBentElbow) {
           Eigen::Vector3f u, f;
           BentElbowArm(out, static_cast<float>(swing * first * out), rock_, &u, &f);

@@ -150,6 +150,38 @@ TEST(SimBody, StraightArmAndTwoHandedWavesAreWaves) {
     }
 }
 
+// The raised hand arrives at one end of its swing, not in its middle, as people's does: the first
+// frame with the hand raised lies in the outer or inner third of the raised frames' sideways
+// range in 46 of the 52 labelled waves of HuPBA, the TestSequences and UTKinect. Until
+// 2026-12-22 the simulated swing started in the middle (a sine), and a brief wave's first swing
+// was half of one.
+TEST(SimBody, TheRaisedHandArrivesAtOneEndOfItsSwing) {
+  Person quiet = Quiet();
+  quiet.feet = {0, -0.7f, 2.3f};
+  for (WaveStyle style : {WaveStyle::kBentElbow, WaveStyle::kStraightArm, WaveStyle::kTwoHanded})
+    for (bool outward_first : {true, false}) {
+      Defaults d;
+      d.wave_style = style;
+      d.wave_outward_first = outward_first;
+      d.wave_hand_m = 0.5;
+      d.wave_rise = 0.35;
+      BodySim body(quiet, {{Action::kWave, 0.5}}, 3, d);
+      std::vector<double> raised;
+      for (int i = 0; i < 150; ++i) {
+        const auto& a = body.At(i / 30.0).skeleton;
+        if (a.joint[kinect::kHandRight].y() > a.joint[kinect::kShoulderRight].y() - 0.15f)
+          raised.push_back(a.joint[kinect::kHandRight].x() - a.joint[kinect::kShoulderRight].x());
+      }
+      ASSERT_GT(raised.size(), 20u) << WaveStyleName(style);
+      const auto [lo, hi] = std::minmax_element(raised.begin(), raised.end());
+      ASSERT_GT(*hi - *lo, 0.2) << WaveStyleName(style);
+      const double at = (raised.front() - *lo) / (*hi - *lo);
+      EXPECT_TRUE(at < 1.0 / 3 || at > 2.0 / 3)
+          << WaveStyleName(style) << (outward_first ? " out" : " in") << " first: arrives at " << at
+          << " of its range";
+    }
+}
+
 // A left-arm wave is the mirror image of the same person's right-arm wave: the hand's offset out
 // from its shoulder is the same at every moment, whichever way the person swings first (the
 // simulator once started every left-arm wave inwards and every right-arm one outwards).
@@ -435,10 +467,11 @@ TEST(SimBody, ABentElbowWaveRisesAndFallsByThePersonsShareOfItsTravel) {
     EXPECT_NEAR(travel, std::min(hand_m, 0.69), 0.12) << hand_m << " m, rise " << rise;
     EXPECT_NEAR(up, rise, 0.15) << hand_m << " m, rise " << rise;
   }
-  // Without a rise, the rock alone: wide waves go up and down about as far as sideways.
+  // Without a rise, the rock alone: wide waves go up and down nearly as far as sideways (0.69
+  // since the swing starts at one end; 0.7-1.1 before), twice what the recordings' people do.
   double travel = 0, up = 0;
   measure(0.75, 0, &travel, &up, 0.7);
-  EXPECT_GT(up, 0.7);
+  EXPECT_GT(up, 0.6);
   // Less than the forearm alone gives at the person's elbow swing (0.7 rad: 0.41 m): that.
   measure(0.2, 0.35, &travel, &up, 0.7);
   EXPECT_NEAR(travel, 0.41, 0.05);
