@@ -98,9 +98,22 @@ heard = open(sys.argv[2]).read().split()
 r = json.load(open(sys.argv[3]))
 err = open(sys.argv[4]).read()
 e = r["end_to_end"]["voice_end_to_answer"]
-# Answers in order: an utterance not understood (Unknown) is not acknowledged, so align the two.
-import difflib
-right = sum(b.size for b in difflib.SequenceMatcher(None, said, heard, autojunk=False).get_matching_blocks())
+# Answers in order: an utterance not understood (Unknown) is not acknowledged, so align the two:
+# the longest common subsequence. (difflib's matching blocks are not one: on these alternating
+# answers, one lost "no" let its longest-block-first search match the last 11 heard against the
+# first 11 said and count 11 of 20 right, 2026-12-22.)
+def common(a, b):
+    row = [0] * (len(b) + 1)
+    for x in a:
+        prev = 0
+        for j, y in enumerate(b):
+            cur = row[j + 1]
+            row[j + 1] = prev + 1 if x == y else max(row[j + 1], row[j])
+            prev = cur
+    return row[-1]
+assert common("ynynynynynynyny", "ynynynynyynyny") == 14  # one lost: all the rest right
+assert common("yyyy", "nnnn") == 0
+right = common(said, heard)
 print(f"{len(said)} answers played (and one over the robot's voice), {len(heard)} answered, {right} right "
       f"({100 * right / len(said):.0f} %); end of voice -> Answer: p50 {e['p50_ms']:.0f} ms, "
       f"p99 {e['p99_ms']:.0f} ms, max {e['max_ms']:.0f} ms over {e['count']}")
